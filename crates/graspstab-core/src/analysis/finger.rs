@@ -1,0 +1,349 @@
+//! One finger's wrench and stiffness on the object: eqs (17)-(34), (41) of Yamada 2015.
+
+use nalgebra::{Cholesky, DMatrix, DVector, Matrix2, Matrix3, Matrix3x2, Vector2, Vector3};
+
+use super::chain::Chain3;
+use super::Terms;
+use crate::error::{GraspError, Result};
+use crate::model::{ContactModel, Finger};
+use crate::se2::Pose;
+
+/// z = [1, −1]ᵀ: pure rolling moves α = z α_o (D1).
+const Z: Vector2<f64> = Vector2::new(1.0, -1.0);
+
+/// The finger stability condition: the Hessian of the finger energy in its free contact
+/// parameters must be positive definite (eqs 21, 30).
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum StabilityCondition {
+    /// `U^r_k,αα = zᵀ U_k,αα z` (eq 30, D2): one number for a rolling contact.
+    Rolling(f64),
+    /// `U_k,αα` (eq 21): the 2×2 matrix for a sliding contact.
+    Sliding(Matrix2<f64>),
+}
+
+impl StabilityCondition {
+    /// True when the condition is positive definite.
+    pub fn holds(&self) -> bool {
+        self.min_eigenvalue() > 0.0
+    }
+
+    /// The smallest eigenvalue of the condition.
+    pub fn min_eigenvalue(&self) -> f64 {
+        match self {
+            StabilityCondition::Rolling(v) => *v,
+            StabilityCondition::Sliding(m) => sym2_eigenvalues(m).0,
+        }
+    }
+
+    /// Eigenvalues, ascending.
+    pub fn eigenvalues(&self) -> Vec<f64> {
+        match self {
+            StabilityCondition::Rolling(v) => vec![*v],
+            StabilityCondition::Sliding(m) => {
+                let (a, b) = sym2_eigenvalues(m);
+                vec![a, b]
+            }
+        }
+    }
+
+    /// The condition as a row-major square matrix (1×1 or 2×2).
+    pub fn as_rows(&self) -> Vec<Vec<f64>> {
+        match self {
+            StabilityCondition::Rolling(v) => vec![vec![*v]],
+            StabilityCondition::Sliding(m) => vec![
+                vec![m[(0, 0)], m[(0, 1)]],
+                vec![m[(1, 0)], m[(1, 1)]],
+            ],
+        }
+    }
+}
+
+/// Eigenvalues of a symmetric 2×2 matrix, ascending.
+pub(crate) fn sym2_eigenvalues(m: &Matrix2<f64>) -> (f64, f64) {
+    let (a, b, d) = (m[(0, 0)], 0.5 * (m[(0, 1)] + m[(1, 0)]), m[(1, 1)]);
+    let mean = 0.5 * (a + d);
+    let r = (0.25 * (a - d) * (a - d) + b * b).sqrt();
+    (mean - r, mean + r)
+}
+
+/// The energy derivatives of eq (20) at the initial point, over ε_o = (x_o, y_o, ζ_o) and
+/// α_k = (α_ok, α_fk).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct EnergyDerivatives {
+    /// U_k,ε = Lfk B_oᵀ Lfk w.
+    pub eps: Vector3<f64>,
+    /// U_k,α = [[−u₂ᵀ, κ_o], [−u₂ᵀ, −κ_f]] Lfk w = [−f_y, −f_y].
+    pub alpha: Vector2<f64>,
+    /// U_k,εε.
+    pub eps_eps: Matrix3<f64>,
+    /// U_k,εα (3×2).
+    pub eps_alpha: Matrix3x2<f64>,
+    /// U_k,αα (2×2).
+    pub alpha_alpha: Matrix2<f64>,
+}
+
+/// Everything the closed forms give for one finger.
+///
+/// Joint-space quantities are `n`-vectors and `n×n` matrices; their storage is reused
+/// when a grasp is evaluated again, so repeated evaluation does not allocate.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FingerAnalysis {
+    /// Rolling or sliding.
+    pub model: ContactModel,
+    /// `Lfk f` used (N), in Σ_Lfk.
+    pub force: Vector2<f64>,
+    /// κ_o at the contact.
+    pub object_curvature: f64,
+    /// κ_f at the contact.
+    pub finger_curvature: f64,
+    /// Σ_Lfk in the base frame.
+    pub contact_frame: Pose,
+    /// Σ_Lok = Σ_Lfk A_r(π) (eq 12) in the object frame Σ_bo.
+    pub object_contact_frame: Pose,
+    /// `Lfk J` (3×n), eq (14).
+    pub jacobian: DMatrix<f64>,
+    /// τ_gk (A2).
+    pub gravity_torque: DVector<f64>,
+    /// S_gk (A4).
+    pub gravity_stiffness: DMatrix<f64>,
+    /// S_Lfk (B6).
+    pub contact_stiffness: DMatrix<f64>,
+    /// τ_sk = Lfk Jᵀ Lfk w − τ_gk (eq 41): the spring torques holding the grasp.
+    pub joint_torques: DVector<f64>,
+    /// q_ck = S_k⁻¹ τ_sk: the spring preload (eq 7).
+    pub spring_preload: DVector<f64>,
+    /// `Lfk B_o`: object motions seen at the contact frame.
+    pub object_in_contact: Matrix3<f64>,
+    /// `Lfk S` of eq (19).
+    pub contact_space_stiffness: Matrix3<f64>,
+    /// The energy derivatives of eq (20).
+    pub energy: EnergyDerivatives,
+    /// Q_k = ∂α_kᵀ/∂ε_o (eqs 26, 34): 3×2 for sliding, first column for rolling
+    /// (∂α_ok/∂ε_o; the second column is then its negative, ∂α_fk/∂ε_o).
+    pub dalpha_deps: Matrix3x2<f64>,
+    /// G_k (eqs 24, 32).
+    pub wrench: Vector3<f64>,
+    /// H_k (eqs 25, 33).
+    pub stiffness: Matrix3<f64>,
+    /// The finger stability condition (eqs 21, 30).
+    pub condition: StabilityCondition,
+    /// True when the finger pushes (f_x < 0).
+    pub presses: bool,
+    pub(crate) chain_inverse: Matrix3<f64>,
+}
+
+impl FingerAnalysis {
+    pub(crate) fn empty() -> Self {
+        FingerAnalysis {
+            model: ContactModel::Rolling,
+            force: Vector2::zeros(),
+            object_curvature: 0.0,
+            finger_curvature: 0.0,
+            contact_frame: Pose::identity(),
+            object_contact_frame: Pose::identity(),
+            jacobian: DMatrix::zeros(3, 3),
+            gravity_torque: DVector::zeros(3),
+            gravity_stiffness: DMatrix::zeros(3, 3),
+            contact_stiffness: DMatrix::zeros(3, 3),
+            joint_torques: DVector::zeros(3),
+            spring_preload: DVector::zeros(3),
+            object_in_contact: Matrix3::zeros(),
+            contact_space_stiffness: Matrix3::zeros(),
+            energy: EnergyDerivatives::default(),
+            dalpha_deps: Matrix3x2::zeros(),
+            wrench: Vector3::zeros(),
+            stiffness: Matrix3::zeros(),
+            condition: StabilityCondition::Rolling(0.0),
+            presses: false,
+            chain_inverse: Matrix3::zeros(),
+        }
+    }
+
+    /// True when the finger presses and its stability condition holds.
+    pub fn is_stable(&self) -> bool {
+        self.presses && self.condition.holds()
+    }
+
+    /// `∂α_ok/∂ε_o` for rolling (eq 34) — the paper's Q^fr.
+    pub fn rolling_q(&self) -> Vector3<f64> {
+        self.dalpha_deps.column(0).into_owned()
+    }
+}
+
+/// The contact matrix `[[−u₂, −u₂], [κ_o, −κ_f]]` (3×2) of eqs (13), (20).
+#[inline]
+pub(crate) fn contact_matrix(kappa_o: f64, kappa_f: f64) -> Matrix3x2<f64> {
+    Matrix3x2::new(0.0, 0.0, -1.0, -1.0, kappa_o, -kappa_f)
+}
+
+/// `[[κ_o, κ_o], [κ_o, −κ_f]]` of U_αα in eq (20).
+#[inline]
+pub(crate) fn curvature_block(kappa_o: f64, kappa_f: f64) -> Matrix2<f64> {
+    Matrix2::new(kappa_o, kappa_o, kappa_o, -kappa_f)
+}
+
+/// A reciprocal condition number of the finger Jacobian with its translational rows
+/// made dimensionless by the finger's length scale, so the test does not depend on units.
+fn jacobian_rcond(j: &Matrix3<f64>, j_inv: &Matrix3<f64>, length: f64) -> f64 {
+    let d = Matrix3::from_diagonal(&Vector3::new(1.0 / length, 1.0 / length, 1.0));
+    let di = Matrix3::from_diagonal(&Vector3::new(length, length, 1.0));
+    let a = d * j;
+    let ai = j_inv * di;
+    1.0 / (a.abs().row_sum().max() * ai.abs().row_sum().max()).max(f64::MIN_POSITIVE)
+}
+
+/// Below this reciprocal condition number the finger Jacobian is called singular.
+pub const SINGULAR_RCOND: f64 = 1e-10;
+
+#[inline]
+fn write_vec(dst: &mut DVector<f64>, src: &Vector3<f64>) {
+    if dst.len() != 3 {
+        *dst = DVector::zeros(3);
+    }
+    dst.copy_from_slice(src.as_slice());
+}
+
+#[inline]
+fn write_mat(dst: &mut DMatrix<f64>, src: &Matrix3<f64>) {
+    if dst.shape() != (3, 3) {
+        *dst = DMatrix::zeros(3, 3);
+    }
+    dst.copy_from(src);
+}
+
+/// Evaluates the closed forms of one three-joint finger into `out`.
+///
+/// `object_pose` is Σ_bo in the base frame, `gravity` in the base frame. The finger is
+/// assumed validated (three joints, SPD stiffness, finite numbers, κ_o + κ_f > 0).
+pub(crate) fn analyse_finger3(
+    finger: &Finger,
+    object_pose: &Pose,
+    gravity: &Vector2<f64>,
+    terms: Terms,
+    out: &mut FingerAnalysis,
+) -> Result<()> {
+    let chain = Chain3::new(finger);
+    let f = finger.contact.force;
+    let (kappa_o, kappa_f) = (finger.contact.object_curvature, finger.tip.curvature());
+    let model = finger.contact.model;
+
+    // Eq (14) and its inverse; a singular finger cannot follow the object.
+    let j = chain.jacobian();
+    let j_inv = j.try_inverse().unwrap_or_else(Matrix3::zeros);
+    let length = chain
+        .in_contact
+        .iter()
+        .map(|p| p.translation().norm())
+        .fold(0.0_f64, f64::max)
+        .max(1e-9);
+    let rcond = jacobian_rcond(&j, &j_inv, length);
+    if !(rcond > SINGULAR_RCOND) {
+        return Err(GraspError::SingularJacobian {
+            finger: finger.name.clone(),
+            rcond,
+        });
+    }
+
+    // Gravity (A2, A4) and the joint torques of eq (41).
+    let (tau_g, s_g) = chain.gravity_terms(finger, gravity);
+    let w = Vector3::new(f.x, f.y, 0.0); // Lfk w with Lfk n = 0 (rolling, D3; sliding, C1)
+    let tau_s = j.transpose() * w - tau_g;
+    let s_k: Matrix3<f64> = finger.stiffness.fixed_view::<3, 3>(0, 0).into_owned();
+    let preload = Cholesky::new(s_k)
+        .map(|c| c.solve(&tau_s))
+        .unwrap_or_else(Vector3::zeros);
+
+    // Eq (19): the joint-space stiffness seen at the contact.
+    let s_lf = chain.contact_term(&f);
+    let joint_space = match terms {
+        Terms::Full => s_k + s_g + s_lf,
+        Terms::Structural => s_k,
+    };
+    let lf_s = j_inv.transpose() * joint_space * j_inv;
+
+    // Object motion at the contact, Lfk B_o, and the contact matrix of eq (13).
+    let object_in_lf = chain.contact.inverse() * *object_pose;
+    let b_o = object_in_lf.b_matrix();
+    let p_o = object_in_lf.translation();
+    let c = contact_matrix(kappa_o, kappa_f);
+
+    // Eq (20). The force terms vanish in the structural model.
+    let (fx, p_f) = match terms {
+        Terms::Full => (f.x, p_o.dot(&f)),
+        Terms::Structural => (0.0, 0.0),
+    };
+    let sb = lf_s * b_o;
+    let sc = lf_s * c;
+    let mut u_ee = b_o.transpose() * sb;
+    u_ee[(2, 2)] += p_f;
+    let mut u_ea = b_o.transpose() * sc;
+    u_ea[(2, 0)] += fx;
+    u_ea[(2, 1)] += fx;
+    let u_aa = c.transpose() * sc + fx * curvature_block(kappa_o, kappa_f);
+    let energy = EnergyDerivatives {
+        eps: b_o.transpose() * w,
+        alpha: Vector2::new(-f.y, -f.y),
+        eps_eps: u_ee,
+        eps_alpha: u_ea,
+        alpha_alpha: u_aa,
+    };
+
+    let (q, h, g_k, condition) = match model {
+        ContactModel::Rolling => {
+            // Eqs (32)-(34), (D2): one free parameter α_o with α_f = −α_o.
+            let u = u_ea * Z;
+            let s = Z.dot(&(u_aa * Z));
+            if !(s.abs() > 1e-300) || !s.is_finite() {
+                return Err(GraspError::DegenerateContact {
+                    finger: finger.name.clone(),
+                    value: s,
+                });
+            }
+            let q = -u / s;
+            let h = u_ee + q * u.transpose();
+            let mut q2 = Matrix3x2::zeros();
+            q2.set_column(0, &q);
+            q2.set_column(1, &(-q));
+            (q2, h, b_o.transpose() * w, StabilityCondition::Rolling(s))
+        }
+        ContactModel::Sliding => {
+            // Eqs (24)-(26): both parameters free, f_y = 0.
+            let det = u_aa.determinant();
+            let inv = u_aa.try_inverse().filter(|_| det.is_finite() && det != 0.0);
+            let Some(inv) = inv else {
+                return Err(GraspError::DegenerateContact {
+                    finger: finger.name.clone(),
+                    value: det,
+                });
+            };
+            let q = -u_ea * inv;
+            let h = u_ee + q * u_ea.transpose();
+            let w_s = Vector3::new(f.x, 0.0, 0.0);
+            (q, h, b_o.transpose() * w_s, StabilityCondition::Sliding(u_aa))
+        }
+    };
+
+    out.model = model;
+    out.force = f;
+    out.object_curvature = kappa_o;
+    out.finger_curvature = kappa_f;
+    out.contact_frame = chain.contact;
+    out.object_contact_frame = object_pose.inverse() * chain.contact * Pose::rotation_of(std::f64::consts::PI);
+    write_mat(&mut out.jacobian, &j);
+    write_vec(&mut out.gravity_torque, &tau_g);
+    write_mat(&mut out.gravity_stiffness, &s_g);
+    write_mat(&mut out.contact_stiffness, &s_lf);
+    write_vec(&mut out.joint_torques, &tau_s);
+    write_vec(&mut out.spring_preload, &preload);
+    out.object_in_contact = b_o;
+    out.contact_space_stiffness = lf_s;
+    out.energy = energy;
+    out.dalpha_deps = q;
+    out.wrench = g_k;
+    out.stiffness = 0.5 * (h + h.transpose());
+    out.condition = condition;
+    out.presses = f.x < 0.0;
+    out.chain_inverse = j_inv;
+    Ok(())
+}

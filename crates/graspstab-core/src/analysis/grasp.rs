@@ -1,0 +1,324 @@
+//! The grasp wrench and stiffness (eqs 38-40), the eigen-decomposition and the verdict.
+
+use nalgebra::{Matrix3, SymmetricEigen, Vector2, Vector3};
+
+use super::finger::{analyse_finger3, FingerAnalysis};
+use super::{validate, Options};
+use crate::error::Result;
+use crate::model::Grasp;
+use crate::se2::OMEGA;
+
+/// Why a grasp is not stable. A grasp may have several reasons at once.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Reason {
+    /// G ≠ 0: the forces do not hold the object (eq 40).
+    NotInEquilibrium {
+        /// The residual wrench G.
+        residual: Vector3<f64>,
+    },
+    /// An eigenvalue of H is ≤ 0: the object is not held against a displacement along
+    /// `direction` (x_o, y_o, ζ_o in Σ_bo).
+    NonPositiveEigenvalue {
+        /// Index in the ascending eigenvalues.
+        index: usize,
+        /// The eigenvalue.
+        value: f64,
+        /// Its unit eigenvector.
+        direction: Vector3<f64>,
+    },
+    /// A finger's stability condition (eqs 21, 30) is not positive definite: the
+    /// finger's joints would move away by themselves.
+    FingerConditionFails {
+        /// Finger index.
+        finger: usize,
+        /// The smallest eigenvalue of the condition.
+        min_eigenvalue: f64,
+    },
+    /// A finger pulls on the object (f_x ≥ 0) instead of pressing.
+    FingerPulls {
+        /// Finger index.
+        finger: usize,
+        /// Its normal force f_x.
+        normal_force: f64,
+    },
+}
+
+impl Reason {
+    /// A short human-readable sentence; `names` are the finger names.
+    pub fn describe(&self, names: &[&str]) -> String {
+        let name = |k: usize| names.get(k).copied().unwrap_or("?").to_string();
+        match *self {
+            Reason::NotInEquilibrium { residual } => format!(
+                "not in equilibrium: residual wrench G = [{:.3e}, {:.3e}, {:.3e}] (N, N, N m)",
+                residual.x, residual.y, residual.z
+            ),
+            Reason::NonPositiveEigenvalue {
+                index,
+                value,
+                direction,
+            } => format!(
+                "eigenvalue {} of H is {:.6e} <= 0 along (x, y, zeta) = [{:.4}, {:.4}, {:.4}]",
+                index + 1,
+                value,
+                direction.x,
+                direction.y,
+                direction.z
+            ),
+            Reason::FingerConditionFails {
+                finger,
+                min_eigenvalue,
+            } => format!(
+                "finger '{}': stability condition fails (smallest eigenvalue {:.6e} <= 0)",
+                name(finger),
+                min_eigenvalue
+            ),
+            Reason::FingerPulls {
+                finger,
+                normal_force,
+            } => format!(
+                "finger '{}' pulls on the object (f_x = {} N >= 0)",
+                name(finger),
+                normal_force
+            ),
+        }
+    }
+
+    /// A stable machine-readable tag.
+    pub fn code(&self) -> &'static str {
+        match self {
+            Reason::NotInEquilibrium { .. } => "not_in_equilibrium",
+            Reason::NonPositiveEigenvalue { .. } => "non_positive_eigenvalue",
+            Reason::FingerConditionFails { .. } => "finger_condition_fails",
+            Reason::FingerPulls { .. } => "finger_pulls",
+        }
+    }
+}
+
+/// The analysis of a grasp: G, H (eq 40) in Σ_bo, their eigen-structure, per-finger
+/// results and the verdict.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GraspAnalysis {
+    /// G = G_go + Σ G_k (eq 40).
+    pub wrench: Vector3<f64>,
+    /// H = H_go + Σ H_k (eq 40).
+    pub stiffness: Matrix3<f64>,
+    /// G_go: the object's weight as a wrench in Σ_bo (eq 39).
+    pub object_wrench: Vector3<f64>,
+    /// H_go: nonzero when the centre of mass is away from the object frame (eq 39).
+    pub object_stiffness: Matrix3<f64>,
+    /// Eigenvalues of H, ascending.
+    pub eigenvalues: Vector3<f64>,
+    /// Unit eigenvectors as columns (`eigenvectors.column(i)` belongs to
+    /// `eigenvalues[i]`), each signed so its largest-magnitude component is positive.
+    pub eigenvectors: Matrix3<f64>,
+    /// True when G is zero within the tolerance of [`Options::equilibrium_tolerance`].
+    pub equilibrium: bool,
+    /// Per-finger results, in the order of the grasp's fingers.
+    pub fingers: Vec<FingerAnalysis>,
+    /// Why the grasp is not stable (empty when it is).
+    pub reasons: Vec<Reason>,
+}
+
+impl Default for GraspAnalysis {
+    fn default() -> Self {
+        GraspAnalysis {
+            wrench: Vector3::zeros(),
+            stiffness: Matrix3::zeros(),
+            object_wrench: Vector3::zeros(),
+            object_stiffness: Matrix3::zeros(),
+            eigenvalues: Vector3::zeros(),
+            eigenvectors: Matrix3::identity(),
+            equilibrium: false,
+            fingers: Vec::new(),
+            reasons: Vec::new(),
+        }
+    }
+}
+
+impl GraspAnalysis {
+    /// Stable: in equilibrium, every eigenvalue of H > 0, every finger condition positive
+    /// definite and every finger pressing.
+    pub fn stable(&self) -> bool {
+        self.reasons.is_empty()
+    }
+}
+
+/// G_go and H_go of the object's weight (eq 39): with `U_go = −m_o p_goᵀ g` and
+/// `p_go = p_bo + R_bo (x_o + Rot(ζ_o) c)`.
+///
+/// ```
+/// use graspstab_core::analysis::object_gravity_terms;
+/// let g = graspstab_core::examples::yamada_example(1, 0.5).unwrap();
+/// let (w, h) = object_gravity_terms(&g);
+/// assert!((w.y - 0.5 * 9.8).abs() < 1e-12); // G_go = m_o g [u2; 0]
+/// assert_eq!(h.norm(), 0.0);
+/// ```
+pub fn object_gravity_terms(grasp: &Grasp) -> (Vector3<f64>, Matrix3<f64>) {
+    let o = &grasp.object;
+    let g_o = o.pose.inverse_transform_vector(&grasp.gravity); // gravity in Σ_bo
+    let force = -o.mass * g_o;
+    let moment = -o.mass * g_o.dot(&(OMEGA * o.com));
+    let mut h = Matrix3::zeros();
+    h[(2, 2)] = o.mass * g_o.dot(&o.com);
+    (Vector3::new(force.x, force.y, moment), h)
+}
+
+/// Reusable evaluation state: evaluating the same-shaped grasp again does not allocate.
+///
+/// ```
+/// use graspstab_core::analysis::{Evaluator, Options};
+/// let mut grasp = graspstab_core::examples::yamada_example(1, 0.0).unwrap();
+/// let mut ev = Evaluator::new(Options::default());
+/// let stable_before = ev.evaluate(&grasp).unwrap().stable();
+/// grasp.fingers[0].joints[0].position += 0.01; // planners change values in place
+/// let _ = ev.evaluate(&grasp); // and evaluate again, reusing the buffers
+/// assert!(stable_before);
+/// ```
+#[derive(Clone, Debug, Default)]
+pub struct Evaluator {
+    /// The options used by [`Evaluator::evaluate`].
+    pub options: Options,
+    analysis: GraspAnalysis,
+}
+
+impl Evaluator {
+    /// A new evaluator.
+    pub fn new(options: Options) -> Self {
+        Evaluator {
+            options,
+            analysis: GraspAnalysis::default(),
+        }
+    }
+
+    /// Evaluates the grasp (three-joint closed forms) and returns the analysis, which
+    /// stays valid until the next call.
+    pub fn evaluate(&mut self, grasp: &Grasp) -> Result<&GraspAnalysis> {
+        evaluate_into(grasp, &self.options, &mut self.analysis)?;
+        Ok(&self.analysis)
+    }
+
+    /// The last successful analysis.
+    pub fn last(&self) -> &GraspAnalysis {
+        &self.analysis
+    }
+}
+
+/// Evaluates `grasp` into `out`, reusing its buffers.
+pub fn evaluate_into(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) -> Result<()> {
+    validate(grasp, Some(3))?;
+    let n = grasp.fingers.len();
+    if out.fingers.len() > n {
+        out.fingers.truncate(n);
+    }
+    while out.fingers.len() < n {
+        out.fingers.push(FingerAnalysis::empty());
+    }
+    let object_pose = grasp.object.pose;
+    let (mut g, mut h) = match options.terms {
+        super::Terms::Full => object_gravity_terms(grasp),
+        super::Terms::Structural => {
+            let (w, _) = object_gravity_terms(grasp);
+            (w, Matrix3::zeros())
+        }
+    };
+    out.object_wrench = g;
+    out.object_stiffness = h;
+    for (finger, fa) in grasp.fingers.iter().zip(out.fingers.iter_mut()) {
+        analyse_finger3(finger, &object_pose, &grasp.gravity, options.terms, fa)?;
+        g += fa.wrench;
+        h += fa.stiffness;
+    }
+    out.wrench = g;
+    out.stiffness = h;
+    let (values, vectors) = sorted_eigen(&h);
+    out.eigenvalues = values;
+    out.eigenvectors = vectors;
+    out.equilibrium = in_equilibrium(grasp, out, options.equilibrium_tolerance);
+    judge(out, options.eigen_tolerance);
+    Ok(())
+}
+
+/// Analyses a grasp with the three-joint closed forms of Yamada 2015.
+///
+/// ```
+/// use graspstab_core::analysis::{analyse, Options};
+/// let g = graspstab_core::examples::yamada_example(2, 0.5).unwrap();
+/// let a = analyse(&g, &Options::default()).unwrap();
+/// assert!(a.stable()); // grasped under the palm: a pendulum, stable
+/// ```
+pub fn analyse(grasp: &Grasp, options: &Options) -> Result<GraspAnalysis> {
+    let mut out = GraspAnalysis::default();
+    evaluate_into(grasp, options, &mut out)?;
+    Ok(out)
+}
+
+/// The symmetric eigen-decomposition, ascending, with signed unit eigenvectors.
+pub(crate) fn sorted_eigen(h: &Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
+    let sym = 0.5 * (h + h.transpose());
+    let eig = SymmetricEigen::new(sym);
+    let mut idx = [0usize, 1, 2];
+    idx.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+    let mut values = Vector3::zeros();
+    let mut vectors = Matrix3::zeros();
+    for (i, &k) in idx.iter().enumerate() {
+        values[i] = eig.eigenvalues[k];
+        let mut v = eig.eigenvectors.column(k).into_owned();
+        let norm = v.norm();
+        if norm > 0.0 {
+            v /= norm;
+        }
+        let big = v.iamax();
+        if v[big] < 0.0 {
+            v = -v;
+        }
+        vectors.set_column(i, &v);
+    }
+    (values, vectors)
+}
+
+fn in_equilibrium(grasp: &Grasp, a: &GraspAnalysis, tol: f64) -> bool {
+    let weight = grasp.object.mass * grasp.gravity.norm();
+    let mut force = weight;
+    let mut length = grasp.object.com.norm();
+    for f in &a.fingers {
+        force += f.force.norm();
+        length = length.max(f.object_contact_frame.translation().norm());
+    }
+    let force = force.max(1e-300);
+    let length = length.max(1e-300);
+    let r = a.wrench;
+    Vector2::new(r.x, r.y).norm() <= tol * force && r.z.abs() <= tol * force * length
+}
+
+fn judge(a: &mut GraspAnalysis, eigen_tol: f64) {
+    a.reasons.clear();
+    if !a.equilibrium {
+        a.reasons.push(Reason::NotInEquilibrium { residual: a.wrench });
+    }
+    let scale = a.eigenvalues.amax();
+    for i in 0..3 {
+        let v = a.eigenvalues[i];
+        if !(v > eigen_tol * scale) {
+            a.reasons.push(Reason::NonPositiveEigenvalue {
+                index: i,
+                value: v,
+                direction: a.eigenvectors.column(i).into_owned(),
+            });
+        }
+    }
+    for (k, f) in a.fingers.iter().enumerate() {
+        if !f.presses {
+            a.reasons.push(Reason::FingerPulls {
+                finger: k,
+                normal_force: f.force.x,
+            });
+        }
+        if !f.condition.holds() {
+            a.reasons.push(Reason::FingerConditionFails {
+                finger: k,
+                min_eigenvalue: f.condition.min_eigenvalue(),
+            });
+        }
+    }
+}

@@ -1,0 +1,69 @@
+//! The stability analysis of a grasp: wrench G, stiffness H (eq 40), their eigen-structure,
+//! the finger conditions and a verdict that says why.
+//!
+//! ```
+//! use graspstab_core::analysis::{analyse, Options};
+//! use graspstab_core::examples::yamada_example;
+//! let grasp = yamada_example(1, 0.0).unwrap();
+//! let a = analyse(&grasp, &Options::default()).unwrap();
+//! assert!(a.equilibrium);
+//! assert_eq!(a.eigenvalues.len(), 3);
+//! ```
+
+mod chain;
+mod finger;
+mod grasp;
+pub mod sensitivity;
+mod validate;
+
+pub use finger::{EnergyDerivatives, FingerAnalysis, StabilityCondition, SINGULAR_RCOND};
+pub use grasp::{analyse, object_gravity_terms, Evaluator, GraspAnalysis, Reason};
+pub use validate::validate;
+
+pub(crate) use chain::Chain3;
+pub(crate) use finger::{contact_matrix, curvature_block};
+
+/// Which terms enter the stiffness.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Terms {
+    /// The complete model of Yamada 2015: joint springs, link and object gravity, contact
+    /// force and curvature terms.
+    #[default]
+    Full,
+    /// Joint springs and kinematics only (no force- or gravity-dependent terms): the
+    /// springs-in-series model of SynGrasp-like tools, for comparison.
+    Structural,
+}
+
+impl Terms {
+    /// The lower-case name used on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Terms::Full => "full",
+            Terms::Structural => "structural",
+        }
+    }
+}
+
+/// Options of an evaluation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options {
+    /// Full or structural stiffness.
+    pub terms: Terms,
+    /// Relative tolerance of the equilibrium test: |G_force| ≤ tol · F and
+    /// |G_moment| ≤ tol · F · L, with F the sum of force magnitudes (contact forces and
+    /// the object's weight) and L the largest object-to-contact distance.
+    pub equilibrium_tolerance: f64,
+    /// An eigenvalue of H counts as positive only above `eigen_tolerance · max|λ|`.
+    pub eigen_tolerance: f64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            terms: Terms::Full,
+            equilibrium_tolerance: 1e-9,
+            eigen_tolerance: 1e-12,
+        }
+    }
+}

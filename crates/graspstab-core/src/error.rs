@@ -1,0 +1,120 @@
+//! Why a grasp cannot be analysed.
+
+/// An invalid grasp: every variant names the finger (or key) it is about and why.
+///
+/// The core never panics on bad input: every check that could otherwise produce a
+/// NaN or divide by zero returns one of these.
+///
+/// ```
+/// use graspstab_core::GraspError;
+/// let e = GraspError::CurvatureSum { finger: "left".into(), object: -300.0, finger_curvature: 200.0 };
+/// assert!(e.to_string().contains("left"));
+/// ```
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum GraspError {
+    /// The grasp has no fingers.
+    #[error("the grasp has no fingers")]
+    NoFingers,
+    /// A finger with a joint count this path cannot analyse.
+    #[error("finger '{finger}' has {joints} joints; the closed forms of Yamada 2015 need exactly 3 (use the general n-joint path)")]
+    UnsupportedJointCount {
+        /// Finger name.
+        finger: String,
+        /// Its number of joints.
+        joints: usize,
+    },
+    /// Too few joints plus free contact parameters to close the chain.
+    #[error("finger '{finger}' has {joints} joints and {contact_freedom} free contact parameter(s): at least 3 together are needed to follow the object")]
+    TooFewJoints {
+        /// Finger name.
+        finger: String,
+        /// Joints.
+        joints: usize,
+        /// 1 for rolling, 2 for sliding.
+        contact_freedom: usize,
+    },
+    /// The finger Jacobian Lfk J (eq 14) is singular: the finger cannot follow the object.
+    #[error("finger '{finger}': the finger Jacobian (eq 14) is singular (reciprocal condition number {rcond:.3e}); the finger is at a kinematic singularity")]
+    SingularJacobian {
+        /// Finger name.
+        finger: String,
+        /// Reciprocal condition estimate.
+        rcond: f64,
+    },
+    /// κ_o + κ_f ≤ 0: the surfaces interpenetrate and no contact law exists.
+    #[error("finger '{finger}': object curvature {object} + fingertip curvature {finger_curvature} must be > 0 (κ_o + κ_f > 0)")]
+    CurvatureSum {
+        /// Finger name.
+        finger: String,
+        /// κ_o.
+        object: f64,
+        /// κ_f.
+        finger_curvature: f64,
+    },
+    /// The joint stiffness matrix is not symmetric positive definite.
+    #[error("finger '{finger}': the joint stiffness matrix must be symmetric positive definite ({reason})")]
+    StiffnessNotSpd {
+        /// Finger name.
+        finger: String,
+        /// What failed.
+        reason: String,
+    },
+    /// The stiffness matrix has the wrong shape for the joints.
+    #[error("finger '{finger}': the joint stiffness matrix is {rows}×{cols} but the finger has {joints} joints")]
+    StiffnessShape {
+        /// Finger name.
+        finger: String,
+        /// Rows given.
+        rows: usize,
+        /// Columns given.
+        cols: usize,
+        /// Joints.
+        joints: usize,
+    },
+    /// A NaN or an infinity in the input.
+    #[error("{key}: the value is not a finite number ({value})")]
+    NonFinite {
+        /// Key path, e.g. `finger[2].joint[1].position`.
+        key: String,
+        /// The offending value.
+        value: f64,
+    },
+    /// A value outside its admissible range (a negative mass, a zero radius, ...).
+    #[error("{key}: {reason}")]
+    OutOfRange {
+        /// Key path.
+        key: String,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A frictionless sliding contact cannot carry a tangential force (eq 22).
+    #[error("finger '{finger}': a frictionless sliding contact cannot carry the tangential force f_y = {tangential} N (eq 22); give f_y = 0 or use a rolling contact")]
+    SlidingTangentialForce {
+        /// Finger name.
+        finger: String,
+        /// The tangential component f_y.
+        tangential: f64,
+    },
+    /// The finger's contact-parameter Hessian is singular, so the reduced stiffness is
+    /// undefined (a boundary of the finger stability condition).
+    #[error("finger '{finger}': the contact-parameter Hessian U_αα is singular ({value:.3e}); the finger is exactly on its stability boundary")]
+    DegenerateContact {
+        /// Finger name.
+        finger: String,
+        /// Its determinant (sliding) or value (rolling).
+        value: f64,
+    },
+    /// No contact forces hold the object against gravity.
+    #[error("no contact forces balance the object: {reason}")]
+    InfeasibleBalance {
+        /// Which finger would have to carry what.
+        reason: String,
+    },
+    /// Any other invalid input to a computation (shapes, counts).
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// `Result<T, GraspError>`.
+pub type Result<T> = std::result::Result<T, GraspError>;

@@ -1,0 +1,36 @@
+//! # graspstab-core
+//!
+//! Is a grasp stable, how stiff is it in each direction, and how does that change with
+//! mass, curvature, contact condition and grip force?
+//!
+//! This crate implements the potential-energy analysis of a planar object grasped by
+//! spring-loaded fingers of Yamada, Johansson, Robertsson and Yamamoto (2015), and the
+//! constant-force rotational stability analysis of Svinin, Kaneko and Tsuji.
+//!
+//! | module | what lives there | paper |
+//! |---|---|---|
+//! | [`se2`] | planar frames, A_t, A_r, B, W | Yamada eq (1) |
+//! | [`model`] | object, fingers, joints, tips, contacts | Section 2 |
+//! | [`analysis`] | G, H, finger conditions, verdict | eqs (14)-(41), App. A-D |
+//! | [`analysis::sensitivity`] | ∂H/∂κ, H_rolling − H_sliding, ∂H/∂m | eqs (28), (36), (37), App. E, F |
+//! | [`examples`] | the paper's Examples 1-6 | Section 4, Table 2 |
+//!
+//! ```
+//! use graspstab_core::{analysis::{analyse, Options}, examples::yamada_example};
+//! let grasp = yamada_example(2, 0.5).unwrap(); // Example 2: grasped under the palm
+//! let a = analyse(&grasp, &Options::default()).unwrap();
+//! assert!(a.stable());
+//! println!("eigenvalues of H: {:?}", a.eigenvalues);
+//! ```
+#![warn(missing_docs)]
+
+pub mod analysis;
+pub mod error;
+pub mod examples;
+pub mod model;
+pub mod se2;
+
+pub use analysis::{analyse, Evaluator, GraspAnalysis, Options, Terms};
+pub use error::{GraspError, Result};
+pub use model::{Contact, ContactModel, Finger, Fingertip, Grasp, Joint, JointKind, Object};
+pub use se2::Pose;

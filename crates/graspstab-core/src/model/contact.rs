@@ -1,0 +1,117 @@
+use nalgebra::Vector2;
+
+use crate::se2::Pose;
+
+/// The contact condition between fingertip and object (Sections 3.5, 3.6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ContactModel {
+    /// Pure rolling: α_f = −α_o, one free contact parameter (eq 29).
+    Rolling,
+    /// Frictionless sliding: α_o, α_f independent; only normal force (eqs 21, 22).
+    Sliding,
+}
+
+impl ContactModel {
+    /// The lower-case name used in grasp files and reports.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ContactModel::Rolling => "rolling",
+            ContactModel::Sliding => "sliding",
+        }
+    }
+}
+
+/// Where and how the fingertip touches: the finger contact frame Σ_Lfk in the last link
+/// frame and the fingertip curvature κ_f.
+///
+/// The x axis of Σ_Lfk is the fingertip's outward normal (it points into the object).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Fingertip {
+    /// A round tip: `Σ_Lfk = Σ_k,last · offset · A_r(θ) · A_t(radius u₁)`, κ_f = 1/radius
+    /// (Table 2).
+    Round {
+        /// From the last link frame to the fingertip centre.
+        offset: Pose,
+        /// θ_k: direction of the contact point seen from the tip centre (rad).
+        contact_angle: f64,
+        /// Fingertip radius (m), > 0.
+        radius: f64,
+    },
+    /// An explicit contact frame and curvature (flat: 0, concave: < 0).
+    Frame {
+        /// Σ_Lfk in the last link frame.
+        frame: Pose,
+        /// κ_f (1/m).
+        curvature: f64,
+    },
+}
+
+impl Fingertip {
+    /// Σ_Lfk in the last link frame.
+    ///
+    /// ```
+    /// use graspstab_core::model::Fingertip;
+    /// use graspstab_core::se2::Pose;
+    /// let tip = Fingertip::Round { offset: Pose::new(0.03, 0.0, 0.0), contact_angle: 0.0, radius: 0.005 };
+    /// assert!((tip.contact_frame().translation().x - 0.035).abs() < 1e-15);
+    /// assert_eq!(tip.curvature(), 200.0);
+    /// ```
+    #[inline]
+    pub fn contact_frame(&self) -> Pose {
+        match *self {
+            Fingertip::Round {
+                offset,
+                contact_angle,
+                radius,
+            } => offset * Pose::rotation_of(contact_angle) * Pose::new(radius, 0.0, 0.0),
+            Fingertip::Frame { frame, .. } => frame,
+        }
+    }
+
+    /// κ_f: 1/radius for a round tip.
+    #[inline]
+    pub fn curvature(&self) -> f64 {
+        match *self {
+            Fingertip::Round { radius, .. } => 1.0 / radius,
+            Fingertip::Frame { curvature, .. } => curvature,
+        }
+    }
+}
+
+/// The contact of one finger with the object.
+///
+/// ```
+/// use graspstab_core::model::{Contact, ContactModel};
+/// let c = Contact::new(ContactModel::Rolling, 100.0, [-10.0, 2.45]);
+/// assert!(c.presses());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Contact {
+    /// Rolling or sliding.
+    pub model: ContactModel,
+    /// κ_o: curvature of the object surface at the contact (1/m); > 0 convex.
+    pub object_curvature: f64,
+    /// `Lfk f = [f_x, f_y]`: the force of the object on the finger in Σ_Lfk (N).
+    /// A pressing finger has f_x < 0.
+    pub force: Vector2<f64>,
+    /// Optional Coulomb friction coefficient, only used for friction-cone warnings.
+    pub friction: Option<f64>,
+}
+
+impl Contact {
+    /// A contact without a friction coefficient.
+    pub fn new(model: ContactModel, object_curvature: f64, force: [f64; 2]) -> Self {
+        Contact {
+            model,
+            object_curvature,
+            force: Vector2::new(force[0], force[1]),
+            friction: None,
+        }
+    }
+
+    /// True when the finger pushes on the object (f_x < 0).
+    #[inline]
+    pub fn presses(&self) -> bool {
+        self.force.x < 0.0
+    }
+}

@@ -1,0 +1,71 @@
+use nalgebra::Vector2;
+
+use super::Finger;
+use crate::se2::Pose;
+
+/// The grasped object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Object {
+    /// m_o (kg), ≥ 0.
+    pub mass: f64,
+    /// Centre of mass in the object frame (m).
+    pub com: Vector2<f64>,
+    /// The initial object frame Σ_bo in the base frame: results are expressed in it.
+    pub pose: Pose,
+}
+
+impl Object {
+    /// An object of mass `mass` with its centre of mass at the object-frame origin.
+    pub fn new(mass: f64, pose: Pose) -> Self {
+        Object {
+            mass,
+            com: Vector2::zeros(),
+            pose,
+        }
+    }
+}
+
+/// A planar grasp: an object held by fingers under gravity.
+///
+/// ```
+/// use graspstab_core::model::*;
+/// use graspstab_core::se2::Pose;
+/// let grasp = Grasp::new([0.0, -9.8], Object::new(0.1, Pose::new(0.0, 0.07, 0.0)), vec![]);
+/// assert!(grasp.fingers.is_empty());
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Grasp {
+    /// Optional name echoed in reports.
+    pub name: String,
+    /// Gravity acceleration in the base frame (m/s²).
+    pub gravity: Vector2<f64>,
+    /// The object.
+    pub object: Object,
+    /// The fingers.
+    pub fingers: Vec<Finger>,
+}
+
+impl Grasp {
+    /// A grasp with an empty name.
+    pub fn new(gravity: [f64; 2], object: Object, fingers: Vec<Finger>) -> Self {
+        Grasp {
+            name: String::new(),
+            gravity: Vector2::new(gravity[0], gravity[1]),
+            object,
+            fingers,
+        }
+    }
+
+    /// The same grasp with every pose and the gravity turned by `angle` about the base
+    /// origin: the analysis in the object frame must not change.
+    pub fn rotated(&self, angle: f64) -> Grasp {
+        let r = Pose::rotation_of(angle);
+        let mut g = self.clone();
+        g.gravity = r.transform_vector(&self.gravity);
+        g.object.pose = r * self.object.pose;
+        for f in &mut g.fingers {
+            f.base = r * f.base;
+        }
+        g
+    }
+}

@@ -1,0 +1,104 @@
+use nalgebra::Vector2;
+
+use crate::se2::Pose;
+
+/// The kind of a finger joint (eqs 4-6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum JointKind {
+    /// A revolute joint: `M(q) = A_r(q)`; ω = 1, v = 0 in eq (6).
+    Revolute,
+    /// A prismatic joint along the x axis of its frame: `M(q) = A_t(q u₁)`; ω = 0, v = 1.
+    Prismatic,
+}
+
+impl JointKind {
+    /// ω_kl of eq (6): 1 for a revolute joint, 0 for a prismatic one.
+    #[inline]
+    pub fn omega(self) -> f64 {
+        match self {
+            JointKind::Revolute => 1.0,
+            JointKind::Prismatic => 0.0,
+        }
+    }
+
+    /// v_kl of eq (6): 0 for a revolute joint, 1 for a prismatic one.
+    #[inline]
+    pub fn v(self) -> f64 {
+        1.0 - self.omega()
+    }
+
+    /// The joint motion `M(q)`: `A_r(q)` (revolute) or `A_t(q u₁)` (prismatic), eqs (4), (5).
+    ///
+    /// ```
+    /// use graspstab_core::model::JointKind;
+    /// let m = JointKind::Prismatic.motion(0.02);
+    /// assert_eq!(m.translation().x, 0.02);
+    /// ```
+    #[inline]
+    pub fn motion(self, q: f64) -> Pose {
+        match self {
+            JointKind::Revolute => Pose::rotation_of(q),
+            JointKind::Prismatic => Pose::new(q, 0.0, 0.0),
+        }
+    }
+
+    /// The lower-case name used in grasp files and reports.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+        }
+    }
+}
+
+/// One joint of a finger and the link it moves.
+///
+/// The link frame is `Σ_kl = Σ_k,l−1 · offset · M(position)`; the small displacement
+/// q_d of the stability analysis is applied after it in the same way (eqs 4, 5).
+///
+/// ```
+/// use graspstab_core::model::{Joint, JointKind};
+/// use graspstab_core::se2::Pose;
+/// let j = Joint::new(JointKind::Revolute, Pose::new(0.03, 0.0, 0.0), 0.5)
+///     .with_mass(0.04, [0.015, 0.0]);
+/// assert_eq!(j.mass, 0.04);
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Fixed transform from the previous frame (Σ_k0 for the first joint) to this joint.
+    pub offset: Pose,
+    /// Joint position q_kl = q_nkl + q_ckl (rad or m).
+    pub position: f64,
+    /// Link mass m_kl (kg).
+    pub mass: f64,
+    /// Link centre of mass in the link frame Σ_kl (m).
+    pub com: Vector2<f64>,
+}
+
+impl Joint {
+    /// A massless joint.
+    pub fn new(kind: JointKind, offset: Pose, position: f64) -> Self {
+        Joint {
+            kind,
+            offset,
+            position,
+            mass: 0.0,
+            com: Vector2::zeros(),
+        }
+    }
+
+    /// The same joint with a link mass and centre of mass (in the link frame).
+    pub fn with_mass(mut self, mass: f64, com: [f64; 2]) -> Self {
+        self.mass = mass;
+        self.com = Vector2::new(com[0], com[1]);
+        self
+    }
+
+    /// `Σ_k,l−1 → Σ_kl` at the joint position plus a displacement `q_d`.
+    #[inline]
+    pub fn transform(&self, q_d: f64) -> Pose {
+        self.offset * self.kind.motion(self.position + q_d)
+    }
+}
