@@ -59,8 +59,9 @@ pub fn yamada_example_with(
     link_mass: f64,
     model: ContactModel,
 ) -> Result<Grasp> {
-    let (q1, q2, th1, th2) = configuration(example)
-        .ok_or_else(|| GraspError::Invalid(format!("Yamada 2015 has Examples 1-6, not {example}")))?;
+    let (q1, q2, th1, th2) = configuration(example).ok_or_else(|| {
+        GraspError::Invalid(format!("Yamada 2015 has Examples 1-6, not {example}"))
+    })?;
     let under_palm = example == 2;
     let s = if under_palm { -1.0 } else { 1.0 };
     let fy = s * object_mass * G / 2.0;

@@ -25,8 +25,10 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod constant_force;
 pub mod error;
 pub mod examples;
+pub mod forces;
 pub mod model;
 pub mod se2;
 

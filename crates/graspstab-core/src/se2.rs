@@ -195,7 +195,10 @@ impl Pose {
     #[inline]
     pub fn is_finite(&self) -> bool {
         let t = self.translation();
-        t.x.is_finite() && t.y.is_finite() && self.0.rotation.re.is_finite() && self.0.rotation.im.is_finite()
+        t.x.is_finite()
+            && t.y.is_finite()
+            && self.0.rotation.re.is_finite()
+            && self.0.rotation.im.is_finite()
     }
 }
 

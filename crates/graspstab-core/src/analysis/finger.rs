@@ -51,10 +51,9 @@ impl StabilityCondition {
     pub fn as_rows(&self) -> Vec<Vec<f64>> {
         match self {
             StabilityCondition::Rolling(v) => vec![vec![*v]],
-            StabilityCondition::Sliding(m) => vec![
-                vec![m[(0, 0)], m[(0, 1)]],
-                vec![m[(1, 0)], m[(1, 1)]],
-            ],
+            StabilityCondition::Sliding(m) => {
+                vec![vec![m[(0, 0)], m[(0, 1)]], vec![m[(1, 0)], m[(1, 1)]]]
+            }
         }
     }
 }
@@ -320,7 +319,12 @@ pub(crate) fn analyse_finger3(
             let q = -u_ea * inv;
             let h = u_ee + q * u_ea.transpose();
             let w_s = Vector3::new(f.x, 0.0, 0.0);
-            (q, h, b_o.transpose() * w_s, StabilityCondition::Sliding(u_aa))
+            (
+                q,
+                h,
+                b_o.transpose() * w_s,
+                StabilityCondition::Sliding(u_aa),
+            )
         }
     };
 
@@ -329,7 +333,8 @@ pub(crate) fn analyse_finger3(
     out.object_curvature = kappa_o;
     out.finger_curvature = kappa_f;
     out.contact_frame = chain.contact;
-    out.object_contact_frame = object_pose.inverse() * chain.contact * Pose::rotation_of(std::f64::consts::PI);
+    out.object_contact_frame =
+        object_pose.inverse() * chain.contact * Pose::rotation_of(std::f64::consts::PI);
     write_mat(&mut out.jacobian, &j);
     write_vec(&mut out.gravity_torque, &tau_g);
     write_mat(&mut out.gravity_stiffness, &s_g);

@@ -294,7 +294,8 @@ fn in_equilibrium(grasp: &Grasp, a: &GraspAnalysis, tol: f64) -> bool {
 fn judge(a: &mut GraspAnalysis, eigen_tol: f64) {
     a.reasons.clear();
     if !a.equilibrium {
-        a.reasons.push(Reason::NotInEquilibrium { residual: a.wrench });
+        a.reasons
+            .push(Reason::NotInEquilibrium { residual: a.wrench });
     }
     let scale = a.eigenvalues.amax();
     for i in 0..3 {

@@ -9,7 +9,10 @@ fn finite(key: impl FnOnce() -> String, v: f64) -> Result<()> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(GraspError::NonFinite { key: key(), value: v })
+        Err(GraspError::NonFinite {
+            key: key(),
+            value: v,
+        })
     }
 }
 
