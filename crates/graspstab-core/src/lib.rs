@@ -23,6 +23,8 @@
 //! println!("eigenvalues of H: {:?}", a.eigenvalues);
 //! ```
 #![warn(missing_docs)]
+// `!(x > tol)` is deliberate throughout: it is also true for NaN, which must fail a check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod analysis;
 pub mod constant_force;

@@ -1,1 +1,322 @@
-//! Sensitivities (filled next).
+//! How the stiffness changes with curvature, contact condition and masses:
+//! eqs (28), (36), (37) and Appendices E, F of Yamada 2015, generalised to any grasp.
+//!
+//! Every derivative below perturbs one parameter of a finger's energy while the
+//! contact frame stays fixed, and propagates it through the reduction over the free
+//! contact parameters: for `H = U_εε + Q U_εαᵀ` with `Q = −U_εα U_αα⁻¹`,
+//! `dH = dU_εε + dU_εα Qᵀ + Q dU_εαᵀ + Q dU_αα Qᵀ` (E8, F4).
+//!
+//! * curvature (κ_o, κ_f): only the contact law changes; forces and frames stay fixed;
+//! * object mass m_o: the contact forces follow the gravity-balancing part of
+//!   [`crate::forces::balance`] (per kilogram) at fixed internal force — for the
+//!   paper's examples exactly `∂Lf1 f/∂m_o = [0, s g/2]` (E1);
+//! * link masses m_kl: the contact forces stay fixed (Appendix F).
+//!
+//! ```
+//! use graspstab_core::analysis::{analyse, sensitivity::sensitivity, Options};
+//! let g = graspstab_core::examples::yamada_example(1, 0.25).unwrap();
+//! let a = analyse(&g, &Options::default()).unwrap();
+//! let s = sensitivity(&g, &a).unwrap();
+//! // Heavier objects make Example 1 less stiff (eq 46): ∂H/∂m_o is negative definite.
+//! let dh = s.d_stiffness_d_object_mass.unwrap();
+//! assert!(dh.symmetric_eigenvalues().max() < 0.0);
+//! ```
+
+use nalgebra::{Matrix3, Matrix3x2, Vector2, Vector3};
+
+use super::{
+    contact_matrix, curvature_block, Chain3, FingerAnalysis, GraspAnalysis, StabilityCondition,
+};
+use crate::error::{GraspError, Result};
+use crate::model::{ContactModel, Finger, Grasp};
+use crate::se2::OMEGA;
+
+const Z: Vector2<f64> = Vector2::new(1.0, -1.0);
+
+/// The derivatives of one finger's contribution.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FingerSensitivity {
+    /// ∂H_k/∂κ_ok (eq 28 sliding, eq 36 rolling): negative semidefinite when pressing.
+    pub d_stiffness_d_object_curvature: Matrix3<f64>,
+    /// ∂H_k/∂κ_fk (eqs 28, 36).
+    pub d_stiffness_d_finger_curvature: Matrix3<f64>,
+    /// ∂(stability condition)/∂κ_ok ((C5), (D5)).
+    pub d_condition_d_object_curvature: StabilityCondition,
+    /// ∂(stability condition)/∂κ_fk ((C6), (D5)).
+    pub d_condition_d_finger_curvature: StabilityCondition,
+    /// H_k^fd = H_k^fr − H_k^fs (eq 37, corrected: rank one, ⪰ 0); `None` unless f_y = 0,
+    /// the only case where both contact conditions hold the same force.
+    pub contact_condition_difference: Option<Matrix3<f64>>,
+    /// ∂τ_sk/∂m_o = Lfk Jᵀ [∂f/∂m_o; 0] (eq 42); `None` when no gravity-balancing forces exist.
+    pub d_joint_torques_d_object_mass: Option<Vector3<f64>>,
+    /// ∂(stability condition)/∂m_o (eq 43, E6).
+    pub d_condition_d_object_mass: Option<StabilityCondition>,
+    /// ∂H_k/∂m_o (E8).
+    pub d_stiffness_d_object_mass: Option<Matrix3<f64>>,
+    /// ∂τ_sk/∂m when all links of this finger get heavier together (F1).
+    pub d_joint_torques_d_link_mass: Vector3<f64>,
+    /// ∂(stability condition)/∂m for all links of this finger together (F3).
+    pub d_condition_d_link_mass: StabilityCondition,
+    /// ∂H_k/∂m for all links of this finger together (F4).
+    pub d_stiffness_d_link_mass: Matrix3<f64>,
+    /// ∂H_k/∂m_kl for each link l alone (F4 with ∂S_gk/∂m_kl from A4).
+    pub d_stiffness_d_each_link_mass: [Matrix3<f64>; 3],
+}
+
+/// The derivatives of the whole grasp.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sensitivity {
+    /// Per finger.
+    pub fingers: Vec<FingerSensitivity>,
+    /// ∂H/∂m_o (eqs 46, 47, E9) with the forces following the gravity-balancing part.
+    pub d_stiffness_d_object_mass: Option<Matrix3<f64>>,
+    /// ∂Lfk f/∂m_o used for the object-mass derivatives (N/kg), per finger.
+    pub d_force_d_object_mass: Option<Vec<Vector2<f64>>>,
+    /// Why the object-mass derivatives are missing, when they are.
+    pub object_mass_unavailable: Option<String>,
+    /// ∂H/∂m_kl with every link of every finger changing together (eq 48, F7).
+    pub d_stiffness_d_link_mass: Matrix3<f64>,
+}
+
+/// The change of one finger's energy blocks (eq 20) for a change `d_joint` of the
+/// joint-space stiffness S_k + S_gk + S_Lfk and `df` of the contact force, propagated to
+/// ∂H_k (E8/F4) and the stability condition.
+fn directional(
+    fa: &FingerAnalysis,
+    d_joint: &Matrix3<f64>,
+    df: &Vector2<f64>,
+) -> (Matrix3<f64>, StabilityCondition) {
+    let j_inv = fa.chain_inverse;
+    let d_lfs = j_inv.transpose() * d_joint * j_inv;
+    let b = fa.object_in_contact;
+    let c = contact_matrix(fa.object_curvature, fa.finger_curvature);
+    // Lfk p_o from the last column of Lfk B_o = [[R, −Ω p], [0, 1]].
+    let p_o = OMEGA * Vector2::new(b[(0, 2)], b[(1, 2)]);
+    let mut d_ee = b.transpose() * d_lfs * b;
+    d_ee[(2, 2)] += p_o.dot(df);
+    let mut d_ea = b.transpose() * d_lfs * c;
+    d_ea[(2, 0)] += df.x;
+    d_ea[(2, 1)] += df.x;
+    let d_aa = c.transpose() * d_lfs * c
+        + df.x * curvature_block(fa.object_curvature, fa.finger_curvature);
+    match fa.model {
+        ContactModel::Rolling => {
+            let q = fa.rolling_q();
+            let du = d_ea * Z;
+            let ds = Z.dot(&(d_aa * Z));
+            let dh = d_ee + du * q.transpose() + q * du.transpose() + q * q.transpose() * ds;
+            (sym(&dh), StabilityCondition::Rolling(ds))
+        }
+        ContactModel::Sliding => {
+            let q: Matrix3x2<f64> = fa.dalpha_deps;
+            let dh = d_ee + d_ea * q.transpose() + q * d_ea.transpose() + q * d_aa * q.transpose();
+            (sym(&dh), StabilityCondition::Sliding(d_aa))
+        }
+    }
+}
+
+fn sym(m: &Matrix3<f64>) -> Matrix3<f64> {
+    0.5 * (m + m.transpose())
+}
+
+/// Curvature effects (eqs 28, 36; C5, C6, D5).
+fn curvature_effects(
+    fa: &FingerAnalysis,
+) -> (
+    Matrix3<f64>,
+    Matrix3<f64>,
+    StabilityCondition,
+    StabilityCondition,
+) {
+    let fx = fa.force.x;
+    let sum = fa.object_curvature + fa.finger_curvature;
+    match fa.condition {
+        StabilityCondition::Rolling(s) => {
+            let q = fa.rolling_q();
+            let dh = fx * q * q.transpose(); // eq (36)
+            let dc = StabilityCondition::Rolling(2.0 * s / sum + fx); // (D5)
+            (dh, dh, dc.clone(), dc)
+        }
+        StabilityCondition::Sliding(u) => {
+            let q = fa.dalpha_deps;
+            let q1 = q.column(0).into_owned();
+            let q2 = q.column(1).into_owned();
+            let uz = u * Z / sum;
+            let e1 = Vector2::x();
+            let e2 = Vector2::y();
+            let dco = e1 * uz.transpose() + uz * e1.transpose() + fx * e1 * e1.transpose(); // (C5)
+            let dcf = -(e2 * uz.transpose()) - uz * e2.transpose() + fx * e2 * e2.transpose(); // (C6)
+            (
+                fx * q1 * q1.transpose(), // eq (28)
+                fx * q2 * q2.transpose(),
+                StabilityCondition::Sliding(dco),
+                StabilityCondition::Sliding(dcf),
+            )
+        }
+    }
+}
+
+/// H^fd = (det U_αα / U^r_αα) (Q^fs [1,1]ᵀ)(Q^fs [1,1]ᵀ)ᵀ (eq 37 as corrected in the
+/// theory notes), valid when f_y = 0 so both contact conditions are at equilibrium.
+///
+/// ```
+/// use graspstab_core::analysis::{analyse, sensitivity::contact_condition_difference, Options};
+/// let g = graspstab_core::examples::yamada_example(1, 0.0).unwrap(); // f_y = 0
+/// let a = analyse(&g, &Options::default()).unwrap();
+/// let d = contact_condition_difference(&a.fingers[0]).unwrap();
+/// assert!(d.symmetric_eigenvalues().min() > -1e-9 * d.norm()); // ⪰ 0 (rank one)
+/// ```
+pub fn contact_condition_difference(fa: &FingerAnalysis) -> Option<Matrix3<f64>> {
+    if fa.force.y.abs() > 1e-9 * fa.force.norm().max(1e-300) {
+        return None;
+    }
+    let u = fa.energy.alpha_alpha;
+    let det = u.determinant();
+    let s = Z.dot(&(u * Z));
+    let inv = u.try_inverse()?;
+    if s == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let q_fs = -fa.energy.eps_alpha * inv;
+    let v = q_fs * Vector2::new(1.0, 1.0);
+    Some(det / s * v * v.transpose())
+}
+
+/// All sensitivities of an analysed grasp (three-joint closed forms, full terms).
+///
+/// `analysis` must come from [`super::analyse`] of the same `grasp` with
+/// [`super::Terms::Full`].
+pub fn sensitivity(grasp: &Grasp, analysis: &GraspAnalysis) -> Result<Sensitivity> {
+    if analysis.fingers.len() != grasp.fingers.len() {
+        return Err(GraspError::Invalid(
+            "the analysis does not belong to this grasp (finger count differs)".into(),
+        ));
+    }
+    let (mass_dir, unavailable) = match crate::forces::balance_parts(grasp) {
+        Ok(parts) => (Some(parts.per_unit_mass), None),
+        Err(e) => (None, Some(e.to_string())),
+    };
+    let mut fingers = Vec::with_capacity(grasp.fingers.len());
+    let mut d_link_total = Matrix3::zeros();
+    let mut d_mass_total = mass_dir.as_ref().map(|_| {
+        let mut unit = grasp.clone();
+        unit.object.mass = 1.0;
+        super::object_gravity_terms(&unit).1
+    });
+    for (k, (finger, fa)) in grasp.fingers.iter().zip(&analysis.fingers).enumerate() {
+        let fs = finger_sensitivity(finger, fa, &grasp.gravity, mass_dir.as_ref().map(|d| d[k]))?;
+        d_link_total += fs.d_stiffness_d_link_mass;
+        if let (Some(total), Some(dh)) = (d_mass_total.as_mut(), fs.d_stiffness_d_object_mass) {
+            *total += dh;
+        }
+        fingers.push(fs);
+    }
+    Ok(Sensitivity {
+        fingers,
+        d_stiffness_d_object_mass: d_mass_total,
+        d_force_d_object_mass: mass_dir,
+        object_mass_unavailable: unavailable,
+        d_stiffness_d_link_mass: d_link_total,
+    })
+}
+
+fn finger_sensitivity(
+    finger: &Finger,
+    fa: &FingerAnalysis,
+    gravity: &Vector2<f64>,
+    df_dm: Option<Vector2<f64>>,
+) -> Result<FingerSensitivity> {
+    if finger.joints.len() != 3 {
+        return Err(GraspError::UnsupportedJointCount {
+            finger: finger.name.clone(),
+            joints: finger.joints.len(),
+        });
+    }
+    let chain = Chain3::new(finger);
+    let (dko, dkf, dco, dcf) = curvature_effects(fa);
+    let j = chain.jacobian();
+
+    // Object mass: forces follow the gravity-balancing direction (E1-E9).
+    let object = df_dm.map(|df| {
+        let d_joint = chain.contact_term(&df); // S_Lfk is linear in f (B6, E2)
+        let (dh, dc) = directional(fa, &d_joint, &df);
+        let dtau = j.transpose() * Vector3::new(df.x, df.y, 0.0); // eq (42)
+        (dh, dc, dtau)
+    });
+
+    // Link masses: S_gk and τ_gk are linear in them (A2, A4); forces fixed (F1-F4).
+    let mut each = [Matrix3::zeros(); 3];
+    let mut d_sg_all = Matrix3::zeros();
+    let mut d_tau_g_all = Vector3::zeros();
+    for (l, slot) in each.iter_mut().enumerate() {
+        let (dtau_g, d_sg) = chain.gravity_stiffness_per_unit_mass(finger, gravity, l);
+        *slot = directional(fa, &d_sg, &Vector2::zeros()).0;
+        d_sg_all += d_sg;
+        d_tau_g_all += dtau_g;
+    }
+    let (d_link, d_link_cond) = directional(fa, &d_sg_all, &Vector2::zeros());
+
+    Ok(FingerSensitivity {
+        d_stiffness_d_object_curvature: dko,
+        d_stiffness_d_finger_curvature: dkf,
+        d_condition_d_object_curvature: dco,
+        d_condition_d_finger_curvature: dcf,
+        contact_condition_difference: contact_condition_difference(fa),
+        d_joint_torques_d_object_mass: object.as_ref().map(|o| o.2),
+        d_condition_d_object_mass: object.as_ref().map(|o| o.1.clone()),
+        d_stiffness_d_object_mass: object.as_ref().map(|o| o.0),
+        d_joint_torques_d_link_mass: -d_tau_g_all,
+        d_condition_d_link_mass: d_link_cond,
+        d_stiffness_d_link_mass: d_link,
+        d_stiffness_d_each_link_mass: each,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::{analyse, Options};
+    use crate::examples::yamada_example;
+
+    /// Central difference of the closed-form H in one scalar parameter.
+    fn fd(grasp: &Grasp, h: f64, set: impl Fn(&mut Grasp, f64)) -> Matrix3<f64> {
+        let mut a = grasp.clone();
+        set(&mut a, h);
+        let mut b = grasp.clone();
+        set(&mut b, -h);
+        let ha = analyse(&a, &Options::default()).unwrap().stiffness;
+        let hb = analyse(&b, &Options::default()).unwrap().stiffness;
+        (ha - hb) / (2.0 * h)
+    }
+
+    #[test]
+    fn link_and_curvature_derivatives_match_finite_differences_of_the_closed_forms() {
+        let g = yamada_example(3, 0.3).unwrap();
+        let a = analyse(&g, &Options::default()).unwrap();
+        let s = sensitivity(&g, &a).unwrap();
+        let dm = fd(&g, 1e-6, |g, h| {
+            for f in &mut g.fingers {
+                for j in &mut f.joints {
+                    j.mass += h;
+                }
+            }
+        });
+        assert!((dm - s.d_stiffness_d_link_mass).norm() < 1e-6 * dm.norm());
+        let dk = fd(&g, 1e-2, |g, h| g.fingers[0].contact.object_curvature += h);
+        let want = s.fingers[0].d_stiffness_d_object_curvature;
+        assert!((dk - want).norm() < 1e-7 * want.norm(), "{dk} vs {want}");
+    }
+
+    #[test]
+    fn object_mass_derivative_follows_the_balanced_forces() {
+        let g = yamada_example(4, 0.3).unwrap();
+        let a = analyse(&g, &Options::default()).unwrap();
+        let s = sensitivity(&g, &a).unwrap();
+        let dm = fd(&g, 1e-6, |g, h| {
+            g.object.mass += h;
+            crate::forces::balance(g, crate::examples::GRIP).unwrap();
+        });
+        let want = s.d_stiffness_d_object_mass.unwrap();
+        assert!((dm - want).norm() < 1e-6 * want.norm());
+    }
+}
