@@ -13,6 +13,9 @@
 //! | [`model`] | object, fingers, joints, tips, contacts | Section 2 |
 //! | [`analysis`] | G, H, finger conditions, verdict | eqs (14)-(41), App. A-D |
 //! | [`analysis::sensitivity`] | ∂H/∂κ, H_rolling − H_sliding, ∂H/∂m | eqs (28), (36), (37), App. E, F |
+//! | [`forces`] | balancing contact forces (grip + weight) | Svinin eqs (12), (13) |
+//! | [`constant_force`] | constant-force rotational stability | Svinin et al. |
+//! | `report` (feature `serde`) | the JSON report of `graspstab eval` | grasp-format.md |
 //! | [`examples`] | the paper's Examples 1-6 | Section 4, Table 2 |
 //!
 //! ```
@@ -31,6 +34,8 @@ pub mod constant_force;
 pub mod error;
 pub mod examples;
 pub mod forces;
+#[cfg(feature = "serde")]
+pub mod report;
 pub mod model;
 pub mod se2;
 

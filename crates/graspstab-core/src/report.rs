@@ -1,0 +1,337 @@
+//! The JSON report of `graspstab eval` (the output contract of the grasp-file format):
+//! the same content for the command line and for Python's `Analysis.to_dict()`.
+//!
+//! Matrices are lists of rows; `eigenvectors[i]` is the unit eigenvector of
+//! `eigenvalues[i]` (a row, unlike [`GraspAnalysis::eigenvectors`], whose columns are).
+//!
+//! ```
+//! use graspstab_core::{analyse, examples::yamada_example, report::GraspReport, Options};
+//! let g = yamada_example(1, 0.0).unwrap();
+//! let a = analyse(&g, &Options::default()).unwrap();
+//! let json = serde_json::to_value(GraspReport::new(&g, &a, None)).unwrap();
+//! assert_eq!(json["stable"], true);
+//! assert_eq!(json["fingers"][0]["contact"], "rolling");
+//! ```
+
+use nalgebra::{DMatrix, Matrix3, Vector3};
+use serde::Serialize;
+
+use crate::analysis::sensitivity::{FingerSensitivity, Sensitivity};
+use crate::analysis::{FingerAnalysis, GraspAnalysis, StabilityCondition};
+use crate::model::{ContactModel, Grasp};
+use crate::se2::Pose;
+
+/// Rows of a 3×3 matrix.
+pub type Rows3 = [[f64; 3]; 3];
+
+fn rows3(m: &Matrix3<f64>) -> Rows3 {
+    std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]))
+}
+
+fn rows_dyn(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows()).map(|r| m.row(r).iter().copied().collect()).collect()
+}
+
+fn vec3(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+fn pose3(p: &Pose) -> [f64; 3] {
+    vec3(&p.to_vector())
+}
+
+fn condition_rows(c: &StabilityCondition) -> Vec<Vec<f64>> {
+    c.as_rows()
+}
+
+/// One reason why the grasp is not stable.
+#[derive(Clone, Debug, Serialize)]
+pub struct ReasonReport {
+    /// Machine-readable tag, e.g. `non_positive_eigenvalue`.
+    pub code: &'static str,
+    /// A sentence naming the finger or direction.
+    pub message: String,
+}
+
+/// The object's own terms G_go, H_go (eq 39).
+#[derive(Clone, Debug, Serialize)]
+pub struct ObjectReport {
+    /// Object mass (kg).
+    pub mass: f64,
+    /// Σ_bo in the base frame as [x, y, angle].
+    pub pose: [f64; 3],
+    /// G_go.
+    pub wrench: [f64; 3],
+    /// H_go.
+    pub stiffness: Rows3,
+}
+
+/// The friction-cone check of a contact that gives a friction coefficient.
+#[derive(Clone, Debug, Serialize)]
+pub struct FrictionReport {
+    /// The Coulomb coefficient μ of the file.
+    pub coefficient: f64,
+    /// |f_y| / |f_x|.
+    pub ratio: f64,
+    /// |f_y| ≤ μ |f_x|.
+    pub inside_cone: bool,
+}
+
+/// Fingertip and object curvature at the contact.
+#[derive(Clone, Debug, Serialize)]
+pub struct Curvatures {
+    /// κ_o.
+    pub kappa_o: f64,
+    /// κ_f.
+    pub kappa_f: f64,
+}
+
+/// One finger's results.
+#[derive(Clone, Debug, Serialize)]
+pub struct FingerReport {
+    /// Finger name.
+    pub name: String,
+    /// `rolling` or `sliding`.
+    pub contact: &'static str,
+    /// Number of joints.
+    pub n_joints: usize,
+    /// Lfk f (N).
+    pub force: [f64; 2],
+    /// τ_sk (eq 41).
+    pub joint_torques: Vec<f64>,
+    /// U^r_αα as 1×1 (rolling) or U_αα as 2×2 (sliding).
+    pub stability_condition: Vec<Vec<f64>>,
+    /// Its eigenvalues, ascending.
+    pub stability_condition_eigenvalues: Vec<f64>,
+    /// f_x < 0.
+    pub presses: bool,
+    /// Presses and the condition is positive definite.
+    pub stable: bool,
+    /// G_k.
+    pub wrench: [f64; 3],
+    /// H_k.
+    pub stiffness: Rows3,
+    /// Lfk J (eq 14), rows.
+    pub jacobian: Vec<Vec<f64>>,
+    /// τ_gk (A2).
+    pub gravity_torque: Vec<f64>,
+    /// S_gk (A4).
+    pub gravity_stiffness: Vec<Vec<f64>>,
+    /// q_ck = S_k⁻¹ τ_sk.
+    pub spring_preload: Vec<f64>,
+    /// Σ_Lfk in the base frame, [x, y, angle].
+    pub contact_frame_base: [f64; 3],
+    /// Σ_Lok in the object frame, [x, y, angle].
+    pub object_contact_frame: [f64; 3],
+    /// Q_k = ∂α/∂ε (3×1 rolling, 3×2 sliding), rows.
+    pub dalpha_deps: Vec<Vec<f64>>,
+    /// κ_o, κ_f.
+    pub curvatures: Curvatures,
+    /// Present when the file gives a friction coefficient.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub friction: Option<FrictionReport>,
+}
+
+impl FingerReport {
+    fn new(grasp: &Grasp, k: usize, f: &FingerAnalysis) -> Self {
+        let finger = &grasp.fingers[k];
+        let q_cols = match f.model {
+            ContactModel::Rolling => 1,
+            ContactModel::Sliding => 2,
+        };
+        FingerReport {
+            name: finger.name.clone(),
+            contact: f.model.as_str(),
+            n_joints: finger.joints.len(),
+            force: [f.force.x, f.force.y],
+            joint_torques: f.joint_torques.iter().copied().collect(),
+            stability_condition: condition_rows(&f.condition),
+            stability_condition_eigenvalues: f.condition.eigenvalues(),
+            presses: f.presses,
+            stable: f.is_stable(),
+            wrench: vec3(&f.wrench),
+            stiffness: rows3(&f.stiffness),
+            jacobian: rows_dyn(&f.jacobian),
+            gravity_torque: f.gravity_torque.iter().copied().collect(),
+            gravity_stiffness: rows_dyn(&f.gravity_stiffness),
+            spring_preload: f.spring_preload.iter().copied().collect(),
+            contact_frame_base: pose3(&f.contact_frame),
+            object_contact_frame: pose3(&f.object_contact_frame),
+            dalpha_deps: (0..3)
+                .map(|r| (0..q_cols).map(|c| f.dalpha_deps[(r, c)]).collect())
+                .collect(),
+            curvatures: Curvatures {
+                kappa_o: f.object_curvature,
+                kappa_f: f.finger_curvature,
+            },
+            friction: finger.contact.friction.map(|mu| {
+                let ratio = if f.force.x == 0.0 {
+                    if f.force.y == 0.0 {
+                        0.0
+                    } else {
+                        f64::MAX
+                    }
+                } else {
+                    f.force.y.abs() / f.force.x.abs()
+                };
+                FrictionReport {
+                    coefficient: mu,
+                    ratio,
+                    inside_cone: f.force.y.abs() <= mu * f.force.x.abs(),
+                }
+            }),
+        }
+    }
+}
+
+/// One finger's sensitivities, named as in the reference vectors.
+#[derive(Clone, Debug, Serialize)]
+pub struct FingerSensitivityReport {
+    /// ∂H_k/∂κ_o.
+    pub d_stiffness_d_kappa_o: Rows3,
+    /// ∂H_k/∂κ_f.
+    pub d_stiffness_d_kappa_f: Rows3,
+    /// ∂(condition)/∂κ_o.
+    pub d_stability_condition_d_kappa_o: Vec<Vec<f64>>,
+    /// ∂(condition)/∂κ_f.
+    pub d_stability_condition_d_kappa_f: Vec<Vec<f64>>,
+    /// H_k,rolling − H_k,sliding (eq 37), null unless f_y = 0.
+    pub contact_condition_difference: Option<Rows3>,
+    /// ∂τ_sk/∂m_o.
+    pub d_joint_torques_d_object_mass: Option<[f64; 3]>,
+    /// ∂(condition)/∂m_o.
+    pub d_stability_condition_d_object_mass: Option<Vec<Vec<f64>>>,
+    /// ∂H_k/∂m_o.
+    pub d_stiffness_d_object_mass: Option<Rows3>,
+    /// ∂τ_sk/∂m (all links).
+    pub d_joint_torques_d_link_mass: [f64; 3],
+    /// ∂(condition)/∂m (all links).
+    pub d_stability_condition_d_link_mass: Vec<Vec<f64>>,
+    /// ∂H_k/∂m (all links of this finger).
+    pub d_stiffness_d_link_mass: Rows3,
+    /// ∂H_k/∂m_kl, per link.
+    pub d_stiffness_d_each_link_mass: Vec<Rows3>,
+}
+
+impl From<&FingerSensitivity> for FingerSensitivityReport {
+    fn from(s: &FingerSensitivity) -> Self {
+        FingerSensitivityReport {
+            d_stiffness_d_kappa_o: rows3(&s.d_stiffness_d_object_curvature),
+            d_stiffness_d_kappa_f: rows3(&s.d_stiffness_d_finger_curvature),
+            d_stability_condition_d_kappa_o: condition_rows(&s.d_condition_d_object_curvature),
+            d_stability_condition_d_kappa_f: condition_rows(&s.d_condition_d_finger_curvature),
+            contact_condition_difference: s.contact_condition_difference.as_ref().map(rows3),
+            d_joint_torques_d_object_mass: s.d_joint_torques_d_object_mass.as_ref().map(vec3),
+            d_stability_condition_d_object_mass: s.d_condition_d_object_mass.as_ref().map(condition_rows),
+            d_stiffness_d_object_mass: s.d_stiffness_d_object_mass.as_ref().map(rows3),
+            d_joint_torques_d_link_mass: vec3(&s.d_joint_torques_d_link_mass),
+            d_stability_condition_d_link_mass: condition_rows(&s.d_condition_d_link_mass),
+            d_stiffness_d_link_mass: rows3(&s.d_stiffness_d_link_mass),
+            d_stiffness_d_each_link_mass: s.d_stiffness_d_each_link_mass.iter().map(rows3).collect(),
+        }
+    }
+}
+
+/// The grasp's sensitivities.
+#[derive(Clone, Debug, Serialize)]
+pub struct SensitivityReport {
+    /// Per finger.
+    pub fingers: Vec<FingerSensitivityReport>,
+    /// ∂H/∂m_o (forces follow the gravity-balancing part); null when unavailable.
+    pub d_stiffness_d_object_mass: Option<Rows3>,
+    /// ∂Lfk f/∂m_o used (N/kg).
+    pub d_force_d_object_mass: Option<Vec<[f64; 2]>>,
+    /// Why the object-mass derivatives are null.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub object_mass_unavailable: Option<String>,
+    /// ∂H/∂m_kl, all links of all fingers together.
+    pub d_stiffness_d_link_mass: Rows3,
+    /// How the mass derivatives are defined.
+    pub conventions: &'static str,
+}
+
+impl From<&Sensitivity> for SensitivityReport {
+    fn from(s: &Sensitivity) -> Self {
+        SensitivityReport {
+            fingers: s.fingers.iter().map(FingerSensitivityReport::from).collect(),
+            d_stiffness_d_object_mass: s.d_stiffness_d_object_mass.as_ref().map(rows3),
+            d_force_d_object_mass: s
+                .d_force_d_object_mass
+                .as_ref()
+                .map(|v| v.iter().map(|f| [f.x, f.y]).collect()),
+            object_mass_unavailable: s.object_mass_unavailable.clone(),
+            d_stiffness_d_link_mass: rows3(&s.d_stiffness_d_link_mass),
+            conventions: "curvature: contact law only, forces and frames fixed; object mass: forces follow the gravity-balancing part (per kg) at fixed internal force; link mass: all links of all fingers together, contact forces fixed",
+        }
+    }
+}
+
+/// The whole report of one grasp.
+#[derive(Clone, Debug, Serialize)]
+pub struct GraspReport {
+    /// The grasp's name.
+    pub name: String,
+    /// `full` or `structural` (set by the caller; `full` by default).
+    pub terms: &'static str,
+    /// G (eq 40) in Σ_bo.
+    pub wrench: [f64; 3],
+    /// G = 0 within tolerance.
+    pub equilibrium: bool,
+    /// H (eq 40) in Σ_bo.
+    pub stiffness: Rows3,
+    /// Eigenvalues of H, ascending.
+    pub eigenvalues: [f64; 3],
+    /// `eigenvectors[i]` belongs to `eigenvalues[i]`.
+    pub eigenvectors: Rows3,
+    /// The verdict.
+    pub stable: bool,
+    /// Why not stable (empty when stable).
+    pub reasons: Vec<ReasonReport>,
+    /// The object's own terms.
+    pub object: ObjectReport,
+    /// Per finger.
+    pub fingers: Vec<FingerReport>,
+    /// Present with `--sensitivity`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensitivity: Option<SensitivityReport>,
+}
+
+impl GraspReport {
+    /// The report of `analysis` (of `grasp`), with sensitivities when given.
+    pub fn new(grasp: &Grasp, analysis: &GraspAnalysis, sensitivity: Option<&Sensitivity>) -> Self {
+        let names: Vec<&str> = grasp.fingers.iter().map(|f| f.name.as_str()).collect();
+        let vectors = analysis.eigenvectors.transpose();
+        GraspReport {
+            name: grasp.name.clone(),
+            terms: "full",
+            wrench: vec3(&analysis.wrench),
+            equilibrium: analysis.equilibrium,
+            stiffness: rows3(&analysis.stiffness),
+            eigenvalues: vec3(&analysis.eigenvalues),
+            eigenvectors: rows3(&vectors),
+            stable: analysis.stable(),
+            reasons: analysis
+                .reasons
+                .iter()
+                .map(|r| ReasonReport {
+                    code: r.code(),
+                    message: r.describe(&names),
+                })
+                .collect(),
+            object: ObjectReport {
+                mass: grasp.object.mass,
+                pose: pose3(&grasp.object.pose),
+                wrench: vec3(&analysis.object_wrench),
+                stiffness: rows3(&analysis.object_stiffness),
+            },
+            fingers: analysis
+                .fingers
+                .iter()
+                .enumerate()
+                .map(|(k, f)| FingerReport::new(grasp, k, f))
+                .collect(),
+            sensitivity: sensitivity.map(SensitivityReport::from),
+        }
+    }
+}
+
