@@ -212,9 +212,11 @@ fn remove_tangential(
     let f = DVector::from_iterator(2 * n, forces.iter().flat_map(|v| [v.x, v.y]));
     let tf = &t * &f;
     let m = &t * &p_i;
+    // T has unit rows and P_I is a projector: singular values of M far below 1 are
+    // round-off (internal forces with no tangential effect), not directions to use.
     let x = m
         .clone()
-        .pseudo_inverse(1e-12 * m.norm().max(1e-300))
+        .pseudo_inverse(1e-10 * p_i.norm().max(1.0))
         .map_err(|e| GraspError::Invalid(e.to_string()))?
         * (-&tf);
     let corrected = &f + &x;

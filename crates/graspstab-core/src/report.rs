@@ -29,7 +29,9 @@ fn rows3(m: &Matrix3<f64>) -> Rows3 {
 }
 
 fn rows_dyn(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows()).map(|r| m.row(r).iter().copied().collect()).collect()
+    (0..m.nrows())
+        .map(|r| m.row(r).iter().copied().collect())
+        .collect()
 }
 
 fn vec3(v: &Vector3<f64>) -> [f64; 3] {
@@ -198,13 +200,13 @@ pub struct FingerSensitivityReport {
     /// H_k,rolling − H_k,sliding (eq 37), null unless f_y = 0.
     pub contact_condition_difference: Option<Rows3>,
     /// ∂τ_sk/∂m_o.
-    pub d_joint_torques_d_object_mass: Option<[f64; 3]>,
+    pub d_joint_torques_d_object_mass: Option<Vec<f64>>,
     /// ∂(condition)/∂m_o.
     pub d_stability_condition_d_object_mass: Option<Vec<Vec<f64>>>,
     /// ∂H_k/∂m_o.
     pub d_stiffness_d_object_mass: Option<Rows3>,
     /// ∂τ_sk/∂m (all links).
-    pub d_joint_torques_d_link_mass: [f64; 3],
+    pub d_joint_torques_d_link_mass: Vec<f64>,
     /// ∂(condition)/∂m (all links).
     pub d_stability_condition_d_link_mass: Vec<Vec<f64>>,
     /// ∂H_k/∂m (all links of this finger).
@@ -221,13 +223,23 @@ impl From<&FingerSensitivity> for FingerSensitivityReport {
             d_stability_condition_d_kappa_o: condition_rows(&s.d_condition_d_object_curvature),
             d_stability_condition_d_kappa_f: condition_rows(&s.d_condition_d_finger_curvature),
             contact_condition_difference: s.contact_condition_difference.as_ref().map(rows3),
-            d_joint_torques_d_object_mass: s.d_joint_torques_d_object_mass.as_ref().map(vec3),
-            d_stability_condition_d_object_mass: s.d_condition_d_object_mass.as_ref().map(condition_rows),
+            d_joint_torques_d_object_mass: s
+                .d_joint_torques_d_object_mass
+                .as_ref()
+                .map(|v| v.as_slice().to_vec()),
+            d_stability_condition_d_object_mass: s
+                .d_condition_d_object_mass
+                .as_ref()
+                .map(condition_rows),
             d_stiffness_d_object_mass: s.d_stiffness_d_object_mass.as_ref().map(rows3),
-            d_joint_torques_d_link_mass: vec3(&s.d_joint_torques_d_link_mass),
+            d_joint_torques_d_link_mass: s.d_joint_torques_d_link_mass.as_slice().to_vec(),
             d_stability_condition_d_link_mass: condition_rows(&s.d_condition_d_link_mass),
             d_stiffness_d_link_mass: rows3(&s.d_stiffness_d_link_mass),
-            d_stiffness_d_each_link_mass: s.d_stiffness_d_each_link_mass.iter().map(rows3).collect(),
+            d_stiffness_d_each_link_mass: s
+                .d_stiffness_d_each_link_mass
+                .iter()
+                .map(rows3)
+                .collect(),
         }
     }
 }
@@ -334,4 +346,3 @@ impl GraspReport {
         }
     }
 }
-

@@ -1,14 +1,18 @@
-//! Joint-chain building blocks shared by the closed forms: the finger Jacobian (eq 14),
-//! the gravity terms τ_g, S_g (A2, A4) and the contact term S_Lf (B6).
+//! Joint-chain building blocks: the finger Jacobian (eq 14), the gravity terms τ_g, S_g
+//! (A2, A4) and the contact term S_Lf (B6), for three joints on fixed-size matrices
+//! ([`Chain3`], the closed forms' hot path) and for any number of joints ([`ChainN`]).
+//! Both share one implementation of each formula, generic over the matrix storage.
 //!
 //! All three second-order terms have the same sparsity pattern `E_l` (A4, B6, E2):
 //! entries (m, l) and (l, m) equal ω_m for m < l, entry (l, l) equals ω_l, all others 0
 //! (joints numbered from the base). A revolute joint couples with every joint after it;
 //! a prismatic joint only through the revolute joints before it.
 
-use nalgebra::{Matrix3, Vector2, Vector3};
+use nalgebra::{
+    DMatrix, DVector, Dim, Matrix, Matrix3, RawStorageMut, Vector, Vector2, Vector3, U1,
+};
 
-use crate::model::{Finger, JointKind};
+use crate::model::{Finger, Joint, JointKind};
 use crate::se2::{cross, Pose};
 
 /// Kinematics of a three-joint finger at its initial configuration (q_d = 0).
@@ -45,16 +49,11 @@ impl Chain3 {
         }
     }
 
-    /// The body Jacobian `Lfk J` of eq (14): column l is `Lfk B_kl [v_kl u₁; ω_kl]`,
-    /// the twist of Σ_Lfk (in Σ_Lfk) per unit joint displacement.
+    /// The body Jacobian `Lfk J` of eq (14).
     #[inline]
     pub fn jacobian(&self) -> Matrix3<f64> {
         let mut j = Matrix3::zeros();
-        for l in 0..3 {
-            let k = self.kinds[l];
-            let col = self.in_contact[l].b_matrix() * Vector3::new(k.v(), 0.0, k.omega());
-            j.set_column(l, &col);
-        }
+        jacobian_into(&self.in_contact, &self.kinds, &mut j);
         j
     }
 
@@ -63,44 +62,29 @@ impl Chain3 {
     pub fn gravity_terms(&self, finger: &Finger, g: &Vector2<f64>) -> (Vector3<f64>, Matrix3<f64>) {
         let mut tau = Vector3::zeros();
         let mut s = Matrix3::zeros();
-        let coms: [Vector2<f64>; 3] =
-            std::array::from_fn(|i| self.frames[i].transform_point(&finger.joints[i].com));
-        for lp in 0..3 {
-            let frame = &self.frames[lp];
-            let g_l = frame.inverse_transform_vector(g); // kl'g
-            let origin = frame.translation();
-            let (v, w) = (self.kinds[lp].v(), self.kinds[lp].omega());
-            let (mut t, mut c) = (0.0, 0.0);
-            for (i, com) in coms.iter().enumerate().skip(lp) {
-                let m = finger.joints[i].mass;
-                let p = frame.inverse_transform_vector(&(com - origin)); // kl'p_gki
-                t += m * (v * g_l.x + w * cross(&p, &g_l));
-                c += m * (v * g_l.y - w * p.dot(&g_l));
-            }
-            tau[lp] = -t;
-            add_pattern(&mut s, lp, -c, &self.kinds);
-        }
+        gravity_terms_into(
+            &self.frames,
+            &self.kinds,
+            &finger.joints,
+            g,
+            None,
+            &mut tau,
+            &mut s,
+        );
         (tau, s)
     }
 
-    /// S_Lfk of (B6): the second-order term of the contact force `f` (in Σ_Lfk) through
-    /// the joint chain, `−Σ_l c_l E_l` with
-    /// `c_l = v_kl · u₂ᵀ(klR_Lfk f) + ω_kl · (Lfk p_klᵀ f)`.
+    /// S_Lfk of (B6) for the contact force `f` (in Σ_Lfk).
     #[inline]
     pub fn contact_term(&self, f: &Vector2<f64>) -> Matrix3<f64> {
         let mut s = Matrix3::zeros();
-        for l in 0..3 {
-            let pose = &self.in_contact[l];
-            let (v, w) = (self.kinds[l].v(), self.kinds[l].omega());
-            let f_in_joint = pose.inverse_transform_vector(f);
-            let c = v * f_in_joint.y + w * pose.translation().dot(f);
-            add_pattern(&mut s, l, -c, &self.kinds);
-        }
+        contact_term_into(&self.in_contact, &self.kinds, f, &mut s);
         s
     }
 
-    /// ∂S_gk/∂m_kl for one link `link` of unit mass (A4 is linear in the masses).
-    pub fn gravity_stiffness_per_unit_mass(
+    /// ∂τ_gk/∂m_kl and ∂S_gk/∂m_kl for one link `link` of unit mass (A2, A4 are linear
+    /// in the masses).
+    pub fn gravity_terms_per_unit_mass(
         &self,
         finger: &Finger,
         g: &Vector2<f64>,
@@ -108,25 +92,173 @@ impl Chain3 {
     ) -> (Vector3<f64>, Matrix3<f64>) {
         let mut tau = Vector3::zeros();
         let mut s = Matrix3::zeros();
-        let com = self.frames[link].transform_point(&finger.joints[link].com);
-        for lp in 0..=link {
-            let frame = &self.frames[lp];
-            let g_l = frame.inverse_transform_vector(g);
-            let p = frame.inverse_transform_vector(&(com - frame.translation()));
-            let (v, w) = (self.kinds[lp].v(), self.kinds[lp].omega());
-            tau[lp] = -(v * g_l.x + w * cross(&p, &g_l));
-            let c = v * g_l.y - w * p.dot(&g_l);
-            add_pattern(&mut s, lp, -c, &self.kinds);
-        }
+        gravity_terms_into(
+            &self.frames,
+            &self.kinds,
+            &finger.joints,
+            g,
+            Some(link),
+            &mut tau,
+            &mut s,
+        );
         (tau, s)
+    }
+}
+
+/// Kinematics of a finger with any number of joints at q_d = 0 (heap storage).
+#[derive(Clone, Debug)]
+pub(crate) struct ChainN {
+    /// Σ_kl in the base frame.
+    pub frames: Vec<Pose>,
+    /// Joint kinds.
+    pub kinds: Vec<JointKind>,
+    /// Σ_kl seen from Σ_Lfk.
+    pub in_contact: Vec<Pose>,
+    /// Σ_Lfk in the base frame.
+    pub contact: Pose,
+}
+
+impl ChainN {
+    /// Forward kinematics (eq 3).
+    pub fn new(finger: &Finger) -> Self {
+        let mut frames = Vec::with_capacity(finger.joints.len());
+        let contact = finger.for_each_link_frame(|_, f| frames.push(*f));
+        let inv = contact.inverse();
+        ChainN {
+            in_contact: frames.iter().map(|f| inv * *f).collect(),
+            kinds: finger.joints.iter().map(|j| j.kind).collect(),
+            frames,
+            contact,
+        }
+    }
+
+    /// Number of joints.
+    pub fn len(&self) -> usize {
+        self.frames.len()
+    }
+
+    /// `Lfk J` (3×n), eq (14) for n joints.
+    pub fn jacobian(&self) -> DMatrix<f64> {
+        let mut j = DMatrix::zeros(3, self.len());
+        jacobian_into(&self.in_contact, &self.kinds, &mut j);
+        j
+    }
+
+    /// τ_gk (A2) and S_gk (A4); with `link = Some(l)` the derivatives for a unit mass of
+    /// link l alone.
+    pub fn gravity_terms(
+        &self,
+        finger: &Finger,
+        g: &Vector2<f64>,
+        link: Option<usize>,
+    ) -> (DVector<f64>, DMatrix<f64>) {
+        let n = self.len();
+        let mut tau = DVector::zeros(n);
+        let mut s = DMatrix::zeros(n, n);
+        gravity_terms_into(
+            &self.frames,
+            &self.kinds,
+            &finger.joints,
+            g,
+            link,
+            &mut tau,
+            &mut s,
+        );
+        (tau, s)
+    }
+
+    /// S_Lfk of (B6) for n joints.
+    pub fn contact_term(&self, f: &Vector2<f64>) -> DMatrix<f64> {
+        let n = self.len();
+        let mut s = DMatrix::zeros(n, n);
+        contact_term_into(&self.in_contact, &self.kinds, f, &mut s);
+        s
+    }
+}
+
+/// Column l of eq (14): `Lfk B_kl [v_kl u₁; ω_kl]`, the twist of Σ_Lfk (in Σ_Lfk) per
+/// unit displacement of joint l.
+fn jacobian_into<R: Dim, C: Dim, S: RawStorageMut<f64, R, C>>(
+    in_contact: &[Pose],
+    kinds: &[JointKind],
+    j: &mut Matrix<f64, R, C, S>,
+) {
+    for (l, (pose, kind)) in in_contact.iter().zip(kinds).enumerate() {
+        let col = pose.b_matrix() * Vector3::new(kind.v(), 0.0, kind.omega());
+        for r in 0..3 {
+            j[(r, l)] = col[r];
+        }
+    }
+}
+
+/// τ_gk (A2) and S_gk (A4) of the link masses under gravity `g` (base frame), written
+/// into zeroed `tau`, `s`. With `unit_link = Some(l)` only link l counts, with unit mass:
+/// the derivatives with respect to m_kl.
+fn gravity_terms_into<D: Dim, S1, S2>(
+    frames: &[Pose],
+    kinds: &[JointKind],
+    joints: &[Joint],
+    g: &Vector2<f64>,
+    unit_link: Option<usize>,
+    tau: &mut Vector<f64, D, S1>,
+    s: &mut Matrix<f64, D, D, S2>,
+) where
+    S1: RawStorageMut<f64, D, U1>,
+    S2: RawStorageMut<f64, D, D>,
+{
+    let mass = |i: usize| match unit_link {
+        Some(l) if l == i => 1.0,
+        Some(_) => 0.0,
+        None => joints[i].mass,
+    };
+    for lp in 0..frames.len() {
+        let frame = &frames[lp];
+        let g_l = frame.inverse_transform_vector(g); // kl'g
+        let origin = frame.translation();
+        let (v, w) = (kinds[lp].v(), kinds[lp].omega());
+        let (mut t, mut c) = (0.0, 0.0);
+        for i in lp..frames.len() {
+            let m = mass(i);
+            if m == 0.0 {
+                continue;
+            }
+            let com = frames[i].transform_point(&joints[i].com);
+            let p = frame.inverse_transform_vector(&(com - origin)); // kl'p_gki
+            t += m * (v * g_l.x + w * cross(&p, &g_l));
+            c += m * (v * g_l.y - w * p.dot(&g_l));
+        }
+        tau[lp] = -t;
+        add_pattern(s, lp, -c, kinds);
+    }
+}
+
+/// S_Lfk of (B6): the second-order term of the contact force `f` (in Σ_Lfk) through
+/// the joint chain, `−Σ_l c_l E_l` with
+/// `c_l = v_kl · u₂ᵀ(klR_Lfk f) + ω_kl · (Lfk p_klᵀ f)`; written into a zeroed `s`.
+fn contact_term_into<D: Dim, S: RawStorageMut<f64, D, D>>(
+    in_contact: &[Pose],
+    kinds: &[JointKind],
+    f: &Vector2<f64>,
+    s: &mut Matrix<f64, D, D, S>,
+) {
+    for (l, pose) in in_contact.iter().enumerate() {
+        let (v, w) = (kinds[l].v(), kinds[l].omega());
+        let f_in_joint = pose.inverse_transform_vector(f);
+        let c = v * f_in_joint.y + w * pose.translation().dot(f);
+        add_pattern(s, l, -c, kinds);
     }
 }
 
 /// `s += c · E_l` with the pattern of (A4)/(B6).
 #[inline]
-fn add_pattern(s: &mut Matrix3<f64>, l: usize, c: f64, kinds: &[JointKind; 3]) {
-    for m in 0..l {
-        let w = kinds[m].omega();
+fn add_pattern<D: Dim, S: RawStorageMut<f64, D, D>>(
+    s: &mut Matrix<f64, D, D, S>,
+    l: usize,
+    c: f64,
+    kinds: &[JointKind],
+) {
+    for (m, kind) in kinds.iter().enumerate().take(l) {
+        let w = kind.omega();
         s[(m, l)] += c * w;
         s[(l, m)] += c * w;
     }

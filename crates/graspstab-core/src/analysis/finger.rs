@@ -20,6 +20,10 @@ pub enum StabilityCondition {
     Rolling(f64),
     /// `U_k,αα` (eq 21): the 2×2 matrix for a sliding contact.
     Sliding(Matrix2<f64>),
+    /// Fingers with n ≠ 3 joints: the eigenvalues (ascending) of the Hessian of the
+    /// finger energy on its closure manifold in orthonormal tangent coordinates; empty
+    /// (and holding) when the manifold is a point, e.g. two joints and rolling.
+    Tangent(Vec<f64>),
 }
 
 impl StabilityCondition {
@@ -33,6 +37,7 @@ impl StabilityCondition {
         match self {
             StabilityCondition::Rolling(v) => *v,
             StabilityCondition::Sliding(m) => sym2_eigenvalues(m).0,
+            StabilityCondition::Tangent(ev) => ev.first().copied().unwrap_or(f64::INFINITY),
         }
     }
 
@@ -44,16 +49,26 @@ impl StabilityCondition {
                 let (a, b) = sym2_eigenvalues(m);
                 vec![a, b]
             }
+            StabilityCondition::Tangent(ev) => ev.clone(),
         }
     }
 
-    /// The condition as a row-major square matrix (1×1 or 2×2).
+    /// The condition as a row-major square matrix (1×1 or 2×2; diagonal k×k for
+    /// [`StabilityCondition::Tangent`]).
     pub fn as_rows(&self) -> Vec<Vec<f64>> {
         match self {
             StabilityCondition::Rolling(v) => vec![vec![*v]],
             StabilityCondition::Sliding(m) => {
                 vec![vec![m[(0, 0)], m[(0, 1)]], vec![m[(1, 0)], m[(1, 1)]]]
             }
+            // Diagonal in its own eigenbasis: only the eigenvalues are meaningful.
+            StabilityCondition::Tangent(ev) => (0..ev.len())
+                .map(|r| {
+                    (0..ev.len())
+                        .map(|c| if r == c { ev[r] } else { 0.0 })
+                        .collect()
+                })
+                .collect(),
         }
     }
 }

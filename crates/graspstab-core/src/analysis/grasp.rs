@@ -3,6 +3,7 @@
 use nalgebra::{Matrix3, SymmetricEigen, Vector2, Vector3};
 
 use super::finger::{analyse_finger3, FingerAnalysis};
+use super::general::analyse_finger_general;
 use super::{validate, Options};
 use crate::error::Result;
 use crate::model::Grasp;
@@ -191,7 +192,8 @@ impl Evaluator {
         }
     }
 
-    /// Evaluates the grasp (three-joint closed forms) and returns the analysis, which
+    /// Evaluates the grasp and returns the analysis (three-joint fingers by the closed
+    /// forms, others by the bordered system of [`super::general`]), which
     /// stays valid until the next call.
     pub fn evaluate(&mut self, grasp: &Grasp) -> Result<&GraspAnalysis> {
         evaluate_into(grasp, &self.options, &mut self.analysis)?;
@@ -206,7 +208,7 @@ impl Evaluator {
 
 /// Evaluates `grasp` into `out`, reusing its buffers.
 pub fn evaluate_into(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) -> Result<()> {
-    validate(grasp, Some(3))?;
+    validate(grasp, None)?;
     let n = grasp.fingers.len();
     if out.fingers.len() > n {
         out.fingers.truncate(n);
@@ -225,7 +227,11 @@ pub fn evaluate_into(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) 
     out.object_wrench = g;
     out.object_stiffness = h;
     for (finger, fa) in grasp.fingers.iter().zip(out.fingers.iter_mut()) {
-        analyse_finger3(finger, &object_pose, &grasp.gravity, options.terms, fa)?;
+        if finger.joints.len() == 3 {
+            analyse_finger3(finger, &object_pose, &grasp.gravity, options.terms, fa)?;
+        } else {
+            analyse_finger_general(finger, &object_pose, &grasp.gravity, options.terms, fa)?;
+        }
         g += fa.wrench;
         h += fa.stiffness;
     }

@@ -12,6 +12,7 @@
 
 mod chain;
 mod finger;
+pub mod general;
 mod grasp;
 pub mod sensitivity;
 mod validate;

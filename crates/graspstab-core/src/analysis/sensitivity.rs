@@ -22,14 +22,17 @@
 //! assert!(dh.symmetric_eigenvalues().max() < 0.0);
 //! ```
 
-use nalgebra::{Matrix3, Matrix3x2, Vector2, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix3x2, Vector2, Vector3};
 
+use super::chain::ChainN;
+use super::general::{analyse_finger_general, d_curvature, d_hessian_load};
 use super::{
     contact_matrix, curvature_block, Chain3, FingerAnalysis, GraspAnalysis, StabilityCondition,
+    Terms,
 };
 use crate::error::{GraspError, Result};
 use crate::model::{ContactModel, Finger, Grasp};
-use crate::se2::OMEGA;
+use crate::se2::{Pose, OMEGA};
 
 const Z: Vector2<f64> = Vector2::new(1.0, -1.0);
 
@@ -48,19 +51,19 @@ pub struct FingerSensitivity {
     /// the only case where both contact conditions hold the same force.
     pub contact_condition_difference: Option<Matrix3<f64>>,
     /// ∂τ_sk/∂m_o = Lfk Jᵀ [∂f/∂m_o; 0] (eq 42); `None` when no gravity-balancing forces exist.
-    pub d_joint_torques_d_object_mass: Option<Vector3<f64>>,
+    pub d_joint_torques_d_object_mass: Option<DVector<f64>>,
     /// ∂(stability condition)/∂m_o (eq 43, E6).
     pub d_condition_d_object_mass: Option<StabilityCondition>,
     /// ∂H_k/∂m_o (E8).
     pub d_stiffness_d_object_mass: Option<Matrix3<f64>>,
     /// ∂τ_sk/∂m when all links of this finger get heavier together (F1).
-    pub d_joint_torques_d_link_mass: Vector3<f64>,
+    pub d_joint_torques_d_link_mass: DVector<f64>,
     /// ∂(stability condition)/∂m for all links of this finger together (F3).
     pub d_condition_d_link_mass: StabilityCondition,
     /// ∂H_k/∂m for all links of this finger together (F4).
     pub d_stiffness_d_link_mass: Matrix3<f64>,
     /// ∂H_k/∂m_kl for each link l alone (F4 with ∂S_gk/∂m_kl from A4).
-    pub d_stiffness_d_each_link_mass: [Matrix3<f64>; 3],
+    pub d_stiffness_d_each_link_mass: Vec<Matrix3<f64>>,
 }
 
 /// The derivatives of the whole grasp.
@@ -119,18 +122,21 @@ fn sym(m: &Matrix3<f64>) -> Matrix3<f64> {
     0.5 * (m + m.transpose())
 }
 
-/// Curvature effects (eqs 28, 36; C5, C6, D5).
-fn curvature_effects(
-    fa: &FingerAnalysis,
-) -> (
+/// ∂H_k/∂κ_o, ∂H_k/∂κ_f and the condition's derivatives.
+type CurvatureEffects = (
     Matrix3<f64>,
     Matrix3<f64>,
     StabilityCondition,
     StabilityCondition,
-) {
+);
+
+/// Curvature effects of the closed forms (eqs 28, 36; C5, C6, D5); `None` for a
+/// finger analysed by the general path.
+fn curvature_effects(fa: &FingerAnalysis) -> Option<CurvatureEffects> {
     let fx = fa.force.x;
     let sum = fa.object_curvature + fa.finger_curvature;
-    match fa.condition {
+    Some(match fa.condition {
+        StabilityCondition::Tangent(_) => return None,
         StabilityCondition::Rolling(s) => {
             let q = fa.rolling_q();
             let dh = fx * q * q.transpose(); // eq (36)
@@ -153,7 +159,7 @@ fn curvature_effects(
                 StabilityCondition::Sliding(dcf),
             )
         }
-    }
+    })
 }
 
 /// H^fd = (det U_αα / U^r_αα) (Q^fs [1,1]ᵀ)(Q^fs [1,1]ᵀ)ᵀ (eq 37 as corrected in the
@@ -204,7 +210,12 @@ pub fn sensitivity(grasp: &Grasp, analysis: &GraspAnalysis) -> Result<Sensitivit
         super::object_gravity_terms(&unit).1
     });
     for (k, (finger, fa)) in grasp.fingers.iter().zip(&analysis.fingers).enumerate() {
-        let fs = finger_sensitivity(finger, fa, &grasp.gravity, mass_dir.as_ref().map(|d| d[k]))?;
+        let df_dm = mass_dir.as_ref().map(|d| d[k]);
+        let fs = if finger.joints.len() == 3 {
+            finger_sensitivity(finger, fa, &grasp.gravity, df_dm)?
+        } else {
+            finger_sensitivity_general(finger, &grasp.object.pose, &grasp.gravity, df_dm)?
+        };
         d_link_total += fs.d_stiffness_d_link_mass;
         if let (Some(total), Some(dh)) = (d_mass_total.as_mut(), fs.d_stiffness_d_object_mass) {
             *total += dh;
@@ -226,14 +237,13 @@ fn finger_sensitivity(
     gravity: &Vector2<f64>,
     df_dm: Option<Vector2<f64>>,
 ) -> Result<FingerSensitivity> {
-    if finger.joints.len() != 3 {
-        return Err(GraspError::UnsupportedJointCount {
-            finger: finger.name.clone(),
-            joints: finger.joints.len(),
-        });
-    }
+    let Some((dko, dkf, dco, dcf)) = curvature_effects(fa) else {
+        return Err(GraspError::Invalid(format!(
+            "finger '{}': the analysis was not made by the three-joint closed forms",
+            finger.name
+        )));
+    };
     let chain = Chain3::new(finger);
-    let (dko, dkf, dco, dcf) = curvature_effects(fa);
     let j = chain.jacobian();
 
     // Object mass: forces follow the gravity-balancing direction (E1-E9).
@@ -241,15 +251,15 @@ fn finger_sensitivity(
         let d_joint = chain.contact_term(&df); // S_Lfk is linear in f (B6, E2)
         let (dh, dc) = directional(fa, &d_joint, &df);
         let dtau = j.transpose() * Vector3::new(df.x, df.y, 0.0); // eq (42)
-        (dh, dc, dtau)
+        (dh, dc, DVector::from_column_slice(dtau.as_slice()))
     });
 
     // Link masses: S_gk and τ_gk are linear in them (A2, A4); forces fixed (F1-F4).
-    let mut each = [Matrix3::zeros(); 3];
+    let mut each = vec![Matrix3::zeros(); 3];
     let mut d_sg_all = Matrix3::zeros();
     let mut d_tau_g_all = Vector3::zeros();
     for (l, slot) in each.iter_mut().enumerate() {
-        let (dtau_g, d_sg) = chain.gravity_stiffness_per_unit_mass(finger, gravity, l);
+        let (dtau_g, d_sg) = chain.gravity_terms_per_unit_mass(finger, gravity, l);
         *slot = directional(fa, &d_sg, &Vector2::zeros()).0;
         d_sg_all += d_sg;
         d_tau_g_all += dtau_g;
@@ -262,14 +272,107 @@ fn finger_sensitivity(
         d_condition_d_object_curvature: dco,
         d_condition_d_finger_curvature: dcf,
         contact_condition_difference: contact_condition_difference(fa),
-        d_joint_torques_d_object_mass: object.as_ref().map(|o| o.2),
+        d_joint_torques_d_object_mass: object.as_ref().map(|o| o.2.clone()),
         d_condition_d_object_mass: object.as_ref().map(|o| o.1.clone()),
         d_stiffness_d_object_mass: object.as_ref().map(|o| o.0),
-        d_joint_torques_d_link_mass: -d_tau_g_all,
+        d_joint_torques_d_link_mass: DVector::from_column_slice((-d_tau_g_all).as_slice()),
         d_condition_d_link_mass: d_link_cond,
         d_stiffness_d_link_mass: d_link,
         d_stiffness_d_each_link_mass: each,
     })
+}
+
+/// The sensitivities of a finger with any number of joints, from its bordered system
+/// ([`super::general::Reduction::d_stiffness`], [`super::general::Reduction::d_condition`]): the same definitions as the
+/// closed forms (for n = 3 both agree), the stability-condition derivatives given as
+/// derivatives of the tangent-space eigenvalues.
+fn finger_sensitivity_general(
+    finger: &Finger,
+    object_pose: &Pose,
+    gravity: &Vector2<f64>,
+    df_dm: Option<Vector2<f64>>,
+) -> Result<FingerSensitivity> {
+    let mut scratch = FingerAnalysis::empty();
+    let red = analyse_finger_general(finger, object_pose, gravity, Terms::Full, &mut scratch)?;
+    let chain = ChainN::new(finger);
+    let model = finger.contact.model;
+    let n = red.joints;
+    let b_o = red.object_in_contact;
+    let tangent = |dw: &DMatrix<f64>, da: Option<&DMatrix<f64>>| {
+        StabilityCondition::Tangent(red.d_condition(dw, da))
+    };
+
+    // Curvatures (eqs 28, 36 generalised): the contact law and the closure change.
+    let fx = finger.contact.force.x;
+    let (dw_o, da_o) = d_curvature(&red, model, fx, true);
+    let (dw_f, da_f) = d_curvature(&red, model, fx, false);
+
+    // Object mass: the forces follow the gravity-balancing direction (E1-E9).
+    let object = df_dm.map(|df| {
+        let dw = d_hessian_load(model, &chain.contact_term(&df), &df, &b_o);
+        let dtau = scratch.jacobian.transpose() * Vector3::new(df.x, df.y, 0.0); // eq (42)
+        (red.d_stiffness(&dw, None), tangent(&dw, None), dtau)
+    });
+
+    // Link masses: S_gk and τ_gk are linear in them (A2, A4); forces fixed (F1-F4).
+    let mut each = Vec::with_capacity(n);
+    let mut dw_all = DMatrix::zeros(red.hessian.nrows(), red.hessian.ncols());
+    let mut dtau_g_all = DVector::zeros(n);
+    for l in 0..n {
+        let (dtau_g, d_sg) = chain.gravity_terms(finger, gravity, Some(l));
+        let dw = d_hessian_load(model, &d_sg, &Vector2::zeros(), &b_o);
+        each.push(red.d_stiffness(&dw, None));
+        dw_all += dw;
+        dtau_g_all += dtau_g;
+    }
+
+    Ok(FingerSensitivity {
+        d_stiffness_d_object_curvature: red.d_stiffness(&dw_o, Some(&da_o)),
+        d_stiffness_d_finger_curvature: red.d_stiffness(&dw_f, Some(&da_f)),
+        d_condition_d_object_curvature: tangent(&dw_o, Some(&da_o)),
+        d_condition_d_finger_curvature: tangent(&dw_f, Some(&da_f)),
+        contact_condition_difference: general_contact_difference(finger, object_pose, gravity),
+        d_joint_torques_d_object_mass: object.as_ref().map(|o| o.2.clone()),
+        d_condition_d_object_mass: object.as_ref().map(|o| o.1.clone()),
+        d_stiffness_d_object_mass: object.as_ref().map(|o| o.0),
+        d_joint_torques_d_link_mass: -dtau_g_all,
+        d_condition_d_link_mass: tangent(&dw_all, None),
+        d_stiffness_d_link_mass: red.d_stiffness(&dw_all, None),
+        d_stiffness_d_each_link_mass: each,
+    })
+}
+
+/// [`finger_sensitivity_general`] for the general path's own tests (n = 3 included).
+#[cfg(test)]
+pub(crate) fn general_for_tests(
+    finger: &Finger,
+    object_pose: &Pose,
+    gravity: &Vector2<f64>,
+    df_dm: Option<Vector2<f64>>,
+) -> FingerSensitivity {
+    finger_sensitivity_general(finger, object_pose, gravity, df_dm).unwrap()
+}
+
+/// H^fd = H^fr − H^fs for a finger of any joint count (eq 37's definition), when f_y = 0
+/// and a rolling contact has enough freedom (n ≥ 2).
+fn general_contact_difference(
+    finger: &Finger,
+    object_pose: &Pose,
+    gravity: &Vector2<f64>,
+) -> Option<Matrix3<f64>> {
+    let f = finger.contact.force;
+    if f.y.abs() > 1e-9 * f.norm().max(1e-300) || finger.joints.len() < 2 {
+        return None;
+    }
+    let mut variant = finger.clone();
+    let mut h = |model| {
+        variant.contact.model = model;
+        let mut out = FingerAnalysis::empty();
+        analyse_finger_general(&variant, object_pose, gravity, Terms::Full, &mut out)
+            .ok()
+            .map(|_| out.stiffness)
+    };
+    Some(h(ContactModel::Rolling)? - h(ContactModel::Sliding)?)
 }
 
 #[cfg(test)]
