@@ -101,8 +101,13 @@ pub struct FingerReport {
     pub force: [f64; 2],
     /// τ_sk (eq 41).
     pub joint_torques: Vec<f64>,
-    /// U^r_αα as 1×1 (rolling) or U_αα as 2×2 (sliding).
+    /// U^r_αα as 1×1 (rolling) or U_αα as 2×2 (sliding) for three joints; for n ≠ 3
+    /// the tangent-space Hessian, diagonal in its own eigenbasis (see
+    /// `stability_condition_kind`).
     pub stability_condition: Vec<Vec<f64>>,
+    /// `alpha_parametrised` (three joints, eqs 21, 30) or `orthonormal_tangent_eigenbasis`
+    /// (n ≠ 3: the finger energy's Hessian on its closure manifold).
+    pub stability_condition_kind: &'static str,
     /// Its eigenvalues, ascending.
     pub stability_condition_eigenvalues: Vec<f64>,
     /// f_x < 0.
@@ -148,6 +153,10 @@ impl FingerReport {
             force: [f.force.x, f.force.y],
             joint_torques: f.joint_torques.iter().copied().collect(),
             stability_condition: condition_rows(&f.condition),
+            stability_condition_kind: match f.condition {
+                StabilityCondition::Tangent(_) => "orthonormal_tangent_eigenbasis",
+                _ => "alpha_parametrised",
+            },
             stability_condition_eigenvalues: f.condition.eigenvalues(),
             presses: f.presses,
             stable: f.is_stable(),
