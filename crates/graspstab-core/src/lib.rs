@@ -33,6 +33,8 @@ pub mod analysis;
 pub mod constant_force;
 pub mod error;
 pub mod examples;
+#[cfg(feature = "toml")]
+pub mod file;
 pub mod forces;
 pub mod model;
 #[cfg(feature = "serde")]
