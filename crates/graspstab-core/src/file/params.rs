@@ -155,10 +155,19 @@ impl Resolver<'_> {
 
     fn indices_count(&self, seg: &Segment, n: usize) -> Res<()> {
         if seg.indices.len() == n {
-            Ok(())
-        } else {
-            Err(self.error(format!("`{}` takes {n} index(es)", seg.name)))
+            return Ok(());
         }
+        let example = match (seg.name, n) {
+            ("finger" | "joint", _) => format!("`{}[1]`", seg.name),
+            (_, 2) => format!("`{}[0][1]`", seg.name),
+            _ => format!("`{}[0]`", seg.name),
+        };
+        let count = if n == 1 { "one index" } else { "two indices" };
+        Err(self.error(format!(
+            "`{}` needs {count}, e.g. {example} (`[*]` for all), got {}",
+            seg.name,
+            seg.indices.len()
+        )))
     }
 
     fn leaf<'s>(&self, segs: &'s [Segment<'s>], known: &[&str]) -> Res<&'s Segment<'s>> {
