@@ -198,7 +198,7 @@ fn three_finger_prismatic_is_stable_and_its_grip_is_the_mean_squeeze() {
 }
 
 #[test]
-fn n_joint_examples_parse_with_their_joint_counts() {
+fn n_joint_examples_are_balanced_and_stable() {
     let two = must_load(&example("two-joint-fingers.toml"));
     assert!(two.grasp.fingers.iter().all(|f| f.joints.len() == 2));
     assert!(two
@@ -206,8 +206,32 @@ fn n_joint_examples_parse_with_their_joint_counts() {
         .fingers
         .iter()
         .all(|f| f.contact.model == ContactModel::Rolling));
+    let a = two.analyse(&Options::default()).unwrap();
+    assert!(a.equilibrium && a.stable(), "{:?}", a.reasons);
+    for f in &a.fingers {
+        assert!(
+            f.condition.eigenvalues().is_empty(),
+            "2 joints + rolling: the closure manifold is a point"
+        );
+        assert_eq!(f.joint_torques.len(), 2);
+    }
+
     let four = must_load(&example("four-joint-redundant.toml"));
-    assert!(four.grasp.fingers.iter().any(|f| f.joints.len() == 4));
+    assert!(four.grasp.fingers.iter().all(|f| f.joints.len() == 4));
+    let a = four.analyse(&Options::default()).unwrap();
+    assert!(a.equilibrium && a.stable(), "{:?}", a.reasons);
+    for f in &a.fingers {
+        let c = f.condition.eigenvalues();
+        assert_eq!(
+            c.len(),
+            2,
+            "4 joints + 1 contact parameter - 3 closure equations"
+        );
+        assert!(c.iter().all(|v| *v > 0.0));
+    }
+    // A mirror-symmetric grasp: H has the structure of eq (44), h12 = h23 = 0.
+    assert!(a.stiffness[(0, 1)].abs() < 1e-9 * a.stiffness.amax());
+    assert!(a.stiffness[(1, 2)].abs() < 1e-9 * a.stiffness.amax());
 }
 
 #[test]

@@ -54,7 +54,6 @@ fn three_joint_vectors_match_their_reference_analysis() {
 }
 
 #[test]
-#[ignore = "needs the n-joint analysis of issue 8 on main"]
 fn n_joint_vectors_match_their_reference_analysis() {
     let mut checked = 0;
     for path in vector_files() {
