@@ -34,6 +34,7 @@ fn every_vector_file_parses_and_round_trips() {
             "{}: the vectors give the object pose",
             path.display()
         );
+        assert!(file.warnings().is_empty(), "{:?}", file.warnings());
         assert_round_trip(&file);
     }
 }

@@ -92,6 +92,13 @@ use crate::forces::balance;
 use crate::model::Grasp;
 
 /// How the contact forces of a grasp file are given (`[forces]`).
+///
+/// ```
+/// use graspstab_core::file::{parse_str, ForcesMode};
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1.toml");
+/// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+/// assert_eq!(file.forces, ForcesMode::Balance { grip: 10.0 });
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ForcesMode {
     /// Every finger gives `contact.force`.
@@ -105,6 +112,15 @@ pub enum ForcesMode {
 }
 
 /// A grasp read from a grasp file, with how its forces are given and where each key was.
+///
+/// ```
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/two-joint-fingers.toml");
+/// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+/// assert_eq!(file.grasp.fingers[0].joints.len(), 2);
+/// assert!(file.pose_defaulted); // the object frame is the contact centroid
+/// assert!(file.origin.ends_with("two-joint-fingers.toml"));
+/// assert!(file.warnings().is_empty());
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct GraspFile {
     /// The grasp, with the contact forces solved in balance mode.
@@ -117,6 +133,7 @@ pub struct GraspFile {
     /// points, axes parallel to the base) was used.
     pub pose_defaulted: bool,
     positions: HashMap<String, Position>,
+    warnings: Vec<FileError>,
 }
 
 /// Reads a grasp file from text; `origin` names it in errors.
@@ -135,6 +152,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<GraspFile, FileError> {
         origin: origin.to_owned(),
         pose_defaulted: parsed.pose_defaulted,
         positions: parsed.positions,
+        warnings: parsed.warnings,
     };
     file.solve_and_validate()?;
     Ok(file)
@@ -192,7 +210,37 @@ impl GraspFile {
         analyse(&self.grasp, options).map_err(|e| self.locate(&e))
     }
 
+    /// What in the file was read but has no effect, each at its key and line: a joint
+    /// `stiffness` that differs from the diagonal of the finger's full `stiffness` matrix
+    /// (the matrix wins). About the text as read; [`GraspFile::set`] does not change them.
+    ///
+    /// ```
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1.toml");
+    /// let text = std::fs::read_to_string(path).unwrap().replacen(
+    ///     "base = { x = 0.025, y = 0.0 }",
+    ///     "base = { x = 0.025, y = 0.0 }\nstiffness = [[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]",
+    ///     1,
+    /// );
+    /// let file = graspstab_core::file::parse_str(&text, "e1.toml").unwrap();
+    /// let w = &file.warnings()[0];
+    /// assert_eq!(w.key, "finger[1].joint[1].stiffness");
+    /// assert!(w.reason.contains("ignored"));
+    /// ```
+    pub fn warnings(&self) -> &[FileError] {
+        &self.warnings
+    }
+
     /// The 1-based (line, column) where `key` (or its closest enclosing key) was written.
+    ///
+    /// ```
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1.toml");
+    /// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+    /// let (line, column) = file.position("finger[2].joint[1].position_deg").unwrap();
+    /// let text = std::fs::read_to_string(path).unwrap();
+    /// assert!(text.lines().nth(line - 1).unwrap()[column - 1..].starts_with("position_deg"));
+    /// // A key that was not written (a default) has the position of its table:
+    /// assert_eq!(file.position("finger[2].joint[1].missing"), file.position("finger[2].joint[1]"));
+    /// ```
     pub fn position(&self, key: &str) -> Option<(usize, usize)> {
         locate::position_of(&self.positions, key)
     }

@@ -749,7 +749,14 @@ impl GraspFile {
         out
     }
 
-    /// The known key closest to `key` (for messages of callers that take keys).
+    /// The key of [`GraspFile::keys`] closest to `key`, however far (for messages of
+    /// callers that take keys).
+    ///
+    /// ```
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1.toml");
+    /// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+    /// assert_eq!(file.suggest_key("object.mas").as_deref(), Some("object.mass"));
+    /// ```
     pub fn suggest_key(&self, key: &str) -> Option<String> {
         let keys = self.keys();
         let refs: Vec<&str> = keys.iter().map(String::as_str).collect();

@@ -48,6 +48,7 @@ pub(crate) struct Parsed {
     pub forces: ForcesMode,
     pub pose_defaulted: bool,
     pub positions: HashMap<String, Position>,
+    pub warnings: Vec<FileError>,
 }
 
 /// A table of the document and its key path.
@@ -82,6 +83,7 @@ struct Reader<'a> {
     origin: &'a str,
     lines: LineIndex<'a>,
     positions: HashMap<String, Position>,
+    warnings: Vec<FileError>,
 }
 
 impl Reader<'_> {
@@ -272,6 +274,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         origin,
         lines: LineIndex::new(text),
         positions: HashMap::new(),
+        warnings: Vec::new(),
     };
     let root: Node = toml::from_str(text).map_err(|e| {
         let pos = e.span().map(|s| r.lines.position(s.start));
@@ -349,6 +352,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         forces,
         pose_defaulted,
         positions: r.positions,
+        warnings: r.warnings,
     })
 }
 
@@ -468,6 +472,21 @@ fn read_finger(r: &mut Reader, ft: &Table, k: usize, forces: &ForcesMode) -> Res
                         shape.join(", ")
                     ),
                 ));
+            }
+            for (l, (jt, s)) in joint_tables.iter().zip(&diagonal).enumerate() {
+                if let Some(s) = *s {
+                    if s != rows[l][l] {
+                        let warning = r.error(
+                            &jt.child("stiffness"),
+                            jt.get("stiffness").and_then(span_of),
+                            format!(
+                                "ignored: the finger's full `stiffness` matrix overrides it with S[{l}][{l}] = {}",
+                                rows[l][l]
+                            ),
+                        );
+                        r.warnings.push(warning);
+                    }
+                }
             }
             DMatrix::from_fn(n, n, |i, j| rows[i][j])
         }
