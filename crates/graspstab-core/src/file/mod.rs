@@ -1,4 +1,4 @@
-//! Grasp files: the TOML format 1 of `docs/grasp-format.md`, read into a [`Grasp`],
+//! Grasp files: the TOML format 1 (`docs/grasp-files.md` of the repository), read into a [`Grasp`],
 //! written back, and changed key by key for sweeps.
 //!
 //! * [`parse_str`] / [`load`] read a file, check every key (unknown keys get a

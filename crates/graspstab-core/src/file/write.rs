@@ -92,7 +92,7 @@ impl GraspFile {
         // Writing to a String cannot fail: the results of writeln! are ignored below.
         let _ = writeln!(
             out,
-            "# grasp file written by graspstab (format: docs/grasp-format.md)"
+            "# grasp file written by graspstab (format 1, docs/grasp-files.md)"
         );
         let _ = writeln!(out, "format = 1");
         let _ = writeln!(out, "name = {}", string(&g.name));
