@@ -668,16 +668,17 @@ impl GraspFile {
                 reason: format!("the value is not a finite number ({value})"),
             });
         }
-        let before = self.clone();
+        // Only the grasp and the forces change; keep them to undo a failed set.
+        let before = (self.grasp.clone(), self.forces);
         for &t in &targets {
             if self.write(t, value).is_none() {
                 let err = self.missing_value(key, t);
-                *self = before;
+                (self.grasp, self.forces) = before;
                 return Err(err);
             }
         }
         if let Err(mut err) = self.solve_and_validate() {
-            *self = before;
+            (self.grasp, self.forces) = before;
             // The error is about the new value, not the file's text: it names the key
             // that was set, and the key the check failed on.
             err.line = None;
