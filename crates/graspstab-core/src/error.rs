@@ -111,6 +111,16 @@ pub enum GraspError {
         /// Which finger would have to carry what.
         reason: String,
     },
+    /// The exact-energy verifier did not find the finger's constrained stationary point.
+    #[error("finger '{finger}': the stationary point of the finger energy on the contact closure (eq 12) was not found at the object displacement ε = {displacement:?}: {reason}")]
+    NoConvergence {
+        /// Finger name.
+        finger: String,
+        /// The object displacement (x_o, y_o, ζ_o).
+        displacement: [f64; 3],
+        /// What went wrong.
+        reason: String,
+    },
     /// Any other invalid input to a computation (shapes, counts).
     #[error("{0}")]
     Invalid(String),

@@ -17,6 +17,7 @@
 //! | [`constant_force`] | constant-force rotational stability | Svinin et al. |
 //! | `report` (feature `serde`) | the JSON report of `graspstab eval` | grasp-format.md |
 //! | [`examples`] | the paper's Examples 1-6 | Section 4, Table 2 |
+//! | [`verify`] | exact-energy verifier: G, H by differentiating the exact energy numerically | eqs (2)-(12), (38)-(40) |
 //!
 //! ```
 //! use graspstab_core::{analysis::{analyse, Options}, examples::yamada_example};
@@ -40,6 +41,7 @@ pub mod model;
 #[cfg(feature = "serde")]
 pub mod report;
 pub mod se2;
+pub mod verify;
 
 pub use analysis::{analyse, Evaluator, GraspAnalysis, Options, Terms};
 pub use error::{GraspError, Result};

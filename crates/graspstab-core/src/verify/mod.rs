@@ -1,0 +1,449 @@
+//! An exact-energy verifier, independent of the paper's closed-form derivatives.
+//!
+//! The closed forms of [`crate::analysis`] (eqs 14-41 and Appendices A-D) are checked here
+//! against the model itself: the exact nonlinear potential energy of the grasp (eq 38) is
+//! evaluated at small object displacements ε = (x_o, y_o, ζ_o) and differentiated
+//! numerically. Nothing of [`crate::analysis`] is used except its input check
+//! [`crate::analysis::validate`].
+//!
+//! * The object moves as `Σ_o = Σ_bo · A_t([x_o, y_o]) · A_r(ζ_o)` (eq 2) and stores
+//!   `U_go = −m_o p_goᵀ g` (eq 39).
+//! * Finger k stores `U_k(q_d) = ½ (q_c + q_d)ᵀ S_k (q_c + q_d) − Σ_l m_kl p_gklᵀ g`
+//!   (eqs 7-10). The preload q_c makes the finger exert its contact force at q_d = 0:
+//!   `S_k q_c = τ_s = Jᵀ w − τ_g` (eq 41), where the twist Jacobian J (eq 14) and the
+//!   gravity torque τ_g (eq 11) are themselves extrapolated finite differences of the
+//!   forward kinematics and of the gravity energy.
+//! * The fingertip stays on the object surface: the closure of eq (12),
+//!   `Σ_Lfk(q_d) A_C(κ_f, α_f) A_r(π) = Σ_bo A_t(x_o) A_r(ζ_o) ᵒA_Lok A_C(κ_o, α_o)`,
+//!   with α_f = −α_o for rolling (eq 29) and α_o, α_f free for sliding.
+//! * The reduced finger energy U_k*(ε) is the *stationary* value of U_k over the closure
+//!   manifold (eqs 21, 23, 30, 31) — a minimum when the finger condition holds, a saddle
+//!   otherwise — found by Newton's method on the Lagrange system, by continuation from
+//!   ε = 0 where q_d = 0, α = 0 is the solution by construction. Any joint count n ≥ 1 with
+//!   n + (free contact parameters) ≥ 3 is handled.
+//! * G and H (eq 40) are central differences of U(ε) = U_go + Σ_k U_k*(ε) at ε = 0 over
+//!   halving steps, extrapolated (Richardson, Ridders' tableau).
+//!
+//! ```
+//! use graspstab_core::examples::yamada_example;
+//! use graspstab_core::verify::{exact_derivatives, VerifyOptions};
+//! let grasp = yamada_example(1, 0.1).unwrap();
+//! let exact = exact_derivatives(&grasp, &VerifyOptions::default()).unwrap();
+//! // The paper's Example 1 is symmetric about the y axis: h12 = h23 = 0 (eq 44).
+//! let scale = exact.stiffness.amax();
+//! assert!(exact.stiffness[(0, 1)].abs() < 1e-8 * scale);
+//! assert!(exact.wrench.norm() < 1e-8); // the paper's forces hold the object
+//! assert!(exact.error_estimate.stiffness < 1e-8 * scale);
+//! ```
+
+mod finger;
+mod motion;
+mod richardson;
+
+use nalgebra::{DVector, Matrix3, Vector3};
+
+use crate::analysis::validate;
+use crate::error::{GraspError, Result};
+use crate::model::Grasp;
+use finger::{FingerModel, Tolerances};
+use richardson::extrapolate;
+
+/// Step sizes and tolerances of the verifier.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VerifyOptions {
+    /// Largest rotation step of the ε differences (rad). Each Richardson level halves it.
+    pub rotation_step: f64,
+    /// Largest translation step (m); `None` = `rotation_step` times the grasp size (the
+    /// largest distance from the object frame to a contact), so that a rotation step and
+    /// a translation step move the contacts by similar amounts.
+    pub translation_step: Option<f64>,
+    /// Number of Richardson levels (≥ 2).
+    pub levels: usize,
+    /// Closure residual at which Newton stops: translation divided by the finger length,
+    /// and angle (dimensionless).
+    pub closure_tolerance: f64,
+    /// Stationarity residual at which Newton stops, relative to the largest generalised
+    /// force of the finger at ε = 0. The reduced energy is insensitive to it to first order.
+    pub stationarity_tolerance: f64,
+    /// Newton iterations per attempt (failed attempts are retried along a halved path).
+    pub max_iterations: usize,
+}
+
+impl Default for VerifyOptions {
+    fn default() -> Self {
+        VerifyOptions {
+            rotation_step: 1e-2,
+            translation_step: None,
+            levels: 6,
+            closure_tolerance: 1e-14,
+            stationarity_tolerance: 1e-9,
+            max_iterations: 30,
+        }
+    }
+}
+
+impl VerifyOptions {
+    fn tolerances(&self) -> Tolerances {
+        Tolerances {
+            closure: self.closure_tolerance,
+            stationarity: self.stationarity_tolerance,
+            max_iterations: self.max_iterations,
+        }
+    }
+}
+
+/// Estimated absolute errors of the extrapolated derivatives (largest entry).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ErrorEstimate {
+    /// Of the wrench G.
+    pub wrench: f64,
+    /// Of the stiffness H.
+    pub stiffness: f64,
+}
+
+/// One finger's part of the exact derivatives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExactFinger {
+    /// Finger name.
+    pub name: String,
+    /// U_k*(0) = U_k(0): spring energy ½ q_cᵀ S_k q_c plus link gravity energy (J).
+    pub energy: f64,
+    /// G_k = ∂U_k*/∂ε at 0 (eqs 24, 32), in Σ_bo.
+    pub wrench: nalgebra::Vector3<f64>,
+    /// H_k = ∂²U_k*/∂ε² at 0 (eqs 25, 33), in Σ_bo.
+    pub stiffness: Matrix3<f64>,
+    /// Eigenvalues (ascending) of the Hessian of U_k on the closure manifold at ε = 0, in
+    /// orthonormal tangent coordinates of (q_d, α) (rad, m): one for a three-joint rolling
+    /// finger, two for a three-joint sliding one, empty when the manifold is a point. Their
+    /// signs are the finger stability condition (eqs 21, 30).
+    pub finger_condition_eigenvalues: Vec<f64>,
+    /// τ_s = Jᵀ w − τ_g (eq 41), from numerically differentiated kinematics and gravity.
+    pub joint_torques: DVector<f64>,
+    /// q_c = S_k⁻¹ τ_s (eq 7).
+    pub spring_preload: DVector<f64>,
+    /// τ_g = ∂U_g/∂q_d at 0 (eq 11).
+    pub gravity_torque: DVector<f64>,
+    /// The twist Jacobian of Σ_Lfk (eq 14), 3×n, by extrapolated differences.
+    pub jacobian: nalgebra::DMatrix<f64>,
+    /// Error estimates of G_k and H_k.
+    pub error_estimate: ErrorEstimate,
+    /// |∇U_k − J_cᵀ λ|_∞ / |∇U_k|_∞ at ε = 0: how stationary the initial point is.
+    pub stationarity_at_zero: f64,
+}
+
+/// The exact-energy derivatives of a grasp at ε = 0.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExactDerivatives {
+    /// U(0) = U_go(0) + Σ_k U_k*(0) (J), absolute (eq 38).
+    pub energy: f64,
+    /// G = ∂U/∂ε at 0 (eq 40), in Σ_bo.
+    pub wrench: Vector3<f64>,
+    /// H = ∂²U/∂ε² at 0 (eq 40), in Σ_bo.
+    pub stiffness: Matrix3<f64>,
+    /// G_go (eq 39).
+    pub object_wrench: Vector3<f64>,
+    /// H_go (eq 39).
+    pub object_stiffness: Matrix3<f64>,
+    /// Per finger, in the grasp's order.
+    pub fingers: Vec<ExactFinger>,
+    /// Error estimates of G and H (sums over the parts): the difference between
+    /// Richardson levels.
+    pub error_estimate: ErrorEstimate,
+    /// The largest closure residual of all constrained solves (dimensionless).
+    pub max_closure_residual: f64,
+    /// The largest relative stationarity residual of all constrained solves.
+    pub max_stationarity_residual: f64,
+}
+
+/// The object's gravity energy change `U_go(ε) − U_go(0)` (eq 39), written without
+/// cancellation: `p_go(ε) − p_go(0) = R_bo (x_o + (Rot(ζ_o) − I) c)`.
+fn object_energy_change(grasp: &Grasp, eps: &Vector3<f64>) -> f64 {
+    let o = &grasp.object;
+    let (s, c_half) = (eps.z.sin(), (0.5 * eps.z).sin());
+    let cos_minus_one = -2.0 * c_half * c_half;
+    let c = o.com;
+    let moved = nalgebra::Vector2::new(
+        eps.x + cos_minus_one * c.x - s * c.y,
+        eps.y + s * c.x + cos_minus_one * c.y,
+    );
+    -o.mass * o.pose.transform_vector(&moved).dot(&grasp.gravity)
+}
+
+fn object_energy(grasp: &Grasp) -> f64 {
+    let o = &grasp.object;
+    -o.mass * o.pose.transform_point(&o.com).dot(&grasp.gravity)
+}
+
+/// The largest distance from the object frame to a contact point (≥ 1 mm).
+fn grasp_size(grasp: &Grasp) -> f64 {
+    grasp
+        .fingers
+        .iter()
+        .map(|f| (f.contact_frame().translation() - grasp.object.pose.translation()).norm())
+        .fold(1e-3, f64::max)
+}
+
+fn models(grasp: &Grasp) -> Result<Vec<FingerModel<'_>>> {
+    validate(grasp, None)?;
+    grasp
+        .fingers
+        .iter()
+        .map(|f| FingerModel::new(f, grasp.object.pose, grasp.gravity))
+        .collect()
+}
+
+/// The reduced energy U_k*(ε) of finger `finger_index` (absolute, J): the stationary value
+/// of the finger energy (eqs 7-10) over the joint displacements and free contact parameters
+/// that satisfy the closure of eq (12) with the object displaced by `eps` (eqs 21-23,
+/// 29-31).
+///
+/// ```
+/// use graspstab_core::verify::reduced_finger_energy;
+/// use nalgebra::Vector3;
+/// let g = graspstab_core::examples::yamada_example(1, 0.0).unwrap();
+/// let u0 = reduced_finger_energy(&g, 0, Vector3::zeros()).unwrap();
+/// let u1 = reduced_finger_energy(&g, 0, Vector3::new(0.0, 1e-4, 0.0)).unwrap();
+/// assert!((u1 - u0).abs() < 1e-3);
+/// ```
+pub fn reduced_finger_energy(grasp: &Grasp, finger_index: usize, eps: Vector3<f64>) -> Result<f64> {
+    validate(grasp, None)?;
+    let finger = grasp.fingers.get(finger_index).ok_or_else(|| {
+        GraspError::Invalid(format!(
+            "finger index {finger_index} is out of range: the grasp has {} fingers",
+            grasp.fingers.len()
+        ))
+    })?;
+    let model = FingerModel::new(finger, grasp.object.pose, grasp.gravity)?;
+    let s = model.stationary(&eps, &VerifyOptions::default().tolerances())?;
+    Ok(model.energy_at_zero + s.energy_change)
+}
+
+/// The grasp energy U(ε) = U_go(ε) + Σ_k U_k*(ε) of eq (38) (absolute, J).
+///
+/// ```
+/// use graspstab_core::verify::grasp_energy;
+/// use nalgebra::Vector3;
+/// let g = graspstab_core::examples::yamada_example(2, 0.5).unwrap();
+/// let u = grasp_energy(&g, Vector3::new(0.0, 0.0, 1e-3)).unwrap();
+/// assert!(u.is_finite());
+/// ```
+pub fn grasp_energy(grasp: &Grasp, eps: Vector3<f64>) -> Result<f64> {
+    let models = models(grasp)?;
+    let tol = VerifyOptions::default().tolerances();
+    let mut u = object_energy(grasp) + object_energy_change(grasp, &eps);
+    for m in &models {
+        u += m.energy_at_zero + m.stationary(&eps, &tol)?.energy_change;
+    }
+    Ok(u)
+}
+
+/// Finite-difference stencil of one Richardson level: gradient and Hessian estimates of
+/// every energy part (object first, then the fingers).
+struct Level {
+    gradients: Vec<Vec<f64>>,
+    hessians: Vec<Vec<f64>>,
+}
+
+/// Residual bookkeeping across all constrained solves.
+#[derive(Default)]
+struct Residuals {
+    closure: f64,
+    stationarity: f64,
+}
+
+/// The energy changes of all parts at `eps`: `[ΔU_go, ΔU_1*, ..., ΔU_K*]`.
+fn energy_changes(
+    grasp: &Grasp,
+    models: &[FingerModel<'_>],
+    eps: &Vector3<f64>,
+    tol: &Tolerances,
+    residuals: &mut Residuals,
+) -> Result<Vec<f64>> {
+    let mut out = Vec::with_capacity(models.len() + 1);
+    out.push(object_energy_change(grasp, eps));
+    for m in models {
+        let s = m.stationary(eps, tol)?;
+        residuals.closure = residuals.closure.max(s.closure);
+        residuals.stationarity = residuals.stationarity.max(s.stationarity);
+        out.push(s.energy_change);
+    }
+    Ok(out)
+}
+
+fn level(
+    grasp: &Grasp,
+    models: &[FingerModel<'_>],
+    step: &Vector3<f64>,
+    tol: &Tolerances,
+    residuals: &mut Residuals,
+) -> Result<Level> {
+    let parts = models.len() + 1;
+    let mut eval = |e: Vector3<f64>| energy_changes(grasp, models, &e, tol, residuals);
+    let unit = |i: usize| {
+        let mut v = Vector3::zeros();
+        v[i] = step[i];
+        v
+    };
+    let mut gradients = vec![vec![0.0; 3]; parts];
+    let mut hessians = vec![vec![0.0; 6]; parts];
+    // U(0) − U(0) = 0 for every part: the centre of the stencil is exactly zero.
+    let mut plus = Vec::with_capacity(3);
+    let mut minus = Vec::with_capacity(3);
+    for i in 0..3 {
+        plus.push(eval(unit(i))?);
+        minus.push(eval(-unit(i))?);
+    }
+    let mut entry = 0;
+    for i in 0..3 {
+        for j in 0..=i {
+            let (ui, uj) = (unit(i), unit(j));
+            let corners = if i == j {
+                None
+            } else {
+                Some([
+                    eval(ui + uj)?,
+                    eval(ui - uj)?,
+                    eval(-ui + uj)?,
+                    eval(-ui - uj)?,
+                ])
+            };
+            for p in 0..parts {
+                let value = match &corners {
+                    None => (plus[i][p] + minus[i][p]) / (step[i] * step[i]),
+                    Some([pp, pm, mp, mm]) => {
+                        (pp[p] - pm[p] - mp[p] + mm[p]) / (4.0 * step[i] * step[j])
+                    }
+                };
+                hessians[p][entry] = value;
+            }
+            entry += 1;
+        }
+        for p in 0..parts {
+            gradients[p][i] = (plus[i][p] - minus[i][p]) / (2.0 * step[i]);
+        }
+    }
+    Ok(Level {
+        gradients,
+        hessians,
+    })
+}
+
+fn unpack_hessian(packed: &[f64]) -> Matrix3<f64> {
+    // Lower triangle, row by row: (0,0), (1,0), (1,1), (2,0), (2,1), (2,2).
+    let g = |k: usize| packed.get(k).copied().unwrap_or(f64::NAN);
+    Matrix3::new(g(0), g(1), g(3), g(1), g(2), g(4), g(3), g(4), g(5))
+}
+
+/// The gradient G, Hessian H (eq 40) of the exact grasp energy at ε = 0, per part, with
+/// error estimates; plus the finger-side quantities from definitions (τ_s, q_c, J, τ_g,
+/// the finger stability condition on the closure manifold).
+///
+/// Errors: the input checks of [`crate::analysis::validate`] (any joint count), a finger
+/// whose closure Jacobian is singular at the initial point, and
+/// [`GraspError::NoConvergence`] when the constrained stationary point is not found at
+/// some displacement of the stencil.
+///
+/// ```
+/// use graspstab_core::verify::{exact_derivatives, VerifyOptions};
+/// use graspstab_core::analysis::{analyse, Options};
+/// let grasp = graspstab_core::examples::yamada_example(3, 0.25).unwrap();
+/// let exact = exact_derivatives(&grasp, &VerifyOptions::default()).unwrap();
+/// let closed = analyse(&grasp, &Options::default()).unwrap();
+/// let scale = closed.stiffness.amax();
+/// assert!((exact.stiffness - closed.stiffness).amax() < 1e-7 * scale);
+/// ```
+pub fn exact_derivatives(grasp: &Grasp, options: &VerifyOptions) -> Result<ExactDerivatives> {
+    if !(options.rotation_step.is_finite() && options.rotation_step > 0.0) {
+        return Err(GraspError::OutOfRange {
+            key: "VerifyOptions.rotation_step".into(),
+            reason: format!("must be a positive number (got {})", options.rotation_step),
+        });
+    }
+    if let Some(t) = options.translation_step {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(GraspError::OutOfRange {
+                key: "VerifyOptions.translation_step".into(),
+                reason: format!("must be a positive number (got {t})"),
+            });
+        }
+    }
+    if options.levels < 2 || options.levels > 30 {
+        return Err(GraspError::OutOfRange {
+            key: "VerifyOptions.levels".into(),
+            reason: format!("must be in 2..=30 (got {})", options.levels),
+        });
+    }
+    let models = models(grasp)?;
+    let tol = options.tolerances();
+    let h_r = options.rotation_step;
+    let h_t = options.translation_step.unwrap_or(h_r * grasp_size(grasp));
+    let mut residuals = Residuals::default();
+    let mut levels = Vec::with_capacity(options.levels);
+    for i in 0..options.levels {
+        let shrink = f64::from(1u32 << i);
+        let step = Vector3::new(h_t, h_t, h_r) / shrink;
+        levels.push(level(grasp, &models, &step, &tol, &mut residuals)?);
+    }
+    let part = |p: usize| {
+        let g: Vec<Vec<f64>> = levels
+            .iter()
+            .map(|l| l.gradients.get(p).cloned().unwrap_or_default())
+            .collect();
+        let h: Vec<Vec<f64>> = levels
+            .iter()
+            .map(|l| l.hessians.get(p).cloned().unwrap_or_default())
+            .collect();
+        let (g, h) = (extrapolate(&g), extrapolate(&h));
+        (
+            Vector3::new(
+                g.value.first().copied().unwrap_or(f64::NAN),
+                g.value.get(1).copied().unwrap_or(f64::NAN),
+                g.value.get(2).copied().unwrap_or(f64::NAN),
+            ),
+            unpack_hessian(&h.value),
+            ErrorEstimate {
+                wrench: g.error,
+                stiffness: h.error,
+            },
+        )
+    };
+    let (object_wrench, object_stiffness, object_error) = part(0);
+    let mut wrench = object_wrench;
+    let mut stiffness = object_stiffness;
+    let mut error = object_error;
+    let mut energy = object_energy(grasp);
+    let mut fingers = Vec::with_capacity(models.len());
+    for (k, m) in models.iter().enumerate() {
+        let (g, h, e) = part(k + 1);
+        wrench += g;
+        stiffness += h;
+        error.wrench += e.wrench;
+        error.stiffness += e.stiffness;
+        energy += m.energy_at_zero;
+        residuals.stationarity = residuals.stationarity.max(m.stationarity_at_zero);
+        fingers.push(ExactFinger {
+            name: m.name().to_string(),
+            energy: m.energy_at_zero,
+            wrench: g,
+            stiffness: h,
+            finger_condition_eigenvalues: m.condition_eigenvalues(),
+            joint_torques: m.joint_torques.clone(),
+            spring_preload: m.spring_preload.clone(),
+            gravity_torque: m.gravity_torque.clone(),
+            jacobian: m.jacobian.clone(),
+            error_estimate: e,
+            stationarity_at_zero: m.stationarity_at_zero,
+        });
+    }
+    Ok(ExactDerivatives {
+        energy,
+        wrench,
+        stiffness,
+        object_wrench,
+        object_stiffness,
+        fingers,
+        error_estimate: error,
+        max_closure_residual: residuals.closure,
+        max_stationarity_residual: residuals.stationarity,
+    })
+}
