@@ -1,6 +1,8 @@
 //! The exact-energy verifier against the independent reference vectors
-//! (`shared/vectors/yamada`): G, H, every finger's G_k, H_k, τ_s and q_c to
-//! 1e-7 · max|entry|, the finger conditions, and the energy at the initial point.
+//! (`shared/vectors/yamada`, every case, any joint count): G, H, the eigenvalues, every
+//! finger's G_k, H_k, τ_s, q_c, Lfk J, τ_g and its stability condition (orthonormal
+//! tangent form; for three joints also over the contact parameters) within the README's
+//! tolerance 1e-9 · max|entry|, and the energy at the initial point.
 
 mod support {
     pub mod vectors;
@@ -8,9 +10,9 @@ mod support {
 
 use graspstab_core::verify::{exact_derivatives, ExactDerivatives, VerifyOptions};
 use serde_json::Value;
-use support::vectors::{case_names, load_case, matrix, numbers};
+use support::vectors::{case_names, load_case, matrix, numbers, rows, rows3};
 
-const TOL: f64 = 1e-7;
+const TOL: f64 = 1e-9;
 
 /// max|a − b| / max|b|.
 fn relative(a: &[f64], b: &[f64]) -> f64 {
@@ -29,17 +31,12 @@ fn flat(m: &[Vec<f64>]) -> Vec<f64> {
     m.iter().flatten().copied().collect()
 }
 
-fn mat3(m: &nalgebra::Matrix3<f64>) -> Vec<f64> {
-    (0..3)
-        .flat_map(|r| (0..3).map(move |c| m[(r, c)]))
-        .collect()
-}
-
-/// Worst relative errors of one case: (H, G, H_k, G_k, τ, q_c, condition eigenvalues).
-fn compare(name: &str, exact: &ExactDerivatives, json: &Value) -> [f64; 7] {
+/// Worst relative errors of one case: H, G, λ(H), H_k, G_k, τ_s, q_c, J, τ_g, the
+/// condition's tangent eigenvalues and (three joints) the condition over α.
+fn compare(name: &str, exact: &ExactDerivatives, json: &Value) -> [f64; 11] {
     let out = &json["output"];
     let h = relative(
-        &mat3(&exact.stiffness),
+        &rows3(&exact.stiffness),
         &flat(&matrix(&out["stiffness"], "stiffness")),
     );
     // G is ~0 at equilibrium: compare it on the scale of the finger wrenches.
@@ -56,12 +53,16 @@ fn compare(name: &str, exact: &ExactDerivatives, json: &Value) -> [f64; 7] {
         .zip(&g_ref)
         .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()))
         / g_scale;
-    let mut worst = [h, g, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let eig = relative(
+        exact.eigenvalues.as_slice(),
+        &numbers(&out["eigenvalues"], "eigenvalues"),
+    );
+    let mut worst = [h, g, eig, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     let fingers = out["fingers"].as_array().unwrap();
     assert_eq!(fingers.len(), exact.fingers.len(), "{name}");
     for (ours, reference) in exact.fingers.iter().zip(fingers) {
         let hk = relative(
-            &mat3(&ours.stiffness),
+            &rows3(&ours.stiffness),
             &flat(&matrix(&reference["stiffness"], "H_k")),
         );
         let gk = relative(
@@ -90,6 +91,28 @@ fn compare(name: &str, exact: &ExactDerivatives, json: &Value) -> [f64; 7] {
         } else {
             relative(&ours.finger_condition_eigenvalues, &cond_ref)
         };
+        let jac = relative(
+            &rows(&ours.jacobian),
+            &flat(&matrix(&reference["jacobian"], "jacobian")),
+        );
+        let tau_g = relative(
+            ours.gravity_torque.as_slice(),
+            &numbers(&reference["gravity_torque"], "gravity_torque"),
+        );
+        let alpha_form = match (
+            &ours.finger_condition,
+            reference["stability_condition_kind"].as_str(),
+        ) {
+            (Some(c), Some("alpha_parametrised")) => relative(
+                &rows(c),
+                &flat(&matrix(
+                    &reference["stability_condition"],
+                    "stability_condition",
+                )),
+            ),
+            (None, Some("orthonormal_tangent_eigenbasis")) => 0.0,
+            (ours, kind) => panic!("{name}: condition form {ours:?} vs reference {kind:?}"),
+        };
         let energy_ref = reference["reduced_energy_at_0"].as_f64().unwrap();
         let energy = (ours.energy - energy_ref).abs() / energy_ref.abs().max(1e-300);
         assert!(
@@ -97,8 +120,11 @@ fn compare(name: &str, exact: &ExactDerivatives, json: &Value) -> [f64; 7] {
             "{name}: U_k(0) = {} vs {energy_ref}",
             ours.energy
         );
-        for (i, v) in [hk, gk, tau, qc, cond].into_iter().enumerate() {
-            worst[i + 2] = worst[i + 2].max(v);
+        for (i, v) in [hk, gk, tau, qc, jac, tau_g, cond, alpha_form]
+            .into_iter()
+            .enumerate()
+        {
+            worst[i + 3] = worst[i + 3].max(v);
         }
     }
     worst
@@ -112,18 +138,34 @@ fn verifier_reproduces_every_reference_case() {
         "expected the Yamada vectors, found {}",
         names.len()
     );
-    let labels = ["H", "G", "H_k", "G_k", "tau_s", "q_c", "condition"];
-    let mut overall = [0.0_f64; 7];
+    let labels = [
+        "H",
+        "G",
+        "eigenvalues",
+        "H_k",
+        "G_k",
+        "tau_s",
+        "q_c",
+        "J",
+        "tau_g",
+        "condition",
+        "condition_alpha",
+    ];
+    let mut overall = [0.0_f64; 11];
     for name in &names {
         let (grasp, json) = load_case(name);
         let exact = exact_derivatives(&grasp, &VerifyOptions::default())
             .unwrap_or_else(|e| panic!("{name}: {e}"));
         let worst = compare(name, &exact, &json);
+        let summary: Vec<String> = labels
+            .iter()
+            .zip(worst)
+            .map(|(l, w)| format!("{l} {w:.1e}"))
+            .collect();
         eprintln!(
-            "{name:32} H {:.1e} G {:.1e} H_k {:.1e} G_k {:.1e} tau {:.1e} q_c {:.1e} cond {:.1e} | est {:.1e} closure {:.1e} stat {:.1e}",
-            worst[0], worst[1], worst[2], worst[3], worst[4], worst[5], worst[6],
+            "{name:26} {} | est {:.1e}",
+            summary.join(" "),
             exact.error_estimate.stiffness / exact.stiffness.amax(),
-            exact.max_closure_residual, exact.max_stationarity_residual
         );
         for (i, label) in labels.iter().enumerate() {
             assert!(

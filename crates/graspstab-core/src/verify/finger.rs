@@ -9,7 +9,7 @@
 //! `∇_y U − J_cᵀ λ = 0, c(y) = 0`, with all derivatives taken by finite differences of the
 //! exact energy and closure (no closed-form derivative of the paper is used).
 
-use nalgebra::{Cholesky, DMatrix, DVector, Matrix2, SymmetricEigen, Vector2, Vector3};
+use nalgebra::{Cholesky, DMatrix, DVector, SymmetricEigen, Vector2, Vector3};
 
 use super::motion::Motion;
 use super::richardson::derivative;
@@ -52,6 +52,20 @@ pub(crate) struct Stationary {
     pub closure: f64,
     /// |∇U − J_cᵀ λ|_∞ relative to the joint-torque scale.
     pub stationarity: f64,
+}
+
+/// The finger stability condition computed from the exact energy (see
+/// [`FingerModel::condition`]).
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct ManifoldCondition {
+    /// Eigenvalues (ascending) in orthonormal tangent coordinates; empty for a point.
+    pub eigenvalues: Vec<f64>,
+    /// For three joints: the Hessian over the free contact parameters (1×1 or 2×2).
+    pub in_contact_parameters: Option<DMatrix<f64>>,
+}
+
+fn symmetric_part(m: &DMatrix<f64>) -> DMatrix<f64> {
+    0.5 * (m + m.transpose())
 }
 
 /// The exact model of one finger in contact with the object.
@@ -426,14 +440,23 @@ impl<'a> FingerModel<'a> {
         (grad, jac)
     }
 
-    /// Eigenvalues (ascending) of the Hessian of U_k on the closure manifold at the initial
-    /// point, in orthonormal tangent coordinates of (q_d, α) (unscaled: rad, m): the finger
-    /// stability condition (eqs 21, 30) for any joint count. Empty when the manifold is a
-    /// point.
-    pub fn condition_eigenvalues(&self) -> Vec<f64> {
+    /// The finger stability condition (eqs 21, 30) from the exact energy: the Hessian of
+    /// U_k on the closure manifold at the initial point, (a) in orthonormal tangent
+    /// coordinates of the unscaled unknowns (q_d, α) (rad, m) for any joint count, and
+    /// (b) for three joints, in the free contact parameters themselves (the manifold
+    /// parametrised by α as in eq 13: the paper's U^r_αα, 1×1 over α_o, or U_αα, 2×2 over
+    /// (α_o, α_f)).
+    ///
+    /// Both are `Tᵀ ∇²L T` with T a basis of the tangent space of the closure (the
+    /// initial point is stationary, so the constraint curvature enters through the
+    /// multipliers of L = U − λᵀc).
+    pub fn condition(&self) -> ManifoldCondition {
         let d = self.unknowns();
         if d <= 3 {
-            return Vec::new();
+            return ManifoldCondition {
+                eigenvalues: Vec::new(),
+                in_contact_parameters: None,
+            };
         }
         let zero = Vector3::zeros();
         let (_, jac_y) = self.extrapolated_first_order(&zero);
@@ -453,6 +476,8 @@ impl<'a> FingerModel<'a> {
         let inv_scale = DMatrix::from_diagonal(&self.scale.map(|s| 1.0 / s));
         let hess_x = &inv_scale * hess_y * &inv_scale;
         let jac_x = jac_y * &inv_scale;
+
+        // (a) Orthonormal tangent basis: the null space of the closure Jacobian.
         let eig = SymmetricEigen::new(jac_x.transpose() * &jac_x);
         let mut order: Vec<usize> = (0..d).collect();
         order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
@@ -461,25 +486,31 @@ impl<'a> FingerModel<'a> {
         for (c, &k) in order.iter().take(tangent_dim).enumerate() {
             basis.set_column(c, &eig.eigenvectors.column(k));
         }
-        let reduced = basis.transpose() * hess_x * &basis;
-        let reduced = 0.5 * (&reduced + reduced.transpose());
-        let mut values: Vec<f64> = if tangent_dim == 2 {
-            let m = Matrix2::new(
-                reduced[(0, 0)],
-                reduced[(0, 1)],
-                reduced[(1, 0)],
-                reduced[(1, 1)],
-            );
-            SymmetricEigen::new(m).eigenvalues.iter().copied().collect()
-        } else {
-            SymmetricEigen::new(reduced)
+        let mut eigenvalues: Vec<f64> =
+            SymmetricEigen::new(symmetric_part(&(basis.transpose() * &hess_x * &basis)))
                 .eigenvalues
                 .iter()
                 .copied()
-                .collect()
-        };
-        values.sort_by(f64::total_cmp);
-        values
+                .collect();
+        eigenvalues.sort_by(f64::total_cmp);
+
+        // (b) Three joints: T = [−J_q⁻¹ J_α; I], q_d following α through the closure.
+        let in_contact_parameters = (self.n == 3)
+            .then(|| {
+                let j_q = jac_x.columns(0, 3).into_owned();
+                let j_a = jac_x.columns(3, self.free).into_owned();
+                let dq_da = j_q.lu().solve(&(-j_a))?;
+                let mut t = DMatrix::zeros(d, self.free);
+                t.view_mut((0, 0), (3, self.free)).copy_from(&dq_da);
+                t.view_mut((3, 0), (self.free, self.free))
+                    .fill_with_identity();
+                Some(symmetric_part(&(t.transpose() * &hess_x * &t)))
+            })
+            .flatten();
+        ManifoldCondition {
+            eigenvalues,
+            in_contact_parameters,
+        }
     }
 
     /// Newton on the Lagrange system from `start`.

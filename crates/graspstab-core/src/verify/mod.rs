@@ -36,9 +36,12 @@
 //! assert!(exact.error_estimate.stiffness < 1e-8 * scale);
 //! ```
 
+mod compare;
 mod finger;
 mod motion;
 mod richardson;
+
+pub use compare::{compare, comparison_of, Comparison, ComparisonEntry};
 
 use nalgebra::{DVector, Matrix3, Vector3};
 
@@ -117,6 +120,11 @@ pub struct ExactFinger {
     /// finger, two for a three-joint sliding one, empty when the manifold is a point. Their
     /// signs are the finger stability condition (eqs 21, 30).
     pub finger_condition_eigenvalues: Vec<f64>,
+    /// For a three-joint finger: the same Hessian over the free contact parameters, the
+    /// joints following through the closure (eq 13) — the paper's U^r_k,αα (1×1, over α_o,
+    /// eq 30) for rolling or U_k,αα (2×2, over α_o, α_f, eq 21) for sliding. `None` for
+    /// other joint counts, where only the orthonormal form is defined.
+    pub finger_condition: Option<nalgebra::DMatrix<f64>>,
     /// τ_s = Jᵀ w − τ_g (eq 41), from numerically differentiated kinematics and gravity.
     pub joint_torques: DVector<f64>,
     /// q_c = S_k⁻¹ τ_s (eq 7).
@@ -140,6 +148,8 @@ pub struct ExactDerivatives {
     pub wrench: Vector3<f64>,
     /// H = ∂²U/∂ε² at 0 (eq 40), in Σ_bo.
     pub stiffness: Matrix3<f64>,
+    /// Eigenvalues of H, ascending.
+    pub eigenvalues: Vector3<f64>,
     /// G_go (eq 39).
     pub object_wrench: Vector3<f64>,
     /// H_go (eq 39).
@@ -421,12 +431,14 @@ pub fn exact_derivatives(grasp: &Grasp, options: &VerifyOptions) -> Result<Exact
         error.stiffness += e.stiffness;
         energy += m.energy_at_zero;
         residuals.stationarity = residuals.stationarity.max(m.stationarity_at_zero);
+        let condition = m.condition();
         fingers.push(ExactFinger {
             name: m.name().to_string(),
             energy: m.energy_at_zero,
             wrench: g,
             stiffness: h,
-            finger_condition_eigenvalues: m.condition_eigenvalues(),
+            finger_condition_eigenvalues: condition.eigenvalues,
+            finger_condition: condition.in_contact_parameters,
             joint_torques: m.joint_torques.clone(),
             spring_preload: m.spring_preload.clone(),
             gravity_torque: m.gravity_torque.clone(),
@@ -435,10 +447,17 @@ pub fn exact_derivatives(grasp: &Grasp, options: &VerifyOptions) -> Result<Exact
             stationarity_at_zero: m.stationarity_at_zero,
         });
     }
+    let mut eigenvalues: Vec<f64> = nalgebra::SymmetricEigen::new(stiffness)
+        .eigenvalues
+        .iter()
+        .copied()
+        .collect();
+    eigenvalues.sort_by(f64::total_cmp);
     Ok(ExactDerivatives {
         energy,
         wrench,
         stiffness,
+        eigenvalues: Vector3::from_column_slice(&eigenvalues),
         object_wrench,
         object_stiffness,
         fingers,

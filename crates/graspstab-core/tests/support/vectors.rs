@@ -252,3 +252,17 @@ pub fn matrix(v: &Value, what: &str) -> Vec<Vec<f64>> {
         .map(|r| numbers(r, what))
         .collect()
 }
+
+/// A 3×3 matrix flattened row by row (the JSON layout).
+pub fn rows3(m: &nalgebra::Matrix3<f64>) -> Vec<f64> {
+    (0..3)
+        .flat_map(|r| (0..3).map(move |c| m[(r, c)]))
+        .collect()
+}
+
+/// A matrix flattened row by row (the JSON layout).
+pub fn rows(m: &DMatrix<f64>) -> Vec<f64> {
+    (0..m.nrows())
+        .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
+        .collect()
+}

@@ -1,0 +1,361 @@
+//! The closed forms of `analysis` (Yamada 2015 eqs 14-41, App. A-F) against every
+//! reference case of `shared/vectors/yamada`, within the README's tolerance:
+//! entries to 1e-9 · max|entry| of the same matrix or vector, eigenvalues to
+//! 1e-9 · max|λ|, and the verdicts exactly.
+// `!(d <= tol)` is deliberate: a NaN difference must fail.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+mod support {
+    pub mod vectors;
+}
+
+use graspstab_core::analysis::sensitivity::{sensitivity, Sensitivity};
+use graspstab_core::analysis::{analyse, GraspAnalysis, Options, StabilityCondition};
+use graspstab_core::GraspError;
+use nalgebra::DMatrix;
+use serde_json::Value;
+use support::vectors::{case_names, load_case, matrix, numbers, rows, rows3};
+
+/// The README's tolerance.
+const TOL: f64 = 1e-9;
+
+/// Collects the relative differences of one case and the names of those over `TOL`.
+#[derive(Default)]
+struct Check {
+    failures: Vec<String>,
+    worst: f64,
+    worst_what: String,
+    compared: usize,
+}
+
+impl Check {
+    /// `ours` against `reference`, relative to `scale` (default max|reference|).
+    fn values(&mut self, what: &str, ours: &[f64], reference: &[f64], scale: Option<f64>) {
+        if ours.len() != reference.len() {
+            self.failures.push(format!(
+                "{what}: {} values, the reference has {}",
+                ours.len(),
+                reference.len()
+            ));
+            return;
+        }
+        let scale = scale
+            .unwrap_or_else(|| reference.iter().fold(0.0_f64, |m, v| m.max(v.abs())))
+            .max(1e-300);
+        let diff = ours
+            .iter()
+            .zip(reference)
+            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()))
+            / scale;
+        self.compared += 1;
+        if !(diff <= self.worst) {
+            self.worst = diff;
+            self.worst_what = what.to_string();
+        }
+        if !(diff <= TOL) {
+            self.failures.push(format!(
+                "{what}: relative difference {diff:.3e}\n  ours {ours:?}\n  ref  {reference:?}"
+            ));
+        }
+    }
+
+    fn json(&mut self, what: &str, ours: &[f64], reference: &Value) {
+        let flat = flatten(reference, what);
+        self.values(what, ours, &flat, None);
+    }
+
+    fn flag(&mut self, what: &str, ours: bool, reference: &Value) {
+        let want = reference
+            .as_bool()
+            .unwrap_or_else(|| panic!("{what}: expected a boolean, got {reference}"));
+        self.compared += 1;
+        if ours != want {
+            self.failures
+                .push(format!("{what}: ours {ours}, the reference says {want}"));
+        }
+    }
+}
+
+/// A JSON number, vector or matrix, flattened row by row.
+fn flatten(v: &Value, what: &str) -> Vec<f64> {
+    match v {
+        Value::Array(items) if items.iter().all(Value::is_array) => {
+            matrix(v, what).into_iter().flatten().collect()
+        }
+        Value::Array(_) => numbers(v, what),
+        Value::Number(n) => vec![n.as_f64().unwrap_or(f64::NAN)],
+        other => panic!("{what}: expected numbers, got {other}"),
+    }
+}
+
+fn condition_rows(c: &StabilityCondition) -> Vec<f64> {
+    c.as_rows().into_iter().flatten().collect()
+}
+
+/// A pose `[x, y, angle]` with the angle compared modulo 2π.
+fn pose_values(ours: [f64; 3], reference: &Value, what: &str) -> (Vec<f64>, Vec<f64>) {
+    let r = numbers(reference, what);
+    let turn = std::f64::consts::TAU;
+    let angle = r[2] + ((ours[2] - r[2]) / turn).round() * turn;
+    (ours.to_vec(), vec![r[0], r[1], angle])
+}
+
+fn check_grasp(c: &mut Check, a: &GraspAnalysis, out: &Value) {
+    let finger_scale = a
+        .fingers
+        .iter()
+        .map(|f| f.wrench.amax())
+        .fold(0.0_f64, f64::max);
+    c.values(
+        "wrench",
+        a.wrench.as_slice(),
+        &numbers(&out["wrench"], "wrench"),
+        Some(finger_scale),
+    );
+    c.json("stiffness", &rows3(&a.stiffness), &out["stiffness"]);
+    c.json("eigenvalues", a.eigenvalues.as_slice(), &out["eigenvalues"]);
+    // eigenvectors[i] belongs to eigenvalues[i]; compare up to sign.
+    let vectors = matrix(&out["eigenvectors"], "eigenvectors");
+    for (i, reference) in vectors.iter().enumerate() {
+        let ours = a.eigenvectors.column(i);
+        let sign = if ours.dot(&nalgebra::Vector3::from_column_slice(reference)) < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+        let ours: Vec<f64> = ours.iter().map(|v| sign * v).collect();
+        c.values(&format!("eigenvectors[{i}]"), &ours, reference, Some(1.0));
+    }
+    c.flag("equilibrium", a.equilibrium, &out["equilibrium"]);
+    c.flag("stable", a.stable(), &out["stable"]);
+    c.json(
+        "object.wrench",
+        a.object_wrench.as_slice(),
+        &out["object"]["wrench"],
+    );
+    for (k, (fa, reference)) in a
+        .fingers
+        .iter()
+        .zip(out["fingers"].as_array().expect("fingers"))
+        .enumerate()
+    {
+        let w = |s: &str| format!("fingers[{k}].{s}");
+        c.json(&w("force"), fa.force.as_slice(), &reference["force"]);
+        c.json(&w("wrench"), fa.wrench.as_slice(), &reference["wrench"]);
+        c.json(
+            &w("stiffness"),
+            &rows3(&fa.stiffness),
+            &reference["stiffness"],
+        );
+        c.json(
+            &w("joint_torques"),
+            fa.joint_torques.as_slice(),
+            &reference["joint_torques"],
+        );
+        c.json(
+            &w("spring_preload"),
+            fa.spring_preload.as_slice(),
+            &reference["spring_preload"],
+        );
+        c.json(
+            &w("gravity_torque"),
+            fa.gravity_torque.as_slice(),
+            &reference["gravity_torque"],
+        );
+        c.json(
+            &w("gravity_stiffness"),
+            &rows(&fa.gravity_stiffness),
+            &reference["gravity_stiffness"],
+        );
+        c.json(&w("jacobian"), &rows(&fa.jacobian), &reference["jacobian"]);
+        c.json(
+            &w("stability_condition"),
+            &condition_rows(&fa.condition),
+            &reference["stability_condition"],
+        );
+        c.json(
+            &w("stability_condition_eigenvalues"),
+            &fa.condition.eigenvalues(),
+            &reference["stability_condition_eigenvalues"],
+        );
+        let q: Vec<f64> = match fa.condition {
+            StabilityCondition::Rolling(_) => fa.rolling_q().as_slice().to_vec(),
+            _ => rows(&DMatrix::from_column_slice(3, 2, fa.dalpha_deps.as_slice())),
+        };
+        c.json(&w("dalpha_deps"), &q, &reference["dalpha_deps"]);
+        let u = &reference["U_derivatives"];
+        c.json(&w("U_eps_eps"), &rows3(&fa.energy.eps_eps), &u["U_eps_eps"]);
+        let ea: Vec<f64> = (0..3)
+            .flat_map(|r| (0..2).map(move |col| fa.energy.eps_alpha[(r, col)]))
+            .collect();
+        c.json(&w("U_eps_alpha"), &ea, &u["U_eps_alpha"]);
+        let aa = fa.energy.alpha_alpha;
+        c.json(
+            &w("U_alpha_alpha"),
+            &[aa[(0, 0)], aa[(0, 1)], aa[(1, 0)], aa[(1, 1)]],
+            &u["U_alpha_alpha"],
+        );
+        // [−f_y, −f_y] (eq 20) is 0 without gravity: measure it against |f|.
+        c.values(
+            &w("dU_dalpha"),
+            fa.energy.alpha.as_slice(),
+            &numbers(&reference["dU_dalpha"], "dU_dalpha"),
+            Some(fa.force.norm()),
+        );
+        let frame = fa.contact_frame.to_vector();
+        let (ours, r) = pose_values(
+            [frame.x, frame.y, frame.z],
+            &reference["contact_frame_base"],
+            "contact_frame_base",
+        );
+        c.values(&w("contact_frame_base"), &ours, &r, None);
+        let frame = fa.object_contact_frame.to_vector();
+        let (ours, r) = pose_values(
+            [frame.x, frame.y, frame.z],
+            &reference["object_contact_frame"],
+            "object_contact_frame",
+        );
+        c.values(&w("object_contact_frame"), &ours, &r, None);
+        c.flag(&w("presses"), fa.presses, &reference["presses"]);
+        c.flag(&w("stable"), fa.is_stable(), &reference["stable"]);
+    }
+}
+
+fn check_derivatives(c: &mut Check, s: &Sensitivity, json: &Value) {
+    let Some(d) = json.get("derivatives") else {
+        return;
+    };
+    for (k, (fs, reference)) in s
+        .fingers
+        .iter()
+        .zip(d["fingers"].as_array().expect("derivatives.fingers"))
+        .enumerate()
+    {
+        let w = |x: &str| format!("derivatives.fingers[{k}].{x}");
+        c.json(
+            &w("d_stiffness_d_kappa_o"),
+            &rows3(&fs.d_stiffness_d_object_curvature),
+            &reference["d_stiffness_d_kappa_o"],
+        );
+        c.json(
+            &w("d_stiffness_d_kappa_f"),
+            &rows3(&fs.d_stiffness_d_finger_curvature),
+            &reference["d_stiffness_d_kappa_f"],
+        );
+        c.json(
+            &w("d_stability_condition_d_kappa_o"),
+            &condition_rows(&fs.d_condition_d_object_curvature),
+            &reference["d_stability_condition_d_kappa_o"],
+        );
+        c.json(
+            &w("d_stability_condition_d_kappa_f"),
+            &condition_rows(&fs.d_condition_d_finger_curvature),
+            &reference["d_stability_condition_d_kappa_f"],
+        );
+    }
+    if let Some(reference) = d.get("d_stiffness_d_object_mass") {
+        let ours = s
+            .d_stiffness_d_object_mass
+            .expect("the paper examples have balancing forces");
+        c.json("d_stiffness_d_object_mass", &rows3(&ours), reference);
+        for (k, fs) in s.fingers.iter().enumerate() {
+            let dtau = fs
+                .d_joint_torques_d_object_mass
+                .expect("object-mass torques");
+            c.json(
+                &format!("d_joint_torques_d_object_mass[{k}]"),
+                dtau.as_slice(),
+                &d["d_joint_torques_d_object_mass"][k],
+            );
+            let dcond = fs.d_condition_d_object_mass.clone().expect("condition");
+            c.json(
+                &format!("d_stability_condition_d_object_mass[{k}]"),
+                &condition_rows(&dcond),
+                &d["d_stability_condition_d_object_mass"][k],
+            );
+        }
+    }
+    if let Some(reference) = d.get("d_stiffness_d_link_mass") {
+        c.json(
+            "d_stiffness_d_link_mass",
+            &rows3(&s.d_stiffness_d_link_mass),
+            reference,
+        );
+        for (k, fs) in s.fingers.iter().enumerate() {
+            c.json(
+                &format!("d_joint_torques_d_link_mass[{k}]"),
+                fs.d_joint_torques_d_link_mass.as_slice(),
+                &d["d_joint_torques_d_link_mass"][k],
+            );
+            c.json(
+                &format!("d_stability_condition_d_link_mass[{k}]"),
+                &condition_rows(&fs.d_condition_d_link_mass),
+                &d["d_stability_condition_d_link_mass"][k],
+            );
+        }
+    }
+    if let Some(entries) = json
+        .get("contact_condition_difference")
+        .and_then(Value::as_array)
+    {
+        for entry in entries {
+            let k = entry["finger"].as_u64().expect("finger index") as usize;
+            let ours = s.fingers[k]
+                .contact_condition_difference
+                .expect("f_y = 0: H^fd exists");
+            c.json(
+                &format!("contact_condition_difference[{k}]"),
+                &rows3(&ours),
+                &entry["difference"],
+            );
+        }
+    }
+}
+
+fn three_joint(grasp: &graspstab_core::Grasp) -> bool {
+    grasp.fingers.iter().all(|f| f.joint_count() == 3)
+}
+
+#[test]
+fn closed_forms_reproduce_every_three_joint_reference_case() {
+    let mut report = Vec::new();
+    let mut failures = Vec::new();
+    let mut cases = 0;
+    for name in case_names() {
+        let (grasp, json) = load_case(&name);
+        if !three_joint(&grasp) {
+            // The general n-joint path is checked in `njoint_vectors`.
+            continue;
+        }
+        cases += 1;
+        let a = analyse(&grasp, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let s = sensitivity(&grasp, &a).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let mut c = Check::default();
+        check_grasp(&mut c, &a, &json["output"]);
+        check_derivatives(&mut c, &s, &json);
+        report.push(format!(
+            "{name:30} {:4} blocks, worst {:.1e} ({})",
+            c.compared, c.worst, c.worst_what
+        ));
+        failures.extend(c.failures.into_iter().map(|f| format!("{name}: {f}")));
+    }
+    eprintln!("{}", report.join("\n"));
+    assert!(
+        cases >= 41,
+        "expected the 41 three-joint reference cases, found {cases}"
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn closed_forms_reject_fingers_without_three_joints_by_name() {
+    let (grasp, _) = load_case("njoint_01_2-4");
+    match analyse(&grasp, &Options::default()) {
+        Err(GraspError::UnsupportedJointCount { finger, joints }) => {
+            assert_eq!((finger.as_str(), joints), ("finger-1", 2));
+        }
+        // Once the general n-joint path is the default, the case must simply evaluate.
+        Ok(a) => assert_eq!(a.fingers.len(), 2),
+        Err(e) => panic!("unexpected error {e}"),
+    }
+}
