@@ -3,8 +3,10 @@
 //!
 //! Unknowns are `x = (q_d, α)`: the joint displacements and the free contact parameters
 //! (α_o with α_f = −α_o for rolling; α_o, α_f for sliding). They are scaled,
-//! `x = scale ⊙ y`, so that every component of `y` is dimensionless (prismatic joints and
-//! arc lengths by the finger's length), which keeps the finite-difference steps uniform.
+//! `x = scale ⊙ y`, so that every component of `y` is dimensionless and the energy varies
+//! on a scale of order one in each (prismatic joints by the finger's length, arc lengths
+//! by the shorter of the finger's length and 1/(|κ_o| + |κ_f|)), which keeps the
+//! finite-difference steps uniform.
 //! The stationary point is found by Newton's method on the Lagrange system
 //! `∇_y U − J_cᵀ λ = 0, c(y) = 0`, with all derivatives taken by finite differences of the
 //! exact energy and closure (no closed-form derivative of the paper is used).
@@ -25,6 +27,11 @@ const HESSIAN_STEP: f64 = 1e-4;
 const EXTRAPOLATION_STEP: f64 = 1e-2;
 /// Levels of the extrapolated derivatives at the initial point.
 const EXTRAPOLATION_LEVELS: usize = 7;
+/// Largest first Newton step (scaled units) of a solve from a neighbouring point.
+const MAX_FIRST_STEP: f64 = 0.1;
+/// Below this size (scaled units) a Newton step is rounding-level and is not required to
+/// contract.
+const CONTRACTION_FLOOR: f64 = 1e-9;
 /// How often a failed Newton solve is retried along a halved path (continuation).
 const MAX_BISECTIONS: usize = 12;
 
@@ -131,11 +138,16 @@ impl<'a> FingerModel<'a> {
             .iter()
             .map(|p| (p - contact.translation()).norm())
             .fold(1e-3_f64, f64::max);
-        let mut scale = DVector::from_element(n + free, length);
+        // Arc lengths turn the contact frames by κα: on curved surfaces the energy varies
+        // on the scale 1/(|κ_o| + |κ_f|), which may be much shorter than the finger.
+        let kappa = finger.contact.object_curvature.abs() + finger.tip.curvature().abs();
+        let arc_scale = length.min(1.0 / kappa.max(f64::MIN_POSITIVE));
+        let mut scale = DVector::from_element(n + free, arc_scale);
         for (l, joint) in finger.joints.iter().enumerate() {
-            if joint.kind == JointKind::Revolute {
-                scale[l] = 1.0;
-            }
+            scale[l] = match joint.kind {
+                JointKind::Revolute => 1.0,
+                JointKind::Prismatic => length,
+            };
         }
         let mut model = FingerModel {
             finger,
@@ -524,7 +536,8 @@ impl<'a> FingerModel<'a> {
         let mut y = start.y.clone();
         let mut lambda = start.lambda;
         let mut last = (f64::INFINITY, f64::INFINITY);
-        for _ in 0..tol.max_iterations.max(1) {
+        let mut previous_size = f64::INFINITY;
+        for iteration in 0..tol.max_iterations.max(1) {
             let (grad, jac, c, u) = self.first_order(&y, eps);
             let residual = &grad - jac.transpose() * lambda;
             let closure = c.amax();
@@ -556,6 +569,21 @@ impl<'a> FingerModel<'a> {
             let Some(step) = kkt.lu().solve(&rhs) else {
                 return Err("the Lagrange (KKT) matrix is singular".into());
             };
+            // Stay on the branch that starts at ε = 0: a first step beyond the trust
+            // radius or steps that stop shrinking mean Newton may be heading for another
+            // stationary point; the caller then bisects the path instead.
+            let size = step.rows(0, d).amax();
+            if iteration == 0 && !(size <= MAX_FIRST_STEP) {
+                return Err(format!(
+                    "the first Newton step {size:.3e} exceeds the trust radius {MAX_FIRST_STEP}"
+                ));
+            }
+            if iteration > 0 && size > CONTRACTION_FLOOR && !(size <= 0.5 * previous_size) {
+                return Err(format!(
+                    "Newton does not contract (step {size:.3e} after {previous_size:.3e})"
+                ));
+            }
+            previous_size = size;
             y += step.rows(0, d);
             lambda += Vector3::new(step[d], step[d + 1], step[d + 2]);
         }

@@ -51,7 +51,44 @@ use crate::model::Grasp;
 use finger::{FingerModel, Tolerances};
 use richardson::extrapolate;
 
+/// Each retry after a failed constrained solve divides the first step by this.
+const STEP_RETRY_FACTOR: f64 = 4.0;
+
 /// Step sizes and tolerances of the verifier.
+///
+/// # How the defaults were chosen
+///
+/// * **Steps.** G and H are central differences of U(ε) over `levels` step sizes
+///   h, h/2, h/4, …, combined by Richardson extrapolation; the tableau entry with the
+///   smallest error estimate is kept. The error of a second difference is truncation,
+///   O(h^2k) after k extrapolations, plus rounding, ~δ/h² for an energy noise δ. The
+///   energy is evaluated relative to the initial configuration (small motions, no
+///   cancellation), so δ is ~1e-16 of the energy *change*, and large first steps are
+///   best: a rotation of 1e-2 rad and a translation of 1e-2 × the grasp size (largest
+///   object-to-contact distance) move every contact by a similar ~0.3 mm. Six levels go
+///   down to ~3e-4 rad. On the reference vectors this gives H to ~4e-13 and G to ~1e-15
+///   relative to their largest entries (finger stability conditions to ~1e-11).
+/// * **Retries.** Close to a finger's stability boundary the constrained stationary point
+///   moves fast with ε and may cease to exist (a fold) within the first step; a very
+///   stiff finger may be nonlinear on a scale shorter than the first step. A solve that
+///   does not converge, even along a bisected path, or an error estimate above
+///   `target_relative_error` (1e-10) restarts the whole tableau with the steps divided
+///   by 4, at most `step_retries` (3) times; the result with the smallest error estimate
+///   is returned, and the step it used is reported in
+///   [`ExactDerivatives::first_rotation_step`].
+/// * **Tolerances.** Newton stops when the closure residual is below
+///   `closure_tolerance` (1e-14: translation relative to the finger length, and angle;
+///   a few units of rounding) and the Lagrange stationarity below
+///   `stationarity_tolerance` (1e-9 relative to the finger's largest generalised force).
+///   The energy used is the Lagrangian value U − λᵀc, stationary in both the unknowns
+///   and the multipliers, so both residuals enter only squared: at the tolerances that
+///   is far below the rounding noise.
+///
+/// ```
+/// use graspstab_core::verify::VerifyOptions;
+/// let coarse = VerifyOptions { levels: 4, ..VerifyOptions::default() };
+/// assert_eq!(coarse.rotation_step, 1e-2);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct VerifyOptions {
     /// Largest rotation step of the ε differences (rad). Each Richardson level halves it.
@@ -60,8 +97,14 @@ pub struct VerifyOptions {
     /// largest distance from the object frame to a contact), so that a rotation step and
     /// a translation step move the contacts by similar amounts.
     pub translation_step: Option<f64>,
-    /// Number of Richardson levels (≥ 2).
+    /// Number of Richardson levels (2-30).
     pub levels: usize,
+    /// How often the tableau is restarted with 4× smaller steps when a constrained solve
+    /// fails or the error estimate is above `target_relative_error`.
+    pub step_retries: i32,
+    /// The relative error estimate (of H against max|H|, of G against the largest finger
+    /// wrench) below which no retry with smaller steps is made.
+    pub target_relative_error: f64,
     /// Closure residual at which Newton stops: translation divided by the finger length,
     /// and angle (dimensionless).
     pub closure_tolerance: f64,
@@ -78,6 +121,8 @@ impl Default for VerifyOptions {
             rotation_step: 1e-2,
             translation_step: None,
             levels: 6,
+            step_retries: 3,
+            target_relative_error: 1e-10,
             closure_tolerance: 1e-14,
             stationarity_tolerance: 1e-9,
             max_iterations: 30,
@@ -163,6 +208,38 @@ pub struct ExactDerivatives {
     pub max_closure_residual: f64,
     /// The largest relative stationarity residual of all constrained solves.
     pub max_stationarity_residual: f64,
+    /// The first (largest) rotation step of the tableau actually used (rad): the option's
+    /// `rotation_step`, or smaller after retries (see [`VerifyOptions`]).
+    pub first_rotation_step: f64,
+    /// The first translation step actually used (m).
+    pub first_translation_step: f64,
+}
+
+impl ExactDerivatives {
+    /// The larger of the relative error estimates of H (against max|H|) and of G
+    /// (against the largest finger wrench; G itself is ~0 at equilibrium).
+    ///
+    /// ```
+    /// use graspstab_core::verify::{exact_derivatives, VerifyOptions};
+    /// let g = graspstab_core::examples::yamada_example(5, 0.2).unwrap();
+    /// let exact = exact_derivatives(&g, &VerifyOptions::default()).unwrap();
+    /// assert!(exact.relative_error_estimate() < 1e-10);
+    /// ```
+    pub fn relative_error_estimate(&self) -> f64 {
+        let h = self.error_estimate.stiffness / self.stiffness.amax().max(f64::MIN_POSITIVE);
+        let g_scale = self
+            .fingers
+            .iter()
+            .map(|f| f.wrench.amax())
+            .fold(self.wrench.amax(), f64::max)
+            .max(f64::MIN_POSITIVE);
+        let g = self.error_estimate.wrench / g_scale;
+        if h.is_nan() || g.is_nan() {
+            f64::NAN
+        } else {
+            h.max(g)
+        }
+    }
 }
 
 /// The object's gravity energy change `U_go(ε) − U_go(0)` (eq 39), written without
@@ -338,6 +415,24 @@ fn level(
     })
 }
 
+/// The stencils of all Richardson levels, the first with `first` and each next one with
+/// half the step.
+fn tableau(
+    grasp: &Grasp,
+    models: &[FingerModel<'_>],
+    first: &Vector3<f64>,
+    count: usize,
+    tol: &Tolerances,
+    residuals: &mut Residuals,
+) -> Result<Vec<Level>> {
+    (0..count)
+        .map(|i| {
+            let step = first / f64::from(1u32 << i);
+            level(grasp, models, &step, tol, residuals)
+        })
+        .collect()
+}
+
 fn unpack_hessian(packed: &[f64]) -> Matrix3<f64> {
     // Lower triangle, row by row: (0,0), (1,0), (1,1), (2,0), (2,1), (2,2).
     let g = |k: usize| packed.get(k).copied().unwrap_or(f64::NAN);
@@ -385,15 +480,53 @@ pub fn exact_derivatives(grasp: &Grasp, options: &VerifyOptions) -> Result<Exact
     }
     let models = models(grasp)?;
     let tol = options.tolerances();
-    let h_r = options.rotation_step;
-    let h_t = options.translation_step.unwrap_or(h_r * grasp_size(grasp));
-    let mut residuals = Residuals::default();
-    let mut levels = Vec::with_capacity(options.levels);
-    for i in 0..options.levels {
-        let shrink = f64::from(1u32 << i);
-        let step = Vector3::new(h_t, h_t, h_r) / shrink;
-        levels.push(level(grasp, &models, &step, &tol, &mut residuals)?);
+    let base_step = Vector3::new(
+        options
+            .translation_step
+            .unwrap_or(options.rotation_step * grasp_size(grasp)),
+        options
+            .translation_step
+            .unwrap_or(options.rotation_step * grasp_size(grasp)),
+        options.rotation_step,
+    );
+    let conditions: Vec<_> = models.iter().map(|m| m.condition()).collect();
+    let mut best: Option<ExactDerivatives> = None;
+    let mut failure = None;
+    for attempt in 0..=options.step_retries.max(0) {
+        let first = base_step / STEP_RETRY_FACTOR.powi(attempt);
+        let mut residuals = Residuals::default();
+        match tableau(grasp, &models, &first, options.levels, &tol, &mut residuals) {
+            Ok(levels) => {
+                let result = assemble(grasp, &models, &conditions, &levels, residuals, &first);
+                let error = result.relative_error_estimate();
+                if best
+                    .as_ref()
+                    .is_none_or(|b| error < b.relative_error_estimate())
+                {
+                    best = Some(result);
+                }
+                if error <= options.target_relative_error {
+                    break;
+                }
+            }
+            Err(e @ GraspError::NoConvergence { .. }) => failure = Some(e),
+            Err(e) => return Err(e),
+        }
     }
+    best.ok_or_else(|| {
+        failure.unwrap_or_else(|| GraspError::Invalid("the verifier made no attempt".into()))
+    })
+}
+
+/// G, H and the per-finger parts from the Richardson levels of one tableau.
+fn assemble(
+    grasp: &Grasp,
+    models: &[FingerModel<'_>],
+    conditions: &[finger::ManifoldCondition],
+    levels: &[Level],
+    mut residuals: Residuals,
+    first_step: &Vector3<f64>,
+) -> ExactDerivatives {
     let part = |p: usize| {
         let g: Vec<Vec<f64>> = levels
             .iter()
@@ -431,7 +564,13 @@ pub fn exact_derivatives(grasp: &Grasp, options: &VerifyOptions) -> Result<Exact
         error.stiffness += e.stiffness;
         energy += m.energy_at_zero;
         residuals.stationarity = residuals.stationarity.max(m.stationarity_at_zero);
-        let condition = m.condition();
+        let condition = conditions
+            .get(k)
+            .cloned()
+            .unwrap_or(finger::ManifoldCondition {
+                eigenvalues: Vec::new(),
+                in_contact_parameters: None,
+            });
         fingers.push(ExactFinger {
             name: m.name().to_string(),
             energy: m.energy_at_zero,
@@ -453,7 +592,7 @@ pub fn exact_derivatives(grasp: &Grasp, options: &VerifyOptions) -> Result<Exact
         .copied()
         .collect();
     eigenvalues.sort_by(f64::total_cmp);
-    Ok(ExactDerivatives {
+    ExactDerivatives {
         energy,
         wrench,
         stiffness,
@@ -464,5 +603,7 @@ pub fn exact_derivatives(grasp: &Grasp, options: &VerifyOptions) -> Result<Exact
         error_estimate: error,
         max_closure_residual: residuals.closure,
         max_stationarity_residual: residuals.stationarity,
-    })
+        first_rotation_step: first_step.z,
+        first_translation_step: first_step.x,
+    }
 }
