@@ -5,8 +5,11 @@
 //! reference to the geometric centre ρ_c = (1/n) Σ ρ_i (eq 8) makes B_c B_cᵀ block
 //! diagonal, diag{nI, J_c}, so the pseudo-inverse is explicit and every part below is
 //! O(n) and allocation-free.
+//!
+//! Planar (eqs 8-13 with Ω(r) r' = r × r' a scalar) and spatial versions live side by side;
+//! the planar ones are what [`crate::forces::balance`] uses.
 
-use nalgebra::Vector2;
+use nalgebra::{Matrix3, SymmetricEigen, Vector2, Vector3};
 
 use crate::error::{GraspError, Result};
 use crate::se2::cross;
@@ -111,6 +114,171 @@ pub fn planar_internal_part(
     for ((p, f), o) in points.iter().zip(phi).zip(out.iter_mut()) {
         let r = p - rho_c;
         *o = f - mean - Vector2::new(-r.y, r.x) * moment;
+    }
+    Ok(())
+}
+
+/// ρ_c (eq 8), J_c = Σ Ωᵀ(r_i) Ω(r_i) = Σ (|r_i|² I − r_i r_iᵀ) (eq 10) and J_c⁻¹ of a
+/// spatial point set. J_c is positive definite unless the points are collinear.
+pub(crate) fn spatial_centre(
+    points: &[Vector3<f64>],
+) -> Result<(Vector3<f64>, Matrix3<f64>, Matrix3<f64>)> {
+    let n = points.len();
+    if n < 2 {
+        return Err(GraspError::Invalid(format!(
+            "a spatial force decomposition needs at least 3 non-collinear contact points, got {n}"
+        )));
+    }
+    let rho_c = points.iter().fold(Vector3::zeros(), |a, p| a + p) / n as f64;
+    let mut j_c = Matrix3::zeros();
+    for p in points {
+        let r = p - rho_c;
+        j_c += Matrix3::identity() * r.norm_squared() - r * r.transpose();
+    }
+    if !j_c.iter().all(|v| v.is_finite()) {
+        return Err(GraspError::Invalid(
+            "the contact points are not finite numbers".into(),
+        ));
+    }
+    let scale: f64 = points
+        .iter()
+        .map(|p| p.norm_squared())
+        .sum::<f64>()
+        .max(1e-300);
+    let eigen = SymmetricEigen::new(j_c);
+    let (lo, hi) = eigen
+        .eigenvalues
+        .iter()
+        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    if !(hi > 1e-24 * scale) {
+        return Err(GraspError::Invalid(
+            "the contact points coincide: no moment can be balanced".into(),
+        ));
+    }
+    if !(lo > 1e-10 * hi) {
+        return Err(GraspError::Invalid(format!(
+            "the {n} contact points are collinear: J_c (eq 10) is singular, so no moment about \
+             their common line can be balanced; a spatial analysis needs at least 3 non-collinear contacts"
+        )));
+    }
+    let inv = j_c.try_inverse().ok_or_else(|| {
+        GraspError::Invalid("J_c (eq 10) is singular: the contact points are collinear".into())
+    })?;
+    Ok((rho_c, j_c, inv))
+}
+
+/// Like [`planar_gravity_part`] in space: f_G = B_o⁺ Φ_o (eq 12),
+/// `f_Gi = (Ωᵀ(r_i) J_c⁻¹ Ω(ρ_c) − I/n) m g = −m g/n + (J_c⁻¹ (ρ_c × m g)) × r_i`.
+///
+/// Needs at least 3 non-collinear points: two contacts (always collinear) can hold a body
+/// only if gravity lies in the plane of the centre of mass and both contacts, and even
+/// then J_c is singular; both cases are reported as errors (the first as
+/// [`GraspError::InfeasibleBalance`]).
+///
+/// ```
+/// use graspstab_core::constant_force::spatial_gravity_part;
+/// use nalgebra::Vector3;
+/// let pts = [Vector3::new(0.02, 0.0, 0.0), Vector3::new(-0.01, 0.02, 0.0), Vector3::new(-0.01, -0.02, 0.0)];
+/// let mut f = [Vector3::zeros(); 3];
+/// spatial_gravity_part(&pts, 0.3, Vector3::new(0.0, 0.0, -9.8), &mut f).unwrap();
+/// let total: Vector3<f64> = f.iter().sum();
+/// assert!((total - Vector3::new(0.0, 0.0, 0.3 * 9.8)).norm() < 1e-12);
+/// ```
+pub fn spatial_gravity_part(
+    points: &[Vector3<f64>],
+    mass: f64,
+    gravity: Vector3<f64>,
+    out: &mut [Vector3<f64>],
+) -> Result<()> {
+    check_len3(points, out, "spatial_gravity_part")?;
+    let mg = mass * gravity;
+    let (rho_c, _, j_inv) = spatial_centre(points).map_err(|e| unbalanced_gravity(points, mg, e))?;
+    let n = points.len() as f64;
+    let mu = j_inv * rho_c.cross(&mg);
+    for (p, o) in points.iter().zip(out.iter_mut()) {
+        *o = -mg / n + mu.cross(&(p - rho_c));
+    }
+    Ok(())
+}
+
+/// Like [`planar_internal_part`] in space: f_I = P_I φ (eq 13),
+/// `f_Ii = φ_i − (1/n) Σ φ_k − Ωᵀ(r_i) J_c⁻¹ Σ r_k × φ_k`.
+///
+/// ```
+/// use graspstab_core::constant_force::spatial_internal_part;
+/// use nalgebra::Vector3;
+/// let pts = [Vector3::new(0.02, 0.0, 0.0), Vector3::new(-0.01, 0.02, 0.0), Vector3::new(-0.01, -0.02, 0.01)];
+/// let phi = [Vector3::new(1.0, 2.0, 3.0), Vector3::zeros(), Vector3::zeros()];
+/// let mut f = [Vector3::zeros(); 3];
+/// spatial_internal_part(&pts, &phi, &mut f).unwrap();
+/// let total: Vector3<f64> = f.iter().sum();
+/// assert!(total.norm() < 1e-12);
+/// ```
+pub fn spatial_internal_part(
+    points: &[Vector3<f64>],
+    phi: &[Vector3<f64>],
+    out: &mut [Vector3<f64>],
+) -> Result<()> {
+    check_len3(points, out, "spatial_internal_part")?;
+    check_len3(points, phi, "spatial_internal_part")?;
+    let (rho_c, _, j_inv) = spatial_centre(points)?;
+    let n = points.len() as f64;
+    let mut sum = Vector3::zeros();
+    let mut moment = Vector3::zeros();
+    for (p, f) in points.iter().zip(phi) {
+        sum += f;
+        moment += (p - rho_c).cross(f);
+    }
+    let mean = sum / n;
+    let w = j_inv * moment;
+    for ((p, f), o) in points.iter().zip(phi).zip(out.iter_mut()) {
+        *o = f - mean - w.cross(&(p - rho_c));
+    }
+    Ok(())
+}
+
+/// Collinear contacts can balance gravity only if its moment about their common line
+/// vanishes; say which of the two failures it is.
+fn unbalanced_gravity(points: &[Vector3<f64>], mg: Vector3<f64>, err: GraspError) -> GraspError {
+    let collinear = matches!(err, GraspError::Invalid(ref m) if m.contains("collinear"));
+    let Some(first) = points.first() else {
+        return err;
+    };
+    let far = points.iter().fold(*first, |best, p| {
+        if (p - first).norm() > (best - first).norm() {
+            *p
+        } else {
+            best
+        }
+    });
+    let line = far - first;
+    if !collinear || !(line.norm() > 0.0) {
+        return err;
+    }
+    // Moment of the weight about the contact line (forces on the line have none about it).
+    let moment = (-first).cross(&mg).dot(&line.normalize());
+    let scale = first.norm().max(far.norm()) * mg.norm();
+    if moment.abs() > 1e-9 * scale.max(1e-300) {
+        GraspError::InfeasibleBalance {
+            reason: format!(
+                "{} collinear contacts cannot hold the weight: it has a moment of {moment:.6e} N·m \
+                 about their common line (gravity must lie in the plane of the centre of mass and \
+                 the contacts)",
+                points.len()
+            ),
+        }
+    } else {
+        err
+    }
+}
+
+fn check_len3(points: &[Vector3<f64>], out: &[Vector3<f64>], what: &str) -> Result<()> {
+    if out.len() != points.len() {
+        return Err(GraspError::Invalid(format!(
+            "{what}: {} outputs for {} contact points",
+            out.len(),
+            points.len()
+        )));
     }
     Ok(())
 }
