@@ -34,9 +34,9 @@ pub mod constant_force;
 pub mod error;
 pub mod examples;
 pub mod forces;
+pub mod model;
 #[cfg(feature = "serde")]
 pub mod report;
-pub mod model;
 pub mod se2;
 
 pub use analysis::{analyse, Evaluator, GraspAnalysis, Options, Terms};

@@ -18,6 +18,7 @@ use serde::Serialize;
 
 use crate::analysis::sensitivity::{FingerSensitivity, Sensitivity};
 use crate::analysis::{FingerAnalysis, GraspAnalysis, StabilityCondition};
+use crate::constant_force::ConstantForceSummary;
 use crate::model::{ContactModel, Grasp};
 use crate::se2::Pose;
 
@@ -29,7 +30,9 @@ fn rows3(m: &Matrix3<f64>) -> Rows3 {
 }
 
 fn rows_dyn(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows()).map(|r| m.row(r).iter().copied().collect()).collect()
+    (0..m.nrows())
+        .map(|r| m.row(r).iter().copied().collect())
+        .collect()
 }
 
 fn vec3(v: &Vector3<f64>) -> [f64; 3] {
@@ -222,12 +225,19 @@ impl From<&FingerSensitivity> for FingerSensitivityReport {
             d_stability_condition_d_kappa_f: condition_rows(&s.d_condition_d_finger_curvature),
             contact_condition_difference: s.contact_condition_difference.as_ref().map(rows3),
             d_joint_torques_d_object_mass: s.d_joint_torques_d_object_mass.as_ref().map(vec3),
-            d_stability_condition_d_object_mass: s.d_condition_d_object_mass.as_ref().map(condition_rows),
+            d_stability_condition_d_object_mass: s
+                .d_condition_d_object_mass
+                .as_ref()
+                .map(condition_rows),
             d_stiffness_d_object_mass: s.d_stiffness_d_object_mass.as_ref().map(rows3),
             d_joint_torques_d_link_mass: vec3(&s.d_joint_torques_d_link_mass),
             d_stability_condition_d_link_mass: condition_rows(&s.d_condition_d_link_mass),
             d_stiffness_d_link_mass: rows3(&s.d_stiffness_d_link_mass),
-            d_stiffness_d_each_link_mass: s.d_stiffness_d_each_link_mass.iter().map(rows3).collect(),
+            d_stiffness_d_each_link_mass: s
+                .d_stiffness_d_each_link_mass
+                .iter()
+                .map(rows3)
+                .collect(),
         }
     }
 }
@@ -294,6 +304,11 @@ pub struct GraspReport {
     /// Present with `--sensitivity`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sensitivity: Option<SensitivityReport>,
+    /// The rotational stiffness of the contact forces alone, fingers as ideal force
+    /// sources (Svinin eqs 6, 22, 27); absent when it is undefined (fewer than 2 contacts,
+    /// coincident contact points).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub constant_force: Option<ConstantForceSummary>,
 }
 
 impl GraspReport {
@@ -331,7 +346,7 @@ impl GraspReport {
                 .map(|(k, f)| FingerReport::new(grasp, k, f))
                 .collect(),
             sensitivity: sensitivity.map(SensitivityReport::from),
+            constant_force: ConstantForceSummary::of_grasp(grasp, analysis).ok(),
         }
     }
 }
-

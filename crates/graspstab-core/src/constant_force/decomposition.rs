@@ -14,11 +14,19 @@ use nalgebra::{Matrix3, SymmetricEigen, Vector2, Vector3};
 use crate::error::{GraspError, Result};
 use crate::se2::cross;
 
+/// An [`GraspError::OutOfRange`] about the contact set (key `contacts`).
+pub(crate) fn contacts_error(reason: String) -> GraspError {
+    GraspError::OutOfRange {
+        key: "contacts".into(),
+        reason,
+    }
+}
+
 /// ρ_c (eq 8) and J_c (eq 10, planar: Σ |r_i|²) of a planar point set.
 fn planar_centre(points: &[Vector2<f64>]) -> Result<(Vector2<f64>, f64)> {
     let n = points.len();
     if n < 2 {
-        return Err(GraspError::Invalid(format!(
+        return Err(contacts_error(format!(
             "a planar force decomposition needs at least 2 contact points, got {n}"
         )));
     }
@@ -29,9 +37,14 @@ fn planar_centre(points: &[Vector2<f64>]) -> Result<(Vector2<f64>, f64)> {
         .map(|p| p.norm_squared())
         .sum::<f64>()
         .max(1e-300);
-    if !(j_c > 1e-24 * scale) || !j_c.is_finite() {
-        return Err(GraspError::Invalid(
-            "the contact points coincide: no moment can be balanced".into(),
+    if !j_c.is_finite() {
+        return Err(contacts_error(
+            "the contact points are not finite numbers".into(),
+        ));
+    }
+    if !(j_c > 1e-24 * scale) {
+        return Err(contacts_error(
+            "all contact points coincide: no moment can be balanced (J_c = 0, eq 10)".into(),
         ));
     }
     Ok((rho_c, j_c))
@@ -40,7 +53,7 @@ fn planar_centre(points: &[Vector2<f64>]) -> Result<(Vector2<f64>, f64)> {
 fn check_len(points: &[Vector2<f64>], out: &[Vector2<f64>], what: &str) -> Result<()> {
     if out.len() != points.len() {
         return Err(GraspError::Invalid(format!(
-            "{what}: {} outputs for {} contact points",
+            "{what}: {} vectors for {} contact points",
             out.len(),
             points.len()
         )));
@@ -125,7 +138,7 @@ pub(crate) fn spatial_centre(
 ) -> Result<(Vector3<f64>, Matrix3<f64>, Matrix3<f64>)> {
     let n = points.len();
     if n < 2 {
-        return Err(GraspError::Invalid(format!(
+        return Err(contacts_error(format!(
             "a spatial force decomposition needs at least 3 non-collinear contact points, got {n}"
         )));
     }
@@ -136,7 +149,7 @@ pub(crate) fn spatial_centre(
         j_c += Matrix3::identity() * r.norm_squared() - r * r.transpose();
     }
     if !j_c.iter().all(|v| v.is_finite()) {
-        return Err(GraspError::Invalid(
+        return Err(contacts_error(
             "the contact points are not finite numbers".into(),
         ));
     }
@@ -149,22 +162,70 @@ pub(crate) fn spatial_centre(
     let (lo, hi) = eigen
         .eigenvalues
         .iter()
-        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &v| {
+            (lo.min(v), hi.max(v))
+        });
     if !(hi > 1e-24 * scale) {
-        return Err(GraspError::Invalid(
-            "the contact points coincide: no moment can be balanced".into(),
+        return Err(contacts_error(
+            "all contact points coincide: no moment can be balanced (J_c = 0, eq 10)".into(),
         ));
     }
-    if !(lo > 1e-10 * hi) {
-        return Err(GraspError::Invalid(format!(
+    let inverse = if lo > 1e-10 * hi {
+        j_c.try_inverse()
+    } else {
+        None
+    };
+    let Some(inv) = inverse else {
+        return Err(contacts_error(format!(
             "the {n} contact points are collinear: J_c (eq 10) is singular, so no moment about \
-             their common line can be balanced; a spatial analysis needs at least 3 non-collinear contacts"
+             their common line can be balanced; a spatial analysis needs at least 3 \
+             non-collinear contacts"
         )));
-    }
-    let inv = j_c.try_inverse().ok_or_else(|| {
-        GraspError::Invalid("J_c (eq 10) is singular: the contact points are collinear".into())
-    })?;
+    };
     Ok((rho_c, j_c, inv))
+}
+
+/// The direction of the line through all `points` when they are collinear (and not all
+/// equal), `None` otherwise.
+pub(crate) fn common_line(points: &[Vector3<f64>]) -> Option<Vector3<f64>> {
+    let first = points.first()?;
+    let far = points
+        .iter()
+        .max_by(|a, b| (*a - first).norm().total_cmp(&(*b - first).norm()))?;
+    let line = far - first;
+    let length = line.norm();
+    if !(length > 0.0) {
+        return None;
+    }
+    let u = line / length;
+    let collinear = points
+        .iter()
+        .all(|p| !((p - first).cross(&u).norm() > 1e-10 * length));
+    collinear.then_some(u)
+}
+
+/// Collinear contacts (two contacts always are) can hold a weight `mg` only if its moment
+/// about their common line vanishes, i.e. gravity lies in the plane of the centre of mass
+/// and the line. The [`GraspError::InfeasibleBalance`] when it does not.
+pub(crate) fn check_collinear_balance(points: &[Vector3<f64>], mg: Vector3<f64>) -> Result<()> {
+    let (Some(u), Some(first)) = (common_line(points), points.first()) else {
+        return Ok(());
+    };
+    // Forces at points of the line have no moment about it; the weight acts at the origin
+    // (the centre of mass).
+    let moment = (-first).cross(&mg).dot(&u);
+    let scale = points.iter().map(|p| p.norm()).fold(0.0, f64::max) * mg.norm();
+    if moment.abs() > 1e-9 * scale {
+        return Err(GraspError::InfeasibleBalance {
+            reason: format!(
+                "the {} contacts lie on one line and cannot hold the weight: it has a moment of \
+                 {moment:.6e} N·m about that line (gravity must lie in the plane of the centre \
+                 of mass and the contacts)",
+                points.len()
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// Like [`planar_gravity_part`] in space: f_G = B_o⁺ Φ_o (eq 12),
@@ -192,7 +253,8 @@ pub fn spatial_gravity_part(
 ) -> Result<()> {
     check_len3(points, out, "spatial_gravity_part")?;
     let mg = mass * gravity;
-    let (rho_c, _, j_inv) = spatial_centre(points).map_err(|e| unbalanced_gravity(points, mg, e))?;
+    check_collinear_balance(points, mg)?;
+    let (rho_c, _, j_inv) = spatial_centre(points)?;
     let n = points.len() as f64;
     let mu = j_inv * rho_c.cross(&mg);
     for (p, o) in points.iter().zip(out.iter_mut()) {
@@ -237,45 +299,10 @@ pub fn spatial_internal_part(
     Ok(())
 }
 
-/// Collinear contacts can balance gravity only if its moment about their common line
-/// vanishes; say which of the two failures it is.
-fn unbalanced_gravity(points: &[Vector3<f64>], mg: Vector3<f64>, err: GraspError) -> GraspError {
-    let collinear = matches!(err, GraspError::Invalid(ref m) if m.contains("collinear"));
-    let Some(first) = points.first() else {
-        return err;
-    };
-    let far = points.iter().fold(*first, |best, p| {
-        if (p - first).norm() > (best - first).norm() {
-            *p
-        } else {
-            best
-        }
-    });
-    let line = far - first;
-    if !collinear || !(line.norm() > 0.0) {
-        return err;
-    }
-    // Moment of the weight about the contact line (forces on the line have none about it).
-    let moment = (-first).cross(&mg).dot(&line.normalize());
-    let scale = first.norm().max(far.norm()) * mg.norm();
-    if moment.abs() > 1e-9 * scale.max(1e-300) {
-        GraspError::InfeasibleBalance {
-            reason: format!(
-                "{} collinear contacts cannot hold the weight: it has a moment of {moment:.6e} N·m \
-                 about their common line (gravity must lie in the plane of the centre of mass and \
-                 the contacts)",
-                points.len()
-            ),
-        }
-    } else {
-        err
-    }
-}
-
 fn check_len3(points: &[Vector3<f64>], out: &[Vector3<f64>], what: &str) -> Result<()> {
     if out.len() != points.len() {
         return Err(GraspError::Invalid(format!(
-            "{what}: {} outputs for {} contact points",
+            "{what}: {} vectors for {} contact points",
             out.len(),
             points.len()
         )));

@@ -2,11 +2,12 @@
 //! or the virtual-spring parameters α. The TOML form is in [`crate::constant_force::file`]
 //! (feature `toml`).
 
-use nalgebra::{DMatrix, DVector, Vector2, Vector3};
+use nalgebra::{DMatrix, DVector};
 
 use crate::constant_force::analysis::{
-    analyse_planar, analyse_spatial, forces_from_alpha, ConstantForceAnalysis,
+    analyse_rows, forces_from_alpha_with_pairs, ConstantForceAnalysis,
 };
+use crate::constant_force::springs::VirtualSprings;
 use crate::error::{GraspError, Result};
 
 /// How the loading is given.
@@ -14,9 +15,14 @@ use crate::error::{GraspError, Result};
 pub enum Load {
     /// The forces on the body, one row per contact (n × dim).
     Forces(DMatrix<f64>),
-    /// α_ij per pair in the order (1,2), (1,3), …, (2,3), …; the forces follow from eq (15),
-    /// f = B_o⁺ Φ_o + P_Iα α.
-    Alpha(DVector<f64>),
+    /// α_ij per pair, in the order of `pairs` (default (1,2), (1,3), …, (2,3), …); the forces
+    /// follow from eq (15), f = B_o⁺ Φ_o + P_Iα α.
+    Alpha {
+        /// The values.
+        alpha: DVector<f64>,
+        /// Their pairs (1-based), `None` for the default order.
+        pairs: Option<Vec<(usize, usize)>>,
+    },
 }
 
 /// One constant-force problem.
@@ -30,7 +36,7 @@ pub enum Load {
 ///     mass: 0.1,
 ///     gravity: DVector::from_vec(vec![0.0, -9.8]),
 ///     points: DMatrix::from_row_slice(2, 2, &[0.02, 0.0, -0.02, 0.0]),
-///     load: Load::Alpha(DVector::from_vec(vec![-0.8])), // a 10 N squeeze over 4 cm
+///     load: Load::Alpha { alpha: DVector::from_vec(vec![-0.8]), pairs: None }, // 10 N over 4 cm
 /// };
 /// let f = input.forces().unwrap();
 /// assert!((f[(0, 0)] + 10.0).abs() < 1e-12 && (f[(0, 1)] - 0.49).abs() < 1e-12);
@@ -55,25 +61,40 @@ pub struct ConstantForceInput {
 impl ConstantForceInput {
     /// The forces on the body (rows), from eq (15) when α is given.
     pub fn forces(&self) -> Result<DMatrix<f64>> {
+        self.check_dim()?;
         match &self.load {
-            Load::Forces(f) => {
-                if f.shape() != self.points.shape() {
-                    return Err(GraspError::Invalid(format!(
-                        "forces are {}×{} but the contact points are {}×{}",
-                        f.nrows(),
-                        f.ncols(),
-                        self.points.nrows(),
-                        self.points.ncols()
-                    )));
-                }
-                Ok(f.clone())
+            Load::Forces(f) => Ok(f.clone()),
+            Load::Alpha { alpha, pairs } => {
+                let default;
+                let pairs = match pairs {
+                    Some(p) => p.as_slice(),
+                    None => {
+                        default = VirtualSprings::new(&self.points)?.pairs;
+                        default.as_slice()
+                    }
+                };
+                forces_from_alpha_with_pairs(&self.points, pairs, alpha, self.mass, &self.gravity)
             }
-            Load::Alpha(alpha) => forces_from_alpha(&self.points, alpha, self.mass, &self.gravity),
         }
     }
 
-    /// The full analysis ([`analyse_planar`] or [`analyse_spatial`]).
+    /// The full analysis ([`analyse_rows`]), α reported in the input's pair order.
     pub fn analyse(&self) -> Result<ConstantForceAnalysis> {
+        let forces = self.forces()?;
+        let pairs = match &self.load {
+            Load::Alpha { pairs: Some(p), .. } => Some(p.as_slice()),
+            _ => None,
+        };
+        analyse_rows(&self.points, &forces, self.mass, &self.gravity, pairs)
+    }
+
+    fn check_dim(&self) -> Result<()> {
+        if self.dim != 2 && self.dim != 3 {
+            return Err(GraspError::OutOfRange {
+                key: "dim".into(),
+                reason: format!("must be 2 or 3, got {}", self.dim),
+            });
+        }
         if self.points.ncols() != self.dim || self.gravity.len() != self.dim {
             return Err(GraspError::OutOfRange {
                 key: "dim".into(),
@@ -85,30 +106,6 @@ impl ConstantForceInput {
                 ),
             });
         }
-        let forces = self.forces()?;
-        let g = &self.gravity;
-        match self.dim {
-            2 => {
-                let v2 = |m: &DMatrix<f64>| -> Vec<Vector2<f64>> {
-                    m.row_iter().map(|r| Vector2::new(r[0], r[1])).collect()
-                };
-                analyse_planar(&v2(&self.points), &v2(&forces), self.mass, Vector2::new(g[0], g[1]))
-            }
-            3 => {
-                let v3 = |m: &DMatrix<f64>| -> Vec<Vector3<f64>> {
-                    m.row_iter().map(|r| Vector3::new(r[0], r[1], r[2])).collect()
-                };
-                analyse_spatial(
-                    &v3(&self.points),
-                    &v3(&forces),
-                    self.mass,
-                    Vector3::new(g[0], g[1], g[2]),
-                )
-            }
-            d => Err(GraspError::OutOfRange {
-                key: "dim".into(),
-                reason: format!("must be 2 or 3, got {d}"),
-            }),
-        }
+        Ok(())
     }
 }

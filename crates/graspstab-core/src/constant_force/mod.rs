@@ -7,11 +7,11 @@
 //! |---|---|---|
 //! | [`stiffness_tensor`], [`planar_stiffness`], [`finite_rotation`], [`potential`] | K and Π(θ) | (3)-(6) |
 //! | [`planar_gravity_part`], [`spatial_gravity_part`], [`planar_internal_part`], [`spatial_internal_part`], [`internal_projector`] | f = f_G + f_I, P_I | (8)-(13) |
-//! | [`VirtualSprings`], [`forces_from_alpha`] | α, A_o, P_Iα = A_o⁺, β, Γ_β, Γ_α | (14)-(18), (28)-(32) |
-//! | [`gravity_stiffness_eq20`], [`gravity_stiffness_eq21`] | K_G closed forms | (20)-(21) |
-//! | [`analyse_planar`], [`analyse_spatial`], [`ConstantForceAnalysis`], [`Verdict`] | everything, conditions (22), (27), (33) | |
-//! | [`analyse_grasp_forces`], [`grasp_contact_forces`] | a Yamada [`crate::model::Grasp`] with fingers as ideal force sources | |
-//! | [`ConstantForceInput`], `file` (feature `toml`) | the TOML input format | |
+//! | [`VirtualSprings`], [`forces_from_alpha`] | α, A_o, P_Iα = A_o⁺, β, Γ_β, Γ_α | (14)-(18), (28)-(33) |
+//! | [`gravity_stiffness_eq20`], [`gravity_stiffness_eq21`] | K_G closed forms | (20)-(22) |
+//! | [`analyse_planar`], [`analyse_spatial`], [`analyse_rows`], [`ConstantForceAnalysis`], [`Verdict`] | everything, conditions (22), (27), (33) | |
+//! | [`analyse_grasp_forces`], [`ConstantForceSummary`] | a Yamada [`crate::model::Grasp`] with fingers as ideal force sources | |
+//! | [`ConstantForceInput`], `analyse_toml` (feature `toml`) | the TOML input format (docs/constant-force.md) | |
 //!
 //! Conventions: ρ_i are measured from the centre of mass, f_i act *on* the body, the
 //! static equations (2) are Σ f_i = −m g, Σ ρ_i × f_i = 0, and in the plane rotations are
@@ -20,31 +20,50 @@
 //! Where the paper is not right as printed (checked against exact computations, see the
 //! theory notes) this module implements what holds and says so where it matters:
 //! (18) needs a pseudo-inverse for planar n ≥ 4, spatial n ≥ 5; λ₁ = (1/n) Σ α is an
-//! eigenvalue of K_I only for coplanar contacts (tr K_I = 2λ₁ always); and for coplanar
-//! contacts γ = det K_I / λ₁ = ½ βᵀ Γ_β β, not βᵀ Γ_β β.
+//! eigenvalue of K_I only for coplanar contacts (tr K_I = 2λ₁ always); for coplanar
+//! contacts γ = det K_I / λ₁ = ½ βᵀ Γ_β β, not βᵀ Γ_β β; and for contacts that are not
+//! coplanar (30)-(33) are replaced by det K_I = λ₁ · ½ βᵀ Γ_β β − det M.
+//!
+//! ```
+//! use graspstab_core::constant_force::analyse_spatial;
+//! use nalgebra::Vector3;
+//! // Three fingers squeezing a 0.2 kg body horizontally while holding it up.
+//! let pts = [Vector3::new(0.03, 0.0, 0.0), Vector3::new(-0.015, 0.026, 0.0), Vector3::new(-0.015, -0.026, 0.0)];
+//! let w = 0.2 * 9.81 / 3.0;
+//! let f: Vec<_> = pts.iter().map(|p| -p * 100.0 + Vector3::new(0.0, 0.0, w)).collect();
+//! let a = analyse_spatial(&pts, &f, 0.2, Vector3::new(0.0, 0.0, -9.81)).unwrap();
+//! assert!(a.verdict.equilibrium && !a.verdict.stable); // compression destabilises (eq 7)
+//! assert!((a.k_internal.trace() - 2.0 * a.lambda1).abs() < 1e-12);
+//! ```
 
 mod analysis;
+mod checks;
 pub mod decomposition;
 #[cfg(feature = "toml")]
-pub mod file;
+mod file;
 mod grasp;
 mod input;
+mod numeric;
 #[cfg(feature = "serde")]
 mod ser;
 mod springs;
 mod stiffness;
+mod verdict;
 
 pub use analysis::{
-    analyse_planar, analyse_spatial, block_rows, block_vector, forces_from_alpha,
-    internal_projector, Condition, ConstantForceAnalysis, Residuals, Verdict,
+    analyse_planar, analyse_rows, analyse_spatial, block_rows, block_vector, forces_from_alpha,
+    forces_from_alpha_with_pairs, internal_projector, ConstantForceAnalysis, Residuals,
 };
 pub use decomposition::{
     planar_gravity_part, planar_internal_part, spatial_gravity_part, spatial_internal_part,
 };
-pub use grasp::{analyse_grasp_forces, grasp_contact_forces};
+#[cfg(feature = "toml")]
+pub use file::{analyse_toml, parse_toml, ConstantForceFileError, ConstantForceReport};
+pub use grasp::{analyse_grasp_forces, grasp_contact_forces, ConstantForceSummary};
 pub use input::{ConstantForceInput, Load};
 pub use springs::VirtualSprings;
 pub use stiffness::{
-    finite_rotation, gravity_stiffness_eq20, gravity_stiffness_eq21, planar_stiffness,
-    potential, skew, stiffness_tensor,
+    finite_rotation, gravity_stiffness_eq20, gravity_stiffness_eq21, planar_stiffness, potential,
+    skew, stiffness_tensor,
 };
+pub use verdict::{Condition, Role, Verdict};

@@ -25,3 +25,20 @@ pub(crate) fn opt_rows<S: Serializer>(m: &Option<DMatrix<f64>>, s: S) -> Result<
 pub(crate) fn vector<S: Serializer>(v: &DVector<f64>, s: S) -> Result<S::Ok, S::Error> {
     s.collect_seq(v.iter())
 }
+
+/// The columns of a matrix as an array (eigenvectors: `[i]` belongs to eigenvalue `i`).
+pub(crate) fn columns<S: Serializer>(m: &DMatrix<f64>, s: S) -> Result<S::Ok, S::Error> {
+    let mut seq = s.serialize_seq(Some(m.ncols()))?;
+    for c in m.column_iter() {
+        seq.serialize_element(&c.iter().copied().collect::<Vec<f64>>())?;
+    }
+    seq.end()
+}
+
+/// An optional vector as a flat array or `null`.
+pub(crate) fn opt_vector<S: Serializer>(v: &Option<DVector<f64>>, s: S) -> Result<S::Ok, S::Error> {
+    match v {
+        Some(v) => vector(v, s),
+        None => s.serialize_none(),
+    }
+}

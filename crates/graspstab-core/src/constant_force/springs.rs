@@ -13,6 +13,8 @@
 
 use nalgebra::{DMatrix, DVector, Vector3};
 
+use crate::constant_force::decomposition::contacts_error;
+use crate::constant_force::numeric::pseudo_inverse;
 use crate::error::{GraspError, Result};
 
 /// Relative tolerance on singular values of A_o below which they count as zero.
@@ -45,7 +47,7 @@ pub struct VirtualSprings {
     pub differences: DMatrix<f64>,
     /// A_o (eq 16): row p has r_ijᵀ in block i and −r_ijᵀ in block j (n(n−1)/2 × dim·n).
     pub a_o: DMatrix<f64>,
-    /// P_Iα = A_o⁺ (eq 18) by SVD (dim·n × n(n−1)/2).
+    /// P_Iα = A_o⁺ (eq 18) by a Jacobi SVD (dim·n × n(n−1)/2).
     pub a_o_pinv: DMatrix<f64>,
     /// rank A_o.
     pub rank: usize,
@@ -56,23 +58,46 @@ pub struct VirtualSprings {
 }
 
 impl VirtualSprings {
-    /// Builds A_o (eqs 16-17, general ordering) and A_o⁺ for contact points given as the
-    /// rows of `points` (n × 2 or n × 3; any common origin, only differences matter).
+    /// Builds A_o (eqs 16-17) and A_o⁺ for contact points given as the rows of `points`
+    /// (n × 2 or n × 3; any common origin, only differences matter), with α in the order
+    /// (1,2), (1,3), …, (1,n), (2,3), … (see [`VirtualSprings::with_pairs`] for others).
     pub fn new(points: &DMatrix<f64>) -> Result<Self> {
-        let (n, dim) = points.shape();
-        if dim != 2 && dim != 3 {
-            return Err(GraspError::Invalid(format!(
-                "contact points must have 2 or 3 coordinates, got {dim}"
-            )));
-        }
-        if n < 2 {
-            return Err(GraspError::Invalid(format!(
-                "virtual springs need at least 2 contacts, got {n}"
-            )));
-        }
+        let n = points.nrows();
         let pairs: Vec<(usize, usize)> = (0..n)
             .flat_map(|i| (i + 1..n).map(move |j| (i + 1, j + 1)))
             .collect();
+        Self::with_pairs(points, &pairs)
+    }
+
+    /// Like [`VirtualSprings::new`] with α ordered as `pairs` (1-based (i, j), i ≠ j, each
+    /// unordered pair at most once; α_ij = α_ji). The paper's eq (17) is the n = 3 case
+    /// with `pairs = [(2, 3), (3, 1), (1, 2)]`.
+    ///
+    /// ```
+    /// use graspstab_core::constant_force::VirtualSprings;
+    /// use nalgebra::DMatrix;
+    /// let pts = DMatrix::from_row_slice(3, 2, &[0.02, 0.0, -0.01, 0.02, -0.01, -0.02]);
+    /// let s = VirtualSprings::with_pairs(&pts, &[(2, 3), (3, 1), (1, 2)]).unwrap();
+    /// // Row 2 of eq (17): [−r_31ᵀ, 0, r_31ᵀ] with r_31 = r_3 − r_1.
+    /// let r31 = pts.row(2) - pts.row(0);
+    /// assert_eq!(s.a_o[(1, 0)], -r31[0]);
+    /// assert_eq!(s.a_o[(1, 4)], r31[0]);
+    /// assert_eq!(s.a_o[(1, 2)], 0.0);
+    /// ```
+    pub fn with_pairs(points: &DMatrix<f64>, pairs: &[(usize, usize)]) -> Result<Self> {
+        let (n, dim) = points.shape();
+        if dim != 2 && dim != 3 {
+            return Err(GraspError::OutOfRange {
+                key: "dim".into(),
+                reason: format!("contact points must have 2 or 3 coordinates, got {dim}"),
+            });
+        }
+        if n < 2 {
+            return Err(contacts_error(format!(
+                "virtual springs (eq 14) need at least 2 contacts, got {n}"
+            )));
+        }
+        check_pairs(pairs, n)?;
         let mut differences = DMatrix::zeros(pairs.len(), dim);
         let mut a_o = DMatrix::zeros(pairs.len(), dim * n);
         for (p, &(i, j)) in pairs.iter().enumerate() {
@@ -83,24 +108,28 @@ impl VirtualSprings {
                 a_o[(p, dim * (j - 1) + c)] = -d[c];
             }
         }
-        let svd = a_o.clone().svd(true, true);
-        let sigma_max = svd.singular_values.max();
-        if !sigma_max.is_finite() || !(sigma_max > 0.0) {
-            return Err(GraspError::Invalid(
-                "the contact points coincide or are not finite: A_o (eq 16) is zero".into(),
+        let largest = a_o.amax();
+        if !largest.is_finite() {
+            return Err(contacts_error(
+                "the contact points are not finite numbers".into(),
             ));
         }
-        let cut = RANK_TOLERANCE * sigma_max;
-        let rank = svd.singular_values.iter().filter(|&&s| s > cut).count();
-        let a_o_pinv = svd
-            .pseudo_inverse(cut)
-            .map_err(|e| GraspError::Invalid(format!("pseudo-inverse of A_o: {e}")))?;
-        let internal_dimension = if dim == 2 { 2 * n - 3 } else { (3 * n).saturating_sub(6) };
+        if !(largest > 0.0) {
+            return Err(contacts_error(
+                "all contact points coincide: A_o (eq 16) is zero".into(),
+            ));
+        }
+        let (a_o_pinv, rank) = pseudo_inverse(&a_o, RANK_TOLERANCE);
+        let internal_dimension = if dim == 2 {
+            2 * n - 3
+        } else {
+            (3 * n).saturating_sub(6)
+        };
         Ok(VirtualSprings {
             dim,
             contacts: n,
             gram_invertible: rank == pairs.len(),
-            pairs,
+            pairs: pairs.to_vec(),
             differences,
             a_o,
             a_o_pinv,
@@ -182,6 +211,24 @@ impl VirtualSprings {
         &gram_pinv * self.gamma_beta() * &gram_pinv
     }
 
+    /// The matrix of eq (33), A_o⁺ Γ_β (A_o⁺)ᵀ (dim·n square): f_Iᵀ (it) f_I = βᵀ Γ_β β,
+    /// since β = (A_o⁺)ᵀ f_I.
+    pub fn gamma_forces(&self) -> DMatrix<f64> {
+        &self.a_o_pinv * self.gamma_beta() * self.a_o_pinv.transpose()
+    }
+
+    /// M = Σ β_p r_p r_pᵀ (3×3, spatial; 2×2 planar), so that K_I = (tr M) I − M (eq 28)
+    /// with tr M = λ₁ = (1/n) Σ α. Its eigenvalues μ give those of K_I as λ₁ − μ; by the
+    /// Lagrange identity ½ βᵀ Γ_β β is the sum of its principal 2×2 minors.
+    pub fn spring_moment(&self, beta: &DVector<f64>) -> DMatrix<f64> {
+        let mut m = DMatrix::zeros(self.dim, self.dim);
+        for (p, b) in beta.iter().enumerate() {
+            let r = self.differences.row(p).transpose();
+            m += &r * r.transpose() * *b;
+        }
+        m
+    }
+
     fn pair_cross(&self, p: usize, q: usize) -> Vector3<f64> {
         let v = |p: usize| {
             let r = self.differences.row(p);
@@ -199,4 +246,31 @@ pub(crate) fn stack(rows: &DMatrix<f64>) -> DVector<f64> {
 /// The block vector back to rows (n × d).
 pub(crate) fn unstack(v: &DVector<f64>, dim: usize) -> DMatrix<f64> {
     DMatrix::from_row_slice(v.len() / dim, dim, v.as_slice())
+}
+
+/// Pairs must be 1-based, within 1..=n, of distinct contacts, each unordered pair once.
+fn check_pairs(pairs: &[(usize, usize)], n: usize) -> Result<()> {
+    let mut seen = std::collections::HashSet::new();
+    for (p, &(i, j)) in pairs.iter().enumerate() {
+        let key = format!("internal.pairs[{p}]");
+        if i == 0 || j == 0 || i > n || j > n {
+            return Err(GraspError::OutOfRange {
+                key,
+                reason: format!("({i}, {j}) names a contact outside 1..={n}"),
+            });
+        }
+        if i == j {
+            return Err(GraspError::OutOfRange {
+                key,
+                reason: format!("({i}, {j}) joins a contact to itself"),
+            });
+        }
+        if !seen.insert((i.min(j), i.max(j))) {
+            return Err(GraspError::OutOfRange {
+                key,
+                reason: format!("the pair ({i}, {j}) is listed twice"),
+            });
+        }
+    }
+    Ok(())
 }

@@ -49,9 +49,12 @@ pub fn potential(points: &[Vector3<f64>], forces: &[Vector3<f64>], theta: &Vecto
 /// assert!((k - nalgebra::Matrix3::identity() * 8.0).norm() < 1e-15);
 /// ```
 pub fn stiffness_tensor(points: &[Vector3<f64>], forces: &[Vector3<f64>]) -> Matrix3<f64> {
-    points.iter().zip(forces).fold(Matrix3::zeros(), |k, (p, f)| {
-        k + Matrix3::identity() * p.dot(f) - p * f.transpose()
-    })
+    points
+        .iter()
+        .zip(forces)
+        .fold(Matrix3::zeros(), |k, (p, f)| {
+            k + Matrix3::identity() * p.dot(f) - p * f.transpose()
+        })
 }
 
 /// The planar rotational stiffness K = Σ ρ_iᵀ f_i (eq 6).
@@ -68,12 +71,15 @@ pub fn planar_stiffness(points: &[Vector2<f64>], forces: &[Vector2<f64>]) -> f64
     points.iter().zip(forces).map(|(p, f)| p.dot(f)).sum()
 }
 
+/// (ρ_c, f_c, J_c, μ_c) of eq (20).
+type GravityInvariants = (Vector3<f64>, Vector3<f64>, Matrix3<f64>, Vector3<f64>);
+
 /// ρ_c, f_c = −m g, J_c and μ_c = J_c⁻¹ m_c with m_c = −ρ_c × f_c (the quantities of eq 20).
 fn gravity_invariants(
     points: &[Vector3<f64>],
     mass: f64,
     gravity: Vector3<f64>,
-) -> Result<(Vector3<f64>, Vector3<f64>, Matrix3<f64>, Vector3<f64>)> {
+) -> Result<GravityInvariants> {
     let (rho_c, j_c, j_inv) = spatial_centre(points)?;
     let f_c = -mass * gravity;
     let mu_c = j_inv * (-rho_c.cross(&f_c));
@@ -115,6 +121,5 @@ pub fn gravity_stiffness_eq21(
 ) -> Result<Matrix3<f64>> {
     let (rho_c, f_c, j_c, mu_c) = gravity_invariants(points, mass, gravity)?;
     let sigma = 0.5 * j_c.trace();
-    Ok(skew(&rho_c).transpose() * skew(&f_c)
-        + skew(&mu_c) * (j_c - Matrix3::identity() * sigma))
+    Ok(skew(&rho_c).transpose() * skew(&f_c) + skew(&mu_c) * (j_c - Matrix3::identity() * sigma))
 }
