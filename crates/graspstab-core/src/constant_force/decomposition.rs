@@ -50,7 +50,7 @@ fn planar_centre(points: &[Vector2<f64>]) -> Result<(Vector2<f64>, f64)> {
     Ok((rho_c, j_c))
 }
 
-fn check_len(points: &[Vector2<f64>], out: &[Vector2<f64>], what: &str) -> Result<()> {
+fn check_len<P, O>(points: &[P], out: &[O], what: &str) -> Result<()> {
     if out.len() != points.len() {
         return Err(GraspError::Invalid(format!(
             "{what}: {} vectors for {} contact points",
@@ -251,7 +251,7 @@ pub fn spatial_gravity_part(
     gravity: Vector3<f64>,
     out: &mut [Vector3<f64>],
 ) -> Result<()> {
-    check_len3(points, out, "spatial_gravity_part")?;
+    check_len(points, out, "spatial_gravity_part")?;
     let mg = mass * gravity;
     check_collinear_balance(points, mg)?;
     let (rho_c, _, j_inv) = spatial_centre(points)?;
@@ -281,8 +281,8 @@ pub fn spatial_internal_part(
     phi: &[Vector3<f64>],
     out: &mut [Vector3<f64>],
 ) -> Result<()> {
-    check_len3(points, out, "spatial_internal_part")?;
-    check_len3(points, phi, "spatial_internal_part")?;
+    check_len(points, out, "spatial_internal_part")?;
+    check_len(points, phi, "spatial_internal_part")?;
     let (rho_c, _, j_inv) = spatial_centre(points)?;
     let n = points.len() as f64;
     let mut sum = Vector3::zeros();
@@ -295,17 +295,6 @@ pub fn spatial_internal_part(
     let w = j_inv * moment;
     for ((p, f), o) in points.iter().zip(phi).zip(out.iter_mut()) {
         *o = f - mean - w.cross(&(p - rho_c));
-    }
-    Ok(())
-}
-
-fn check_len3(points: &[Vector3<f64>], out: &[Vector3<f64>], what: &str) -> Result<()> {
-    if out.len() != points.len() {
-        return Err(GraspError::Invalid(format!(
-            "{what}: {} vectors for {} contact points",
-            out.len(),
-            points.len()
-        )));
     }
     Ok(())
 }

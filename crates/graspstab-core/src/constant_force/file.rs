@@ -511,6 +511,28 @@ fn position(text: &str, offset: usize) -> (usize, usize) {
 /// in the standard layout (top-level keys, `[[contact]]` and `[internal]` tables).
 /// `None` for inline forms the scanner does not follow.
 fn locate(text: &str, key: &str) -> Option<(usize, usize)> {
+    locate_in_tables(text, key).or_else(|| locate_top_level(text, key))
+}
+
+/// A top-level `key = ...` line (before the first table header).
+fn locate_top_level(text: &str, key: &str) -> Option<(usize, usize)> {
+    for (number, line) in text.lines().enumerate() {
+        let trimmed = line.trim_start();
+        if header(trimmed).is_some() {
+            return None;
+        }
+        let written = trimmed.split('=').next().map(str::trim);
+        if trimmed.contains('=') && written == Some(key) {
+            return Some((
+                number + 1,
+                line[..line.len() - trimmed.len()].chars().count() + 1,
+            ));
+        }
+    }
+    None
+}
+
+fn locate_in_tables(text: &str, key: &str) -> Option<(usize, usize)> {
     // Array indices inside a value do not move the line.
     let key = key
         .split('[')
