@@ -130,6 +130,20 @@ impl VerdictInputs<'_> {
         });
 
         let gravity = self.gravity_condition(planar);
+        reasons.push(format!(
+            "(22) ρ_cᵀ f_c = {:.6e}: the centre of mass is {} the geometric centre ({})",
+            gravity.value,
+            if gravity.satisfied {
+                "not above"
+            } else {
+                "above"
+            },
+            match (planar, gravity.role) {
+                (true, _) => "this is K_G itself",
+                (false, Role::NecessaryAndSufficient) => "ρ_c ∥ f_c: it decides K_G ⪰ 0",
+                _ => "tr K_G = 2 ρ_cᵀ f_c; necessary only",
+            }
+        ));
         let internal_linear = Condition {
             equation: "(27)",
             statement: "λ₁ = (1/n) Σ α_ij > 0",
@@ -258,7 +272,7 @@ impl VerdictInputs<'_> {
             if satisfied && self.lambda1 > self.tolerance {
                 "with (27), K_I ⪰ 0"
             } else {
-                "K_I is indefinite"
+                "K_I is not positive semidefinite"
             }
         ));
         Some(Condition {
