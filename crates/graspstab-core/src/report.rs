@@ -18,6 +18,7 @@ use serde::Serialize;
 
 use crate::analysis::sensitivity::{FingerSensitivity, Sensitivity};
 use crate::analysis::{FingerAnalysis, GraspAnalysis, StabilityCondition};
+use crate::constant_force::ConstantForceSummary;
 use crate::model::{ContactModel, Grasp};
 use crate::se2::Pose;
 
@@ -315,6 +316,11 @@ pub struct GraspReport {
     /// Present with `--sensitivity`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sensitivity: Option<SensitivityReport>,
+    /// The rotational stiffness of the contact forces alone, fingers as ideal force
+    /// sources (Svinin eqs 6, 22, 27); absent when it is undefined (fewer than 2 contacts,
+    /// coincident contact points).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub constant_force: Option<ConstantForceSummary>,
 }
 
 impl GraspReport {
@@ -352,6 +358,7 @@ impl GraspReport {
                 .map(|(k, f)| FingerReport::new(grasp, k, f))
                 .collect(),
             sensitivity: sensitivity.map(SensitivityReport::from),
+            constant_force: ConstantForceSummary::of_grasp(grasp, analysis).ok(),
         }
     }
 }
