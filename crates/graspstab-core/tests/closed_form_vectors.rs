@@ -261,6 +261,7 @@ fn check_derivatives(c: &mut Check, s: &Sensitivity, json: &Value) {
         for (k, fs) in s.fingers.iter().enumerate() {
             let dtau = fs
                 .d_joint_torques_d_object_mass
+                .as_ref()
                 .expect("object-mass torques");
             c.json(
                 &format!("d_joint_torques_d_object_mass[{k}]"),
