@@ -6,6 +6,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod support {
+    pub mod locate;
     pub mod vectors;
 }
 

@@ -10,18 +10,12 @@ use serde_json::Value;
 
 const TOLERANCE: f64 = 1e-9;
 
-/// `$GRASPSTAB_VECTORS/svinin`, or the first `shared/vectors/svinin` next to the crate or
-/// one of its ancestors.
+#[path = "support/locate.rs"]
+mod locate;
+
+/// The `svinin/` reference vectors (see `support/locate.rs`).
 fn svinin_dir() -> PathBuf {
-    if let Some(dir) = std::env::var_os("GRASPSTAB_VECTORS") {
-        return PathBuf::from(dir).join("svinin");
-    }
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    manifest
-        .ancestors()
-        .map(|a| a.join("shared/vectors/svinin"))
-        .find(|p| p.is_dir())
-        .expect("shared/vectors/svinin not found (set GRASPSTAB_VECTORS)")
+    locate::vectors_root().join("svinin")
 }
 
 fn cases() -> Vec<(String, Value)> {

@@ -68,3 +68,30 @@ fn n_joint_vectors_match_their_reference_analysis() {
     }
     assert!(checked >= 1, "no n-joint case found");
 }
+
+/// The repository's copy `tests/vectors/` is byte-identical to the read-only
+/// `shared/vectors` whenever both exist (a fresh clone tests on the copy).
+#[test]
+fn vendored_vectors_match_shared() {
+    let Some(shared) = file_support::shared_vectors() else {
+        return; // no shared folder on this machine: nothing to compare
+    };
+    let vendored = file_support::vendored_vectors();
+    for sub in ["yamada", "svinin"] {
+        let mut names: Vec<_> = std::fs::read_dir(shared.join(sub))
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        names.sort();
+        assert!(names.len() > 5, "{sub}: too few vectors");
+        for name in names {
+            let a = std::fs::read(shared.join(sub).join(&name)).unwrap();
+            let b = std::fs::read(vendored.join(sub).join(&name))
+                .unwrap_or_else(|e| panic!("tests/vectors/{sub}/{name:?} missing: {e}"));
+            assert!(
+                a == b,
+                "tests/vectors/{sub}/{name:?} differs from shared/vectors"
+            );
+        }
+    }
+}

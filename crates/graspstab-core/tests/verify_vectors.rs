@@ -5,6 +5,7 @@
 //! tolerance 1e-9 · max|entry|, and the energy at the initial point.
 
 mod support {
+    pub mod locate;
     pub mod vectors;
 }
 

@@ -4,6 +4,9 @@
 
 use std::path::{Path, PathBuf};
 
+#[path = "../support/locate.rs"]
+mod locate;
+
 use graspstab_core::file::{load, GraspFile};
 use graspstab_core::report::GraspReport;
 use graspstab_core::Options;
@@ -33,23 +36,11 @@ pub fn errors_dir() -> PathBuf {
     repo_root().join("tests/data/errors")
 }
 
-/// The reference vectors `shared/vectors/yamada/`: `$GRASPSTAB_VECTORS/yamada` when set,
-/// else the first `shared/vectors/yamada` found next to the checkout or one of its parents.
+pub use locate::{shared_vectors, vendored_vectors};
+
+/// The reference vectors `yamada/` folder (see `support/locate.rs`).
 pub fn vectors_dir() -> PathBuf {
-    if let Some(dir) = std::env::var_os("GRASPSTAB_VECTORS") {
-        return PathBuf::from(dir).join("yamada");
-    }
-    let start = Path::new(env!("CARGO_MANIFEST_DIR"));
-    start
-        .ancestors()
-        .map(|a| a.join("shared/vectors/yamada"))
-        .find(|p| p.is_dir())
-        .unwrap_or_else(|| {
-            panic!(
-                "the reference vectors shared/vectors/yamada were not found above {}; set GRASPSTAB_VECTORS to the vectors folder",
-                start.display()
-            )
-        })
+    locate::vectors_root().join("yamada")
 }
 
 /// The `*.toml` files of `dir`, sorted.

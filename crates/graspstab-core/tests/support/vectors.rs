@@ -15,24 +15,9 @@ use graspstab_core::se2::Pose;
 use nalgebra::{DMatrix, Vector2};
 use serde_json::Value;
 
-/// The `shared/vectors` directory: `$GRASPSTAB_VECTORS` when set, otherwise the first
-/// `shared/vectors` found next to the crate or one of its ancestors (the checkout's
-/// `../shared/vectors`, also from a worktree nested deeper).
+/// The reference vectors folder (see [`super::locate`]).
 pub fn vectors_dir() -> PathBuf {
-    if let Some(dir) = std::env::var_os("GRASPSTAB_VECTORS") {
-        return PathBuf::from(dir);
-    }
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    manifest
-        .ancestors()
-        .map(|a| a.join("shared/vectors"))
-        .find(|p| p.join("yamada").is_dir())
-        .unwrap_or_else(|| {
-            panic!(
-                "shared/vectors not found next to {} or its ancestors (set GRASPSTAB_VECTORS)",
-                manifest.display()
-            )
-        })
+    super::locate::vectors_root()
 }
 
 /// Names (without extension) of every `yamada/*.json` case, sorted.
