@@ -36,6 +36,7 @@ pub fn errors_dir() -> PathBuf {
     repo_root().join("tests/data/errors")
 }
 
+#[allow(unused_imports)]
 pub use locate::{shared_vectors, vendored_vectors};
 
 /// The reference vectors `yamada/` folder (see `support/locate.rs`).
