@@ -5,9 +5,10 @@
 //! that hold only under a precondition), and bad input.
 
 use graspstab_core::constant_force::{
-    analyse_planar, analyse_rows, analyse_spatial, block_vector, forces_from_alpha,
-    gravity_stiffness_eq20, gravity_stiffness_eq21, internal_projector, potential, Role,
-    VirtualSprings,
+    analyse_planar, analyse_rows, analyse_spatial, block_vector, centred_grasp_matrices,
+    centred_pseudo_inverse, eq25_eigenvalues, forces_from_alpha, grasp_matrix,
+    gravity_stiffness_eq20, gravity_stiffness_eq21, gravity_stiffness_parts, internal_projector,
+    potential, Role, VirtualSprings,
 };
 use graspstab_core::GraspError;
 use nalgebra::{DMatrix, DVector, Matrix3, SymmetricEigen, Vector2, Vector3};
@@ -61,7 +62,7 @@ impl Body {
         let mass = rng.range(0.05, 1.0);
         let gravity = flat(rng.vector3(1.0)).normalize() * 9.81;
         let phi: Vec<_> = (0..n).map(|_| flat(rng.vector3(10.0))).collect();
-        let b = grasp_matrix(dim, &points);
+        let b = explicit_grasp_matrix(dim, &points);
         let pinv = right_inverse(&b);
         let phi_v = stacked(dim, &phi);
         let corrected = &phi_v + &pinv * (wrench(dim, mass, gravity) - &b * &phi_v);
@@ -93,7 +94,7 @@ impl Body {
 }
 
 /// B_o (eq 9): forces stacked per contact → [Σ f; Σ ρ × f] (planar: 3 rows, spatial: 6).
-fn grasp_matrix(dim: usize, points: &[Vector3<f64>]) -> DMatrix<f64> {
+fn explicit_grasp_matrix(dim: usize, points: &[Vector3<f64>]) -> DMatrix<f64> {
     let n = points.len();
     if dim == 2 {
         DMatrix::from_fn(3, 2 * n, |r, c| {
@@ -228,7 +229,7 @@ fn decomposition_matches_the_explicit_grasp_matrix() {
     for body in planar_and_spatial_sets() {
         let (dim, n) = (body.dim, body.points.len());
         let a = body.analyse();
-        let b = grasp_matrix(dim, &body.points);
+        let b = explicit_grasp_matrix(dim, &body.points);
         let b_pinv = right_inverse(&b);
         let f_g = block_vector(&a.f_gravity);
         let f_i = block_vector(&a.f_internal);
@@ -247,6 +248,19 @@ fn decomposition_matches_the_explicit_grasp_matrix() {
         let p_i = internal_projector(&a.rho).unwrap();
         let want = DMatrix::identity(dim * n, dim * n) - &b_pinv * &b;
         assert!((&p_i - &want).amax() < 1e-12, "P_I");
+        // The library's B_o and its factorisation (eqs 9-11): B_o = B_oc B_c,
+        // B_o⁺ = B_c⁺ B_oc⁻¹, P_I = I − B_c⁺ B_c.
+        assert!((grasp_matrix(&a.rho).unwrap() - &b).amax() < 1e-15);
+        let (b_oc, b_c) = centred_grasp_matrices(&a.rho).unwrap();
+        assert!((&b_oc * &b_c - &b).amax() < 1e-15);
+        let b_c_pinv = centred_pseudo_inverse(&a.rho).unwrap();
+        let factored = &b_c_pinv * b_oc.try_inverse().unwrap();
+        assert!(
+            (&factored - &b_pinv).amax() < 1e-10 * b_pinv.amax(),
+            "B_o⁺ = B_c⁺ B_oc⁻¹"
+        );
+        let p_from_b_c = DMatrix::identity(dim * n, dim * n) - &b_c_pinv * &b_c;
+        assert!((&p_i - &p_from_b_c).amax() < 1e-12, "P_I = I − B_c⁺ B_c");
         // α(f_G) = 0: the gravity part stretches no virtual spring.
         let springs = VirtualSprings::new(&a.rho).unwrap();
         assert!(springs.alpha(&a.f_gravity).unwrap().amax() < 1e-12 * scale * 0.1);
@@ -447,7 +461,7 @@ fn lambda1_is_an_eigenvalue_of_k_i_only_for_coplanar_contacts() {
 /// New equilibrium forces for changed points.
 fn rebalance(body: Body, rng: &mut Rng) -> Body {
     let n = body.points.len();
-    let b = grasp_matrix(3, &body.points);
+    let b = explicit_grasp_matrix(3, &body.points);
     let pinv = right_inverse(&b);
     let phi: Vec<_> = (0..n).map(|_| rng.vector3(10.0)).collect();
     let phi_v = stacked(3, &phi);
@@ -455,6 +469,47 @@ fn rebalance(body: Body, rng: &mut Rng) -> Body {
     Body {
         forces: unstacked(3, &corrected),
         ..body
+    }
+}
+
+#[test]
+fn regular_polyhedra_have_the_gravity_eigenvalues_of_eq_25() {
+    let s = 0.03;
+    let octahedron: Vec<Vector3<f64>> = [1.0, -1.0]
+        .iter()
+        .flat_map(|&sgn| (0..3).map(move |k| Vector3::ith(k, sgn * s)))
+        .collect();
+    let tetrahedron: Vec<Vector3<f64>> = [
+        (1.0, 1.0, 1.0),
+        (1.0, -1.0, -1.0),
+        (-1.0, 1.0, -1.0),
+        (-1.0, -1.0, 1.0),
+    ]
+    .iter()
+    .map(|&(x, y, z)| Vector3::new(x, y, z) * s)
+    .collect();
+    let offset = Vector3::new(0.004, -0.002, 0.007); // geometric centre seen from the centre of mass
+    let gravity = Vector3::new(0.0, -3.0, -9.0);
+    for shape in [octahedron, tetrahedron] {
+        let pts: Vec<_> = shape.iter().map(|p| p + offset).collect();
+        let (k1, k2) = gravity_stiffness_parts(&pts, 0.3, gravity).unwrap();
+        assert!(k2.amax() < 1e-15, "J_c ∝ I removes K''_G");
+        let k_g = gravity_stiffness_eq21(&pts, 0.3, gravity).unwrap();
+        assert!((k1 + k2 - k_g).amax() < 1e-15);
+        let mut eig: Vec<f64> = SymmetricEigen::new(k_g)
+            .eigenvalues
+            .iter()
+            .copied()
+            .collect();
+        eig.sort_by(f64::total_cmp);
+        let want = eq25_eigenvalues(&offset, &(-0.3 * gravity));
+        for (got, want) in eig.iter().zip(want) {
+            assert!((got - want).abs() < 1e-12, "eq (25): {got} vs {want}");
+        }
+        assert!(
+            want[0] < 0.0,
+            "(26): one eigenvalue is negative unless ρ_c ∥ f_c"
+        );
     }
 }
 
@@ -505,7 +560,7 @@ fn out_of_equilibrium_the_asymmetry_is_the_net_moment() {
     // f = f_G + f_I + f_unbalanced, and f_I is still internal.
     let rest = a.f_unbalanced.as_ref().expect("unbalanced part reported");
     assert!((&a.f_gravity + &a.f_internal + rest - body.rows(&body.forces)).amax() < 1e-12);
-    let b = grasp_matrix(3, &body.points);
+    let b = explicit_grasp_matrix(3, &body.points);
     assert!((&b * block_vector(&a.f_internal)).amax() < 1e-12);
 }
 

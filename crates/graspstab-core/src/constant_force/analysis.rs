@@ -28,6 +28,17 @@ const STIFFNESS_TOLERANCE: f64 = 1e-10;
 const COPLANAR_TOLERANCE: f64 = 1e-14;
 
 /// How far a force set is from the static equations (2).
+///
+/// ```
+/// use graspstab_core::constant_force::analyse_spatial;
+/// use nalgebra::Vector3;
+/// let pts = [Vector3::new(0.03, 0.0, 0.0), Vector3::new(-0.015, 0.026, 0.0), Vector3::new(-0.015, -0.026, 0.0)];
+/// let mut f: Vec<_> = pts.iter().map(|p| p * 100.0).collect();
+/// f[0].y += 1.0; // unbalanced: a net force and a net moment
+/// let r = analyse_spatial(&pts, &f, 0.0, Vector3::zeros()).unwrap().residuals;
+/// assert!(!r.in_equilibrium && (r.moment[2] - 0.03).abs() < 1e-15);
+/// assert!(r.asymmetry.is_some()); // K − Kᵀ = Ω(Σ ρ × f)
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Residuals {

@@ -114,6 +114,14 @@ impl ConstantForceSummary {
     }
 
     /// [`analyse_grasp_forces`] of `grasp` summarised next to its spring-model analysis.
+    ///
+    /// ```
+    /// use graspstab_core::{analyse, examples::yamada_example, Options};
+    /// use graspstab_core::constant_force::ConstantForceSummary;
+    /// let g = yamada_example(2, 0.5).unwrap(); // under the palm
+    /// let s = ConstantForceSummary::of_grasp(&g, &analyse(&g, &Options::default()).unwrap()).unwrap();
+    /// assert!(s.equilibrium && s.internal_part < 0.0);
+    /// ```
     pub fn of_grasp(grasp: &Grasp, analysis: &GraspAnalysis) -> Result<Self> {
         Ok(Self::new(
             &analyse_grasp_forces(grasp)?,

@@ -11,6 +11,12 @@ use crate::constant_force::springs::VirtualSprings;
 use crate::error::{GraspError, Result};
 
 /// How the loading is given.
+///
+/// ```
+/// use graspstab_core::constant_force::Load;
+/// let load = Load::Alpha { alpha: nalgebra::DVector::from_vec(vec![-0.8]), pairs: None };
+/// assert!(matches!(load, Load::Alpha { .. }));
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub enum Load {
     /// The forces on the body, one row per contact (n × dim).
@@ -60,6 +66,18 @@ pub struct ConstantForceInput {
 
 impl ConstantForceInput {
     /// The forces on the body (rows), from eq (15) when α is given.
+    ///
+    /// ```
+    /// use graspstab_core::constant_force::{ConstantForceInput, Load};
+    /// use nalgebra::{DMatrix, DVector};
+    /// let input = ConstantForceInput {
+    ///     name: None, dim: 2, mass: 0.0, gravity: DVector::zeros(2),
+    ///     points: DMatrix::from_row_slice(2, 2, &[0.02, 0.0, -0.02, 0.0]),
+    ///     load: Load::Alpha { alpha: DVector::from_vec(vec![0.4]), pairs: Some(vec![(2, 1)]) },
+    /// };
+    /// let f = input.forces().unwrap();
+    /// assert!((f[(1, 0)] + 5.0).abs() < 1e-12); // α_21 = α_12 > 0: contact 2 pulled outwards
+    /// ```
     pub fn forces(&self) -> Result<DMatrix<f64>> {
         self.check_dim()?;
         match &self.load {
@@ -79,6 +97,17 @@ impl ConstantForceInput {
     }
 
     /// The full analysis ([`analyse_rows`]), α reported in the input's pair order.
+    ///
+    /// ```
+    /// use graspstab_core::constant_force::{ConstantForceInput, Load};
+    /// use nalgebra::{DMatrix, DVector};
+    /// let input = ConstantForceInput {
+    ///     name: None, dim: 2, mass: 0.0, gravity: DVector::zeros(2),
+    ///     points: DMatrix::from_row_slice(2, 2, &[0.02, 0.0, -0.02, 0.0]),
+    ///     load: Load::Forces(DMatrix::from_row_slice(2, 2, &[5.0, 0.0, -5.0, 0.0])),
+    /// };
+    /// assert!(input.analyse().unwrap().verdict.stable); // pulling apart: K = 0.2 > 0
+    /// ```
     pub fn analyse(&self) -> Result<ConstantForceAnalysis> {
         let forces = self.forces()?;
         let pairs = match &self.load {

@@ -6,9 +6,10 @@
 //! | item | what | eqs |
 //! |---|---|---|
 //! | [`stiffness_tensor`], [`planar_stiffness`], [`finite_rotation`], [`potential`] | K and Π(θ) | (3)-(6) |
+//! | [`grasp_matrix`], [`centred_grasp_matrices`], [`centred_pseudo_inverse`] | B_o, B_oc, B_c, J_c, B_c⁺ | (9)-(10) |
 //! | [`planar_gravity_part`], [`spatial_gravity_part`], [`planar_internal_part`], [`spatial_internal_part`], [`internal_projector`] | f = f_G + f_I, P_I | (8)-(13) |
 //! | [`VirtualSprings`], [`forces_from_alpha`] | α, A_o, P_Iα = A_o⁺, β, Γ_β, Γ_α | (14)-(18), (28)-(33) |
-//! | [`gravity_stiffness_eq20`], [`gravity_stiffness_eq21`] | K_G closed forms | (20)-(22) |
+//! | [`gravity_stiffness_eq20`], [`gravity_stiffness_eq21`], [`gravity_stiffness_parts`], [`eq25_eigenvalues`] | K_G closed forms | (20)-(26) |
 //! | [`analyse_planar`], [`analyse_spatial`], [`analyse_rows`], [`ConstantForceAnalysis`], [`Verdict`] | everything, conditions (22), (27), (33) | |
 //! | [`analyse_grasp_forces`], [`ConstantForceSummary`] | a Yamada [`crate::model::Grasp`] with fingers as ideal force sources | |
 //! | [`ConstantForceInput`], `analyse_toml` (feature `toml`) | the TOML input format (docs/constant-force.md) | |
@@ -42,6 +43,7 @@ pub mod decomposition;
 #[cfg(feature = "toml")]
 mod file;
 mod grasp;
+mod grasp_matrix;
 mod input;
 mod numeric;
 #[cfg(feature = "serde")]
@@ -60,10 +62,11 @@ pub use decomposition::{
 #[cfg(feature = "toml")]
 pub use file::{analyse_toml, parse_toml, ConstantForceFileError, ConstantForceReport};
 pub use grasp::{analyse_grasp_forces, grasp_contact_forces, ConstantForceSummary};
+pub use grasp_matrix::{centred_grasp_matrices, centred_pseudo_inverse, grasp_matrix};
 pub use input::{ConstantForceInput, Load};
 pub use springs::VirtualSprings;
 pub use stiffness::{
-    finite_rotation, gravity_stiffness_eq20, gravity_stiffness_eq21, planar_stiffness, potential,
-    skew, stiffness_tensor,
+    eq25_eigenvalues, finite_rotation, gravity_stiffness_eq20, gravity_stiffness_eq21,
+    gravity_stiffness_parts, planar_stiffness, potential, skew, stiffness_tensor,
 };
 pub use verdict::{Condition, Role, Verdict};

@@ -141,11 +141,27 @@ impl VirtualSprings {
     /// Whether α describes every internal force (rank A_o = 2n − 3 or 3n − 6). Fails for
     /// coplanar spatial contacts with n ≥ 4: forces normal to their plane are internal but
     /// invisible to α (they add nothing to K either).
+    /// ```
+    /// use graspstab_core::constant_force::VirtualSprings;
+    /// use nalgebra::{DMatrix, DVector};
+    /// let pts = DMatrix::from_row_slice(3, 2, &[0.02, 0.0, -0.01, 0.02, -0.01, -0.02]);
+    /// let s = VirtualSprings::new(&pts).unwrap();
+    /// assert!(s.spans_internal_forces()); // 3 pairs, 2n − 3 = 3 internal forces
+    /// ```
     pub fn spans_internal_forces(&self) -> bool {
         self.rank >= self.internal_dimension
     }
 
     /// α = A_o f (eqs 14, 16) for forces given as rows (n × dim).
+    /// ```
+    /// use graspstab_core::constant_force::VirtualSprings;
+    /// use nalgebra::{DMatrix, DVector};
+    /// let pts = DMatrix::from_row_slice(3, 2, &[0.02, 0.0, -0.01, 0.02, -0.01, -0.02]);
+    /// let s = VirtualSprings::new(&pts).unwrap();
+    /// let f = DMatrix::from_row_slice(3, 2, &[-1.0, 0.0, 0.5, 0.0, 0.5, 0.0]);
+    /// let alpha = s.alpha(&f).unwrap();
+    /// assert!((alpha[0] - 0.03 * -1.5).abs() < 1e-15); // (r_1 − r_2)ᵀ(f_1 − f_2)
+    /// ```
     pub fn alpha(&self, forces: &DMatrix<f64>) -> Result<DVector<f64>> {
         if forces.shape() != (self.contacts, self.dim) {
             return Err(GraspError::Invalid(format!(
@@ -162,22 +178,57 @@ impl VirtualSprings {
     /// Internal forces f_I = P_Iα α = A_o⁺ α (eqs 15, 18) as rows (n × dim). For α outside
     /// the range of A_o (possible when n(n−1)/2 > rank) this is the least-squares fit; see
     /// [`VirtualSprings::realisation_error`].
+    /// ```
+    /// use graspstab_core::constant_force::VirtualSprings;
+    /// use nalgebra::{DMatrix, DVector};
+    /// let pts = DMatrix::from_row_slice(3, 2, &[0.02, 0.0, -0.01, 0.02, -0.01, -0.02]);
+    /// let s = VirtualSprings::new(&pts).unwrap();
+    /// let f = s.forces(&DVector::from_vec(vec![-0.1, -0.1, 0.2]));
+    /// let total: f64 = f.column(0).sum() + f.column(1).sum();
+    /// assert!(total.abs() < 1e-12); // internal: no net force
+    /// ```
     pub fn forces(&self, alpha: &DVector<f64>) -> DMatrix<f64> {
         unstack(&(&self.a_o_pinv * alpha), self.dim)
     }
 
     /// max |α − A_o A_o⁺ α|: zero iff the given α are realisable by some forces.
+    /// ```
+    /// use graspstab_core::constant_force::VirtualSprings;
+    /// use nalgebra::{DMatrix, DVector};
+    /// let pts = DMatrix::from_row_slice(3, 2, &[0.02, 0.0, -0.01, 0.02, -0.01, -0.02]);
+    /// let s = VirtualSprings::new(&pts).unwrap();
+    /// assert!(s.realisation_error(&DVector::from_vec(vec![1.0, 2.0, 3.0])) < 1e-12); // n = 3: any α
+    /// ```
     pub fn realisation_error(&self, alpha: &DVector<f64>) -> f64 {
         (alpha - &self.a_o * (&self.a_o_pinv * alpha)).amax()
     }
 
     /// β = (A_o A_oᵀ)⁻¹ α (eq 29), with (A_o A_oᵀ)⁺ = (A_o⁺)ᵀ A_o⁺ where the inverse does
     /// not exist. β are the spring "masses" of eq (28): f_I = A_oᵀ β.
+    /// ```
+    /// use graspstab_core::constant_force::VirtualSprings;
+    /// use nalgebra::{DMatrix, DVector};
+    /// let pts = DMatrix::from_row_slice(3, 2, &[0.02, 0.0, -0.01, 0.02, -0.01, -0.02]);
+    /// let s = VirtualSprings::new(&pts).unwrap();
+    /// let alpha = DVector::from_vec(vec![-0.1, 0.2, 0.05]);
+    /// let f = s.forces(&alpha);
+    /// let from_beta = s.a_o.transpose() * s.beta(&alpha); // f_I = A_oᵀ β
+    /// assert!((from_beta - graspstab_core::constant_force::block_vector(&f)).amax() < 1e-12);
+    /// ```
     pub fn beta(&self, alpha: &DVector<f64>) -> DVector<f64> {
         self.a_o_pinv.transpose() * (&self.a_o_pinv * alpha)
     }
 
     /// K_I = Σ β_p {(r_pᵀ r_p) I − r_p r_pᵀ} (eq 28) (1×1 planar: Σ β_p |r_p|²).
+    /// ```
+    /// use graspstab_core::constant_force::VirtualSprings;
+    /// use nalgebra::{DMatrix, DVector};
+    /// let pts = DMatrix::from_row_slice(3, 2, &[0.02, 0.0, -0.01, 0.02, -0.01, -0.02]);
+    /// let s = VirtualSprings::new(&pts).unwrap();
+    /// let alpha = DVector::from_vec(vec![-0.1, 0.2, 0.05]);
+    /// let k = s.stiffness(&s.beta(&alpha));
+    /// assert!((k[(0, 0)] - alpha.sum() / 3.0).abs() < 1e-12); // planar: (27)
+    /// ```
     pub fn stiffness(&self, beta: &DVector<f64>) -> DMatrix<f64> {
         let size = if self.dim == 2 { 1 } else { 3 };
         let mut k = DMatrix::zeros(size, size);
@@ -193,6 +244,15 @@ impl VirtualSprings {
     }
 
     /// Γ_β (eq 31): zero diagonal, {Γ_β}_pq = |r_p × r_q|² (planar: (r_p × r_q)²).
+    /// ```
+    /// use graspstab_core::constant_force::VirtualSprings;
+    /// use nalgebra::{DMatrix, DVector};
+    /// let pts = DMatrix::from_row_slice(3, 2, &[0.02, 0.0, -0.01, 0.02, -0.01, -0.02]);
+    /// let s = VirtualSprings::new(&pts).unwrap();
+    /// let g = s.gamma_beta();
+    /// assert_eq!(g[(0, 0)], 0.0);
+    /// assert!(g[(0, 1)] > 0.0 && (g[(0, 1)] - g[(1, 0)]).abs() < 1e-18);
+    /// ```
     pub fn gamma_beta(&self) -> DMatrix<f64> {
         let m = self.pairs.len();
         DMatrix::from_fn(m, m, |p, q| {
@@ -206,6 +266,16 @@ impl VirtualSprings {
 
     /// Γ_α = (A_o A_oᵀ)⁻¹ Γ_β (A_o A_oᵀ)⁻¹ (eq 32), pseudo-inverse where singular, so that
     /// αᵀ Γ_α α = βᵀ Γ_β β.
+    /// ```
+    /// use graspstab_core::constant_force::VirtualSprings;
+    /// use nalgebra::{DMatrix, DVector};
+    /// let pts = DMatrix::from_row_slice(3, 2, &[0.02, 0.0, -0.01, 0.02, -0.01, -0.02]);
+    /// let s = VirtualSprings::new(&pts).unwrap();
+    /// let alpha = DVector::from_vec(vec![-0.1, 0.2, 0.05]);
+    /// let beta = s.beta(&alpha);
+    /// let by_alpha = alpha.dot(&(s.gamma_alpha() * &alpha));
+    /// assert!((by_alpha - beta.dot(&(s.gamma_beta() * &beta))).abs() < 1e-12 * by_alpha.abs());
+    /// ```
     pub fn gamma_alpha(&self) -> DMatrix<f64> {
         let gram_pinv = self.a_o_pinv.transpose() * &self.a_o_pinv;
         &gram_pinv * self.gamma_beta() * &gram_pinv
@@ -213,6 +283,17 @@ impl VirtualSprings {
 
     /// The matrix of eq (33), A_o⁺ Γ_β (A_o⁺)ᵀ (dim·n square): f_Iᵀ (it) f_I = βᵀ Γ_β β,
     /// since β = (A_o⁺)ᵀ f_I.
+    /// ```
+    /// use graspstab_core::constant_force::VirtualSprings;
+    /// use nalgebra::{DMatrix, DVector};
+    /// let pts = DMatrix::from_row_slice(3, 2, &[0.02, 0.0, -0.01, 0.02, -0.01, -0.02]);
+    /// let s = VirtualSprings::new(&pts).unwrap();
+    /// let alpha = DVector::from_vec(vec![-0.1, 0.2, 0.05]);
+    /// let f = graspstab_core::constant_force::block_vector(&s.forces(&alpha));
+    /// let beta = s.beta(&alpha);
+    /// let by_f = f.dot(&(s.gamma_forces() * &f));
+    /// assert!((by_f - beta.dot(&(s.gamma_beta() * &beta))).abs() < 1e-9 * by_f.abs());
+    /// ```
     pub fn gamma_forces(&self) -> DMatrix<f64> {
         &self.a_o_pinv * self.gamma_beta() * self.a_o_pinv.transpose()
     }
@@ -220,6 +301,15 @@ impl VirtualSprings {
     /// M = Σ β_p r_p r_pᵀ (3×3, spatial; 2×2 planar), so that K_I = (tr M) I − M (eq 28)
     /// with tr M = λ₁ = (1/n) Σ α. Its eigenvalues μ give those of K_I as λ₁ − μ; by the
     /// Lagrange identity ½ βᵀ Γ_β β is the sum of its principal 2×2 minors.
+    /// ```
+    /// use graspstab_core::constant_force::VirtualSprings;
+    /// use nalgebra::{DMatrix, DVector};
+    /// let pts = DMatrix::from_row_slice(3, 2, &[0.02, 0.0, -0.01, 0.02, -0.01, -0.02]);
+    /// let s = VirtualSprings::new(&pts).unwrap();
+    /// let beta = s.beta(&DVector::from_vec(vec![-0.1, 0.2, 0.05]));
+    /// let m = s.spring_moment(&beta);
+    /// assert!((m.trace() - s.stiffness(&beta)[(0, 0)]).abs() < 1e-12); // tr M = λ₁
+    /// ```
     pub fn spring_moment(&self, beta: &DVector<f64>) -> DMatrix<f64> {
         let mut m = DMatrix::zeros(self.dim, self.dim);
         for (p, b) in beta.iter().enumerate() {

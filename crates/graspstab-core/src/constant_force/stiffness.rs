@@ -6,7 +6,14 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 use crate::constant_force::decomposition::spatial_centre;
 use crate::error::Result;
 
-/// Ω(a): the cross-product matrix, Ω(a) b = a × b.
+/// Ω(a): the cross-product matrix, Ω(a) b = a × b (the operator of eqs 9, 10, 20).
+///
+/// ```
+/// use graspstab_core::constant_force::skew;
+/// use nalgebra::Vector3;
+/// let (a, b) = (Vector3::new(1.0, 2.0, 3.0), Vector3::new(-1.0, 0.5, 2.0));
+/// assert_eq!(skew(&a) * b, a.cross(&b));
+/// ```
 pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     a.cross_matrix()
 }
@@ -28,6 +35,17 @@ pub fn finite_rotation(theta: &Vector3<f64>, rho: &Vector3<f64>) -> Vector3<f64>
 /// The potential Π(θ) − Π(0) = −Σ f_iᵀ (ρ_i(θ) − ρ_i) of constant forces (eq 4), summed from
 /// the displacements so no digits cancel. In equilibrium it equals
 /// `½ θᵀ K θ / (1 + ¼ θᵀθ)`.
+///
+/// ```
+/// use graspstab_core::constant_force::{potential, stiffness_tensor};
+/// use nalgebra::Vector3;
+/// let pts = [Vector3::x(), -Vector3::x(), Vector3::y(), -Vector3::y()];
+/// let f: Vec<_> = pts.iter().map(|p| p * 3.0).collect(); // in equilibrium
+/// let k = stiffness_tensor(&pts, &f);
+/// let theta = Vector3::new(0.2, -0.4, 0.9);
+/// let closed = 0.5 * theta.dot(&(k * theta)) / (1.0 + 0.25 * theta.norm_squared());
+/// assert!((potential(&pts, &f, &theta) - closed).abs() < 1e-14);
+/// ```
 pub fn potential(points: &[Vector3<f64>], forces: &[Vector3<f64>], theta: &Vector3<f64>) -> f64 {
     points
         .iter()
@@ -88,6 +106,17 @@ fn gravity_invariants(
 
 /// The gravity-induced stiffness in the form of eq (20):
 /// `K_G = Ωᵀ(f_c) Ω(ρ_c) + Σ r_i μ_cᵀ Ωᵀ(r_i)`. Equals K(f_G) for f_G of eq (12).
+///
+/// ```
+/// use graspstab_core::constant_force::{gravity_stiffness_eq20, spatial_gravity_part, stiffness_tensor};
+/// use nalgebra::Vector3;
+/// let pts = [Vector3::new(0.03, 0.0, 0.01), Vector3::new(-0.01, 0.02, 0.0), Vector3::new(-0.01, -0.02, -0.02)];
+/// let g = Vector3::new(0.0, 0.0, -9.8);
+/// let mut f_g = [Vector3::zeros(); 3];
+/// spatial_gravity_part(&pts, 0.2, g, &mut f_g).unwrap();
+/// let k_g = gravity_stiffness_eq20(&pts, 0.2, g).unwrap();
+/// assert!((k_g - stiffness_tensor(&pts, &f_g)).norm() < 1e-14);
+/// ```
 pub fn gravity_stiffness_eq20(
     points: &[Vector3<f64>],
     mass: f64,
@@ -122,4 +151,47 @@ pub fn gravity_stiffness_eq21(
     let (rho_c, f_c, j_c, mu_c) = gravity_invariants(points, mass, gravity)?;
     let sigma = 0.5 * j_c.trace();
     Ok(skew(&rho_c).transpose() * skew(&f_c) + skew(&mu_c) * (j_c - Matrix3::identity() * sigma))
+}
+
+/// The split K_G = K'_G + K''_G of eqs (23)-(24): K'_G = ½ {Ωᵀ(ρ_c) Ω(f_c) + Ωᵀ(f_c) Ω(ρ_c)},
+/// K''_G = ½ {Ω(μ_c) J_c − J_c Ω(μ_c)}. K''_G vanishes when J_c ∝ I (regular polyhedra).
+///
+/// ```
+/// use graspstab_core::constant_force::{gravity_stiffness_eq21, gravity_stiffness_parts};
+/// use nalgebra::Vector3;
+/// let pts = [Vector3::new(0.03, 0.0, 0.01), Vector3::new(-0.01, 0.02, 0.0), Vector3::new(-0.01, -0.02, -0.02)];
+/// let g = Vector3::new(0.0, 0.0, -9.8);
+/// let (k1, k2) = gravity_stiffness_parts(&pts, 0.2, g).unwrap();
+/// assert!((k1 + k2 - gravity_stiffness_eq21(&pts, 0.2, g).unwrap()).norm() < 1e-14);
+/// ```
+pub fn gravity_stiffness_parts(
+    points: &[Vector3<f64>],
+    mass: f64,
+    gravity: Vector3<f64>,
+) -> Result<(Matrix3<f64>, Matrix3<f64>)> {
+    let (rho_c, f_c, j_c, mu_c) = gravity_invariants(points, mass, gravity)?;
+    let first = skew(&rho_c).transpose() * skew(&f_c);
+    let second = skew(&mu_c) * j_c;
+    Ok((
+        (first + first.transpose()) * 0.5,
+        (second - j_c * skew(&mu_c)) * 0.5,
+    ))
+}
+
+/// The eigenvalues of K'_G by eq (25), ascending: ρ_cᵀ f_c and
+/// (ρ_cᵀ f_c ± |ρ_c| |f_c|)/2. By Cauchy's inequality (26) one is negative unless
+/// ρ_c ∥ f_c.
+///
+/// ```
+/// use graspstab_core::constant_force::eq25_eigenvalues;
+/// use nalgebra::Vector3;
+/// let l = eq25_eigenvalues(&Vector3::new(0.0, 0.01, 0.0), &Vector3::new(0.0, 1.0, 1.0));
+/// assert!(l[0] < 0.0 && (l[1] - 0.01).abs() < 1e-15 || (l[2] - 0.01).abs() < 1e-15);
+/// ```
+pub fn eq25_eigenvalues(rho_c: &Vector3<f64>, f_c: &Vector3<f64>) -> [f64; 3] {
+    let dot = rho_c.dot(f_c);
+    let product = rho_c.norm() * f_c.norm();
+    let mut l = [dot, 0.5 * (dot - product), 0.5 * (dot + product)];
+    l.sort_by(f64::total_cmp);
+    l
 }

@@ -4,6 +4,17 @@
 use nalgebra::{DVector, Vector3};
 
 /// What a condition is worth for the force set it was evaluated on.
+///
+/// ```
+/// use graspstab_core::constant_force::{analyse_spatial, Role};
+/// use nalgebra::Vector3;
+/// // Four contacts not in one plane: (33) decides nothing there.
+/// let pts = [Vector3::new(0.03, 0.0, -0.01), Vector3::new(-0.03, 0.0, -0.01), Vector3::new(0.0, 0.03, 0.01), Vector3::new(0.0, -0.03, 0.01)];
+/// let f: Vec<_> = pts.iter().map(|p| p * 10.0).collect();
+/// let a = analyse_spatial(&pts, &f, 0.0, Vector3::zeros()).unwrap();
+/// assert_eq!(a.verdict.internal_quadric.unwrap().role, Role::NotApplicable);
+/// assert_eq!(a.verdict.internal_general.unwrap().role, Role::NecessaryAndSufficient);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
@@ -47,6 +58,16 @@ pub struct Condition {
 }
 
 /// The verdict on K, and on its parts K_G and K_I with the paper's conditions.
+///
+/// ```
+/// use graspstab_core::constant_force::analyse_planar;
+/// use nalgebra::Vector2;
+/// let pts = [Vector2::new(0.02, 0.0), Vector2::new(-0.02, 0.0)];
+/// let f = [Vector2::new(-10.0, 0.49), Vector2::new(10.0, 0.49)];
+/// let v = analyse_planar(&pts, &f, 0.1, Vector2::new(0.0, -9.8)).unwrap().verdict;
+/// assert!(!v.stable && v.equilibrium && v.gravity.satisfied && !v.internal_linear.satisfied);
+/// assert!(v.reasons.iter().any(|r| r.contains("(27)")));
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Verdict {
