@@ -4,15 +4,11 @@
 use std::fmt;
 
 use nalgebra::{DMatrix, DVector};
-use serde::Serialize;
 use toml::{Table, Value};
 
-use crate::constant_force::analysis::ConstantForceAnalysis;
 use crate::constant_force::input::{ConstantForceInput, Load};
+use crate::constant_force::report::ConstantForceReport;
 use crate::error::GraspError;
-
-/// The report `format` value of [`ConstantForceReport`].
-const REPORT_FORMAT: &str = "graspstab-constant-force-report/1";
 
 /// What is wrong in a constant-force file, and where: the file name (the `origin`), the
 /// 1-based line and column when the error can be placed, the key path
@@ -62,35 +58,6 @@ impl fmt::Display for ConstantForceFileError {
 
 impl std::error::Error for ConstantForceFileError {}
 
-/// The JSON report of one constant-force file: its name, file, how the load was given,
-/// and every field of [`ConstantForceAnalysis`] at the top level (`K`, `eigenvalues`,
-/// `f_G`, `f_I`, `alpha`, `K_G`, `K_I`, `gamma`, `verdict`, ...).
-///
-/// ```
-/// let text = "format = 1\nmass = 0.1\ngravity = [0.0, -9.8]\n\
-///     [[contact]]\npoint = [0.02, 0.0]\nforce = [-10.0, 0.49]\n\
-///     [[contact]]\npoint = [-0.02, 0.0]\nforce = [10.0, 0.49]\n";
-/// let report = graspstab_core::constant_force::analyse_toml(text, "squeeze.toml").unwrap();
-/// let json = serde_json::to_value(&report).unwrap();
-/// assert_eq!(json["given"], "forces");
-/// assert!((json["K"][0][0].as_f64().unwrap() + 0.4).abs() < 1e-15);
-/// assert_eq!(json["verdict"]["stable"], false);
-/// ```
-#[derive(Clone, Debug, Serialize)]
-pub struct ConstantForceReport {
-    /// `graspstab-constant-force-report/1`.
-    pub format: &'static str,
-    /// The file's `name`, if any.
-    pub name: Option<String>,
-    /// The file name as given (the `origin`).
-    pub file: String,
-    /// `forces` or `alpha`: how the file gave the load.
-    pub given: &'static str,
-    /// The analysis.
-    #[serde(flatten)]
-    pub analysis: ConstantForceAnalysis,
-}
-
 /// Parses and analyses a constant-force TOML file: the entry of `graspstab forces FILE`
 /// and of the Python binding. `origin` names the file in errors (e.g. the path, or `-`).
 ///
@@ -109,19 +76,7 @@ pub fn analyse_toml(
     origin: &str,
 ) -> Result<ConstantForceReport, ConstantForceFileError> {
     let input = parse_toml(text, origin)?;
-    let analysis = input
-        .analyse()
-        .map_err(|e| from_grasp_error(e, text, origin))?;
-    Ok(ConstantForceReport {
-        format: REPORT_FORMAT,
-        name: input.name.clone(),
-        file: origin.to_string(),
-        given: match input.load {
-            Load::Forces(_) => "forces",
-            Load::Alpha { .. } => "alpha",
-        },
-        analysis,
-    })
+    ConstantForceReport::new(&input, origin).map_err(|e| from_grasp_error(e, text, origin))
 }
 
 /// Parses a constant-force TOML file into a [`ConstantForceInput`] (shapes and types

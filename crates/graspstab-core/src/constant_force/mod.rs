@@ -47,6 +47,8 @@ mod grasp_matrix;
 mod input;
 mod numeric;
 #[cfg(feature = "serde")]
+mod report;
+#[cfg(feature = "serde")]
 mod ser;
 mod springs;
 mod stiffness;
@@ -60,10 +62,12 @@ pub use decomposition::{
     planar_gravity_part, planar_internal_part, spatial_gravity_part, spatial_internal_part,
 };
 #[cfg(feature = "toml")]
-pub use file::{analyse_toml, parse_toml, ConstantForceFileError, ConstantForceReport};
+pub use file::{analyse_toml, parse_toml, ConstantForceFileError};
 pub use grasp::{analyse_grasp_forces, grasp_contact_forces, ConstantForceSummary};
 pub use grasp_matrix::{centred_grasp_matrices, centred_pseudo_inverse, grasp_matrix};
 pub use input::{ConstantForceInput, Load};
+#[cfg(feature = "serde")]
+pub use report::ConstantForceReport;
 pub use springs::VirtualSprings;
 pub use stiffness::{
     eq25_eigenvalues, finite_rotation, gravity_stiffness_eq20, gravity_stiffness_eq21,
