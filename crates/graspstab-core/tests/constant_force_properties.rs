@@ -514,6 +514,34 @@ fn regular_polyhedra_have_the_gravity_eigenvalues_of_eq_25() {
 }
 
 #[test]
+fn rotating_the_whole_set_rotates_k_and_keeps_alpha_and_the_verdict() {
+    let mut rng = Rng::new(31);
+    let rotation = nalgebra::Rotation3::from_euler_angles(0.3, -1.1, 2.0);
+    for n in 3..=6 {
+        let body = Body::random(&mut rng, 3, n);
+        let a = body.analyse();
+        let turned = Body {
+            points: body.points.iter().map(|p| rotation * p).collect(),
+            forces: body.forces.iter().map(|f| rotation * f).collect(),
+            gravity: rotation * body.gravity,
+            ..body
+        };
+        let b = turned.analyse();
+        let r = DMatrix::from_iterator(3, 3, rotation.matrix().iter().copied());
+        let size = a.stiffness.amax();
+        assert!((&r * &a.stiffness * r.transpose() - &b.stiffness).amax() < 1e-12 * size);
+        assert!((&r * &a.k_internal * r.transpose() - &b.k_internal).amax() < 1e-12 * size);
+        assert!((&a.alpha - &b.alpha).amax() < 1e-12 * a.alpha.amax());
+        assert!((&a.eigenvalues - &b.eigenvalues).amax() < 1e-12 * size);
+        assert_eq!(a.verdict.stable, b.verdict.stable);
+        assert_eq!(
+            a.verdict.internal_part_semidefinite,
+            b.verdict.internal_part_semidefinite
+        );
+    }
+}
+
+#[test]
 fn stretching_forces_stabilise_and_compressive_forces_destabilise() {
     // Eq (7): f_i = k_i ρ_i with all k_i of one sign (no gravity, balanced by symmetry).
     let pts = [
