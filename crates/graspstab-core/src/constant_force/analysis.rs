@@ -579,15 +579,14 @@ type SpatialInvariants = (Option<f64>, Option<f64>, Option<f64>, Option<DVector<
 
 fn spatial_invariants(
     springs: &VirtualSprings,
-    alpha: &DVector<f64>,
     beta: &DVector<f64>,
     k_internal: &DMatrix<f64>,
     lambda1: f64,
     coplanar: bool,
     tolerance: f64,
 ) -> SpatialInvariants {
-    let gamma_alpha = springs.gamma_alpha();
-    let form = alpha.dot(&(&gamma_alpha * alpha));
+    // βᵀ Γ_β β = αᵀ Γ_α α (eq 32) without forming the N×N matrix Γ_α.
+    let form = beta.dot(&(springs.gamma_beta() * beta));
     let det_m = springs.spring_moment(beta).determinant();
     let gamma = (lambda1.abs() > tolerance).then(|| k_internal.determinant() / lambda1);
     let eq30 = coplanar.then(|| eq30_eigenvalues(lambda1, 0.5 * form));
@@ -655,15 +654,7 @@ fn analyse_embedded(
         + rho_c3.norm() * mg.norm();
     let tolerance = STIFFNESS_TOLERANCE * scale;
     let (gamma, gamma_form, spring_moment_determinant, eq30) = if dim == 3 {
-        spatial_invariants(
-            &springs,
-            &alpha,
-            &beta,
-            &k_internal,
-            lambda1,
-            coplanar,
-            tolerance,
-        )
+        spatial_invariants(&springs, &beta, &k_internal, lambda1, coplanar, tolerance)
     } else {
         (None, None, None, None)
     };

@@ -62,6 +62,18 @@ pub(crate) fn pseudo_inverse(a: &DMatrix<f64>, relative_cut: f64) -> (DMatrix<f6
         let (p, rank) = pseudo_inverse(&a.transpose(), relative_cut);
         return (p.transpose(), rank);
     }
+    if a.nrows() > a.ncols() {
+        // Thin Householder QR first, a = Q R, a⁺ = R⁺ Qᵀ: the rotations then work on the
+        // small square R (A_o has n(n−1)/2 rows but only dim·n columns).
+        let qr = a.clone().qr();
+        let (r_pinv, rank) = square_pseudo_inverse(&qr.r(), relative_cut);
+        return (r_pinv * qr.q().transpose(), rank);
+    }
+    square_pseudo_inverse(a, relative_cut)
+}
+
+/// [`pseudo_inverse`] of a matrix with at least as many rows as columns.
+fn square_pseudo_inverse(a: &DMatrix<f64>, relative_cut: f64) -> (DMatrix<f64>, usize) {
     // a = U Σ Vᵀ with U Σ = a V: orthogonalise the columns of a by rotations from the right.
     let q = a.ncols();
     let mut u = a.clone();
@@ -150,6 +162,17 @@ mod tests {
         assert!(values.windows(2).all(|w| w[0] <= w[1]));
         let orth = vectors.transpose() * &vectors - DMatrix::identity(3, 3);
         assert!(orth.amax() < 1e-15);
+    }
+
+    #[test]
+    fn pseudo_inverse_of_a_tall_rank_deficient_matrix() {
+        let a = DMatrix::from_fn(7, 3, |i, j| {
+            ((i + 1) * (j + 2)) as f64 + if j == 2 { i as f64 } else { 0.0 }
+        });
+        let (p, rank) = pseudo_inverse(&a, 1e-12);
+        assert_eq!(rank, 2); // column 0 ∝ column 1
+        assert!((&a * &p * &a - &a).amax() < 1e-12 * a.amax());
+        assert!((&p * &a * &p - &p).amax() < 1e-12 * p.amax());
     }
 
     #[test]
