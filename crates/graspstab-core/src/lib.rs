@@ -29,6 +29,8 @@ pub mod constant_force;
 pub mod error;
 pub mod examples;
 pub mod forces;
+#[cfg(feature = "toml")]
+pub mod file;
 pub mod model;
 pub mod se2;
 
