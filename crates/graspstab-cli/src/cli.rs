@@ -1,0 +1,182 @@
+//! The command line: subcommands, their arguments and their help texts.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use graspstab_core::Terms;
+
+use crate::commands::sweep::VarySpec;
+
+const MAIN_AFTER_HELP: &str = "\
+Grasp files are TOML (format 1, see docs/grasp-format.md). Units are SI.
+
+Exit codes: 0 success (an unstable grasp is a result: `stable` is data), 1 invalid input
+(the error says file:line:column: key: reason), 2 wrong command-line usage.
+
+Examples:
+  graspstab eval examples/yamada-example-1.toml --pretty
+  graspstab check examples/yamada-example-1.toml
+  graspstab sweep examples/yamada-example-1.toml --vary object.mass=0:1:101 > mass.csv";
+
+/// Static stability of planar grasps held by spring-loaded fingers (Yamada et al. 2015).
+#[derive(Debug, Parser)]
+#[command(name = "graspstab", version, after_help = MAIN_AFTER_HELP)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Analyse grasp files and print the results as JSON.
+    Eval(EvalArgs),
+    /// Validate a grasp file and print what it describes, with warnings, for humans.
+    Check(CheckArgs),
+    /// Vary file parameters over a grid and print one result row per grid point.
+    Sweep(SweepArgs),
+}
+
+/// Which terms enter the grasp stiffness.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TermsArg {
+    /// The complete model: joint springs, link and object gravity, contact forces and
+    /// curvatures.
+    Full,
+    /// Joint springs and kinematics only, no force- or gravity-dependent terms (the
+    /// springs-in-series model of SynGrasp-like tools, for comparison).
+    Structural,
+}
+
+impl From<TermsArg> for Terms {
+    fn from(t: TermsArg) -> Self {
+        match t {
+            TermsArg::Full => Terms::Full,
+            TermsArg::Structural => Terms::Structural,
+        }
+    }
+}
+
+const EVAL_AFTER_HELP: &str = "\
+Output (docs/grasp-format.md): `wrench` G and `stiffness` H in the object frame (eq 40),
+`eigenvalues` ascending with `eigenvectors[i]` belonging to `eigenvalues[i]`, `stable`
+and `reasons`, the object's own terms, and per finger `force`, `joint_torques` (eq 41),
+`stability_condition` (1x1 rolling, 2x2 sliding), `wrench`, `stiffness` and more.
+One JSON object for one file, a JSON array of objects (in argument order) for several.
+If any file is invalid, nothing is printed on stdout, every error goes to stderr and the
+exit code is 1. An unstable grasp exits 0: `stable` is false and `reasons` says why.
+
+Examples:
+  graspstab eval examples/yamada-example-1.toml --pretty
+  graspstab eval examples/*.toml > all.json
+  graspstab eval --sensitivity grasp.toml
+  graspstab eval --terms structural grasp.toml
+  cat grasp.toml | graspstab eval -";
+
+/// Arguments of `graspstab eval`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Analyse grasp files and print, as JSON on stdout, the grasp wrench and \
+stiffness, their eigen-decomposition, the per-finger results and the stability verdict.",
+    after_help = EVAL_AFTER_HELP
+)]
+pub struct EvalArgs {
+    /// Grasp files (TOML); `-` reads one from standard input.
+    #[arg(required = true, value_name = "FILE")]
+    pub files: Vec<PathBuf>,
+    /// Add the `sensitivity` key: dH/d(curvatures) per finger (eqs 28, 36), the
+    /// rolling-minus-sliding difference (eq 37), dH/d(object mass) and dH/d(link masses).
+    #[arg(long)]
+    pub sensitivity: bool,
+    /// Which terms enter the stiffness.
+    #[arg(long, value_enum, default_value_t = TermsArg::Full)]
+    pub terms: TermsArg,
+    /// Indent the JSON.
+    #[arg(long)]
+    pub pretty: bool,
+}
+
+const CHECK_AFTER_HELP: &str = "\
+Prints the object pose used (and whether it was defaulted to the contact centroid), each
+contact point in the base and in the object frame, the contact forces (solved by
+forces.mode = \"balance\" or given), the equilibrium residual, the verdict, and warnings:
+a finger near a kinematic singularity, a friction cone violated (when contact.friction
+is given), a finger that pulls. Warnings do not change the exit code; an invalid file
+exits 1 with file:line:column: key: reason.
+
+Examples:
+  graspstab check examples/yamada-example-1.toml
+  graspstab check --singularity-threshold 0.05 grasp.toml";
+
+/// Arguments of `graspstab check`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Validate a grasp file and print, for a human reader, what it describes: \
+contact points, object pose, forces, equilibrium residual and warnings.",
+    after_help = CHECK_AFTER_HELP
+)]
+pub struct CheckArgs {
+    /// The grasp file (TOML); `-` reads it from standard input.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// Warn when a finger Jacobian's smallest singular value, relative to its largest
+    /// (translational rows divided by the finger's length), is below this.
+    #[arg(long, value_name = "RATIO", default_value_t = 0.02)]
+    pub singularity_threshold: f64,
+}
+
+/// Output format of `graspstab sweep`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SweepFormat {
+    /// One header line, then one line per grid point.
+    Csv,
+    /// One JSON object with `parameters` and `rows`.
+    Json,
+}
+
+const SWEEP_AFTER_HELP: &str = "\
+KEY is a key path of the grasp file: `object.mass`, `forces.grip`, `gravity[1]`,
+`finger[1].joint[2].position`, `finger[2].contact.object_curvature`,
+`finger[1].tip.radius`, `finger[1].stiffness[0][1]`, ... Fingers and joints count from 1,
+array elements from 0, and `*` means all: `finger[*].joint[*].mass` sets every link mass.
+FROM:TO:STEPS gives STEPS evenly spaced values from FROM to TO, both included (STEPS = 1
+means FROM alone, which then must equal TO). Several --vary make the cartesian product;
+the last one varies fastest. In balance mode the forces are solved again at every point.
+
+Each row: the parameter values, `stable`, `equilibrium`, `reasons` (codes, `;`-separated
+in CSV), the eigenvalues of H ascending, and per finger the contact force, the joint
+torques, the eigenvalues of the stability condition and whether the finger is stable.
+A grid point where the grasp is invalid (e.g. a singular finger) gives a row with the
+`error` column set; the exit code is 1 only when no point at all could be evaluated.
+A progress bar appears on stderr when it is a terminal and the sweep takes long.
+
+Examples:
+  graspstab sweep examples/yamada-example-1.toml --vary object.mass=0:1:101
+  graspstab sweep ex1.toml --vary 'finger[*].joint[*].mass=0:0.08:9' --format json
+  graspstab sweep ex1.toml --vary object.mass=0:1:100 --vary forces.grip=1:20:100";
+
+/// Arguments of `graspstab sweep`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "A parameter study like Figures 3-8 of Yamada et al. 2015: vary keys of \
+a grasp file over a grid and print the stability results of every grid point as CSV or JSON.",
+    after_help = SWEEP_AFTER_HELP
+)]
+pub struct SweepArgs {
+    /// The grasp file (TOML); `-` reads it from standard input.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// A parameter and its values: KEY=FROM:TO:STEPS (repeat for a grid).
+    #[arg(long = "vary", value_name = "KEY=FROM:TO:STEPS", required = true)]
+    pub vary: Vec<VarySpec>,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = SweepFormat::Csv)]
+    pub format: SweepFormat,
+    /// Which terms enter the stiffness.
+    #[arg(long, value_enum, default_value_t = TermsArg::Full)]
+    pub terms: TermsArg,
+    /// Never show a progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
+}

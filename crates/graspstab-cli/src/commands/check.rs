@@ -1,0 +1,260 @@
+//! `graspstab check FILE`: what the file describes, for a human reader, with warnings.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+
+use graspstab_core::file::{ForcesMode, GraspFile};
+use graspstab_core::report::{FingerReport, GraspReport};
+use graspstab_core::{GraspAnalysis, Terms};
+
+use crate::cli::CheckArgs;
+use crate::error::{file_error, CliError};
+use crate::input::{analyse_file, read_grasp_file};
+use crate::output::stdout;
+use crate::singularity::jacobian_singular_ratio;
+use crate::text::{list, num};
+
+/// Runs `graspstab check`: validates and analyses the file, prints the summary.
+pub fn run(args: &CheckArgs) -> Result<(), CliError> {
+    if !(args.singularity_threshold >= 0.0 && args.singularity_threshold <= 1.0) {
+        return Err(CliError::Usage(format!(
+            "--singularity-threshold must be between 0 and 1 (got {})",
+            args.singularity_threshold
+        )));
+    }
+    let file = read_grasp_file(&args.file)?;
+    let analysis = analyse_file(&file, Terms::Full)?;
+    let report = GraspReport::new(&file.grasp, &analysis, None);
+    if let Some(bad) = crate::output::non_finite_paths(&report).first() {
+        return Err(CliError::Input(vec![file_error(
+            &file.origin,
+            "",
+            format!("the analysis gives a non-finite number at `{bad}`; the grasp is degenerate"),
+        )]));
+    }
+    let text = summary(&file, &analysis, &report, args.singularity_threshold);
+    let mut out = stdout();
+    out.write_all(text.as_bytes())?;
+    out.flush()?;
+    Ok(())
+}
+
+/// The whole human-readable summary.
+fn summary(
+    file: &GraspFile,
+    analysis: &GraspAnalysis,
+    report: &GraspReport,
+    threshold: f64,
+) -> String {
+    let mut s = String::new();
+    let mut warnings = Vec::new();
+    header(&mut s, file);
+    for (k, finger) in report.fingers.iter().enumerate() {
+        let ratio = jacobian_singular_ratio(&file.grasp.fingers[k], &analysis.fingers[k].jacobian);
+        finger_section(&mut s, k, finger, file, ratio);
+        finger_warnings(&mut warnings, k, finger, ratio, threshold);
+    }
+    equilibrium_section(&mut s, report);
+    let _ = writeln!(s);
+    if warnings.is_empty() {
+        let _ = writeln!(s, "warnings: none");
+    } else {
+        let _ = writeln!(s, "warnings:");
+        for w in &warnings {
+            let _ = writeln!(s, "  - {w}");
+        }
+    }
+    s
+}
+
+fn header(s: &mut String, file: &GraspFile) {
+    let g = &file.grasp;
+    let _ = writeln!(s, "file: {}", file.origin);
+    if !g.name.is_empty() {
+        let _ = writeln!(s, "name: {}", g.name);
+    }
+    let forces = match file.forces {
+        ForcesMode::Explicit => "explicit (given in the file)".to_owned(),
+        ForcesMode::Balance { grip } => {
+            format!("balance (solved against gravity, grip {} N)", num(grip))
+        }
+    };
+    let _ = writeln!(s, "fingers: {}    forces: {forces}", g.fingers.len());
+    let _ = writeln!(
+        s,
+        "gravity: {} m/s^2 (base frame)",
+        list(&[g.gravity.x, g.gravity.y])
+    );
+    let o = &g.object;
+    let _ = writeln!(
+        s,
+        "object: mass {} kg, centre of mass {} m (object frame)",
+        num(o.mass),
+        list(&[o.com.x, o.com.y])
+    );
+    let p = o.pose.translation();
+    let how = if file.pose_defaulted {
+        "defaulted: centroid of the contact points, axes parallel to the base"
+    } else {
+        "from the file"
+    };
+    let _ = writeln!(
+        s,
+        "object pose used: x = {} m, y = {} m, angle = {} rad ({} deg)  [{how}]",
+        num(p.x),
+        num(p.y),
+        num(o.pose.angle()),
+        num(o.pose.angle().to_degrees())
+    );
+}
+
+fn finger_section(s: &mut String, k: usize, f: &FingerReport, file: &GraspFile, ratio: f64) {
+    let finger = &file.grasp.fingers[k];
+    let kinds: Vec<&str> = finger.joints.iter().map(|j| j.kind.as_str()).collect();
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "finger[{}] '{}': {} joints ({}), {} contact, kappa_o = {} 1/m, kappa_f = {} 1/m",
+        k + 1,
+        f.name,
+        f.n_joints,
+        kinds.join(", "),
+        f.contact,
+        num(f.curvatures.kappa_o),
+        num(f.curvatures.kappa_f)
+    );
+    let positions: Vec<f64> = finger.joints.iter().map(|j| j.position).collect();
+    let _ = writeln!(s, "  joint positions       {} (rad or m)", list(&positions));
+    let [bx, by, ba] = f.contact_frame_base;
+    let [ox, oy, oa] = f.object_contact_frame;
+    // Round-off (1e-17 m, 1e-14 deg) would only distract here.
+    let size = bx.hypot(by).max(ox.hypot(oy));
+    let (bx, by, ox, oy) = (
+        tidy(bx, size),
+        tidy(by, size),
+        tidy(ox, size),
+        tidy(oy, size),
+    );
+    let (ba, oa) = (tidy(ba.to_degrees(), 360.0), tidy(oa.to_degrees(), 360.0));
+    let _ = writeln!(
+        s,
+        "  contact point         base frame {} m, finger normal at {} deg",
+        list(&[bx, by]),
+        num(ba)
+    );
+    let _ = writeln!(
+        s,
+        "                        object frame {} m, object normal at {} deg",
+        list(&[ox, oy]),
+        num(oa)
+    );
+    let source = match file.forces {
+        ForcesMode::Explicit => "given",
+        ForcesMode::Balance { .. } => "solved",
+    };
+    let presses = if f.presses { "presses" } else { "PULLS" };
+    let _ = writeln!(
+        s,
+        "  contact force Lf f    {} N ({source}; {presses})",
+        list(&f.force)
+    );
+    let _ = writeln!(
+        s,
+        "  joint torques tau_s   {} (N m or N)",
+        list(&f.joint_torques)
+    );
+    let verdict = if f.stable { "holds" } else { "FAILS" };
+    let _ = writeln!(
+        s,
+        "  stability condition   eigenvalues {} ({verdict})",
+        list(&f.stability_condition_eigenvalues)
+    );
+    let _ = writeln!(
+        s,
+        "  Jacobian conditioning smallest/largest singular value {}",
+        num(ratio)
+    );
+    if let Some(fr) = &f.friction {
+        let inside = if fr.inside_cone {
+            "inside the cone"
+        } else {
+            "OUTSIDE the cone"
+        };
+        let _ = writeln!(
+            s,
+            "  friction              |f_y|/|f_x| = {} vs mu = {} ({inside})",
+            num(fr.ratio),
+            num(fr.coefficient)
+        );
+    }
+}
+
+/// `x`, or 0 when it is round-off relative to `scale`.
+fn tidy(x: f64, scale: f64) -> f64 {
+    if x.abs() <= 1e-12 * scale {
+        0.0
+    } else {
+        x
+    }
+}
+
+fn finger_warnings(
+    warnings: &mut Vec<String>,
+    k: usize,
+    f: &FingerReport,
+    ratio: f64,
+    threshold: f64,
+) {
+    let who = format!("finger[{}] '{}'", k + 1, f.name);
+    if ratio < threshold {
+        warnings.push(format!(
+            "{who} is near a kinematic singularity: Jacobian singular-value ratio {} < {}",
+            num(ratio),
+            num(threshold)
+        ));
+    }
+    if let Some(fr) = &f.friction {
+        if !fr.inside_cone {
+            warnings.push(format!(
+                "{who}: friction cone violated: |f_y| = {} N > mu |f_x| = {} N",
+                num(f.force[1].abs()),
+                num(fr.coefficient * f.force[0].abs())
+            ));
+        }
+    }
+    if !f.presses {
+        warnings.push(format!(
+            "{who} pulls on the object (f_x = {} N >= 0)",
+            num(f.force[0])
+        ));
+    }
+}
+
+fn equilibrium_section(s: &mut String, report: &GraspReport) {
+    let _ = writeln!(s);
+    let w = report.wrench;
+    let state = if report.equilibrium {
+        "in equilibrium"
+    } else {
+        "NOT in equilibrium"
+    };
+    let _ = writeln!(
+        s,
+        "equilibrium residual G = {} (N, N, N m): {state}, |force| = {} N",
+        list(&w),
+        num(w[0].hypot(w[1]))
+    );
+    let _ = writeln!(
+        s,
+        "eigenvalues of H: {} (ascending)",
+        list(&report.eigenvalues)
+    );
+    if report.stable {
+        let _ = writeln!(s, "verdict: stable");
+    } else {
+        let _ = writeln!(s, "verdict: NOT stable");
+        for r in &report.reasons {
+            let _ = writeln!(s, "  - {}", r.message);
+        }
+    }
+}

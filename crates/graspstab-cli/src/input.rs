@@ -1,0 +1,62 @@
+//! Reading grasp files (from disk or stdin) and analysing them, with every error mapped
+//! to the file, line and key it is about.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+use graspstab_core::analysis::sensitivity::{sensitivity, Sensitivity};
+use graspstab_core::file::{load, parse_str, FileError, GraspFile};
+use graspstab_core::{analyse, GraspAnalysis, Options, Terms};
+
+use crate::error::{file_error, CliError};
+
+/// The file argument that means "read standard input".
+pub const STDIN_ARG: &str = "-";
+
+/// The name standard input gets in error messages.
+pub const STDIN_NAME: &str = "<stdin>";
+
+/// Checks that `-` (stdin) appears at most once among `files`: it can be read only once.
+pub fn check_stdin_once(files: &[PathBuf]) -> Result<(), CliError> {
+    if files.iter().filter(|p| is_stdin(p)).count() > 1 {
+        return Err(CliError::Usage(
+            "'-' (standard input) can be given only once".into(),
+        ));
+    }
+    Ok(())
+}
+
+fn is_stdin(path: &Path) -> bool {
+    path.as_os_str() == STDIN_ARG
+}
+
+/// Reads and parses the grasp file `path`; `-` reads standard input.
+pub fn read_grasp_file(path: &Path) -> Result<GraspFile, FileError> {
+    if !is_stdin(path) {
+        return load(path);
+    }
+    let mut text = String::new();
+    std::io::stdin()
+        .lock()
+        .read_to_string(&mut text)
+        .map_err(|e| file_error(STDIN_NAME, "", format!("cannot read standard input: {e}")))?;
+    parse_str(&text, STDIN_NAME)
+}
+
+/// The analysis of the file's grasp; an invalid grasp (e.g. a singular finger) is reported
+/// at the key of the file it is about.
+pub fn analyse_file(file: &GraspFile, terms: Terms) -> Result<GraspAnalysis, FileError> {
+    let options = Options {
+        terms,
+        ..Options::default()
+    };
+    analyse(&file.grasp, &options).map_err(|e| file.locate(&e))
+}
+
+/// The sensitivities of an analysis made with [`Terms::Full`].
+pub fn sensitivity_of(
+    file: &GraspFile,
+    analysis: &GraspAnalysis,
+) -> Result<Sensitivity, FileError> {
+    sensitivity(&file.grasp, analysis).map_err(|e| file.locate(&e))
+}

@@ -1,0 +1,110 @@
+//! Writing results to stdout, and the guard against NaN in the output.
+
+use std::io::{BufWriter, StdoutLock, Write};
+
+use serde::Serialize;
+
+use crate::error::CliError;
+
+/// Buffered standard output.
+pub fn stdout() -> BufWriter<StdoutLock<'static>> {
+    BufWriter::new(std::io::stdout().lock())
+}
+
+/// Writes `value` as JSON (indented when `pretty`) followed by a newline, and flushes.
+pub fn write_json<T: Serialize>(value: &T, pretty: bool) -> Result<(), CliError> {
+    let mut out = stdout();
+    let written = if pretty {
+        serde_json::to_writer_pretty(&mut out, value)
+    } else {
+        serde_json::to_writer(&mut out, value)
+    };
+    written.map_err(|e| CliError::Output(e.into()))?;
+    writeln!(out)?;
+    out.flush()?;
+    Ok(())
+}
+
+/// The paths (`fingers[0].stiffness[1][2]`, 0-based) of every NaN or infinite number in
+/// `value`. serde_json would silently print them as `null`; the commands refuse instead.
+pub fn non_finite_paths<T: Serialize>(value: &T) -> Vec<String> {
+    // TOML keeps NaN and infinities as numbers (serde_json does not), so the serialised
+    // tree can be searched for them.
+    let mut found = Vec::new();
+    match toml::Value::try_from(value) {
+        Ok(tree) => collect_non_finite(&tree, String::new(), &mut found),
+        Err(e) => found.push(format!("(the output cannot be checked: {e})")),
+    }
+    found
+}
+
+fn collect_non_finite(value: &toml::Value, path: String, found: &mut Vec<String>) {
+    match value {
+        toml::Value::Float(x) if !x.is_finite() => found.push(path),
+        toml::Value::Array(items) => {
+            for (i, item) in items.iter().enumerate() {
+                collect_non_finite(item, format!("{path}[{i}]"), found);
+            }
+        }
+        toml::Value::Table(table) => {
+            for (key, item) in table {
+                let child = if path.is_empty() {
+                    key.clone()
+                } else {
+                    format!("{path}.{key}")
+                };
+                collect_non_finite(item, child, found);
+            }
+        }
+        _ => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Serialize)]
+    struct Inner {
+        values: Vec<f64>,
+        missing: Option<f64>,
+    }
+
+    #[derive(Serialize)]
+    struct Outer {
+        name: String,
+        fingers: Vec<Inner>,
+        matrix: [[f64; 2]; 2],
+    }
+
+    #[test]
+    fn finds_nan_and_infinity_by_path() {
+        let v = Outer {
+            name: "x".into(),
+            fingers: vec![
+                Inner {
+                    values: vec![1.0, f64::NAN],
+                    missing: None,
+                },
+                Inner {
+                    values: vec![],
+                    missing: Some(f64::INFINITY),
+                },
+            ],
+            matrix: [[0.0, 1.0], [f64::NEG_INFINITY, 2.0]],
+        };
+        assert_eq!(
+            non_finite_paths(&v),
+            vec!["fingers[0].values[1]", "fingers[1].missing", "matrix[1][0]"]
+        );
+    }
+
+    #[test]
+    fn finite_output_passes() {
+        let v = Inner {
+            values: vec![1.0, -2.5e300],
+            missing: None,
+        };
+        assert!(non_finite_paths(&v).is_empty());
+    }
+}

@@ -1,0 +1,49 @@
+//! Numbers and vectors formatted for people (`graspstab check`).
+
+/// `x` with about six significant digits: plain for ordinary magnitudes, with an
+/// exponent for very small or large ones; exact zeros print as `0`.
+pub fn num(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 {
+        "0".into()
+    } else if !x.is_finite() {
+        format!("{x}")
+    } else if (1e-3..1e6).contains(&a) {
+        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{x:.decimals$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        };
+        if s == "-0" {
+            "0".into()
+        } else {
+            s
+        }
+    } else {
+        format!("{x:.5e}")
+    }
+}
+
+/// `[a, b, c]` with [`num`] entries.
+pub fn list(xs: &[f64]) -> String {
+    let items: Vec<String> = xs.iter().map(|&x| num(x)).collect();
+    format!("[{}]", items.join(", "))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn six_significant_digits() {
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(-10.0), "-10");
+        assert_eq!(num(0.07242640687119284), "0.0724264");
+        assert_eq!(num(2329.0787052020833), "2329.08");
+        assert_eq!(num(5.9e-4), "5.90000e-4");
+        assert_eq!(num(1.5e-17), "1.50000e-17");
+        assert_eq!(list(&[1.0, -2.45]), "[1, -2.45]");
+    }
+}
