@@ -1,0 +1,90 @@
+//! Shared helpers of the command-line integration tests.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+/// The `graspstab` binary of this package.
+pub fn graspstab() -> Command {
+    Command::cargo_bin("graspstab").expect("the graspstab binary is built for the tests")
+}
+
+/// The repository root (two levels above this crate).
+pub fn repo_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A file of the repository's `examples/`.
+pub fn example(name: &str) -> PathBuf {
+    repo_root().join("examples").join(name)
+}
+
+/// The shared reference vectors: `$GRASPSTAB_VECTORS`, or the first `shared/vectors` found
+/// next to the checkout or one of its parents (the checkout may be a worktree).
+pub fn vectors_dir() -> PathBuf {
+    if let Some(dir) = std::env::var_os("GRASPSTAB_VECTORS") {
+        return PathBuf::from(dir);
+    }
+    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    manifest
+        .ancestors()
+        .map(|a| a.join("shared/vectors"))
+        .find(|p| p.join("yamada").is_dir())
+        .unwrap_or_else(|| panic!("shared/vectors not found above {}", manifest.display()))
+}
+
+/// Runs `graspstab ARGS` expecting success, and parses stdout as JSON.
+pub fn json_of(args: &[&str]) -> Value {
+    let out = graspstab().args(args).output().expect("graspstab runs");
+    assert!(
+        out.status.success(),
+        "graspstab {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
+}
+
+/// Every number of a (nested) JSON array, in order.
+pub fn numbers(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Number(n) => vec![n.as_f64().expect("a finite number")],
+        Value::Array(items) => items.iter().flat_map(numbers).collect(),
+        other => panic!("expected numbers, got {other}"),
+    }
+}
+
+/// The largest magnitude of a list.
+pub fn max_abs(xs: &[f64]) -> f64 {
+    xs.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
+}
+
+/// The vectors' tolerance (README): every entry within `1e-9 · scale`, `scale` being the
+/// largest magnitude of the reference (or a given larger scale); returns the largest
+/// error relative to the scale.
+pub fn assert_close(ours: &Value, reference: &Value, scale: f64, what: &str) -> f64 {
+    let (a, b) = (numbers(ours), numbers(reference));
+    assert_eq!(
+        a.len(),
+        b.len(),
+        "{what}: {} numbers vs {} in the reference",
+        a.len(),
+        b.len()
+    );
+    let scale = scale.max(max_abs(&b));
+    assert!(
+        scale > 0.0,
+        "{what}: reference is all zeros and no scale is given"
+    );
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y).abs() / scale)
+        .fold(0.0_f64, f64::max);
+    assert!(
+        worst <= 1e-9,
+        "{what}: relative error {worst:.3e} > 1e-9\n ours {a:?}\n ref  {b:?}"
+    );
+    worst
+}

@@ -1,0 +1,215 @@
+//! `graspstab eval --sensitivity` on every reference grasp of `shared/vectors/yamada/`
+//! (their `.toml` files, read in place), compared number by number with the reference
+//! JSON within the tolerance of `shared/vectors/README.md`: 1e-9 of the largest entry of
+//! each matrix or vector.
+
+mod common;
+
+use common::{assert_close, json_of, max_abs, numbers, vectors_dir};
+use serde_json::Value;
+
+/// The three-joint cases: the closed forms of the core handle them. (`njoint_*` has
+/// fingers of 2 and 4 joints, analysed by the general n-joint path once it is the
+/// default of `analyse`.)
+fn three_joint_cases() -> Vec<String> {
+    let dir = vectors_dir().join("yamada");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .expect("the yamada vectors are readable")
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter_map(|n| n.strip_suffix(".toml").map(str::to_owned))
+        .filter(|n| !n.starts_with("njoint"))
+        .collect();
+    names.sort();
+    names
+}
+
+struct Worst(f64, String);
+
+impl Worst {
+    fn check(&mut self, ours: &Value, reference: &Value, scale: f64, what: String) {
+        let e = assert_close(ours, reference, scale, &what);
+        if e > self.0 {
+            *self = Worst(e, what);
+        }
+    }
+}
+
+/// Unit eigenvectors agree up to sign, where the eigenvalue is separated from the others.
+fn assert_eigenvectors(ours: &Value, reference: &Value, eigenvalues: &[f64], case: &str) {
+    let scale = max_abs(eigenvalues);
+    for i in 0..3 {
+        let gap = (0..3)
+            .filter(|&j| j != i)
+            .map(|j| (eigenvalues[i] - eigenvalues[j]).abs())
+            .fold(f64::INFINITY, f64::min);
+        if gap < 1e-6 * scale {
+            continue; // a degenerate eigenspace has no unique vectors
+        }
+        let (a, b) = (numbers(&ours[i]), numbers(&reference[i]));
+        let plus = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        let minus = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x + y).abs())
+            .fold(0.0, f64::max);
+        // Perturbation of a unit eigenvector: (error in H) / (eigenvalue gap).
+        let tol = 1e-9 * scale / gap + 1e-12;
+        assert!(
+            plus.min(minus) <= tol,
+            "{case}: eigenvector {i}: {a:?} vs {b:?}"
+        );
+    }
+}
+
+/// Poses `[x, y, angle]`: positions within 1e-9 of their scale, angles modulo 2π.
+fn assert_pose(ours: &Value, reference: &Value, what: &str) {
+    let (a, b) = (numbers(ours), numbers(reference));
+    let scale = a[0].hypot(a[1]).max(b[0].hypot(b[1]));
+    assert!(
+        (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) <= 1e-9 * scale,
+        "{what}: {a:?} vs {b:?}"
+    );
+    let turn = std::f64::consts::TAU;
+    let d = (a[2] - b[2]).rem_euclid(turn);
+    assert!(
+        d.min(turn - d) <= 1e-9,
+        "{what}: angle {} vs {}",
+        a[2],
+        b[2]
+    );
+}
+
+fn compare_case(name: &str, worst: &mut Worst) {
+    let path = vectors_dir().join("yamada").join(format!("{name}.toml"));
+    let ours = json_of(&["eval", "--sensitivity", path.to_str().unwrap()]);
+    let text = std::fs::read_to_string(path.with_extension("json")).unwrap();
+    let reference: Value = serde_json::from_str(&text).unwrap();
+    let (r, d) = (&reference["output"], &reference["derivatives"]);
+
+    for key in ["equilibrium", "stable"] {
+        assert_eq!(ours[key], r[key], "{name}: {key}");
+    }
+    worst.check(
+        &ours["eigenvalues"],
+        &r["eigenvalues"],
+        0.0,
+        format!("{name}: eigenvalues"),
+    );
+    worst.check(
+        &ours["stiffness"],
+        &r["stiffness"],
+        0.0,
+        format!("{name}: stiffness"),
+    );
+    assert_eigenvectors(
+        &ours["eigenvectors"],
+        &r["eigenvectors"],
+        &numbers(&r["eigenvalues"]),
+        name,
+    );
+    // G ≈ 0 is a sum of finger wrenches of order 10 N: compare it at their scale.
+    let finger_wrench_scale = r["fingers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| max_abs(&numbers(&f["wrench"])))
+        .fold(0.0, f64::max);
+    worst.check(
+        &ours["wrench"],
+        &r["wrench"],
+        finger_wrench_scale,
+        format!("{name}: wrench"),
+    );
+
+    let fingers = r["fingers"].as_array().unwrap();
+    assert_eq!(
+        ours["fingers"].as_array().unwrap().len(),
+        fingers.len(),
+        "{name}: finger count"
+    );
+    for (k, rf) in fingers.iter().enumerate() {
+        let of = &ours["fingers"][k];
+        for key in ["contact", "presses", "stable"] {
+            assert_eq!(of[key], rf[key], "{name}: finger {k} {key}");
+        }
+        let torque_scale = max_abs(&numbers(&rf["joint_torques"]));
+        for key in [
+            "force",
+            "joint_torques",
+            "stability_condition",
+            "wrench",
+            "stiffness",
+            "jacobian",
+            "spring_preload",
+            "dalpha_deps",
+        ] {
+            worst.check(&of[key], &rf[key], 0.0, format!("{name}: finger {k} {key}"));
+        }
+        for key in ["contact_frame_base", "object_contact_frame"] {
+            assert_pose(&of[key], &rf[key], &format!("{name}: finger {k} {key}"));
+        }
+        // Zero for massless links: compare at the scale of the joint torques (N m).
+        for key in ["gravity_torque", "gravity_stiffness"] {
+            worst.check(
+                &of[key],
+                &rf[key],
+                torque_scale,
+                format!("{name}: finger {k} {key}"),
+            );
+        }
+        let (os, rs) = (&ours["sensitivity"]["fingers"][k], &d["fingers"][k]);
+        for key in [
+            "d_stiffness_d_kappa_o",
+            "d_stiffness_d_kappa_f",
+            "d_stability_condition_d_kappa_o",
+            "d_stability_condition_d_kappa_f",
+        ] {
+            worst.check(&os[key], &rs[key], 0.0, format!("{name}: finger {k} {key}"));
+        }
+    }
+    for key in ["d_stiffness_d_object_mass", "d_stiffness_d_link_mass"] {
+        if !d[key].is_null() {
+            worst.check(
+                &ours["sensitivity"][key],
+                &d[key],
+                0.0,
+                format!("{name}: {key}"),
+            );
+        }
+    }
+    if let Some(diffs) = reference["contact_condition_difference"].as_array() {
+        for entry in diffs {
+            let k: usize = match &entry["finger"] {
+                Value::String(s) => s.parse().unwrap(),
+                other => other.as_u64().unwrap() as usize,
+            };
+            let ours_diff = &ours["sensitivity"]["fingers"][k]["contact_condition_difference"];
+            worst.check(
+                ours_diff,
+                &entry["difference"],
+                0.0,
+                format!("{name}: finger {k} H_rolling - H_sliding"),
+            );
+        }
+    }
+}
+
+#[test]
+fn eval_matches_every_three_joint_reference_vector() {
+    let cases = three_joint_cases();
+    assert!(cases.len() >= 40, "only {} cases found", cases.len());
+    let mut worst = Worst(0.0, String::new());
+    for name in &cases {
+        compare_case(name, &mut worst);
+    }
+    eprintln!(
+        "{} cases; largest relative error {:.3e} ({})",
+        cases.len(),
+        worst.0,
+        worst.1
+    );
+}
