@@ -34,9 +34,11 @@ pub mod constant_force;
 pub mod error;
 pub mod examples;
 pub mod forces;
+#[cfg(feature = "toml")]
+pub mod file;
+pub mod model;
 #[cfg(feature = "serde")]
 pub mod report;
-pub mod model;
 pub mod se2;
 
 pub use analysis::{analyse, Evaluator, GraspAnalysis, Options, Terms};

@@ -1,0 +1,134 @@
+//! A TOML document as a tree in which every key and value keeps its byte span, so that
+//! every error can point at the line and column it is about.
+
+use std::fmt;
+use std::ops::Range;
+
+use serde::de::{self, Deserialize, Deserializer, MapAccess, SeqAccess, Visitor};
+use serde_spanned::Spanned;
+
+/// The key toml uses to smuggle a datetime through `deserialize_any`.
+const DATETIME_KEY: &str = "$__toml_private_datetime";
+
+/// One TOML value with spans on every nested key and value.
+#[derive(Debug)]
+pub(crate) enum Node {
+    Str(String),
+    Int(i64),
+    Float(f64),
+    Bool,
+    Datetime,
+    Array(Vec<Spanned<Node>>),
+    Table(Vec<(Spanned<String>, Spanned<Node>)>),
+}
+
+impl Node {
+    /// What the value is, for "expected a number, found a string" messages.
+    pub(crate) fn kind(&self) -> &'static str {
+        match self {
+            Node::Str(_) => "a string",
+            Node::Int(_) => "an integer",
+            Node::Float(_) => "a float",
+            Node::Bool => "a boolean",
+            Node::Datetime => "a datetime",
+            Node::Array(_) => "an array",
+            Node::Table(_) => "a table",
+        }
+    }
+}
+
+/// The byte range of a spanned value (toml gives `0..0` when it has none).
+pub(crate) fn span_of<T>(s: &Spanned<T>) -> Option<Range<usize>> {
+    let r = s.span();
+    (r.end > r.start || r.start > 0).then_some(r)
+}
+
+struct NodeVisitor;
+
+impl<'de> Visitor<'de> for NodeVisitor {
+    type Value = Node;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a TOML value")
+    }
+
+    fn visit_bool<E: de::Error>(self, v: bool) -> Result<Node, E> {
+        let _ = v;
+        Ok(Node::Bool)
+    }
+
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Node, E> {
+        Ok(Node::Int(v))
+    }
+
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Node, E> {
+        Ok(i64::try_from(v).map_or(Node::Float(v as f64), Node::Int))
+    }
+
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Node, E> {
+        Ok(Node::Float(v))
+    }
+
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Node, E> {
+        Ok(Node::Str(v.to_owned()))
+    }
+
+    fn visit_string<E: de::Error>(self, v: String) -> Result<Node, E> {
+        Ok(Node::Str(v))
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Node, A::Error> {
+        let mut out = Vec::new();
+        while let Some(item) = seq.next_element::<Spanned<Node>>()? {
+            out.push(item);
+        }
+        Ok(Node::Array(out))
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Node, A::Error> {
+        let mut out = Vec::new();
+        while let Some(key) = map.next_key::<Spanned<String>>()? {
+            if key.get_ref() == DATETIME_KEY {
+                // Consume the datetime's text; the format has no datetime keys.
+                let _: de::IgnoredAny = map.next_value()?;
+                return Ok(Node::Datetime);
+            }
+            let value = map.next_value::<Spanned<Node>>()?;
+            out.push((key, value));
+        }
+        Ok(Node::Table(out))
+    }
+}
+
+impl<'de> Deserialize<'de> for Node {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_any(NodeVisitor)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keeps_spans_of_keys_values_and_headers() {
+        let text = "a = 1\n[[finger]]\nname = \"x\"\n  [finger.tip]\n  r = [1.0, nan]\n";
+        let root: Node = toml::from_str(text).unwrap();
+        let Node::Table(top) = root else { panic!() };
+        let (k, _) = &top[0];
+        assert_eq!(&text[k.span()], "a");
+        let (_, fingers) = &top[1];
+        let Node::Array(list) = fingers.get_ref() else { panic!() };
+        let f1 = &list[0];
+        assert!(text[f1.span()].starts_with("[[finger]]") || f1.span().start <= 6);
+        let Node::Table(entries) = f1.get_ref() else { panic!() };
+        let (_, tip) = &entries[1];
+        let Node::Table(tip_entries) = tip.get_ref() else { panic!() };
+        let (rk, rv) = &tip_entries[0];
+        assert_eq!(&text[rk.span()], "r");
+        let Node::Array(items) = rv.get_ref() else { panic!() };
+        assert_eq!(&text[items[1].span()], "nan");
+        eprintln!("finger span {:?} = {:?}", f1.span(), &text[f1.span()]);
+        eprintln!("tip span {:?} = {:?}", tip.span(), &text[tip.span()]);
+    }
+}

@@ -1,0 +1,593 @@
+//! From the span-keeping TOML tree to a [`Grasp`]: every key of format 1, checked one by
+//! one, with the position of every key recorded for later error mapping.
+
+use std::collections::HashMap;
+use std::ops::Range;
+
+use nalgebra::{DMatrix, Vector2};
+use serde_spanned::Spanned;
+
+use super::error::{unknown_key_reason, FileError, LineIndex, Position};
+use super::node::{span_of, Node};
+use super::ForcesMode;
+use crate::model::{Contact, ContactModel, Finger, Fingertip, Grasp, Joint, JointKind, Object};
+use crate::se2::Pose;
+
+type Entries = [(Spanned<String>, Spanned<Node>)];
+type Res<T> = Result<T, FileError>;
+
+const TOP_KEYS: &[&str] = &["format", "name", "gravity", "object", "finger", "forces"];
+const OBJECT_KEYS: &[&str] = &["mass", "com", "pose"];
+const FORCES_KEYS: &[&str] = &["mode", "grip"];
+const FINGER_KEYS: &[&str] = &["name", "base", "stiffness", "joint", "tip", "contact"];
+const JOINT_KEYS: &[&str] = &["type", "offset", "position", "stiffness", "mass", "com"];
+const TIP_KEYS: &[&str] = &[
+    "offset",
+    "contact_angle",
+    "contact_angle_deg",
+    "radius",
+    "frame",
+    "curvature",
+];
+const CONTACT_KEYS: &[&str] = &["model", "object_curvature", "force", "friction"];
+const POSE_KEYS: &[&str] = &["x", "y", "angle", "angle_deg"];
+
+/// What the parser produces besides the grasp.
+pub(crate) struct Parsed {
+    pub grasp: Grasp,
+    pub forces: ForcesMode,
+    pub pose_defaulted: bool,
+    pub positions: HashMap<String, Position>,
+}
+
+/// A table of the document and its key path.
+struct Table<'n> {
+    path: String,
+    span: Option<Range<usize>>,
+    entries: &'n Entries,
+}
+
+impl<'n> Table<'n> {
+    fn child(&self, key: &str) -> String {
+        if self.path.is_empty() {
+            key.to_owned()
+        } else {
+            format!("{}.{key}", self.path)
+        }
+    }
+
+    fn get(&self, key: &str) -> Option<&'n Spanned<Node>> {
+        self.entries
+            .iter()
+            .find(|(k, _)| k.get_ref() == key)
+            .map(|(_, v)| v)
+    }
+
+    fn has(&self, key: &str) -> bool {
+        self.get(key).is_some()
+    }
+}
+
+struct Reader<'a> {
+    origin: &'a str,
+    lines: LineIndex<'a>,
+    positions: HashMap<String, Position>,
+}
+
+impl Reader<'_> {
+    fn error(&self, key: &str, span: Option<Range<usize>>, reason: impl Into<String>) -> FileError {
+        let pos = span.map(|s| self.lines.position(s.start));
+        FileError {
+            file: self.origin.to_owned(),
+            line: pos.map(|p| p.0),
+            column: pos.map(|p| p.1),
+            key: key.to_owned(),
+            reason: reason.into(),
+        }
+    }
+
+    fn record(&mut self, key: String, span: Option<Range<usize>>) {
+        if let Some(s) = span {
+            let pos = self.lines.position(s.start);
+            self.positions.entry(key).or_insert(pos);
+        }
+    }
+
+    /// Records the position of every key and rejects unknown ones.
+    fn check_keys(&mut self, t: &Table, known: &[&str]) -> Res<()> {
+        for (k, _) in t.entries {
+            let key = t.child(k.get_ref());
+            if !known.contains(&k.get_ref().as_str()) {
+                return Err(self.error(&key, span_of(k), unknown_key_reason(k.get_ref(), known)));
+            }
+            self.record(key, span_of(k));
+        }
+        Ok(())
+    }
+
+    fn missing(&self, t: &Table, key: &str, why: &str) -> FileError {
+        self.error(&t.child(key), t.span.clone(), format!("missing key `{key}`{why}"))
+    }
+
+    fn wrong_type(&self, key: &str, v: &Spanned<Node>, expected: &str) -> FileError {
+        self.error(
+            key,
+            span_of(v),
+            format!("expected {expected}, found {}", v.get_ref().kind()),
+        )
+    }
+
+    fn number_value(&self, key: &str, v: &Spanned<Node>) -> Res<f64> {
+        let x = match v.get_ref() {
+            Node::Float(x) => *x,
+            Node::Int(i) => *i as f64,
+            _ => return Err(self.wrong_type(key, v, "a number")),
+        };
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self.error(key, span_of(v), format!("the value is not a finite number ({x})")))
+        }
+    }
+
+    fn number(&mut self, t: &Table, key: &str) -> Res<Option<f64>> {
+        let path = t.child(key);
+        t.get(key).map(|v| self.number_value(&path, v)).transpose()
+    }
+
+    fn required_number(&mut self, t: &Table, key: &str, why: &str) -> Res<f64> {
+        self.number(t, key)?.ok_or_else(|| self.missing(t, key, why))
+    }
+
+    fn string<'n>(&self, t: &Table<'n>, key: &str) -> Res<Option<(&'n str, Option<Range<usize>>)>> {
+        match t.get(key) {
+            None => Ok(None),
+            Some(v) => match v.get_ref() {
+                Node::Str(s) => Ok(Some((s.as_str(), span_of(v)))),
+                _ => Err(self.wrong_type(&t.child(key), v, "a string")),
+            },
+        }
+    }
+
+    fn numbers(&mut self, key: &str, v: &Spanned<Node>) -> Res<Vec<f64>> {
+        let Node::Array(items) = v.get_ref() else {
+            return Err(self.wrong_type(key, v, "an array of numbers"));
+        };
+        items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| {
+                let k = format!("{key}[{i}]");
+                self.record(k.clone(), span_of(item));
+                self.number_value(&k, item)
+            })
+            .collect()
+    }
+
+    fn vector2(&mut self, t: &Table, key: &str) -> Res<Option<Vector2<f64>>> {
+        let Some(v) = t.get(key) else {
+            return Ok(None);
+        };
+        let path = t.child(key);
+        let xs = self.numbers(&path, v)?;
+        match xs.as_slice() {
+            [a, b] => Ok(Some(Vector2::new(*a, *b))),
+            _ => Err(self.error(
+                &path,
+                span_of(v),
+                format!("expected 2 numbers [x, y], found {}", xs.len()),
+            )),
+        }
+    }
+
+    fn table<'n>(&self, t: &Table<'n>, key: &str) -> Res<Option<Table<'n>>> {
+        match t.get(key) {
+            None => Ok(None),
+            Some(v) => match v.get_ref() {
+                Node::Table(entries) => Ok(Some(Table {
+                    path: t.child(key),
+                    span: span_of(v),
+                    entries,
+                })),
+                _ => Err(self.wrong_type(&t.child(key), v, "a table")),
+            },
+        }
+    }
+
+    /// An array of tables (`[[finger]]`), each with its 1-based key path.
+    fn tables<'n>(&mut self, t: &Table<'n>, key: &str) -> Res<Vec<Table<'n>>> {
+        let Some(v) = t.get(key) else {
+            return Ok(Vec::new());
+        };
+        let path = t.child(key);
+        let Node::Array(items) = v.get_ref() else {
+            return Err(self.wrong_type(&path, v, &format!("an array of tables `[[{path}]]`")));
+        };
+        let mut out = Vec::with_capacity(items.len());
+        for (i, item) in items.iter().enumerate() {
+            let p = format!("{path}[{}]", i + 1);
+            let Node::Table(entries) = item.get_ref() else {
+                return Err(self.wrong_type(&p, item, "a table"));
+            };
+            self.record(p.clone(), span_of(item));
+            out.push(Table {
+                path: p,
+                span: span_of(item),
+                entries,
+            });
+        }
+        Ok(out)
+    }
+
+    /// An angle given as `key` (rad) or `key_deg` (degrees), not both.
+    fn angle(&mut self, t: &Table, key: &str) -> Res<Option<f64>> {
+        let deg_key = format!("{key}_deg");
+        let rad = self.number(t, key)?;
+        let deg = self.number(t, &deg_key)?;
+        match (rad, deg) {
+            (Some(_), Some(_)) => Err(self.error(
+                &t.child(&deg_key),
+                t.get(&deg_key).and_then(span_of),
+                format!("give either `{key}` (radians) or `{deg_key}` (degrees), not both"),
+            )),
+            (Some(r), None) => Ok(Some(r)),
+            (None, Some(d)) => Ok(Some(d.to_radians())),
+            (None, None) => Ok(None),
+        }
+    }
+
+    /// A pose `{ x, y, angle }` = A_t([x, y]) · A_r(angle); missing keys are 0.
+    fn pose(&mut self, t: &Table, key: &str) -> Res<Option<Pose>> {
+        let Some(p) = self.table(t, key)? else {
+            return Ok(None);
+        };
+        self.check_keys(&p, POSE_KEYS)?;
+        let x = self.number(&p, "x")?.unwrap_or(0.0);
+        let y = self.number(&p, "y")?.unwrap_or(0.0);
+        let angle = self.angle(&p, "angle")?.unwrap_or(0.0);
+        Ok(Some(Pose::new(x, y, angle)))
+    }
+}
+
+/// Parses the document tree of a grasp file (format 1) into a grasp.
+pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
+    let mut r = Reader {
+        origin,
+        lines: LineIndex::new(text),
+        positions: HashMap::new(),
+    };
+    let root: Node = toml::from_str(text).map_err(|e| {
+        let pos = e.span().map(|s| r.lines.position(s.start));
+        FileError {
+            file: origin.to_owned(),
+            line: pos.map(|p| p.0),
+            column: pos.map(|p| p.1),
+            key: String::new(),
+            reason: format!("invalid TOML: {}", e.message().trim_end()),
+        }
+    })?;
+    let Node::Table(entries) = &root else {
+        return Err(r.error("", None, "a grasp file is a TOML table"));
+    };
+    let top = Table {
+        path: String::new(),
+        span: None,
+        entries,
+    };
+    r.check_keys(&top, TOP_KEYS)?;
+    check_format(&r, &top)?;
+    let name = r.string(&top, "name")?.map(|(s, _)| s.to_owned());
+    let gravity = r
+        .vector2(&top, "gravity")?
+        .ok_or_else(|| r.missing(&top, "gravity", " (gravity acceleration [g_x, g_y] in m/s², e.g. [0.0, -9.8])"))?;
+    let forces = read_forces(&mut r, &top)?;
+
+    let object_table = r
+        .table(&top, "object")?
+        .ok_or_else(|| r.missing(&top, "object", " (the `[object]` table with at least `mass`)"))?;
+    r.check_keys(&object_table, OBJECT_KEYS)?;
+    let mass = r.required_number(&object_table, "mass", " (object mass m_o in kg)")?;
+    let com = r.vector2(&object_table, "com")?.unwrap_or_else(Vector2::zeros);
+    let pose = r.pose(&object_table, "pose")?;
+
+    let finger_tables = r.tables(&top, "finger")?;
+    if finger_tables.is_empty() {
+        return Err(r.missing(&top, "finger", " (at least one `[[finger]]` table)"));
+    }
+    let mut fingers = Vec::with_capacity(finger_tables.len());
+    for (k, ft) in finger_tables.iter().enumerate() {
+        let finger = read_finger(&mut r, ft, k, &forces)?;
+        if let Some(other) = fingers.iter().position(|f: &Finger| f.name == finger.name) {
+            return Err(r.error(
+                &ft.child("name"),
+                ft.get("name").and_then(span_of).or(ft.span.clone()),
+                format!(
+                    "finger name `{}` is already used by finger[{}]; names must be unique",
+                    finger.name,
+                    other + 1
+                ),
+            ));
+        }
+        fingers.push(finger);
+    }
+
+    let pose_defaulted = pose.is_none();
+    let pose = pose.unwrap_or_else(|| default_object_pose(&fingers));
+    let mut object = Object::new(mass, pose);
+    object.com = com;
+    let mut grasp = Grasp::new([gravity.x, gravity.y], object, fingers);
+    grasp.name = name.unwrap_or_default();
+    Ok(Parsed {
+        grasp,
+        forces,
+        pose_defaulted,
+        positions: r.positions,
+    })
+}
+
+/// The default object frame: at the centroid of the finger contact points, axes parallel
+/// to the base frame.
+pub(crate) fn default_object_pose(fingers: &[Finger]) -> Pose {
+    let sum = fingers
+        .iter()
+        .map(|f| f.contact_frame().translation())
+        .fold(Vector2::zeros(), |a, b| a + b);
+    let c = sum / fingers.len().max(1) as f64;
+    Pose::new(c.x, c.y, 0.0)
+}
+
+fn check_format(r: &Reader, top: &Table) -> Res<()> {
+    let Some(v) = top.get("format") else {
+        return Err(r.missing(top, "format", " (write `format = 1` at the top of the file)"));
+    };
+    match v.get_ref() {
+        Node::Int(1) => Ok(()),
+        Node::Int(n) => Err(r.error(
+            "format",
+            span_of(v),
+            format!("unsupported grasp file format {n}: this version of graspstab reads format 1 only"),
+        )),
+        other => Err(r.error(
+            "format",
+            span_of(v),
+            format!("`format` must be the integer 1, found {}", other.kind()),
+        )),
+    }
+}
+
+fn read_forces(r: &mut Reader, top: &Table) -> Res<ForcesMode> {
+    let Some(t) = r.table(top, "forces")? else {
+        return Ok(ForcesMode::Explicit);
+    };
+    r.check_keys(&t, FORCES_KEYS)?;
+    let mode = r.string(&t, "mode")?.map(|(s, span)| (s.to_owned(), span));
+    let grip = r.number(&t, "grip")?;
+    match mode.as_ref().map(|(s, _)| s.as_str()) {
+        None | Some("explicit") => match grip {
+            Some(_) => Err(r.error(
+                &t.child("grip"),
+                t.get("grip").and_then(span_of),
+                "`grip` is only used with forces.mode = \"balance\"; with \"explicit\" every finger gives contact.force",
+            )),
+            None => Ok(ForcesMode::Explicit),
+        },
+        Some("balance") => {
+            let grip = grip.ok_or_else(|| {
+                r.missing(&t, "grip", " (the squeezing force in N, required when forces.mode = \"balance\")")
+            })?;
+            if grip < 0.0 {
+                return Err(r.error(
+                    &t.child("grip"),
+                    t.get("grip").and_then(span_of),
+                    format!("the grip must be >= 0 N (got {grip})"),
+                ));
+            }
+            Ok(ForcesMode::Balance { grip })
+        }
+        Some(other) => Err(r.error(
+            &t.child("mode"),
+            mode.as_ref().and_then(|(_, s)| s.clone()),
+            format!("unknown forces mode \"{other}\": expected \"explicit\" or \"balance\""),
+        )),
+    }
+}
+
+fn read_finger(r: &mut Reader, ft: &Table, k: usize, forces: &ForcesMode) -> Res<Finger> {
+    r.check_keys(ft, FINGER_KEYS)?;
+    let name = r
+        .string(ft, "name")?
+        .map_or_else(|| format!("finger-{}", k + 1), |(s, _)| s.to_owned());
+    let base = r
+        .pose(ft, "base")?
+        .ok_or_else(|| r.missing(ft, "base", " (the finger base frame, e.g. base = { x = 0.025, y = 0.0 })"))?;
+    let full = match ft.get("stiffness") {
+        None => None,
+        Some(v) => Some(read_matrix(r, &ft.child("stiffness"), v)?),
+    };
+    let joint_tables = r.tables(ft, "joint")?;
+    let n = joint_tables.len();
+    let mut joints = Vec::with_capacity(n);
+    let mut diagonal = Vec::with_capacity(n);
+    for jt in &joint_tables {
+        let (joint, s) = read_joint(r, jt, full.is_some())?;
+        joints.push(joint);
+        diagonal.push(s);
+    }
+    let stiffness = match full {
+        Some(rows) => {
+            let key = ft.child("stiffness");
+            let span = ft.get("stiffness").and_then(span_of);
+            if rows.len() != n || rows.iter().any(|row| row.len() != n) {
+                let shape = rows.iter().map(|row| row.len().to_string()).collect::<Vec<_>>();
+                return Err(r.error(
+                    &key,
+                    span,
+                    format!(
+                        "the stiffness matrix must be {n}×{n} (one row per joint of this finger), got {} row(s) of length [{}]",
+                        rows.len(),
+                        shape.join(", ")
+                    ),
+                ));
+            }
+            DMatrix::from_fn(n, n, |i, j| rows[i][j])
+        }
+        None => DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(
+            n,
+            diagonal.iter().map(|s| s.unwrap_or(0.0)),
+        )),
+    };
+    let tip_table = r
+        .table(ft, "tip")?
+        .ok_or_else(|| r.missing(ft, "tip", " (the `[finger.tip]` table)"))?;
+    let tip = read_tip(r, &tip_table)?;
+    let contact_table = r
+        .table(ft, "contact")?
+        .ok_or_else(|| r.missing(ft, "contact", " (the `[finger.contact]` table)"))?;
+    let contact = read_contact(r, &contact_table, forces)?;
+    Ok(Finger {
+        name,
+        base,
+        joints,
+        stiffness,
+        tip,
+        contact,
+    })
+}
+
+fn read_matrix(r: &mut Reader, key: &str, v: &Spanned<Node>) -> Res<Vec<Vec<f64>>> {
+    let Node::Array(rows) = v.get_ref() else {
+        return Err(r.wrong_type(key, v, "a matrix (an array of rows)"));
+    };
+    rows.iter()
+        .enumerate()
+        .map(|(i, row)| r.numbers(&format!("{key}[{i}]"), row))
+        .collect()
+}
+
+/// One joint, and its per-joint stiffness (required unless the finger has a full matrix).
+fn read_joint(r: &mut Reader, jt: &Table, has_full: bool) -> Res<(Joint, Option<f64>)> {
+    r.check_keys(jt, JOINT_KEYS)?;
+    let kind = match r.string(jt, "type")? {
+        Some(("revolute", _)) => JointKind::Revolute,
+        Some(("prismatic", _)) => JointKind::Prismatic,
+        Some((other, span)) => {
+            return Err(r.error(
+                &jt.child("type"),
+                span,
+                format!("unknown joint type \"{other}\": expected \"revolute\" or \"prismatic\""),
+            ))
+        }
+        None => return Err(r.missing(jt, "type", " (\"revolute\" or \"prismatic\")")),
+    };
+    let offset = r.pose(jt, "offset")?.unwrap_or_else(Pose::identity);
+    let position = r.required_number(jt, "position", " (joint position q: rad, or m for a prismatic joint)")?;
+    let stiffness = r.number(jt, "stiffness")?;
+    match stiffness {
+        None if !has_full => {
+            return Err(r.missing(
+                jt,
+                "stiffness",
+                " (the joint's spring stiffness; needed because the finger gives no full `stiffness` matrix)",
+            ))
+        }
+        Some(s) if !has_full && s <= 0.0 => {
+            return Err(r.error(
+                &jt.child("stiffness"),
+                jt.get("stiffness").and_then(span_of),
+                format!("a joint stiffness must be > 0 (got {s})"),
+            ))
+        }
+        _ => {}
+    }
+    let mass = r.number(jt, "mass")?.unwrap_or(0.0);
+    let com = r.vector2(jt, "com")?.unwrap_or_else(Vector2::zeros);
+    let mut joint = Joint::new(kind, offset, position);
+    joint.mass = mass;
+    joint.com = com;
+    Ok((joint, stiffness))
+}
+
+fn read_tip(r: &mut Reader, t: &Table) -> Res<Fingertip> {
+    r.check_keys(t, TIP_KEYS)?;
+    let round_key = ["offset", "contact_angle", "contact_angle_deg", "radius"]
+        .into_iter()
+        .find(|k| t.has(k));
+    let frame_key = ["frame", "curvature"].into_iter().find(|k| t.has(k));
+    match (round_key, frame_key) {
+        (Some(rk), Some(fk)) => Err(r.error(
+            &t.child(fk),
+            t.get(fk).and_then(span_of),
+            format!(
+                "a tip is either round (`offset`, `contact_angle`, `radius`) or explicit (`frame`, `curvature`); `{fk}` cannot be combined with `{rk}`"
+            ),
+        )),
+        (None, Some(_)) => {
+            let frame = r
+                .pose(t, "frame")?
+                .ok_or_else(|| r.missing(t, "frame", " (Σ_Lfk in the last link frame; x axis = outward normal)"))?;
+            let curvature = r.required_number(t, "curvature", " (κ_f in 1/m: > 0 convex, 0 flat, < 0 concave)")?;
+            Ok(Fingertip::Frame { frame, curvature })
+        }
+        (Some(_), None) => {
+            let offset = r.pose(t, "offset")?.unwrap_or_else(Pose::identity);
+            let contact_angle = r.angle(t, "contact_angle")?.ok_or_else(|| {
+                r.missing(t, "contact_angle", " (θ_k, or `contact_angle_deg` in degrees)")
+            })?;
+            let radius = r.required_number(t, "radius", " (fingertip radius = 1/κ_f in m)")?;
+            Ok(Fingertip::Round {
+                offset,
+                contact_angle,
+                radius,
+            })
+        }
+        (None, None) => Err(r.error(
+            &t.path,
+            t.span.clone(),
+            "the tip needs `offset`, `contact_angle` and `radius` (round tip) or `frame` and `curvature` (explicit contact frame)",
+        )),
+    }
+}
+
+fn read_contact(r: &mut Reader, t: &Table, forces: &ForcesMode) -> Res<Contact> {
+    r.check_keys(t, CONTACT_KEYS)?;
+    let model = match r.string(t, "model")? {
+        Some(("rolling", _)) => ContactModel::Rolling,
+        Some(("sliding", _)) => ContactModel::Sliding,
+        Some((other, span)) => {
+            return Err(r.error(
+                &t.child("model"),
+                span,
+                format!("unknown contact model \"{other}\": expected \"rolling\" or \"sliding\""),
+            ))
+        }
+        None => return Err(r.missing(t, "model", " (\"rolling\" or \"sliding\")")),
+    };
+    let object_curvature =
+        r.required_number(t, "object_curvature", " (κ_o of the object surface at the contact, 1/m)")?;
+    let force = r.vector2(t, "force")?;
+    let force = match (forces, force) {
+        (ForcesMode::Explicit, Some(f)) => f,
+        (ForcesMode::Explicit, None) => {
+            return Err(r.missing(
+                t,
+                "force",
+                " (contact force [f_x, f_y] in Σ_Lfk; every finger needs one when forces.mode = \"explicit\", the default)",
+            ))
+        }
+        (ForcesMode::Balance { .. }, Some(_)) => {
+            return Err(r.error(
+                &t.child("force"),
+                t.get("force").and_then(span_of),
+                "contact.force is not used with forces.mode = \"balance\" (the forces are solved); remove it or use mode = \"explicit\"",
+            ))
+        }
+        (ForcesMode::Balance { .. }, None) => Vector2::zeros(),
+    };
+    let friction = r.number(t, "friction")?;
+    Ok(Contact {
+        model,
+        object_curvature,
+        force,
+        friction,
+    })
+}

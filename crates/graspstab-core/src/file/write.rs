@@ -1,0 +1,133 @@
+//! [`GraspFile::to_toml`]: a complete grasp file (format 1) for a grasp.
+
+use std::fmt::Write;
+
+use super::{ForcesMode, GraspFile};
+use crate::model::{Finger, Fingertip};
+use crate::se2::Pose;
+
+/// An f64 as TOML: Rust's shortest round-trip form (`0.1`, `1e-7`, `-0.0`) is valid TOML.
+fn num(v: f64) -> String {
+    format!("{v:?}")
+}
+
+fn string(s: &str) -> String {
+    toml::Value::String(s.to_owned()).to_string()
+}
+
+fn pose(p: &Pose) -> String {
+    let t = p.translation();
+    format!(
+        "{{ x = {}, y = {}, angle = {} }}",
+        num(t.x),
+        num(t.y),
+        num(p.angle())
+    )
+}
+
+fn vec2(x: f64, y: f64) -> String {
+    format!("[{}, {}]", num(x), num(y))
+}
+
+/// True when the joint stiffness matrix is diagonal (then per-joint values say it all).
+fn is_diagonal(f: &Finger) -> bool {
+    let s = &f.stiffness;
+    (0..s.nrows()).all(|i| (0..s.ncols()).all(|j| i == j || s[(i, j)] == 0.0))
+}
+
+impl GraspFile {
+    /// A complete grasp file for this grasp. Reading it back gives the same grasp: poses
+    /// are written as `{ x, y, angle }` (the angle recovered from the rotation, exact to
+    /// ~1 ulp), everything else exactly. In balance mode the forces are left out (they are
+    /// solved again on reading); the object pose is always written, so a defaulted pose
+    /// stays where it was.
+    ///
+    /// ```
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-2.toml");
+    /// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+    /// let again = graspstab_core::file::parse_str(&file.to_toml(), "copy.toml").unwrap();
+    /// assert_eq!(again.forces, file.forces);
+    /// assert_eq!(again.grasp.fingers[1].joints, file.grasp.fingers[1].joints);
+    /// ```
+    pub fn to_toml(&self) -> String {
+        let g = &self.grasp;
+        let mut out = String::new();
+        // Writing to a String cannot fail: the results of writeln! are ignored below.
+        let _ = writeln!(out, "# grasp file written by graspstab (format: docs/grasp-format.md)");
+        let _ = writeln!(out, "format = 1");
+        let _ = writeln!(out, "name = {}", string(&g.name));
+        let _ = writeln!(out, "gravity = {}", vec2(g.gravity.x, g.gravity.y));
+        let _ = writeln!(out, "\n[object]");
+        let _ = writeln!(out, "mass = {}", num(g.object.mass));
+        let _ = writeln!(out, "com = {}", vec2(g.object.com.x, g.object.com.y));
+        let _ = writeln!(out, "pose = {}", pose(&g.object.pose));
+        let _ = writeln!(out, "\n[forces]");
+        match self.forces {
+            ForcesMode::Explicit => {
+                let _ = writeln!(out, "mode = \"explicit\"");
+            }
+            ForcesMode::Balance { grip } => {
+                let _ = writeln!(out, "mode = \"balance\"\ngrip = {}", num(grip));
+            }
+        }
+        for f in &g.fingers {
+            write_finger(&mut out, f, self.forces);
+        }
+        out
+    }
+}
+
+fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode) {
+    let _ = writeln!(out, "\n[[finger]]");
+    let _ = writeln!(out, "name = {}", string(&f.name));
+    let _ = writeln!(out, "base = {}", pose(&f.base));
+    let diagonal = is_diagonal(f);
+    if !diagonal {
+        let rows: Vec<String> = f
+            .stiffness
+            .row_iter()
+            .map(|row| {
+                let items: Vec<String> = row.iter().map(|v| num(*v)).collect();
+                format!("[{}]", items.join(", "))
+            })
+            .collect();
+        let _ = writeln!(out, "stiffness = [{}]", rows.join(", "));
+    }
+    for (l, j) in f.joints.iter().enumerate() {
+        let _ = writeln!(out, "\n  [[finger.joint]]");
+        let _ = writeln!(out, "  type = \"{}\"", j.kind.as_str());
+        let _ = writeln!(out, "  offset = {}", pose(&j.offset));
+        let _ = writeln!(out, "  position = {}", num(j.position));
+        if let Some(s) = f.stiffness.get((l, l)) {
+            let _ = writeln!(out, "  stiffness = {}", num(*s));
+        }
+        let _ = writeln!(out, "  mass = {}", num(j.mass));
+        let _ = writeln!(out, "  com = {}", vec2(j.com.x, j.com.y));
+    }
+    let _ = writeln!(out, "\n  [finger.tip]");
+    match f.tip {
+        Fingertip::Round {
+            offset,
+            contact_angle,
+            radius,
+        } => {
+            let _ = writeln!(out, "  offset = {}", pose(&offset));
+            let _ = writeln!(out, "  contact_angle = {}", num(contact_angle));
+            let _ = writeln!(out, "  radius = {}", num(radius));
+        }
+        Fingertip::Frame { frame, curvature } => {
+            let _ = writeln!(out, "  frame = {}", pose(&frame));
+            let _ = writeln!(out, "  curvature = {}", num(curvature));
+        }
+    }
+    let c = &f.contact;
+    let _ = writeln!(out, "\n  [finger.contact]");
+    let _ = writeln!(out, "  model = \"{}\"", c.model.as_str());
+    let _ = writeln!(out, "  object_curvature = {}", num(c.object_curvature));
+    if forces == ForcesMode::Explicit {
+        let _ = writeln!(out, "  force = {}", vec2(c.force.x, c.force.y));
+    }
+    if let Some(mu) = c.friction {
+        let _ = writeln!(out, "  friction = {}", num(mu));
+    }
+}
