@@ -34,6 +34,9 @@ pub struct BalanceParts {
 /// Computes the gravity-balancing part (per unit object mass) and the internal part
 /// (per unit grip) of the balancing forces, in each finger's contact frame.
 ///
+/// The gravity part is computed whatever the object mass, so sliding contacts that cannot
+/// hold a weight fail here even for `m_o = 0`; [`balance`] skips it for a weightless object.
+///
 /// ```
 /// let g = graspstab_core::examples::yamada_example(1, 0.5).unwrap();
 /// let parts = graspstab_core::forces::balance_parts(&g).unwrap();
@@ -44,7 +47,7 @@ pub fn balance_parts(grasp: &Grasp) -> Result<BalanceParts> {
     let n = grasp.fingers.len();
     let mut per_unit_mass = vec![Vector2::zeros(); n];
     let mut per_unit_grip = vec![Vector2::zeros(); n];
-    parts_into(grasp, &mut per_unit_mass, &mut per_unit_grip)?;
+    parts_into(grasp, &mut per_unit_mass, &mut per_unit_grip, true)?;
     Ok(BalanceParts {
         per_unit_mass,
         per_unit_grip,
@@ -68,26 +71,33 @@ pub fn balance(grasp: &mut Grasp, grip: f64) -> Result<()> {
     }
     let n = grasp.fingers.len();
     let m = grasp.object.mass;
+    // A weightless object needs no gravity part (sliding contacts could not carry one).
+    let weighs = m != 0.0;
     if n <= STACK_FINGERS {
         let mut a = [Vector2::zeros(); STACK_FINGERS];
         let mut b = [Vector2::zeros(); STACK_FINGERS];
-        parts_into(grasp, &mut a[..n], &mut b[..n])?;
+        parts_into(grasp, &mut a[..n], &mut b[..n], weighs)?;
         for (k, finger) in grasp.fingers.iter_mut().enumerate() {
             finger.contact.force = m * a[k] + grip * b[k];
         }
     } else {
-        let parts = balance_parts(grasp)?;
+        let mut a = vec![Vector2::zeros(); n];
+        let mut b = vec![Vector2::zeros(); n];
+        parts_into(grasp, &mut a, &mut b, weighs)?;
         for (k, finger) in grasp.fingers.iter_mut().enumerate() {
-            finger.contact.force = m * parts.per_unit_mass[k] + grip * parts.per_unit_grip[k];
+            finger.contact.force = m * a[k] + grip * b[k];
         }
     }
     Ok(())
 }
 
+/// The two parts into `mass_part` and `grip_part`; with `gravity = false` the gravity
+/// part is left zero (a weightless object).
 fn parts_into(
     grasp: &Grasp,
     mass_part: &mut [Vector2<f64>],
     grip_part: &mut [Vector2<f64>],
+    gravity: bool,
 ) -> Result<()> {
     let n = grasp.fingers.len();
     if n == 0 {
@@ -126,7 +136,11 @@ fn parts_into(
     }
     // Forces on the object, base frame: gravity part per kg (eq 12), internal part of
     // unit inward pushes (eq 13).
-    planar_gravity_part(pts, 1.0, grasp.gravity, mass_part)?;
+    if gravity {
+        planar_gravity_part(pts, 1.0, grasp.gravity, mass_part)?;
+    } else {
+        mass_part.iter_mut().for_each(|f| *f = Vector2::zeros());
+    }
     planar_internal_part(pts, normals, grip_part)?;
 
     let sliding: Vec<usize> = grasp
@@ -136,7 +150,7 @@ fn parts_into(
         .filter(|(_, f)| f.contact.model == ContactModel::Sliding)
         .map(|(k, _)| k)
         .collect();
-    if !sliding.is_empty() {
+    if !sliding.is_empty() && gravity {
         remove_tangential(
             grasp,
             pts,
@@ -146,6 +160,8 @@ fn parts_into(
             grasp.object.mass,
             "gravity",
         )?;
+    }
+    if !sliding.is_empty() {
         remove_tangential(grasp, pts, frames, &sliding, grip_part, 1.0, "grip")?;
     }
 
@@ -211,15 +227,21 @@ fn remove_tangential(
     }
     let f = DVector::from_iterator(2 * n, forces.iter().flat_map(|v| [v.x, v.y]));
     let tf = &t * &f;
+    let size = f.norm().max(1e-300);
+    if !(tf.amax() > 1e-12 * size) {
+        // Already normal (e.g. a squeeze along the line through two contacts).
+        return Ok(());
+    }
     let m = &t * &p_i;
+    // Singular values of T P_I below this are round-off of a zero (T has unit rows, P_I
+    // is a projector): keeping them would amplify round-off into a spurious force.
+    let cutoff = 1e-10 * (t.norm() * p_i.norm()).max(1e-300);
     let x = m
-        .clone()
-        .pseudo_inverse(1e-12 * m.norm().max(1e-300))
+        .pseudo_inverse(cutoff)
         .map_err(|e| GraspError::Invalid(e.to_string()))?
         * (-&tf);
     let corrected = &f + &x;
     let residual = &t * &corrected;
-    let size = f.norm().max(1e-300);
     if residual.amax() > 1e-9 * size {
         let names: Vec<String> = sliding
             .iter()

@@ -33,9 +33,9 @@ pub mod analysis;
 pub mod constant_force;
 pub mod error;
 pub mod examples;
-pub mod forces;
 #[cfg(feature = "toml")]
 pub mod file;
+pub mod forces;
 pub mod model;
 #[cfg(feature = "serde")]
 pub mod report;

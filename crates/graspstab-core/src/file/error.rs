@@ -82,7 +82,8 @@ impl<'a> LineIndex<'a> {
     }
 }
 
-/// The known key closest to `unknown`, for "did you mean ...?".
+/// The known key closest to `unknown` (Damerau-Levenshtein distance, ties to the first),
+/// for "did you mean ...?" (any distance: callers that list keys decide what is close).
 pub(crate) fn closest<'k>(unknown: &str, known: &[&'k str]) -> Option<&'k str> {
     known
         .iter()
@@ -91,14 +92,36 @@ pub(crate) fn closest<'k>(unknown: &str, known: &[&'k str]) -> Option<&'k str> {
         .map(|(_, k)| k)
 }
 
-/// The reason text of an unknown key, with the suggestion.
+/// The known key that `unknown` is plausibly a typo of: at most 1 edit plus one per
+/// 3 characters (`stifness` → `stiffness`, `positon_deg` → `position_deg`), or the
+/// known key is a prefix of it (`mass_kg` → `mass`).
+pub(crate) fn plausible<'k>(unknown: &str, known: &[&'k str]) -> Option<&'k str> {
+    let k = closest(unknown, known)?;
+    let limit = 1 + unknown.chars().count() / 3;
+    let close = strsim::damerau_levenshtein(unknown, k) <= limit;
+    let prefix = known.iter().find(|k| unknown.starts_with(**k));
+    if close {
+        Some(k)
+    } else {
+        prefix.copied()
+    }
+}
+
+/// The reason text of an unknown key: a "did you mean" suggestion when one is plausible,
+/// and always the keys this table takes.
 pub(crate) fn unknown_key_reason(unknown: &str, known: &[&str]) -> String {
-    match closest(unknown, known) {
+    if known.is_empty() {
+        return format!("unknown key `{unknown}`: this table takes no keys");
+    }
+    match plausible(unknown, known) {
         Some(k) => format!(
             "unknown key `{unknown}`; did you mean `{k}`? (known keys here: {})",
             known.join(", ")
         ),
-        None => format!("unknown key `{unknown}`: this table takes no keys"),
+        None => format!(
+            "unknown key `{unknown}` (known keys here: {})",
+            known.join(", ")
+        ),
     }
 }
 
@@ -117,7 +140,13 @@ mod tests {
 
     #[test]
     fn suggests_the_closest_key() {
-        assert_eq!(closest("stifness", &["mass", "stiffness", "com"]), Some("stiffness"));
+        assert_eq!(
+            closest("stifness", &["mass", "stiffness", "com"]),
+            Some("stiffness")
+        );
         assert!(unknown_key_reason("masss", &["mass", "com"]).contains("did you mean `mass`?"));
+        assert!(unknown_key_reason("mass_kg", &["mass", "com"]).contains("did you mean `mass`?"));
+        let far = unknown_key_reason("colour", &["mass", "com"]);
+        assert!(!far.contains("did you mean") && far.contains("known keys here: mass, com"));
     }
 }

@@ -16,9 +16,10 @@ fn key_and_reason(err: &GraspError, grasp: &Grasp) -> (String, String) {
             .map_or_else(|| "finger".to_owned(), |k| format!("finger[{}]", k + 1))
     };
     match err {
-        GraspError::NonFinite { key, value } => {
-            (key.clone(), format!("the value is not a finite number ({value})"))
-        }
+        GraspError::NonFinite { key, value } => (
+            key.clone(),
+            format!("the value is not a finite number ({value})"),
+        ),
         GraspError::OutOfRange { key, reason } => (key.clone(), reason.clone()),
         GraspError::NoFingers => ("finger".into(), err.to_string()),
         GraspError::UnsupportedJointCount { finger: f, .. }
@@ -27,10 +28,12 @@ fn key_and_reason(err: &GraspError, grasp: &Grasp) -> (String, String) {
         }
         GraspError::SingularJacobian { finger: f, .. }
         | GraspError::DegenerateContact { finger: f, .. } => (finger(f), err.to_string()),
-        GraspError::CurvatureSum { finger: f, .. } => {
-            (format!("{}.contact.object_curvature", finger(f)), err.to_string())
-        }
-        GraspError::StiffnessNotSpd { finger: f, .. } | GraspError::StiffnessShape { finger: f, .. } => {
+        GraspError::CurvatureSum { finger: f, .. } => (
+            format!("{}.contact.object_curvature", finger(f)),
+            err.to_string(),
+        ),
+        GraspError::StiffnessNotSpd { finger: f, .. }
+        | GraspError::StiffnessShape { finger: f, .. } => {
             (format!("{}.stiffness", finger(f)), err.to_string())
         }
         GraspError::SlidingTangentialForce { finger: f, .. } => {

@@ -12,7 +12,9 @@
 //! * [`GraspFile::locate`] maps an error of the analysis (a singular finger, ...) back to
 //!   the finger's line in the file.
 //!
-//! Choices beyond the contract:
+//! Choices beyond the contract (all listed in `docs/grasp-files.md`):
+//! * Every angle has a `_deg` twin, including the `position` of a revolute joint
+//!   (`position_deg`); a prismatic joint's position is a length and has none.
 //! * With `forces.mode = "balance"`, a `contact.force` in the file is an error (it would be
 //!   silently replaced), and so is `grip` with `"explicit"`. A missing `[forces]` table
 //!   means `"explicit"`.
@@ -59,12 +61,14 @@
 //!   [[finger.joint]]
 //!   type = "revolute"
 //!   position_deg = 135.0
+//!   stifness = 1.0
 //! "#;
-//! // A typo is reported with its line and a suggestion:
+//! // A typo is reported with its line, column and a suggestion:
 //! let err = parse_str(text, "grasp.toml").unwrap_err();
-//! assert_eq!(err.key, "finger[2].joint[1].position_deg");
-//! assert_eq!(err.line, Some(37));
-//! assert!(err.reason.contains("did you mean `position`?"));
+//! assert_eq!(err.key, "finger[2].joint[1].stifness");
+//! assert_eq!((err.line, err.column), (Some(36), Some(3)));
+//! assert!(err.reason.contains("did you mean `stiffness`?"));
+//! assert!(err.to_string().starts_with("grasp.toml:36:3: finger[2].joint[1].stifness: unknown key"));
 //! ```
 //!
 //! A complete example: `examples/yamada-example-1.toml` of the repository.
@@ -82,7 +86,7 @@ use std::path::Path;
 pub use error::FileError;
 use error::Position;
 
-use crate::analysis::validate;
+use crate::analysis::{analyse, validate, GraspAnalysis, Options};
 use crate::error::GraspError;
 use crate::forces::balance;
 use crate::model::Grasp;
@@ -171,6 +175,21 @@ impl GraspFile {
     /// ```
     pub fn locate(&self, err: &GraspError) -> FileError {
         locate::locate_error(err, &self.grasp, &self.origin, &self.positions)
+    }
+
+    /// Analyses the grasp ([`crate::analysis::analyse`]) and locates any error of the
+    /// analysis in the file (a singular finger, a joint count the analysis cannot take):
+    /// what `graspstab eval` does.
+    ///
+    /// ```
+    /// use graspstab_core::Options;
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-2.toml");
+    /// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+    /// let a = file.analyse(&Options::default()).unwrap();
+    /// assert!(a.stable()); // under the palm: a pendulum
+    /// ```
+    pub fn analyse(&self, options: &Options) -> Result<GraspAnalysis, FileError> {
+        analyse(&self.grasp, options).map_err(|e| self.locate(&e))
     }
 
     /// The 1-based (line, column) where `key` (or its closest enclosing key) was written.

@@ -118,15 +118,23 @@ mod tests {
         let (k, _) = &top[0];
         assert_eq!(&text[k.span()], "a");
         let (_, fingers) = &top[1];
-        let Node::Array(list) = fingers.get_ref() else { panic!() };
+        let Node::Array(list) = fingers.get_ref() else {
+            panic!()
+        };
         let f1 = &list[0];
         assert!(text[f1.span()].starts_with("[[finger]]") || f1.span().start <= 6);
-        let Node::Table(entries) = f1.get_ref() else { panic!() };
+        let Node::Table(entries) = f1.get_ref() else {
+            panic!()
+        };
         let (_, tip) = &entries[1];
-        let Node::Table(tip_entries) = tip.get_ref() else { panic!() };
+        let Node::Table(tip_entries) = tip.get_ref() else {
+            panic!()
+        };
         let (rk, rv) = &tip_entries[0];
         assert_eq!(&text[rk.span()], "r");
-        let Node::Array(items) = rv.get_ref() else { panic!() };
+        let Node::Array(items) = rv.get_ref() else {
+            panic!()
+        };
         assert_eq!(&text[items[1].span()], "nan");
         eprintln!("finger span {:?} = {:?}", f1.span(), &text[f1.span()]);
         eprintln!("tip span {:?} = {:?}", tip.span(), &text[tip.span()]);

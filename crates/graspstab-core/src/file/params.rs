@@ -2,7 +2,7 @@
 
 use super::error::{closest, unknown_key_reason, FileError};
 use super::{ForcesMode, GraspFile};
-use crate::model::{Fingertip, Grasp};
+use crate::model::{Fingertip, Grasp, JointKind};
 use crate::se2::Pose;
 
 type Res<T> = Result<T, FileError>;
@@ -68,6 +68,8 @@ enum Target {
     Grip,
     FingerStiffness(usize, usize, usize),
     Position(usize, usize),
+    /// The position of a revolute joint in degrees.
+    PositionDeg(usize, usize),
     JointStiffness(usize, usize),
     JointMass(usize, usize),
     JointCom(usize, usize, usize),
@@ -83,7 +85,14 @@ const TOP: &[&str] = &["gravity", "object", "forces", "finger"];
 const OBJECT: &[&str] = &["mass", "com", "pose"];
 const FORCES: &[&str] = &["grip"];
 const FINGER: &[&str] = &["base", "stiffness", "joint", "tip", "contact"];
-const JOINT: &[&str] = &["position", "stiffness", "mass", "com", "offset"];
+const JOINT: &[&str] = &[
+    "position",
+    "position_deg",
+    "stiffness",
+    "mass",
+    "com",
+    "offset",
+];
 const ROUND_TIP: &[&str] = &["offset", "contact_angle", "contact_angle_deg", "radius"];
 const FRAME_TIP: &[&str] = &["frame", "curvature"];
 const CONTACT: &[&str] = &["object_curvature", "force", "friction"];
@@ -159,7 +168,10 @@ impl Resolver<'_> {
                 "the key names a table, not a number: add one of {}",
                 known.join(", ")
             ))),
-            [_, extra, ..] => Err(self.error(format!("`{}` has no sub-key `{}`", segs[0].name, extra.name))),
+            [_, extra, ..] => Err(self.error(format!(
+                "`{}` has no sub-key `{}`",
+                segs[0].name, extra.name
+            ))),
         }
     }
 
@@ -184,11 +196,17 @@ impl Resolver<'_> {
             "gravity" => {
                 self.indices_count(head, 1)?;
                 self.no_rest(rest)?;
-                Ok(self.expand(head, 0, 2, 0)?.into_iter().map(Target::Gravity).collect())
+                Ok(self
+                    .expand(head, 0, 2, 0)?
+                    .into_iter()
+                    .map(Target::Gravity)
+                    .collect())
             }
             "object" => {
                 self.no_index(head)?;
-                let seg = rest.first().ok_or_else(|| self.error("add `.mass`, `.com[i]` or `.pose.x|y|angle`"))?;
+                let seg = rest
+                    .first()
+                    .ok_or_else(|| self.error("add `.mass`, `.com[i]` or `.pose.x|y|angle`"))?;
                 match seg.name {
                     "mass" => {
                         self.no_index(seg)?;
@@ -198,7 +216,11 @@ impl Resolver<'_> {
                     "com" => {
                         self.indices_count(seg, 1)?;
                         self.no_rest(&rest[1..])?;
-                        Ok(self.expand(seg, 0, 2, 0)?.into_iter().map(Target::ObjectCom).collect())
+                        Ok(self
+                            .expand(seg, 0, 2, 0)?
+                            .into_iter()
+                            .map(Target::ObjectCom)
+                            .collect())
                     }
                     "pose" => {
                         self.no_index(seg)?;
@@ -245,7 +267,9 @@ impl Resolver<'_> {
             .get(k)
             .ok_or_else(|| self.error(format!("there is no finger[{}]", k + 1)))?;
         let n = finger.joints.len();
-        let seg = rest.first().ok_or_else(|| self.error(format!("add one of {}", FINGER.join(", "))))?;
+        let seg = rest
+            .first()
+            .ok_or_else(|| self.error(format!("add one of {}", FINGER.join(", "))))?;
         let tail = &rest[1..];
         match seg.name {
             "base" => {
@@ -289,7 +313,11 @@ impl Resolver<'_> {
                     }
                     "force" => {
                         self.indices_count(leaf, 1)?;
-                        Ok(self.expand(leaf, 0, 2, 0)?.into_iter().map(|i| Target::Force(k, i)).collect())
+                        Ok(self
+                            .expand(leaf, 0, 2, 0)?
+                            .into_iter()
+                            .map(|i| Target::Force(k, i))
+                            .collect())
                     }
                     other => Err(self.unknown(other, CONTACT)),
                 }
@@ -299,7 +327,9 @@ impl Resolver<'_> {
     }
 
     fn joint(&self, k: usize, l: usize, rest: &[Segment]) -> Res<Vec<Target>> {
-        let seg = rest.first().ok_or_else(|| self.error(format!("add one of {}", JOINT.join(", "))))?;
+        let seg = rest
+            .first()
+            .ok_or_else(|| self.error(format!("add one of {}", JOINT.join(", "))))?;
         let tail = &rest[1..];
         if seg.name == "offset" {
             self.no_index(seg)?;
@@ -307,6 +337,23 @@ impl Resolver<'_> {
         }
         self.no_rest(tail)?;
         match seg.name {
+            "position_deg" => {
+                self.no_index(seg)?;
+                let kind = self
+                    .grasp()
+                    .fingers
+                    .get(k)
+                    .and_then(|f| f.joints.get(l))
+                    .map(|j| j.kind);
+                if kind != Some(JointKind::Revolute) {
+                    return Err(self.error(format!(
+                        "finger[{}].joint[{}] is prismatic: its position is a length, set `position` (m)",
+                        k + 1,
+                        l + 1
+                    )));
+                }
+                Ok(vec![Target::PositionDeg(k, l)])
+            }
             "position" | "stiffness" | "mass" => {
                 self.no_index(seg)?;
                 Ok(vec![match seg.name {
@@ -317,14 +364,21 @@ impl Resolver<'_> {
             }
             "com" => {
                 self.indices_count(seg, 1)?;
-                Ok(self.expand(seg, 0, 2, 0)?.into_iter().map(|i| Target::JointCom(k, l, i)).collect())
+                Ok(self
+                    .expand(seg, 0, 2, 0)?
+                    .into_iter()
+                    .map(|i| Target::JointCom(k, l, i))
+                    .collect())
             }
             other => Err(self.unknown(other, JOINT)),
         }
     }
 
     fn tip(&self, k: usize, rest: &[Segment]) -> Res<Vec<Target>> {
-        let round = matches!(self.grasp().fingers.get(k).map(|f| f.tip), Some(Fingertip::Round { .. }));
+        let round = matches!(
+            self.grasp().fingers.get(k).map(|f| f.tip),
+            Some(Fingertip::Round { .. })
+        );
         let seg = rest.first().ok_or_else(|| self.error("add a tip key"))?;
         let tail = &rest[1..];
         let known = if round { ROUND_TIP } else { FRAME_TIP };
@@ -414,7 +468,12 @@ impl GraspFile {
         match of {
             PoseOf::Object => Some(&mut g.object.pose),
             PoseOf::Base(k) => g.fingers.get_mut(k).map(|f| &mut f.base),
-            PoseOf::Offset(k, l) => g.fingers.get_mut(k)?.joints.get_mut(l).map(|j| &mut j.offset),
+            PoseOf::Offset(k, l) => g
+                .fingers
+                .get_mut(k)?
+                .joints
+                .get_mut(l)
+                .map(|j| &mut j.offset),
             PoseOf::TipOffset(k) => match &mut g.fingers.get_mut(k)?.tip {
                 Fingertip::Round { offset, .. } => Some(offset),
                 Fingertip::Frame { .. } => None,
@@ -440,11 +499,16 @@ impl GraspFile {
             },
             Target::FingerStiffness(k, i, j) => f(k)?.stiffness.get((i, j)).copied(),
             Target::Position(k, l) => f(k)?.joints.get(l).map(|j| j.position),
+            Target::PositionDeg(k, l) => f(k)?.joints.get(l).map(|j| j.position.to_degrees()),
             Target::JointStiffness(k, l) => f(k)?.stiffness.get((l, l)).copied(),
             Target::JointMass(k, l) => f(k)?.joints.get(l).map(|j| j.mass),
             Target::JointCom(k, l, i) => f(k)?.joints.get(l)?.com.get(i).copied(),
             Target::ContactAngle(k, deg) => match f(k)?.tip {
-                Fingertip::Round { contact_angle, .. } => Some(if deg { contact_angle.to_degrees() } else { contact_angle }),
+                Fingertip::Round { contact_angle, .. } => Some(if deg {
+                    contact_angle.to_degrees()
+                } else {
+                    contact_angle
+                }),
                 Fingertip::Frame { .. } => None,
             },
             Target::Radius(k) => match f(k)?.tip {
@@ -488,6 +552,10 @@ impl GraspFile {
                 s.get_mut((i, j))?
             }
             Target::Position(k, l) => &mut g.fingers.get_mut(k)?.joints.get_mut(l)?.position,
+            Target::PositionDeg(k, l) => {
+                g.fingers.get_mut(k)?.joints.get_mut(l)?.position = v.to_radians();
+                return Some(());
+            }
             Target::JointStiffness(k, l) => g.fingers.get_mut(k)?.stiffness.get_mut((l, l))?,
             Target::JointMass(k, l) => &mut g.fingers.get_mut(k)?.joints.get_mut(l)?.mass,
             Target::JointCom(k, l, i) => g.fingers.get_mut(k)?.joints.get_mut(l)?.com.get_mut(i)?,
@@ -556,7 +624,8 @@ impl GraspFile {
     /// Sets every number matching `key` (see [`GraspFile::get`]) to `value` and returns how
     /// many were set. In balance mode the contact forces are solved again (setting
     /// `contact.force` is then an error); the object pose stays where it is, even when it
-    /// was defaulted. The grasp is validated again; on any error nothing is changed.
+    /// was defaulted. The grasp is validated again; on any error nothing is changed and the
+    /// error names `key` (its reason says which check failed, e.g. the balance).
     /// `finger[k].stiffness[i][j]` sets the entry and its mirror (the matrix stays
     /// symmetric); `finger[k].joint[l].stiffness` sets the diagonal entry.
     ///
@@ -600,10 +669,16 @@ impl GraspFile {
         }
         if let Err(mut err) = self.solve_and_validate() {
             *self = before;
-            // The error is about the new value, not the file's text.
+            // The error is about the new value, not the file's text: it names the key
+            // that was set, and the key the check failed on.
             err.line = None;
             err.column = None;
-            err.reason = format!("after setting {key} = {value}: {}", err.reason);
+            err.reason = if err.key.is_empty() || err.key == key {
+                format!("after setting {key} = {value}: {}", err.reason)
+            } else {
+                format!("after setting {key} = {value}: {}: {}", err.key, err.reason)
+            };
+            err.key = key.to_owned();
             return Err(err);
         }
         Ok(targets.len())
@@ -617,7 +692,11 @@ impl GraspFile {
     /// assert!(file.keys().contains(&"finger[2].joint[3].position".to_owned()));
     /// ```
     pub fn keys(&self) -> Vec<String> {
-        let mut out = vec!["gravity[0]".into(), "gravity[1]".into(), "object.mass".into()];
+        let mut out = vec![
+            "gravity[0]".into(),
+            "gravity[1]".into(),
+            "object.mass".into(),
+        ];
         out.extend(["object.com[0]", "object.com[1]"].map(String::from));
         out.extend(["x", "y", "angle"].map(|p| format!("object.pose.{p}")));
         if matches!(self.forces, ForcesMode::Balance { .. }) {
@@ -635,7 +714,10 @@ impl GraspFile {
             for l in 0..n {
                 let jk = format!("{fk}.joint[{}]", l + 1);
                 out.extend(["x", "y", "angle"].map(|p| format!("{jk}.offset.{p}")));
-                out.extend(["position", "stiffness", "mass", "com[0]", "com[1]"].map(|p| format!("{jk}.{p}")));
+                out.extend(
+                    ["position", "stiffness", "mass", "com[0]", "com[1]"]
+                        .map(|p| format!("{jk}.{p}")),
+                );
             }
             match f.tip {
                 Fingertip::Round { .. } => {

@@ -15,12 +15,22 @@ use crate::se2::Pose;
 
 type Entries = [(Spanned<String>, Spanned<Node>)];
 type Res<T> = Result<T, FileError>;
+/// A string value and where it is in the file.
+type StrAt<'n> = (&'n str, Option<Range<usize>>);
 
 const TOP_KEYS: &[&str] = &["format", "name", "gravity", "object", "finger", "forces"];
 const OBJECT_KEYS: &[&str] = &["mass", "com", "pose"];
 const FORCES_KEYS: &[&str] = &["mode", "grip"];
 const FINGER_KEYS: &[&str] = &["name", "base", "stiffness", "joint", "tip", "contact"];
-const JOINT_KEYS: &[&str] = &["type", "offset", "position", "stiffness", "mass", "com"];
+const JOINT_KEYS: &[&str] = &[
+    "type",
+    "offset",
+    "position",
+    "position_deg",
+    "stiffness",
+    "mass",
+    "com",
+];
 const TIP_KEYS: &[&str] = &[
     "offset",
     "contact_angle",
@@ -105,8 +115,10 @@ impl Reader<'_> {
         Ok(())
     }
 
+    /// A missing key, reported at the header of its table (line 1 for top-level keys).
     fn missing(&self, t: &Table, key: &str, why: &str) -> FileError {
-        self.error(&t.child(key), t.span.clone(), format!("missing key `{key}`{why}"))
+        let span = t.span.clone().or(t.path.is_empty().then_some(0..0));
+        self.error(&t.child(key), span, format!("missing key `{key}`{why}"))
     }
 
     fn wrong_type(&self, key: &str, v: &Spanned<Node>, expected: &str) -> FileError {
@@ -126,7 +138,11 @@ impl Reader<'_> {
         if x.is_finite() {
             Ok(x)
         } else {
-            Err(self.error(key, span_of(v), format!("the value is not a finite number ({x})")))
+            Err(self.error(
+                key,
+                span_of(v),
+                format!("the value is not a finite number ({x})"),
+            ))
         }
     }
 
@@ -136,10 +152,11 @@ impl Reader<'_> {
     }
 
     fn required_number(&mut self, t: &Table, key: &str, why: &str) -> Res<f64> {
-        self.number(t, key)?.ok_or_else(|| self.missing(t, key, why))
+        self.number(t, key)?
+            .ok_or_else(|| self.missing(t, key, why))
     }
 
-    fn string<'n>(&self, t: &Table<'n>, key: &str) -> Res<Option<(&'n str, Option<Range<usize>>)>> {
+    fn string<'n>(&self, t: &Table<'n>, key: &str) -> Res<Option<StrAt<'n>>> {
         match t.get(key) {
             None => Ok(None),
             Some(v) => match v.get_ref() {
@@ -277,17 +294,27 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
     r.check_keys(&top, TOP_KEYS)?;
     check_format(&r, &top)?;
     let name = r.string(&top, "name")?.map(|(s, _)| s.to_owned());
-    let gravity = r
-        .vector2(&top, "gravity")?
-        .ok_or_else(|| r.missing(&top, "gravity", " (gravity acceleration [g_x, g_y] in m/s², e.g. [0.0, -9.8])"))?;
+    let gravity = r.vector2(&top, "gravity")?.ok_or_else(|| {
+        r.missing(
+            &top,
+            "gravity",
+            " (gravity acceleration [g_x, g_y] in m/s², e.g. [0.0, -9.8])",
+        )
+    })?;
     let forces = read_forces(&mut r, &top)?;
 
-    let object_table = r
-        .table(&top, "object")?
-        .ok_or_else(|| r.missing(&top, "object", " (the `[object]` table with at least `mass`)"))?;
+    let object_table = r.table(&top, "object")?.ok_or_else(|| {
+        r.missing(
+            &top,
+            "object",
+            " (the `[object]` table with at least `mass`)",
+        )
+    })?;
     r.check_keys(&object_table, OBJECT_KEYS)?;
     let mass = r.required_number(&object_table, "mass", " (object mass m_o in kg)")?;
-    let com = r.vector2(&object_table, "com")?.unwrap_or_else(Vector2::zeros);
+    let com = r
+        .vector2(&object_table, "com")?
+        .unwrap_or_else(Vector2::zeros);
     let pose = r.pose(&object_table, "pose")?;
 
     let finger_tables = r.tables(&top, "finger")?;
@@ -338,14 +365,20 @@ pub(crate) fn default_object_pose(fingers: &[Finger]) -> Pose {
 
 fn check_format(r: &Reader, top: &Table) -> Res<()> {
     let Some(v) = top.get("format") else {
-        return Err(r.missing(top, "format", " (write `format = 1` at the top of the file)"));
+        return Err(r.missing(
+            top,
+            "format",
+            " (write `format = 1` at the top of the file)",
+        ));
     };
     match v.get_ref() {
         Node::Int(1) => Ok(()),
         Node::Int(n) => Err(r.error(
             "format",
             span_of(v),
-            format!("unsupported grasp file format {n}: this version of graspstab reads format 1 only"),
+            format!(
+                "unsupported grasp file format {n}: this version of graspstab reads format 1 only"
+            ),
         )),
         other => Err(r.error(
             "format",
@@ -397,9 +430,13 @@ fn read_finger(r: &mut Reader, ft: &Table, k: usize, forces: &ForcesMode) -> Res
     let name = r
         .string(ft, "name")?
         .map_or_else(|| format!("finger-{}", k + 1), |(s, _)| s.to_owned());
-    let base = r
-        .pose(ft, "base")?
-        .ok_or_else(|| r.missing(ft, "base", " (the finger base frame, e.g. base = { x = 0.025, y = 0.0 })"))?;
+    let base = r.pose(ft, "base")?.ok_or_else(|| {
+        r.missing(
+            ft,
+            "base",
+            " (the finger base frame, e.g. base = { x = 0.025, y = 0.0 })",
+        )
+    })?;
     let full = match ft.get("stiffness") {
         None => None,
         Some(v) => Some(read_matrix(r, &ft.child("stiffness"), v)?),
@@ -418,7 +455,10 @@ fn read_finger(r: &mut Reader, ft: &Table, k: usize, forces: &ForcesMode) -> Res
             let key = ft.child("stiffness");
             let span = ft.get("stiffness").and_then(span_of);
             if rows.len() != n || rows.iter().any(|row| row.len() != n) {
-                let shape = rows.iter().map(|row| row.len().to_string()).collect::<Vec<_>>();
+                let shape = rows
+                    .iter()
+                    .map(|row| row.len().to_string())
+                    .collect::<Vec<_>>();
                 return Err(r.error(
                     &key,
                     span,
@@ -480,7 +520,25 @@ fn read_joint(r: &mut Reader, jt: &Table, has_full: bool) -> Res<(Joint, Option<
         None => return Err(r.missing(jt, "type", " (\"revolute\" or \"prismatic\")")),
     };
     let offset = r.pose(jt, "offset")?.unwrap_or_else(Pose::identity);
-    let position = r.required_number(jt, "position", " (joint position q: rad, or m for a prismatic joint)")?;
+    let position = match kind {
+        JointKind::Revolute => r.angle(jt, "position")?.ok_or_else(|| {
+            r.missing(
+                jt,
+                "position",
+                " (joint angle q in rad, or `position_deg` in degrees)",
+            )
+        })?,
+        JointKind::Prismatic => {
+            if let Some(v) = jt.get("position_deg") {
+                return Err(r.error(
+                    &jt.child("position_deg"),
+                    span_of(v),
+                    "a prismatic joint's position is a length in m: give `position`, not `position_deg`",
+                ));
+            }
+            r.required_number(jt, "position", " (joint displacement q in m)")?
+        }
+    };
     let stiffness = r.number(jt, "stiffness")?;
     match stiffness {
         None if !has_full => {
@@ -562,8 +620,11 @@ fn read_contact(r: &mut Reader, t: &Table, forces: &ForcesMode) -> Res<Contact> 
         }
         None => return Err(r.missing(t, "model", " (\"rolling\" or \"sliding\")")),
     };
-    let object_curvature =
-        r.required_number(t, "object_curvature", " (κ_o of the object surface at the contact, 1/m)")?;
+    let object_curvature = r.required_number(
+        t,
+        "object_curvature",
+        " (κ_o of the object surface at the contact, 1/m)",
+    )?;
     let force = r.vector2(t, "force")?;
     let force = match (forces, force) {
         (ForcesMode::Explicit, Some(f)) => f,

@@ -15,13 +15,49 @@ fn string(s: &str) -> String {
     toml::Value::String(s.to_owned()).to_string()
 }
 
+/// The angle to write for the rotation of `p`: of the few floats next to `atan2` (or next
+/// to it ± 2π, for angles given outside (−π, π]), one whose `(cos, sin)` is exactly the
+/// stored rotation, so that reading the file back gives the same pose bit for bit (there
+/// nearly always is one; otherwise `atan2` itself).
+fn exact_angle(p: &Pose) -> f64 {
+    let c = p.unit_complex();
+    let (re, im) = (c.re, c.im);
+    let a = p.angle();
+    let tau = std::f64::consts::TAU;
+    for start in [a, a - tau, a + tau] {
+        let (mut up, mut down) = (start, start);
+        for _ in 0..8 {
+            for x in [up, down] {
+                let (s, co) = x.sin_cos();
+                if s == im && co == re {
+                    return x;
+                }
+            }
+            up = next_toward(up, f64::INFINITY);
+            down = next_toward(down, f64::NEG_INFINITY);
+        }
+    }
+    a
+}
+
+/// The neighbouring float of `x` in the direction of `to` (finite, non-NaN `x`).
+fn next_toward(x: f64, to: f64) -> f64 {
+    if x == 0.0 {
+        let tiny = f64::from_bits(1);
+        return if to > 0.0 { tiny } else { -tiny };
+    }
+    let bits = x.to_bits();
+    let up = (to > x) == (x > 0.0);
+    f64::from_bits(if up { bits + 1 } else { bits - 1 })
+}
+
 fn pose(p: &Pose) -> String {
     let t = p.translation();
     format!(
         "{{ x = {}, y = {}, angle = {} }}",
         num(t.x),
         num(t.y),
-        num(p.angle())
+        num(exact_angle(p))
     )
 }
 
@@ -36,9 +72,10 @@ fn is_diagonal(f: &Finger) -> bool {
 }
 
 impl GraspFile {
-    /// A complete grasp file for this grasp. Reading it back gives the same grasp: poses
-    /// are written as `{ x, y, angle }` (the angle recovered from the rotation, exact to
-    /// ~1 ulp), everything else exactly. In balance mode the forces are left out (they are
+    /// A complete grasp file for this grasp. Reading it back gives the same grasp, bit for
+    /// bit: numbers are written in Rust's shortest round-trip form and poses as
+    /// `{ x, y, angle }` with an angle whose cosine and sine are the stored rotation.
+    /// A diagonal joint stiffness is written per joint, any other as the full matrix. In balance mode the forces are left out (they are
     /// solved again on reading); the object pose is always written, so a defaulted pose
     /// stays where it was.
     ///
@@ -53,7 +90,10 @@ impl GraspFile {
         let g = &self.grasp;
         let mut out = String::new();
         // Writing to a String cannot fail: the results of writeln! are ignored below.
-        let _ = writeln!(out, "# grasp file written by graspstab (format: docs/grasp-format.md)");
+        let _ = writeln!(
+            out,
+            "# grasp file written by graspstab (format: docs/grasp-format.md)"
+        );
         let _ = writeln!(out, "format = 1");
         let _ = writeln!(out, "name = {}", string(&g.name));
         let _ = writeln!(out, "gravity = {}", vec2(g.gravity.x, g.gravity.y));
@@ -98,8 +138,10 @@ fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode) {
         let _ = writeln!(out, "  type = \"{}\"", j.kind.as_str());
         let _ = writeln!(out, "  offset = {}", pose(&j.offset));
         let _ = writeln!(out, "  position = {}", num(j.position));
-        if let Some(s) = f.stiffness.get((l, l)) {
-            let _ = writeln!(out, "  stiffness = {}", num(*s));
+        if diagonal {
+            if let Some(s) = f.stiffness.get((l, l)) {
+                let _ = writeln!(out, "  stiffness = {}", num(*s));
+            }
         }
         let _ = writeln!(out, "  mass = {}", num(j.mass));
         let _ = writeln!(out, "  com = {}", vec2(j.com.x, j.com.y));
@@ -129,5 +171,28 @@ fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode) {
     }
     if let Some(mu) = c.friction {
         let _ = writeln!(out, "  friction = {}", num(mu));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn written_angles_reproduce_the_rotation_exactly() {
+        for i in 0..4000 {
+            let a = -6.4 + 12.8 * f64::from(i) / 4000.0 + 1e-3 * f64::from(i % 7);
+            let p = Pose::new(0.0, 0.0, a);
+            let again = Pose::new(0.0, 0.0, exact_angle(&p));
+            assert_eq!(again, p, "angle {a}");
+        }
+        assert_eq!(exact_angle(&Pose::identity()), 0.0);
+    }
+
+    #[test]
+    fn neighbouring_floats() {
+        assert!(next_toward(1.0, 2.0) > 1.0 && next_toward(1.0, 0.0) < 1.0);
+        assert!(next_toward(-1.0, 0.0) > -1.0 && next_toward(-1.0, -2.0) < -1.0);
+        assert!(next_toward(0.0, 1.0) > 0.0 && next_toward(0.0, -1.0) < 0.0);
     }
 }
