@@ -233,11 +233,11 @@ fn remove_tangential(
         return Ok(());
     }
     let m = &t * &p_i;
-    // Singular values of T P_I below this are round-off of a zero (T has unit rows, P_I
-    // is a projector): keeping them would amplify round-off into a spurious force.
-    let cutoff = 1e-10 * (t.norm() * p_i.norm()).max(1e-300);
+    // T has unit rows and P_I is a projector: singular values of M far below 1 are
+    // round-off (internal forces with no tangential effect), not directions to use.
     let x = m
-        .pseudo_inverse(cutoff)
+        .clone()
+        .pseudo_inverse(1e-10 * p_i.norm().max(1.0))
         .map_err(|e| GraspError::Invalid(e.to_string()))?
         * (-&tf);
     let corrected = &f + &x;
