@@ -5,19 +5,18 @@
 
 mod common;
 
-use common::{assert_close, json_of, max_abs, numbers, vectors_dir};
+use std::path::Path;
+
+use common::{assert_close, example, json_of, max_abs, numbers, vectors_dir};
 use serde_json::Value;
 
-/// The three-joint cases: the closed forms of the core handle them. (`njoint_*` has
-/// fingers of 2 and 4 joints, analysed by the general n-joint path once it is the
-/// default of `analyse`.)
-fn three_joint_cases() -> Vec<String> {
+/// Every case (`njoint_*` has fingers of 2 and 4 joints: the general n-joint path).
+fn all_cases() -> Vec<String> {
     let dir = vectors_dir().join("yamada");
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .expect("the yamada vectors are readable")
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
         .filter_map(|n| n.strip_suffix(".toml").map(str::to_owned))
-        .filter(|n| !n.starts_with("njoint"))
         .collect();
     names.sort();
     names
@@ -83,10 +82,15 @@ fn assert_pose(ours: &Value, reference: &Value, what: &str) {
     );
 }
 
-fn compare_case(name: &str, worst: &mut Worst) {
-    let path = vectors_dir().join("yamada").join(format!("{name}.toml"));
-    let ours = json_of(&["eval", "--sensitivity", path.to_str().unwrap()]);
-    let text = std::fs::read_to_string(path.with_extension("json")).unwrap();
+/// Compares `graspstab eval --sensitivity TOML` with the reference case `vector`.
+fn compare_case(toml: &Path, vector: &str, worst: &mut Worst) {
+    let name = &format!(
+        "{} vs {vector}",
+        toml.file_name().unwrap().to_string_lossy()
+    );
+    let ours = json_of(&["eval", "--sensitivity", toml.to_str().unwrap()]);
+    let json = vectors_dir().join("yamada").join(format!("{vector}.json"));
+    let text = std::fs::read_to_string(json).unwrap();
     let reference: Value = serde_json::from_str(&text).unwrap();
     let (r, d) = (&reference["output"], &reference["derivatives"]);
 
@@ -137,10 +141,27 @@ fn compare_case(name: &str, worst: &mut Worst) {
             assert_eq!(of[key], rf[key], "{name}: finger {k} {key}");
         }
         let torque_scale = max_abs(&numbers(&rf["joint_torques"]));
+        // For n != 3 joints the condition is given in its own eigenbasis (README): only
+        // its eigenvalues are comparable.
+        let three_joints = rf["n_joints"] == 3;
+        let condition = if three_joints {
+            "stability_condition"
+        } else {
+            "stability_condition_eigenvalues"
+        };
+        assert_eq!(
+            of["stability_condition_kind"], rf["stability_condition_kind"],
+            "{name}: finger {k}"
+        );
+        worst.check(
+            &of[condition],
+            &rf[condition],
+            0.0,
+            format!("{name}: finger {k} {condition}"),
+        );
         for key in [
             "force",
             "joint_torques",
-            "stability_condition",
             "wrench",
             "stiffness",
             "jacobian",
@@ -162,12 +183,14 @@ fn compare_case(name: &str, worst: &mut Worst) {
             );
         }
         let (os, rs) = (&ours["sensitivity"]["fingers"][k], &d["fingers"][k]);
-        for key in [
-            "d_stiffness_d_kappa_o",
-            "d_stiffness_d_kappa_f",
-            "d_stability_condition_d_kappa_o",
-            "d_stability_condition_d_kappa_f",
-        ] {
+        let mut derivatives = vec!["d_stiffness_d_kappa_o", "d_stiffness_d_kappa_f"];
+        if three_joints {
+            derivatives.extend([
+                "d_stability_condition_d_kappa_o",
+                "d_stability_condition_d_kappa_f",
+            ]);
+        }
+        for key in derivatives {
             worst.check(&os[key], &rs[key], 0.0, format!("{name}: finger {k} {key}"));
         }
     }
@@ -199,17 +222,41 @@ fn compare_case(name: &str, worst: &mut Worst) {
 }
 
 #[test]
-fn eval_matches_every_three_joint_reference_vector() {
-    let cases = three_joint_cases();
+fn eval_matches_every_reference_vector() {
+    let cases = all_cases();
     assert!(cases.len() >= 40, "only {} cases found", cases.len());
     let mut worst = Worst(0.0, String::new());
     for name in &cases {
-        compare_case(name, &mut worst);
+        let toml = vectors_dir().join("yamada").join(format!("{name}.toml"));
+        compare_case(&toml, name, &mut worst);
     }
     eprintln!(
         "{} cases; largest relative error {:.3e} ({})",
         cases.len(),
         worst.0,
         worst.1
+    );
+}
+
+/// The repository's paper examples (balance forces, defaulted object pose) give the
+/// reference results of the same grasps.
+#[test]
+fn examples_match_the_reference_vectors() {
+    let pairs = [
+        ("yamada-example-1.toml", "yamada_ex1_mo0.50"),
+        ("yamada-example-2.toml", "yamada_ex2_mo0.50"),
+        ("yamada-example-3.toml", "yamada_ex3_mo0.50"),
+        ("yamada-example-4.toml", "yamada_ex4_mo0.50"),
+        ("yamada-example-5.toml", "yamada_ex5_mo0.50"),
+        ("yamada-example-6.toml", "yamada_ex6_ml0.08"),
+        ("yamada-example-1-sliding.toml", "yamada_ex1_sliding_nograv"),
+    ];
+    let mut worst = Worst(0.0, String::new());
+    for (file, vector) in pairs {
+        compare_case(&example(file), vector, &mut worst);
+    }
+    eprintln!(
+        "examples: largest relative error {:.3e} ({})",
+        worst.0, worst.1
     );
 }

@@ -98,11 +98,12 @@ fn header(s: &mut String, file: &GraspFile) {
     } else {
         "from the file"
     };
+    let size = p.norm();
     let _ = writeln!(
         s,
         "object pose used: x = {} m, y = {} m, angle = {} rad ({} deg)  [{how}]",
-        num(p.x),
-        num(p.y),
+        num(tidy(p.x, size)),
+        num(tidy(p.y, size)),
         num(o.pose.angle()),
         num(o.pose.angle().to_degrees())
     );

@@ -37,13 +37,18 @@ pub fn vectors_dir() -> PathBuf {
 
 /// Runs `graspstab ARGS` expecting success, and parses stdout as JSON.
 pub fn json_of(args: &[&str]) -> Value {
+    serde_json::from_str(&stdout_of(args)).expect("stdout is JSON")
+}
+
+/// Runs `graspstab ARGS` expecting success, and returns stdout as text.
+pub fn stdout_of(args: &[&str]) -> String {
     let out = graspstab().args(args).output().expect("graspstab runs");
     assert!(
         out.status.success(),
         "graspstab {args:?} failed: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
+    String::from_utf8(out.stdout).expect("stdout is UTF-8")
 }
 
 /// Every number of a (nested) JSON array, in order.
@@ -72,6 +77,9 @@ pub fn assert_close(ours: &Value, reference: &Value, scale: f64, what: &str) -> 
         a.len(),
         b.len()
     );
+    if b.is_empty() {
+        return 0.0; // e.g. the empty condition of a finger whose closure manifold is a point
+    }
     let scale = scale.max(max_abs(&b));
     assert!(
         scale > 0.0,

@@ -1,0 +1,100 @@
+//! `graspstab check`: the human-readable summary and its warnings.
+
+mod common;
+
+use common::{example, graspstab, stdout_of, vectors_dir};
+use predicates::prelude::*;
+
+fn check_output(args: &[&str]) -> String {
+    stdout_of(&[&["check"], args].concat())
+}
+
+#[test]
+fn prints_pose_contacts_forces_residual_and_verdict() {
+    let text = check_output(&[example("yamada-example-1.toml").to_str().unwrap()]);
+    // Table 2: the contacts (and their midpoint, the object frame) are at y = 0.03 (1 + √2) m.
+    for needle in [
+        "object pose used: x = 0 m, y = 0.0724264 m, angle = 0 rad (0 deg)  [defaulted",
+        "base frame [0.02, 0.0724264] m",
+        "object frame [0.02, 0] m",
+        "object frame [-0.02, 0] m",
+        "contact force Lf f    [-10, 2.45] N (solved; presses)",
+        "contact force Lf f    [-10, -2.45] N (solved; presses)",
+        "forces: balance (solved against gravity, grip 10 N)",
+        "equilibrium residual G = ",
+        ": in equilibrium",
+        "verdict: NOT stable",
+        "warnings: none",
+    ] {
+        assert!(text.contains(needle), "missing `{needle}` in:\n{text}");
+    }
+}
+
+#[test]
+fn a_pose_from_the_file_is_said_so() {
+    let path = vectors_dir().join("yamada/yamada_ex1_mo0.50.toml");
+    let text = check_output(&[path.to_str().unwrap()]);
+    assert!(text.contains("[from the file]"), "{text}");
+    assert!(text.contains("(given; presses)"), "{text}");
+}
+
+/// Example 1 with a friction coefficient, or finger 1 nearly stretched, from stdin.
+fn modified_example_1(edit: impl Fn(String) -> String) -> String {
+    edit(std::fs::read_to_string(example("yamada-example-1.toml")).unwrap())
+}
+
+#[test]
+fn warns_when_the_friction_cone_is_violated() {
+    // |f_y| / |f_x| = 2.45 / 10 = 0.245: inside a cone of 0.5, outside one of 0.2.
+    let with = |mu: f64| {
+        modified_example_1(|t| {
+            t.replace(
+                "  model = \"rolling\"",
+                &format!("  model = \"rolling\"\n  friction = {mu}"),
+            )
+        })
+    };
+    let inside = graspstab()
+        .args(["check", "-"])
+        .write_stdin(with(0.5))
+        .output()
+        .unwrap();
+    let inside = String::from_utf8(inside.stdout).unwrap();
+    assert!(inside.contains("vs mu = 0.5 (inside the cone)"), "{inside}");
+    assert!(inside.contains("warnings: none"));
+    graspstab()
+        .args(["check", "-"])
+        .write_stdin(with(0.2))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("OUTSIDE the cone"))
+        .stdout(predicate::str::contains(
+            "finger[1] 'finger-1': friction cone violated: |f_y| = 2.45 N > mu |f_x| = 2 N",
+        ))
+        .stdout(predicate::str::contains(
+            "finger[2] 'finger-2': friction cone violated",
+        ));
+}
+
+#[test]
+fn warns_near_a_singularity() {
+    let text = std::fs::read_to_string(example("yamada-example-1.toml")).unwrap();
+    // The paper's fingers have a singular-value ratio of about 0.054: no warning by
+    // default, one with a stricter threshold.
+    graspstab()
+        .args(["check", "--singularity-threshold", "0.1", "-"])
+        .write_stdin(text.clone())
+        .assert()
+        .success()
+        .stdout(predicate::str::contains(
+            "finger[1] 'finger-1' is near a kinematic singularity",
+        ))
+        .stdout(predicate::str::contains(
+            "finger[2] 'finger-2' is near a kinematic singularity",
+        ));
+    graspstab()
+        .args(["check", "--singularity-threshold", "2", "-"])
+        .write_stdin(text)
+        .assert()
+        .code(2);
+}

@@ -1,0 +1,43 @@
+//! `--help` of the program and of every command: a description, the options, examples.
+
+mod common;
+
+use common::graspstab;
+use predicates::prelude::*;
+
+#[test]
+fn every_command_has_help_with_examples() {
+    for (command, about) in [
+        ("eval", "print the results as JSON"),
+        ("check", "Validate a grasp file"),
+        ("sweep", "Vary file parameters over a grid"),
+    ] {
+        graspstab()
+            .args([command, "--help"])
+            .assert()
+            .success()
+            .stdout(predicate::str::contains("Examples:"))
+            .stdout(predicate::str::contains(format!("graspstab {command} ")))
+            .stdout(predicate::str::contains("Usage: graspstab"));
+        graspstab()
+            .arg("--help")
+            .assert()
+            .success()
+            .stdout(predicate::str::contains(command))
+            .stdout(predicate::str::contains(about));
+    }
+}
+
+#[test]
+fn help_explains_exit_codes_and_version_works() {
+    graspstab()
+        .arg("--help")
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("Exit codes: 0 success"));
+    graspstab()
+        .arg("--version")
+        .assert()
+        .success()
+        .stdout(predicate::str::starts_with("graspstab "));
+}

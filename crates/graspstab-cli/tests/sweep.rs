@@ -1,0 +1,245 @@
+//! `graspstab sweep`: grids, CSV and JSON output, failed points.
+
+mod common;
+
+use common::{example, graspstab, stdout_of};
+use predicates::prelude::*;
+use serde_json::Value;
+
+fn ex1() -> String {
+    example("yamada-example-1.toml")
+        .to_string_lossy()
+        .into_owned()
+}
+
+fn sweep_stdout(args: &[&str]) -> String {
+    stdout_of(&[&["sweep"], args].concat())
+}
+
+fn csv_rows(text: &str) -> (csv::StringRecord, Vec<csv::StringRecord>) {
+    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let header = reader.headers().unwrap().clone();
+    let rows = reader.records().map(|r| r.unwrap()).collect();
+    (header, rows)
+}
+
+#[test]
+fn csv_has_one_row_per_value_and_the_documented_columns() {
+    let text = sweep_stdout(&[&ex1(), "--vary", "object.mass=0:1:11"]);
+    let (header, rows) = csv_rows(&text);
+    assert_eq!(rows.len(), 11);
+    let columns: Vec<&str> = header.iter().collect();
+    for c in [
+        "object.mass",
+        "stable",
+        "equilibrium",
+        "reasons",
+        "eigenvalue_1",
+        "eigenvalue_3",
+        "finger[1].force_x",
+        "finger[2].force_y",
+        "finger[1].joint_torque_3",
+        "finger[2].condition_1",
+        "finger[2].stable",
+        "error",
+    ] {
+        assert!(columns.contains(&c), "no column {c} in {columns:?}");
+    }
+    let col = |name: &str| columns.iter().position(|c| *c == name).unwrap();
+    let mass: Vec<f64> = rows
+        .iter()
+        .map(|r| r[col("object.mass")].parse().unwrap())
+        .collect();
+    assert_eq!(mass[0], 0.0);
+    assert_eq!(mass[10], 1.0);
+    // Balance mode: f_y = m_o g / 2 at each point (Section 4.1).
+    for (r, m) in rows.iter().zip(&mass) {
+        let fy: f64 = r[col("finger[1].force_y")].parse().unwrap();
+        assert!((fy - m * 9.8 / 2.0).abs() < 1e-12, "{fy} at {m}");
+        assert_eq!(&r[col("equilibrium")], "true");
+        assert_eq!(&r[col("error")], "");
+    }
+    // Section 4.1 / theory notes: the rotational eigenvalue is positive only at m_o = 0
+    // in this range, and the eigenvalues decrease with m_o.
+    let lambda1: Vec<f64> = rows
+        .iter()
+        .map(|r| r[col("eigenvalue_1")].parse().unwrap())
+        .collect();
+    assert!(lambda1[0] > 0.0 && lambda1[1] < 0.0);
+    assert!(lambda1.windows(2).all(|w| w[1] < w[0]));
+    assert_eq!(&rows[0][col("stable")], "true");
+    assert_eq!(&rows[5][col("reasons")], "non_positive_eigenvalue");
+}
+
+#[test]
+fn several_vary_make_the_cartesian_product_last_fastest() {
+    let text = sweep_stdout(&[
+        &ex1(),
+        "--vary",
+        "object.mass=0:1:3",
+        "--vary",
+        "finger[*].joint[*].mass=0:0.08:5",
+        "--vary",
+        "forces.grip=5:10:2",
+    ]);
+    let (header, rows) = csv_rows(&text);
+    assert_eq!(rows.len(), 3 * 5 * 2);
+    assert_eq!(&header[0], "object.mass");
+    assert_eq!(&header[1], "finger[*].joint[*].mass");
+    assert_eq!(&header[2], "forces.grip");
+    assert_eq!((&rows[0][0], &rows[0][1], &rows[0][2]), ("0", "0", "5"));
+    assert_eq!((&rows[1][0], &rows[1][1], &rows[1][2]), ("0", "0", "10"));
+    assert_eq!((&rows[2][0], &rows[2][1], &rows[2][2]), ("0", "0.02", "5"));
+    assert_eq!(
+        (&rows[29][0], &rows[29][1], &rows[29][2]),
+        ("1", "0.08", "10")
+    );
+}
+
+#[test]
+fn a_row_equals_eval_of_the_file_with_that_value() {
+    // The sweep point m_o = 0.5 is the file itself.
+    let text = sweep_stdout(&[&ex1(), "--vary", "object.mass=0:1:3", "--format", "json"]);
+    let sweep: Value = serde_json::from_str(&text).unwrap();
+    let row = &sweep["rows"][1];
+    assert_eq!(row["parameters"]["object.mass"], 0.5);
+    let eval = common::json_of(&["eval", &ex1()]);
+    assert_eq!(row["eigenvalues"], eval["eigenvalues"]);
+    assert_eq!(row["stable"], eval["stable"]);
+    assert_eq!(
+        row["fingers"][1]["joint_torques"],
+        eval["fingers"][1]["joint_torques"]
+    );
+}
+
+#[test]
+fn json_is_one_object_with_one_row_per_point() {
+    let text = sweep_stdout(&[
+        &ex1(),
+        "--vary",
+        "object.mass=0:1:4",
+        "--vary",
+        "finger[1].joint[2].position=0.7:0.8:3",
+        "--format",
+        "json",
+    ]);
+    let v: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(
+        v["parameters"],
+        serde_json::json!(["object.mass", "finger[1].joint[2].position"])
+    );
+    assert_eq!(v["fingers"], serde_json::json!(["finger-1", "finger-2"]));
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 12);
+    for row in rows {
+        assert_eq!(row["eigenvalues"].as_array().unwrap().len(), 3);
+        assert_eq!(
+            row["fingers"][0]["joint_torques"].as_array().unwrap().len(),
+            3
+        );
+        assert!(row["error"].is_null());
+    }
+    // Parameters in --vary order.
+    let first = rows[0]["parameters"].as_object().unwrap();
+    assert_eq!(first.len(), 2);
+}
+
+#[test]
+fn invalid_points_give_error_rows_and_the_sweep_goes_on() {
+    // κ_o ≤ −κ_f = −200 1/m is invalid (κ_o + κ_f ≤ 0); the other points are analysed.
+    let text = sweep_stdout(&[
+        &ex1(),
+        "--vary",
+        "finger[1].contact.object_curvature=-300:100:5",
+    ]);
+    let (header, rows) = csv_rows(&text);
+    let error = header.iter().position(|c| c == "error").unwrap();
+    assert_eq!(rows.len(), 5);
+    let failed: Vec<bool> = rows.iter().map(|r| !r[error].is_empty()).collect();
+    assert_eq!(failed, [true, true, false, false, false]);
+    assert!(rows[0][error].contains("finger[1]"), "{}", &rows[0][error]);
+    assert!(
+        rows[0][error].contains("must be > 0"),
+        "{}",
+        &rows[0][error]
+    );
+    assert_eq!(
+        &rows[0][header.iter().position(|c| c == "eigenvalue_1").unwrap()],
+        ""
+    );
+}
+
+#[test]
+fn a_sweep_where_every_point_fails_exits_1() {
+    graspstab()
+        .args([
+            "sweep",
+            &ex1(),
+            "--vary",
+            "finger[1].contact.object_curvature=-400:-300:3",
+        ])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains(
+            "at every one of the 3 grid points",
+        ))
+        .stderr(predicate::str::contains("finger[1]"));
+}
+
+#[test]
+fn unknown_keys_exit_1_with_a_suggestion() {
+    graspstab()
+        .args(["sweep", &ex1(), "--vary", "object.mas=0:1:3"])
+        .assert()
+        .code(1)
+        .stdout("")
+        .stderr(predicate::str::contains("object.mas"))
+        .stderr(predicate::str::contains("did you mean"));
+}
+
+#[test]
+fn malformed_vary_exits_2() {
+    for bad in [
+        "object.mass",
+        "object.mass=0:1",
+        "object.mass=0:1:0",
+        "object.mass=a:1:2",
+        "object.mass=0:1:1",
+    ] {
+        graspstab()
+            .args(["sweep", &ex1(), "--vary", bad])
+            .assert()
+            .code(2);
+    }
+    graspstab().args(["sweep", &ex1()]).assert().code(2);
+    graspstab()
+        .args([
+            "sweep",
+            &ex1(),
+            "--vary",
+            "object.mass=0:1:2",
+            "--vary",
+            "object.mass=0:1:3",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("twice"));
+}
+
+#[test]
+fn no_progress_bar_when_stderr_is_not_a_terminal() {
+    let out = graspstab()
+        .args(["sweep", &ex1(), "--vary", "object.mass=0:1:20000"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        csv_rows(&String::from_utf8(out.stdout).unwrap()).1.len(),
+        20000
+    );
+}
