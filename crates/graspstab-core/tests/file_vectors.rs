@@ -34,6 +34,7 @@ fn every_vector_file_parses_and_round_trips() {
             "{}: the vectors give the object pose",
             path.display()
         );
+        assert!(file.warnings().is_empty(), "{:?}", file.warnings());
         assert_round_trip(&file);
     }
 }
@@ -54,7 +55,6 @@ fn three_joint_vectors_match_their_reference_analysis() {
 }
 
 #[test]
-#[ignore = "needs the n-joint analysis of issue 8 on main"]
 fn n_joint_vectors_match_their_reference_analysis() {
     let mut checked = 0;
     for path in vector_files() {

@@ -155,10 +155,19 @@ impl Resolver<'_> {
 
     fn indices_count(&self, seg: &Segment, n: usize) -> Res<()> {
         if seg.indices.len() == n {
-            Ok(())
-        } else {
-            Err(self.error(format!("`{}` takes {n} index(es)", seg.name)))
+            return Ok(());
         }
+        let example = match (seg.name, n) {
+            ("finger" | "joint", _) => format!("`{}[1]`", seg.name),
+            (_, 2) => format!("`{}[0][1]`", seg.name),
+            _ => format!("`{}[0]`", seg.name),
+        };
+        let count = if n == 1 { "one index" } else { "two indices" };
+        Err(self.error(format!(
+            "`{}` needs {count}, e.g. {example} (`[*]` for all), got {}",
+            seg.name,
+            seg.indices.len()
+        )))
     }
 
     fn leaf<'s>(&self, segs: &'s [Segment<'s>], known: &[&str]) -> Res<&'s Segment<'s>> {
@@ -659,16 +668,17 @@ impl GraspFile {
                 reason: format!("the value is not a finite number ({value})"),
             });
         }
-        let before = self.clone();
+        // Only the grasp and the forces change; keep them to undo a failed set.
+        let before = (self.grasp.clone(), self.forces);
         for &t in &targets {
             if self.write(t, value).is_none() {
                 let err = self.missing_value(key, t);
-                *self = before;
+                (self.grasp, self.forces) = before;
                 return Err(err);
             }
         }
         if let Err(mut err) = self.solve_and_validate() {
-            *self = before;
+            (self.grasp, self.forces) = before;
             // The error is about the new value, not the file's text: it names the key
             // that was set, and the key the check failed on.
             err.line = None;
@@ -740,7 +750,14 @@ impl GraspFile {
         out
     }
 
-    /// The known key closest to `key` (for messages of callers that take keys).
+    /// The key of [`GraspFile::keys`] closest to `key`, however far (for messages of
+    /// callers that take keys).
+    ///
+    /// ```
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1.toml");
+    /// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+    /// assert_eq!(file.suggest_key("object.mas").as_deref(), Some("object.mass"));
+    /// ```
     pub fn suggest_key(&self, key: &str) -> Option<String> {
         let keys = self.keys();
         let refs: Vec<&str> = keys.iter().map(String::as_str).collect();
