@@ -16,7 +16,9 @@ Exit codes: 0 success (an unstable grasp is a result: `stable` is data), 1 inval
 Examples:
   graspstab eval examples/yamada-example-1.toml --pretty
   graspstab check examples/yamada-example-1.toml
-  graspstab sweep examples/yamada-example-1.toml --vary object.mass=0:1:101 > mass.csv";
+  graspstab sweep examples/yamada-example-1.toml --vary object.mass=0:1:101 > mass.csv
+  graspstab verify examples/three-finger-prismatic.toml
+  graspstab forces examples/constant-force-planar-squeeze.toml";
 
 /// Static stability of planar grasps held by spring-loaded fingers (Yamada et al. 2015).
 #[derive(Debug, Parser)]
@@ -36,6 +38,10 @@ pub enum Command {
     Check(CheckArgs),
     /// Vary file parameters over a grid and print one result row per grid point.
     Sweep(SweepArgs),
+    /// Compare the closed forms with the exact-energy verifier on a grasp file.
+    Verify(VerifyArgs),
+    /// Constant-force rotational stability (Svinin et al.) of a constant-force file, as JSON.
+    Forces(ForcesArgs),
 }
 
 /// Which terms enter the grasp stiffness.
@@ -179,4 +185,80 @@ pub struct SweepArgs {
     /// Never show a progress bar.
     #[arg(long)]
     pub no_progress: bool,
+}
+
+/// Output format of `graspstab verify`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum VerifyFormat {
+    /// A side-by-side table and a summary.
+    Text,
+    /// The comparison as JSON (`entries`, `largest_relative_diff`, `agrees`, ...).
+    Json,
+}
+
+const VERIFY_AFTER_HELP: &str = "\
+Every entry of G, H, the eigenvalues of H, and per finger G_k, H_k, the joint torques,
+the spring preload, the gravity torque, the Jacobian and (three joints) the stability
+condition, computed twice: by the closed forms of the analysis and by the exact-energy
+verifier, which differentiates the nonlinear potential energy of the grasp numerically
+(closure of eq 12 solved by Newton, Richardson-extrapolated central differences) and uses
+none of the paper's derivative formulas. Differences are relative to the largest entry of
+the same matrix or vector (G: to the largest finger wrench), as the reference vectors'
+tolerance. The verifier is accurate to about 1e-12; the exit code is 0 either way (an
+invalid file exits 1).
+
+Examples:
+  graspstab verify examples/yamada-example-1.toml
+  graspstab verify --tolerance 1e-6 --format json grasp.toml";
+
+/// Arguments of `graspstab verify`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Compare the closed-form analysis of a grasp file with the exact-energy \
+verifier, entry by entry, side by side, and print the largest difference.",
+    after_help = VERIFY_AFTER_HELP
+)]
+pub struct VerifyArgs {
+    /// The grasp file (TOML); `-` reads it from standard input.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// Relative difference up to which the two are said to agree.
+    #[arg(long, value_name = "REL", default_value_t = 1e-9)]
+    pub tolerance: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = VerifyFormat::Text)]
+    pub format: VerifyFormat,
+    /// Also list entries that are exactly zero in both (text format).
+    #[arg(long)]
+    pub all: bool,
+    /// Indent the JSON (json format).
+    #[arg(long)]
+    pub pretty: bool,
+}
+
+const FORCES_AFTER_HELP: &str = "\
+The file (docs/constant-force.md) gives contact points from the centre of mass and either
+the contact forces on the body or the virtual-spring internal-force parameters alpha,
+with mass and gravity, in 2D or 3D. The JSON has the stiffness K (eqs 5, 6), its
+eigenvalues, the decomposition f = f_G + f_I (eqs 8-13), alpha (eq 14), K_G, K_I, gamma and
+the verdict of conditions (22), (27), (33).
+
+Examples:
+  graspstab forces examples/constant-force-planar-squeeze.toml --pretty
+  graspstab forces examples/constant-force-spatial-tripod.toml";
+
+/// Arguments of `graspstab forces`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Analyse a constant-force file: the rotational stability of a rigid body \
+under constant contact forces (Svinin, Kaneko, Tsuji), printed as JSON.",
+    after_help = FORCES_AFTER_HELP
+)]
+pub struct ForcesArgs {
+    /// The constant-force file (TOML); `-` reads it from standard input.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// Indent the JSON.
+    #[arg(long)]
+    pub pretty: bool,
 }

@@ -35,12 +35,29 @@ pub fn read_grasp_file(path: &Path) -> Result<GraspFile, FileError> {
     if !is_stdin(path) {
         return load(path);
     }
-    let mut text = String::new();
-    std::io::stdin()
-        .lock()
-        .read_to_string(&mut text)
-        .map_err(|e| file_error(STDIN_NAME, "", format!("cannot read standard input: {e}")))?;
-    parse_str(&text, STDIN_NAME)
+    let (text, origin) = read_text(path)?;
+    parse_str(&text, &origin)
+}
+
+/// The text of `path` (`-`: standard input) and the name errors give it.
+pub fn read_text(path: &Path) -> Result<(String, String), FileError> {
+    if is_stdin(path) {
+        let mut text = String::new();
+        std::io::stdin()
+            .lock()
+            .read_to_string(&mut text)
+            .map_err(|e| file_error(STDIN_NAME, "", format!("cannot read standard input: {e}")))?;
+        return Ok((text, STDIN_NAME.to_owned()));
+    }
+    let origin = path.display().to_string();
+    match std::fs::read_to_string(path) {
+        Ok(text) => Ok((text, origin)),
+        Err(e) => Err(file_error(
+            &origin,
+            "",
+            format!("cannot read the file: {e}"),
+        )),
+    }
 }
 
 /// The analysis of the file's grasp; an invalid grasp (e.g. a singular finger) is reported

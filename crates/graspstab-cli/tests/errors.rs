@@ -1,5 +1,5 @@
 //! Every error class of the grasp format (`tests/data/errors/*.toml`, one file per class,
-//! each announcing `# expect.key/line/column/reason`) makes `eval`, `check` and `sweep` exit
+//! each announcing `# expect.key/line/column/reason`) makes `eval`, `check`, `verify` and `sweep` exit
 //! 1 with `file:line:column: key: reason` on stderr, nothing on stdout, and no panic.
 
 mod common;
@@ -67,6 +67,7 @@ fn every_error_class_exits_1_with_file_line_column_key_and_reason() {
         let p = path.to_str().unwrap();
         assert_fails_naming_the_key(&["eval", p], path, p);
         assert_fails_naming_the_key(&["check", p], path, p);
+        assert_fails_naming_the_key(&["verify", p], path, p);
         assert_fails_naming_the_key(&["sweep", p, "--vary", "gravity[1]=-9.8:-9.8:1"], path, p);
     }
 }

@@ -170,7 +170,9 @@ fn every_example_evaluates() {
     let mut n = 0;
     for entry in std::fs::read_dir(dir).unwrap() {
         let path = entry.unwrap().path();
-        if path.extension().is_some_and(|x| x == "toml") {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        // constant-force-*.toml are inputs of `graspstab forces` (tests/forces.rs).
+        if name.ends_with(".toml") && !name.starts_with("constant-force-") {
             let v = json_of(&["eval", "--sensitivity", path.to_str().unwrap()]);
             assert!(
                 v["eigenvalues"].as_array().unwrap().len() == 3,

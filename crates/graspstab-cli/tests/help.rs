@@ -11,6 +11,11 @@ fn every_command_has_help_with_examples() {
         ("eval", "print the results as JSON"),
         ("check", "Validate a grasp file"),
         ("sweep", "Vary file parameters over a grid"),
+        (
+            "verify",
+            "Compare the closed forms with the exact-energy verifier",
+        ),
+        ("forces", "Constant-force rotational stability"),
     ] {
         graspstab()
             .args([command, "--help"])

@@ -2,4 +2,6 @@
 
 pub mod check;
 pub mod eval;
+pub mod forces;
 pub mod sweep;
+pub mod verify;

@@ -1,0 +1,81 @@
+//! `graspstab verify`: closed forms against the exact-energy verifier, side by side.
+
+mod common;
+
+use common::{example, graspstab, json_of, stdout_of};
+use predicates::prelude::*;
+
+#[test]
+fn the_examples_agree_with_the_exact_energy() {
+    for name in [
+        "yamada-example-1.toml",
+        "yamada-example-1-sliding.toml",
+        "three-finger-prismatic.toml",
+        "two-joint-fingers.toml",
+        "four-joint-redundant.toml",
+    ] {
+        let path = example(name);
+        let v = json_of(&["verify", "--format", "json", path.to_str().unwrap()]);
+        assert_eq!(
+            v["agrees"], true,
+            "{name}: {}",
+            v["largest_relative_diff_entry"]
+        );
+        let largest = v["largest_relative_diff"].as_f64().unwrap();
+        assert!(largest < 1e-9, "{name}: {largest}");
+        let entries = v["entries"].as_array().unwrap();
+        assert!(entries.iter().any(|e| e["name"] == "H[2][2]"), "{name}");
+        // The largest difference is the largest of the entries.
+        let max = entries
+            .iter()
+            .map(|e| e["relative_diff"].as_f64().unwrap())
+            .fold(0.0, f64::max);
+        assert_eq!(max, largest, "{name}");
+    }
+}
+
+#[test]
+fn text_shows_both_columns_and_the_largest_difference() {
+    let text = stdout_of(&["verify", example("yamada-example-1.toml").to_str().unwrap()]);
+    for needle in [
+        "closed form",
+        "exact",
+        "rel. diff",
+        "H[0][0]",
+        "eigenvalues[0]",
+        "largest difference: ",
+        "within 1e-9: agree",
+    ] {
+        assert!(text.contains(needle), "no `{needle}` in\n{text}");
+    }
+    // A tolerance below the verifier's accuracy is reported as a disagreement, exit 0.
+    graspstab()
+        .args([
+            "verify",
+            "--tolerance",
+            "1e-20",
+            example("yamada-example-1.toml").to_str().unwrap(),
+        ])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("within 1e-20: DISAGREE"));
+}
+
+#[test]
+fn invalid_input_and_usage() {
+    let singular = common::repo_root().join("tests/data/errors/singular-finger.toml");
+    graspstab()
+        .args(["verify", singular.to_str().unwrap()])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains(": finger[1]: "));
+    graspstab()
+        .args([
+            "verify",
+            "--tolerance",
+            "-1",
+            example("yamada-example-1.toml").to_str().unwrap(),
+        ])
+        .assert()
+        .code(2);
+}
