@@ -46,6 +46,9 @@ fn one_file_gives_one_object_with_the_keys_of_the_format() {
     assert_eq!(v["name"], "yamada2015-example-1");
     assert_eq!(v["terms"], "full");
     assert!(v.get("sensitivity").is_none());
+    // The fingers as ideal force sources (Svinin et al.): K = −f · 2 l_o = −0.4 N m/rad.
+    let k = v["constant_force"]["stiffness"].as_f64().unwrap();
+    assert!((k + 0.4).abs() < 1e-12, "{k}");
 }
 
 #[test]

@@ -243,3 +243,57 @@ fn no_progress_bar_when_stderr_is_not_a_terminal() {
         20000
     );
 }
+
+#[test]
+fn structural_terms_change_the_eigenvalues_not_the_forces() {
+    let full = sweep_stdout(&[&ex1(), "--vary", "object.mass=0:1:3", "--format", "json"]);
+    let structural = sweep_stdout(&[
+        &ex1(),
+        "--vary",
+        "object.mass=0:1:3",
+        "--format",
+        "json",
+        "--terms",
+        "structural",
+    ]);
+    let (full, structural): (Value, Value) = (
+        serde_json::from_str(&full).unwrap(),
+        serde_json::from_str(&structural).unwrap(),
+    );
+    assert_eq!(structural["terms"], "structural");
+    for i in 0..3 {
+        let (f, s) = (&full["rows"][i], &structural["rows"][i]);
+        assert_eq!(f["fingers"][0]["force"], s["fingers"][0]["force"]);
+        assert_ne!(f["eigenvalues"], s["eigenvalues"]);
+    }
+    // Springs in series do not depend on the object mass.
+    assert_eq!(
+        structural["rows"][0]["eigenvalues"],
+        structural["rows"][2]["eigenvalues"]
+    );
+}
+
+#[test]
+fn a_closed_pipe_ends_the_sweep_quietly() {
+    use std::io::{BufRead, BufReader};
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(assert_cmd::cargo::cargo_bin("graspstab"))
+        .args(["sweep", &ex1(), "--vary", "object.mass=0:1:200000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.starts_with("object.mass,"));
+    // The reader is gone (like `| head -1`): no panic, no error message, exit 0.
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
