@@ -6,6 +6,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod support {
+    pub mod locate;
     pub mod vectors;
 }
 
@@ -261,6 +262,7 @@ fn check_derivatives(c: &mut Check, s: &Sensitivity, json: &Value) {
         for (k, fs) in s.fingers.iter().enumerate() {
             let dtau = fs
                 .d_joint_torques_d_object_mass
+                .as_ref()
                 .expect("object-mass torques");
             c.json(
                 &format!("d_joint_torques_d_object_mass[{k}]"),
