@@ -21,23 +21,14 @@ pub fn example(name: &str) -> PathBuf {
     repo_root().join("examples").join(name)
 }
 
-/// The shared reference vectors: `$GRASPSTAB_VECTORS`, or the first `shared/vectors` found
-/// next to the checkout or one of its parents (the checkout may be a worktree).
-pub fn vectors_dir() -> PathBuf {
-    if let Some(dir) = std::env::var_os("GRASPSTAB_VECTORS") {
-        return PathBuf::from(dir);
-    }
-    let manifest = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    manifest
-        .ancestors()
-        .map(|a| a.join("shared/vectors"))
-        .find(|p| p.join("yamada").is_dir())
-        .unwrap_or_else(|| panic!("shared/vectors not found above {}", manifest.display()))
-}
+// The one locator of the reference vectors, shared with the core's tests.
+#[path = "../../../graspstab-core/tests/support/locate.rs"]
+mod locate;
 
-/// Runs `graspstab ARGS` expecting success, and parses stdout as JSON.
-pub fn json_of(args: &[&str]) -> Value {
-    serde_json::from_str(&stdout_of(args)).expect("stdout is JSON")
+/// The reference vectors (`yamada/`, `svinin/`): `$GRASPSTAB_VECTORS`, else the read-only
+/// `shared/vectors` above the checkout, else the repository's copy `tests/vectors/`.
+pub fn vectors_dir() -> PathBuf {
+    locate::vectors_root()
 }
 
 /// Runs `graspstab ARGS` expecting success, and returns stdout as text.
@@ -49,6 +40,11 @@ pub fn stdout_of(args: &[&str]) -> String {
         String::from_utf8_lossy(&out.stderr)
     );
     String::from_utf8(out.stdout).expect("stdout is UTF-8")
+}
+
+/// Runs `graspstab ARGS` expecting success, and parses stdout as JSON.
+pub fn json_of(args: &[&str]) -> Value {
+    serde_json::from_str(&stdout_of(args)).expect("stdout is JSON")
 }
 
 /// Every number of a (nested) JSON array, in order.
