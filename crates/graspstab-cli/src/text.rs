@@ -1,4 +1,4 @@
-//! Numbers and vectors formatted for people (`graspstab check`).
+//! Numbers and vectors formatted for people (`graspstab check`, `graspstab verify`).
 
 /// `x` with about six significant digits: plain for ordinary magnitudes, with an
 /// exponent for very small or large ones; exact zeros print as `0`.

@@ -281,7 +281,8 @@ impl<W: Write> JsonSink<W> {
             fingers: layout.fingers.iter().map(|(n, _, _)| n.as_str()).collect(),
         };
         let text = serde_json::to_string(&head).map_err(|e| CliError::Output(e.into()))?;
-        // Reopen the object to append the rows.
+        // The rows are streamed, not collected: write the head object without its closing
+        // brace, then `"rows":[`, the rows, and `]}` in `finish`.
         let text = text.strip_suffix('}').unwrap_or(&text);
         write!(out, "{text},\"rows\":[")?;
         Ok(JsonSink {
