@@ -23,6 +23,7 @@ fn prints_pose_contacts_forces_residual_and_verdict() {
         "forces: balance (solved against gravity, grip 10 N)",
         "equilibrium residual G = ",
         ": in equilibrium",
+        "the contact forces alone (ideal force sources, Svinin eq 6) give K = -0.4",
         "verdict: NOT stable",
         "warnings: none",
     ] {

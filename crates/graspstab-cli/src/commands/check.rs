@@ -250,6 +250,16 @@ fn equilibrium_section(s: &mut String, report: &GraspReport) {
         "eigenvalues of H: {} (ascending)",
         list(&report.eigenvalues)
     );
+    if let Some(cf) = &report.constant_force {
+        let _ = writeln!(
+            s,
+            "rotational stiffness: H_zz = {} N m/rad; the contact forces alone (ideal force \
+             sources, Svinin eq 6) give K = {}, finger compliance adds {}",
+            num(cf.spring_model_stiffness),
+            num(cf.stiffness),
+            num(cf.added_by_finger_model)
+        );
+    }
     if report.stable {
         let _ = writeln!(s, "verdict: stable");
     } else {
