@@ -18,6 +18,7 @@
 //! | `report` (feature `serde`) | the JSON report of `graspstab eval` | grasp-format.md |
 //! | [`examples`] | the paper's Examples 1-6 | Section 4, Table 2 |
 //! | [`verify`] | exact-energy verifier: G, H by differentiating the exact energy numerically | eqs (2)-(12), (38)-(40) |
+//! | `draw` (feature `draw`) | SVG grasp pictures and sweep plots | Figs 3-7 |
 //!
 //! ```
 //! use graspstab_core::{analysis::{analyse, Options}, examples::yamada_example};
@@ -32,6 +33,8 @@
 
 pub mod analysis;
 pub mod constant_force;
+#[cfg(feature = "draw")]
+pub mod draw;
 pub mod error;
 pub mod examples;
 #[cfg(feature = "toml")]

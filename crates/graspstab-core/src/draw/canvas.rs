@@ -1,0 +1,196 @@
+//! Tagged drawing primitives in pixel coordinates on top of a plotters drawing area.
+//!
+//! Every primitive takes the `class` it is written with (see [`super::tagged`]) and
+//! pixel coordinates as `f64`, rounded only when handed to plotters.
+
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::draw_error;
+use super::tagged::{TaggedSvg, Tagger};
+use crate::error::Result;
+
+/// A pixel position (x right, y down).
+pub(crate) type Px = (f64, f64);
+
+/// The drawing area of a picture in screen coordinates, with its tagger.
+pub(crate) struct Canvas<'a, 'b> {
+    pub(crate) area: &'b DrawingArea<TaggedSvg<'a>, Shift>,
+    pub(crate) tagger: Tagger,
+    pub(crate) font: &'static str,
+}
+
+fn px(p: Px) -> (i32, i32) {
+    (p.0.round() as i32, p.1.round() as i32)
+}
+
+/// Where a text is anchored.
+#[derive(Clone, Copy)]
+pub(crate) enum Anchor {
+    /// Left end, vertically centred.
+    Left,
+    /// Centre.
+    Centre,
+    /// Right end, vertically centred.
+    Right,
+}
+
+impl Canvas<'_, '_> {
+    /// A polyline of `width` pixels.
+    pub(crate) fn polyline(
+        &self,
+        tag: &'static str,
+        points: &[Px],
+        colour: RGBColor,
+        width: u32,
+    ) -> Result<()> {
+        self.tagger.set(Some(tag));
+        let pts: Vec<(i32, i32)> = points.iter().map(|p| px(*p)).collect();
+        self.area
+            .draw(&PathElement::new(pts, colour.stroke_width(width)))
+            .map_err(draw_error)
+    }
+
+    /// A dashed polyline (`dash` pixels on, `gap` off).
+    pub(crate) fn dashed(
+        &self,
+        tag: &'static str,
+        points: &[Px],
+        colour: RGBColor,
+        width: u32,
+        dash: u32,
+        gap: u32,
+    ) -> Result<()> {
+        self.tagger.set(Some(tag));
+        let pts: Vec<(i32, i32)> = points.iter().map(|p| px(*p)).collect();
+        self.area
+            .draw(&DashedPathElement::new(
+                pts,
+                dash,
+                gap,
+                colour.stroke_width(width),
+            ))
+            .map_err(draw_error)
+    }
+
+    /// A filled polygon (`opacity` in [0, 1]).
+    pub(crate) fn polygon(
+        &self,
+        tag: &'static str,
+        points: &[Px],
+        colour: RGBColor,
+        opacity: f64,
+    ) -> Result<()> {
+        self.tagger.set(Some(tag));
+        let pts: Vec<(i32, i32)> = points.iter().map(|p| px(*p)).collect();
+        self.area
+            .draw(&Polygon::new(pts, colour.mix(opacity).filled()))
+            .map_err(draw_error)
+    }
+
+    /// A circle of `radius` pixels: filled, or outlined with `width` pixels.
+    pub(crate) fn circle(
+        &self,
+        tag: &'static str,
+        centre: Px,
+        radius: u32,
+        colour: RGBColor,
+        fill: bool,
+        width: u32,
+    ) -> Result<()> {
+        self.tagger.set(Some(tag));
+        let style = if fill {
+            colour.filled()
+        } else {
+            colour.stroke_width(width)
+        };
+        self.area
+            .draw(&Circle::new(px(centre), radius, style))
+            .map_err(draw_error)
+    }
+
+    /// A text of `size` pixels.
+    pub(crate) fn text(
+        &self,
+        tag: &'static str,
+        text: &str,
+        at: Px,
+        size: u32,
+        colour: RGBColor,
+        anchor: Anchor,
+    ) -> Result<()> {
+        self.tagger.set(Some(tag));
+        let h = match anchor {
+            Anchor::Left => HPos::Left,
+            Anchor::Centre => HPos::Center,
+            Anchor::Right => HPos::Right,
+        };
+        let style = (self.font, size)
+            .into_font()
+            .color(&colour)
+            .pos(Pos::new(h, VPos::Center));
+        self.area
+            .draw(&Text::new(text.to_string(), px(at), style))
+            .map_err(draw_error)
+    }
+
+    /// An arrow from `from` to `to` as one filled polygon (shaft `width` pixels wide,
+    /// head `head` pixels long). Nothing is drawn for an arrow shorter than a pixel.
+    pub(crate) fn arrow(
+        &self,
+        tag: &'static str,
+        from: Px,
+        to: Px,
+        colour: RGBColor,
+        width: f64,
+        head: f64,
+    ) -> Result<()> {
+        match arrow_outline(from, to, width, head) {
+            Some(outline) => self.polygon(tag, &outline, colour, 1.0),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Canvas<'_, '_> {
+    /// The centre-of-mass symbol: a circle of `r` pixels with two filled quadrants.
+    pub(crate) fn com_symbol(&self, tag: &'static str, at: Px, r: f64) -> Result<()> {
+        self.circle(tag, at, r as u32, WHITE, true, 1)?;
+        for q in [0.0, std::f64::consts::PI] {
+            let mut pts = vec![at];
+            pts.extend((0..=8).map(|j| {
+                let a = q + std::f64::consts::FRAC_PI_2 * j as f64 / 8.0;
+                (at.0 + r * a.cos(), at.1 - r * a.sin())
+            }));
+            self.polygon(tag, &pts, BLACK, 1.0)?;
+        }
+        self.circle(tag, at, r as u32, BLACK, false, 1)
+    }
+}
+
+/// The outline of an arrow: a shaft of `width` and a head of `head` length and
+/// 0.9 `head` width (the head shrinks for arrows shorter than 1.5 heads).
+pub(crate) fn arrow_outline(from: Px, to: Px, width: f64, head: f64) -> Option<Vec<Px>> {
+    let (dx, dy) = (to.0 - from.0, to.1 - from.1);
+    let len = (dx * dx + dy * dy).sqrt();
+    if !(len >= 1.0) {
+        return None;
+    }
+    let (ux, uy) = (dx / len, dy / len);
+    let (nx, ny) = (-uy, ux);
+    let head = head.min(len / 1.5);
+    let hw = 0.45 * head.max(width * 2.2);
+    let w = 0.5 * width;
+    let base = (to.0 - ux * head, to.1 - uy * head);
+    Some(vec![
+        (from.0 + nx * w, from.1 + ny * w),
+        (base.0 + nx * w, base.1 + ny * w),
+        (base.0 + nx * hw, base.1 + ny * hw),
+        to,
+        (base.0 - nx * hw, base.1 - ny * hw),
+        (base.0 - nx * w, base.1 - ny * w),
+        (from.0 - nx * w, from.1 - ny * w),
+    ])
+}

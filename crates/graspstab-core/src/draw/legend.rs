@@ -1,0 +1,146 @@
+//! The legend column of the grasp picture: a swatch and a text per row.
+
+use plotters::style::{RGBColor, BLACK, WHITE};
+
+use super::canvas::{Anchor, Canvas, Px};
+use super::palette::{MECHANISM, SLIDER_FILL, TIP_FILL, WARNING};
+use crate::error::Result;
+
+/// What a legend row shows left of its text.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Swatch {
+    /// A line of a colour and width.
+    Line(RGBColor, u32),
+    /// A line of a given pixel length (a scale bar).
+    ScaledLine(RGBColor, u32, f64),
+    /// A dashed warning line.
+    Dashed(RGBColor),
+    /// An arrow of a colour and shaft width.
+    Arrow(RGBColor, f64),
+    /// An arrow of a given pixel length (a scale bar).
+    ScaledArrow(RGBColor, f64, f64),
+    /// A revolute joint.
+    Joint,
+    /// A prismatic slider.
+    Slider,
+    /// A fingertip.
+    Tip,
+    /// The centre-of-mass symbol.
+    Com,
+}
+
+/// One legend row.
+#[derive(Clone, Debug)]
+pub(crate) struct LegendEntry {
+    swatch: Option<Swatch>,
+    text: String,
+    warning: bool,
+}
+
+impl LegendEntry {
+    pub(crate) fn new(swatch: Swatch, text: &str) -> Self {
+        LegendEntry {
+            swatch: Some(swatch),
+            text: text.into(),
+            warning: false,
+        }
+    }
+
+    pub(crate) fn text(text: &str) -> Self {
+        LegendEntry {
+            swatch: None,
+            text: text.into(),
+            warning: false,
+        }
+    }
+
+    /// A text row, in the warning colour when `warning`.
+    pub(crate) fn warn(text: &str, warning: bool) -> Self {
+        LegendEntry {
+            swatch: None,
+            text: text.into(),
+            warning,
+        }
+    }
+}
+
+/// Draws the rows from `origin` downwards in a column `width` pixels wide.
+pub(crate) fn draw_legend(
+    c: &Canvas,
+    origin: Px,
+    width: f64,
+    font_size: u32,
+    entries: &[LegendEntry],
+) -> Result<()> {
+    let row = 1.65 * font_size as f64;
+    // Scale bars may be longer than the usual swatch.
+    let swatch_w = entries
+        .iter()
+        .filter_map(|e| match e.swatch {
+            Some(Swatch::ScaledLine(_, _, l)) | Some(Swatch::ScaledArrow(_, _, l)) => Some(l),
+            _ => None,
+        })
+        .fold(36.0, f64::max)
+        .min(0.45 * width);
+    let fs = font_size.saturating_sub(2).max(6);
+    for (i, e) in entries.iter().enumerate() {
+        let y = origin.1 + row * (i as f64 + 0.5);
+        let x = origin.0;
+        let text_x = match e.swatch {
+            Some(s) => {
+                draw_swatch(c, s, (x, y), swatch_w)?;
+                x + swatch_w + 10.0
+            }
+            None => x,
+        };
+        let colour = if e.warning { WARNING } else { BLACK };
+        if !e.text.is_empty() {
+            c.text("legend", &e.text, (text_x, y), fs, colour, Anchor::Left)?;
+        }
+    }
+    Ok(())
+}
+
+fn draw_swatch(c: &Canvas, s: Swatch, at: Px, w: f64) -> Result<()> {
+    let (x, y) = at;
+    match s {
+        Swatch::Line(colour, width) => c.polyline("legend", &[(x, y), (x + w, y)], colour, width),
+        Swatch::ScaledLine(colour, width, len) => {
+            let len = len.min(w);
+            c.polyline("legend", &[(x, y), (x + len, y)], colour, width)?;
+            for e in [x, x + len] {
+                c.polyline("legend", &[(e, y - 5.0), (e, y + 5.0)], colour, width)?;
+            }
+            Ok(())
+        }
+        Swatch::Dashed(colour) => c.dashed("legend", &[(x, y), (x + w, y)], colour, 3, 8, 5),
+        Swatch::Arrow(colour, width) => c.arrow("legend", (x, y), (x + w, y), colour, width, 10.0),
+        Swatch::ScaledArrow(colour, width, len) => {
+            c.arrow("legend", (x, y), (x + len.min(w), y), colour, width, 12.0)
+        }
+        Swatch::Joint => {
+            let p = (x + 0.5 * w, y);
+            c.polyline("legend", &[(x, y), (x + w, y)], MECHANISM, 4)?;
+            c.circle("legend", p, 7, WHITE, true, 1)?;
+            c.circle("legend", p, 7, BLACK, false, 2)
+        }
+        Swatch::Slider => {
+            let r = [
+                (x + 4.0, y - 6.0),
+                (x + w - 4.0, y - 6.0),
+                (x + w - 4.0, y + 6.0),
+                (x + 4.0, y + 6.0),
+            ];
+            c.polygon("legend", &r, SLIDER_FILL, 1.0)?;
+            let mut closed = r.to_vec();
+            closed.push(r[0]);
+            c.polyline("legend", &closed, BLACK, 2)
+        }
+        Swatch::Tip => {
+            let p = (x + 0.5 * w, y);
+            c.circle("legend", p, 8, TIP_FILL, true, 1)?;
+            c.circle("legend", p, 8, MECHANISM, false, 2)
+        }
+        Swatch::Com => c.com_symbol("legend", (x + 0.5 * w, y), 7.0),
+    }
+}

@@ -1,0 +1,215 @@
+//! SVG pictures of grasps and of parameter sweeps (feature `draw`), drawn with
+//! [plotters](https://docs.rs/plotters)' SVG backend into a `String`.
+//!
+//! * [`grasp_svg`]: the mechanism (palm, links, joints, fingertips), the object surface
+//!   near each contact, the contact frames Σ_Lfk, the contact forces on the object, the
+//!   centre of mass, gravity and (optionally) the translational stiffness ellipse — like
+//!   the grasp pictures of Yamada 2015, Figs 3a-7a.
+//! * [`sweep_svg`]: one panel per quantity against a varied parameter, with the
+//!   stability boundary marked — like Figs 3c-h. Fill a [`SweepPlot`] yourself, from
+//!   analyses with [`SweepPlot::from_analyses`], or by evaluating grasps with [`sweep`].
+//!
+//! Every drawn primitive of the grasp picture carries a `class` attribute (`link`,
+//! `joint`, `tip`, `force-arrow`, …, listed at [`grasp_svg`]) so that tools and tests can
+//! find them, and the root `<svg>` element carries `data-plot-area` (pixels: left, top,
+//! right, bottom) and `data-extent` (metres: x_min, x_max, y_min, y_max) so that pixels
+//! can be mapped back to metres.
+//!
+//! ```
+//! use graspstab_core::{analyse, draw, examples::yamada_example};
+//! let grasp = yamada_example(1, 0.5).unwrap();
+//! let analysis = analyse(&grasp, &Default::default()).unwrap();
+//! let options = draw::DrawOptions { stiffness: true, ..Default::default() };
+//! let svg = draw::grasp_svg(&grasp, Some(&analysis), &options).unwrap();
+//! assert_eq!(svg.matches("class=\"link\"").count(), 6); // 2 fingers × 3 links
+//! ```
+
+mod canvas;
+mod grasp_picture;
+mod legend;
+mod palette;
+mod scene;
+mod sweep;
+mod sweep_picture;
+mod tagged;
+
+pub use grasp_picture::grasp_svg;
+pub use scene::{Bounds, FingerShape, JointShape, Point, Scene};
+pub use sweep::{sweep, SweepPanel, SweepPlot, SweepSeries};
+pub use sweep_picture::{sweep_svg, sweep_svg_with};
+
+use crate::error::GraspError;
+
+/// Options of [`grasp_svg`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct DrawOptions {
+    /// Picture width in pixels (the legend takes [`DrawOptions::legend_width`] of it).
+    pub width: u32,
+    /// Picture height in pixels.
+    pub height: u32,
+    /// Width of the legend column at the right (pixels).
+    pub legend_width: u32,
+    /// Draw the translational stiffness ellipse and the unstable directions (needs the
+    /// analysis).
+    pub stiffness: bool,
+    /// Metres of arrow per newton of contact force; `None`: the largest force is drawn
+    /// 0.6 times as long as the largest contact-to-object-origin distance.
+    pub force_scale: Option<f64>,
+    /// Metres of ellipse semi-axis per N/m of stiffness; `None`: the largest semi-axis is
+    /// 0.4 times the largest contact-to-object-origin distance.
+    pub stiffness_scale: Option<f64>,
+    /// Title; `None`: the grasp name and the verdict ("stable" / "unstable").
+    pub title: Option<String>,
+    /// Font size of labels in pixels (the title is 1.3 times larger).
+    pub font_size: u32,
+    /// Write labels (finger names, force magnitudes, frame axes) into the picture.
+    pub labels: bool,
+}
+
+impl Default for DrawOptions {
+    fn default() -> Self {
+        DrawOptions {
+            width: 1000,
+            height: 680,
+            legend_width: 330,
+            stiffness: false,
+            force_scale: None,
+            stiffness_scale: None,
+            title: None,
+            font_size: 16,
+            labels: true,
+        }
+    }
+}
+
+/// Options of [`sweep_svg`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlotOptions {
+    /// Width of one panel in pixels.
+    pub panel_width: u32,
+    /// Height of one panel in pixels.
+    pub panel_height: u32,
+    /// Panels per row; `None`: 2 for up to 4 panels, else 3.
+    pub columns: Option<usize>,
+    /// Title above all panels; `None`: [`SweepPlot::title`].
+    pub title: Option<String>,
+    /// Font size of labels in pixels.
+    pub font_size: u32,
+}
+
+impl Default for PlotOptions {
+    fn default() -> Self {
+        PlotOptions {
+            panel_width: 460,
+            panel_height: 320,
+            columns: None,
+            title: None,
+            font_size: 15,
+        }
+    }
+}
+
+/// A plotters failure as a [`GraspError`].
+fn draw_error(e: impl std::fmt::Display) -> GraspError {
+    GraspError::Invalid(format!("drawing failed: {e}"))
+}
+
+/// Escapes text for an XML attribute value.
+fn xml_escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '&' => out.push_str("&amp;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&apos;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// A "nice" number 1, 2 or 5 × 10^k not above `x` (x > 0).
+fn nice_floor(x: f64) -> f64 {
+    if !(x > 0.0 && x.is_finite()) {
+        return 1.0;
+    }
+    let p = 10f64.powf(x.log10().floor());
+    let m = x / p;
+    let nice = if m >= 5.0 {
+        5.0
+    } else if m >= 2.0 {
+        2.0
+    } else {
+        1.0
+    };
+    nice * p
+}
+
+/// Formats a number with 4 significant digits, trailing zeros removed, without exponent
+/// in [1e-3, 1e5).
+fn fmt_num(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 {
+        "0".into()
+    } else if !v.is_finite() {
+        format!("{v}")
+    } else if !(1e-3..1e5).contains(&a) {
+        let s = format!("{v:.3e}");
+        match s.split_once('e') {
+            Some((m, e)) => format!("{}e{e}", trim_zeros(m)),
+            None => s,
+        }
+    } else {
+        let digits = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+        trim_zeros(&format!("{v:.digits$}")).to_string()
+    }
+}
+
+/// "10.20" → "10.2", "5.000" → "5"; integers are left alone.
+fn trim_zeros(s: &str) -> &str {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        s
+    }
+}
+
+/// A tick label for `v` on an axis whose ticks are about `step` apart: as many decimals
+/// as the step needs, an exponent beyond [1e-3, 1e5), and exactly "0" for round-off.
+fn tick_label(v: f64, step: f64) -> String {
+    let step = nice_floor(step.abs());
+    if !(v.abs() > 1e-6 * step) {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        let d = (a.log10().floor() - step.log10().floor()).clamp(0.0, 6.0) as usize;
+        let s = format!("{v:.d$e}");
+        return match s.split_once('e') {
+            Some((m, e)) => format!("{}e{e}", trim_zeros(m)),
+            None => s,
+        };
+    }
+    let d = (-step.log10().floor()).clamp(0.0, 9.0) as usize;
+    format!("{v:.d$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_short() {
+        assert_eq!(fmt_num(10.2), "10.2");
+        assert_eq!(fmt_num(0.5), "0.5");
+        assert_eq!(fmt_num(1.424e6), "1.424e6");
+        assert_eq!(fmt_num(-0.1539), "-0.1539");
+        assert_eq!(tick_label(-1.11e-16, 0.2), "0");
+        assert_eq!(tick_label(0.2, 0.2), "0.2");
+        assert_eq!(tick_label(5.0, 2.5), "5");
+        assert_eq!(tick_label(8e5, 2e5), "8e5");
+        assert_eq!(tick_label(1.5e-4, 5e-5), "1.5e-4");
+    }
+}

@@ -1,0 +1,320 @@
+//! The data of a sweep plot: quantities of the analysis against one varied parameter.
+
+use crate::analysis::{analyse, GraspAnalysis, Options, StabilityCondition};
+use crate::error::{GraspError, Result};
+use crate::model::{Grasp, JointKind};
+
+/// One curve of a panel. `NaN` marks a sample without a value (its evaluation failed);
+/// the curve is broken there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepSeries {
+    /// Legend text, e.g. `"f_x"`.
+    pub name: String,
+    /// One value per sample of [`SweepPlot::values`].
+    pub values: Vec<f64>,
+}
+
+/// One panel: one quantity (one or more curves of the same unit) against the parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepPanel {
+    /// Panel title, e.g. `"contact force Lf1 f (finger-1)"`.
+    pub title: String,
+    /// Unit of the vertical axis, e.g. `"N"`.
+    pub unit: String,
+    /// The curves.
+    pub series: Vec<SweepSeries>,
+    /// True for a stability quantity (an eigenvalue, a finger condition): positive
+    /// means stable, so the zero line is its boundary and is always shown.
+    pub stability: bool,
+}
+
+/// A sweep ready to plot with [`super::sweep_svg`]: the varied parameter, its samples,
+/// the panels, and the verdict at each sample.
+///
+/// ```
+/// use graspstab_core::draw::{SweepPanel, SweepPlot, SweepSeries};
+/// let mut plot = SweepPlot::new("grip sweep", "f", "N", vec![0.0, 5.0, 10.0]);
+/// plot.panels.push(SweepPanel {
+///     title: "eigenvalue λ3".into(),
+///     unit: "N·m/rad".into(),
+///     series: vec![SweepSeries { name: "λ3".into(), values: vec![-1.0, 0.5, 2.0] }],
+///     stability: true,
+/// });
+/// plot.stable = vec![Some(false), Some(true), Some(true)];
+/// assert!(plot.check().is_ok());
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepPlot {
+    /// Title above all panels.
+    pub title: String,
+    /// Name of the varied parameter, e.g. `"m_o"`.
+    pub parameter: String,
+    /// Its unit, e.g. `"kg"`.
+    pub unit: String,
+    /// The parameter values, in sweep order.
+    pub values: Vec<f64>,
+    /// The panels, drawn row by row.
+    pub panels: Vec<SweepPanel>,
+    /// The verdict at each sample (`None`: not evaluated); may be empty (no stability
+    /// shading). The unstable ranges are shaded and their boundaries marked.
+    pub stable: Vec<Option<bool>>,
+}
+
+impl SweepPlot {
+    /// An empty plot over `values` of `parameter` (no panels yet).
+    pub fn new(
+        title: impl Into<String>,
+        parameter: impl Into<String>,
+        unit: impl Into<String>,
+        values: Vec<f64>,
+    ) -> Self {
+        SweepPlot {
+            title: title.into(),
+            parameter: parameter.into(),
+            unit: unit.into(),
+            values,
+            panels: Vec::new(),
+            stable: Vec::new(),
+        }
+    }
+
+    /// The panels of Yamada 2015, Figs 3c-h, from one analysis per sample (`None` for a
+    /// sample whose evaluation failed): per finger the contact force `Lfk f` (N), the
+    /// joint torques τ_sk (eq 41) and the finger stability condition (eqs 21, 30), then
+    /// one panel per eigenvalue of H (eq 40). `finger_names` label the panels.
+    ///
+    /// Errors when the lengths disagree, no sample was analysed, or a finger's joint
+    /// count changes along the sweep.
+    ///
+    /// ```
+    /// use graspstab_core::{analyse, draw::SweepPlot, examples::yamada_example};
+    /// let masses = vec![0.0, 0.5, 1.0];
+    /// let analyses: Vec<_> = masses
+    ///     .iter()
+    ///     .map(|&m| analyse(&yamada_example(2, m).unwrap(), &Default::default()).ok())
+    ///     .collect();
+    /// let names = ["finger-1".to_string(), "finger-2".to_string()];
+    /// let plot = SweepPlot::from_analyses("Example 2", "m_o", "kg", masses, &names, &analyses).unwrap();
+    /// assert_eq!(plot.panels.len(), 2 * 3 + 3);
+    /// ```
+    pub fn from_analyses(
+        title: impl Into<String>,
+        parameter: impl Into<String>,
+        unit: impl Into<String>,
+        values: Vec<f64>,
+        finger_names: &[String],
+        analyses: &[Option<GraspAnalysis>],
+    ) -> Result<SweepPlot> {
+        if analyses.len() != values.len() {
+            return Err(GraspError::Invalid(format!(
+                "sweep plot: {} parameter values but {} analyses",
+                values.len(),
+                analyses.len()
+            )));
+        }
+        let first = analyses.iter().flatten().next().ok_or_else(|| {
+            GraspError::Invalid("sweep plot: no sample of the sweep could be analysed".into())
+        })?;
+        let mut plot = SweepPlot::new(title, parameter, unit, values);
+        let name = |k: usize| {
+            finger_names
+                .get(k)
+                .cloned()
+                .unwrap_or_else(|| format!("finger {}", k + 1))
+        };
+        let column = |f: &dyn Fn(&GraspAnalysis) -> Option<f64>| -> Vec<f64> {
+            analyses
+                .iter()
+                .map(|a| a.as_ref().and_then(f).unwrap_or(f64::NAN))
+                .collect()
+        };
+        for (k, fa) in first.fingers.iter().enumerate() {
+            let finger = name(k);
+            let series = ["f_x", "f_y"]
+                .iter()
+                .enumerate()
+                .map(|(i, n)| SweepSeries {
+                    name: (*n).into(),
+                    values: column(&|a| a.fingers.get(k).map(|f| f.force[i])),
+                })
+                .collect();
+            plot.panels.push(SweepPanel {
+                title: format!("contact force Lf{} f ({finger})", k + 1),
+                unit: "N".into(),
+                series,
+                stability: false,
+            });
+            let n = fa.joint_torques.len();
+            for a in analyses.iter().flatten() {
+                if let Some(f) = a.fingers.get(k) {
+                    if f.joint_torques.len() != n {
+                        return Err(GraspError::Invalid(format!(
+                            "sweep plot: finger '{finger}' changes from {n} to {} joints along the sweep",
+                            f.joint_torques.len()
+                        )));
+                    }
+                }
+            }
+            let series = (0..n)
+                .map(|l| SweepSeries {
+                    name: format!("τ{}", l + 1),
+                    values: column(&|a| a.fingers.get(k).map(|f| f.joint_torques[l])),
+                })
+                .collect();
+            plot.panels.push(SweepPanel {
+                title: format!("joint torques τ_s{} ({finger})", k + 1),
+                unit: torque_unit(&[]).into(),
+                series,
+                stability: false,
+            });
+            let (title, names) = match fa.condition {
+                StabilityCondition::Rolling(_) => (
+                    format!("finger stability condition U^r_αα ({finger})"),
+                    vec!["U^r_αα".to_string()],
+                ),
+                _ => (
+                    format!("finger stability condition: eigenvalues of U_αα ({finger})"),
+                    vec!["smaller".to_string(), "larger".to_string()],
+                ),
+            };
+            let series = names
+                .into_iter()
+                .enumerate()
+                .map(|(i, n)| SweepSeries {
+                    name: n,
+                    values: column(&|a| {
+                        a.fingers
+                            .get(k)
+                            .and_then(|f| f.condition.eigenvalues().get(i).copied())
+                    }),
+                })
+                .collect();
+            plot.panels.push(SweepPanel {
+                title,
+                unit: "N/m".into(),
+                series,
+                stability: true,
+            });
+        }
+        for i in 0..3 {
+            let v = first.eigenvectors.column(i);
+            let (what, unit) = if v[2].abs() > 0.5 {
+                ("mostly rotation ζ", "N·m/rad")
+            } else if v[0].abs() > v[1].abs() {
+                ("mostly x", "N/m")
+            } else {
+                ("mostly y", "N/m")
+            };
+            plot.panels.push(SweepPanel {
+                title: format!("eigenvalue λ{} of H ({what})", i + 1),
+                unit: unit.into(),
+                series: vec![SweepSeries {
+                    name: format!("λ{}", i + 1),
+                    values: column(&|a| Some(a.eigenvalues[i])),
+                }],
+                stability: true,
+            });
+        }
+        plot.stable = analyses
+            .iter()
+            .map(|a| a.as_ref().map(GraspAnalysis::stable))
+            .collect();
+        Ok(plot)
+    }
+
+    /// Sets the torque units from the joint kinds of `grasp` (N·m for revolute, N for
+    /// prismatic joints, "N·m | N" when a finger has both).
+    pub fn with_joint_units(mut self, grasp: &Grasp) -> Self {
+        for (k, f) in grasp.fingers.iter().enumerate() {
+            let kinds: Vec<JointKind> = f.joints.iter().map(|j| j.kind).collect();
+            let prefix = format!("joint torques τ_s{} ", k + 1);
+            for p in &mut self.panels {
+                if p.title.starts_with(&prefix) {
+                    p.unit = torque_unit(&kinds).into();
+                }
+            }
+        }
+        self
+    }
+
+    /// Checks that every series has one value per sample and that the parameter values
+    /// are finite.
+    pub fn check(&self) -> Result<()> {
+        if self.values.is_empty() {
+            return Err(GraspError::Invalid(
+                "sweep plot: no parameter values".into(),
+            ));
+        }
+        if let Some(v) = self.values.iter().find(|v| !v.is_finite()) {
+            return Err(GraspError::NonFinite {
+                key: format!("sweep plot: {}", self.parameter),
+                value: *v,
+            });
+        }
+        for p in &self.panels {
+            for s in &p.series {
+                if s.values.len() != self.values.len() {
+                    return Err(GraspError::Invalid(format!(
+                        "sweep plot: panel '{}', series '{}' has {} values for {} samples",
+                        p.title,
+                        s.name,
+                        s.values.len(),
+                        self.values.len()
+                    )));
+                }
+            }
+        }
+        if !(self.stable.is_empty() || self.stable.len() == self.values.len()) {
+            return Err(GraspError::Invalid(format!(
+                "sweep plot: {} verdicts for {} samples",
+                self.stable.len(),
+                self.values.len()
+            )));
+        }
+        Ok(())
+    }
+}
+
+fn torque_unit(kinds: &[JointKind]) -> &'static str {
+    let revolute = kinds.contains(&JointKind::Revolute);
+    let prismatic = kinds.contains(&JointKind::Prismatic);
+    match (revolute, prismatic) {
+        (true, true) => "N·m | N",
+        (false, true) => "N",
+        _ => "N·m",
+    }
+}
+
+/// Evaluates the grasps `build(v)` for every `v` in `values` and collects the panels of
+/// [`SweepPlot::from_analyses`]. A sample whose analysis fails is left out of the
+/// curves (a gap); an error of `build` ends the sweep.
+///
+/// ```
+/// use graspstab_core::{draw, examples::yamada_example};
+/// let masses: Vec<f64> = (0..=10).map(|i| 0.1 * i as f64).collect();
+/// let plot = draw::sweep("Example 2", "m_o", "kg", masses, |m| yamada_example(2, m), &Default::default()).unwrap();
+/// assert!(plot.stable.iter().all(|s| *s == Some(true)));
+/// ```
+pub fn sweep(
+    title: impl Into<String>,
+    parameter: impl Into<String>,
+    unit: impl Into<String>,
+    values: Vec<f64>,
+    mut build: impl FnMut(f64) -> Result<Grasp>,
+    options: &Options,
+) -> Result<SweepPlot> {
+    let mut analyses = Vec::with_capacity(values.len());
+    let mut last = None;
+    for &v in &values {
+        let grasp = build(v)?;
+        analyses.push(analyse(&grasp, options).ok());
+        last = Some(grasp);
+    }
+    let grasp =
+        last.ok_or_else(|| GraspError::Invalid("sweep plot: no parameter values".into()))?;
+    let names: Vec<String> = grasp.fingers.iter().map(|f| f.name.clone()).collect();
+    Ok(
+        SweepPlot::from_analyses(title, parameter, unit, values, &names, &analyses)?
+            .with_joint_units(&grasp),
+    )
+}

@@ -1,0 +1,383 @@
+//! Sweep plots: one panel per quantity against the varied parameter (Yamada 2015,
+//! Figs 3c-h), with a zero line and the unstable range shaded.
+
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::palette::{GRID_BOLD, GRID_LIGHT, SERIES, WARNING};
+use super::sweep::{SweepPanel, SweepPlot};
+use super::tagged::{apply_tags, TaggedSvg, Tagger};
+use super::{draw_error, fmt_num, tick_label, xml_escape, PlotOptions};
+use crate::error::{GraspError, Result};
+
+/// [`sweep_svg_with`] with the default [`PlotOptions`].
+///
+/// ```
+/// use graspstab_core::{draw, examples::yamada_example};
+/// let masses: Vec<f64> = (0..=20).map(|i| 0.05 * i as f64).collect();
+/// let plot = draw::sweep("Example 3", "m_o", "kg", masses, |m| yamada_example(3, m), &Default::default()).unwrap();
+/// let svg = draw::sweep_svg(&plot).unwrap();
+/// assert_eq!(svg.matches("class=\"panel-title\"").count(), plot.panels.len());
+/// assert_eq!(svg.matches("class=\"stability-boundary\"").count() > 0, true); // unstable near 0.93 kg
+/// ```
+pub fn sweep_svg(plot: &SweepPlot) -> Result<String> {
+    sweep_svg_with(plot, &PlotOptions::default())
+}
+
+/// Draws every panel of `plot` in a grid: the curves against the parameter, the zero
+/// line (class `zero-line`), the samples where the grasp is unstable shaded (class
+/// `unstable-range`) and each stability boundary as a vertical dashed line (class
+/// `stability-boundary`, at the zero crossing of the quantity that changes sign there,
+/// interpolated linearly). Curves have class `series`, panel titles `panel-title`.
+///
+/// Errors when the plot is inconsistent ([`SweepPlot::check`]) or has no panels.
+pub fn sweep_svg_with(plot: &SweepPlot, options: &PlotOptions) -> Result<String> {
+    plot.check()?;
+    if plot.panels.is_empty() {
+        return Err(GraspError::Invalid("sweep plot: no panels to draw".into()));
+    }
+    let n = plot.panels.len();
+    let cols = options
+        .columns
+        .unwrap_or(if n <= 4 { 2 } else { 3 })
+        .clamp(1, n);
+    let rows = n.div_ceil(cols);
+    let title_h = 3 * options.font_size + 16;
+    let width = options.panel_width * cols as u32;
+    let height = options.panel_height * rows as u32 + title_h;
+    let boundaries = boundaries(plot);
+    let unstable = unstable_ranges(plot, &boundaries);
+    let tagger = Tagger::default();
+    let mut buf = String::new();
+    {
+        let root = TaggedSvg::new(&mut buf, (width, height), tagger.clone()).into_drawing_area();
+        tagger.set(None);
+        root.fill(&WHITE).map_err(draw_error)?;
+        let (top, body) = root.split_vertically(title_h);
+        let title = options.title.clone().unwrap_or_else(|| plot.title.clone());
+        tagger.set(Some("title"));
+        let (tw, _) = top.dim_in_pixel();
+        let centre = |size: f64| {
+            ("sans-serif", size)
+                .into_font()
+                .color(&BLACK)
+                .pos(Pos::new(HPos::Center, VPos::Center))
+        };
+        let fs = options.font_size as f64;
+        top.draw(&Text::new(
+            title,
+            (tw as i32 / 2, (0.9 * fs) as i32),
+            centre(1.3 * fs),
+        ))
+        .map_err(draw_error)?;
+        tagger.set(Some("subtitle"));
+        top.draw(&Text::new(
+            subtitle(plot, &boundaries),
+            (tw as i32 / 2, (2.2 * fs) as i32),
+            centre(0.95 * fs),
+        ))
+        .map_err(draw_error)?;
+        let areas = body.split_evenly((rows, cols));
+        for (panel, area) in plot.panels.iter().zip(&areas) {
+            draw_panel(area, &tagger, plot, panel, &unstable, &boundaries, options)?;
+        }
+        root.present().map_err(draw_error)?;
+    }
+    let attrs = format!(
+        "data-parameter=\"{}\" data-panels=\"{}\" data-boundaries=\"{}\"",
+        xml_escape(&plot.parameter),
+        n,
+        boundaries
+            .iter()
+            .map(|b| format!("{b}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    apply_tags(&buf, &tagger.take(), &attrs)
+}
+
+/// What the shading and the dashed lines mean, with the boundary values.
+fn subtitle(plot: &SweepPlot, boundaries: &[f64]) -> String {
+    let unit = if plot.unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {}", plot.unit)
+    };
+    if plot.stable.is_empty() {
+        return String::new();
+    }
+    let evaluated: Vec<bool> = plot.stable.iter().flatten().copied().collect();
+    if boundaries.is_empty() {
+        return match (evaluated.iter().all(|s| *s), evaluated.iter().all(|s| !*s)) {
+            (true, _) => "stable over the whole range".into(),
+            (_, true) => "unstable over the whole range (shaded)".into(),
+            _ => String::new(),
+        };
+    }
+    let at: Vec<String> = boundaries
+        .iter()
+        .map(|b| format!("{} = {}{unit}", plot.parameter, fmt_num(*b)))
+        .collect();
+    format!(
+        "shaded: unstable; dashed red: stability boundary at {}",
+        at.join(", ")
+    )
+}
+
+/// Parameter values where the verdict changes: at the interpolated zero crossing of a
+/// stability quantity between the two samples, else half-way.
+fn boundaries(plot: &SweepPlot) -> Vec<f64> {
+    let mut out = Vec::new();
+    for i in 1..plot.stable.len() {
+        let (Some(a), Some(b)) = (plot.stable[i - 1], plot.stable[i]) else {
+            continue;
+        };
+        if a == b {
+            continue;
+        }
+        let (x0, x1) = (plot.values[i - 1], plot.values[i]);
+        let crossing = plot
+            .panels
+            .iter()
+            .filter(|p| p.stability)
+            .flat_map(|p| &p.series)
+            .filter_map(|s| {
+                let (y0, y1) = (s.values[i - 1], s.values[i]);
+                let changes = (y0 > 0.0) != (y1 > 0.0);
+                (changes && y0.is_finite() && y1.is_finite() && y0 != y1)
+                    .then(|| x0 + (x1 - x0) * y0 / (y0 - y1))
+            })
+            .next();
+        out.push(crossing.unwrap_or(0.5 * (x0 + x1)));
+    }
+    out
+}
+
+/// The parameter ranges where the grasp is unstable, bounded by `boundaries` or by the
+/// ends of the sweep.
+fn unstable_ranges(plot: &SweepPlot, boundaries: &[f64]) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut b = boundaries.iter();
+    let mut start: Option<f64> = None;
+    let mut previous: Option<bool> = None;
+    for (i, s) in plot.stable.iter().enumerate() {
+        let Some(stable) = *s else { continue };
+        match previous {
+            None if !stable => start = Some(plot.values[i]),
+            Some(p) if p != stable => {
+                let x = b.next().copied().unwrap_or(plot.values[i]);
+                if stable {
+                    if let Some(s0) = start.take() {
+                        out.push((s0, x));
+                    }
+                } else {
+                    start = Some(x);
+                }
+            }
+            _ => {}
+        }
+        previous = Some(stable);
+    }
+    if let (Some(s0), Some(last)) = (start, plot.values.last()) {
+        out.push((s0, *last));
+    }
+    out
+}
+
+/// The vertical range of a panel: its finite values padded by 8 %, including zero for
+/// a stability quantity or when zero is within one data span.
+fn y_range(panel: &SweepPanel) -> (f64, f64) {
+    let finite = panel
+        .series
+        .iter()
+        .flat_map(|s| &s.values)
+        .filter(|v| v.is_finite());
+    let (mut lo, mut hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+        (l.min(*v), h.max(*v))
+    });
+    if lo > hi {
+        return (-1.0, 1.0);
+    }
+    let span = hi - lo;
+    if panel.stability || (lo > 0.0 && lo <= span) || (hi < 0.0 && -hi <= span) {
+        lo = lo.min(0.0);
+        hi = hi.max(0.0);
+    }
+    let span = hi - lo;
+    let pad = if span > 0.0 {
+        0.08 * span
+    } else {
+        0.1 * lo.abs().max(1e-9)
+    };
+    (lo - pad, hi + pad)
+}
+
+fn draw_panel<DB>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    tagger: &Tagger,
+    plot: &SweepPlot,
+    panel: &SweepPanel,
+    unstable: &[(f64, f64)],
+    boundaries: &[f64],
+    options: &PlotOptions,
+) -> Result<()>
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+{
+    let fs = options.font_size;
+    let font = "sans-serif";
+    let (x_lo, x_hi) = plot
+        .values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
+            (l.min(*v), h.max(*v))
+        });
+    let (x_lo, x_hi) = if x_hi > x_lo {
+        (x_lo, x_hi)
+    } else {
+        (x_lo - 0.5, x_lo + 0.5)
+    };
+    let (y_lo, y_hi) = y_range(panel);
+    tagger.set(Some("panel-title"));
+    let mut chart = ChartBuilder::on(area)
+        .margin(8)
+        .margin_right(16)
+        .caption(&panel.title, (font, fs))
+        .x_label_area_size(2 * fs + 12)
+        .y_label_area_size(4 * fs + 12)
+        .build_cartesian_2d(x_lo..x_hi, y_lo..y_hi)
+        .map_err(draw_error)?;
+    let x_desc = if plot.unit.is_empty() {
+        plot.parameter.clone()
+    } else {
+        format!("{} ({})", plot.parameter, plot.unit)
+    };
+    tagger.set(Some("axis"));
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(panel.unit.clone())
+        .x_labels(6)
+        .y_labels(6)
+        .x_label_formatter(&|v| tick_label(*v, (x_hi - x_lo) / 6.0))
+        .y_label_formatter(&|v| tick_label(*v, (y_hi - y_lo) / 6.0))
+        .label_style((font, fs - 3))
+        .axis_desc_style((font, fs - 2))
+        .bold_line_style(GRID_BOLD)
+        .light_line_style(GRID_LIGHT)
+        .draw()
+        .map_err(draw_error)?;
+    tagger.set(Some("unstable-range"));
+    for &(a, b) in unstable {
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(a, y_lo), (b, y_hi)],
+                WARNING.mix(0.10).filled(),
+            )))
+            .map_err(draw_error)?;
+    }
+    if y_lo < 0.0 && y_hi > 0.0 {
+        tagger.set(Some("zero-line"));
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(x_lo, 0.0), (x_hi, 0.0)],
+                BLACK.stroke_width(1),
+            )))
+            .map_err(draw_error)?;
+    }
+    tagger.set(Some("stability-boundary"));
+    for &x in boundaries {
+        chart
+            .draw_series(std::iter::once(DashedPathElement::new(
+                vec![(x, y_lo), (x, y_hi)],
+                6,
+                4,
+                WARNING.stroke_width(2),
+            )))
+            .map_err(draw_error)?;
+    }
+    let labelled = panel.series.len() > 1;
+    for (i, s) in panel.series.iter().enumerate() {
+        let colour = SERIES[i % SERIES.len()];
+        let segments = finite_runs(&plot.values, &s.values);
+        tagger.set(Some("series"));
+        for (j, seg) in segments.into_iter().enumerate() {
+            let anno = chart
+                .draw_series(std::iter::once(PathElement::new(
+                    seg,
+                    colour.stroke_width(2),
+                )))
+                .map_err(draw_error)?;
+            if labelled && j == 0 {
+                anno.label(s.name.clone()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
+                });
+            }
+        }
+    }
+    if labelled {
+        tagger.set(Some("legend"));
+        chart
+            .configure_series_labels()
+            .label_font((font, fs - 3))
+            .background_style(WHITE.mix(0.85))
+            .border_style(GRID_BOLD)
+            .position(legend_corner(plot, panel, (x_lo, x_hi), (y_lo, y_hi)))
+            .draw()
+            .map_err(draw_error)?;
+    }
+    Ok(())
+}
+
+/// The corner of the panel with the fewest samples under a legend box.
+fn legend_corner(
+    plot: &SweepPlot,
+    panel: &SweepPanel,
+    x: (f64, f64),
+    y: (f64, f64),
+) -> SeriesLabelPosition {
+    let corners = [
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    let covered = |right: bool, upper: bool| {
+        panel
+            .series
+            .iter()
+            .flat_map(|s| plot.values.iter().zip(&s.values))
+            .filter(|(vx, vy)| {
+                let fx = (*vx - x.0) / (x.1 - x.0);
+                let fy = (*vy - y.0) / (y.1 - y.0);
+                let in_x = if right { fx > 0.65 } else { fx < 0.35 };
+                let in_y = if upper { fy > 0.75 } else { fy < 0.25 };
+                in_x && in_y
+            })
+            .count()
+    };
+    corners
+        .into_iter()
+        .min_by_key(|(_, r, u)| covered(*r, *u))
+        .map(|(p, _, _)| p)
+        .unwrap_or(SeriesLabelPosition::UpperRight)
+}
+
+/// The runs of consecutive finite samples as polylines.
+fn finite_runs(x: &[f64], y: &[f64]) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current = Vec::new();
+    for (a, b) in x.iter().zip(y) {
+        if b.is_finite() {
+            current.push((*a, *b));
+        } else if !current.is_empty() {
+            out.push(std::mem::take(&mut current));
+        }
+    }
+    if !current.is_empty() {
+        out.push(current);
+    }
+    out
+}
