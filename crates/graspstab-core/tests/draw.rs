@@ -367,7 +367,20 @@ fn sweep_plot_has_a_panel_per_quantity_and_marks_the_boundary() {
     assert_eq!(count(&doc, "panel-title"), 9);
     // One polyline per curve: 2 forces + 3 torques + 1 condition per finger, 3 eigenvalues.
     assert_eq!(count_tag(&doc, "series", "polyline"), 2 * (2 + 3 + 1) + 3);
-    assert_eq!(count(&doc, "zero-line"), 9);
+    // A zero line wherever zero is in range: the forces, torques and λ1 cross or
+    // approach it; the finger conditions, λ2 and λ3 stay far above and say so.
+    let zero_lines = count(&doc, "zero-line");
+    assert!((5..9).contains(&zero_lines), "{zero_lines}");
+    let titles: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("panel-title"))
+        .filter_map(|n| n.text())
+        .collect();
+    let positive = titles
+        .iter()
+        .filter(|t| t.contains("> 0 throughout"))
+        .count();
+    assert_eq!(positive + zero_lines, 9, "{titles:?}");
     assert_eq!(count(&doc, "unstable-range"), 9);
     assert!(count(&doc, "stability-boundary") >= 9);
     let boundaries = numbers(&doc, "data-boundaries");

@@ -512,55 +512,56 @@ fn draw_grasp(
     }
     // Contact frames Σ_Lfk: x (into the object) and y.
     let frame_len = 0.3 * scene.size * m.scale;
-    for (k, f) in scene.fingers.iter().enumerate() {
+    // Axis labels go on top of the force arrows, so they are drawn last.
+    let mut axis_labels: Vec<(&'static str, Px)> = Vec::new();
+    for f in &scene.fingers {
         let o = m.px(&f.contact_frame.translation());
+        let y_axis = f.contact_frame.transform_vector(&Vector2::y());
         for (axis, name) in [(Vector2::x(), "x"), (Vector2::y(), "y")] {
             let d = f.contact_frame.transform_vector(&axis);
             let end = (o.0 + d.x * frame_len, o.1 - d.y * frame_len);
             c.arrow("contact-frame", o, end, FRAME, 1.6, 8.0)?;
             if options.labels {
-                let lab = (o.0 + d.x * (frame_len + 9.0), o.1 - d.y * (frame_len + 9.0));
-                c.text("label", name, lab, fs - 3, FRAME, Anchor::Centre)?;
+                // Beyond the tip; the x label moved towards +y, off the force arrow.
+                let side = if name == "x" { 9.0 } else { 0.0 };
+                let lab = (
+                    end.0 + d.x * 8.0 + y_axis.x * side,
+                    end.1 - d.y * 8.0 - y_axis.y * side,
+                );
+                axis_labels.push((name, lab));
             }
-        }
-        if options.labels {
-            // "C_k" on the finger side of the contact.
-            let d = f.contact_frame.transform_vector(&Vector2::new(-1.0, -1.0));
-            let lab = (o.0 + d.x * 0.7 * frame_len, o.1 - d.y * 0.7 * frame_len);
-            c.text(
-                "label",
-                &format!("C{}", k + 1),
-                lab,
-                fs - 1,
-                FRAME,
-                Anchor::Centre,
-            )?;
         }
     }
     if let Some(s) = &notes.stiffness {
         draw_stiffness(c, m, s, scene, fs, options.labels)?;
     }
-    // Contact forces on the object, labelled beside their middle (above on screen).
-    for (contact, force) in &notes.forces {
+    // Contact forces on the object, labelled beside their middle, on the side away from
+    // the contact frame's y axis (which has its own label).
+    for ((contact, force), f) in notes.forces.iter().zip(&scene.fingers) {
         let a = m.px(contact);
         let b = m.px(&(contact + notes.force_scale * force));
         c.arrow("force-arrow", a, b, FORCE, 3.5, 13.0)?;
         if options.labels && force.norm() > 0.0 {
             let d = unit_px(a, b, 1.0);
+            let y_axis = f.contact_frame.transform_vector(&Vector2::y());
             let mut n = (-d.1, d.0);
-            if n.1 > 0.0 {
+            // Pixel y grows downwards.
+            if n.0 * y_axis.x - n.1 * y_axis.y > 0.0 {
                 n = (-n.0, -n.1);
             }
             let mid = (0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1));
             c.text(
                 "label",
                 &format!("{} N", fmt_num(force.norm())),
-                (mid.0 + n.0 * 0.9 * fs as f64, mid.1 + n.1 * 0.9 * fs as f64),
+                (mid.0 + n.0 * 1.1 * fs as f64, mid.1 + n.1 * 1.1 * fs as f64),
                 fs - 2,
                 FORCE,
                 Anchor::Centre,
             )?;
         }
+    }
+    for (name, at) in axis_labels {
+        c.text("label", name, at, fs - 3, FRAME, Anchor::Centre)?;
     }
     // Centre of mass and gravity.
     let com = m.px(&scene.com);
@@ -623,9 +624,11 @@ fn draw_stiffness(
     let centre = m.px(&s.centre);
     let len = 0.45 * scene.size * m.scale;
     for (i, value, t, rot) in &s.unstable {
+        let mut label_at = centre;
         if t.norm() > 0.0 {
             let end = (centre.0 + t.x * len, centre.1 - t.y * len);
             c.arrow("unstable-direction", centre, end, WARNING, 3.0, 12.0)?;
+            label_at = end;
         }
         if rot.abs() > 0.2 {
             // An arc of 100° about the object origin, arrow head in the rotation sense.
@@ -646,18 +649,18 @@ fn draw_stiffness(
                 3.0,
                 12.0,
             )?;
+            label_at = arc[if sign > 0.0 { arc.len() - 1 } else { 0 }];
         }
         if labels {
+            let dx = label_at.0 - centre.0;
+            let shift = if dx >= 0.0 { 8.0 } else { -8.0 };
             c.text(
                 "label",
                 &format!("λ{} = {}", i + 1, fmt_num(*value)),
-                (
-                    centre.0 + 0.35 * len,
-                    centre.1 + 0.55 * len + (*i as f64) * fs as f64,
-                ),
+                (label_at.0 + shift, label_at.1 - 0.6 * fs as f64),
                 fs - 2,
                 WARNING,
-                Anchor::Left,
+                anchor_for(dx),
             )?;
         }
     }
@@ -815,12 +818,18 @@ fn legend_entries(
             ));
         }
         for (k, f) in a.fingers.iter().enumerate() {
-            let cond = f.condition.min_eigenvalue();
             let name = grasp.fingers.get(k).map(|f| f.name.as_str()).unwrap_or("?");
-            e.push(LegendEntry::warn(
-                &format!("{name}: finger condition {}", fmt_num(cond)),
-                !(cond > 0.0),
-            ));
+            if f.condition.eigenvalues().is_empty() {
+                e.push(LegendEntry::text(&format!(
+                    "{name}: finger condition holds (no free finger motion)"
+                )));
+            } else {
+                let cond = f.condition.min_eigenvalue();
+                e.push(LegendEntry::warn(
+                    &format!("{name}: finger condition {}", fmt_num(cond)),
+                    !(cond > 0.0),
+                ));
+            }
         }
     }
     e

@@ -24,7 +24,8 @@ pub struct SweepPanel {
     /// The curves.
     pub series: Vec<SweepSeries>,
     /// True for a stability quantity (an eigenvalue, a finger condition): positive
-    /// means stable, so the zero line is its boundary and is always shown.
+    /// means stable, so its zero crossings locate the stability boundary, and a panel
+    /// whose range leaves out zero says "> 0 throughout" (or "< 0") in its title.
     pub stability: bool,
 }
 
@@ -167,16 +168,28 @@ impl SweepPlot {
                 series,
                 stability: false,
             });
-            let (title, names) = match fa.condition {
+            let (title, unit, names): (String, &str, Vec<String>) = match &fa.condition {
                 StabilityCondition::Rolling(_) => (
                     format!("finger stability condition U^r_αα ({finger})"),
-                    vec!["U^r_αα".to_string()],
+                    "N/m",
+                    vec!["U^r_αα".into()],
                 ),
-                _ => (
+                StabilityCondition::Sliding(_) => (
                     format!("finger stability condition: eigenvalues of U_αα ({finger})"),
-                    vec!["smaller".to_string(), "larger".to_string()],
+                    "N/m",
+                    vec!["smaller".into(), "larger".into()],
+                ),
+                // n ≠ 3 joints: the energy Hessian on the closure manifold, in
+                // orthonormal tangent coordinates (none when the manifold is a point).
+                other => (
+                    format!("finger stability condition: tangent Hessian ({finger})"),
+                    "mixed units",
+                    (1..=other.eigenvalues().len())
+                        .map(|i| format!("μ{i}"))
+                        .collect(),
                 ),
             };
+            let names_empty = names.is_empty();
             let series = names
                 .into_iter()
                 .enumerate()
@@ -189,12 +202,14 @@ impl SweepPlot {
                     }),
                 })
                 .collect();
-            plot.panels.push(SweepPanel {
-                title,
-                unit: "N/m".into(),
-                series,
-                stability: true,
-            });
+            if !names_empty {
+                plot.panels.push(SweepPanel {
+                    title,
+                    unit: unit.into(),
+                    series,
+                    stability: true,
+                });
+            }
         }
         for i in 0..3 {
             let v = first.eigenvectors.column(i);

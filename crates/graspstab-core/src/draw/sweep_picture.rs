@@ -34,6 +34,21 @@ pub fn sweep_svg(plot: &SweepPlot) -> Result<String> {
 /// Errors when the plot is inconsistent ([`SweepPlot::check`]) or has no panels.
 pub fn sweep_svg_with(plot: &SweepPlot, options: &PlotOptions) -> Result<String> {
     plot.check()?;
+    if options.font_size < 6 || options.panel_width < 160 || options.panel_height < 120 {
+        return Err(GraspError::Invalid(format!(
+            "sweep plot: panels of {}×{} pixels with {} px fonts are too small to read",
+            options.panel_width, options.panel_height, options.font_size
+        )));
+    }
+    let nominal = (options.panel_width, options.panel_height);
+    // Drawn at SUPERSAMPLE times the size (plotters rounds to whole pixels) and shown
+    // at the nominal size through the viewBox, so curves are smooth.
+    let options = &PlotOptions {
+        panel_width: SUPERSAMPLE * options.panel_width,
+        panel_height: SUPERSAMPLE * options.panel_height,
+        font_size: SUPERSAMPLE * options.font_size,
+        ..options.clone()
+    };
     if plot.panels.is_empty() {
         return Err(GraspError::Invalid("sweep plot: no panels to draw".into()));
     }
@@ -43,7 +58,7 @@ pub fn sweep_svg_with(plot: &SweepPlot, options: &PlotOptions) -> Result<String>
         .unwrap_or(if n <= 4 { 2 } else { 3 })
         .clamp(1, n);
     let rows = n.div_ceil(cols);
-    let title_h = 3 * options.font_size + 16;
+    let title_h = 3 * options.font_size + 8 * SUPERSAMPLE;
     let width = options.panel_width * cols as u32;
     let height = options.panel_height * rows as u32 + title_h;
     let boundaries = boundaries(plot);
@@ -84,7 +99,42 @@ pub fn sweep_svg_with(plot: &SweepPlot, options: &PlotOptions) -> Result<String>
         }
         root.present().map_err(draw_error)?;
     }
-    let attrs = format!(
+    let attrs = root_attributes(plot, n, &boundaries);
+    let svg = apply_tags(&buf, &tagger.take(), &attrs)?;
+    let shown = (
+        nominal.0 * cols as u32,
+        (nominal.1 * rows as u32) + title_h / SUPERSAMPLE,
+    );
+    Ok(set_display_size(&svg, shown))
+}
+
+/// Drawing scale of sweep plots (see [`sweep_svg_with`]).
+const SUPERSAMPLE: u32 = 2;
+
+/// Replaces the root element's `width` and `height` (the viewBox is kept).
+fn set_display_size(svg: &str, (w, h): (u32, u32)) -> String {
+    let Some(end) = svg.find('>') else {
+        return svg.to_string();
+    };
+    let (head, rest) = svg.split_at(end);
+    let mut out = String::with_capacity(svg.len());
+    let mut replaced = head.to_string();
+    for (key, value) in [("width", w), ("height", h)] {
+        let pat = format!(" {key}=\"");
+        if let Some(i) = replaced.find(&pat) {
+            let start = i + pat.len();
+            if let Some(len) = replaced[start..].find('"') {
+                replaced.replace_range(start..start + len, &value.to_string());
+            }
+        }
+    }
+    out.push_str(&replaced);
+    out.push_str(rest);
+    out
+}
+
+fn root_attributes(plot: &SweepPlot, n: usize, boundaries: &[f64]) -> String {
+    format!(
         "data-parameter=\"{}\" data-panels=\"{}\" data-boundaries=\"{}\"",
         xml_escape(&plot.parameter),
         n,
@@ -93,8 +143,7 @@ pub fn sweep_svg_with(plot: &SweepPlot, options: &PlotOptions) -> Result<String>
             .map(|b| format!("{b}"))
             .collect::<Vec<_>>()
             .join(" ")
-    );
-    apply_tags(&buf, &tagger.take(), &attrs)
+    )
 }
 
 /// What the shading and the dashed lines mean, with the boundary values.
@@ -185,8 +234,8 @@ fn unstable_ranges(plot: &SweepPlot, boundaries: &[f64]) -> Vec<(f64, f64)> {
     out
 }
 
-/// The vertical range of a panel: its finite values padded by 8 %, including zero for
-/// a stability quantity or when zero is within one data span.
+/// The vertical range of a panel: its finite values padded by 8 %, including zero when
+/// it is within one data span (so a distant zero does not flatten the trend).
 fn y_range(panel: &SweepPanel) -> (f64, f64) {
     let finite = panel
         .series
@@ -200,7 +249,7 @@ fn y_range(panel: &SweepPanel) -> (f64, f64) {
         return (-1.0, 1.0);
     }
     let span = hi - lo;
-    if panel.stability || (lo > 0.0 && lo <= span) || (hi < 0.0 && -hi <= span) {
+    if (lo > 0.0 && lo <= span) || (hi < 0.0 && -hi <= span) {
         lo = lo.min(0.0);
         hi = hi.max(0.0);
     }
@@ -227,6 +276,7 @@ where
     DB::ErrorType: 'static,
 {
     let fs = options.font_size;
+    let k = SUPERSAMPLE;
     let font = "sans-serif";
     let (x_lo, x_hi) = plot
         .values
@@ -240,13 +290,18 @@ where
         (x_lo - 0.5, x_lo + 0.5)
     };
     let (y_lo, y_hi) = y_range(panel);
+    let caption = match (panel.stability, y_lo > 0.0, y_hi < 0.0) {
+        (true, true, _) => format!("{}: > 0 throughout", panel.title),
+        (true, _, true) => format!("{}: < 0 throughout", panel.title),
+        _ => panel.title.clone(),
+    };
     tagger.set(Some("panel-title"));
     let mut chart = ChartBuilder::on(area)
-        .margin(8)
-        .margin_right(16)
-        .caption(&panel.title, (font, fs))
-        .x_label_area_size(2 * fs + 12)
-        .y_label_area_size(4 * fs + 12)
+        .margin(8 * k)
+        .margin_right(16 * k)
+        .caption(&caption, (font, fs))
+        .x_label_area_size(2 * fs + 12 * k)
+        .y_label_area_size(4 * fs + 12 * k)
         .build_cartesian_2d(x_lo..x_hi, y_lo..y_hi)
         .map_err(draw_error)?;
     let x_desc = if plot.unit.is_empty() {
@@ -265,8 +320,12 @@ where
         .y_label_formatter(&|v| tick_label(*v, (y_hi - y_lo) / 6.0))
         .label_style((font, fs - 3))
         .axis_desc_style((font, fs - 2))
-        .bold_line_style(GRID_BOLD)
-        .light_line_style(GRID_LIGHT)
+        .bold_line_style(GRID_BOLD.stroke_width(k))
+        .light_line_style(GRID_LIGHT.stroke_width(k))
+        .axis_style(BLACK.stroke_width(k))
+        .set_tick_mark_size(LabelAreaPosition::Left, 5 * k as i32)
+        .set_tick_mark_size(LabelAreaPosition::Bottom, 5 * k as i32)
+        .max_light_lines(4)
         .draw()
         .map_err(draw_error)?;
     tagger.set(Some("unstable-range"));
@@ -283,7 +342,7 @@ where
         chart
             .draw_series(std::iter::once(PathElement::new(
                 vec![(x_lo, 0.0), (x_hi, 0.0)],
-                BLACK.stroke_width(1),
+                BLACK.stroke_width(k),
             )))
             .map_err(draw_error)?;
     }
@@ -292,9 +351,9 @@ where
         chart
             .draw_series(std::iter::once(DashedPathElement::new(
                 vec![(x, y_lo), (x, y_hi)],
-                6,
-                4,
-                WARNING.stroke_width(2),
+                6 * k,
+                4 * k,
+                WARNING.stroke_width(2 * k),
             )))
             .map_err(draw_error)?;
     }
@@ -307,12 +366,15 @@ where
             let anno = chart
                 .draw_series(std::iter::once(PathElement::new(
                     seg,
-                    colour.stroke_width(2),
+                    colour.stroke_width(2 * k),
                 )))
                 .map_err(draw_error)?;
             if labelled && j == 0 {
                 anno.label(s.name.clone()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], colour.stroke_width(2))
+                    PathElement::new(
+                        vec![(x, y), (x + 18 * k as i32, y)],
+                        colour.stroke_width(2 * k),
+                    )
                 });
             }
         }
@@ -322,8 +384,10 @@ where
         chart
             .configure_series_labels()
             .label_font((font, fs - 3))
+            .legend_area_size(26 * k)
+            .margin(6 * k)
             .background_style(WHITE.mix(0.85))
-            .border_style(GRID_BOLD)
+            .border_style(GRID_BOLD.stroke_width(k))
             .position(legend_corner(plot, panel, (x_lo, x_hi), (y_lo, y_hi)))
             .draw()
             .map_err(draw_error)?;
