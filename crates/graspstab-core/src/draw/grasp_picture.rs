@@ -433,11 +433,11 @@ fn draw_grasp(
         }
     }
     // Palm and finger bases.
-    if scene.palm.len() == 2 {
-        for h in &scene.palm_hatch {
-            c.polyline("palm-hatch", &m.all(h), MECHANISM_LIGHT, 1)?;
-        }
-        c.polyline("palm", &m.all(&scene.palm), MECHANISM_LIGHT, 4)?;
+    for h in &scene.palm_hatch {
+        c.polyline("palm-hatch", &m.all(h), MECHANISM_LIGHT, 1)?;
+    }
+    for l in &scene.palm {
+        c.polyline("palm", &m.all(l), MECHANISM_LIGHT, 4)?;
     }
     for f in &scene.fingers {
         let b = m.px(&f.base);
@@ -590,13 +590,23 @@ fn draw_grasp(
     c.com_symbol("com", com, (0.5 * fs as f64).max(5.0))?;
     if options.labels {
         // Finger names beyond the palm hatching.
-        let away = match scene.palm_hatch.first() {
-            Some(h) => unit_px(m.px(&h[0]), m.px(&h[1]), 1.0),
-            None => (0.0, 1.0),
-        };
         let off = 0.2 * scene.size * m.scale + 0.9 * fs as f64;
         for (k, f) in grasp.fingers.iter().enumerate() {
-            let b = m.px(&scene.fingers[k].base);
+            let base = scene.fingers[k].base;
+            // The normal of the nearest palm line, on screen.
+            let normal = scene
+                .palm
+                .iter()
+                .zip(&scene.palm_normals)
+                .min_by(|(a, _), (b, _)| {
+                    let da = (0.5 * (a[0] + a[1]) - base).norm();
+                    let db = (0.5 * (b[0] + b[1]) - base).norm();
+                    da.total_cmp(&db)
+                })
+                .map(|(_, n)| *n)
+                .unwrap_or(-Vector2::y());
+            let away = (normal.x, -normal.y);
+            let b = m.px(&base);
             let at = (b.0 + away.0 * off, b.1 + away.1 * off);
             c.text("label", &f.name, at, fs - 2, MECHANISM, Anchor::Centre)?;
         }

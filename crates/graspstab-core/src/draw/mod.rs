@@ -41,6 +41,14 @@ pub use sweep_picture::{sweep_svg, sweep_svg_with};
 use crate::error::GraspError;
 
 /// Options of [`grasp_svg`].
+///
+/// ```
+/// use graspstab_core::{draw, examples::yamada_example};
+/// let options = draw::DrawOptions { width: 800, height: 560, labels: false, ..Default::default() };
+/// let svg = draw::grasp_svg(&yamada_example(5, 0.3).unwrap(), None, &options).unwrap();
+/// assert!(svg.contains("width=\"800\""));
+/// assert_eq!(svg.matches("class=\"label\"").count(), 0);
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct DrawOptions {
     /// Picture width in pixels (the legend takes [`DrawOptions::legend_width`] of it).
@@ -82,7 +90,16 @@ impl Default for DrawOptions {
     }
 }
 
-/// Options of [`sweep_svg`].
+/// Options of [`sweep_svg_with`].
+///
+/// ```
+/// use graspstab_core::{draw, examples::yamada_example};
+/// let plot = draw::sweep("Example 5", "m_o", "kg", vec![0.0, 0.5, 1.0], |m| yamada_example(5, m), &Default::default()).unwrap();
+/// let options = draw::PlotOptions { columns: Some(1), ..Default::default() };
+/// let svg = draw::sweep_svg_with(&plot, &options).unwrap();
+/// // One column of 9 panels, each 320 pixels high, plus the title.
+/// assert!(svg.contains("width=\"460\""));
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlotOptions {
     /// Width of one panel in pixels.

@@ -39,12 +39,25 @@ pub struct FingerShape {
 }
 
 /// Everything the grasp picture shows, in metres (base frame).
+///
+/// ```
+/// use graspstab_core::draw::{JointShape, Scene};
+/// let grasp = graspstab_core::examples::yamada_example(1, 0.0).unwrap();
+/// let scene = Scene::new(&grasp);
+/// assert_eq!(scene.fingers[0].links.len(), 3);
+/// assert!(matches!(scene.fingers[0].joints[0], JointShape::Revolute(_)));
+/// let b = scene.bounds();
+/// assert!(b.min.y <= 0.0 && b.max.y > 0.07); // from the palm to above the contacts
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     /// The fingers.
     pub fingers: Vec<FingerShape>,
-    /// The palm line through the finger bases (for a single base: along its x axis).
-    pub palm: Vec<Point>,
+    /// The palm: one line through the finger bases when they are collinear, else a
+    /// short line through each base along its frame's x axis.
+    pub palm: Vec<[Point; 2]>,
+    /// Per palm line: its unit normal pointing away from the object.
+    pub palm_normals: Vec<Vector2<f64>>,
     /// Short hatch strokes on the palm's side away from the object.
     pub palm_hatch: Vec<[Point; 2]>,
     /// The object's centre of mass.
@@ -57,6 +70,16 @@ pub struct Scene {
 }
 
 /// An axis-aligned box (m).
+///
+/// ```
+/// use graspstab_core::draw::{Bounds, Point};
+/// let mut b = Bounds::empty();
+/// assert!(b.is_empty());
+/// b.add(&Point::new(1.0, 2.0));
+/// b.add(&Point::new(f64::NAN, 0.0)); // ignored
+/// b.add(&Point::new(-1.0, 0.5));
+/// assert_eq!((b.min, b.max), (Point::new(-1.0, 0.5), Point::new(1.0, 2.0)));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bounds {
     /// Lower-left corner.
@@ -96,7 +119,7 @@ impl Bounds {
 }
 
 /// Points of the curve `frame · A_C(κ, s)` for s in [−half, half] (eq 1; exact for κ = 0).
-pub fn surface_arc(frame: &Pose, curvature: f64, half: f64, samples: usize) -> Vec<Point> {
+pub(crate) fn surface_arc(frame: &Pose, curvature: f64, half: f64, samples: usize) -> Vec<Point> {
     let n = samples.max(2);
     (0..n)
         .map(|i| {
@@ -107,7 +130,7 @@ pub fn surface_arc(frame: &Pose, curvature: f64, half: f64, samples: usize) -> V
 }
 
 /// A circle as a closed polyline.
-pub fn circle(centre: &Point, radius: f64, samples: usize) -> Vec<Point> {
+pub(crate) fn circle(centre: &Point, radius: f64, samples: usize) -> Vec<Point> {
     let n = samples.max(8);
     (0..=n)
         .map(|i| {
@@ -150,12 +173,19 @@ impl Scene {
             .iter()
             .map(|f| finger_shape(f, size))
             .collect::<Vec<_>>();
-        let palm = palm_line(grasp, &fingers, size);
+        let palm = palm_lines(grasp, &fingers, size);
         let com = object_pose.transform_point(&grasp.object.com);
-        let palm_hatch = hatch(&palm, &origin, size);
+        let palm_normals: Vec<Vector2<f64>> =
+            palm.iter().map(|l| away_normal(l, &origin)).collect();
+        let palm_hatch = palm
+            .iter()
+            .zip(&palm_normals)
+            .flat_map(|(l, n)| hatch(l, n, size))
+            .collect();
         Scene {
             fingers,
             palm,
+            palm_normals,
             palm_hatch,
             com,
             object_pose,
@@ -178,7 +208,9 @@ impl Scene {
     /// hatching, the finger bases, links, slider outlines and fingertips.
     pub fn mechanism_bounds(&self) -> Bounds {
         let mut b = Bounds::empty();
-        b.add_all(&self.palm);
+        for l in &self.palm {
+            b.add_all(l);
+        }
         for h in &self.palm_hatch {
             b.add_all(h);
         }
@@ -272,9 +304,11 @@ fn finger_shape(finger: &Finger, size: f64) -> FingerShape {
     }
 }
 
-/// A line through the finger bases along their widest spread, extended by `0.5 size`;
-/// for a single base, a line of length `size` along the base frame's x axis.
-fn palm_line(grasp: &Grasp, fingers: &[FingerShape], size: f64) -> Vec<Point> {
+/// One line through the finger bases along their widest spread, extended by `0.5 size`
+/// at both ends, when all bases lie on it and their frames' x axes run along it;
+/// otherwise one line of length `0.6 size` through each distinct base along its frame's
+/// x axis.
+fn palm_lines(grasp: &Grasp, fingers: &[FingerShape], size: f64) -> Vec<[Point; 2]> {
     let bases: Vec<Point> = fingers.iter().map(|f| f.base).collect();
     let mut best = (0.0, 0, 0);
     for i in 0..bases.len() {
@@ -289,33 +323,55 @@ fn palm_line(grasp: &Grasp, fingers: &[FingerShape], size: f64) -> Vec<Point> {
     if d > 0.0 {
         let (a, b) = (bases[i], bases[j]);
         let dir = (b - a) / d;
-        return vec![a - 0.5 * size * dir, b + 0.5 * size * dir];
-    }
-    match grasp.fingers.first() {
-        Some(f) => {
-            let dir = f.base.transform_vector(&Vector2::x());
-            let c = f.base.translation();
-            vec![c - 0.5 * size * dir, c + 0.5 * size * dir]
+        let on_line = bases
+            .iter()
+            .all(|p| (p - a).perp(&dir).abs() <= 1e-3 * size);
+        // A common palm also needs the base frames' x axes along it (as in Yamada 2015).
+        let aligned = grasp
+            .fingers
+            .iter()
+            .all(|f| f.base.transform_vector(&Vector2::x()).perp(&dir).abs() <= 1e-6);
+        if on_line && aligned {
+            return vec![[a - 0.5 * size * dir, b + 0.5 * size * dir]];
         }
-        None => Vec::new(),
+    }
+    let mut lines: Vec<[Point; 2]> = Vec::new();
+    for (f, p) in grasp.fingers.iter().zip(&bases) {
+        let seen = lines
+            .iter()
+            .any(|l| (0.5 * (l[0] + l[1]) - p).norm() <= 1e-3 * size);
+        if !seen {
+            let dir = f.base.transform_vector(&Vector2::x());
+            lines.push([p - 0.3 * size * dir, p + 0.3 * size * dir]);
+        }
+    }
+    lines
+}
+
+/// The unit normal of `line` on the side away from `object` (any normal when the
+/// object is on the line).
+fn away_normal(line: &[Point; 2], object: &Point) -> Vector2<f64> {
+    let d = line[1] - line[0];
+    let len = d.norm();
+    if !(len > 0.0) {
+        return -Vector2::y();
+    }
+    let normal = Vector2::new(-d.y, d.x) / len;
+    if normal.dot(&(object - line[0])) > 0.0 {
+        -normal
+    } else {
+        normal
     }
 }
 
-/// Slanted strokes every `0.15 size` along the palm, on the side away from `object`.
-fn hatch(palm: &[Point], object: &Point, size: f64) -> Vec<[Point; 2]> {
-    let [a, b] = match palm {
-        [a, b] => [*a, *b],
-        _ => return Vec::new(),
-    };
+/// Slanted strokes every `0.15 size` along `line`, towards `normal`.
+fn hatch(line: &[Point; 2], normal: &Vector2<f64>, size: f64) -> Vec<[Point; 2]> {
+    let [a, b] = *line;
     let len = (b - a).norm();
     if !(len > 0.0) {
         return Vec::new();
     }
     let dir = (b - a) / len;
-    let mut normal = Vector2::new(-dir.y, dir.x);
-    if normal.dot(&(object - a)) > 0.0 {
-        normal = -normal;
-    }
     let step = 0.15 * size;
     let count = (len / step).floor() as usize;
     (0..=count)
@@ -327,7 +383,10 @@ fn hatch(palm: &[Point], object: &Point, size: f64) -> Vec<[Point; 2]> {
 }
 
 /// The translational 2×2 block of a stiffness H (in Σ_bo) turned into the base frame.
-pub fn translational_block_in_base(h: &nalgebra::Matrix3<f64>, object_pose: &Pose) -> Matrix2<f64> {
+pub(crate) fn translational_block_in_base(
+    h: &nalgebra::Matrix3<f64>,
+    object_pose: &Pose,
+) -> Matrix2<f64> {
     let block = h.fixed_view::<2, 2>(0, 0).into_owned();
     let sym = 0.5 * (block + block.transpose());
     let r = object_pose.rotation();

@@ -5,7 +5,7 @@ use crate::error::{GraspError, Result};
 use crate::model::{Grasp, JointKind};
 
 /// One curve of a panel. `NaN` marks a sample without a value (its evaluation failed);
-/// the curve is broken there.
+/// the curve is broken there. See [`SweepPlot`] for an example.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepSeries {
     /// Legend text, e.g. `"f_x"`.
@@ -15,6 +15,7 @@ pub struct SweepSeries {
 }
 
 /// One panel: one quantity (one or more curves of the same unit) against the parameter.
+/// See [`SweepPlot`] for an example.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepPanel {
     /// Panel title, e.g. `"contact force Lf1 f (finger-1)"`.
@@ -239,6 +240,18 @@ impl SweepPlot {
 
     /// Sets the torque units from the joint kinds of `grasp` (N·m for revolute, N for
     /// prismatic joints, "N·m | N" when a finger has both).
+    ///
+    /// ```
+    /// use graspstab_core::{analyse, draw::SweepPlot, examples::yamada_example, JointKind};
+    /// let mut grasp = yamada_example(1, 0.0).unwrap();
+    /// let a = analyse(&grasp, &Default::default()).ok();
+    /// let names = ["finger-1".to_string(), "finger-2".to_string()];
+    /// let plot = SweepPlot::from_analyses("t", "m_o", "kg", vec![0.0], &names, &[a]).unwrap();
+    /// grasp.fingers[0].joints[1].kind = JointKind::Prismatic;
+    /// let plot = plot.with_joint_units(&grasp);
+    /// assert_eq!(plot.panels[1].unit, "N·m | N");
+    /// assert_eq!(plot.panels[4].unit, "N·m");
+    /// ```
     pub fn with_joint_units(mut self, grasp: &Grasp) -> Self {
         for (k, f) in grasp.fingers.iter().enumerate() {
             let kinds: Vec<JointKind> = f.joints.iter().map(|j| j.kind).collect();
