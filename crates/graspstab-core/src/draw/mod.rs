@@ -25,10 +25,13 @@
 //! ```
 
 mod canvas;
+mod grasp_layers;
+mod grasp_legend;
 mod grasp_picture;
 mod legend;
 mod palette;
 mod scene;
+mod stiffness;
 mod sweep;
 mod sweep_picture;
 mod tagged;
