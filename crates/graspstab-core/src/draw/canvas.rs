@@ -1,7 +1,9 @@
 //! Tagged drawing primitives in pixel coordinates on top of a plotters drawing area.
 //!
 //! Every primitive takes the `class` it is written with (see [`super::tagged`]) and
-//! pixel coordinates as `f64`, rounded only when handed to plotters.
+//! coordinates and sizes in display pixels as `f64`; they are multiplied by the canvas
+//! scale `k` (the drawing is made `k` times larger and shown at display size through the
+//! SVG viewBox) and rounded only when handed to plotters, which works in whole pixels.
 
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
@@ -20,10 +22,8 @@ pub(crate) struct Canvas<'a, 'b> {
     pub(crate) area: &'b DrawingArea<TaggedSvg<'a>, Shift>,
     pub(crate) tagger: Tagger,
     pub(crate) font: &'static str,
-}
-
-fn px(p: Px) -> (i32, i32) {
-    (p.0.round() as i32, p.1.round() as i32)
+    /// Backend pixels per display pixel.
+    pub(crate) k: f64,
 }
 
 /// Where a text is anchored.
@@ -38,6 +38,14 @@ pub(crate) enum Anchor {
 }
 
 impl Canvas<'_, '_> {
+    fn px(&self, p: Px) -> (i32, i32) {
+        ((p.0 * self.k).round() as i32, (p.1 * self.k).round() as i32)
+    }
+
+    fn size(&self, v: f64) -> u32 {
+        (v * self.k).round().max(1.0) as u32
+    }
+
     /// A polyline of `width` pixels.
     pub(crate) fn polyline(
         &self,
@@ -47,9 +55,12 @@ impl Canvas<'_, '_> {
         width: u32,
     ) -> Result<()> {
         self.tagger.set(Some(tag));
-        let pts: Vec<(i32, i32)> = points.iter().map(|p| px(*p)).collect();
+        let pts: Vec<(i32, i32)> = points.iter().map(|p| self.px(*p)).collect();
         self.area
-            .draw(&PathElement::new(pts, colour.stroke_width(width)))
+            .draw(&PathElement::new(
+                pts,
+                colour.stroke_width(self.size(width as f64)),
+            ))
             .map_err(draw_error)
     }
 
@@ -64,13 +75,13 @@ impl Canvas<'_, '_> {
         gap: u32,
     ) -> Result<()> {
         self.tagger.set(Some(tag));
-        let pts: Vec<(i32, i32)> = points.iter().map(|p| px(*p)).collect();
+        let pts: Vec<(i32, i32)> = points.iter().map(|p| self.px(*p)).collect();
         self.area
             .draw(&DashedPathElement::new(
                 pts,
-                dash,
-                gap,
-                colour.stroke_width(width),
+                self.size(dash as f64),
+                self.size(gap as f64),
+                colour.stroke_width(self.size(width as f64)),
             ))
             .map_err(draw_error)
     }
@@ -84,7 +95,7 @@ impl Canvas<'_, '_> {
         opacity: f64,
     ) -> Result<()> {
         self.tagger.set(Some(tag));
-        let pts: Vec<(i32, i32)> = points.iter().map(|p| px(*p)).collect();
+        let pts: Vec<(i32, i32)> = points.iter().map(|p| self.px(*p)).collect();
         self.area
             .draw(&Polygon::new(pts, colour.mix(opacity).filled()))
             .map_err(draw_error)
@@ -95,7 +106,7 @@ impl Canvas<'_, '_> {
         &self,
         tag: &'static str,
         centre: Px,
-        radius: u32,
+        radius: f64,
         colour: RGBColor,
         fill: bool,
         width: u32,
@@ -104,10 +115,10 @@ impl Canvas<'_, '_> {
         let style = if fill {
             colour.filled()
         } else {
-            colour.stroke_width(width)
+            colour.stroke_width(self.size(width as f64))
         };
         self.area
-            .draw(&Circle::new(px(centre), radius, style))
+            .draw(&Circle::new(self.px(centre), self.size(radius), style))
             .map_err(draw_error)
     }
 
@@ -127,12 +138,12 @@ impl Canvas<'_, '_> {
             Anchor::Centre => HPos::Center,
             Anchor::Right => HPos::Right,
         };
-        let style = (self.font, size)
+        let style = (self.font, self.size(size as f64))
             .into_font()
             .color(&colour)
             .pos(Pos::new(h, VPos::Center));
         self.area
-            .draw(&Text::new(text.to_string(), px(at), style))
+            .draw(&Text::new(text.to_string(), self.px(at), style))
             .map_err(draw_error)
     }
 
@@ -157,7 +168,7 @@ impl Canvas<'_, '_> {
 impl Canvas<'_, '_> {
     /// The centre-of-mass symbol: a circle of `r` pixels with two filled quadrants.
     pub(crate) fn com_symbol(&self, tag: &'static str, at: Px, r: f64) -> Result<()> {
-        self.circle(tag, at, r as u32, WHITE, true, 1)?;
+        self.circle(tag, at, r, WHITE, true, 1)?;
         for q in [0.0, std::f64::consts::PI] {
             let mut pts = vec![at];
             pts.extend((0..=8).map(|j| {
@@ -166,7 +177,7 @@ impl Canvas<'_, '_> {
             }));
             self.polygon(tag, &pts, BLACK, 1.0)?;
         }
-        self.circle(tag, at, r as u32, BLACK, false, 1)
+        self.circle(tag, at, r, BLACK, false, 1)
     }
 }
 

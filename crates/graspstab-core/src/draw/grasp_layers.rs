@@ -60,7 +60,7 @@ pub(super) fn draw_grasp(
             c.polyline("link", &m.all(link), MECHANISM, 4)?;
         }
     }
-    let joint_r = (0.45 * fs as f64).round().max(4.0) as u32;
+    let joint_r = (0.45 * fs as f64).max(4.0);
     for f in &scene.fingers {
         for j in &f.joints {
             match j {
@@ -119,19 +119,13 @@ pub(super) fn draw_grasp(
     let mut axis_labels: Vec<(&'static str, Px)> = Vec::new();
     for f in &scene.fingers {
         let o = m.px(&f.contact_frame.translation());
-        let y_axis = f.contact_frame.transform_vector(&Vector2::y());
-        for (axis, name) in [(Vector2::x(), "x"), (Vector2::y(), "y")] {
+        for axis in [Vector2::x(), Vector2::y()] {
             let d = f.contact_frame.transform_vector(&axis);
             let end = (o.0 + d.x * frame_len, o.1 - d.y * frame_len);
             c.arrow("contact-frame", o, end, FRAME, 1.6, 8.0)?;
-            if options.labels {
-                // Beyond the tip; the x label moved towards +y, off the force arrow.
-                let side = if name == "x" { 9.0 } else { 0.0 };
-                let lab = (
-                    end.0 + d.x * 8.0 + y_axis.x * side,
-                    end.1 - d.y * 8.0 - y_axis.y * side,
-                );
-                axis_labels.push((name, lab));
+            // Only y is labelled: x is the inward normal, under the force arrow.
+            if options.labels && axis.y > 0.0 {
+                axis_labels.push(("y", (end.0 + d.x * 8.0, end.1 - d.y * 8.0)));
             }
         }
     }

@@ -43,7 +43,7 @@ pub(super) fn legend_entries(
     ));
     e.push(LegendEntry::new(
         Swatch::Arrow(FRAME, 1.6),
-        "contact frame Σ_Lfk (x, y)",
+        "contact frame Σ_Lfk (x: inward normal)",
     ));
     // A force scale bar: a round number of newtons.
     let max_force = notes

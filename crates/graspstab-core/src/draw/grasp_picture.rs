@@ -12,7 +12,9 @@ use super::palette::{GRID_BOLD, GRID_LIGHT};
 use super::scene::{Bounds, Point, Scene};
 use super::stiffness::{stiffness_shape, StiffnessShape};
 use super::tagged::{apply_tags, TaggedSvg, Tagger};
-use super::{draw_error, fmt_num, tick_label, xml_escape, DrawOptions};
+use super::{
+    draw_error, fmt_num, set_display_size, tick_label, xml_escape, DrawOptions, SUPERSAMPLE,
+};
 use crate::analysis::GraspAnalysis;
 use crate::error::{GraspError, Result};
 use crate::model::Grasp;
@@ -59,6 +61,10 @@ pub(super) struct Annotations {
 /// `{K u : |u| = 1}` at the object origin (semi-axes |eigenvalue|, N/m), its axes in teal
 /// when positive and red (dashed) when not, and every non-positive eigenvalue of the full
 /// H as a red arrow along its translational part and a red arc for its rotational part.
+///
+/// The SVG is `options.width` × `options.height` pixels; the root element's
+/// `data-plot-area` gives the plot area in those pixels (left top right bottom) and
+/// `data-extent` the metres it shows (x_min x_max y_min y_max).
 ///
 /// The drawn elements carry these `class` attributes: `palm`, `palm-hatch`, `base`,
 /// `base-stem`, `link` (one polyline per link), `joint` (one outline per joint: a circle
@@ -227,46 +233,57 @@ fn render(
     let mut buf = String::new();
     let fs = options.font_size;
     let font = "sans-serif";
-    let (plot_area, extent, map);
+    // Display pixels are multiplied by k for the backend (see `SUPERSAMPLE`).
+    let k = SUPERSAMPLE;
+    let kf = k as f64;
+    let (plot_area, extent);
     {
-        let backend = TaggedSvg::new(&mut buf, (options.width, options.height), tagger.clone());
+        let size = (k * options.width, k * options.height);
+        let backend = TaggedSvg::new(&mut buf, size, tagger.clone());
         let root = backend.into_drawing_area();
         tagger.set(None);
         root.fill(&WHITE).map_err(draw_error)?;
-        let title_h = (2.2 * fs as f64) as u32;
-        let (top, body) = root.split_vertically(title_h);
-        let (left, right) = body.split_horizontally(options.width - options.legend_width);
+        let title_h = (2.2 * fs as f64).round();
+        let (_, body) = root.split_vertically((title_h * kf) as u32);
+        let (left, _) = body.split_horizontally(k * (options.width - options.legend_width));
         let canvas = Canvas {
             area: &root,
             tagger: tagger.clone(),
             font,
+            k: kf,
         };
         let title = options
             .title
             .clone()
             .unwrap_or_else(|| default_title(grasp, analysis));
-        let (tw, _) = top.dim_in_pixel();
         canvas.text(
             "title",
             &title,
-            (0.5 * tw as f64, 0.55 * title_h as f64),
+            (0.5 * options.width as f64, 0.55 * title_h),
             (1.3 * fs as f64) as u32,
             BLACK,
             Anchor::Centre,
         )?;
         let builder = |x: std::ops::Range<f64>, y: std::ops::Range<f64>| {
             ChartBuilder::on(&left)
-                .margin(10)
-                .margin_top(4)
-                .x_label_area_size(2 * fs + 14)
-                .y_label_area_size(3 * fs + 28)
+                .margin(10 * k)
+                .margin_top(4 * k)
+                .x_label_area_size(k * (2 * fs + 14))
+                .y_label_area_size(k * (3 * fs + 28))
                 .build_cartesian_2d(x, y)
                 .map_err(draw_error)
         };
         let probe = builder(0.0..1.0, 0.0..1.0)?;
         let (xr, yr) = probe.plotting_area().get_pixel_range();
         drop(probe);
-        let (w, h) = ((xr.end - xr.start) as f64, (yr.end - yr.start) as f64);
+        // The plot area in display pixels.
+        let area = [
+            xr.start as f64 / kf,
+            yr.start as f64 / kf,
+            xr.end as f64 / kf,
+            yr.end as f64 / kf,
+        ];
+        let (w, h) = (area[2] - area[0], area[3] - area[1]);
         let (x0, y0, scale) = fit(bounds, w, h);
         let (x1, y1) = (x0 + w / scale, y0 + h / scale);
         let mut chart = builder(x0..x1, y0..y1)?;
@@ -281,35 +298,37 @@ fn render(
             .y_labels(8)
             .x_label_formatter(&fmt)
             .y_label_formatter(&fmt)
-            .label_style((font, fs - 2))
-            .axis_desc_style((font, fs))
-            .bold_line_style(GRID_BOLD)
-            .light_line_style(GRID_LIGHT)
+            .label_style((font, k * (fs - 2)))
+            .axis_desc_style((font, k * fs))
+            .bold_line_style(GRID_BOLD.stroke_width(k))
+            .light_line_style(GRID_LIGHT.stroke_width(k))
+            .axis_style(BLACK.stroke_width(k))
+            .set_tick_mark_size(LabelAreaPosition::Left, 5 * k as i32)
+            .set_tick_mark_size(LabelAreaPosition::Bottom, 5 * k as i32)
+            .max_light_lines(4)
             .draw()
             .map_err(draw_error)?;
-        map = MetricMap {
+        let map = MetricMap {
             x0,
             y0,
             scale,
-            left: xr.start as f64,
-            bottom: yr.end as f64,
+            left: area[0],
+            bottom: area[3],
         };
-        plot_area = [xr.start, yr.start, xr.end, yr.end];
+        plot_area = area;
         extent = [x0, x1, y0, y1];
         draw_grasp(&canvas, &map, grasp, scene, notes, options)?;
         let entries = legend_entries(grasp, analysis, scene, notes, &map);
-        let (lx, ly) = right.get_base_pixel();
-        let (lw, _) = right.dim_in_pixel();
+        let legend_x = (options.width - options.legend_width) as f64;
         draw_legend(
             &canvas,
-            (lx as f64 + 8.0, ly as f64 + 8.0),
-            lw as f64 - 16.0,
+            (legend_x + 8.0, title_h + 8.0),
+            options.legend_width as f64 - 16.0,
             fs,
             &entries,
         )?;
         root.present().map_err(draw_error)?;
     }
-    let _ = map;
     let attrs = format!(
         "data-plot-area=\"{} {} {} {}\" data-extent=\"{} {} {} {}\" data-grasp=\"{}\"",
         plot_area[0],
@@ -322,7 +341,8 @@ fn render(
         extent[3],
         xml_escape(&grasp.name)
     );
-    apply_tags(&buf, &tagger.take(), &attrs)
+    let svg = apply_tags(&buf, &tagger.take(), &attrs)?;
+    Ok(set_display_size(&svg, (options.width, options.height)))
 }
 
 fn default_title(grasp: &Grasp, analysis: Option<&GraspAnalysis>) -> String {

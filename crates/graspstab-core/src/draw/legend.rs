@@ -121,8 +121,8 @@ fn draw_swatch(c: &Canvas, s: Swatch, at: Px, w: f64) -> Result<()> {
         Swatch::Joint => {
             let p = (x + 0.5 * w, y);
             c.polyline("legend", &[(x, y), (x + w, y)], MECHANISM, 4)?;
-            c.circle("legend", p, 7, WHITE, true, 1)?;
-            c.circle("legend", p, 7, BLACK, false, 2)
+            c.circle("legend", p, 7.0, WHITE, true, 1)?;
+            c.circle("legend", p, 7.0, BLACK, false, 2)
         }
         Swatch::Slider => {
             let r = [
@@ -138,8 +138,8 @@ fn draw_swatch(c: &Canvas, s: Swatch, at: Px, w: f64) -> Result<()> {
         }
         Swatch::Tip => {
             let p = (x + 0.5 * w, y);
-            c.circle("legend", p, 8, TIP_FILL, true, 1)?;
-            c.circle("legend", p, 8, MECHANISM, false, 2)
+            c.circle("legend", p, 8.0, TIP_FILL, true, 1)?;
+            c.circle("legend", p, 8.0, MECHANISM, false, 2)
         }
         Swatch::Com => c.com_symbol("legend", (x + 0.5 * w, y), 7.0),
     }

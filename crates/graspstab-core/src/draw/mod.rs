@@ -129,6 +129,33 @@ impl Default for PlotOptions {
     }
 }
 
+/// Backend pixels per display pixel: pictures are drawn this much larger and shown at
+/// their display size through the SVG viewBox, because plotters rounds coordinates to
+/// whole pixels.
+const SUPERSAMPLE: u32 = 2;
+
+/// Replaces the root element's `width` and `height` (the viewBox is kept).
+fn set_display_size(svg: &str, (w, h): (u32, u32)) -> String {
+    let Some(end) = svg.find('>') else {
+        return svg.to_string();
+    };
+    let (head, rest) = svg.split_at(end);
+    let mut out = String::with_capacity(svg.len());
+    let mut replaced = head.to_string();
+    for (key, value) in [("width", w), ("height", h)] {
+        let pat = format!(" {key}=\"");
+        if let Some(i) = replaced.find(&pat) {
+            let start = i + pat.len();
+            if let Some(len) = replaced[start..].find('"') {
+                replaced.replace_range(start..start + len, &value.to_string());
+            }
+        }
+    }
+    out.push_str(&replaced);
+    out.push_str(rest);
+    out
+}
+
 /// A plotters failure as a [`GraspError`].
 fn draw_error(e: impl std::fmt::Display) -> GraspError {
     GraspError::Invalid(format!("drawing failed: {e}"))

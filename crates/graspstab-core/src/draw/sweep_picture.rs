@@ -8,7 +8,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::palette::{GRID_BOLD, GRID_LIGHT, SERIES, WARNING};
 use super::sweep::{SweepPanel, SweepPlot};
 use super::tagged::{apply_tags, TaggedSvg, Tagger};
-use super::{draw_error, fmt_num, tick_label, xml_escape, PlotOptions};
+use super::{
+    draw_error, fmt_num, set_display_size, tick_label, xml_escape, PlotOptions, SUPERSAMPLE,
+};
 use crate::error::{GraspError, Result};
 
 /// [`sweep_svg_with`] with the default [`PlotOptions`].
@@ -106,31 +108,6 @@ pub fn sweep_svg_with(plot: &SweepPlot, options: &PlotOptions) -> Result<String>
         (nominal.1 * rows as u32) + title_h / SUPERSAMPLE,
     );
     Ok(set_display_size(&svg, shown))
-}
-
-/// Drawing scale of sweep plots (see [`sweep_svg_with`]).
-const SUPERSAMPLE: u32 = 2;
-
-/// Replaces the root element's `width` and `height` (the viewBox is kept).
-fn set_display_size(svg: &str, (w, h): (u32, u32)) -> String {
-    let Some(end) = svg.find('>') else {
-        return svg.to_string();
-    };
-    let (head, rest) = svg.split_at(end);
-    let mut out = String::with_capacity(svg.len());
-    let mut replaced = head.to_string();
-    for (key, value) in [("width", w), ("height", h)] {
-        let pat = format!(" {key}=\"");
-        if let Some(i) = replaced.find(&pat) {
-            let start = i + pat.len();
-            if let Some(len) = replaced[start..].find('"') {
-                replaced.replace_range(start..start + len, &value.to_string());
-            }
-        }
-    }
-    out.push_str(&replaced);
-    out.push_str(rest);
-    out
 }
 
 fn root_attributes(plot: &SweepPlot, n: usize, boundaries: &[f64]) -> String {
