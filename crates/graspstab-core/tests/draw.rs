@@ -459,3 +459,32 @@ fn inconsistent_sweeps_are_errors() {
     let names = ["a".to_string()];
     assert!(SweepPlot::from_analyses("t", "m", "kg", vec![0.0], &names, &[None]).is_err());
 }
+
+#[test]
+fn sweeps_of_n_joint_fingers_show_every_torque_and_tangent_eigenvalue() {
+    // Example 4 with a zero-offset extra revolute joint at finger 1's base: the same
+    // geometry and equilibrium, but a redundant four-joint finger.
+    let build = |m: f64| {
+        let mut g = yamada_example(4, m)?;
+        let extra = Joint::new(JointKind::Revolute, Pose::identity(), 0.0);
+        g.fingers[0].joints.insert(0, extra);
+        g.fingers[0].stiffness = nalgebra::DMatrix::identity(4, 4);
+        Ok(g)
+    };
+    let masses = vec![0.0, 0.25, 0.5];
+    let plot = draw::sweep("redundant", "m_o", "kg", masses, build, &Options::default()).unwrap();
+    let torques = &plot.panels[1];
+    assert_eq!(torques.series.len(), 4);
+    let condition = &plot.panels[2];
+    assert!(condition.title.contains("tangent"), "{}", condition.title);
+    // 4 joints + 1 rolling parameter − 3 closure equations = 2 tangent directions.
+    let names: Vec<&str> = condition.series.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(names, ["μ1", "μ2"]);
+    assert!(condition
+        .series
+        .iter()
+        .all(|s| s.values.iter().all(|v| v.is_finite())));
+    let svg = draw::sweep_svg(&plot).unwrap();
+    let doc = parse(&svg);
+    assert_eq!(count(&doc, "panel-title"), plot.panels.len());
+}

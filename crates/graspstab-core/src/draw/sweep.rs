@@ -95,7 +95,7 @@ impl SweepPlot {
     ///     .iter()
     ///     .map(|&m| analyse(&yamada_example(2, m).unwrap(), &Default::default()).ok())
     ///     .collect();
-    /// let names = ["finger-1".to_string(), "finger-2".to_string()];
+    /// let names = ["finger-1", "finger-2"];
     /// let plot = SweepPlot::from_analyses("Example 2", "m_o", "kg", masses, &names, &analyses).unwrap();
     /// assert_eq!(plot.panels.len(), 2 * 3 + 3);
     /// ```
@@ -104,7 +104,7 @@ impl SweepPlot {
         parameter: impl Into<String>,
         unit: impl Into<String>,
         values: Vec<f64>,
-        finger_names: &[String],
+        finger_names: &[impl AsRef<str>],
         analyses: &[Option<GraspAnalysis>],
     ) -> Result<SweepPlot> {
         if analyses.len() != values.len() {
@@ -121,7 +121,7 @@ impl SweepPlot {
         let name = |k: usize| {
             finger_names
                 .get(k)
-                .cloned()
+                .map(|n| n.as_ref().to_string())
                 .unwrap_or_else(|| format!("finger {}", k + 1))
         };
         let column = |f: &dyn Fn(&GraspAnalysis) -> Option<f64>| -> Vec<f64> {
