@@ -1,5 +1,6 @@
-//! The closed forms of `analysis` (Yamada 2015 eqs 14-41, App. A-F) against every
-//! reference case of `shared/vectors/yamada`, within the README's tolerance:
+//! The closed forms of `analysis` (Yamada 2015 eqs 14-41, App. A-F; the bordered n-joint
+//! path for fingers with other than three joints) against every reference case of
+//! `shared/vectors/yamada`, within the README's tolerance:
 //! entries to 1e-9 · max|entry| of the same matrix or vector, eigenvalues to
 //! 1e-9 · max|λ|, and the verdicts exactly.
 // `!(d <= tol)` is deliberate: a NaN difference must fail.
@@ -12,7 +13,7 @@ mod support {
 
 use graspstab_core::analysis::sensitivity::{sensitivity, Sensitivity};
 use graspstab_core::analysis::{analyse, GraspAnalysis, Options, StabilityCondition};
-use graspstab_core::GraspError;
+use graspstab_core::model::ContactModel;
 use nalgebra::DMatrix;
 use serde_json::Value;
 use support::vectors::{case_names, load_case, matrix, numbers, rows, rows3};
@@ -179,30 +180,34 @@ fn check_grasp(c: &mut Check, a: &GraspAnalysis, out: &Value) {
             &fa.condition.eigenvalues(),
             &reference["stability_condition_eigenvalues"],
         );
-        let q: Vec<f64> = match fa.condition {
-            StabilityCondition::Rolling(_) => fa.rolling_q().as_slice().to_vec(),
-            _ => rows(&DMatrix::from_column_slice(3, 2, fa.dalpha_deps.as_slice())),
+        let q: Vec<f64> = match fa.model {
+            ContactModel::Rolling => fa.rolling_q().as_slice().to_vec(),
+            ContactModel::Sliding => {
+                rows(&DMatrix::from_column_slice(3, 2, fa.dalpha_deps.as_slice()))
+            }
         };
         c.json(&w("dalpha_deps"), &q, &reference["dalpha_deps"]);
-        let u = &reference["U_derivatives"];
-        c.json(&w("U_eps_eps"), &rows3(&fa.energy.eps_eps), &u["U_eps_eps"]);
-        let ea: Vec<f64> = (0..3)
-            .flat_map(|r| (0..2).map(move |col| fa.energy.eps_alpha[(r, col)]))
-            .collect();
-        c.json(&w("U_eps_alpha"), &ea, &u["U_eps_alpha"]);
-        let aa = fa.energy.alpha_alpha;
-        c.json(
-            &w("U_alpha_alpha"),
-            &[aa[(0, 0)], aa[(0, 1)], aa[(1, 0)], aa[(1, 1)]],
-            &u["U_alpha_alpha"],
-        );
-        // [−f_y, −f_y] (eq 20) is 0 without gravity: measure it against |f|.
-        c.values(
-            &w("dU_dalpha"),
-            fa.energy.alpha.as_slice(),
-            &numbers(&reference["dU_dalpha"], "dU_dalpha"),
-            Some(fa.force.norm()),
-        );
+        // The α-parametrised energy blocks of eq (20) exist for three joints only.
+        if let Some(u) = reference.get("U_derivatives") {
+            c.json(&w("U_eps_eps"), &rows3(&fa.energy.eps_eps), &u["U_eps_eps"]);
+            let ea: Vec<f64> = (0..3)
+                .flat_map(|r| (0..2).map(move |col| fa.energy.eps_alpha[(r, col)]))
+                .collect();
+            c.json(&w("U_eps_alpha"), &ea, &u["U_eps_alpha"]);
+            let aa = fa.energy.alpha_alpha;
+            c.json(
+                &w("U_alpha_alpha"),
+                &[aa[(0, 0)], aa[(0, 1)], aa[(1, 0)], aa[(1, 1)]],
+                &u["U_alpha_alpha"],
+            );
+            // [−f_y, −f_y] (eq 20) is 0 without gravity: measure it against |f|.
+            c.values(
+                &w("dU_dalpha"),
+                fa.energy.alpha.as_slice(),
+                &numbers(&reference["dU_dalpha"], "dU_dalpha"),
+                Some(fa.force.norm()),
+            );
+        }
         let frame = fa.contact_frame.to_vector();
         let (ours, r) = pose_values(
             [frame.x, frame.y, frame.z],
@@ -314,22 +319,16 @@ fn check_derivatives(c: &mut Check, s: &Sensitivity, json: &Value) {
     }
 }
 
-fn three_joint(grasp: &graspstab_core::Grasp) -> bool {
-    grasp.fingers.iter().all(|f| f.joint_count() == 3)
-}
-
 #[test]
-fn closed_forms_reproduce_every_three_joint_reference_case() {
+fn closed_forms_reproduce_every_reference_case() {
     let mut report = Vec::new();
     let mut failures = Vec::new();
-    let mut cases = 0;
-    for name in case_names() {
-        let (grasp, json) = load_case(&name);
-        if !three_joint(&grasp) {
-            // The general n-joint path is checked in `njoint_vectors`.
-            continue;
-        }
-        cases += 1;
+    let mut joint_counts = std::collections::BTreeSet::new();
+    let names = case_names();
+    for name in &names {
+        let (grasp, json) = load_case(name);
+        joint_counts.extend(grasp.fingers.iter().map(|f| f.joint_count()));
+        // Three joints: the closed forms; any other count: the bordered (KKT) path.
         let a = analyse(&grasp, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
         let s = sensitivity(&grasp, &a).unwrap_or_else(|e| panic!("{name}: {e}"));
         let mut c = Check::default();
@@ -343,21 +342,10 @@ fn closed_forms_reproduce_every_three_joint_reference_case() {
     }
     eprintln!("{}", report.join("\n"));
     assert!(
-        cases >= 41,
-        "expected the 41 three-joint reference cases, found {cases}"
+        names.len() >= 42,
+        "expected the 42 reference cases, found {}",
+        names.len()
     );
+    assert_eq!(joint_counts.into_iter().collect::<Vec<_>>(), vec![2, 3, 4]);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
-}
-
-#[test]
-fn closed_forms_reject_fingers_without_three_joints_by_name() {
-    let (grasp, _) = load_case("njoint_01_2-4");
-    match analyse(&grasp, &Options::default()) {
-        Err(GraspError::UnsupportedJointCount { finger, joints }) => {
-            assert_eq!((finger.as_str(), joints), ("finger-1", 2));
-        }
-        // Once the general n-joint path is the default, the case must simply evaluate.
-        Ok(a) => assert_eq!(a.fingers.len(), 2),
-        Err(e) => panic!("unexpected error {e}"),
-    }
 }

@@ -84,7 +84,8 @@ fn closed_forms_match_the_exact_energy_on_200_random_grasps() {
                 let folds: Vec<String> = closed
                     .fingers
                     .iter()
-                    .map(|f| format!("{:.1e}", fold_distance(f)))
+                    .zip(&grasp.fingers)
+                    .map(|(f, finger)| format!("{:.1e}", fold_distance(f, finger)))
                     .collect();
                 failures.push(format!("seed {seed}: {e} (fold distances {folds:?})"));
                 continue;

@@ -4,7 +4,7 @@
 use nalgebra::{DMatrix, Matrix3};
 
 use super::{exact_derivatives, ExactDerivatives, VerifyOptions};
-use crate::analysis::GraspAnalysis;
+use crate::analysis::{GraspAnalysis, StabilityCondition};
 use crate::error::{GraspError, Result};
 use crate::model::Grasp;
 
@@ -33,7 +33,9 @@ pub struct ComparisonEntry {
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Comparison {
     /// Every compared entry: G, H, the eigenvalues of H, then per finger G_k, H_k, τ_s,
-    /// q_c, τ_g, Lfk J and (three joints) the stability condition.
+    /// q_c, τ_g, Lfk J and the stability condition (three joints: U^r_αα or U_αα over
+    /// the contact parameters; otherwise its eigenvalues in orthonormal tangent
+    /// coordinates).
     pub entries: Vec<ComparisonEntry>,
     /// The largest `relative_diff` of all entries.
     pub largest_relative_diff: f64,
@@ -230,18 +232,40 @@ pub fn comparison_of(analysis: &GraspAnalysis, exact: &ExactDerivatives) -> Resu
             cols,
             None,
         );
-        if let Some(cond) = &fe.finger_condition {
-            let closed: Vec<f64> = fa.condition.as_rows().into_iter().flatten().collect();
-            check_len(k, "stability_condition", closed.len(), cond.len())?;
-            let shape = Shape::Matrix(cond.ncols());
-            push(
-                e,
-                &name("stability_condition"),
-                &closed,
-                &rows(cond),
-                shape,
-                None,
-            );
+        match (&fe.finger_condition, &fa.condition) {
+            // Three joints: the condition over the contact parameters (eqs 21, 30).
+            (Some(cond), StabilityCondition::Rolling(_) | StabilityCondition::Sliding(_)) => {
+                let closed: Vec<f64> = fa.condition.as_rows().into_iter().flatten().collect();
+                check_len(k, "stability_condition", closed.len(), cond.len())?;
+                let shape = Shape::Matrix(cond.ncols());
+                push(
+                    e,
+                    &name("stability_condition"),
+                    &closed,
+                    &rows(cond),
+                    shape,
+                    None,
+                );
+            }
+            // Otherwise: its eigenvalues in orthonormal tangent coordinates.
+            _ => {
+                let closed = fa.condition.eigenvalues();
+                let exact = &fe.finger_condition_eigenvalues;
+                check_len(
+                    k,
+                    "stability_condition_eigenvalues",
+                    closed.len(),
+                    exact.len(),
+                )?;
+                push(
+                    e,
+                    &name("stability_condition_eigenvalues"),
+                    &closed,
+                    exact,
+                    v,
+                    None,
+                );
+            }
         }
     }
     let (largest, which) = entries.iter().fold((0.0_f64, String::new()), |(m, n), e| {

@@ -11,7 +11,7 @@
 
 use std::f64::consts::PI;
 
-use graspstab_core::analysis::{analyse, FingerAnalysis, Options};
+use graspstab_core::analysis::{analyse, FingerAnalysis, Options, StabilityCondition};
 use graspstab_core::forces::balance;
 use graspstab_core::model::{
     Contact, ContactModel, Finger, Fingertip, Grasp, Joint, JointKind, Object,
@@ -243,10 +243,10 @@ pub fn well_posed(grasp: &Grasp) -> bool {
     };
     a.equilibrium
         && a.fingers.iter().zip(&grasp.fingers).all(|(f, finger)| {
-            jacobian_condition(&f.jacobian, finger) < 1e3
+            jacobian_condition(f, finger) < 100.0
                 && f.force.x < -0.5
                 && f.force.norm() < 80.0
-                && fold_distance(f) > 2e-4
+                && fold_distance(f, finger) > 2e-4
         })
 }
 
@@ -254,33 +254,55 @@ pub fn well_posed(grasp: &Grasp) -> bool {
 /// estimated to persist: near a stability boundary it folds away at a distance
 /// ~ c² / (U_ααα · U_εα), with c the smallest |eigenvalue| of the finger condition and the
 /// third derivative estimated as (|κ_o| + |κ_f|) · max|U_αα|. A finite-difference check
-/// needs steps well inside it.
-pub fn fold_distance(f: &FingerAnalysis) -> f64 {
+/// needs steps well inside it. For n ≠ 3 joints (no α-parametrised blocks) the tangent
+/// condition is only required not to be small against the joint stiffness: infinite when
+/// its smallest |eigenvalue| exceeds 10 % of the smallest eigenvalue of S_k, else 0.
+pub fn fold_distance(f: &FingerAnalysis, finger: &Finger) -> f64 {
     let c = f
         .condition
         .eigenvalues()
         .iter()
         .fold(f64::INFINITY, |m, v| m.min(v.abs()));
+    if let StabilityCondition::Tangent(_) = f.condition {
+        let s_min = finger.stiffness.symmetric_eigenvalues().min();
+        return if c > 0.1 * s_min { f64::INFINITY } else { 0.0 };
+    }
     let kappa = f.object_curvature.abs() + f.finger_curvature.abs();
     let third = kappa * f.energy.alpha_alpha.amax();
     c * c / (third * f.energy.eps_alpha.amax()).max(1e-300)
 }
 
-/// The condition number of Lfk J made dimensionless: translation rows divided by the
-/// finger's lever length L, prismatic columns multiplied by it.
-pub fn jacobian_condition(j: &DMatrix<f64>, finger: &Finger) -> f64 {
+/// The condition number of the finger's closure Jacobian, made dimensionless
+/// (translation rows divided by the finger's lever length L, prismatic and arc-length
+/// columns multiplied by it): for three joints Lfk J itself (eq 14, the closed forms
+/// invert it); otherwise `[Lfk J, C]` with the contact columns of eq (13),
+/// C = [(−u₂; κ_o), (−u₂; −κ_f)] for sliding and their difference for rolling.
+pub fn jacobian_condition(f: &FingerAnalysis, finger: &Finger) -> f64 {
+    let j = &f.jacobian;
+    let n = j.ncols();
     let lever = |c: usize| (j[(0, c)].powi(2) + j[(1, c)].powi(2)).sqrt();
-    let length = (0..j.ncols())
+    let length = (0..n)
         .filter(|&c| finger.joints[c].kind == JointKind::Revolute)
         .map(lever)
         .fold(1e-3, f64::max);
-    let scaled = DMatrix::from_fn(j.nrows(), j.ncols(), |r, c| {
+    let (ko, kf) = (f.object_curvature, f.finger_curvature);
+    let contact: Vec<[f64; 3]> = match (n, f.model) {
+        (3, _) => vec![],
+        (_, ContactModel::Rolling) => vec![[0.0, 0.0, ko + kf]],
+        (_, ContactModel::Sliding) => vec![[0.0, -1.0, ko], [0.0, -1.0, -kf]],
+    };
+    let cols = n + contact.len();
+    let scaled = DMatrix::from_fn(3, cols, |r, c| {
         let row = if r < 2 { 1.0 / length } else { 1.0 };
-        let col = match finger.joints[c].kind {
-            JointKind::Revolute => 1.0,
-            JointKind::Prismatic => length,
-        };
-        j[(r, c)] * row * col
+        if c < n {
+            let col = match finger.joints[c].kind {
+                JointKind::Revolute => 1.0,
+                JointKind::Prismatic => length,
+            };
+            j[(r, c)] * row * col
+        } else {
+            contact[c - n][r] * row * length
+        }
     });
     let s = scaled.singular_values();
     s.max() / s.min().max(1e-300)
