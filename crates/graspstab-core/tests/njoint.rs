@@ -3,11 +3,10 @@
 //! random grasps, and a redundant finger whose extra joint is made very stiff tending to
 //! the three-joint result. (The `njoint_*` reference vectors are checked in
 //! `closed_form_vectors` and `verify_vectors`.)
-// `!(d <= tol)` is deliberate: a NaN difference must fail.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod support {
     pub mod random;
+    pub mod tally;
 }
 
 use graspstab_core::analysis::{analyse, Options, StabilityCondition};
@@ -17,6 +16,7 @@ use graspstab_core::se2::Pose;
 use graspstab_core::verify::{compare, VerifyOptions};
 use nalgebra::DMatrix;
 use support::random::{seeded, Spec};
+use support::tally::Tally;
 
 /// Random grasps per joint count.
 const CASES: u64 = 20;
@@ -36,9 +36,9 @@ fn spec(joints: usize) -> Spec {
 fn general_path_matches_the_exact_energy_for_1_2_4_and_5_joints() {
     let started = std::time::Instant::now();
     let mut lines = Vec::new();
-    let mut failures = Vec::new();
+    let mut all = Vec::new();
     for joints in [1, 2, 4, 5] {
-        let mut worst = (0.0_f64, String::new());
+        let mut tally = Tally::default();
         let mut tangent_dims = std::collections::BTreeSet::new();
         for seed in 0..CASES {
             let grasp = seeded(1000 * joints as u64 + seed, &spec(joints));
@@ -49,31 +49,17 @@ fn general_path_matches_the_exact_energy_for_1_2_4_and_5_joints() {
                     tangent_dims.insert(ev.len());
                 }
             }
-            match compare(&grasp, &closed, &VerifyOptions::default()) {
-                Ok(c) => {
-                    if !(c.largest_relative_diff <= worst.0) {
-                        worst = (
-                            c.largest_relative_diff,
-                            format!("seed {seed}: {}", c.largest_relative_diff_entry),
-                        );
-                    }
-                    if !c.agrees(TOL) {
-                        failures.push(format!(
-                            "n = {joints}, seed {seed}: {} differs by {:.3e}",
-                            c.largest_relative_diff_entry, c.largest_relative_diff
-                        ));
-                    }
-                }
-                Err(e) => failures.push(format!("n = {joints}, seed {seed}: {e}")),
-            }
+            let result = compare(&grasp, &closed, &VerifyOptions::default());
+            tally.record(&format!("n = {joints}, seed {seed}"), result, TOL);
         }
         lines.push(format!(
             "n = {joints}: worst {:.2e} ({}), tangent dimensions {tangent_dims:?}",
-            worst.0, worst.1
+            tally.worst, tally.worst_entry
         ));
+        all.extend(tally.failures);
     }
     eprintln!("{} ({:.2?})", lines.join("\n"), started.elapsed());
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert!(all.is_empty(), "{}", all.join("\n"));
 }
 
 /// Example 1 with an extra revolute joint in the middle of every finger's last link,

@@ -4,17 +4,17 @@
 //! sliding contacts, balancing forces with a grip of 1-50 N): every entry of
 //! `verify::compare` (G, H, eigenvalues, G_k, H_k, τ_s, q_c, τ_g, J, the finger
 //! conditions) within 1e-9 of its block's scale.
-// `!(d <= tol)` is deliberate: a NaN difference must fail.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod support {
     pub mod random;
+    pub mod tally;
 }
 
 use graspstab_core::analysis::{analyse, Options};
 use graspstab_core::model::{ContactModel, Fingertip, JointKind};
 use graspstab_core::verify::{compare, VerifyOptions};
-use support::random::{fold_distance, seeded, Spec};
+use support::random::{seeded, Spec};
+use support::tally::Tally;
 
 const CASES: u64 = 200;
 /// The reference vectors' tolerance; the verifier itself is good to ~1e-12.
@@ -41,8 +41,7 @@ struct Coverage {
 fn closed_forms_match_the_exact_energy_on_200_random_grasps() {
     let started = std::time::Instant::now();
     let mut cover = Coverage::default();
-    let mut worst = (0.0_f64, String::new());
-    let mut failures = Vec::new();
+    let mut tally = Tally::default();
     for seed in 0..CASES {
         let grasp = seeded(seed, &Spec::default());
         cover.fingers[grasp.fingers.len()] += 1;
@@ -78,41 +77,16 @@ fn closed_forms_match_the_exact_energy_on_200_random_grasps() {
             cover.com_offset += 1;
         }
         let closed = analyse(&grasp, &Options::default()).expect("well-posed by construction");
-        let c = match compare(&grasp, &closed, &VerifyOptions::default()) {
-            Ok(c) => c,
-            Err(e) => {
-                let folds: Vec<String> = closed
-                    .fingers
-                    .iter()
-                    .zip(&grasp.fingers)
-                    .map(|(f, finger)| format!("{:.1e}", fold_distance(f, finger)))
-                    .collect();
-                failures.push(format!("seed {seed}: {e} (fold distances {folds:?})"));
-                continue;
-            }
-        };
-        if !(c.largest_relative_diff <= worst.0) {
-            worst = (
-                c.largest_relative_diff,
-                format!("seed {seed}: {}", c.largest_relative_diff_entry),
-            );
-        }
-        if !c.agrees(TOL) {
-            failures.push(format!(
-                "seed {seed}: {} differs by {:.3e} (verifier error estimate {:.1e})",
-                c.largest_relative_diff_entry,
-                c.largest_relative_diff,
-                c.exact_stiffness_error_estimate
-            ));
-        }
+        let result = compare(&grasp, &closed, &VerifyOptions::default());
+        tally.record(&format!("seed {seed}"), result, TOL);
     }
     eprintln!(
         "{CASES} random grasps in {:.2?}: worst relative difference {:.2e} ({})\ncoverage {cover:?}",
         started.elapsed(),
-        worst.0,
-        worst.1
+        tally.worst,
+        tally.worst_entry
     );
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    tally.assert_ok();
     // The generator must keep covering what the test promises.
     assert!(cover.fingers[2] > 10 && cover.fingers[3] > 10 && cover.fingers[4] > 10);
     assert!(cover.sliding > 30 && cover.rolling > 30);

@@ -1,0 +1,299 @@
+//! Property tests (proptest) on seeded random grasps (`support::random`): the
+//! structure of H (eq 40) at equilibrium, the sign of the curvature effects (eqs 28,
+//! 36), the rolling−sliding difference (eq 37), invariance under rotating the whole
+//! grasp with gravity, and the zeros of a mirror-symmetric grasp (eq 44).
+
+mod support {
+    pub mod random;
+}
+
+use std::f64::consts::PI;
+
+use graspstab_core::analysis::sensitivity::sensitivity;
+use graspstab_core::analysis::{analyse, GraspAnalysis, Options};
+use graspstab_core::forces::balance;
+use graspstab_core::model::{ContactModel, Finger, Fingertip, Grasp, JointKind};
+use graspstab_core::se2::Pose;
+use graspstab_core::verify::{exact_derivatives, VerifyOptions};
+use nalgebra::{DMatrix, Matrix3, Vector2};
+use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
+use support::random::{raw_grasp, seeded, well_posed, Rng, Spec};
+
+/// Random grasps with 2-4 joints per finger (closed forms and the general path).
+fn any_joints() -> Spec {
+    Spec {
+        joints: (2, 4),
+        ..Spec::default()
+    }
+}
+
+/// `cases` cases from a fixed seed, so CI runs are reproducible; set
+/// `PROPTEST_RNG_SEED` to any u64 to explore other grasps.
+fn config(cases: u32) -> ProptestConfig {
+    let mut c = ProptestConfig {
+        cases,
+        ..ProptestConfig::default()
+    };
+    if std::env::var_os("PROPTEST_RNG_SEED").is_none() {
+        c.rng_seed = RngSeed::Fixed(2015);
+    }
+    c
+}
+
+fn relative(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
+    (a - b).amax() / b.amax().max(f64::MIN_POSITIVE)
+}
+
+fn analysed(grasp: &Grasp) -> GraspAnalysis {
+    analyse(grasp, &Options::default()).expect("well posed by construction")
+}
+
+proptest! {
+    #![proptest_config(config(48))]
+
+    /// At equilibrium H is symmetric: every three-joint finger's H_k assembled from the
+    /// published blocks without symmetrising, U_εε + Q U_εαᵀ (eqs 25, 33 with Q of eqs
+    /// 26, 34), is symmetric and equals the reported H_k; so is H_go (eq 39).
+    #[test]
+    fn stiffness_is_symmetric_at_equilibrium(seed in any::<u64>()) {
+        let grasp = seeded(seed, &Spec::default());
+        let a = analysed(&grasp);
+        prop_assert!(a.equilibrium);
+        let mut total = a.object_stiffness;
+        for f in &a.fingers {
+            let raw = f.energy.eps_eps + f.dalpha_deps * f.energy.eps_alpha.transpose();
+            let scale = raw.amax();
+            prop_assert!((raw - raw.transpose()).amax() <= 1e-12 * scale, "{raw}");
+            prop_assert!((raw - f.stiffness).amax() <= 1e-12 * scale);
+            total += raw;
+        }
+        prop_assert!((total - total.transpose()).amax() <= 1e-12 * total.amax());
+        prop_assert!((total - a.stiffness).amax() <= 1e-12 * total.amax());
+    }
+
+    /// A pressing finger gets softer on more curved surfaces: ∂H/∂κ_o and ∂H/∂κ_f are
+    /// negative semidefinite (eqs 28, 36), for any joint count.
+    #[test]
+    fn curvature_derivatives_are_negative_semidefinite(seed in any::<u64>()) {
+        let grasp = seeded(seed, &any_joints());
+        let a = analysed(&grasp);
+        let s = sensitivity(&grasp, &a).unwrap();
+        for (fa, fs) in a.fingers.iter().zip(&s.fingers) {
+            prop_assert!(fa.presses);
+            for d in [fs.d_stiffness_d_object_curvature, fs.d_stiffness_d_finger_curvature] {
+                let e = d.symmetric_eigenvalues();
+                prop_assert!(e.max() <= 1e-10 * e.abs().max(), "{e}");
+            }
+        }
+    }
+
+    /// H^fd = H_rolling − H_sliding (eq 37) is positive semidefinite and of rank one — not
+    /// positive definite as printed. Grasps without gravity whose fingers press along
+    /// their normals only (f_y = 0, so both contact conditions carry the same forces;
+    /// eq 37 needs no equilibrium), sliding and rolling twins.
+    #[test]
+    fn rolling_minus_sliding_is_positive_semidefinite_of_rank_one(seed in any::<u64>()) {
+        let spec = Spec { sliding: 1.0, gravity: false, ..Spec::default() };
+        let mut rng = Rng::new(seed);
+        let mut sliding = raw_grasp(&mut rng, &spec);
+        for f in &mut sliding.fingers {
+            f.contact.force = Vector2::new(-rng.range(1.0, 50.0), 0.0);
+        }
+        let mut rolling = sliding.clone();
+        for f in &mut rolling.fingers {
+            f.contact.model = ContactModel::Rolling;
+        }
+        let (Ok(a_s), Ok(a_r)) = (
+            analyse(&sliding, &Options::default()),
+            analyse(&rolling, &Options::default()),
+        ) else {
+            return Err(TestCaseError::reject("a finger is at a singularity"));
+        };
+        let s = sensitivity(&sliding, &a_s).unwrap();
+        for (k, fs) in s.fingers.iter().enumerate() {
+            let d = fs.contact_condition_difference.expect("f_y = 0");
+            let e = d.symmetric_eigenvalues();
+            let mut by_size = [e[0], e[1], e[2]];
+            by_size.sort_by(|a, b| a.abs().total_cmp(&b.abs()));
+            let big = by_size[2].abs();
+            // Rank one: two eigenvalues vanish.
+            prop_assert!(by_size[1].abs() <= 1e-9 * big, "{e}");
+            // Positive semidefinite where the finger condition holds (U_αα ≻ 0, so
+            // det U_αα > 0 and U^r_αα > 0 in eq 37).
+            if a_s.fingers[k].condition.holds() {
+                prop_assert!(by_size[2] > 0.0, "{e}");
+            }
+            // The rank-one form is the difference of the two stiffnesses. The sliding H_k
+            // goes through U_αα⁻¹ and loses digits with its condition number (seen: 3e-9
+            // at cond 3e4, where the exact energy confirms the rank-one form to 6e-12).
+            let (h_r, h_s) = (a_r.fingers[k].stiffness, a_s.fingers[k].stiffness);
+            let scale = h_r.amax().max(h_s.amax());
+            let u = a_s.fingers[k].energy.alpha_alpha.symmetric_eigenvalues().abs();
+            let cond = u.max() / u.min();
+            let err = (h_r - h_s - d).amax();
+            prop_assert!(err < 1e-12 * cond.max(1.0) * scale, "{} vs {d}", h_r - h_s);
+        }
+    }
+
+    /// Turning every pose and the gravity together about the base origin changes nothing
+    /// in the object frame: G and H of the closed forms (and general path).
+    #[test]
+    fn rotating_grasp_and_gravity_leaves_g_and_h_unchanged(
+        seed in any::<u64>(),
+        angle in -PI..PI,
+    ) {
+        let grasp = seeded(seed, &any_joints());
+        let (a, b) = (analysed(&grasp), analysed(&grasp.rotated(angle)));
+        prop_assert!(relative(&b.stiffness, &a.stiffness) < 1e-10);
+        let scale = a.fingers.iter().map(|f| f.wrench.amax()).fold(0.0, f64::max);
+        prop_assert!((b.wrench - a.wrench).amax() < 1e-10 * scale);
+        for (fa, fb) in a.fingers.iter().zip(&b.fingers) {
+            prop_assert!(relative(&fb.stiffness, &fa.stiffness) < 1e-10);
+            prop_assert!((fb.wrench - fa.wrench).amax() < 1e-10 * scale);
+        }
+    }
+
+    /// A grasp that is its own mirror image about the object's y axis (gravity along it,
+    /// centre of mass on it) has h12 = h23 = 0 (eq 44), for any fingers.
+    #[test]
+    fn mirror_symmetric_grasp_has_zero_h12_and_h23(seed in any::<u64>()) {
+        let Some(grasp) = mirror_symmetric(seed) else {
+            return Err(TestCaseError::reject("no balanced mirror grasp for this seed"));
+        };
+        let a = analysed(&grasp);
+        let scale = a.fingers.iter().map(|f| f.stiffness.amax()).fold(0.0, f64::max);
+        let h = a.stiffness;
+        // Each finger's H_k is full; the mirror pairs cancel h12 and h23 (to rounding
+        // of the fingers' stiffness).
+        prop_assert!(a.fingers.iter().any(|f| f.stiffness[(0, 1)].abs() > 1e-6 * scale));
+        prop_assert!(h[(0, 1)].abs() < 1e-12 * scale && h[(1, 2)].abs() < 1e-12 * scale, "{h}");
+    }
+}
+
+proptest! {
+    // The exact-energy verifier costs ~50 ms a grasp: fewer cases.
+    #![proptest_config(config(6))]
+
+    /// The rotation invariance holds for the exact energy too.
+    #[test]
+    fn rotating_grasp_and_gravity_leaves_the_exact_g_and_h_unchanged(
+        seed in any::<u64>(),
+        angle in -PI..PI,
+    ) {
+        let grasp = seeded(seed, &Spec::default());
+        let o = VerifyOptions::default();
+        let (a, b) = (
+            exact_derivatives(&grasp, &o).unwrap(),
+            exact_derivatives(&grasp.rotated(angle), &o).unwrap(),
+        );
+        prop_assert!(relative(&b.stiffness, &a.stiffness) < 1e-9);
+        let scale = a.fingers.iter().map(|f| f.wrench.amax()).fold(0.0, f64::max);
+        prop_assert!((b.wrench - a.wrench).amax() < 1e-9 * scale);
+    }
+
+    /// And the exact Hessian of a mirror-symmetric grasp has the zeros of eq (44).
+    #[test]
+    fn mirror_symmetric_grasp_has_zero_exact_h12_and_h23(seed in any::<u64>()) {
+        let Some(grasp) = mirror_symmetric(seed) else {
+            return Err(TestCaseError::reject("no balanced mirror grasp for this seed"));
+        };
+        let exact = exact_derivatives(&grasp, &VerifyOptions::default()).unwrap();
+        let scale = exact.fingers.iter().map(|f| f.stiffness.amax()).fold(0.0, f64::max);
+        let h = exact.stiffness;
+        prop_assert!(h[(0, 1)].abs() < 1e-10 * scale && h[(1, 2)].abs() < 1e-10 * scale, "{h}");
+    }
+}
+
+/// `F A F` with F = diag(1, −1): a local transform seen in mirrored (y-flipped) frames.
+fn mirror_local(p: &Pose) -> Pose {
+    let t = p.translation();
+    Pose::new(t.x, -t.y, -p.angle())
+}
+
+/// The mirror image of a finger about the base frame's y axis. A frame `A` becomes
+/// `M A F` (M: x ↦ −x in the base, F: y ↦ −y locally, so the frame stays right-handed):
+/// the base `(x, y, θ)` goes to `(−x, y, π − θ)`, local transforms to `F T F`, revolute
+/// joint positions and displacements change sign (prismatic ones do not), so the
+/// stiffness becomes `D S D` with D = diag(∓1).
+fn mirror_finger(f: &Finger) -> Finger {
+    let mut m = f.clone();
+    m.name = format!("{}-mirror", f.name);
+    let b = f.base.translation();
+    m.base = Pose::new(-b.x, b.y, PI - f.base.angle());
+    let signs: Vec<f64> = f
+        .joints
+        .iter()
+        .map(|j| match j.kind {
+            JointKind::Revolute => -1.0,
+            JointKind::Prismatic => 1.0,
+        })
+        .collect();
+    for (j, s) in m.joints.iter_mut().zip(&signs) {
+        j.offset = mirror_local(&j.offset);
+        j.position *= s;
+        j.com = Vector2::new(j.com.x, -j.com.y);
+    }
+    m.tip = match f.tip {
+        Fingertip::Round {
+            offset,
+            contact_angle,
+            radius,
+        } => Fingertip::Round {
+            offset: mirror_local(&offset),
+            contact_angle: -contact_angle,
+            radius,
+        },
+        Fingertip::Frame { frame, curvature } => Fingertip::Frame {
+            frame: mirror_local(&frame),
+            curvature,
+        },
+    };
+    let d = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(signs));
+    m.stiffness = &d * &f.stiffness * &d;
+    m.contact.force.y = -f.contact.force.y;
+    m
+}
+
+/// One or two random fingers and their mirror images around an object whose frame is
+/// on the mirror axis, gravity along the axis (either way), centre of mass on it,
+/// forces from `forces::balance`.
+fn mirror_symmetric(seed: u64) -> Option<Grasp> {
+    let mut rng = Rng::new(seed);
+    let spec = Spec {
+        fingers: (1, 2),
+        joints: (2, 4),
+        ..Spec::default()
+    };
+    let raw = raw_grasp(&mut rng, &spec);
+    // Move the object frame to (0, 0.07) with angle 0: the mirror axis is x = 0.
+    let to_axis = Pose::new(0.0, 0.07, 0.0) * raw.object.pose.inverse();
+    let mut fingers: Vec<Finger> = raw
+        .fingers
+        .iter()
+        .map(|f| {
+            let mut f = f.clone();
+            f.base = to_axis * f.base;
+            f
+        })
+        .collect();
+    let mirrored: Vec<Finger> = fingers.iter().map(mirror_finger).collect();
+    for (f, m) in fingers.iter().zip(&mirrored) {
+        let (p, q) = (
+            f.contact_frame().translation(),
+            m.contact_frame().translation(),
+        );
+        assert!(
+            (p.x + q.x).abs() < 1e-12 && (p.y - q.y).abs() < 1e-12,
+            "mirror: {p} {q}"
+        );
+    }
+    fingers.extend(mirrored);
+    let g = if rng.chance(0.5) { -9.8 } else { 9.8 };
+    let mut object = raw.object;
+    object.pose = Pose::new(0.0, 0.07, 0.0);
+    object.com = Vector2::new(0.0, rng.range(-0.01, 0.01));
+    let mut grasp = Grasp::new([0.0, g], object, fingers);
+    balance(&mut grasp, rng.range(1.0, 50.0)).ok()?;
+    well_posed(&grasp).then_some(grasp)
+}
