@@ -54,6 +54,43 @@ impl Comparison {
     }
 }
 
+/// A table, one entry a line, and the largest difference:
+///
+/// ```text
+/// entry                                closed form            exact     |diff|  rel. diff
+/// H[0][0]                         2.10371811615e2  2.10371811615e2    3.4e-12    1.4e-15
+/// ...
+/// largest relative difference 2.1e-13 at finger[1].H[1][1] (verifier error estimate 1.9e-13)
+/// ```
+impl std::fmt::Display for Comparison {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let width = self
+            .entries
+            .iter()
+            .map(|e| e.name.chars().count())
+            .fold(5, usize::max);
+        writeln!(
+            f,
+            "{:width$}  {:>17}  {:>17}  {:>9}  {:>9}",
+            "entry", "closed form", "exact", "|diff|", "rel. diff"
+        )?;
+        for e in &self.entries {
+            writeln!(
+                f,
+                "{:width$}  {:>17.11e}  {:>17.11e}  {:>9.1e}  {:>9.1e}",
+                e.name, e.closed_form, e.exact, e.abs_diff, e.relative_diff
+            )?;
+        }
+        write!(
+            f,
+            "largest relative difference {:.1e} at {} (verifier error estimate {:.1e})",
+            self.largest_relative_diff,
+            self.largest_relative_diff_entry,
+            self.exact_stiffness_error_estimate
+        )
+    }
+}
+
 /// The shape of a compared block: its entries are labelled `name[i]` or `name[r][c]`.
 #[derive(Clone, Copy)]
 enum Shape {
@@ -140,6 +177,7 @@ fn check_len(finger: usize, what: &str, closed: usize, exact: usize) -> Result<(
 /// let c = compare(&grasp, &closed, &VerifyOptions::default()).unwrap();
 /// assert!(c.agrees(1e-9), "{} differs by {:e}", c.largest_relative_diff_entry, c.largest_relative_diff);
 /// assert!(c.entries.iter().any(|e| e.name == "H[2][2]"));
+/// println!("{c}"); // the side-by-side table of `graspstab verify`
 /// ```
 pub fn compare(
     grasp: &Grasp,

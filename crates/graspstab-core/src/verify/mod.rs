@@ -12,7 +12,9 @@
 //!   (eqs 7-10). The preload q_c makes the finger exert its contact force at q_d = 0:
 //!   `S_k q_c = τ_s = Jᵀ w − τ_g` (eq 41), where the twist Jacobian J (eq 14) and the
 //!   gravity torque τ_g (eq 11) are themselves extrapolated finite differences of the
-//!   forward kinematics and of the gravity energy.
+//!   forward kinematics and of the gravity energy. Relative to the initial point the
+//!   spring energy is `τ_sᵀ q_d + ½ q_dᵀ S_k q_d`: the work of the preload that holds the
+//!   initial contact force, plus the springs.
 //! * The fingertip stays on the object surface: the closure of eq (12),
 //!   `Σ_Lfk(q_d) A_C(κ_f, α_f) A_r(π) = Σ_bo A_t(x_o) A_r(ζ_o) ᵒA_Lok A_C(κ_o, α_o)`,
 //!   with α_f = −α_o for rolling (eq 29) and α_o, α_f free for sliding.
@@ -22,7 +24,12 @@
 //!   ε = 0 where q_d = 0, α = 0 is the solution by construction. Any joint count n ≥ 1 with
 //!   n + (free contact parameters) ≥ 3 is handled.
 //! * G and H (eq 40) are central differences of U(ε) = U_go + Σ_k U_k*(ε) at ε = 0 over
-//!   halving steps, extrapolated (Richardson, Ridders' tableau).
+//!   halving steps, extrapolated (Richardson, Ridders' tableau), with error estimates.
+//!   Every energy is evaluated as a small motion relative to the initial configuration
+//!   (no cancellation of absolute coordinates), which makes H good to ~1e-12 of its
+//!   largest entry; [`VerifyOptions`] documents the steps and tolerances.
+//! * [`compare`] puts a closed-form [`crate::analysis::GraspAnalysis`] next to the
+//!   exact values, entry by entry (what `graspstab verify FILE` prints).
 //!
 //! ```
 //! use graspstab_core::examples::yamada_example;
@@ -31,9 +38,9 @@
 //! let exact = exact_derivatives(&grasp, &VerifyOptions::default()).unwrap();
 //! // The paper's Example 1 is symmetric about the y axis: h12 = h23 = 0 (eq 44).
 //! let scale = exact.stiffness.amax();
-//! assert!(exact.stiffness[(0, 1)].abs() < 1e-8 * scale);
-//! assert!(exact.wrench.norm() < 1e-8); // the paper's forces hold the object
-//! assert!(exact.error_estimate.stiffness < 1e-8 * scale);
+//! assert!(exact.stiffness[(0, 1)].abs() < 1e-11 * scale);
+//! assert!(exact.wrench.norm() < 1e-12); // the paper's forces hold the object
+//! assert!(exact.relative_error_estimate() < 1e-10);
 //! ```
 
 mod compare;
@@ -455,7 +462,7 @@ fn unpack_hessian(packed: &[f64]) -> Matrix3<f64> {
 /// let exact = exact_derivatives(&grasp, &VerifyOptions::default()).unwrap();
 /// let closed = analyse(&grasp, &Options::default()).unwrap();
 /// let scale = closed.stiffness.amax();
-/// assert!((exact.stiffness - closed.stiffness).amax() < 1e-7 * scale);
+/// assert!((exact.stiffness - closed.stiffness).amax() < 1e-10 * scale);
 /// ```
 pub fn exact_derivatives(grasp: &Grasp, options: &VerifyOptions) -> Result<ExactDerivatives> {
     if !(options.rotation_step.is_finite() && options.rotation_step > 0.0) {
