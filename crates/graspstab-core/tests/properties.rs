@@ -14,8 +14,8 @@ use graspstab_core::analysis::{analyse, GraspAnalysis, Options};
 use graspstab_core::forces::balance;
 use graspstab_core::model::{ContactModel, Finger, Fingertip, Grasp, JointKind};
 use graspstab_core::se2::Pose;
-use graspstab_core::verify::{exact_derivatives, VerifyOptions};
-use nalgebra::{DMatrix, Matrix3, Vector2};
+use graspstab_core::verify::{exact_derivatives, grasp_energy_change, VerifyOptions};
+use nalgebra::{DMatrix, Matrix3, Vector2, Vector3};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use support::random::{raw_grasp, seeded, well_posed, Rng, Spec};
@@ -25,6 +25,32 @@ fn any_joints() -> Spec {
     Spec {
         joints: (2, 4),
         ..Spec::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(config(4))]
+
+    /// The wrench stiffness K is symmetric at equilibrium; moving the grasp off
+    /// equilibrium (one contact force scaled) makes K − Kᵀ exactly the bracket term
+    /// of the residual wrench G: `K_xζ − K_ζx = G_y`, `K_yζ − K_ζy = −G_x`, `K_xy = K_yx`.
+    #[test]
+    fn wrench_stiffness_is_symmetric_exactly_at_equilibrium(seed in any::<u64>()) {
+        let grasp = seeded(seed, &Spec::default());
+        let k = wrench_stiffness(&grasp);
+        let scale = k.amax();
+        prop_assert!((k - k.transpose()).amax() < 1e-8 * scale, "{k}");
+
+        let mut off = grasp.clone();
+        off.fingers[0].contact.force *= 1.2;
+        let g = analysed(&off).wrench;
+        let k = wrench_stiffness(&off);
+        let skew = k - k.transpose();
+        let force_scale = g.x.abs().max(g.y.abs());
+        prop_assert!(force_scale > 1e-3);
+        prop_assert!((skew[(0, 2)] - g.y).abs() < 1e-6 * force_scale + 1e-8 * scale, "{skew} G {g}");
+        prop_assert!((skew[(1, 2)] + g.x).abs() < 1e-6 * force_scale + 1e-8 * scale, "{skew} G {g}");
+        prop_assert!(skew[(0, 1)].abs() < 1e-6 * force_scale + 1e-8 * scale, "{skew}");
     }
 }
 
@@ -203,6 +229,37 @@ proptest! {
         let h = exact.stiffness;
         prop_assert!(h[(0, 1)].abs() < 1e-10 * scale && h[(1, 2)].abs() < 1e-10 * scale, "{h}");
     }
+}
+
+/// The stiffness as the derivative of the object's wrench along body motions:
+/// `K_ij = ∂²U(Σ_bo · E(t e_j) · E(s e_i)) / ∂t ∂s` at 0, with E(ε) = A_t A_r (eq 2) and
+/// U the exact energy. Unlike the Hessian in the fixed coordinates ε, K carries the
+/// bracket of the two motions acting on the wrench G, so it is symmetric exactly when G
+/// is zero: `K_ij − K_ji = G · (∂²ε(t e_j, s e_i) − ∂²ε(t e_i, s e_j))`. Four-corner
+/// differences at steps h and h/2, extrapolated once.
+fn wrench_stiffness(grasp: &Grasp) -> Matrix3<f64> {
+    let size = grasp
+        .fingers
+        .iter()
+        .map(|f| (f.contact_frame().translation() - grasp.object.pose.translation()).norm())
+        .fold(1e-3, f64::max);
+    let estimate = |h: f64| {
+        let step = Vector3::new(h * size, h * size, h);
+        let motion = |i: usize, a: f64| {
+            let mut v = Vector3::zeros();
+            v[i] = a * step[i];
+            Pose::new(v.x, v.y, v.z)
+        };
+        Matrix3::from_fn(|i, j| {
+            let u = |t: f64, s: f64| {
+                let eps = (motion(j, t) * motion(i, s)).to_vector();
+                grasp_energy_change(grasp, eps).unwrap()
+            };
+            (u(1.0, 1.0) - u(1.0, -1.0) - u(-1.0, 1.0) + u(-1.0, -1.0)) / (4.0 * step[i] * step[j])
+        })
+    };
+    let (coarse, fine) = (estimate(4e-3), estimate(2e-3));
+    (4.0 * fine - coarse) / 3.0
 }
 
 /// `F A F` with F = diag(1, −1): a local transform seen in mirrored (y-flipped) frames.

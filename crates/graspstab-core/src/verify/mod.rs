@@ -331,6 +331,28 @@ pub fn grasp_energy(grasp: &Grasp, eps: Vector3<f64>) -> Result<f64> {
     Ok(u)
 }
 
+/// The grasp energy change U(ε) − U(0) (eq 38, J), computed without the absolute energies
+/// (every part as a small motion from the initial point), so that it keeps its relative
+/// precision for small ε: the function to differentiate for one's own finite differences.
+///
+/// ```
+/// use graspstab_core::verify::grasp_energy_change;
+/// use nalgebra::Vector3;
+/// let g = graspstab_core::examples::yamada_example(1, 0.0).unwrap();
+/// // At equilibrium the change is second order: ½ h² H_yy for a small y step.
+/// let h = 1e-5;
+/// let du = grasp_energy_change(&g, Vector3::new(0.0, h, 0.0)).unwrap();
+/// assert!(du > 0.0 && du < 1e-6);
+/// ```
+pub fn grasp_energy_change(grasp: &Grasp, eps: Vector3<f64>) -> Result<f64> {
+    let models = models(grasp)?;
+    let tol = VerifyOptions::default().tolerances();
+    let mut residuals = Residuals::default();
+    Ok(energy_changes(grasp, &models, &eps, &tol, &mut residuals)?
+        .iter()
+        .sum())
+}
+
 /// Finite-difference stencil of one Richardson level: gradient and Hessian estimates of
 /// every energy part (object first, then the fingers).
 struct Level {
