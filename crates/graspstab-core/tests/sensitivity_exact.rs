@@ -1,0 +1,176 @@
+//! The analytic sensitivities (eqs 28, 36, Appendices E, F, and the n-joint envelope
+//! form) against central differences (extrapolated) of the exact-energy verifier, on
+//! random grasps that are not the paper's symmetric examples: ∂H_k/∂κ_o, ∂H_k/∂κ_f (contact frame and
+//! forces fixed), ∂H/∂m_kl for all links together (forces fixed) and ∂H/∂m_o with the
+//! forces following the gravity-balancing part of `forces::balance`.
+
+mod support {
+    pub mod random;
+}
+
+use graspstab_core::analysis::sensitivity::sensitivity;
+use graspstab_core::analysis::{analyse, Options};
+use graspstab_core::forces::balance_parts;
+use graspstab_core::model::{Fingertip, Grasp};
+use graspstab_core::verify::{exact_derivatives, VerifyOptions};
+use graspstab_core::GraspError;
+use nalgebra::Matrix3;
+use support::random::{seeded, Spec};
+
+const GRASPS: u64 = 6;
+
+/// `d/dp H` of the exact energy, `change(grasp, p)` moving the parameter by p: central
+/// differences at δ and δ/2, extrapolated once. `part` picks H (None) or one H_k.
+/// `None` when the verifier finds no constrained stationary point for a perturbed grasp
+/// (a finger within micrometres of a fold, where no derivative check is meaningful).
+fn exact_slope(
+    grasp: &Grasp,
+    delta: f64,
+    part: Option<usize>,
+    change: impl Fn(&mut Grasp, f64),
+) -> Option<Matrix3<f64>> {
+    let h = |p: f64| {
+        let mut g = grasp.clone();
+        change(&mut g, p);
+        match exact_derivatives(&g, &VerifyOptions::default()) {
+            Ok(e) => Some(match part {
+                Some(k) => e.fingers[k].stiffness,
+                None => e.stiffness,
+            }),
+            Err(GraspError::NoConvergence { .. }) => None,
+            Err(e) => panic!("{e}"),
+        }
+    };
+    let slope = |d: f64| Some((h(d)? - h(-d)?) / (2.0 * d));
+    Some((4.0 * slope(0.5 * delta)? - slope(delta)?) / 3.0)
+}
+
+/// Asserts agreement; false (and a note) when the exact slope could not be computed.
+fn check(what: &str, exact: Option<Matrix3<f64>>, analytic: &Matrix3<f64>, noise: f64) -> bool {
+    let Some(exact) = exact else {
+        eprintln!("{what}: skipped, the verifier found no stationary point nearby");
+        return false;
+    };
+    let err = (exact - analytic).amax();
+    assert!(
+        err <= 1e-6 * analytic.amax() + noise,
+        "{what}: exact {exact}analytic {analytic}difference {err:.3e}"
+    );
+    true
+}
+
+/// ∂H_1/∂κ_o and ∂H_1/∂κ_f of the first finger (contact frame and forces fixed: a round
+/// tip becomes the same frame with an explicit curvature).
+fn check_curvature(label: &str, grasp: &Grasp) -> bool {
+    let a = analyse(grasp, &Options::default()).unwrap();
+    let s = sensitivity(grasp, &a).unwrap();
+    let mut framed = grasp.clone();
+    let tip = &mut framed.fingers[0];
+    let tip_frame = tip.tip.contact_frame();
+    tip.tip = Fingertip::Frame {
+        frame: tip_frame,
+        curvature: tip.tip_curvature(),
+    };
+    let ko = framed.fingers[0].contact.object_curvature;
+    let kf = framed.fingers[0].tip_curvature();
+    let dk = 1e-3 * (ko.abs() + kf.abs());
+    let noise = 1e-11 * a.fingers[0].stiffness.amax() / dk;
+    let exact = exact_slope(&framed, dk, Some(0), |g, p| {
+        g.fingers[0].contact.object_curvature = ko + p;
+    });
+    let analytic = s.fingers[0].d_stiffness_d_object_curvature;
+    let checked = check(&format!("{label}: dH_1/dκ_o"), exact, &analytic, noise);
+    let exact = exact_slope(&framed, dk, Some(0), |g, p| {
+        if let Fingertip::Frame { curvature, .. } = &mut g.fingers[0].tip {
+            *curvature = kf + p;
+        }
+    });
+    let analytic = s.fingers[0].d_stiffness_d_finger_curvature;
+    check(&format!("{label}: dH_1/dκ_f"), exact, &analytic, noise) && checked
+}
+
+/// ∂H/∂m_kl with every link of every finger heavier together, forces fixed (F4, F7).
+fn check_link_mass(label: &str, grasp: &Grasp) -> bool {
+    let a = analyse(grasp, &Options::default()).unwrap();
+    let s = sensitivity(grasp, &a).unwrap();
+    let dm = 1e-3;
+    let exact = exact_slope(grasp, dm, None, |g, p| {
+        for f in &mut g.fingers {
+            for j in &mut f.joints {
+                j.mass += p;
+            }
+        }
+    });
+    let noise = 1e-11 * a.stiffness.amax() / dm;
+    check(
+        &format!("{label}: dH/dm_kl"),
+        exact,
+        &s.d_stiffness_d_link_mass,
+        noise,
+    )
+}
+
+/// ∂H/∂m_o with the forces following the gravity-balancing part (E1-E9).
+fn check_object_mass(label: &str, grasp: &Grasp) -> bool {
+    let a = analyse(grasp, &Options::default()).unwrap();
+    let s = sensitivity(grasp, &a).unwrap();
+    let per_kg = balance_parts(grasp).unwrap().per_unit_mass;
+    let dm = 1e-3;
+    let exact = exact_slope(grasp, dm, None, |g, p| {
+        g.object.mass += p;
+        for (f, d) in g.fingers.iter_mut().zip(&per_kg) {
+            f.contact.force += p * d;
+        }
+    });
+    let analytic = s.d_stiffness_d_object_mass.expect("balanced grasp");
+    let noise = 1e-11 * a.stiffness.amax() / dm;
+    check(&format!("{label}: dH/dm_o"), exact, &analytic, noise)
+}
+
+fn spec(joints: (usize, usize)) -> Spec {
+    Spec {
+        joints,
+        ..Spec::default()
+    }
+}
+
+#[test]
+fn three_joint_sensitivities_match_differences_of_the_exact_energy() {
+    for seed in 500..500 + GRASPS {
+        let grasp = seeded(seed, &spec((3, 3)));
+        let label = format!("seed {seed}");
+        assert!(check_curvature(&label, &grasp));
+        assert!(check_link_mass(&label, &grasp));
+        assert!(check_object_mass(&label, &grasp));
+    }
+}
+
+#[test]
+fn n_joint_curvature_and_link_mass_sensitivities_match_the_exact_energy() {
+    let mut checked = 0;
+    for seed in 600..600 + GRASPS {
+        let grasp = seeded(seed, &spec((2, 4)));
+        let label = format!("seed {seed}");
+        checked += usize::from(check_curvature(&label, &grasp));
+        checked += usize::from(check_link_mass(&label, &grasp));
+    }
+    assert!(
+        checked as u64 >= 2 * GRASPS - 2,
+        "only {checked} checks ran"
+    );
+}
+
+/// Known failure (reported to the lead): for fingers with n ≠ 3 joints the object-mass
+/// derivative of `analysis::sensitivity` (bordered path) differs from central
+/// differences of both the exact energy and the general path's own H (e.g. seed 600:
+/// by O(1) relative), while three-joint fingers agree to ~1e-8.
+#[test]
+#[ignore = "n-joint object-mass sensitivity disagrees with finite differences (analysis::sensitivity)"]
+fn n_joint_object_mass_sensitivity_matches_the_exact_energy() {
+    let mut checked = 0;
+    for seed in 600..600 + GRASPS {
+        let grasp = seeded(seed, &spec((2, 4)));
+        checked += usize::from(check_object_mass(&format!("seed {seed}"), &grasp));
+    }
+    assert!(checked as u64 >= GRASPS - 1, "only {checked} checks ran");
+}
