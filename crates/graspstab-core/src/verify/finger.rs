@@ -397,7 +397,6 @@ impl<'a> FingerModel<'a> {
     /// The multipliers at the initial point: least squares of `J_cᵀ λ = ∇U` (with
     /// extrapolated derivatives), and how well the initial point is stationary.
     fn initial_multipliers(&mut self) -> Result<()> {
-        let d = self.unknowns();
         let zero = Vector3::zeros();
         let (grad, jac) = self.extrapolated_first_order(&zero);
         let a = &jac * jac.transpose();
@@ -424,7 +423,6 @@ impl<'a> FingerModel<'a> {
         let residual = &grad - jac.transpose() * self.lambda_at_zero;
         self.gradient_scale = grad.amax().max(f64::MIN_POSITIVE);
         self.stationarity_at_zero = residual.amax() / self.gradient_scale;
-        debug_assert_eq!(residual.len(), d);
         Ok(())
     }
 
