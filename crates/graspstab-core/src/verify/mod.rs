@@ -31,6 +31,9 @@
 //! * [`compare`] puts a closed-form [`crate::analysis::GraspAnalysis`] next to the
 //!   exact values, entry by entry (what `graspstab verify FILE` prints).
 //!
+//! Cost: one [`exact_derivatives`] is ~10⁵ energy evaluations, about 10-50 ms for the
+//! paper's two-finger grasps on one core — a check, not a hot path.
+//!
 //! ```
 //! use graspstab_core::examples::yamada_example;
 //! use graspstab_core::verify::{exact_derivatives, VerifyOptions};
