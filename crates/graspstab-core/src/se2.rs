@@ -4,7 +4,9 @@
 //! and a translation `ap_b`, stored as an [`Isometry2`]. Composition follows the
 //! homogeneous-matrix product, `aA_c = aA_b · bA_c`, which is `Mul` here.
 
-use nalgebra::{Isometry2, Matrix2, Matrix3, Matrix3x2, UnitComplex, Vector2, Vector3};
+use nalgebra::{
+    Isometry2, Matrix2, Matrix3, Matrix3x2, Translation2, UnitComplex, Vector2, Vector3,
+};
 
 /// Ω = Rot(π/2): the planar cross-product matrix, `Ω v` turns `v` by a right angle (eq 1).
 pub const OMEGA: Matrix2<f64> = Matrix2::new(0.0, -1.0, 1.0, 0.0);
@@ -57,13 +59,30 @@ impl Pose {
     /// The pure translation `A_t(p)` of eq (1).
     #[inline]
     pub fn translation_of(p: Vector2<f64>) -> Self {
-        Pose(Isometry2::new(p, 0.0))
+        // Built from parts: no sin/cos of a zero angle on the hot path.
+        Pose(Isometry2::from_parts(
+            Translation2::from(p),
+            UnitComplex::identity(),
+        ))
     }
 
     /// The pure rotation `A_r(ζ)` of eq (1).
     #[inline]
     pub fn rotation_of(angle: f64) -> Self {
-        Pose(Isometry2::new(Vector2::zeros(), angle))
+        Pose(Isometry2::from_parts(
+            Translation2::identity(),
+            UnitComplex::new(angle),
+        ))
+    }
+
+    /// The half turn `A_r(π)` with exact entries (cos π = −1, sin π = 0), as used for
+    /// the object contact frame Σ_Lok = Σ_Lfk A_r(π) (eq 12).
+    #[inline]
+    pub fn half_turn() -> Self {
+        Pose(Isometry2::from_parts(
+            Translation2::identity(),
+            UnitComplex::from_cos_sin_unchecked(-1.0, 0.0),
+        ))
     }
 
     /// The contact-point motion `A_C(κ, α) = A_t(−u₁/κ) A_r(κα) A_t(u₁/κ)` of eq (1):

@@ -199,12 +199,26 @@ pub(crate) fn curvature_block(kappa_o: f64, kappa_f: f64) -> Matrix2<f64> {
 
 /// A reciprocal condition number of the finger Jacobian with its translational rows
 /// made dimensionless by the finger's length scale, so the test does not depend on units.
+///
+/// With `D = diag(1/L, 1/L, 1)` this is `1 / (‖D J‖₁ ‖J⁻¹ D⁻¹‖₁)` (largest column sums);
+/// the diagonal scalings are applied to rows and columns directly instead of as
+/// matrix products.
 fn jacobian_rcond(j: &Matrix3<f64>, j_inv: &Matrix3<f64>, length: f64) -> f64 {
-    let d = Matrix3::from_diagonal(&Vector3::new(1.0 / length, 1.0 / length, 1.0));
-    let di = Matrix3::from_diagonal(&Vector3::new(length, length, 1.0));
-    let a = d * j;
-    let ai = j_inv * di;
-    1.0 / (a.abs().row_sum().max() * ai.abs().row_sum().max()).max(f64::MIN_POSITIVE)
+    let row_scale = [1.0 / length, 1.0 / length, 1.0]; // D
+    let col_scale = [length, length, 1.0]; // D⁻¹
+    let mut norm_a = 0.0_f64;
+    let mut norm_ai = 0.0_f64;
+    for c in 0..3 {
+        let mut col_a = 0.0;
+        let mut col_ai = 0.0;
+        for r in 0..3 {
+            col_a += (row_scale[r] * j[(r, c)]).abs();
+            col_ai += (j_inv[(r, c)] * col_scale[c]).abs();
+        }
+        norm_a = norm_a.max(col_a);
+        norm_ai = norm_ai.max(col_ai);
+    }
+    1.0 / (norm_a * norm_ai).max(f64::MIN_POSITIVE)
 }
 
 /// Below this reciprocal condition number the finger Jacobian is called singular.
@@ -348,8 +362,7 @@ pub(crate) fn analyse_finger3(
     out.object_curvature = kappa_o;
     out.finger_curvature = kappa_f;
     out.contact_frame = chain.contact;
-    out.object_contact_frame =
-        object_pose.inverse() * chain.contact * Pose::rotation_of(std::f64::consts::PI);
+    out.object_contact_frame = object_pose.inverse() * chain.contact * Pose::half_turn();
     write_mat(&mut out.jacobian, &j);
     write_vec(&mut out.gravity_torque, &tau_g);
     write_mat(&mut out.gravity_stiffness, &s_g);

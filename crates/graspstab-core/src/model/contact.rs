@@ -63,7 +63,11 @@ impl Fingertip {
                 offset,
                 contact_angle,
                 radius,
-            } => offset * Pose::rotation_of(contact_angle) * Pose::new(radius, 0.0, 0.0),
+            } => {
+                offset
+                    * Pose::rotation_of(contact_angle)
+                    * Pose::translation_of(Vector2::new(radius, 0.0))
+            }
             Fingertip::Frame { frame, .. } => frame,
         }
     }

@@ -38,7 +38,7 @@ impl JointKind {
     pub fn motion(self, q: f64) -> Pose {
         match self {
             JointKind::Revolute => Pose::rotation_of(q),
-            JointKind::Prismatic => Pose::new(q, 0.0, 0.0),
+            JointKind::Prismatic => Pose::translation_of(Vector2::new(q, 0.0)),
         }
     }
 
