@@ -12,6 +12,7 @@
 //! | [`se2`] | planar frames, A_t, A_r, B, W | Yamada eq (1) |
 //! | [`model`] | object, fingers, joints, tips, contacts | Section 2 |
 //! | [`analysis`] | G, H, finger conditions, verdict | eqs (14)-(41), App. A-D |
+//! | [`batch`] | many variants of a grasp at once, on all cores (feature `parallel`) | |
 //! | [`analysis::sensitivity`] | ∂H/∂κ, H_rolling − H_sliding, ∂H/∂m | eqs (28), (36), (37), App. E, F |
 //! | [`forces`] | balancing contact forces (grip + weight) | Svinin eqs (12), (13) |
 //! | [`constant_force`] | constant-force rotational stability | Svinin et al. |
@@ -32,6 +33,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod analysis;
+pub mod batch;
 pub mod constant_force;
 #[cfg(feature = "draw")]
 pub mod draw;

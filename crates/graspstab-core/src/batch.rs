@@ -1,0 +1,544 @@
+//! Many variants of one grasp at once: joint positions, object mass, link masses and grip
+//! changed per sample, every sample analysed like [`Evaluator::evaluate`] does.
+//!
+//! The samples are split into chunks of consecutive rows; each chunk works on its own copy
+//! of the grasp with its own [`Evaluator`], so the inner loop does not allocate. With the
+//! `parallel` feature the chunks run on rayon's thread pool (set `RAYON_NUM_THREADS` to
+//! limit it); without it they run one after the other. Either way row `i` of the results
+//! belongs to sample `i` and its numbers do not depend on the chunking or the thread count.
+//!
+//! A sample that cannot be analysed (a singular finger, a negative mass, forces that
+//! cannot balance the object...) does not stop the batch: its `errors[i]` holds the
+//! reason, its numbers are NaN and `stable[i]` is false. Only inputs of the wrong shape
+//! are an error of the whole call.
+//!
+//! ```
+//! use graspstab_core::batch::{evaluate_batch, BatchInputs};
+//! use graspstab_core::{examples::yamada_example, Options};
+//! let grasp = yamada_example(1, 0.5).unwrap();
+//! let masses = [0.1, 0.5, -1.0]; // the last one is invalid
+//! let grip = [10.0, 10.0, 10.0];
+//! let inputs = BatchInputs { object_mass: Some(&masses), grip: Some(&grip), ..Default::default() };
+//! let r = evaluate_batch(&grasp, &inputs, &Options::default()).unwrap();
+//! assert_eq!(r.len, 3);
+//! assert!(r.stable[0] && r.stable[1]);
+//! assert!(r.errors[2].as_ref().unwrap().to_string().contains("object.mass"));
+//! assert!(r.eigenvalues[6].is_nan()); // row 2 has no numbers
+//! ```
+
+use crate::analysis::{Evaluator, GraspAnalysis, Options};
+use crate::error::{GraspError, Result};
+use crate::forces;
+use crate::model::Grasp;
+
+/// Rows per chunk unless the batch is so small that the cores would starve.
+const MAX_CHUNK_ROWS: usize = 1024;
+/// The smallest chunk worth its own grasp copy and evaluator.
+const MIN_CHUNK_ROWS: usize = 16;
+
+/// The per-sample inputs of a batch, as flat row-major slices. `None` keeps the value of
+/// the template grasp for every sample. Every given slice must describe the same number
+/// of samples N.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct BatchInputs<'a> {
+    /// Joint positions q_kl (rad or m), N × (total joints), finger-major: the joints of
+    /// the first finger from its base outwards, then the second finger's, ...
+    pub joint_positions: Option<&'a [f64]>,
+    /// Object mass m_o (kg), N values.
+    pub object_mass: Option<&'a [f64]>,
+    /// Link masses m_kl (kg), N × (total joints), ordered like `joint_positions`.
+    pub link_masses: Option<&'a [f64]>,
+    /// Grip (N), N values: when given, each sample's contact forces are re-balanced with
+    /// [`forces::balance`] after its positions and masses are set. Without it the forces
+    /// of the template are kept, whatever the sample's object mass.
+    pub grip: Option<&'a [f64]>,
+}
+
+/// The stacked results of a batch, row `i` for sample `i`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BatchResults {
+    /// The number of samples N.
+    pub len: usize,
+    /// Fingers per sample.
+    pub fingers: usize,
+    /// Joints per sample (all fingers together).
+    pub joints: usize,
+    /// H (eq 40) in Σ_bo, N × 9, each row the 3×3 matrix row-major.
+    pub stiffness: Vec<f64>,
+    /// G (eq 40), N × 3.
+    pub wrench: Vec<f64>,
+    /// Eigenvalues of H ascending, N × 3.
+    pub eigenvalues: Vec<f64>,
+    /// Unit eigenvectors of H, N × 9: each row is the 3×3 matrix whose *columns* are the
+    /// eigenvectors, stored row-major — `reshape(N, 3, 3)[i, :, c]` is eigenvector `c`,
+    /// the convention of `numpy.linalg.eigh`.
+    pub eigenvectors: Vec<f64>,
+    /// The verdict of each sample (false for a sample that failed).
+    pub stable: Vec<bool>,
+    /// τ_sk (eq 41), N × (total joints), finger-major.
+    pub joint_torques: Vec<f64>,
+    /// The smallest eigenvalue of each finger's stability condition (eqs 21, 30),
+    /// N × fingers.
+    pub finger_condition_min: Vec<f64>,
+    /// Why a sample could not be analysed; `None` for the samples that were.
+    pub errors: Vec<Option<GraspError>>,
+}
+
+impl BatchResults {
+    /// The number of samples whose analysis failed.
+    pub fn error_count(&self) -> usize {
+        self.errors.iter().filter(|e| e.is_some()).count()
+    }
+
+    /// Sizes every buffer for `len` samples, keeping capacity.
+    fn resize(&mut self, len: usize, fingers: usize, joints: usize) {
+        self.len = len;
+        self.fingers = fingers;
+        self.joints = joints;
+        self.stiffness.resize(len * 9, f64::NAN);
+        self.wrench.resize(len * 3, f64::NAN);
+        self.eigenvalues.resize(len * 3, f64::NAN);
+        self.eigenvectors.resize(len * 9, f64::NAN);
+        self.stable.resize(len, false);
+        self.joint_torques.resize(len * joints, f64::NAN);
+        self.finger_condition_min.resize(len * fingers, f64::NAN);
+        self.errors.resize(len, None);
+    }
+}
+
+/// Evaluates every sample of `inputs` on copies of `grasp`.
+///
+/// Errors only when the inputs have inconsistent shapes (or none is given); per-sample
+/// failures are reported in [`BatchResults::errors`].
+///
+/// ```
+/// use graspstab_core::batch::{evaluate_batch, BatchInputs};
+/// use graspstab_core::{examples::yamada_example, Options};
+/// let grasp = yamada_example(1, 0.5).unwrap();
+/// // Two samples: the first finger's base joint at 45° and at 50°.
+/// let mut q = Vec::new();
+/// for q11 in [45f64, 50.0] {
+///     q.extend([q11.to_radians(), 0.785398, 0.785398, 2.356194, -0.785398, -0.785398]);
+/// }
+/// let inputs = BatchInputs { joint_positions: Some(&q), ..Default::default() };
+/// let r = evaluate_batch(&grasp, &inputs, &Options::default()).unwrap();
+/// assert_eq!((r.len, r.joints, r.fingers), (2, 6, 2));
+/// assert_eq!(r.stiffness.len(), 2 * 9);
+/// ```
+pub fn evaluate_batch(
+    grasp: &Grasp,
+    inputs: &BatchInputs,
+    options: &Options,
+) -> Result<BatchResults> {
+    let mut out = BatchResults::default();
+    evaluate_batch_into(grasp, inputs, options, &mut out)?;
+    Ok(out)
+}
+
+/// Like [`evaluate_batch`], writing into `out` and reusing its buffers.
+///
+/// ```
+/// use graspstab_core::batch::{evaluate_batch_into, BatchInputs, BatchResults};
+/// use graspstab_core::{examples::yamada_example, Options};
+/// let grasp = yamada_example(1, 0.5).unwrap();
+/// let mut out = BatchResults::default();
+/// for m in [0.1, 0.2] {
+///     let masses = vec![m; 100];
+///     let grip = vec![10.0; 100];
+///     let inputs = BatchInputs { object_mass: Some(&masses), grip: Some(&grip), ..Default::default() };
+///     evaluate_batch_into(&grasp, &inputs, &Options::default(), &mut out).unwrap();
+///     assert_eq!(out.error_count(), 0);
+/// }
+/// ```
+pub fn evaluate_batch_into(
+    grasp: &Grasp,
+    inputs: &BatchInputs,
+    options: &Options,
+    out: &mut BatchResults,
+) -> Result<()> {
+    let fingers = grasp.fingers.len();
+    let joints: usize = grasp.fingers.iter().map(|f| f.joints.len()).sum();
+    let len = sample_count(inputs, joints)?;
+    out.resize(len, fingers, joints);
+    let rows_per_chunk = chunk_rows(len);
+    let chunks = Rows::whole(out).split_into(rows_per_chunk);
+    let run = |rows: Rows| evaluate_chunk(grasp, inputs, options, rows);
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        chunks.into_par_iter().for_each(run);
+    }
+    #[cfg(not(feature = "parallel"))]
+    chunks.into_iter().for_each(run);
+    Ok(())
+}
+
+/// N from the given inputs, checking that they agree.
+fn sample_count(inputs: &BatchInputs, joints: usize) -> Result<usize> {
+    let mut len: Option<(usize, &str)> = None;
+    let mut check =
+        |name: &'static str, values: Option<&[f64]>, per_row: usize| -> Result<()> {
+            let Some(values) = values else {
+                return Ok(());
+            };
+            if per_row == 0 || values.len() % per_row != 0 {
+                return Err(GraspError::Invalid(format!(
+                "batch input `{name}` has {} values, which is not N × {per_row} (N samples × {})",
+                values.len(),
+                if per_row == 1 { "1" } else { "the grasp's total joint count" },
+            )));
+            }
+            let n = values.len() / per_row;
+            match len {
+                Some((m, other)) if m != n => Err(GraspError::Invalid(format!(
+                    "batch input `{name}` describes {n} samples but `{other}` describes {m}"
+                ))),
+                _ => {
+                    len = Some((n, name));
+                    Ok(())
+                }
+            }
+        };
+    check("joint_positions", inputs.joint_positions, joints)?;
+    check("object_mass", inputs.object_mass, 1)?;
+    check("link_masses", inputs.link_masses, joints)?;
+    check("grip", inputs.grip, 1)?;
+    len.map(|(n, _)| n).ok_or_else(|| {
+        GraspError::Invalid(
+            "a batch needs at least one per-sample input (joint_positions, object_mass, link_masses or grip)".into(),
+        )
+    })
+}
+
+/// Enough chunks to keep every thread busy, none so small that its set-up dominates.
+fn chunk_rows(len: usize) -> usize {
+    #[cfg(feature = "parallel")]
+    let threads = rayon::current_num_threads().max(1);
+    #[cfg(not(feature = "parallel"))]
+    let threads = 1;
+    (len / (8 * threads)).clamp(MIN_CHUNK_ROWS, MAX_CHUNK_ROWS)
+}
+
+/// Mutable views of consecutive result rows, starting at sample `first`.
+struct Rows<'a> {
+    first: usize,
+    len: usize,
+    stiffness: &'a mut [f64],
+    wrench: &'a mut [f64],
+    eigenvalues: &'a mut [f64],
+    eigenvectors: &'a mut [f64],
+    stable: &'a mut [bool],
+    joint_torques: &'a mut [f64],
+    finger_condition_min: &'a mut [f64],
+    errors: &'a mut [Option<GraspError>],
+    joints: usize,
+    fingers: usize,
+}
+
+impl<'a> Rows<'a> {
+    fn whole(r: &'a mut BatchResults) -> Self {
+        Rows {
+            first: 0,
+            len: r.len,
+            stiffness: &mut r.stiffness,
+            wrench: &mut r.wrench,
+            eigenvalues: &mut r.eigenvalues,
+            eigenvectors: &mut r.eigenvectors,
+            stable: &mut r.stable,
+            joint_torques: &mut r.joint_torques,
+            finger_condition_min: &mut r.finger_condition_min,
+            errors: &mut r.errors,
+            joints: r.joints,
+            fingers: r.fingers,
+        }
+    }
+
+    /// The first `rows` rows and the rest.
+    fn split_at(self, rows: usize) -> (Self, Self) {
+        let (s0, s1) = self.stiffness.split_at_mut(rows * 9);
+        let (w0, w1) = self.wrench.split_at_mut(rows * 3);
+        let (e0, e1) = self.eigenvalues.split_at_mut(rows * 3);
+        let (v0, v1) = self.eigenvectors.split_at_mut(rows * 9);
+        let (b0, b1) = self.stable.split_at_mut(rows);
+        let (t0, t1) = self.joint_torques.split_at_mut(rows * self.joints);
+        let (c0, c1) = self.finger_condition_min.split_at_mut(rows * self.fingers);
+        let (r0, r1) = self.errors.split_at_mut(rows);
+        let part = |first, len, s, w, e, v, b, t, c, r| Rows {
+            first,
+            len,
+            stiffness: s,
+            wrench: w,
+            eigenvalues: e,
+            eigenvectors: v,
+            stable: b,
+            joint_torques: t,
+            finger_condition_min: c,
+            errors: r,
+            joints: self.joints,
+            fingers: self.fingers,
+        };
+        (
+            part(self.first, rows, s0, w0, e0, v0, b0, t0, c0, r0),
+            part(
+                self.first + rows,
+                self.len - rows,
+                s1,
+                w1,
+                e1,
+                v1,
+                b1,
+                t1,
+                c1,
+                r1,
+            ),
+        )
+    }
+
+    /// Consecutive pieces of at most `rows` rows each.
+    fn split_into(self, rows: usize) -> Vec<Self> {
+        let mut pieces = Vec::with_capacity(self.len.div_ceil(rows));
+        let mut rest = self;
+        while rest.len > rows {
+            let (head, tail) = rest.split_at(rows);
+            pieces.push(head);
+            rest = tail;
+        }
+        if rest.len > 0 {
+            pieces.push(rest);
+        }
+        pieces
+    }
+
+    /// Row `i` (local) from an analysis.
+    fn write(&mut self, i: usize, a: &GraspAnalysis) {
+        self.stiffness[9 * i..9 * i + 9].copy_from_slice(a.stiffness.transpose().as_slice());
+        self.wrench[3 * i..3 * i + 3].copy_from_slice(a.wrench.as_slice());
+        self.eigenvalues[3 * i..3 * i + 3].copy_from_slice(a.eigenvalues.as_slice());
+        self.eigenvectors[9 * i..9 * i + 9].copy_from_slice(a.eigenvectors.transpose().as_slice());
+        self.stable[i] = a.stable();
+        let mut torques = self.joint_torques[self.joints * i..self.joints * (i + 1)].iter_mut();
+        for (fa, cond) in a
+            .fingers
+            .iter()
+            .zip(&mut self.finger_condition_min[self.fingers * i..self.fingers * (i + 1)])
+        {
+            *cond = fa.condition.min_eigenvalue();
+            // The finger's torques first: `zip` stops on it without consuming a slot.
+            for (src, dst) in fa.joint_torques.iter().zip(torques.by_ref()) {
+                *dst = *src;
+            }
+        }
+        self.errors[i] = None;
+    }
+
+    /// Row `i` (local) of a sample that failed.
+    fn write_error(&mut self, i: usize, error: GraspError) {
+        self.stiffness[9 * i..9 * i + 9].fill(f64::NAN);
+        self.wrench[3 * i..3 * i + 3].fill(f64::NAN);
+        self.eigenvalues[3 * i..3 * i + 3].fill(f64::NAN);
+        self.eigenvectors[9 * i..9 * i + 9].fill(f64::NAN);
+        self.stable[i] = false;
+        self.joint_torques[self.joints * i..self.joints * (i + 1)].fill(f64::NAN);
+        self.finger_condition_min[self.fingers * i..self.fingers * (i + 1)].fill(f64::NAN);
+        self.errors[i] = Some(error);
+    }
+}
+
+/// The samples of one chunk, on one copy of the grasp with one evaluator.
+fn evaluate_chunk(grasp: &Grasp, inputs: &BatchInputs, options: &Options, mut rows: Rows) {
+    let mut work = grasp.clone();
+    let mut evaluator = Evaluator::new(*options);
+    for i in 0..rows.len {
+        let sample = rows.first + i;
+        apply_sample(&mut work, inputs, sample, rows.joints);
+        let result = match inputs.grip {
+            Some(grip) => forces::balance(&mut work, grip[sample]),
+            None => Ok(()),
+        }
+        .and_then(|()| evaluator.evaluate(&work));
+        match result {
+            Ok(analysis) => rows.write(i, analysis),
+            Err(e) => rows.write_error(i, e),
+        }
+    }
+}
+
+/// Sets the positions and masses of sample `sample` on the working copy, whose fingers
+/// have `joints` joints together. Values not given stay those of the template (the
+/// working copy never changes them).
+fn apply_sample(work: &mut Grasp, inputs: &BatchInputs, sample: usize, joints: usize) {
+    if let Some(m) = inputs.object_mass {
+        work.object.mass = m[sample];
+    }
+    let row = joints * sample..joints * (sample + 1);
+    let positions = inputs.joint_positions.map(|q| &q[row.clone()]);
+    let masses = inputs.link_masses.map(|m| &m[row]);
+    let all_joints = work.fingers.iter_mut().flat_map(|f| f.joints.iter_mut());
+    for (l, joint) in all_joints.enumerate() {
+        if let Some(q) = positions {
+            joint.position = q[l];
+        }
+        if let Some(m) = masses {
+            joint.mass = m[l];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::examples::yamada_example;
+
+    fn example1_positions(n: usize) -> Vec<f64> {
+        let g = yamada_example(1, 0.5).unwrap();
+        let base: Vec<f64> = g
+            .fingers
+            .iter()
+            .flat_map(|f| f.joints.iter().map(|j| j.position))
+            .collect();
+        (0..n)
+            .flat_map(|i| {
+                let d = 0.05 * ((i as f64) / n as f64 - 0.5);
+                base.iter()
+                    .enumerate()
+                    .map(move |(l, q)| q + d * (l as f64 - 2.5))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn rows_equal_single_evaluations_in_order() {
+        let grasp = yamada_example(1, 0.5).unwrap();
+        let n = 300; // several chunks
+        let q = example1_positions(n);
+        let mass: Vec<f64> = (0..n).map(|i| 0.01 * (i % 50) as f64).collect();
+        let links: Vec<f64> = (0..n * 6).map(|i| 0.02 + 1e-4 * (i % 7) as f64).collect();
+        let grip: Vec<f64> = (0..n).map(|i| 5.0 + (i % 11) as f64).collect();
+        let inputs = BatchInputs {
+            joint_positions: Some(&q),
+            object_mass: Some(&mass),
+            link_masses: Some(&links),
+            grip: Some(&grip),
+        };
+        let r = evaluate_batch(&grasp, &inputs, &Options::default()).unwrap();
+        assert_eq!(r.error_count(), 0);
+        let mut ev = Evaluator::new(Options::default());
+        for i in [0, 1, 17, 150, n - 1] {
+            let mut g = grasp.clone();
+            apply_sample(&mut g, &inputs, i, 6);
+            forces::balance(&mut g, grip[i]).unwrap();
+            let a = ev.evaluate(&g).unwrap();
+            assert_eq!(
+                &r.stiffness[9 * i..9 * i + 9],
+                a.stiffness.transpose().as_slice()
+            );
+            assert_eq!(&r.eigenvalues[3 * i..3 * i + 3], a.eigenvalues.as_slice());
+            let v = &r.eigenvectors[9 * i..9 * i + 9];
+            assert_eq!(
+                [v[0], v[3], v[6]],
+                [
+                    a.eigenvectors[(0, 0)],
+                    a.eigenvectors[(1, 0)],
+                    a.eigenvectors[(2, 0)]
+                ]
+            );
+            assert_eq!(&r.wrench[3 * i..3 * i + 3], a.wrench.as_slice());
+            assert_eq!(r.stable[i], a.stable());
+            assert_eq!(r.joint_torques[6 * i + 4], a.fingers[1].joint_torques[1]);
+            assert_eq!(
+                r.finger_condition_min[2 * i + 1],
+                a.fingers[1].condition.min_eigenvalue()
+            );
+        }
+    }
+
+    #[test]
+    fn a_failing_sample_is_reported_and_does_not_disturb_its_neighbours() {
+        let grasp = yamada_example(1, 0.5).unwrap();
+        let mut q = example1_positions(40);
+        // Sample 20: finger 1 stretched out straight (q12 = q13 = 0) with its base joint
+        // along the line to the contact: singular Jacobian.
+        q[6 * 20 + 1] = 0.0;
+        q[6 * 20 + 2] = 0.0;
+        let inputs = BatchInputs {
+            joint_positions: Some(&q),
+            ..Default::default()
+        };
+        let r = evaluate_batch(&grasp, &inputs, &Options::default()).unwrap();
+        assert_eq!(r.error_count(), 1);
+        assert!(matches!(
+            r.errors[20],
+            Some(GraspError::SingularJacobian { ref finger, .. }) if finger == "finger-1"
+        ));
+        assert!(r.stiffness[9 * 20..9 * 21].iter().all(|v| v.is_nan()));
+        assert!(!r.stable[20]);
+        assert!(r.eigenvalues[3 * 19..3 * 20].iter().all(|v| v.is_finite()));
+        assert!(r.eigenvalues[3 * 21..3 * 22].iter().all(|v| v.is_finite()));
+    }
+
+    #[test]
+    fn results_do_not_depend_on_the_chunking() {
+        let grasp = yamada_example(3, 0.2).unwrap();
+        let mass: Vec<f64> = (0..2000).map(|i| 1e-3 * i as f64).collect();
+        let grip = vec![10.0; 2000];
+        let inputs = BatchInputs {
+            object_mass: Some(&mass),
+            grip: Some(&grip),
+            ..Default::default()
+        };
+        let all = evaluate_batch(&grasp, &inputs, &Options::default()).unwrap();
+        let tail = BatchInputs {
+            object_mass: Some(&mass[1500..]),
+            grip: Some(&grip[1500..]),
+            ..Default::default()
+        };
+        let part = evaluate_batch(&grasp, &tail, &Options::default()).unwrap();
+        assert_eq!(&all.stiffness[9 * 1500..], &part.stiffness[..]);
+        assert_eq!(&all.stable[1500..], &part.stable[..]);
+    }
+
+    #[test]
+    fn shape_errors_name_the_input() {
+        let grasp = yamada_example(1, 0.5).unwrap();
+        let q = vec![0.0; 7];
+        let inputs = BatchInputs {
+            joint_positions: Some(&q),
+            ..Default::default()
+        };
+        let e = evaluate_batch(&grasp, &inputs, &Options::default()).unwrap_err();
+        assert!(e.to_string().contains("joint_positions"), "{e}");
+        let m = vec![0.1; 3];
+        let g = vec![10.0; 4];
+        let inputs = BatchInputs {
+            object_mass: Some(&m),
+            grip: Some(&g),
+            ..Default::default()
+        };
+        let e = evaluate_batch(&grasp, &inputs, &Options::default()).unwrap_err();
+        assert!(
+            e.to_string().contains("grip") && e.to_string().contains("object_mass"),
+            "{e}"
+        );
+        let e = evaluate_batch(&grasp, &BatchInputs::default(), &Options::default()).unwrap_err();
+        assert!(e.to_string().contains("at least one"), "{e}");
+    }
+
+    #[test]
+    fn an_empty_batch_is_fine_and_buffers_are_reused() {
+        let grasp = yamada_example(1, 0.5).unwrap();
+        let mut out = BatchResults::default();
+        let m = vec![0.5; 64];
+        let inputs = BatchInputs {
+            object_mass: Some(&m),
+            ..Default::default()
+        };
+        evaluate_batch_into(&grasp, &inputs, &Options::default(), &mut out).unwrap();
+        assert_eq!(out.len, 64);
+        let inputs = BatchInputs {
+            object_mass: Some(&[]),
+            ..Default::default()
+        };
+        evaluate_batch_into(&grasp, &inputs, &Options::default(), &mut out).unwrap();
+        assert_eq!((out.len, out.stiffness.len(), out.errors.len()), (0, 0, 0));
+    }
+}
