@@ -211,22 +211,25 @@ fn gravity_terms_into<D: Dim, S1, S2>(
         Some(_) => 0.0,
         None => joints[i].mass,
     };
-    for lp in 0..frames.len() {
+    // The sums over the links i ≥ l' in (A2), (A4) only need the mass M and the first
+    // moment Σ m_i p_gki of those links: with a = Σ m_i p_gki − M p_kl' (base frame),
+    // kl'p_gki · kl'g and kl'p_gki × kl'g are rotation invariant, so
+    //   Σ m_i kl'p_gki × kl'g = a × g   and   Σ m_i kl'p_gki · kl'g = a · g.
+    // Accumulating from the tip inwards makes the chain O(n) instead of O(n²).
+    let mut outer_mass = 0.0;
+    let mut outer_moment = Vector2::zeros();
+    for lp in (0..frames.len()).rev() {
+        let m = mass(lp);
+        if m != 0.0 {
+            outer_mass += m;
+            outer_moment += m * frames[lp].transform_point(&joints[lp].com);
+        }
         let frame = &frames[lp];
         let g_l = frame.inverse_transform_vector(g); // kl'g
-        let origin = frame.translation();
+        let a = outer_moment - outer_mass * frame.translation();
         let (v, w) = (kinds[lp].v(), kinds[lp].omega());
-        let (mut t, mut c) = (0.0, 0.0);
-        for i in lp..frames.len() {
-            let m = mass(i);
-            if m == 0.0 {
-                continue;
-            }
-            let com = frames[i].transform_point(&joints[i].com);
-            let p = frame.inverse_transform_vector(&(com - origin)); // kl'p_gki
-            t += m * (v * g_l.x + w * cross(&p, &g_l));
-            c += m * (v * g_l.y - w * p.dot(&g_l));
-        }
+        let t = v * outer_mass * g_l.x + w * cross(&a, g);
+        let c = v * outer_mass * g_l.y - w * a.dot(g);
         tau[lp] = -t;
         add_pattern(s, lp, -c, kinds);
     }

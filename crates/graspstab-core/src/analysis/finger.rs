@@ -277,7 +277,7 @@ pub(crate) fn analyse_finger3(
     let (tau_g, s_g) = chain.gravity_terms(finger, gravity);
     let w = Vector3::new(f.x, f.y, 0.0); // Lfk w with Lfk n = 0 (rolling, D3; sliding, C1)
     let tau_s = j.transpose() * w - tau_g;
-    let s_k: Matrix3<f64> = finger.stiffness.fixed_view::<3, 3>(0, 0).into_owned();
+    let s_k = Matrix3::from_column_slice(finger.stiffness.as_slice());
     let preload = Cholesky::new(s_k)
         .map(|c| c.solve(&tau_s))
         .unwrap_or_else(Vector3::zeros);

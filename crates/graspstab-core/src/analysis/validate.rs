@@ -5,17 +5,23 @@ use crate::error::{GraspError, Result};
 use crate::model::{ContactModel, Fingertip, Grasp};
 use crate::se2::Pose;
 
+/// `Ok` for a finite `v`; the key is only built (on the cold path) when it is not.
+#[inline(always)]
 fn finite(key: impl FnOnce() -> String, v: f64) -> Result<()> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(GraspError::NonFinite {
-            key: key(),
-            value: v,
-        })
+        Err(non_finite(key(), v))
     }
 }
 
+#[cold]
+#[inline(never)]
+fn non_finite(key: String, value: f64) -> GraspError {
+    GraspError::NonFinite { key, value }
+}
+
+#[inline]
 fn finite_pose(key: &dyn Fn() -> String, p: &Pose) -> Result<()> {
     let v = p.translation();
     finite(|| format!("{}.x", key()), v.x)?;
@@ -99,18 +105,25 @@ pub fn validate(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
                 joints: n,
             });
         }
-        for v in s.iter() {
+        // On the column-major slice: no temporary matrices, so validation never
+        // allocates for three-joint fingers (the hot path of `Evaluator::evaluate`).
+        let entries = s.as_slice();
+        let mut scale = 0.0_f64;
+        for v in entries {
             finite(|| fk("stiffness"), *v)?;
+            scale = scale.max(v.abs());
         }
-        let scale = s.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        if (s - s.transpose()).iter().any(|v| v.abs() > 1e-12 * scale) {
+        let symmetric = (0..n).all(|r| {
+            (0..r).all(|c| (entries[c * n + r] - entries[r * n + c]).abs() <= 1e-12 * scale)
+        });
+        if !symmetric {
             return Err(GraspError::StiffnessNotSpd {
                 finger: finger.name.clone(),
                 reason: "the matrix is not symmetric".into(),
             });
         }
         let spd = if n == 3 {
-            nalgebra::Cholesky::new(s.fixed_view::<3, 3>(0, 0).into_owned()).is_some()
+            nalgebra::Cholesky::new(nalgebra::Matrix3::from_column_slice(entries)).is_some()
         } else {
             nalgebra::Cholesky::new(s.clone()).is_some()
         };

@@ -1,0 +1,156 @@
+//! The hot path does not touch the heap: after a first call has sized its buffers,
+//! [`Evaluator::evaluate`] of a grasp whose values change in place allocates nothing.
+//!
+//! A counting global allocator records the allocations of the *current thread* only, so
+//! the test harness running other tests in parallel cannot disturb the counts.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use graspstab::analysis::{Evaluator, Options, Terms};
+use graspstab::examples::yamada_example;
+use graspstab::model::{Contact, ContactModel, Finger, Fingertip, Grasp, Joint, JointKind};
+use graspstab::{forces, Pose};
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// The system allocator, counting every allocation and reallocation per thread.
+struct Counting;
+
+// SAFETY: every call is forwarded unchanged to `System`, which upholds the contract of
+// `GlobalAlloc`; the counter is a const-initialised thread local without a destructor,
+// so touching it never allocates or panics (and `try_with` covers thread teardown).
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        System.alloc(layout)
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        count();
+        System.alloc_zeroed(layout)
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        System.realloc(ptr, layout, new_size)
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn count() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+/// The number of heap allocations `f` makes on this thread.
+fn allocations_in(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.with(Cell::get);
+    f();
+    ALLOCATIONS.with(Cell::get) - before
+}
+
+/// Example 1 plus a third finger pressing from above: a revolute-prismatic-revolute chain
+/// with a full SPD stiffness and a flat tip, forces balanced with a 10 N grip.
+fn three_finger_grasp() -> Grasp {
+    let mut grasp = yamada_example(1, 0.3).unwrap();
+    let top = grasp.object.pose.translation().y + 0.09;
+    let mut finger = Finger::new(
+        "top",
+        Pose::new(0.004, top, -std::f64::consts::FRAC_PI_2),
+        vec![
+            Joint::new(JointKind::Revolute, Pose::identity(), 0.1).with_mass(0.03, [0.015, 0.0]),
+            Joint::new(JointKind::Prismatic, Pose::new(0.03, 0.0, 0.0), 0.01)
+                .with_mass(0.02, [0.01, 0.0]),
+            Joint::new(JointKind::Revolute, Pose::new(0.02, 0.0, 0.0), -0.1)
+                .with_mass(0.01, [0.005, 0.0]),
+        ],
+        Fingertip::Frame {
+            frame: Pose::new(0.012, 0.0, 0.0),
+            curvature: 0.0,
+        },
+        Contact::new(ContactModel::Rolling, 100.0, [-5.0, 0.0]),
+    );
+    finger.stiffness =
+        nalgebra::DMatrix::from_row_slice(3, 3, &[2.0, 0.3, 0.1, 0.3, 400.0, 0.5, 0.1, 0.5, 1.5]);
+    grasp.fingers.push(finger);
+    forces::balance(&mut grasp, 10.0).unwrap();
+    grasp
+}
+
+/// Evaluates `grasp` once to size the buffers, then `repeats` times with its joint
+/// positions, masses and forces changed in place; returns the allocations of the repeats.
+fn allocations_of_repeated_evaluation(mut grasp: Grasp, options: Options, repeats: usize) -> usize {
+    let mut evaluator = Evaluator::new(options);
+    let first = evaluator.evaluate(&grasp).map(|a| a.stable());
+    assert!(first.is_ok(), "the test grasp must be valid: {first:?}");
+    allocations_in(|| {
+        for i in 0..repeats {
+            let d = 1e-4 * (i % 17) as f64;
+            grasp.fingers[0].joints[1].position += d;
+            grasp.fingers[1].joints[2].position -= d;
+            grasp.object.mass = 0.3 + d;
+            grasp.fingers[0].contact.force.x = -10.0 - d;
+            let analysis = evaluator.evaluate(&grasp).expect("still valid");
+            assert!(analysis.eigenvalues.iter().all(|v| v.is_finite()));
+            grasp.fingers[0].joints[1].position -= d;
+            grasp.fingers[1].joints[2].position += d;
+        }
+    })
+}
+
+#[test]
+fn evaluating_example_1_again_does_not_allocate() {
+    let n = allocations_of_repeated_evaluation(
+        yamada_example(1, 0.5).unwrap(),
+        Options::default(),
+        1000,
+    );
+    assert_eq!(n, 0, "{n} heap allocations in 1000 evaluations");
+}
+
+#[test]
+fn evaluating_a_three_finger_grasp_with_a_prismatic_joint_again_does_not_allocate() {
+    let grasp = three_finger_grasp();
+    let n = allocations_of_repeated_evaluation(grasp, Options::default(), 1000);
+    assert_eq!(n, 0, "{n} heap allocations in 1000 evaluations");
+}
+
+#[test]
+fn the_structural_model_does_not_allocate_either() {
+    let options = Options {
+        terms: Terms::Structural,
+        ..Options::default()
+    };
+    let n = allocations_of_repeated_evaluation(three_finger_grasp(), options, 200);
+    assert_eq!(n, 0, "{n} heap allocations in 200 evaluations");
+}
+
+#[test]
+fn rebalancing_rolling_contacts_does_not_allocate() {
+    let mut grasp = three_finger_grasp();
+    let n = allocations_in(|| {
+        for i in 0..200 {
+            grasp.object.mass = 0.1 + 1e-3 * i as f64;
+            forces::balance(&mut grasp, 10.0).expect("balanceable");
+        }
+    });
+    assert_eq!(n, 0, "{n} heap allocations in 200 balances");
+}
+
+#[test]
+fn the_counter_sees_allocations() {
+    // Guards against a counter that silently counts nothing.
+    let n = allocations_in(|| {
+        let v: Vec<u64> = std::hint::black_box(vec![1, 2, 3]);
+        assert_eq!(v.len(), 3);
+    });
+    assert_eq!(n, 1);
+}
