@@ -156,12 +156,21 @@ impl GraspAnalysis {
 /// assert_eq!(h.norm(), 0.0);
 /// ```
 pub fn object_gravity_terms(grasp: &Grasp) -> (Vector3<f64>, Matrix3<f64>) {
+    object_gravity_terms_for_mass(grasp, grasp.object.mass)
+}
+
+/// [`object_gravity_terms`] for an object of mass `mass` instead of the grasp's (both
+/// terms are linear in it: `mass = 1` gives ∂/∂m_o).
+pub(crate) fn object_gravity_terms_for_mass(
+    grasp: &Grasp,
+    mass: f64,
+) -> (Vector3<f64>, Matrix3<f64>) {
     let o = &grasp.object;
     let g_o = o.pose.inverse_transform_vector(&grasp.gravity); // gravity in Σ_bo
-    let force = -o.mass * g_o;
-    let moment = -o.mass * g_o.dot(&(OMEGA * o.com));
+    let force = -mass * g_o;
+    let moment = -mass * g_o.dot(&(OMEGA * o.com));
     let mut h = Matrix3::zeros();
-    h[(2, 2)] = o.mass * g_o.dot(&o.com);
+    h[(2, 2)] = mass * g_o.dot(&o.com);
     (Vector3::new(force.x, force.y, moment), h)
 }
 

@@ -204,11 +204,9 @@ pub fn sensitivity(grasp: &Grasp, analysis: &GraspAnalysis) -> Result<Sensitivit
     };
     let mut fingers = Vec::with_capacity(grasp.fingers.len());
     let mut d_link_total = Matrix3::zeros();
-    let mut d_mass_total = mass_dir.as_ref().map(|_| {
-        let mut unit = grasp.clone();
-        unit.object.mass = 1.0;
-        super::object_gravity_terms(&unit).1
-    });
+    let mut d_mass_total = mass_dir
+        .as_ref()
+        .map(|_| super::grasp::object_gravity_terms_for_mass(grasp, 1.0).1);
     for (k, (finger, fa)) in grasp.fingers.iter().zip(&analysis.fingers).enumerate() {
         let df_dm = mass_dir.as_ref().map(|d| d[k]);
         let fs = if finger.joints.len() == 3 {
