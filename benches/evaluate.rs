@@ -20,6 +20,7 @@ use graspstab::analysis::sensitivity::sensitivity;
 use graspstab::analysis::{analyse, Evaluator, Options};
 use graspstab::batch::{evaluate_batch_into, BatchInputs, BatchResults};
 use graspstab::examples::yamada_example;
+use graspstab::file::parse_str;
 use graspstab::Grasp;
 
 /// The paper's Example 1 (Table 2) at m_o = 0.5 kg.
@@ -85,6 +86,38 @@ fn sensitivities(c: &mut Criterion) {
     group.bench_function("example1_sensitivities_only", |b| {
         b.iter(|| sensitivity(black_box(&g), &a).map(|s| s.d_stiffness_d_link_mass[(0, 0)]))
     });
+    group.finish();
+}
+
+/// Reading a grasp file (TOML, balance forces solved) and analysing it: the work of
+/// `graspstab eval FILE` without process start-up and JSON output.
+fn file(c: &mut Criterion) {
+    let mut group = c.benchmark_group("file");
+    for (name, text) in [
+        (
+            "yamada_example_1",
+            include_str!("../examples/yamada-example-1.toml"),
+        ),
+        (
+            "three_finger_prismatic",
+            include_str!("../examples/three-finger-prismatic.toml"),
+        ),
+    ] {
+        group.bench_function(format!("{name}_parse"), |b| {
+            b.iter(|| parse_str(black_box(text), "bench.toml").map(|f| f.grasp.fingers.len()))
+        });
+        let mut ev = Evaluator::new(Options::default());
+        group.bench_function(format!("{name}_parse_and_evaluate"), |b| {
+            b.iter(|| {
+                let file = parse_str(black_box(text), "bench.toml").expect("valid example");
+                ev.evaluate(&file.grasp).map(|a| a.eigenvalues[0])
+            })
+        });
+        let grasp = parse_str(text, "bench.toml").expect("valid example").grasp;
+        group.bench_function(format!("{name}_evaluate"), |b| {
+            b.iter(|| ev.evaluate(black_box(&grasp)).map(|a| a.eigenvalues[0]))
+        });
+    }
     group.finish();
 }
 
@@ -166,5 +199,5 @@ fn batch(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, finger, grasp, sensitivities, batch);
+criterion_group!(benches, finger, grasp, sensitivities, file, batch);
 criterion_main!(benches);

@@ -124,6 +124,15 @@ fn evaluating_a_three_finger_grasp_with_a_prismatic_joint_again_does_not_allocat
 }
 
 #[test]
+fn evaluating_the_three_finger_example_file_again_does_not_allocate() {
+    let text = include_str!("../examples/three-finger-prismatic.toml");
+    let file = graspstab::file::parse_str(text, "three-finger-prismatic.toml").unwrap();
+    assert!(file.grasp.fingers.iter().all(|f| f.joints.len() == 3));
+    let n = allocations_of_repeated_evaluation(file.grasp, Options::default(), 1000);
+    assert_eq!(n, 0, "{n} heap allocations in 1000 evaluations");
+}
+
+#[test]
 fn the_structural_model_does_not_allocate_either() {
     let options = Options {
         terms: Terms::Structural,
