@@ -1,27 +1,128 @@
 //! Criterion benchmarks of the hot paths (issue "Speed").
 //!
-//! Rerun (short runs; the machine is shared, so wall-clock figures move by ±20 %):
+//! The single-thread groups (`finger`, `grasp`, `sensitivity`, `file`) measure the
+//! *on-CPU time of the benchmark thread* (`CLOCK_THREAD_CPUTIME_ID` through the `cpu-time`
+//! crate), not wall time: this machine has 2 cores shared by many processes, and time spent
+//! waiting for a core would otherwise dominate. The `batch` group runs on several threads
+//! and measures wall time, so its figures are only meaningful on an idle machine.
+//!
+//! Rerun (short runs):
 //!
 //! ```text
 //! cargo bench --bench evaluate -- --warm-up-time 1 --measurement-time 3
 //! cargo bench --bench evaluate -- --warm-up-time 1 --measurement-time 3 grasp/   # a group
 //! ```
 //!
-//! For stable comparisons between commits use instruction counts instead:
-//! `scripts/bench.sh callgrind` (valgrind's callgrind on `examples/time_evaluate.rs`).
+//! For comparisons between commits use instruction counts: `scripts/bench.sh callgrind`.
 //!
-//! FIGURES (medians; see docs/performance.md for the machine and the full table)
-//! are filled in by the last measurement recorded there.
-
+//! Figures of 2026-12-12 (2-vCPU AMD EPYC VM, load average ~10; medians; details and the
+//! targets in docs/performance.md):
+//!
+//! | bench | median |
+//! |---|---|
+//! | finger/example1_one_finger_grasp | 795 ns (CPU) |
+//! | finger/example1_two_finger_grasp | 835 ns (CPU) |
+//! | grasp/example1_evaluate | 752 ns (CPU), 7 350 instructions |
+//! | grasp/example1_evaluate_moving_joint | 993 ns (CPU) |
+//! | grasp/example1_analyse_owned | 1.46 µs (CPU) |
+//! | sensitivity/example1_evaluate_and_all_sensitivities | 2.29 µs (CPU), 23 500 instructions |
+//! | sensitivity/example1_sensitivities_only | 1.38 µs (CPU) |
+//! | file/yamada_example_1_parse_and_evaluate | 129 µs (CPU) |
+//! | file/three_finger_prismatic_parse_and_evaluate | 179 µs (CPU) |
+//! | file/three_finger_prismatic_evaluate | 1.29 µs (CPU) |
+//! | batch/1e6_positions_masses_* | 0.91 × 10⁶ grasps per CPU-second (`time_evaluate --batch`); wall 2.8 s on the loaded machine |
 use std::hint::black_box;
 
+use cpu_time::ThreadTime;
+use criterion::measurement::{Measurement, ValueFormatter};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use graspstab::analysis::sensitivity::sensitivity;
 use graspstab::analysis::{analyse, Evaluator, Options};
-use graspstab::batch::{evaluate_batch_into, BatchInputs, BatchResults};
+use graspstab::batch::{evaluate_batch_into, BatchResults};
 use graspstab::examples::yamada_example;
 use graspstab::file::parse_str;
 use graspstab::Grasp;
+
+#[path = "support/samples.rs"]
+mod samples;
+use samples::Samples;
+
+/// On-CPU time of the calling thread, in nanoseconds.
+struct ThreadCpuTime;
+
+impl Measurement for ThreadCpuTime {
+    type Intermediate = ThreadTime;
+    type Value = f64;
+
+    fn start(&self) -> ThreadTime {
+        ThreadTime::now()
+    }
+
+    fn end(&self, start: ThreadTime) -> f64 {
+        start.elapsed().as_nanos() as f64
+    }
+
+    fn add(&self, a: &f64, b: &f64) -> f64 {
+        a + b
+    }
+
+    fn zero(&self) -> f64 {
+        0.0
+    }
+
+    fn to_f64(&self, value: &f64) -> f64 {
+        *value
+    }
+
+    fn formatter(&self) -> &dyn ValueFormatter {
+        &CpuTimeFormatter
+    }
+}
+
+/// Formats nanoseconds as ns / µs / ms / s of CPU time.
+struct CpuTimeFormatter;
+
+impl CpuTimeFormatter {
+    fn unit(typical_ns: f64) -> (f64, &'static str) {
+        match typical_ns {
+            t if t < 1e3 => (1.0, "ns (CPU)"),
+            t if t < 1e6 => (1e-3, "µs (CPU)"),
+            t if t < 1e9 => (1e-6, "ms (CPU)"),
+            _ => (1e-9, "s (CPU)"),
+        }
+    }
+}
+
+impl ValueFormatter for CpuTimeFormatter {
+    fn scale_values(&self, typical_ns: f64, values: &mut [f64]) -> &'static str {
+        let (factor, unit) = Self::unit(typical_ns);
+        values.iter_mut().for_each(|v| *v *= factor);
+        unit
+    }
+
+    fn scale_throughputs(
+        &self,
+        _typical: f64,
+        throughput: &Throughput,
+        values: &mut [f64],
+    ) -> &'static str {
+        let per_iteration = match *throughput {
+            Throughput::Elements(n) | Throughput::Bytes(n) | Throughput::BytesDecimal(n) => {
+                n as f64
+            }
+        };
+        values
+            .iter_mut()
+            .for_each(|v| *v = per_iteration * 1e9 / *v);
+        "elem/s (CPU)"
+    }
+
+    fn scale_for_machines(&self, _values: &mut [f64]) -> &'static str {
+        "ns"
+    }
+}
+
+type Cpu = Criterion<ThreadCpuTime>;
 
 /// The paper's Example 1 (Table 2) at m_o = 0.5 kg.
 fn example1() -> Grasp {
@@ -31,7 +132,7 @@ fn example1() -> Grasp {
 /// One finger costs the difference between the two-finger grasp and this one-finger
 /// grasp (finger 1 of Example 1 alone): both pay the same validation, eigen-decomposition
 /// and verdict once.
-fn finger(c: &mut Criterion) {
+fn finger(c: &mut Cpu) {
     let mut group = c.benchmark_group("finger");
     let mut one = example1();
     one.fingers.truncate(1);
@@ -47,7 +148,7 @@ fn finger(c: &mut Criterion) {
 }
 
 /// The full analysis: G, H, eigen-decomposition, finger conditions, verdict.
-fn grasp(c: &mut Criterion) {
+fn grasp(c: &mut Cpu) {
     let mut group = c.benchmark_group("grasp");
     let g = example1();
     let mut ev = Evaluator::new(Options::default());
@@ -72,7 +173,7 @@ fn grasp(c: &mut Criterion) {
 }
 
 /// The analysis followed by every sensitivity (curvatures, contact condition, masses).
-fn sensitivities(c: &mut Criterion) {
+fn sensitivities(c: &mut Cpu) {
     let mut group = c.benchmark_group("sensitivity");
     let g = example1();
     let mut ev = Evaluator::new(Options::default());
@@ -91,7 +192,7 @@ fn sensitivities(c: &mut Criterion) {
 
 /// Reading a grasp file (TOML, balance forces solved) and analysing it: the work of
 /// `graspstab eval FILE` without process start-up and JSON output.
-fn file(c: &mut Criterion) {
+fn file(c: &mut Cpu) {
     let mut group = c.benchmark_group("file");
     for (name, text) in [
         (
@@ -121,47 +222,6 @@ fn file(c: &mut Criterion) {
     group.finish();
 }
 
-/// 10⁶ Example-1-like samples: joint positions within ±0.05 rad of the paper's, object
-/// mass 0-1 kg, link masses 0.02-0.06 kg (deterministic pseudo-random numbers).
-struct Samples {
-    positions: Vec<f64>,
-    object_mass: Vec<f64>,
-    link_masses: Vec<f64>,
-    grip: Vec<f64>,
-}
-
-impl Samples {
-    fn new(grasp: &Grasp, n: usize) -> Self {
-        let base: Vec<f64> = grasp
-            .fingers
-            .iter()
-            .flat_map(|f| f.joints.iter().map(|j| j.position))
-            .collect();
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut uniform = move || {
-            // xorshift64*: reproducible, no dependency.
-            state ^= state >> 12;
-            state ^= state << 25;
-            state ^= state >> 27;
-            (state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let mut positions = Vec::with_capacity(n * base.len());
-        let mut link_masses = Vec::with_capacity(n * base.len());
-        let mut object_mass = Vec::with_capacity(n);
-        for _ in 0..n {
-            positions.extend(base.iter().map(|q| q + 0.1 * (uniform() - 0.5)));
-            link_masses.extend(base.iter().map(|_| 0.02 + 0.04 * uniform()));
-            object_mass.push(uniform());
-        }
-        Samples {
-            positions,
-            object_mass,
-            link_masses,
-            grip: vec![10.0; n],
-        }
-    }
-}
-
 fn batch(c: &mut Criterion) {
     const N: usize = 1_000_000;
     let g = example1();
@@ -170,16 +230,8 @@ fn batch(c: &mut Criterion) {
     let mut group = c.benchmark_group("batch");
     group.sample_size(10);
     group.throughput(Throughput::Elements(N as u64));
-    let fixed_forces = BatchInputs {
-        joint_positions: Some(&samples.positions),
-        object_mass: Some(&samples.object_mass),
-        link_masses: Some(&samples.link_masses),
-        grip: None,
-    };
-    let balanced = BatchInputs {
-        grip: Some(&samples.grip),
-        ..fixed_forces
-    };
+    let fixed_forces = samples.fixed_forces();
+    let balanced = samples.balanced();
     let options = Options::default();
     for (name, inputs) in [
         ("1e6_positions_masses", &fixed_forces),
@@ -199,5 +251,10 @@ fn batch(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, finger, grasp, sensitivities, file, batch);
-criterion_main!(benches);
+criterion_group! {
+    name = single_thread;
+    config = Criterion::default().with_measurement(ThreadCpuTime);
+    targets = finger, grasp, sensitivities, file
+}
+criterion_group!(all_threads, batch);
+criterion_main!(single_thread, all_threads);
