@@ -16,12 +16,14 @@
 //! use graspstab_core::batch::{evaluate_batch, BatchInputs};
 //! use graspstab_core::{examples::yamada_example, Options};
 //! let grasp = yamada_example(1, 0.5).unwrap();
-//! let masses = [0.1, 0.5, -1.0]; // the last one is invalid
+//! let masses = [0.0, 0.5, -1.0]; // the last one is invalid
 //! let grip = [10.0, 10.0, 10.0];
 //! let inputs = BatchInputs { object_mass: Some(&masses), grip: Some(&grip), ..Default::default() };
 //! let r = evaluate_batch(&grasp, &inputs, &Options::default()).unwrap();
 //! assert_eq!(r.len, 3);
-//! assert!(r.stable[0] && r.stable[1]);
+//! // Section 4.1: over the palm, Example 1 holds a massless object but not 0.5 kg.
+//! assert!(r.stable[0] && !r.stable[1] && r.errors[1].is_none());
+//! assert!(r.eigenvalues[3] < 0.0); // sample 1's rotational eigenvalue
 //! assert!(r.errors[2].as_ref().unwrap().to_string().contains("object.mass"));
 //! assert!(r.eigenvalues[6].is_nan()); // row 2 has no numbers
 //! ```
