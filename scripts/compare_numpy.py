@@ -8,7 +8,7 @@ and ``np.linalg.eigh``. The script
 
 1. evaluates Example 1 for a list of object masses in NumPy,
 2. checks the NumPy numbers against the independent reference of
-   ``../shared/vectors/yamada/yamada_ex1_mo0.50.json`` (hard-coded below) and against
+   ``tests/vectors/yamada/yamada_ex1_mo0.50.json`` (hard-coded below) and against
    graspstab's output for every mass (``cargo run --release --example time_evaluate``),
 3. times both in the same run and prints the ratio.
 
@@ -41,9 +41,9 @@ GRIP = 10.0  # N
 OMEGA = np.array([[0.0, -1.0], [1.0, 0.0]])
 TOLERANCE = 1e-9
 
-# Example 1 at m_o = 0.5 kg: stiffness H and its eigenvalues, from
-# /work/shared/vectors/yamada/yamada_ex1_mo0.50.json (computed independently of the
-# closed forms, at 50 digits).
+# Example 1 at m_o = 0.5 kg: stiffness H, its eigenvalues and finger 1's joint torques, from
+# tests/vectors/yamada/yamada_ex1_mo0.50.json (computed independently of the closed forms,
+# at 50 digits).
 REFERENCE_MASS = 0.5
 REFERENCE_STIFFNESS = np.array(
     [
@@ -243,15 +243,16 @@ def run_graspstab(masses: list[float], repeats: int, sensitivity: bool) -> dict:
     return json.loads(out.stdout)
 
 
-def time_numpy(grasps: list[dict], repeats: int, rounds: int) -> float:
-    """Median seconds per analysis over `rounds` rounds of `repeats` analyses."""
-    per_call = []
+def time_numpy(grasps: list[dict], repeats: int, rounds: int) -> tuple[float, float]:
+    """Median (wall, on-CPU) seconds per analysis over `rounds` rounds of `repeats`."""
+    wall, cpu = [], []
     for _ in range(rounds):
-        start = time.perf_counter()
+        start, start_cpu = time.perf_counter(), time.thread_time()
         for i in range(repeats):
             analyse(grasps[i % len(grasps)])
-        per_call.append((time.perf_counter() - start) / repeats)
-    return float(np.median(per_call))
+        wall.append((time.perf_counter() - start) / repeats)
+        cpu.append((time.thread_time() - start_cpu) / repeats)
+    return float(np.median(wall)), float(np.median(cpu))
 
 
 def main() -> int:
@@ -292,12 +293,13 @@ def main() -> int:
         failures += err > TOLERANCE
         print(f"NumPy vs graspstab ({len(masses)} masses): {name:22s} {err:.1e}")
 
-    numpy_s = time_numpy(grasps, args.repeats, args.rounds)
-    rust_ns = rust["ns_per_evaluation"]
+    numpy_wall, numpy_cpu = time_numpy(grasps, args.repeats, args.rounds)
+    rust_wall, rust_cpu = rust["ns_per_evaluation"] * 1e-9, rust["cpu_ns_per_evaluation"] * 1e-9
     print()
-    print(f"NumPy {np.__version__}, one analysis:  {numpy_s * 1e6:9.2f} µs (median of {args.rounds} rounds)")
-    print(f"graspstab Evaluator::evaluate:   {rust_ns / 1e3:9.3f} µs (median of {rust['rounds']} rounds)")
-    print(f"ratio NumPy / graspstab:          {numpy_s * 1e9 / rust_ns:9.0f} x")
+    print("one analysis of Example 1       wall (median)   on-CPU (median)")
+    print(f"NumPy {np.__version__:24s} {numpy_wall * 1e6:9.2f} µs   {numpy_cpu * 1e6:9.2f} µs")
+    print(f"graspstab Evaluator::evaluate  {rust_wall * 1e6:9.3f} µs   {rust_cpu * 1e6:9.3f} µs")
+    print(f"ratio NumPy / graspstab        {numpy_wall / rust_wall:9.0f} x    {numpy_cpu / rust_cpu:9.0f} x")
     if failures:
         print(f"{failures} comparison(s) above {TOLERANCE:g}", file=sys.stderr)
         return 1
