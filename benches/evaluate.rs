@@ -20,17 +20,17 @@
 //!
 //! | bench | median |
 //! |---|---|
-//! | finger/example1_one_finger_grasp | 795 ns (CPU) |
-//! | finger/example1_two_finger_grasp | 835 ns (CPU) |
-//! | grasp/example1_evaluate | 752 ns (CPU), 7 350 instructions |
-//! | grasp/example1_evaluate_moving_joint | 993 ns (CPU) |
-//! | grasp/example1_analyse_owned | 1.46 µs (CPU) |
-//! | sensitivity/example1_evaluate_and_all_sensitivities | 2.29 µs (CPU), 23 500 instructions |
-//! | sensitivity/example1_sensitivities_only | 1.38 µs (CPU) |
-//! | file/yamada_example_1_parse_and_evaluate | 129 µs (CPU) |
-//! | file/three_finger_prismatic_parse_and_evaluate | 179 µs (CPU) |
-//! | file/three_finger_prismatic_evaluate | 1.29 µs (CPU) |
-//! | batch/1e6_positions_masses_* | 0.91 × 10⁶ grasps per CPU-second (`time_evaluate --batch`); wall 2.8 s on the loaded machine |
+//! | finger/example1_one_finger_grasp | 755 ns (CPU) |
+//! | finger/example1_two_finger_grasp | 704 ns (CPU) (±10 % between runs) |
+//! | grasp/example1_evaluate | 745 ns (CPU), 7 450 instructions |
+//! | grasp/example1_evaluate_moving_joint | 872 ns (CPU) |
+//! | grasp/example1_analyse_owned | 1.16 µs (CPU) |
+//! | sensitivity/example1_evaluate_and_all_sensitivities | 1.79 µs (CPU), 22 500 instructions |
+//! | sensitivity/example1_sensitivities_only | 1.06 µs (CPU) |
+//! | file/yamada_example_1_parse_and_evaluate | 100 µs (CPU) |
+//! | file/three_finger_prismatic_parse_and_evaluate | 153 µs (CPU) |
+//! | file/three_finger_prismatic_evaluate | 1.15 µs (CPU) |
+//! | batch/1e6_positions_masses_* | 1.03 × 10⁶ grasps per CPU-second, 0.84 × 10⁶ balanced (`time_evaluate --batch`); wall 2.0 s on 2 busy cores |
 use std::hint::black_box;
 
 use cpu_time::ThreadTime;
