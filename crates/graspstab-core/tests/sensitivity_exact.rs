@@ -160,15 +160,11 @@ fn n_joint_curvature_and_link_mass_sensitivities_match_the_exact_energy() {
     );
 }
 
-/// Known failure (reported to the lead): for fingers with n ≠ 3 joints the object-mass
-/// derivative of `analysis::sensitivity` (bordered path) differs from central
-/// differences of both the exact energy and the general path's own H (seed 600: by
-/// O(1) relative), while three-joint fingers agree to ~1e-8. Cause, checked with a local
-/// patch that makes this test pass: `analysis::general::d_hessian_load` calls
-/// `lagrangian_hessian(.., df.x, p_o·df, 0.0, 0.0)`, dropping the curvature terms
-/// `df_x [[κ_o, κ_o], [κ_o, −κ_f]]` of U_αα (eq 20); the paper's examples have df_x = 0.
+/// The object-mass derivative for fingers with n ≠ 3 joints (bordered path) against
+/// central differences of the exact energy. This caught a real bug: the load change
+/// `df_x [[κ_o, κ_o], [κ_o, −κ_f]]` of U_αα (eq 20) was dropped, invisible on the paper's
+/// examples where df_x = 0.
 #[test]
-#[ignore = "analysis::general::d_hessian_load drops df_x curvature terms (n-joint object-mass sensitivity)"]
 fn n_joint_object_mass_sensitivity_matches_the_exact_energy() {
     let mut checked = 0;
     for seed in 600..600 + GRASPS {

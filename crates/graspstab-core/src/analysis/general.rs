@@ -454,16 +454,20 @@ fn alpha_parametrised_condition(
 }
 
 /// The change of W for a change `dw_qq` of the joint-space stiffness and `df` of the
-/// contact force (W is linear in both), at fixed curvatures and frames.
+/// contact force at the finger's curvatures `(κ_o, κ_f)`, frames fixed. W is linear in
+/// (w_qq, f) at fixed curvatures, so this is W evaluated at (dw_qq, df) — including the
+/// contact law's `df_x [[κ_o, κ_o], [κ_o, −κ_f]]` (B6).
 pub(crate) fn d_hessian_load(
     model: ContactModel,
     dw_qq: &DMatrix<f64>,
     df: &Vector2<f64>,
     object_in_contact: &Matrix3<f64>,
+    curvatures: (f64, f64),
 ) -> DMatrix<f64> {
     // Lfk p_o from the last column of Lfk B_o = [[R, −Ω p], [0, 1]].
     let p_o = Vector2::new(-object_in_contact[(1, 2)], object_in_contact[(0, 2)]);
-    lagrangian_hessian(model, dw_qq, df.x, p_o.dot(df), 0.0, 0.0)
+    let (ko, kf) = curvatures;
+    lagrangian_hessian(model, dw_qq, df.x, p_o.dot(df), ko, kf)
 }
 
 /// dW and dA_y per unit κ_o (`object = true`) or κ_f: both are affine in κ.

@@ -302,12 +302,13 @@ fn finger_sensitivity_general(
 
     // Curvatures (eqs 28, 36 generalised): the contact law and the closure change.
     let fx = finger.contact.force.x;
+    let curvatures = (finger.contact.object_curvature, finger.tip.curvature());
     let (dw_o, da_o) = d_curvature(&red, model, fx, true);
     let (dw_f, da_f) = d_curvature(&red, model, fx, false);
 
     // Object mass: the forces follow the gravity-balancing direction (E1-E9).
     let object = df_dm.map(|df| {
-        let dw = d_hessian_load(model, &chain.contact_term(&df), &df, &b_o);
+        let dw = d_hessian_load(model, &chain.contact_term(&df), &df, &b_o, curvatures);
         let dtau = scratch.jacobian.transpose() * Vector3::new(df.x, df.y, 0.0); // eq (42)
         (red.d_stiffness(&dw, None), tangent(&dw, None), dtau)
     });
@@ -318,7 +319,7 @@ fn finger_sensitivity_general(
     let mut dtau_g_all = DVector::zeros(n);
     for l in 0..n {
         let (dtau_g, d_sg) = chain.gravity_terms(finger, gravity, Some(l));
-        let dw = d_hessian_load(model, &d_sg, &Vector2::zeros(), &b_o);
+        let dw = d_hessian_load(model, &d_sg, &Vector2::zeros(), &b_o, curvatures);
         each.push(red.d_stiffness(&dw, None));
         dw_all += dw;
         dtau_g_all += dtau_g;
