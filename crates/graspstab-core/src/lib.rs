@@ -42,6 +42,7 @@ pub mod examples;
 #[cfg(feature = "toml")]
 pub mod file;
 pub mod forces;
+mod linalg;
 pub mod model;
 #[cfg(feature = "serde")]
 pub mod report;

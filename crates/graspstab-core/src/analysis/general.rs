@@ -36,7 +36,7 @@
 //! assert!((a.stiffness - a.stiffness.transpose()).norm() < 1e-9 * a.stiffness.norm());
 //! ```
 
-use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Matrix3x2, SymmetricEigen, Vector2, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Matrix3x2, Vector2, Vector3};
 
 use super::chain::ChainN;
 use super::finger::{
@@ -209,16 +209,7 @@ fn lagrangian_hessian(
 
 /// Eigen-decomposition with ascending eigenvalues and matching eigenvector columns.
 fn sorted_eigen(m: DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
-    let k = m.nrows();
-    if k == 0 {
-        return (Vec::new(), m); // nalgebra panics on an empty matrix
-    }
-    let eig = SymmetricEigen::new(m);
-    let mut idx: Vec<usize> = (0..k).collect();
-    idx.sort_by(|&x, &y| eig.eigenvalues[x].total_cmp(&eig.eigenvalues[y]));
-    let values = idx.iter().map(|&i| eig.eigenvalues[i]).collect();
-    let vectors = DMatrix::from_fn(k, k, |r, c| eig.eigenvectors[(r, idx[c])]);
-    (values, vectors)
+    crate::linalg::symmetric_eigen(&m)
 }
 
 /// Orthonormal bases of the row space (Q₁, m×3, with `A_yᵀ = Q₁ R`) and of the null

@@ -246,7 +246,7 @@ pub fn evaluate_into(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) 
     }
     out.wrench = g;
     out.stiffness = h;
-    let (values, vectors) = sorted_eigen(&h);
+    let (values, vectors) = crate::linalg::sorted_eigen3(&h);
     out.eigenvalues = values;
     out.eigenvectors = vectors;
     out.equilibrium = in_equilibrium(grasp, out, options.equilibrium_tolerance);
@@ -266,79 +266,6 @@ pub fn analyse(grasp: &Grasp, options: &Options) -> Result<GraspAnalysis> {
     let mut out = GraspAnalysis::default();
     evaluate_into(grasp, options, &mut out)?;
     Ok(out)
-}
-
-/// The symmetric eigen-decomposition, ascending, with signed unit eigenvectors.
-pub(crate) fn sorted_eigen(h: &Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
-    let (eigenvalues, eigenvectors) = symmetric_eigen3(&(0.5 * (h + h.transpose())));
-    let mut idx = [0usize, 1, 2];
-    idx.sort_by(|&a, &b| eigenvalues[a].total_cmp(&eigenvalues[b]));
-    let mut values = Vector3::zeros();
-    let mut vectors = Matrix3::zeros();
-    for (i, &k) in idx.iter().enumerate() {
-        values[i] = eigenvalues[k];
-        let mut v = eigenvectors.column(k).into_owned();
-        let norm = v.norm();
-        if norm > 0.0 {
-            v /= norm;
-        }
-        let big = v.iamax();
-        if v[big] < 0.0 {
-            v = -v;
-        }
-        vectors.set_column(i, &v);
-    }
-    (values, vectors)
-}
-
-/// Eigenvalues (unordered) and eigenvectors (columns) of a symmetric 3×3 matrix by cyclic
-/// Jacobi rotations (Golub & Van Loan, Alg. 8.5.3; Numerical Recipes' update formulas).
-///
-/// For 3×3 this is about half the work of a Householder tridiagonalisation followed by
-/// implicit QR, converges quadratically (3-5 sweeps to round-off) and is accurate to
-/// round-off relative to the largest eigenvalue — also for the small rotational
-/// eigenvalue beside large translational ones.
-fn symmetric_eigen3(m: &Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
-    const MAX_SWEEPS: usize = 32;
-    const PAIRS: [(usize, usize, usize); 3] = [(0, 1, 2), (0, 2, 1), (1, 2, 0)];
-    let mut a = *m;
-    let mut v = Matrix3::identity();
-    let norm2 = a.norm_squared();
-    for _ in 0..MAX_SWEEPS {
-        let off2 = 2.0 * (a[(0, 1)].powi(2) + a[(0, 2)].powi(2) + a[(1, 2)].powi(2));
-        // Stop at round-off; `!(x > y)` also stops on NaN (then the result is NaN).
-        if !(off2 > (f64::EPSILON * f64::EPSILON) * norm2) {
-            break;
-        }
-        for (p, q, r) in PAIRS {
-            let apq = a[(p, q)];
-            if apq == 0.0 {
-                continue;
-            }
-            // The rotation that zeroes a_pq: t = tan φ, the smaller root of t² + 2θt − 1.
-            let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
-            // θ² may overflow to ∞: then t = 0, the right limit of t ≈ 1/(2θ).
-            let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
-            let c = 1.0 / (t * t + 1.0).sqrt();
-            let s = t * c;
-            let tau = s / (1.0 + c);
-            a[(p, p)] -= t * apq;
-            a[(q, q)] += t * apq;
-            a[(p, q)] = 0.0;
-            a[(q, p)] = 0.0;
-            let (arp, arq) = (a[(r, p)], a[(r, q)]);
-            a[(r, p)] = arp - s * (arq + tau * arp);
-            a[(r, q)] = arq + s * (arp - tau * arq);
-            a[(p, r)] = a[(r, p)];
-            a[(q, r)] = a[(r, q)];
-            for k in 0..3 {
-                let (vkp, vkq) = (v[(k, p)], v[(k, q)]);
-                v[(k, p)] = vkp - s * (vkq + tau * vkp);
-                v[(k, q)] = vkq + s * (vkp - tau * vkq);
-            }
-        }
-    }
-    (a.diagonal(), v)
 }
 
 fn in_equilibrium(grasp: &Grasp, a: &GraspAnalysis, tol: f64) -> bool {
@@ -386,58 +313,6 @@ fn judge(a: &mut GraspAnalysis, eigen_tol: f64) {
                 finger: k,
                 min_eigenvalue: f.condition.min_eigenvalue(),
             });
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use nalgebra::SymmetricEigen;
-
-    /// Against nalgebra's Householder + QR on matrices with spread, repeated, zero and
-    /// negative eigenvalues.
-    #[test]
-    fn jacobi_eigen_decomposition_matches_nalgebra() {
-        let mut seed = 7u64;
-        let mut uniform = move || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
-        let mut cases = vec![
-            Matrix3::zeros(),
-            Matrix3::identity(),
-            Matrix3::from_diagonal(&Vector3::new(3.0, -1.0, 3.0)),
-            Matrix3::new(365.5, 0.0, -17.27, 0.0, 2329.1, 0.0, -17.27, 0.0, 0.6612),
-            Matrix3::new(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0),
-        ];
-        for _ in 0..500 {
-            let q = nalgebra::QR::new(Matrix3::from_fn(|_, _| uniform())).q();
-            let spread = 10f64.powf(8.0 * uniform());
-            let d = Vector3::new(uniform() * spread, uniform(), uniform() * 1e-3);
-            cases.push(q * Matrix3::from_diagonal(&d) * q.transpose());
-        }
-        for m in cases {
-            let m = 0.5 * (m + m.transpose());
-            let (values, vectors) = sorted_eigen(&m);
-            let mut want: Vec<f64> = SymmetricEigen::new(m).eigenvalues.iter().copied().collect();
-            want.sort_by(f64::total_cmp);
-            let scale = m.norm().max(1e-300);
-            for i in 0..3 {
-                assert!(
-                    (values[i] - want[i]).abs() <= 1e-13 * scale,
-                    "{m}: {values} vs {want:?}"
-                );
-                let v = vectors.column(i);
-                assert!((v.norm() - 1.0).abs() < 1e-14);
-                assert!(
-                    (m * v - values[i] * v).norm() <= 1e-13 * scale,
-                    "{m}: residual of {i}"
-                );
-            }
-            assert!((vectors.transpose() * vectors - Matrix3::identity()).norm() < 1e-14);
         }
     }
 }

@@ -11,11 +11,11 @@ use crate::constant_force::checks::{
 use crate::constant_force::decomposition::{
     planar_gravity_part, planar_internal_part, spatial_gravity_part, spatial_internal_part,
 };
-use crate::constant_force::numeric::symmetric_eigen;
 use crate::constant_force::springs::{stack, unstack, VirtualSprings};
 use crate::constant_force::stiffness::stiffness_tensor;
 use crate::constant_force::verdict::{Verdict, VerdictInputs};
 use crate::error::{GraspError, Result};
+use crate::linalg::symmetric_eigen;
 
 #[cfg(feature = "serde")]
 use crate::constant_force::ser;

@@ -45,7 +45,6 @@ mod file;
 mod grasp;
 mod grasp_matrix;
 mod input;
-mod numeric;
 #[cfg(feature = "serde")]
 mod report;
 #[cfg(feature = "serde")]

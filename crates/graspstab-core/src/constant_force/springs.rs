@@ -14,8 +14,8 @@
 use nalgebra::{DMatrix, DVector, Vector3};
 
 use crate::constant_force::decomposition::contacts_error;
-use crate::constant_force::numeric::pseudo_inverse;
 use crate::error::{GraspError, Result};
+use crate::linalg::pseudo_inverse;
 
 /// Relative tolerance on singular values of A_o below which they count as zero.
 const RANK_TOLERANCE: f64 = 1e-10;
