@@ -8,7 +8,7 @@ use graspstab_core::Terms;
 use crate::commands::sweep::VarySpec;
 
 const MAIN_AFTER_HELP: &str = "\
-Grasp files are TOML (format 1, see docs/grasp-format.md). Units are SI.
+Grasp files are TOML (format 1, see docs/grasp-files.md). Units are SI.
 
 Exit codes: 0 success (an unstable grasp is a result: `stable` is data), 1 invalid input
 (the error says file:line:column: key: reason), 2 wrong command-line usage.
@@ -65,7 +65,7 @@ impl From<TermsArg> for Terms {
 }
 
 const EVAL_AFTER_HELP: &str = "\
-Output (docs/grasp-format.md): `wrench` G and `stiffness` H in the object frame (eq 40),
+Output (docs/grasp-files.md): `wrench` G and `stiffness` H in the object frame (eq 40),
 `eigenvalues` ascending with `eigenvectors[i]` belonging to `eigenvalues[i]`, `stable`
 and `reasons`, the object's own terms, and per finger `force`, `joint_torques` (eq 41),
 `stability_condition` (1x1 rolling, 2x2 sliding), `wrench`, `stiffness` and more.

@@ -1,4 +1,4 @@
-//! `graspstab eval FILE...`: the JSON report of docs/grasp-format.md for each file.
+//! `graspstab eval FILE...`: the JSON report of docs/grasp-files.md for each file.
 
 use std::path::Path;
 
