@@ -28,6 +28,17 @@ const STIFFNESS_TOLERANCE: f64 = 1e-10;
 const COPLANAR_TOLERANCE: f64 = 1e-14;
 
 /// How far a force set is from the static equations (2).
+///
+/// ```
+/// use graspstab_core::constant_force::analyse_spatial;
+/// use nalgebra::Vector3;
+/// let pts = [Vector3::new(0.03, 0.0, 0.0), Vector3::new(-0.015, 0.026, 0.0), Vector3::new(-0.015, -0.026, 0.0)];
+/// let mut f: Vec<_> = pts.iter().map(|p| p * 100.0).collect();
+/// f[0].y += 1.0; // unbalanced: a net force and a net moment
+/// let r = analyse_spatial(&pts, &f, 0.0, Vector3::zeros()).unwrap().residuals;
+/// assert!(!r.in_equilibrium && (r.moment[2] - 0.03).abs() < 1e-15);
+/// assert!(r.asymmetry.is_some()); // K − Kᵀ = Ω(Σ ρ × f)
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Residuals {
@@ -568,15 +579,14 @@ type SpatialInvariants = (Option<f64>, Option<f64>, Option<f64>, Option<DVector<
 
 fn spatial_invariants(
     springs: &VirtualSprings,
-    alpha: &DVector<f64>,
     beta: &DVector<f64>,
     k_internal: &DMatrix<f64>,
     lambda1: f64,
     coplanar: bool,
     tolerance: f64,
 ) -> SpatialInvariants {
-    let gamma_alpha = springs.gamma_alpha();
-    let form = alpha.dot(&(&gamma_alpha * alpha));
+    // βᵀ Γ_β β = αᵀ Γ_α α (eq 32) without forming the N×N matrix Γ_α.
+    let form = beta.dot(&(springs.gamma_beta() * beta));
     let det_m = springs.spring_moment(beta).determinant();
     let gamma = (lambda1.abs() > tolerance).then(|| k_internal.determinant() / lambda1);
     let eq30 = coplanar.then(|| eq30_eigenvalues(lambda1, 0.5 * form));
@@ -644,15 +654,7 @@ fn analyse_embedded(
         + rho_c3.norm() * mg.norm();
     let tolerance = STIFFNESS_TOLERANCE * scale;
     let (gamma, gamma_form, spring_moment_determinant, eq30) = if dim == 3 {
-        spatial_invariants(
-            &springs,
-            &alpha,
-            &beta,
-            &k_internal,
-            lambda1,
-            coplanar,
-            tolerance,
-        )
+        spatial_invariants(&springs, &beta, &k_internal, lambda1, coplanar, tolerance)
     } else {
         (None, None, None, None)
     };

@@ -1,0 +1,360 @@
+//! The grasp picture: mechanism, object surfaces, contact frames and forces, centre of
+//! mass, gravity and (optionally) the translational stiffness ellipse.
+
+use nalgebra::Vector2;
+use plotters::prelude::*;
+
+use super::canvas::{Anchor, Canvas, Px};
+use super::grasp_layers::draw_grasp;
+use super::grasp_legend::legend_entries;
+use super::legend::draw_legend;
+use super::palette::{GRID_BOLD, GRID_LIGHT};
+use super::scene::{Bounds, Point, Scene};
+use super::stiffness::{stiffness_shape, StiffnessShape};
+use super::tagged::{apply_tags, TaggedSvg, Tagger};
+use super::{
+    draw_error, fmt_num, set_display_size, tick_label, xml_escape, DrawOptions, SUPERSAMPLE,
+};
+use crate::analysis::GraspAnalysis;
+use crate::error::{GraspError, Result};
+use crate::model::Grasp;
+
+/// Metres in the base frame to pixels, with the same scale on both axes.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct MetricMap {
+    pub(super) x0: f64,
+    pub(super) y0: f64,
+    pub(super) scale: f64,
+    pub(super) left: f64,
+    pub(super) bottom: f64,
+}
+
+impl MetricMap {
+    pub(super) fn px(&self, p: &Point) -> Px {
+        (
+            self.left + (p.x - self.x0) * self.scale,
+            self.bottom - (p.y - self.y0) * self.scale,
+        )
+    }
+
+    pub(super) fn all(&self, points: &[Point]) -> Vec<Px> {
+        points.iter().map(|p| self.px(p)).collect()
+    }
+}
+
+/// What is drawn besides the mechanism, in metres.
+pub(super) struct Annotations {
+    /// Per finger: contact point and the force of the finger on the object (N, base frame).
+    pub(super) forces: Vec<(Point, Vector2<f64>)>,
+    /// Metres per newton.
+    pub(super) force_scale: f64,
+    /// The gravity arrow (from the centre of mass).
+    pub(super) gravity: Option<[Point; 2]>,
+    /// The stiffness ellipse and unstable directions, when asked for.
+    pub(super) stiffness: Option<StiffnessShape>,
+}
+
+/// Draws `grasp` as an SVG document (metres, base frame, equal scales on both axes).
+///
+/// With `analysis` the title shows the verdict; with `options.stiffness` (needs
+/// `analysis`) the translational 2×2 block of H is drawn as the ellipse
+/// `{K u : |u| = 1}` at the object origin (semi-axes |eigenvalue|, N/m), its axes in teal
+/// when positive and red (dashed) when not, and every non-positive eigenvalue of the full
+/// H as a red arrow along its translational part and a red arc for its rotational part.
+///
+/// The SVG is `options.width` × `options.height` pixels; the root element's
+/// `data-plot-area` gives the plot area in those pixels (left top right bottom) and
+/// `data-extent` the metres it shows (x_min x_max y_min y_max).
+///
+/// The drawn elements carry these `class` attributes: `palm`, `palm-hatch`, `base`,
+/// `base-stem`, `link` (one polyline per link), `joint` (one outline per joint: a circle
+/// for a revolute joint, a slider rectangle for a prismatic one), `joint-fill`, `tip`,
+/// `tip-fill`, `tip-radius`, `object-fill`, `object-surface` (one per contact),
+/// `contact-frame` (two arrows per contact), `force-arrow` (one per contact), `com`,
+/// `gravity-arrow`, `stiffness-ellipse`, `eigen-direction`, `unstable-direction`,
+/// `unstable-rotation`, `label`, `title`, `legend`, `axis`.
+///
+/// Errors: a non-finite position ([`GraspError::NonFinite`]), a picture too small for
+/// its legend, or `stiffness` without an analysis ([`GraspError::Invalid`]).
+///
+/// ```
+/// use graspstab_core::{draw, examples::yamada_example};
+/// let grasp = yamada_example(3, 0.2).unwrap();
+/// let svg = draw::grasp_svg(&grasp, None, &draw::DrawOptions::default()).unwrap();
+/// assert!(svg.starts_with("<svg"));
+/// assert_eq!(svg.matches("class=\"force-arrow\"").count(), 2);
+/// ```
+pub fn grasp_svg(
+    grasp: &Grasp,
+    analysis: Option<&GraspAnalysis>,
+    options: &DrawOptions,
+) -> Result<String> {
+    check_options(options, analysis)?;
+    let scene = Scene::new(grasp);
+    check_finite(&scene)?;
+    let notes = annotations(grasp, &scene, analysis, options)?;
+    let mut bounds = scene.bounds();
+    for (c, f) in &notes.forces {
+        bounds.add(c);
+        bounds.add(&(c + notes.force_scale * f));
+    }
+    if let Some(g) = &notes.gravity {
+        bounds.add_all(g);
+    }
+    if let Some(s) = &notes.stiffness {
+        bounds.add_all(&s.ellipse);
+    }
+    render(grasp, analysis, options, &scene, &notes, &bounds)
+}
+
+fn check_options(options: &DrawOptions, analysis: Option<&GraspAnalysis>) -> Result<()> {
+    if options.stiffness && analysis.is_none() {
+        return Err(GraspError::Invalid(
+            "drawing: the stiffness ellipse needs the analysis of the grasp".into(),
+        ));
+    }
+    if options.width < options.legend_width + 200 || options.height < 200 {
+        return Err(GraspError::Invalid(format!(
+            "drawing: {}×{} pixels leave no room for a {} pixel legend and the grasp",
+            options.width, options.height, options.legend_width
+        )));
+    }
+    if options.font_size < 6 {
+        return Err(GraspError::Invalid("drawing: font size below 6 px".into()));
+    }
+    for (key, v) in [
+        ("force_scale", options.force_scale),
+        ("stiffness_scale", options.stiffness_scale),
+    ] {
+        if let Some(v) = v {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(GraspError::OutOfRange {
+                    key: format!("draw.{key}"),
+                    reason: format!("must be a positive finite number, not {v}"),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check_finite(scene: &Scene) -> Result<()> {
+    for f in &scene.fingers {
+        let points = f
+            .links
+            .iter()
+            .flatten()
+            .chain(&f.tip)
+            .chain(&f.object_surface)
+            .chain(std::iter::once(&f.base));
+        for p in points {
+            if !(p.x.is_finite() && p.y.is_finite()) {
+                return Err(GraspError::NonFinite {
+                    key: "drawing: a finger position".into(),
+                    value: if p.x.is_finite() { p.y } else { p.x },
+                });
+            }
+        }
+    }
+    if !(scene.com.x.is_finite() && scene.com.y.is_finite()) {
+        return Err(GraspError::NonFinite {
+            key: "object.com".into(),
+            value: scene.com.x + scene.com.y,
+        });
+    }
+    Ok(())
+}
+
+fn annotations(
+    grasp: &Grasp,
+    scene: &Scene,
+    analysis: Option<&GraspAnalysis>,
+    options: &DrawOptions,
+) -> Result<Annotations> {
+    let forces: Vec<(Point, Vector2<f64>)> = grasp
+        .fingers
+        .iter()
+        .zip(&scene.fingers)
+        .map(|(f, s)| {
+            // Lfk f acts on the finger; the finger pushes the object with −f.
+            let on_object = -s.contact_frame.transform_vector(&f.contact.force);
+            (s.contact_frame.translation(), on_object)
+        })
+        .collect();
+    let max_force = forces.iter().map(|(_, f)| f.norm()).fold(0.0, f64::max);
+    let force_scale = options.force_scale.unwrap_or(if max_force > 0.0 {
+        0.5 * scene.size / max_force
+    } else {
+        1.0
+    });
+    for (k, (_, f)) in forces.iter().enumerate() {
+        if !(f.x.is_finite() && f.y.is_finite()) {
+            return Err(GraspError::NonFinite {
+                key: format!("finger[{k}].contact.force"),
+                value: f.x + f.y,
+            });
+        }
+    }
+    let g = grasp.gravity;
+    let gravity = (g.norm() > 0.0 && g.norm().is_finite())
+        .then(|| [scene.com, scene.com + 0.5 * scene.size * g / g.norm()]);
+    let stiffness = match (options.stiffness, analysis) {
+        (true, Some(a)) => Some(stiffness_shape(scene, a, options)?),
+        _ => None,
+    };
+    Ok(Annotations {
+        forces,
+        force_scale,
+        gravity,
+        stiffness,
+    })
+}
+
+/// The data range that fits `bounds` (padded) into `w`×`h` pixels with equal scales.
+fn fit(bounds: &Bounds, w: f64, h: f64) -> (f64, f64, f64) {
+    let span = (bounds.max - bounds.min).abs();
+    let pad = 0.08 * span.x.max(span.y).max(1e-6);
+    let (dx, dy) = (span.x + 2.0 * pad, span.y + 2.0 * pad);
+    let scale = (w / dx).min(h / dy);
+    let cx = 0.5 * (bounds.min.x + bounds.max.x);
+    let cy = 0.5 * (bounds.min.y + bounds.max.y);
+    (cx - 0.5 * w / scale, cy - 0.5 * h / scale, scale)
+}
+
+fn render(
+    grasp: &Grasp,
+    analysis: Option<&GraspAnalysis>,
+    options: &DrawOptions,
+    scene: &Scene,
+    notes: &Annotations,
+    bounds: &Bounds,
+) -> Result<String> {
+    let tagger = Tagger::default();
+    let mut buf = String::new();
+    let fs = options.font_size;
+    let font = "sans-serif";
+    // Display pixels are multiplied by k for the backend (see `SUPERSAMPLE`).
+    let k = SUPERSAMPLE;
+    let kf = k as f64;
+    let (plot_area, extent);
+    {
+        let size = (k * options.width, k * options.height);
+        let backend = TaggedSvg::new(&mut buf, size, tagger.clone());
+        let root = backend.into_drawing_area();
+        tagger.set(None);
+        root.fill(&WHITE).map_err(draw_error)?;
+        let title_h = (2.2 * fs as f64).round();
+        let (_, body) = root.split_vertically((title_h * kf) as u32);
+        let (left, _) = body.split_horizontally(k * (options.width - options.legend_width));
+        let canvas = Canvas {
+            area: &root,
+            tagger: tagger.clone(),
+            font,
+            k: kf,
+        };
+        let title = options
+            .title
+            .clone()
+            .unwrap_or_else(|| default_title(grasp, analysis));
+        canvas.text(
+            "title",
+            &title,
+            (0.5 * options.width as f64, 0.55 * title_h),
+            (1.3 * fs as f64) as u32,
+            BLACK,
+            Anchor::Centre,
+        )?;
+        let builder = |x: std::ops::Range<f64>, y: std::ops::Range<f64>| {
+            ChartBuilder::on(&left)
+                .margin(10 * k)
+                .margin_top(4 * k)
+                .x_label_area_size(k * (2 * fs + 14))
+                .y_label_area_size(k * (3 * fs + 28))
+                .build_cartesian_2d(x, y)
+                .map_err(draw_error)
+        };
+        let probe = builder(0.0..1.0, 0.0..1.0)?;
+        let (xr, yr) = probe.plotting_area().get_pixel_range();
+        drop(probe);
+        // The plot area in display pixels.
+        let area = [
+            xr.start as f64 / kf,
+            yr.start as f64 / kf,
+            xr.end as f64 / kf,
+            yr.end as f64 / kf,
+        ];
+        let (w, h) = (area[2] - area[0], area[3] - area[1]);
+        let (x0, y0, scale) = fit(bounds, w, h);
+        let (x1, y1) = (x0 + w / scale, y0 + h / scale);
+        let mut chart = builder(x0..x1, y0..y1)?;
+        let step = (x1 - x0).max(y1 - y0) / 8.0;
+        let fmt = move |v: &f64| tick_label(*v, step);
+        tagger.set(Some("axis"));
+        chart
+            .configure_mesh()
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .x_labels(8)
+            .y_labels(8)
+            .x_label_formatter(&fmt)
+            .y_label_formatter(&fmt)
+            .label_style((font, k * (fs - 2)))
+            .axis_desc_style((font, k * fs))
+            .bold_line_style(GRID_BOLD.stroke_width(k))
+            .light_line_style(GRID_LIGHT.stroke_width(k))
+            .axis_style(BLACK.stroke_width(k))
+            .set_tick_mark_size(LabelAreaPosition::Left, 5 * k as i32)
+            .set_tick_mark_size(LabelAreaPosition::Bottom, 5 * k as i32)
+            .max_light_lines(4)
+            .draw()
+            .map_err(draw_error)?;
+        let map = MetricMap {
+            x0,
+            y0,
+            scale,
+            left: area[0],
+            bottom: area[3],
+        };
+        plot_area = area;
+        extent = [x0, x1, y0, y1];
+        draw_grasp(&canvas, &map, grasp, scene, notes, options)?;
+        let entries = legend_entries(grasp, analysis, scene, notes, &map);
+        let legend_x = (options.width - options.legend_width) as f64;
+        draw_legend(
+            &canvas,
+            (legend_x + 8.0, title_h + 8.0),
+            options.legend_width as f64 - 16.0,
+            fs,
+            &entries,
+        )?;
+        root.present().map_err(draw_error)?;
+    }
+    let attrs = format!(
+        "data-plot-area=\"{} {} {} {}\" data-extent=\"{} {} {} {}\" data-grasp=\"{}\"",
+        plot_area[0],
+        plot_area[1],
+        plot_area[2],
+        plot_area[3],
+        extent[0],
+        extent[1],
+        extent[2],
+        extent[3],
+        xml_escape(&grasp.name)
+    );
+    let svg = apply_tags(&buf, &tagger.take(), &attrs)?;
+    Ok(set_display_size(&svg, (options.width, options.height)))
+}
+
+fn default_title(grasp: &Grasp, analysis: Option<&GraspAnalysis>) -> String {
+    let name = if grasp.name.is_empty() {
+        "grasp"
+    } else {
+        grasp.name.as_str()
+    };
+    let mass = format!("m_o = {} kg", fmt_num(grasp.object.mass));
+    match analysis {
+        Some(a) if a.stable() => format!("{name}   ({mass}: stable)"),
+        Some(_) => format!("{name}   ({mass}: unstable)"),
+        None => format!("{name}   ({mass})"),
+    }
+}
