@@ -18,7 +18,8 @@ Examples:
   graspstab check examples/yamada-example-1.toml
   graspstab sweep examples/yamada-example-1.toml --vary object.mass=0:1:101 > mass.csv
   graspstab verify examples/three-finger-prismatic.toml
-  graspstab forces examples/constant-force-planar-squeeze.toml";
+  graspstab forces examples/constant-force-planar-squeeze.toml
+  graspstab draw examples/yamada-example-1.toml -o grasp.svg --stiffness";
 
 /// Static stability of planar grasps held by spring-loaded fingers (Yamada et al. 2015).
 #[derive(Debug, Parser)]
@@ -42,6 +43,8 @@ pub enum Command {
     Verify(VerifyArgs),
     /// Constant-force rotational stability (Svinin et al.) of a constant-force file, as JSON.
     Forces(ForcesArgs),
+    /// Draw a grasp file as an SVG picture.
+    Draw(DrawArgs),
 }
 
 /// Which terms enter the grasp stiffness.
@@ -156,11 +159,14 @@ torques, the eigenvalues of the stability condition and whether the finger is st
 A grid point where the grasp is invalid (e.g. a singular finger) gives a row with the
 `error` column set; the exit code is 1 only when no point at all could be evaluated.
 A progress bar appears on stderr when it is a terminal and the sweep takes long.
+--plot OUT.svg (one --vary) draws the panels of Figs 3c-h against the parameter, with the
+zero line and the stability boundary marked; the rows are still printed on stdout.
 
 Examples:
   graspstab sweep examples/yamada-example-1.toml --vary object.mass=0:1:101
   graspstab sweep ex1.toml --vary 'finger[*].joint[*].mass=0:0.08:9' --format json
-  graspstab sweep ex1.toml --vary object.mass=0:1:100 --vary forces.grip=1:20:100";
+  graspstab sweep ex1.toml --vary object.mass=0:1:100 --vary forces.grip=1:20:100
+  graspstab sweep ex1.toml --vary object.mass=0:1:51 --plot mass.svg > /dev/null";
 
 /// Arguments of `graspstab sweep`.
 #[derive(Debug, Args)]
@@ -185,6 +191,10 @@ pub struct SweepArgs {
     /// Never show a progress bar.
     #[arg(long)]
     pub no_progress: bool,
+    /// Also draw the results against the parameter as SVG (one --vary only): contact
+    /// forces, joint torques, finger conditions and each eigenvalue, as Figs 3c-h.
+    #[arg(long, value_name = "OUT.svg")]
+    pub plot: Option<PathBuf>,
 }
 
 /// Output format of `graspstab verify`.
@@ -261,4 +271,61 @@ pub struct ForcesArgs {
     /// Indent the JSON.
     #[arg(long)]
     pub pretty: bool,
+}
+
+const DRAW_AFTER_HELP: &str = "\
+The picture (metres, base frame, equal scales): the palm and finger bases, each finger's
+links and joints (revolute joints as circles, prismatic ones as sliders), the fingertip
+arcs with their radius, the object surface near each contact (an arc of curvature
+kappa_o, a line when flat), the contact frames, the contact forces on the object (arrows
+to scale, with a legend), the centre of mass and gravity. With --stiffness: the
+translational stiffness ellipse of H and its eigen-directions, unstable directions in red.
+A file whose grasp cannot be analysed (e.g. a singular finger) is still drawn, without
+the verdict, and the error is printed on stderr; --stiffness then fails (exit 1).
+
+Examples:
+  graspstab draw examples/yamada-example-1.toml -o grasp.svg
+  graspstab draw examples/three-finger-prismatic.toml -o - --stiffness > grasp.svg";
+
+/// Arguments of `graspstab draw`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Draw a grasp file as an SVG picture: mechanism, object, contact frames \
+and forces, centre of mass and gravity, and optionally the stiffness ellipse.",
+    after_help = DRAW_AFTER_HELP
+)]
+pub struct DrawArgs {
+    /// The grasp file (TOML); `-` reads it from standard input.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The SVG file to write; `-` writes to standard output.
+    #[arg(short, long, value_name = "OUT.svg")]
+    pub output: PathBuf,
+    /// Draw the translational stiffness ellipse and the eigen-directions of H.
+    #[arg(long)]
+    pub stiffness: bool,
+    /// Picture width in pixels (a 330 px legend included).
+    #[arg(long, default_value_t = 1000, value_parser = clap::value_parser!(u32).range(530..=20000))]
+    pub width: u32,
+    /// Picture height in pixels.
+    #[arg(long, default_value_t = 680, value_parser = clap::value_parser!(u32).range(200..=20000))]
+    pub height: u32,
+    /// Metres of force arrow per newton (default: the largest force drawn 0.6 times the
+    /// largest contact distance from the object frame).
+    #[arg(long, value_name = "M_PER_N", value_parser = positive_number)]
+    pub force_scale: Option<f64>,
+    /// Title (default: the grasp name and the verdict).
+    #[arg(long)]
+    pub title: Option<String>,
+    /// No text labels in the picture (the legend stays).
+    #[arg(long)]
+    pub no_labels: bool,
+}
+
+/// A finite number > 0.
+fn positive_number(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x > 0.0 && x.is_finite() => Ok(x),
+        _ => Err(format!("'{s}' is not a positive number")),
+    }
 }

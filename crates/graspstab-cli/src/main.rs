@@ -42,6 +42,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Sweep(args) => commands::sweep::run(&args),
         Command::Verify(args) => commands::verify::run(&args),
         Command::Forces(args) => commands::forces::run(&args),
+        Command::Draw(args) => commands::draw::run(&args),
     }
 }
 

@@ -1,10 +1,11 @@
 //! Writing results to stdout, and the guard against NaN in the output.
 
 use std::io::{BufWriter, StdoutLock, Write};
+use std::path::Path;
 
 use serde::Serialize;
 
-use crate::error::CliError;
+use crate::error::{file_error, CliError};
 
 /// Buffered standard output.
 pub fn stdout() -> BufWriter<StdoutLock<'static>> {
@@ -23,6 +24,24 @@ pub fn write_json<T: Serialize>(value: &T, pretty: bool) -> Result<(), CliError>
     writeln!(out)?;
     out.flush()?;
     Ok(())
+}
+
+/// Writes `text` to the file `path`, or to stdout when `path` is `-`.
+pub fn write_text_to(path: &Path, text: &str) -> Result<(), CliError> {
+    if path.as_os_str() == crate::input::STDIN_ARG {
+        let mut out = stdout();
+        out.write_all(text.as_bytes())?;
+        out.flush()?;
+        return Ok(());
+    }
+    std::fs::write(path, text).map_err(|e| {
+        let name = path.display().to_string();
+        CliError::Input(vec![file_error(
+            &name,
+            "",
+            format!("cannot write the file: {e}"),
+        )])
+    })
 }
 
 /// The paths (`fingers[0].stiffness[1][2]`, 0-based) of every NaN or infinite number in

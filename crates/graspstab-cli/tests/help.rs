@@ -16,6 +16,7 @@ fn every_command_has_help_with_examples() {
             "Compare the closed forms with the exact-energy verifier",
         ),
         ("forces", "Constant-force rotational stability"),
+        ("draw", "Draw a grasp file as an SVG picture"),
     ] {
         graspstab()
             .args([command, "--help"])

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod check;
+pub mod draw;
 pub mod eval;
 pub mod forces;
 pub mod sweep;

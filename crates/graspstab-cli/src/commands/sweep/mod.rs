@@ -8,9 +8,11 @@ mod grid;
 mod progress;
 mod row;
 mod sink;
+mod units;
 
+use graspstab_core::draw::{sweep_svg, SweepPlot};
 use graspstab_core::file::{FileError, GraspFile};
-use graspstab_core::{Evaluator, Options, Terms};
+use graspstab_core::{Evaluator, GraspAnalysis, Options, Terms};
 
 use grid::Grid;
 pub use grid::VarySpec;
@@ -19,9 +21,10 @@ use row::RowOutcome;
 use sink::{CsvSink, JsonSink, Layout, RowSink};
 
 use crate::cli::{SweepArgs, SweepFormat};
+use crate::error::file_error;
 use crate::error::CliError;
 use crate::input::read_grasp_file;
-use crate::output::stdout;
+use crate::output::{stdout, write_text_to};
 
 /// Runs `graspstab sweep`.
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
@@ -34,6 +37,12 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         return Err(CliError::Usage(format!("--vary {dup} is given twice")));
     }
     let grid = Grid::new(&args.vary).map_err(CliError::Usage)?;
+    if args.plot.is_some() && args.vary.len() != 1 {
+        return Err(CliError::Usage(format!(
+            "--plot draws quantities against one parameter: give exactly one --vary (got {})",
+            args.vary.len()
+        )));
+    }
     let mut file = read_grasp_file(&args.file)?;
     for key in &keys {
         // Unknown keys fail here, with a "did you mean" suggestion.
@@ -42,20 +51,53 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let layout = Layout::new(&file, keys);
     let terms = Terms::from(args.terms);
     let out = stdout();
+    let mut analyses = args.plot.as_ref().map(|_| Vec::with_capacity(grid.rows()));
+    let run = Run {
+        grid: &grid,
+        terms,
+        no_progress: args.no_progress,
+        analyses: analyses.as_mut(),
+    };
     let summary = match args.format {
-        SweepFormat::Csv => sweep(
-            &mut file,
-            &grid,
-            terms,
-            args.no_progress,
-            CsvSink::new(out, layout)?,
-        )?,
+        SweepFormat::Csv => run.sweep(&mut file, CsvSink::new(out, layout)?)?,
         SweepFormat::Json => {
             let sink = JsonSink::new(out, layout, &file.origin.clone(), terms.as_str())?;
-            sweep(&mut file, &grid, terms, args.no_progress, sink)?
+            run.sweep(&mut file, sink)?
         }
     };
-    summary.into_result(grid.rows())
+    summary.into_result(grid.rows())?;
+    if let (Some(path), Some(analyses)) = (&args.plot, analyses) {
+        let svg = plot(&file, &args.vary[0], analyses)?;
+        write_text_to(path, &svg)?;
+    }
+    Ok(())
+}
+
+/// The sweep plot (Yamada 2015, Figs 3c-h: contact forces, joint torques, finger
+/// conditions and eigenvalues against the parameter) of a one-parameter sweep.
+fn plot(
+    file: &GraspFile,
+    spec: &VarySpec,
+    analyses: Vec<Option<GraspAnalysis>>,
+) -> Result<String, CliError> {
+    let values: Vec<f64> = (0..spec.steps).map(|i| spec.value(i)).collect();
+    let names: Vec<&str> = file.grasp.fingers.iter().map(|f| f.name.as_str()).collect();
+    let name = if file.grasp.name.is_empty() {
+        &file.origin
+    } else {
+        &file.grasp.name
+    };
+    let title = format!("{name}: {} varied", spec.key);
+    let unit = units::unit_of(file, &spec.key);
+    SweepPlot::from_analyses(title, spec.key.as_str(), unit, values, &names, &analyses)
+        .and_then(|p| sweep_svg(&p.with_joint_units(&file.grasp)))
+        .map_err(|e| {
+            CliError::Input(vec![file_error(
+                &file.origin,
+                "",
+                format!("cannot draw the sweep plot: {e}"),
+            )])
+        })
 }
 
 /// What a sweep gave: how many points failed and the first failure.
@@ -89,45 +131,55 @@ fn eprintln_quiet(message: &str) {
     let _ = writeln!(std::io::stderr().lock(), "{message}");
 }
 
-/// Evaluates every grid point into `sink`.
-fn sweep(
-    file: &mut GraspFile,
-    grid: &Grid<'_>,
+/// How to run a sweep.
+struct Run<'a> {
+    grid: &'a Grid<'a>,
     terms: Terms,
     no_progress: bool,
-    mut sink: impl RowSink,
-) -> Result<Summary, CliError> {
-    let names: Vec<String> = file.grasp.fingers.iter().map(|f| f.name.clone()).collect();
-    let names: Vec<&str> = names.iter().map(String::as_str).collect();
-    let keys: Vec<String> = grid.keys().map(str::to_owned).collect();
-    let mut evaluator = Evaluator::new(Options {
-        terms,
-        ..Options::default()
-    });
-    let mut values = vec![0.0; keys.len()];
-    // The value each key currently has in `file` (NaN: unknown, must be set).
-    let mut applied = vec![f64::NAN; keys.len()];
-    let mut progress = Progress::new(grid.rows(), no_progress);
-    let mut summary = Summary {
-        failed: 0,
-        first_error: None,
-    };
-    for row in 0..grid.rows() {
-        grid.values(row, &mut values);
-        let outcome = match apply(file, &keys, &values, &mut applied) {
-            Err(e) => RowOutcome::Failed(e),
-            Ok(()) => RowOutcome::from_result(file, evaluator.evaluate(&file.grasp), &names),
+    /// When given, receives the analysis of every grid point (`None` where it failed).
+    analyses: Option<&'a mut Vec<Option<GraspAnalysis>>>,
+}
+
+impl Run<'_> {
+    /// Evaluates every grid point into `sink`.
+    fn sweep(mut self, file: &mut GraspFile, mut sink: impl RowSink) -> Result<Summary, CliError> {
+        let grid = self.grid;
+        let names: Vec<String> = file.grasp.fingers.iter().map(|f| f.name.clone()).collect();
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        let keys: Vec<String> = grid.keys().map(str::to_owned).collect();
+        let mut evaluator = Evaluator::new(Options {
+            terms: self.terms,
+            ..Options::default()
+        });
+        let mut values = vec![0.0; keys.len()];
+        // The value each key currently has in `file` (NaN: unknown, must be set).
+        let mut applied = vec![f64::NAN; keys.len()];
+        let mut progress = Progress::new(grid.rows(), self.no_progress);
+        let mut summary = Summary {
+            failed: 0,
+            first_error: None,
         };
-        if let RowOutcome::Failed(message) = &outcome {
-            summary.failed += 1;
-            summary.first_error.get_or_insert_with(|| message.clone());
+        for row in 0..grid.rows() {
+            grid.values(row, &mut values);
+            let outcome = match apply(file, &keys, &values, &mut applied) {
+                Err(e) => RowOutcome::Failed(e),
+                Ok(()) => RowOutcome::from_result(file, evaluator.evaluate(&file.grasp), &names),
+            };
+            if let Some(analyses) = self.analyses.as_deref_mut() {
+                let analysed = matches!(outcome, RowOutcome::Analysed(_));
+                analyses.push(analysed.then(|| evaluator.last().clone()));
+            }
+            if let RowOutcome::Failed(error) = &outcome {
+                summary.failed += 1;
+                summary.first_error.get_or_insert_with(|| error.clone());
+            }
+            sink.row(&values, &outcome)?;
+            progress.tick(row + 1);
         }
-        sink.row(&values, &outcome)?;
-        progress.tick(row + 1);
+        progress.finish();
+        sink.finish()?;
+        Ok(summary)
     }
-    progress.finish();
-    sink.finish()?;
-    Ok(summary)
 }
 
 /// Sets the keys of a grid point: from the first key whose value changed on, every key is

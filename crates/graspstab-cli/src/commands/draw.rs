@@ -1,0 +1,37 @@
+//! `graspstab draw FILE -o out.svg`: an SVG picture of the grasp (`graspstab_core::draw`).
+
+use std::io::Write as _;
+
+use graspstab_core::draw::{grasp_svg, DrawOptions};
+use graspstab_core::Terms;
+
+use crate::cli::DrawArgs;
+use crate::error::CliError;
+use crate::input::{analyse_file, read_grasp_file};
+use crate::output::write_text_to;
+
+/// Runs `graspstab draw`.
+pub fn run(args: &DrawArgs) -> Result<(), CliError> {
+    let file = read_grasp_file(&args.file)?;
+    // The picture of a grasp that cannot be analysed (e.g. a singular finger) still helps
+    // to see why; only the stiffness ellipse needs the analysis.
+    let analysis = match analyse_file(&file, Terms::Full) {
+        Ok(a) => Some(a),
+        Err(e) if !args.stiffness => {
+            let _ = writeln!(std::io::stderr().lock(), "{e} (drawn without the analysis)");
+            None
+        }
+        Err(e) => return Err(e.into()),
+    };
+    let options = DrawOptions {
+        width: args.width,
+        height: args.height,
+        stiffness: args.stiffness,
+        force_scale: args.force_scale,
+        title: args.title.clone(),
+        labels: !args.no_labels,
+        ..DrawOptions::default()
+    };
+    let svg = grasp_svg(&file.grasp, analysis.as_ref(), &options).map_err(|e| file.locate(&e))?;
+    write_text_to(&args.output, &svg)
+}

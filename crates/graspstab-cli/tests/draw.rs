@@ -1,0 +1,140 @@
+//! `graspstab draw` and `graspstab sweep --plot`: SVG files with the expected elements.
+
+mod common;
+
+use std::path::PathBuf;
+
+use common::{example, graspstab, repo_root, stdout_of};
+use predicates::prelude::*;
+
+fn ex1() -> String {
+    example("yamada-example-1.toml")
+        .to_string_lossy()
+        .into_owned()
+}
+
+/// A fresh path in the temporary directory for this test.
+fn temp_svg(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("graspstab-cli-tests-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    let _ = std::fs::remove_file(&path);
+    path
+}
+
+fn count(svg: &str, class: &str) -> usize {
+    svg.matches(&format!("class=\"{class}\"")).count()
+}
+
+#[test]
+fn draws_one_polyline_per_link_and_one_arrow_per_contact() {
+    let out = temp_svg("ex1.svg");
+    graspstab()
+        .args(["draw", &ex1(), "-o", out.to_str().unwrap()])
+        .assert()
+        .success()
+        .stdout("");
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    assert_eq!(count(&svg, "link"), 6);
+    assert_eq!(count(&svg, "force-arrow"), 2);
+    assert_eq!(count(&svg, "stiffness-ellipse"), 0);
+    // Example 1 at 0.5 kg is unstable: the title says so.
+    assert!(svg.contains("unstable"));
+}
+
+#[test]
+fn stiffness_adds_the_ellipse_and_dash_o_writes_stdout() {
+    let svg = stdout_of(&[
+        "draw",
+        &ex1(),
+        "-o",
+        "-",
+        "--stiffness",
+        "--width",
+        "1200",
+        "--no-labels",
+    ]);
+    assert!(svg.contains("width=\"1200\""));
+    assert_eq!(count(&svg, "stiffness-ellipse"), 1);
+    assert!(count(&svg, "unstable-direction") + count(&svg, "unstable-rotation") >= 1);
+    assert_eq!(count(&svg, "label"), 0);
+    let three = example("three-finger-prismatic.toml");
+    let svg = stdout_of(&["draw", three.to_str().unwrap(), "-o", "-"]);
+    assert_eq!(count(&svg, "link"), 9);
+    assert_eq!(count(&svg, "force-arrow"), 3);
+}
+
+#[test]
+fn a_grasp_that_cannot_be_analysed_is_drawn_with_a_warning() {
+    let singular = repo_root().join("tests/data/errors/singular-finger.toml");
+    let singular = singular.to_str().unwrap();
+    graspstab()
+        .args(["draw", singular, "-o", "-"])
+        .assert()
+        .success()
+        .stdout(predicate::str::starts_with("<svg"))
+        .stderr(predicate::str::contains(": finger[1]: "))
+        .stderr(predicate::str::contains("drawn without the analysis"));
+    graspstab()
+        .args(["draw", singular, "-o", "-", "--stiffness"])
+        .assert()
+        .code(1)
+        .stdout("");
+}
+
+#[test]
+fn draw_usage_and_output_errors() {
+    graspstab().args(["draw", &ex1()]).assert().code(2); // no -o
+    graspstab()
+        .args(["draw", &ex1(), "-o", "-", "--width", "100"])
+        .assert()
+        .code(2);
+    graspstab()
+        .args(["draw", &ex1(), "-o", "-", "--force-scale", "-1"])
+        .assert()
+        .code(2);
+    graspstab()
+        .args(["draw", &ex1(), "-o", "/nonexistent-dir/x.svg"])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::starts_with(
+            "/nonexistent-dir/x.svg: cannot write the file",
+        ));
+}
+
+#[test]
+fn sweep_plot_draws_the_panels_of_figure_3() {
+    let out = temp_svg("mass.svg");
+    let csv = stdout_of(&[
+        "sweep",
+        &ex1(),
+        "--vary",
+        "object.mass=0:1:21",
+        "--plot",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(csv.lines().count(), 22); // the rows are still printed
+    let svg = std::fs::read_to_string(&out).unwrap();
+    assert!(svg.starts_with("<svg"));
+    // Per finger: force, torques, condition; then three eigenvalues.
+    assert_eq!(count(&svg, "panel-title"), 2 * 3 + 3);
+    assert!(count(&svg, "series") >= 2 * (2 + 3 + 1) + 3);
+    assert!(svg.contains("object.mass (kg)"));
+    // The rotation becomes unstable just above m_o = 0.
+    assert!(count(&svg, "stability-boundary") >= 1);
+    graspstab()
+        .args([
+            "sweep",
+            &ex1(),
+            "--vary",
+            "object.mass=0:1:3",
+            "--vary",
+            "forces.grip=1:2:2",
+            "--plot",
+            "x.svg",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("exactly one --vary"));
+}
