@@ -15,7 +15,6 @@ mod output;
 mod singularity;
 mod text;
 
-use std::io::Write;
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -52,7 +51,6 @@ fn report(err: &CliError) -> ExitCode {
         // `graspstab ... | head`: the reader has gone; that is not an error.
         return ExitCode::SUCCESS;
     }
-    // Writing to stderr may fail too (closed pipe); never panic over it.
-    let _ = writeln!(std::io::stderr().lock(), "{err}");
+    output::warn(&err.to_string());
     ExitCode::from(err.exit_code())
 }

@@ -26,6 +26,11 @@ pub fn write_json<T: Serialize>(value: &T, pretty: bool) -> Result<(), CliError>
     Ok(())
 }
 
+/// Prints a line on stderr; a closed stderr is not worth a panic.
+pub fn warn(message: &str) {
+    let _ = writeln!(std::io::stderr().lock(), "{message}");
+}
+
 /// Writes `text` to the file `path`, or to stdout when `path` is `-`.
 pub fn write_text_to(path: &Path, text: &str) -> Result<(), CliError> {
     if path.as_os_str() == crate::input::STDIN_ARG {

@@ -1,14 +1,12 @@
 //! `graspstab draw FILE -o out.svg`: an SVG picture of the grasp (`graspstab_core::draw`).
 
-use std::io::Write as _;
-
 use graspstab_core::draw::{grasp_svg, DrawOptions};
 use graspstab_core::Terms;
 
 use crate::cli::DrawArgs;
 use crate::error::CliError;
 use crate::input::{analyse_file, read_grasp_file};
-use crate::output::write_text_to;
+use crate::output::{warn, write_text_to};
 
 /// Runs `graspstab draw`.
 pub fn run(args: &DrawArgs) -> Result<(), CliError> {
@@ -18,7 +16,7 @@ pub fn run(args: &DrawArgs) -> Result<(), CliError> {
     let analysis = match analyse_file(&file, Terms::Full) {
         Ok(a) => Some(a),
         Err(e) if !args.stiffness => {
-            let _ = writeln!(std::io::stderr().lock(), "{e} (drawn without the analysis)");
+            warn(&format!("{e} (drawn without the analysis)"));
             None
         }
         Err(e) => return Err(e.into()),

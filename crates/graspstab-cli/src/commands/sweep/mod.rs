@@ -21,10 +21,9 @@ use row::RowOutcome;
 use sink::{CsvSink, JsonSink, Layout, RowSink};
 
 use crate::cli::{SweepArgs, SweepFormat};
-use crate::error::file_error;
-use crate::error::CliError;
+use crate::error::{file_error, CliError};
 use crate::input::read_grasp_file;
-use crate::output::{stdout, write_text_to};
+use crate::output::{stdout, warn, write_text_to};
 
 /// Runs `graspstab sweep`.
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
@@ -115,8 +114,8 @@ impl Summary {
                 Err(CliError::Input(vec![first]))
             }
             Some(first) => {
-                eprintln_quiet(&format!(
-                    "graspstab: {} of {rows} grid points could not be evaluated (see the `error` column); the first: {first}",
+                warn(&format!(
+                    "graspstab: {} of {rows} grid points could not be evaluated (see `error` in their rows); the first: {first}",
                     self.failed
                 ));
                 Ok(())
@@ -124,11 +123,6 @@ impl Summary {
             None => Ok(()),
         }
     }
-}
-
-fn eprintln_quiet(message: &str) {
-    use std::io::Write;
-    let _ = writeln!(std::io::stderr().lock(), "{message}");
 }
 
 /// How to run a sweep.
