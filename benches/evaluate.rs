@@ -1,1 +1,260 @@
-fn main() {}
+//! Criterion benchmarks of the hot paths (issue "Speed").
+//!
+//! The single-thread groups (`finger`, `grasp`, `sensitivity`, `file`) measure the
+//! *on-CPU time of the benchmark thread* (`CLOCK_THREAD_CPUTIME_ID` through the `cpu-time`
+//! crate), not wall time: this machine has 2 cores shared by many processes, and time spent
+//! waiting for a core would otherwise dominate. The `batch` group runs on several threads
+//! and measures wall time, so its figures are only meaningful on an idle machine.
+//!
+//! Rerun (short runs):
+//!
+//! ```text
+//! cargo bench --bench evaluate -- --warm-up-time 1 --measurement-time 3
+//! cargo bench --bench evaluate -- --warm-up-time 1 --measurement-time 3 grasp/   # a group
+//! ```
+//!
+//! For comparisons between commits use instruction counts: `scripts/bench.sh callgrind`.
+//!
+//! Figures of 2026-12-12 (2-vCPU AMD EPYC VM, load average ~10; medians; details and the
+//! targets in docs/performance.md):
+//!
+//! | bench | median |
+//! |---|---|
+//! | finger/example1_one_finger_grasp | 755 ns (CPU) |
+//! | finger/example1_two_finger_grasp | 704 ns (CPU) (±10 % between runs) |
+//! | grasp/example1_evaluate | 745 ns (CPU), 7 450 instructions |
+//! | grasp/example1_evaluate_moving_joint | 872 ns (CPU) |
+//! | grasp/example1_analyse_owned | 1.16 µs (CPU) |
+//! | sensitivity/example1_evaluate_and_all_sensitivities | 1.79 µs (CPU), 22 500 instructions |
+//! | sensitivity/example1_sensitivities_only | 1.06 µs (CPU) |
+//! | file/yamada_example_1_parse_and_evaluate | 100 µs (CPU) |
+//! | file/three_finger_prismatic_parse_and_evaluate | 153 µs (CPU) |
+//! | file/three_finger_prismatic_evaluate | 1.15 µs (CPU) |
+//! | batch/1e6_positions_masses_* | 1.03 × 10⁶ grasps per CPU-second, 0.84 × 10⁶ balanced (`time_evaluate --batch`); wall 2.0 s on 2 busy cores |
+use std::hint::black_box;
+
+use cpu_time::ThreadTime;
+use criterion::measurement::{Measurement, ValueFormatter};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use graspstab::analysis::sensitivity::sensitivity;
+use graspstab::analysis::{analyse, Evaluator, Options};
+use graspstab::batch::{evaluate_batch_into, BatchResults};
+use graspstab::examples::yamada_example;
+use graspstab::file::parse_str;
+use graspstab::Grasp;
+
+#[path = "support/samples.rs"]
+mod samples;
+use samples::Samples;
+
+/// On-CPU time of the calling thread, in nanoseconds.
+struct ThreadCpuTime;
+
+impl Measurement for ThreadCpuTime {
+    type Intermediate = ThreadTime;
+    type Value = f64;
+
+    fn start(&self) -> ThreadTime {
+        ThreadTime::now()
+    }
+
+    fn end(&self, start: ThreadTime) -> f64 {
+        start.elapsed().as_nanos() as f64
+    }
+
+    fn add(&self, a: &f64, b: &f64) -> f64 {
+        a + b
+    }
+
+    fn zero(&self) -> f64 {
+        0.0
+    }
+
+    fn to_f64(&self, value: &f64) -> f64 {
+        *value
+    }
+
+    fn formatter(&self) -> &dyn ValueFormatter {
+        &CpuTimeFormatter
+    }
+}
+
+/// Formats nanoseconds as ns / µs / ms / s of CPU time.
+struct CpuTimeFormatter;
+
+impl CpuTimeFormatter {
+    fn unit(typical_ns: f64) -> (f64, &'static str) {
+        match typical_ns {
+            t if t < 1e3 => (1.0, "ns (CPU)"),
+            t if t < 1e6 => (1e-3, "µs (CPU)"),
+            t if t < 1e9 => (1e-6, "ms (CPU)"),
+            _ => (1e-9, "s (CPU)"),
+        }
+    }
+}
+
+impl ValueFormatter for CpuTimeFormatter {
+    fn scale_values(&self, typical_ns: f64, values: &mut [f64]) -> &'static str {
+        let (factor, unit) = Self::unit(typical_ns);
+        values.iter_mut().for_each(|v| *v *= factor);
+        unit
+    }
+
+    fn scale_throughputs(
+        &self,
+        _typical: f64,
+        throughput: &Throughput,
+        values: &mut [f64],
+    ) -> &'static str {
+        let per_iteration = match *throughput {
+            Throughput::Elements(n) | Throughput::Bytes(n) | Throughput::BytesDecimal(n) => {
+                n as f64
+            }
+        };
+        values
+            .iter_mut()
+            .for_each(|v| *v = per_iteration * 1e9 / *v);
+        "elem/s (CPU)"
+    }
+
+    fn scale_for_machines(&self, _values: &mut [f64]) -> &'static str {
+        "ns"
+    }
+}
+
+type Cpu = Criterion<ThreadCpuTime>;
+
+/// The paper's Example 1 (Table 2) at m_o = 0.5 kg.
+fn example1() -> Grasp {
+    yamada_example(1, 0.5).expect("Example 1 exists")
+}
+
+/// One finger costs the difference between the two-finger grasp and this one-finger
+/// grasp (finger 1 of Example 1 alone): both pay the same validation, eigen-decomposition
+/// and verdict once.
+fn finger(c: &mut Cpu) {
+    let mut group = c.benchmark_group("finger");
+    let mut one = example1();
+    one.fingers.truncate(1);
+    let mut ev = Evaluator::new(Options::default());
+    group.bench_function("example1_one_finger_grasp", |b| {
+        b.iter(|| ev.evaluate(black_box(&one)).map(|a| a.eigenvalues[0]))
+    });
+    let two = example1();
+    group.bench_function("example1_two_finger_grasp", |b| {
+        b.iter(|| ev.evaluate(black_box(&two)).map(|a| a.eigenvalues[0]))
+    });
+    group.finish();
+}
+
+/// The full analysis: G, H, eigen-decomposition, finger conditions, verdict.
+fn grasp(c: &mut Cpu) {
+    let mut group = c.benchmark_group("grasp");
+    let g = example1();
+    let mut ev = Evaluator::new(Options::default());
+    group.bench_function("example1_evaluate", |b| {
+        b.iter(|| ev.evaluate(black_box(&g)).map(|a| a.eigenvalues[0]))
+    });
+    // A planner's loop: change a joint position in place, evaluate again.
+    let mut moving = example1();
+    let mut step = 0usize;
+    group.bench_function("example1_evaluate_moving_joint", |b| {
+        b.iter(|| {
+            step = (step + 1) % 64;
+            moving.fingers[0].joints[1].position = 0.785 + 1e-4 * step as f64;
+            ev.evaluate(black_box(&moving)).map(|a| a.eigenvalues[0])
+        })
+    });
+    // The convenience function returns an owned analysis (allocates its buffers).
+    group.bench_function("example1_analyse_owned", |b| {
+        b.iter(|| analyse(black_box(&g), &Options::default()).map(|a| a.eigenvalues[0]))
+    });
+    group.finish();
+}
+
+/// The analysis followed by every sensitivity (curvatures, contact condition, masses).
+fn sensitivities(c: &mut Cpu) {
+    let mut group = c.benchmark_group("sensitivity");
+    let g = example1();
+    let mut ev = Evaluator::new(Options::default());
+    group.bench_function("example1_evaluate_and_all_sensitivities", |b| {
+        b.iter(|| {
+            let a = ev.evaluate(black_box(&g)).expect("valid");
+            sensitivity(&g, a).map(|s| s.d_stiffness_d_link_mass[(0, 0)])
+        })
+    });
+    let a = analyse(&g, &Options::default()).expect("valid");
+    group.bench_function("example1_sensitivities_only", |b| {
+        b.iter(|| sensitivity(black_box(&g), &a).map(|s| s.d_stiffness_d_link_mass[(0, 0)]))
+    });
+    group.finish();
+}
+
+/// Reading a grasp file (TOML, balance forces solved) and analysing it: the work of
+/// `graspstab eval FILE` without process start-up and JSON output.
+fn file(c: &mut Cpu) {
+    let mut group = c.benchmark_group("file");
+    for (name, text) in [
+        (
+            "yamada_example_1",
+            include_str!("../examples/yamada-example-1.toml"),
+        ),
+        (
+            "three_finger_prismatic",
+            include_str!("../examples/three-finger-prismatic.toml"),
+        ),
+    ] {
+        group.bench_function(format!("{name}_parse"), |b| {
+            b.iter(|| parse_str(black_box(text), "bench.toml").map(|f| f.grasp.fingers.len()))
+        });
+        let mut ev = Evaluator::new(Options::default());
+        group.bench_function(format!("{name}_parse_and_evaluate"), |b| {
+            b.iter(|| {
+                let file = parse_str(black_box(text), "bench.toml").expect("valid example");
+                ev.evaluate(&file.grasp).map(|a| a.eigenvalues[0])
+            })
+        });
+        let grasp = parse_str(text, "bench.toml").expect("valid example").grasp;
+        group.bench_function(format!("{name}_evaluate"), |b| {
+            b.iter(|| ev.evaluate(black_box(&grasp)).map(|a| a.eigenvalues[0]))
+        });
+    }
+    group.finish();
+}
+
+fn batch(c: &mut Criterion) {
+    const N: usize = 1_000_000;
+    let g = example1();
+    let samples = Samples::new(&g, N);
+    let mut out = BatchResults::default();
+    let mut group = c.benchmark_group("batch");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(N as u64));
+    let fixed_forces = samples.fixed_forces();
+    let balanced = samples.balanced();
+    let options = Options::default();
+    for (name, inputs) in [
+        ("1e6_positions_masses", &fixed_forces),
+        ("1e6_positions_masses_balanced", &balanced),
+    ] {
+        group.bench_function(format!("{name}_all_threads"), |b| {
+            b.iter(|| evaluate_batch_into(&g, inputs, &options, &mut out))
+        });
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("a one-thread pool");
+        group.bench_function(format!("{name}_one_thread"), |b| {
+            b.iter(|| one.install(|| evaluate_batch_into(&g, inputs, &options, &mut out)))
+        });
+    }
+    group.finish();
+}
+
+criterion_group! {
+    name = single_thread;
+    config = Criterion::default().with_measurement(ThreadCpuTime);
+    targets = finger, grasp, sensitivities, file
+}
+criterion_group!(all_threads, batch);
+criterion_main!(single_thread, all_threads);

@@ -4,7 +4,7 @@
 use nalgebra::{DMatrix, Matrix3};
 
 use super::{exact_derivatives, ExactDerivatives, VerifyOptions};
-use crate::analysis::GraspAnalysis;
+use crate::analysis::{GraspAnalysis, StabilityCondition};
 use crate::error::{GraspError, Result};
 use crate::model::Grasp;
 
@@ -33,7 +33,9 @@ pub struct ComparisonEntry {
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Comparison {
     /// Every compared entry: G, H, the eigenvalues of H, then per finger G_k, H_k, τ_s,
-    /// q_c, τ_g, Lfk J and (three joints) the stability condition.
+    /// q_c, τ_g, Lfk J and the stability condition (three joints: U^r_αα or U_αα over
+    /// the contact parameters; otherwise its eigenvalues in orthonormal tangent
+    /// coordinates).
     pub entries: Vec<ComparisonEntry>,
     /// The largest `relative_diff` of all entries.
     pub largest_relative_diff: f64,
@@ -49,6 +51,43 @@ impl Comparison {
     /// True when every entry agrees to `relative_tolerance` of its scale.
     pub fn agrees(&self, relative_tolerance: f64) -> bool {
         self.largest_relative_diff <= relative_tolerance
+    }
+}
+
+/// A table, one entry a line, and the largest difference:
+///
+/// ```text
+/// entry                                closed form            exact     |diff|  rel. diff
+/// H[0][0]                         2.10371811615e2  2.10371811615e2    3.4e-12    1.4e-15
+/// ...
+/// largest relative difference 2.1e-13 at finger[1].H[1][1] (verifier error estimate 1.9e-13)
+/// ```
+impl std::fmt::Display for Comparison {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let width = self
+            .entries
+            .iter()
+            .map(|e| e.name.chars().count())
+            .fold(5, usize::max);
+        writeln!(
+            f,
+            "{:width$}  {:>17}  {:>17}  {:>9}  {:>9}",
+            "entry", "closed form", "exact", "|diff|", "rel. diff"
+        )?;
+        for e in &self.entries {
+            writeln!(
+                f,
+                "{:width$}  {:>17.11e}  {:>17.11e}  {:>9.1e}  {:>9.1e}",
+                e.name, e.closed_form, e.exact, e.abs_diff, e.relative_diff
+            )?;
+        }
+        write!(
+            f,
+            "largest relative difference {:.1e} at {} (verifier error estimate {:.1e})",
+            self.largest_relative_diff,
+            self.largest_relative_diff_entry,
+            self.exact_stiffness_error_estimate
+        )
     }
 }
 
@@ -138,6 +177,7 @@ fn check_len(finger: usize, what: &str, closed: usize, exact: usize) -> Result<(
 /// let c = compare(&grasp, &closed, &VerifyOptions::default()).unwrap();
 /// assert!(c.agrees(1e-9), "{} differs by {:e}", c.largest_relative_diff_entry, c.largest_relative_diff);
 /// assert!(c.entries.iter().any(|e| e.name == "H[2][2]"));
+/// println!("{c}"); // the side-by-side table of `graspstab verify`
 /// ```
 pub fn compare(
     grasp: &Grasp,
@@ -230,18 +270,40 @@ pub fn comparison_of(analysis: &GraspAnalysis, exact: &ExactDerivatives) -> Resu
             cols,
             None,
         );
-        if let Some(cond) = &fe.finger_condition {
-            let closed: Vec<f64> = fa.condition.as_rows().into_iter().flatten().collect();
-            check_len(k, "stability_condition", closed.len(), cond.len())?;
-            let shape = Shape::Matrix(cond.ncols());
-            push(
-                e,
-                &name("stability_condition"),
-                &closed,
-                &rows(cond),
-                shape,
-                None,
-            );
+        match (&fe.finger_condition, &fa.condition) {
+            // Three joints: the condition over the contact parameters (eqs 21, 30).
+            (Some(cond), StabilityCondition::Rolling(_) | StabilityCondition::Sliding(_)) => {
+                let closed: Vec<f64> = fa.condition.as_rows().into_iter().flatten().collect();
+                check_len(k, "stability_condition", closed.len(), cond.len())?;
+                let shape = Shape::Matrix(cond.ncols());
+                push(
+                    e,
+                    &name("stability_condition"),
+                    &closed,
+                    &rows(cond),
+                    shape,
+                    None,
+                );
+            }
+            // Otherwise: its eigenvalues in orthonormal tangent coordinates.
+            _ => {
+                let closed = fa.condition.eigenvalues();
+                let exact = &fe.finger_condition_eigenvalues;
+                check_len(
+                    k,
+                    "stability_condition_eigenvalues",
+                    closed.len(),
+                    exact.len(),
+                )?;
+                push(
+                    e,
+                    &name("stability_condition_eigenvalues"),
+                    &closed,
+                    exact,
+                    v,
+                    None,
+                );
+            }
         }
     }
     let (largest, which) = entries.iter().fold((0.0_f64, String::new()), |(m, n), e| {
