@@ -3,6 +3,12 @@
 //! The file is parsed once; every grid point changes the varied numbers in place
 //! ([`GraspFile::set`], which solves balance forces again and re-validates) and is
 //! evaluated with one reused [`Evaluator`].
+//!
+//! Not `graspstab_core::batch`: it varies only joint positions, masses and grip (a sweep
+//! takes any numeric key of the file) and returns no contact forces, no verdict reasons
+//! and only the smallest eigenvalue of each finger condition, all of which a row shows.
+//! Serially a point costs about 5 µs (10 000 points in ~60 ms, most of it re-balancing
+//! and writing), so the sweep is not worth a second, parallel code path.
 
 mod grid;
 mod progress;
