@@ -243,7 +243,8 @@ fn write_mat(dst: &mut DMatrix<f64>, src: &Matrix3<f64>) {
 /// Evaluates the closed forms of one three-joint finger into `out`.
 ///
 /// `object_pose` is Σ_bo in the base frame, `gravity` in the base frame. The finger is
-/// assumed validated (three joints, SPD stiffness, finite numbers, κ_o + κ_f > 0).
+/// assumed validated (three joints, symmetric stiffness, finite numbers, κ_o + κ_f > 0);
+/// a stiffness that is not positive definite is an error.
 pub(crate) fn analyse_finger3(
     finger: &Finger,
     object_pose: &Pose,
@@ -278,9 +279,15 @@ pub(crate) fn analyse_finger3(
     let w = Vector3::new(f.x, f.y, 0.0); // Lfk w with Lfk n = 0 (rolling, D3; sliding, C1)
     let tau_s = j.transpose() * w - tau_g;
     let s_k = Matrix3::from_column_slice(finger.stiffness.as_slice());
-    let preload = Cholesky::new(s_k)
-        .map(|c| c.solve(&tau_s))
-        .unwrap_or_else(Vector3::zeros);
+    // The only positive-definiteness check of a three-joint stiffness on the path of
+    // `evaluate_into` (see `validate_for_closed_forms`).
+    let Some(cholesky) = Cholesky::new(s_k) else {
+        return Err(GraspError::StiffnessNotSpd {
+            finger: finger.name.clone(),
+            reason: "it has an eigenvalue <= 0".into(),
+        });
+    };
+    let preload = cholesky.solve(&tau_s);
 
     // Eq (19): the joint-space stiffness seen at the contact.
     let s_lf = chain.contact_term(&f);

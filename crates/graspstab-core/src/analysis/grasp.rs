@@ -4,6 +4,7 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 
 use super::finger::{analyse_finger3, FingerAnalysis};
 use super::general::analyse_finger_general;
+use super::validate::validate_for_closed_forms;
 use super::{validate, Options};
 use crate::error::Result;
 use crate::model::Grasp;
@@ -217,7 +218,17 @@ impl Evaluator {
 
 /// Evaluates `grasp` into `out`, reusing its buffers.
 pub fn evaluate_into(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) -> Result<()> {
-    validate(grasp, None)?;
+    validate_for_closed_forms(grasp)?;
+    analyse_validated(grasp, options, out).map_err(|e| match validate(grasp, None) {
+        // Inputs a full validation rejects: its error, as if it had run first.
+        Err(invalid) => invalid,
+        Ok(()) => e,
+    })
+}
+
+/// [`evaluate_into`] after [`validate_for_closed_forms`]: a three-joint stiffness that
+/// is not positive definite is reported by `analyse_finger3`.
+fn analyse_validated(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) -> Result<()> {
     let n = grasp.fingers.len();
     if out.fingers.len() > n {
         out.fingers.truncate(n);

@@ -43,6 +43,160 @@ fn finite_pose(key: &dyn Fn() -> String, p: &Pose) -> Result<()> {
 /// assert!(validate(&g, Some(3)).is_err());
 /// ```
 pub fn validate(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
+    if inputs_pass(grasp, joints, StiffnessCheck::Full) {
+        return Ok(());
+    }
+    explain(grasp, joints)
+}
+
+/// [`validate`] for [`super::grasp::evaluate_into`]: the positive definiteness of a
+/// three-joint finger's stiffness is left to the Cholesky factorisation the closed forms
+/// need anyway (`analyse_finger3` reports a failed one). On any error the caller runs
+/// [`validate`], so the error returned is the same as with a full validation first.
+pub(crate) fn validate_for_closed_forms(grasp: &Grasp) -> Result<()> {
+    if inputs_pass(grasp, None, StiffnessCheck::DeferCholesky3) {
+        return Ok(());
+    }
+    explain(grasp, None)
+}
+
+/// Whether the positive definiteness of a stiffness matrix is checked here.
+#[derive(Clone, Copy, PartialEq)]
+enum StiffnessCheck {
+    /// Every stiffness is factorised.
+    Full,
+    /// Three-joint stiffnesses are not factorised (the analysis does it).
+    DeferCholesky3,
+}
+
+/// Accumulates `v · 0` over values: the sum stays exactly zero while every value is
+/// finite (∞ · 0 and NaN · 0 are NaN), so many values are checked without a branch each.
+#[derive(Default)]
+struct FiniteSum(f64);
+
+impl FiniteSum {
+    #[inline(always)]
+    fn add(&mut self, v: f64) {
+        self.0 += v * 0.0;
+    }
+
+    #[inline(always)]
+    fn add_pose(&mut self, p: &Pose) {
+        let t = p.translation();
+        self.add(t.x);
+        self.add(t.y);
+        self.add(p.0.rotation.re);
+        self.add(p.0.rotation.im);
+    }
+
+    #[inline(always)]
+    fn all_finite(&self) -> bool {
+        self.0 == 0.0
+    }
+}
+
+/// The success path of the checks of [`explain`]: the same conditions as one boolean,
+/// with no error values, keys or messages built. `true` only when [`explain`] would
+/// return `Ok` (a `false` merely sends the caller to [`explain`] for the error).
+fn inputs_pass(grasp: &Grasp, joints: Option<usize>, stiffness: StiffnessCheck) -> bool {
+    if grasp.fingers.is_empty() {
+        return false;
+    }
+    let mut sum = FiniteSum::default();
+    sum.add(grasp.gravity.x);
+    sum.add(grasp.gravity.y);
+    sum.add(grasp.object.mass);
+    sum.add(grasp.object.com.x);
+    sum.add(grasp.object.com.y);
+    sum.add_pose(&grasp.object.pose);
+    let mut pass = grasp.object.mass >= 0.0;
+    for finger in &grasp.fingers {
+        let n = finger.joints.len();
+        let freedom = match finger.contact.model {
+            ContactModel::Rolling => 1,
+            ContactModel::Sliding => 2,
+        };
+        pass &= joints.is_none_or(|want| n == want) && n + freedom >= 3;
+        sum.add_pose(&finger.base);
+        for joint in &finger.joints {
+            sum.add_pose(&joint.offset);
+            sum.add(joint.position);
+            sum.add(joint.mass);
+            sum.add(joint.com.x);
+            sum.add(joint.com.y);
+            pass &= joint.mass >= 0.0;
+        }
+        let s = &finger.stiffness;
+        if s.shape() != (n, n) {
+            return false;
+        }
+        let entries = s.as_slice();
+        let mut scale = 0.0_f64;
+        for v in entries {
+            sum.add(*v);
+            scale = scale.max(v.abs());
+        }
+        if !sum.all_finite() || scale == 0.0 || !is_symmetric(entries, n, scale) {
+            return false;
+        }
+        let factorise = n != 3 || stiffness == StiffnessCheck::Full;
+        if factorise && !is_positive_definite(s) {
+            return false;
+        }
+        match finger.tip {
+            Fingertip::Round {
+                offset,
+                contact_angle,
+                radius,
+            } => {
+                sum.add_pose(&offset);
+                sum.add(contact_angle);
+                sum.add(radius);
+                pass &= radius > 0.0;
+            }
+            Fingertip::Frame { frame, curvature } => {
+                sum.add_pose(&frame);
+                sum.add(curvature);
+            }
+        }
+        let c = &finger.contact;
+        sum.add(c.object_curvature);
+        sum.add(c.force.x);
+        sum.add(c.force.y);
+        pass &= c.object_curvature + finger.tip.curvature() > 0.0;
+        pass &= !sliding_with_tangential_force(c);
+        if let Some(mu) = c.friction {
+            sum.add(mu);
+            pass &= mu >= 0.0;
+        }
+    }
+    pass && sum.all_finite()
+}
+
+/// Symmetry of the column-major `n×n` `entries` to 1e-12 of the largest magnitude `scale`.
+#[inline]
+fn is_symmetric(entries: &[f64], n: usize, scale: f64) -> bool {
+    (0..n).all(|r| (0..r).all(|c| (entries[c * n + r] - entries[r * n + c]).abs() <= 1e-12 * scale))
+}
+
+/// A Cholesky factorisation exists (on the stack for three joints: no allocation).
+fn is_positive_definite(s: &nalgebra::DMatrix<f64>) -> bool {
+    if s.nrows() == 3 {
+        nalgebra::Cholesky::new(nalgebra::Matrix3::from_column_slice(s.as_slice())).is_some()
+    } else {
+        nalgebra::Cholesky::new(s.clone()).is_some()
+    }
+}
+
+#[inline]
+fn sliding_with_tangential_force(c: &crate::model::Contact) -> bool {
+    c.model == ContactModel::Sliding && c.force.y.abs() > 1e-9 * c.force.norm().max(1e-300)
+}
+
+/// The checks of [`validate`] one by one, returning the first failure as a typed error
+/// naming the key (the keys and messages are only built here, off the success path).
+#[cold]
+fn explain(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
     if grasp.fingers.is_empty() {
         return Err(GraspError::NoFingers);
     }
@@ -113,21 +267,13 @@ pub fn validate(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
             finite(|| fk("stiffness"), *v)?;
             scale = scale.max(v.abs());
         }
-        let symmetric = (0..n).all(|r| {
-            (0..r).all(|c| (entries[c * n + r] - entries[r * n + c]).abs() <= 1e-12 * scale)
-        });
-        if !symmetric {
+        if !is_symmetric(entries, n, scale) {
             return Err(GraspError::StiffnessNotSpd {
                 finger: finger.name.clone(),
                 reason: "the matrix is not symmetric".into(),
             });
         }
-        let spd = if n == 3 {
-            nalgebra::Cholesky::new(nalgebra::Matrix3::from_column_slice(entries)).is_some()
-        } else {
-            nalgebra::Cholesky::new(s.clone()).is_some()
-        };
-        if !spd || scale == 0.0 {
+        if !is_positive_definite(s) || scale == 0.0 {
             return Err(GraspError::StiffnessNotSpd {
                 finger: finger.name.clone(),
                 reason: "it has an eigenvalue <= 0".into(),
@@ -166,7 +312,7 @@ pub fn validate(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
                 finger_curvature: kf,
             });
         }
-        if c.model == ContactModel::Sliding && c.force.y.abs() > 1e-9 * c.force.norm().max(1e-300) {
+        if sliding_with_tangential_force(c) {
             return Err(GraspError::SlidingTangentialForce {
                 finger: finger.name.clone(),
                 tangential: c.force.y,
@@ -183,4 +329,61 @@ pub fn validate(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::{Evaluator, Options};
+    use crate::examples::yamada_example;
+
+    /// A symmetric stiffness with a negative eigenvalue: only a factorisation finds it.
+    fn indefinite(grasp: &mut Grasp, finger: usize) {
+        grasp.fingers[finger].stiffness[(0, 0)] = -1.0;
+    }
+
+    #[test]
+    fn evaluate_reports_what_a_full_validation_reports() {
+        let mut ev = Evaluator::new(Options::default());
+        let mut g = yamada_example(1, 0.5).unwrap();
+        indefinite(&mut g, 0);
+        let want = validate(&g, None).unwrap_err();
+        assert!(matches!(want, GraspError::StiffnessNotSpd { .. }), "{want}");
+        assert_eq!(ev.evaluate(&g).unwrap_err(), want);
+        // A later finger's bad input does not hide the first finger's stiffness error.
+        g.fingers[1].contact.force.x = f64::NAN;
+        let want = validate(&g, None).unwrap_err();
+        assert!(matches!(want, GraspError::StiffnessNotSpd { .. }), "{want}");
+        assert_eq!(ev.evaluate(&g).unwrap_err(), want);
+    }
+
+    #[test]
+    fn the_quick_pass_agrees_with_the_detailed_checks() {
+        let base = yamada_example(1, 0.5).unwrap();
+        type Spoil = fn(&mut Grasp);
+        let cases: [(&str, Spoil); 7] = [
+            ("valid", |_| {}),
+            ("nan position", |g| {
+                g.fingers[1].joints[2].position = f64::NAN
+            }),
+            ("infinite gravity", |g| g.gravity.y = f64::INFINITY),
+            ("negative link mass", |g| g.fingers[0].joints[1].mass = -1.0),
+            ("asymmetric", |g| g.fingers[1].stiffness[(0, 1)] += 1.0),
+            ("indefinite", |g| g.fingers[1].stiffness[(2, 2)] = -5.0),
+            ("curvature sum", |g| {
+                g.fingers[0].contact.object_curvature = -1e6
+            }),
+        ];
+        for (name, spoil) in cases {
+            let mut g = base.clone();
+            spoil(&mut g);
+            let detailed = explain(&g, None).is_ok();
+            assert_eq!(
+                inputs_pass(&g, None, StiffnessCheck::Full),
+                detailed,
+                "{name}"
+            );
+            assert_eq!(validate(&g, None).is_ok(), detailed, "{name}");
+        }
+    }
 }
