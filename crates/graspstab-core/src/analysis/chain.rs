@@ -16,7 +16,7 @@ use crate::model::{Finger, Joint, JointKind};
 use crate::se2::{cross, Pose};
 
 /// Kinematics of a three-joint finger at its initial configuration (q_d = 0).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Chain3 {
     /// Σ_kl in the base frame.
     pub frames: [Pose; 3],

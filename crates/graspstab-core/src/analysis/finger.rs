@@ -145,6 +145,9 @@ pub struct FingerAnalysis {
     /// True when the finger pushes (f_x < 0).
     pub presses: bool,
     pub(crate) chain_inverse: Matrix3<f64>,
+    /// The forward kinematics of a three-joint finger, kept for the sensitivities (which
+    /// would otherwise evaluate the joints' sines and cosines again).
+    pub(crate) chain: Option<Chain3>,
 }
 
 impl FingerAnalysis {
@@ -171,6 +174,7 @@ impl FingerAnalysis {
             condition: StabilityCondition::Rolling(0.0),
             presses: false,
             chain_inverse: Matrix3::zeros(),
+            chain: None,
         }
     }
 
@@ -385,5 +389,6 @@ pub(crate) fn analyse_finger3(
     out.condition = condition;
     out.presses = f.x < 0.0;
     out.chain_inverse = j_inv;
+    out.chain = Some(chain);
     Ok(())
 }

@@ -95,9 +95,10 @@ fn directional(
     let c = contact_matrix(fa.object_curvature, fa.finger_curvature);
     // Lfk p_o from the last column of Lfk B_o = [[R, −Ω p], [0, 1]].
     let p_o = OMEGA * Vector2::new(b[(0, 2)], b[(1, 2)]);
-    let mut d_ee = b.transpose() * d_lfs * b;
+    let bt_d = b.transpose() * d_lfs; // shared by U_εε and U_εα
+    let mut d_ee = bt_d * b;
     d_ee[(2, 2)] += p_o.dot(df);
-    let mut d_ea = b.transpose() * d_lfs * c;
+    let mut d_ea = bt_d * c;
     d_ea[(2, 0)] += df.x;
     d_ea[(2, 1)] += df.x;
     let d_aa = c.transpose() * d_lfs * c
@@ -241,7 +242,9 @@ fn finger_sensitivity(
             finger.name
         )));
     };
-    let chain = Chain3::new(finger);
+    // The analysis's kinematics of this finger (recomputed only for an analysis that
+    // does not carry them).
+    let chain = fa.chain.unwrap_or_else(|| Chain3::new(finger));
     let j = chain.jacobian();
 
     // Object mass: forces follow the gravity-balancing direction (E1-E9).
