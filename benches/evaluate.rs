@@ -36,7 +36,7 @@ use std::hint::black_box;
 use cpu_time::ThreadTime;
 use criterion::measurement::{Measurement, ValueFormatter};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use graspstab::analysis::sensitivity::sensitivity;
+use graspstab::analysis::sensitivity::{sensitivity, sensitivity_into, Sensitivity};
 use graspstab::analysis::{analyse, Evaluator, Options};
 use graspstab::batch::{evaluate_batch_into, BatchResults};
 use graspstab::examples::yamada_example;
@@ -181,6 +181,14 @@ fn sensitivities(c: &mut Cpu) {
         b.iter(|| {
             let a = ev.evaluate(black_box(&g)).expect("valid");
             sensitivity(&g, a).map(|s| s.d_stiffness_d_link_mass[(0, 0)])
+        })
+    });
+    // The same into one reused `Sensitivity` (what a loop over grasps would do).
+    let mut reused = Sensitivity::default();
+    group.bench_function("example1_evaluate_and_all_sensitivities_into", |b| {
+        b.iter(|| {
+            let a = ev.evaluate(black_box(&g)).expect("valid");
+            sensitivity_into(&g, a, &mut reused).map(|()| reused.d_stiffness_d_link_mass[(0, 0)])
         })
     });
     let a = analyse(&g, &Options::default()).expect("valid");

@@ -10,7 +10,8 @@
 //! Options: `--masses m1,m2,...` object masses in kg (default 0.5; the forces are the
 //! paper's `Lf1 f = [−10, m_o g/2]`, `Lf2 f = [−10, −m_o g/2]`), `--repeats N` evaluations
 //! per timing round (default 20000), `--rounds R` timing rounds (default 15; the median is
-//! reported), `--sensitivity` to time the analysis followed by all sensitivities,
+//! reported), `--sensitivity` to time the analysis followed by all sensitivities (with `--into`,
+//! by `sensitivity_into` on one reused `Sensitivity`),
 //! `--batch N` to time `batch::evaluate_batch_into` on N Example-1-like samples instead
 //! (positions and masses varied; `--balanced` also re-balances the forces per sample).
 //!
@@ -20,7 +21,7 @@
 use std::time::Instant;
 
 use cpu_time::{ProcessTime, ThreadTime};
-use graspstab::analysis::sensitivity::sensitivity;
+use graspstab::analysis::sensitivity::{sensitivity, sensitivity_into, Sensitivity};
 use graspstab::analysis::{Evaluator, Options};
 use graspstab::batch::{evaluate_batch_into, BatchResults};
 use graspstab::examples::yamada_example;
@@ -34,6 +35,7 @@ struct Args {
     repeats: usize,
     rounds: usize,
     sensitivity: bool,
+    into: bool,
     batch: Option<usize>,
     balanced: bool,
 }
@@ -44,6 +46,7 @@ fn parse_args() -> Result<Args, String> {
         repeats: 20_000,
         rounds: 15,
         sensitivity: false,
+        into: false,
         batch: None,
         balanced: false,
     };
@@ -66,6 +69,7 @@ fn parse_args() -> Result<Args, String> {
             }
             "--rounds" => args.rounds = value()?.parse().map_err(|e| format!("--rounds: {e}"))?,
             "--sensitivity" => args.sensitivity = true,
+            "--into" => args.into = true,
             "--batch" => args.batch = Some(value()?.parse().map_err(|e| format!("--batch: {e}"))?),
             "--balanced" => args.balanced = true,
             other => return Err(format!("unknown option {other}")),
@@ -81,6 +85,7 @@ fn parse_args() -> Result<Args, String> {
 /// through `grasps`.
 fn time_per_evaluation(grasps: &[Grasp], args: &Args) -> (f64, f64) {
     let mut evaluator = Evaluator::new(Options::default());
+    let mut reused = Sensitivity::default();
     let mut checksum = 0.0;
     let (mut wall, mut cpu): (Vec<f64>, Vec<f64>) = (0..args.rounds)
         .map(|_| {
@@ -89,7 +94,11 @@ fn time_per_evaluation(grasps: &[Grasp], args: &Args) -> (f64, f64) {
                 let grasp = &grasps[i % grasps.len()];
                 let analysis = evaluator.evaluate(grasp).expect("Example 1 is valid");
                 checksum += analysis.eigenvalues[0];
-                if args.sensitivity {
+                if args.sensitivity && args.into {
+                    sensitivity_into(grasp, analysis, &mut reused)
+                        .expect("Example 1 has sensitivities");
+                    checksum += reused.d_stiffness_d_link_mass[(0, 0)];
+                } else if args.sensitivity {
                     let s = sensitivity(grasp, analysis).expect("Example 1 has sensitivities");
                     checksum += s.d_stiffness_d_link_mass[(0, 0)];
                 }

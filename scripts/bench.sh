@@ -31,10 +31,10 @@ case "${1:-criterion}" in
     command -v valgrind >/dev/null || { echo "valgrind is required" >&2; exit 1; }
     cargo build --quiet --release --example time_evaluate
     # The difference of two runs removes start-up, set-up and the final report.
-    for mode in "" "--sensitivity"; do
+    for mode in "" "--sensitivity" "--sensitivity --into"; do
       small=$(instructions 1000 $mode)
       large=$(instructions 11000 $mode)
-      echo "instructions per evaluation${mode:+ with sensitivities}: $(( (large - small) / 10000 ))"
+      echo "instructions per evaluation${mode:+ with $mode}: $(( (large - small) / 10000 ))"
     done
     ;;
   numpy)

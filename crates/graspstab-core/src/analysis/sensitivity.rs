@@ -192,50 +192,122 @@ pub fn contact_condition_difference(fa: &FingerAnalysis) -> Option<Matrix3<f64>>
 /// All sensitivities of an analysed grasp (three-joint closed forms, full terms).
 ///
 /// `analysis` must come from [`super::analyse`] of the same `grasp` with
-/// [`super::Terms::Full`].
+/// [`super::Terms::Full`]. [`sensitivity_into`] does the same into reused storage.
 pub fn sensitivity(grasp: &Grasp, analysis: &GraspAnalysis) -> Result<Sensitivity> {
+    let mut out = Sensitivity::default();
+    sensitivity_into(grasp, analysis, &mut out)?;
+    Ok(out)
+}
+
+/// [`sensitivity`] into `out`, reusing its storage: for three-joint fingers the
+/// per-finger vectors are overwritten in place, so evaluating the same-shaped grasp
+/// again allocates only inside the force balance. On an error `out` is left partly
+/// updated.
+///
+/// ```
+/// use graspstab_core::analysis::sensitivity::{sensitivity, sensitivity_into, Sensitivity};
+/// use graspstab_core::analysis::{Evaluator, Options};
+/// let g = graspstab_core::examples::yamada_example(1, 0.25).unwrap();
+/// let mut ev = Evaluator::new(Options::default());
+/// let mut s = Sensitivity::default();
+/// sensitivity_into(&g, ev.evaluate(&g).unwrap(), &mut s).unwrap();
+/// assert_eq!(s, sensitivity(&g, ev.last()).unwrap());
+/// ```
+pub fn sensitivity_into(
+    grasp: &Grasp,
+    analysis: &GraspAnalysis,
+    out: &mut Sensitivity,
+) -> Result<()> {
     if analysis.fingers.len() != grasp.fingers.len() {
         return Err(GraspError::Invalid(
             "the analysis does not belong to this grasp (finger count differs)".into(),
         ));
     }
-    let (mass_dir, unavailable) = match crate::forces::balance_parts(grasp) {
-        Ok(parts) => (Some(parts.per_unit_mass), None),
-        Err(e) => (None, Some(e.to_string())),
-    };
-    let mut fingers = Vec::with_capacity(grasp.fingers.len());
-    let mut d_link_total = Matrix3::zeros();
-    let mut d_mass_total = mass_dir
-        .as_ref()
-        .map(|_| super::grasp::object_gravity_terms_for_mass(grasp, 1.0).1);
-    for (k, (finger, fa)) in grasp.fingers.iter().zip(&analysis.fingers).enumerate() {
-        let df_dm = mass_dir.as_ref().map(|d| d[k]);
-        let fs = if finger.joints.len() == 3 {
-            finger_sensitivity(finger, fa, &grasp.gravity, df_dm)?
-        } else {
-            finger_sensitivity_general(finger, &grasp.object.pose, &grasp.gravity, df_dm)?
+    (out.d_force_d_object_mass, out.object_mass_unavailable) =
+        match crate::forces::balance_parts(grasp) {
+            Ok(parts) => (Some(parts.per_unit_mass), None),
+            Err(e) => (None, Some(e.to_string())),
         };
+    let mass_dir = out.d_force_d_object_mass.as_deref();
+    let n = grasp.fingers.len();
+    out.fingers.truncate(n);
+    out.fingers.resize_with(n, FingerSensitivity::empty);
+    let mut d_link_total = Matrix3::zeros();
+    let mut d_mass_total =
+        mass_dir.map(|_| super::grasp::object_gravity_terms_for_mass(grasp, 1.0).1);
+    for (k, ((finger, fa), fs)) in grasp
+        .fingers
+        .iter()
+        .zip(&analysis.fingers)
+        .zip(out.fingers.iter_mut())
+        .enumerate()
+    {
+        let df_dm = mass_dir.map(|d| d[k]);
+        if finger.joints.len() == 3 {
+            finger_sensitivity(finger, fa, &grasp.gravity, df_dm, fs)?;
+        } else {
+            *fs = finger_sensitivity_general(finger, &grasp.object.pose, &grasp.gravity, df_dm)?;
+        }
         d_link_total += fs.d_stiffness_d_link_mass;
         if let (Some(total), Some(dh)) = (d_mass_total.as_mut(), fs.d_stiffness_d_object_mass) {
             *total += dh;
         }
-        fingers.push(fs);
     }
-    Ok(Sensitivity {
-        fingers,
-        d_stiffness_d_object_mass: d_mass_total,
-        d_force_d_object_mass: mass_dir,
-        object_mass_unavailable: unavailable,
-        d_stiffness_d_link_mass: d_link_total,
-    })
+    out.d_stiffness_d_object_mass = d_mass_total;
+    out.d_stiffness_d_link_mass = d_link_total;
+    Ok(())
 }
 
+impl Default for Sensitivity {
+    /// No fingers, zero derivatives: storage for [`sensitivity_into`].
+    fn default() -> Self {
+        Sensitivity {
+            fingers: Vec::new(),
+            d_stiffness_d_object_mass: None,
+            d_force_d_object_mass: None,
+            object_mass_unavailable: None,
+            d_stiffness_d_link_mass: Matrix3::zeros(),
+        }
+    }
+}
+
+impl FingerSensitivity {
+    /// Placeholder storage (no heap allocation), overwritten by `finger_sensitivity`.
+    fn empty() -> Self {
+        FingerSensitivity {
+            d_stiffness_d_object_curvature: Matrix3::zeros(),
+            d_stiffness_d_finger_curvature: Matrix3::zeros(),
+            d_condition_d_object_curvature: StabilityCondition::Rolling(0.0),
+            d_condition_d_finger_curvature: StabilityCondition::Rolling(0.0),
+            contact_condition_difference: None,
+            d_joint_torques_d_object_mass: None,
+            d_condition_d_object_mass: None,
+            d_stiffness_d_object_mass: None,
+            d_joint_torques_d_link_mass: DVector::zeros(0),
+            d_condition_d_link_mass: StabilityCondition::Rolling(0.0),
+            d_stiffness_d_link_mass: Matrix3::zeros(),
+            d_stiffness_d_each_link_mass: Vec::new(),
+        }
+    }
+}
+
+/// `dst = src`, reusing `dst`'s storage when the lengths agree.
+fn set_vector(dst: &mut DVector<f64>, src: &Vector3<f64>) {
+    if dst.len() == 3 {
+        dst.copy_from_slice(src.as_slice());
+    } else {
+        *dst = DVector::from_column_slice(src.as_slice());
+    }
+}
+
+/// The sensitivities of a three-joint finger (closed forms) into `out`.
 fn finger_sensitivity(
     finger: &Finger,
     fa: &FingerAnalysis,
     gravity: &Vector2<f64>,
     df_dm: Option<Vector2<f64>>,
-) -> Result<FingerSensitivity> {
+    out: &mut FingerSensitivity,
+) -> Result<()> {
     let Some((dko, dkf, dco, dcf)) = curvature_effects(fa) else {
         return Err(GraspError::Invalid(format!(
             "finger '{}': the analysis was not made by the three-joint closed forms",
@@ -252,14 +324,14 @@ fn finger_sensitivity(
         let d_joint = chain.contact_term(&df); // S_Lfk is linear in f (B6, E2)
         let (dh, dc) = directional(fa, &d_joint, &df);
         let dtau = j.transpose() * Vector3::new(df.x, df.y, 0.0); // eq (42)
-        (dh, dc, DVector::from_column_slice(dtau.as_slice()))
+        (dh, dc, dtau)
     });
 
     // Link masses: S_gk and τ_gk are linear in them (A2, A4); forces fixed (F1-F4).
-    let mut each = vec![Matrix3::zeros(); 3];
+    out.d_stiffness_d_each_link_mass.resize(3, Matrix3::zeros());
     let mut d_sg_all = Matrix3::zeros();
     let mut d_tau_g_all = Vector3::zeros();
-    for (l, slot) in each.iter_mut().enumerate() {
+    for (l, slot) in out.d_stiffness_d_each_link_mass.iter_mut().enumerate() {
         let (dtau_g, d_sg) = chain.gravity_terms_per_unit_mass(finger, gravity, l);
         *slot = directional(fa, &d_sg, &Vector2::zeros()).0;
         d_sg_all += d_sg;
@@ -267,20 +339,33 @@ fn finger_sensitivity(
     }
     let (d_link, d_link_cond) = directional(fa, &d_sg_all, &Vector2::zeros());
 
-    Ok(FingerSensitivity {
-        d_stiffness_d_object_curvature: dko,
-        d_stiffness_d_finger_curvature: dkf,
-        d_condition_d_object_curvature: dco,
-        d_condition_d_finger_curvature: dcf,
-        contact_condition_difference: contact_condition_difference(fa),
-        d_joint_torques_d_object_mass: object.as_ref().map(|o| o.2.clone()),
-        d_condition_d_object_mass: object.as_ref().map(|o| o.1.clone()),
-        d_stiffness_d_object_mass: object.as_ref().map(|o| o.0),
-        d_joint_torques_d_link_mass: DVector::from_column_slice((-d_tau_g_all).as_slice()),
-        d_condition_d_link_mass: d_link_cond,
-        d_stiffness_d_link_mass: d_link,
-        d_stiffness_d_each_link_mass: each,
-    })
+    out.d_stiffness_d_object_curvature = dko;
+    out.d_stiffness_d_finger_curvature = dkf;
+    out.d_condition_d_object_curvature = dco;
+    out.d_condition_d_finger_curvature = dcf;
+    out.contact_condition_difference = contact_condition_difference(fa);
+    match object {
+        Some((dh, dc, dtau)) => {
+            match out.d_joint_torques_d_object_mass.as_mut() {
+                Some(v) => set_vector(v, &dtau),
+                None => {
+                    out.d_joint_torques_d_object_mass =
+                        Some(DVector::from_column_slice(dtau.as_slice()))
+                }
+            }
+            out.d_condition_d_object_mass = Some(dc);
+            out.d_stiffness_d_object_mass = Some(dh);
+        }
+        None => {
+            out.d_joint_torques_d_object_mass = None;
+            out.d_condition_d_object_mass = None;
+            out.d_stiffness_d_object_mass = None;
+        }
+    }
+    set_vector(&mut out.d_joint_torques_d_link_mass, &(-d_tau_g_all));
+    out.d_condition_d_link_mass = d_link_cond;
+    out.d_stiffness_d_link_mass = d_link;
+    Ok(())
 }
 
 /// The sensitivities of a finger with any number of joints, from its bordered system
@@ -410,6 +495,17 @@ mod tests {
         let dk = fd(&g, 1e-2, |g, h| g.fingers[0].contact.object_curvature += h);
         let want = s.fingers[0].d_stiffness_d_object_curvature;
         assert!((dk - want).norm() < 1e-7 * want.norm(), "{dk} vs {want}");
+    }
+
+    #[test]
+    fn reused_storage_gives_what_fresh_storage_gives() {
+        let mut reused = Sensitivity::default();
+        for (example, mass) in [(1, 0.5), (3, 0.0), (2, 0.25), (5, 0.1), (1, 0.0)] {
+            let g = yamada_example(example, mass).unwrap();
+            let a = analyse(&g, &Options::default()).unwrap();
+            sensitivity_into(&g, &a, &mut reused).unwrap();
+            assert_eq!(reused, sensitivity(&g, &a).unwrap(), "example {example}");
+        }
     }
 
     #[test]
