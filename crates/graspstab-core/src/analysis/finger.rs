@@ -195,6 +195,22 @@ pub(crate) fn contact_matrix(kappa_o: f64, kappa_f: f64) -> Matrix3x2<f64> {
     Matrix3x2::new(0.0, 0.0, -1.0, -1.0, kappa_o, -kappa_f)
 }
 
+/// `m · C` with C the [`contact_matrix`], skipping the products with its constant
+/// zeros and ones: the same numbers as the full product (only the sign of a zero may
+/// differ).
+#[inline]
+fn times_contact_matrix(m: &Matrix3<f64>, kappa_o: f64, kappa_f: f64) -> Matrix3x2<f64> {
+    let (m1, m2) = (m.column(1), m.column(2));
+    Matrix3x2::from_columns(&[-m1 + m2 * kappa_o, -m1 - m2 * kappa_f])
+}
+
+/// `Cᵀ · x` with C the [`contact_matrix`], like [`times_contact_matrix`].
+#[inline]
+fn contact_matrix_transpose_times(x: &Matrix3x2<f64>, kappa_o: f64, kappa_f: f64) -> Matrix2<f64> {
+    let (x1, x2) = (x.row(1), x.row(2));
+    Matrix2::from_rows(&[-x1 + x2 * kappa_o, -x1 - x2 * kappa_f])
+}
+
 /// `[[κ_o, κ_o], [κ_o, −κ_f]]` of U_αα in eq (20).
 #[inline]
 pub(crate) fn curvature_block(kappa_o: f64, kappa_f: f64) -> Matrix2<f64> {
@@ -305,7 +321,6 @@ pub(crate) fn analyse_finger3(
     let object_in_lf = chain.contact.inverse() * *object_pose;
     let b_o = object_in_lf.b_matrix();
     let p_o = object_in_lf.translation();
-    let c = contact_matrix(kappa_o, kappa_f);
 
     // Eq (20). The force terms vanish in the structural model.
     let (fx, p_f) = match terms {
@@ -313,13 +328,14 @@ pub(crate) fn analyse_finger3(
         Terms::Structural => (0.0, 0.0),
     };
     let sb = lf_s * b_o;
-    let sc = lf_s * c;
+    let sc = times_contact_matrix(&lf_s, kappa_o, kappa_f);
     let mut u_ee = b_o.transpose() * sb;
     u_ee[(2, 2)] += p_f;
     let mut u_ea = b_o.transpose() * sc;
     u_ea[(2, 0)] += fx;
     u_ea[(2, 1)] += fx;
-    let u_aa = c.transpose() * sc + fx * curvature_block(kappa_o, kappa_f);
+    let u_aa = contact_matrix_transpose_times(&sc, kappa_o, kappa_f)
+        + fx * curvature_block(kappa_o, kappa_f);
     let energy = EnergyDerivatives {
         eps: b_o.transpose() * w,
         alpha: Vector2::new(-f.y, -f.y),
@@ -391,4 +407,22 @@ pub(crate) fn analyse_finger3(
     out.chain_inverse = j_inv;
     out.chain = Some(chain);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn contact_matrix_products_equal_the_full_products() {
+        let m = Matrix3::new(2.0, -0.3, 0.7, 0.1, 5.0, -1.1, 0.4, 0.9, 3.0);
+        let (ko, kf) = (12.5, -40.0);
+        let c = contact_matrix(ko, kf);
+        assert_eq!(times_contact_matrix(&m, ko, kf), m * c);
+        let x = m * c;
+        assert_eq!(
+            contact_matrix_transpose_times(&x, ko, kf),
+            c.transpose() * x
+        );
+    }
 }
