@@ -1,6 +1,8 @@
 //! One finger's wrench and stiffness on the object: eqs (17)-(34), (41) of Yamada 2015.
 
-use nalgebra::{Cholesky, DMatrix, DVector, Matrix2, Matrix3, Matrix3x2, Vector2, Vector3};
+use nalgebra::{
+    Cholesky, DMatrix, DVector, Matrix2, Matrix3, Matrix3x2, SMatrix, Vector2, Vector3,
+};
 
 use super::chain::Chain3;
 use super::Terms;
@@ -199,16 +201,56 @@ pub(crate) fn contact_matrix(kappa_o: f64, kappa_f: f64) -> Matrix3x2<f64> {
 /// zeros and ones: the same numbers as the full product (only the sign of a zero may
 /// differ).
 #[inline]
-fn times_contact_matrix(m: &Matrix3<f64>, kappa_o: f64, kappa_f: f64) -> Matrix3x2<f64> {
+pub(crate) fn times_contact_matrix<const R: usize>(
+    m: &SMatrix<f64, R, 3>,
+    kappa_o: f64,
+    kappa_f: f64,
+) -> SMatrix<f64, R, 2> {
     let (m1, m2) = (m.column(1), m.column(2));
-    Matrix3x2::from_columns(&[-m1 + m2 * kappa_o, -m1 - m2 * kappa_f])
+    SMatrix::from_columns(&[-m1 + m2 * kappa_o, -m1 - m2 * kappa_f])
 }
 
 /// `Cᵀ · x` with C the [`contact_matrix`], like [`times_contact_matrix`].
 #[inline]
-fn contact_matrix_transpose_times(x: &Matrix3x2<f64>, kappa_o: f64, kappa_f: f64) -> Matrix2<f64> {
+pub(crate) fn contact_matrix_transpose_times<const C: usize>(
+    x: &SMatrix<f64, 3, C>,
+    kappa_o: f64,
+    kappa_f: f64,
+) -> SMatrix<f64, 2, C> {
     let (x1, x2) = (x.row(1), x.row(2));
-    Matrix2::from_rows(&[-x1 + x2 * kappa_o, -x1 - x2 * kappa_f])
+    SMatrix::from_rows(&[-x1 + x2 * kappa_o, -x1 - x2 * kappa_f])
+}
+
+/// `bᵀ · x` for a `b = aB_b` of eq (1), whose last row is `[0, 0, 1]`, skipping the
+/// products with those constants: the same numbers as the full product (only the sign
+/// of a zero may differ).
+#[inline]
+pub(crate) fn b_transpose_times<const C: usize>(
+    b: &Matrix3<f64>,
+    x: &SMatrix<f64, 3, C>,
+) -> SMatrix<f64, 3, C> {
+    debug_assert!(b[(2, 0)] == 0.0 && b[(2, 1)] == 0.0 && b[(2, 2)] == 1.0);
+    SMatrix::from_fn(|r, j| {
+        let (x0, x1) = (x[(0, j)], x[(1, j)]);
+        let head = b[(0, r)] * x0 + b[(1, r)] * x1;
+        if r == 2 {
+            head + x[(2, j)]
+        } else {
+            head
+        }
+    })
+}
+
+/// `m · b` for a `b = aB_b` of eq (1), like [`b_transpose_times`].
+#[inline]
+pub(crate) fn times_b(m: &Matrix3<f64>, b: &Matrix3<f64>) -> Matrix3<f64> {
+    debug_assert!(b[(2, 0)] == 0.0 && b[(2, 1)] == 0.0 && b[(2, 2)] == 1.0);
+    let (m0, m1, m2) = (m.column(0), m.column(1), m.column(2));
+    Matrix3::from_columns(&[
+        m0 * b[(0, 0)] + m1 * b[(1, 0)],
+        m0 * b[(0, 1)] + m1 * b[(1, 1)],
+        m0 * b[(0, 2)] + m1 * b[(1, 2)] + m2,
+    ])
 }
 
 /// `[[κ_o, κ_o], [κ_o, −κ_f]]` of U_αα in eq (20).
@@ -327,17 +369,17 @@ pub(crate) fn analyse_finger3(
         Terms::Full => (f.x, p_o.dot(&f)),
         Terms::Structural => (0.0, 0.0),
     };
-    let sb = lf_s * b_o;
+    let sb = times_b(&lf_s, &b_o);
     let sc = times_contact_matrix(&lf_s, kappa_o, kappa_f);
-    let mut u_ee = b_o.transpose() * sb;
+    let mut u_ee = b_transpose_times(&b_o, &sb);
     u_ee[(2, 2)] += p_f;
-    let mut u_ea = b_o.transpose() * sc;
+    let mut u_ea = b_transpose_times(&b_o, &sc);
     u_ea[(2, 0)] += fx;
     u_ea[(2, 1)] += fx;
     let u_aa = contact_matrix_transpose_times(&sc, kappa_o, kappa_f)
         + fx * curvature_block(kappa_o, kappa_f);
     let energy = EnergyDerivatives {
-        eps: b_o.transpose() * w,
+        eps: b_transpose_times(&b_o, &w),
         alpha: Vector2::new(-f.y, -f.y),
         eps_eps: u_ee,
         eps_alpha: u_ea,
@@ -360,7 +402,8 @@ pub(crate) fn analyse_finger3(
             let mut q2 = Matrix3x2::zeros();
             q2.set_column(0, &q);
             q2.set_column(1, &(-q));
-            (q2, h, b_o.transpose() * w, StabilityCondition::Rolling(s))
+            let g_k = b_transpose_times(&b_o, &w);
+            (q2, h, g_k, StabilityCondition::Rolling(s))
         }
         ContactModel::Sliding => {
             // Eqs (24)-(26): both parameters free, f_y = 0.
@@ -378,7 +421,7 @@ pub(crate) fn analyse_finger3(
             (
                 q,
                 h,
-                b_o.transpose() * w_s,
+                b_transpose_times(&b_o, &w_s),
                 StabilityCondition::Sliding(u_aa),
             )
         }
@@ -424,5 +467,17 @@ mod tests {
             contact_matrix_transpose_times(&x, ko, kf),
             c.transpose() * x
         );
+    }
+
+    #[test]
+    fn b_matrix_products_equal_the_full_products() {
+        let b = Pose::new(0.03, -0.071, 2.3).b_matrix();
+        let m = Matrix3::new(2.0, -0.3, 0.7, 0.1, 5.0, -1.1, 0.4, 0.9, 3.0);
+        assert_eq!(times_b(&m, &b), m * b);
+        assert_eq!(b_transpose_times(&b, &m), b.transpose() * m);
+        let x = Matrix3x2::new(1.5, -2.0, 0.25, 7.0, -3.0, 0.5);
+        assert_eq!(b_transpose_times(&b, &x), b.transpose() * x);
+        let w = Vector3::new(-10.0, 2.45, 0.0);
+        assert_eq!(b_transpose_times(&b, &w), b.transpose() * w);
     }
 }

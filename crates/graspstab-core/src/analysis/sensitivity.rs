@@ -27,8 +27,8 @@ use nalgebra::{DMatrix, DVector, Matrix3, Matrix3x2, Vector2, Vector3};
 use super::chain::ChainN;
 use super::general::{analyse_finger_general, d_curvature, d_hessian_load};
 use super::{
-    contact_matrix, curvature_block, Chain3, FingerAnalysis, GraspAnalysis, StabilityCondition,
-    Terms,
+    b_transpose_times, contact_matrix_transpose_times, curvature_block, times_b,
+    times_contact_matrix, Chain3, FingerAnalysis, GraspAnalysis, StabilityCondition, Terms,
 };
 use crate::error::{GraspError, Result};
 use crate::model::{ContactModel, Finger, Grasp};
@@ -92,17 +92,17 @@ fn directional(
     let j_inv = fa.chain_inverse;
     let d_lfs = j_inv.transpose() * d_joint * j_inv;
     let b = fa.object_in_contact;
-    let c = contact_matrix(fa.object_curvature, fa.finger_curvature);
     // Lfk p_o from the last column of Lfk B_o = [[R, −Ω p], [0, 1]].
     let p_o = OMEGA * Vector2::new(b[(0, 2)], b[(1, 2)]);
-    let bt_d = b.transpose() * d_lfs; // shared by U_εε and U_εα
-    let mut d_ee = bt_d * b;
+    let (ko, kf) = (fa.object_curvature, fa.finger_curvature);
+    let bt_d = b_transpose_times(&b, &d_lfs); // shared by U_εε and U_εα
+    let mut d_ee = times_b(&bt_d, &b);
     d_ee[(2, 2)] += p_o.dot(df);
-    let mut d_ea = bt_d * c;
+    let mut d_ea = times_contact_matrix(&bt_d, ko, kf);
     d_ea[(2, 0)] += df.x;
     d_ea[(2, 1)] += df.x;
-    let d_aa = c.transpose() * d_lfs * c
-        + df.x * curvature_block(fa.object_curvature, fa.finger_curvature);
+    let ct_d = contact_matrix_transpose_times(&d_lfs, ko, kf);
+    let d_aa = times_contact_matrix(&ct_d, ko, kf) + df.x * curvature_block(ko, kf);
     match fa.model {
         ContactModel::Rolling => {
             let q = fa.rolling_q();
