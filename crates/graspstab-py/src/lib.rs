@@ -1,1 +1,35 @@
+//! Python bindings of graspstab: `import graspstab`.
+//!
+//! Thin glue over `graspstab-core`: grasp files are read, written and changed by
+//! [`graspstab_core::file`], analysed by [`graspstab_core::analysis`], reported by
+//! [`graspstab_core::report`]; this crate only converts between Python/NumPy and Rust
+//! values, maps errors to `graspstab.GraspError`, and runs batches without the GIL.
+//!
+//! The compiled module is `graspstab._graspstab`; the Python package `graspstab`
+//! (`python/graspstab/__init__.py`) re-exports it with the builder classes and stubs.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod analysis;
+mod arrays;
+mod batch;
+mod build;
+mod errors;
+mod grasp;
+
+use pyo3::prelude::*;
+
+/// The compiled part of the `graspstab` package.
+#[pymodule]
+fn _graspstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<grasp::PyGrasp>()?;
+    m.add_class::<analysis::PyAnalysis>()?;
+    m.add_class::<analysis::PyFingerResult>()?;
+    m.add_class::<batch::PyBatchResult>()?;
+    m.add_function(wrap_pyfunction!(grasp::load, m)?)?;
+    m.add_function(wrap_pyfunction!(grasp::loads, m)?)?;
+    m.add_function(wrap_pyfunction!(grasp::from_dict, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::evaluate_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::sweep, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,325 @@
+"""Type stubs of graspstab (the compiled part is graspstab._graspstab)."""
+
+from os import PathLike
+from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+ArrayLike = npt.ArrayLike
+Terms = Literal["full", "structural"]
+OnError = Literal["raise", "mask"]
+
+class GraspError(ValueError):
+    """An invalid grasp, grasp file, key or batch row: `key`, `reason`, `file`, `line`, `column`."""
+
+    key: str
+    reason: str
+    file: str
+    line: Optional[int]
+    column: Optional[int]
+    def __init__(
+        self,
+        message: str,
+        key: str = ...,
+        reason: str = ...,
+        file: str = ...,
+        line: Optional[int] = ...,
+        column: Optional[int] = ...,
+    ) -> None: ...
+
+class Pose:
+    """A planar pose A_t([x, y]) A_r(angle) (m, m, rad)."""
+
+    x: float
+    y: float
+    angle: float
+    def __init__(self, x: float = ..., y: float = ..., angle: float = ...) -> None: ...
+
+PoseLike = Union[Pose, Mapping[str, float], Sequence[float]]
+
+class Joint:
+    """A `[[finger.joint]]` table: type, position (rad or m), offset, stiffness, mass, com."""
+
+    def __init__(
+        self,
+        type: Literal["revolute", "prismatic"],
+        position: Optional[float] = ...,
+        *,
+        offset: Optional[PoseLike] = ...,
+        stiffness: Optional[float] = ...,
+        mass: Optional[float] = ...,
+        com: Optional[Sequence[float]] = ...,
+        **extra: Any,
+    ) -> None: ...
+
+class Tip:
+    """A `[finger.tip]` table: offset + contact_angle + radius, or frame + curvature."""
+
+    def __init__(
+        self,
+        offset: Optional[PoseLike] = ...,
+        contact_angle: Optional[float] = ...,
+        radius: Optional[float] = ...,
+        *,
+        frame: Optional[PoseLike] = ...,
+        curvature: Optional[float] = ...,
+        **extra: Any,
+    ) -> None: ...
+
+class Contact:
+    """A `[finger.contact]` table: model, object_curvature (1/m), force (N), friction."""
+
+    def __init__(
+        self,
+        model: Literal["rolling", "sliding"],
+        object_curvature: float,
+        *,
+        force: Optional[Sequence[float]] = ...,
+        friction: Optional[float] = ...,
+        **extra: Any,
+    ) -> None: ...
+
+class Finger:
+    """A `[[finger]]` table: joints, tip, contact, base pose, name, full stiffness matrix."""
+
+    def __init__(
+        self,
+        joints: Sequence[Joint],
+        tip: Tip,
+        contact: Contact,
+        *,
+        base: Optional[PoseLike] = ...,
+        name: Optional[str] = ...,
+        stiffness: Optional[Sequence[Sequence[float]]] = ...,
+        **extra: Any,
+    ) -> None: ...
+
+class Object:
+    """The `[object]` table: mass (kg), com (m), pose (default: contact centroid)."""
+
+    def __init__(
+        self,
+        mass: float,
+        *,
+        com: Optional[Sequence[float]] = ...,
+        pose: Optional[PoseLike] = ...,
+        **extra: Any,
+    ) -> None: ...
+
+
+class FingerResult:
+    """One finger's results; frames as in the grasp file."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def contact(self) -> Literal["rolling", "sliding"]: ...
+    @property
+    def force(self) -> FloatArray:
+        """Lfk f = [f_x, f_y] (N) in Σ_Lfk, shape (2,)."""
+    @property
+    def joint_torques(self) -> FloatArray:
+        """τ_sk (eq 41), shape (joints,)."""
+    @property
+    def stability_condition(self) -> FloatArray:
+        """(1, 1) rolling U^r_αα or (2, 2) sliding U_αα."""
+    @property
+    def stability_condition_eigenvalues(self) -> FloatArray: ...
+    @property
+    def presses(self) -> bool: ...
+    @property
+    def stable(self) -> bool: ...
+    @property
+    def wrench(self) -> FloatArray:
+        """G_k, shape (3,), in Σ_bo."""
+    @property
+    def stiffness(self) -> FloatArray:
+        """H_k, shape (3, 3), in Σ_bo."""
+    @property
+    def jacobian(self) -> FloatArray:
+        """Lfk J (eq 14), shape (3, joints)."""
+    @property
+    def gravity_torque(self) -> FloatArray: ...
+    @property
+    def gravity_stiffness(self) -> FloatArray: ...
+    @property
+    def spring_preload(self) -> FloatArray: ...
+    @property
+    def contact_frame(self) -> FloatArray:
+        """Σ_Lfk in the base frame, [x, y, angle]."""
+    @property
+    def object_contact_frame(self) -> FloatArray:
+        """Σ_Lok in the object frame, [x, y, angle]."""
+    @property
+    def kappa_o(self) -> float: ...
+    @property
+    def kappa_f(self) -> float: ...
+
+class Analysis:
+    """The analysis of a grasp, in the object frame Σ_bo (eigenvectors as columns)."""
+
+    @property
+    def wrench(self) -> FloatArray:
+        """G (eq 40), shape (3,): N, N, N·m."""
+    @property
+    def stiffness(self) -> FloatArray:
+        """H (eq 40), shape (3, 3)."""
+    @property
+    def eigenvalues(self) -> FloatArray:
+        """Eigenvalues of H ascending, shape (3,)."""
+    @property
+    def eigenvectors(self) -> FloatArray:
+        """Unit eigenvectors as COLUMNS, shape (3, 3) (the JSON lists rows)."""
+    @property
+    def object_wrench(self) -> FloatArray: ...
+    @property
+    def object_stiffness(self) -> FloatArray: ...
+    @property
+    def equilibrium(self) -> bool: ...
+    @property
+    def stable(self) -> bool: ...
+    @property
+    def reasons(self) -> List[Dict[str, str]]:
+        """`{"code": ..., "message": ...}` for each reason the grasp is not stable."""
+    @property
+    def terms(self) -> Terms: ...
+    @property
+    def fingers(self) -> List[FingerResult]: ...
+    @property
+    def sensitivity(self) -> Optional[Dict[str, Any]]: ...
+    def to_dict(self) -> Dict[str, Any]:
+        """The content of the JSON of `graspstab eval`."""
+    def to_json(self, pretty: bool = ...) -> str: ...
+    def _repr_html_(self) -> str: ...
+
+class BatchResult:
+    """Stacked results of `evaluate_batch` / `sweep` (N rows, F fingers, J joints)."""
+
+    @property
+    def stiffness(self) -> FloatArray:
+        """(N, 3, 3)."""
+    @property
+    def wrench(self) -> FloatArray:
+        """(N, 3)."""
+    @property
+    def eigenvalues(self) -> FloatArray:
+        """(N, 3), ascending."""
+    @property
+    def eigenvectors(self) -> FloatArray:
+        """(N, 3, 3), eigenvectors as columns."""
+    @property
+    def stable(self) -> BoolArray: ...
+    @property
+    def equilibrium(self) -> BoolArray: ...
+    @property
+    def ok(self) -> BoolArray: ...
+    @property
+    def joint_torques(self) -> FloatArray:
+        """(N, F, J)."""
+    @property
+    def forces(self) -> FloatArray:
+        """(N, F, 2)."""
+    @property
+    def finger_stable(self) -> BoolArray: ...
+    @property
+    def condition_min_eigenvalue(self) -> FloatArray: ...
+    @property
+    def errors(self) -> List[Tuple[int, str, str]]:
+        """(row, key, reason) of every row that could not be evaluated."""
+    @property
+    def key(self) -> Optional[str]: ...
+    @property
+    def parameter(self) -> Optional[FloatArray]: ...
+    def __len__(self) -> int: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+
+class Grasp:
+    """A planar grasp (a grasp file in memory), SI units, poses in the base frame."""
+
+    def __init__(
+        self,
+        fingers: Sequence[Union[Finger, Mapping[str, Any]]],
+        *,
+        gravity: Sequence[float],
+        object: Union[Object, Mapping[str, Any]],
+        grip: Optional[float] = ...,
+        name: Optional[str] = ...,
+    ) -> None: ...
+    def to_toml(self) -> str: ...
+    def get(self, key: str) -> FloatArray: ...
+    def set(self, key: str, value: float) -> int: ...
+    def keys(self) -> List[str]: ...
+    def evaluate(self, sensitivity: bool = ..., terms: Terms = ...) -> Analysis: ...
+    def copy(self) -> Grasp: ...
+    def __copy__(self) -> Grasp: ...
+    def __deepcopy__(self, _memo: Optional[Dict[int, Any]] = ...) -> Grasp: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def origin(self) -> str: ...
+    @property
+    def forces_mode(self) -> Literal["explicit", "balance"]: ...
+    @property
+    def finger_names(self) -> List[str]: ...
+    @property
+    def n_joints(self) -> List[int]: ...
+    @property
+    def gravity(self) -> FloatArray: ...
+    @gravity.setter
+    def gravity(self, value: ArrayLike) -> None: ...
+    @property
+    def object_mass(self) -> float: ...
+    @object_mass.setter
+    def object_mass(self, value: float) -> None: ...
+    @property
+    def grip(self) -> Optional[float]: ...
+    @grip.setter
+    def grip(self, value: float) -> None: ...
+    @property
+    def joint_positions(self) -> FloatArray: ...
+    @joint_positions.setter
+    def joint_positions(self, value: ArrayLike) -> None: ...
+    @property
+    def link_masses(self) -> FloatArray: ...
+    @link_masses.setter
+    def link_masses(self, value: ArrayLike) -> None: ...
+    @property
+    def forces(self) -> FloatArray: ...
+    @forces.setter
+    def forces(self, value: ArrayLike) -> None: ...
+    @property
+    def object_curvatures(self) -> FloatArray: ...
+    @object_curvatures.setter
+    def object_curvatures(self, value: ArrayLike) -> None: ...
+    @property
+    def finger_curvatures(self) -> FloatArray: ...
+    @finger_curvatures.setter
+    def finger_curvatures(self, value: ArrayLike) -> None: ...
+
+def load(path: Union[str, PathLike[str]]) -> Grasp: ...
+def loads(text: str, origin: str = ...) -> Grasp: ...
+def from_dict(table: Mapping[str, Any]) -> Grasp: ...
+def evaluate_batch(
+    grasp: Grasp,
+    *,
+    joint_positions: Optional[ArrayLike] = ...,
+    object_mass: Optional[ArrayLike] = ...,
+    link_masses: Optional[ArrayLike] = ...,
+    grip: Optional[ArrayLike] = ...,
+    forces: Optional[ArrayLike] = ...,
+    terms: Terms = ...,
+    on_error: OnError = ...,
+) -> BatchResult: ...
+def sweep(
+    grasp: Grasp,
+    key: str,
+    values: ArrayLike,
+    *,
+    terms: Terms = ...,
+    on_error: OnError = ...,
+) -> BatchResult: ...

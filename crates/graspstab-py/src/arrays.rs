@@ -1,0 +1,144 @@
+//! NumPy conversions: small nalgebra values out, validated float64 arrays in.
+
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyList, PyTuple};
+
+/// A flat row-major vector as a NumPy array of `shape`.
+pub(crate) fn array<'py>(
+    py: Python<'py>,
+    data: Vec<f64>,
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    Ok(PyArray1::from_vec(py, data).reshape(shape)?.into_any())
+}
+
+/// A boolean NumPy array of `shape`.
+pub(crate) fn bool_array<'py>(
+    py: Python<'py>,
+    data: Vec<bool>,
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    Ok(PyArray1::from_vec(py, data).reshape(shape)?.into_any())
+}
+
+/// A 3×3 matrix as a (3, 3) array.
+pub(crate) fn mat3<'py>(py: Python<'py>, m: &Matrix3<f64>) -> PyResult<Bound<'py, PyAny>> {
+    array(py, (0..9).map(|i| m[(i / 3, i % 3)]).collect(), &[3, 3])
+}
+
+/// A 3-vector as a (3,) array.
+pub(crate) fn vec3<'py>(py: Python<'py>, v: &Vector3<f64>) -> PyResult<Bound<'py, PyAny>> {
+    array(py, v.iter().copied().collect(), &[3])
+}
+
+/// A dynamic matrix as a 2-D array.
+pub(crate) fn dmat<'py>(py: Python<'py>, m: &DMatrix<f64>) -> PyResult<Bound<'py, PyAny>> {
+    let (r, c) = m.shape();
+    array(py, (0..r * c).map(|i| m[(i / c, i % c)]).collect(), &[r, c])
+}
+
+/// A dynamic vector as a 1-D array.
+pub(crate) fn dvec<'py>(py: Python<'py>, v: &DVector<f64>) -> PyResult<Bound<'py, PyAny>> {
+    array(py, v.iter().copied().collect(), &[v.len()])
+}
+
+/// Rows (e.g. a stability condition) as a 2-D array.
+pub(crate) fn rows<'py>(py: Python<'py>, r: &[Vec<f64>]) -> PyResult<Bound<'py, PyAny>> {
+    let n = r.len();
+    let m = r.first().map_or(0, Vec::len);
+    array(py, r.iter().flatten().copied().collect(), &[n, m])
+}
+
+/// The expected shape of an input, for messages: dimension names and sizes
+/// (`None` = any size, bound to the first dimension of the first array seen).
+pub(crate) struct Expected<'a> {
+    pub name: &'a str,
+    pub dims: Vec<(&'a str, Option<usize>)>,
+}
+
+impl Expected<'_> {
+    fn describe(&self) -> String {
+        let sizes: Vec<String> = self
+            .dims
+            .iter()
+            .map(|(n, s)| s.map_or((*n).to_owned(), |s| s.to_string()))
+            .collect();
+        let names: Vec<&str> = self.dims.iter().map(|(n, _)| *n).collect();
+        let one = if sizes.len() == 1 { "," } else { "" };
+        format!("({}{one}) = ({}{one})", sizes.join(", "), names.join(", "))
+    }
+}
+
+/// `obj` as a float64 array of the expected shape, flattened in C order.
+///
+/// Accepts float64 arrays as they are, other real NumPy dtypes (integers, float32) and
+/// nested lists/tuples of numbers converted to float64. A complex, boolean, object or
+/// string array is a `TypeError`; a wrong shape a `ValueError` naming the expected shape.
+pub(crate) fn float_input(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    expected: &Expected<'_>,
+) -> PyResult<Vec<f64>> {
+    let np = py.import("numpy")?;
+    let arr = if obj.downcast::<PyUntypedArray>().is_ok() {
+        obj.clone()
+    } else if obj.downcast::<PyList>().is_ok() || obj.downcast::<PyTuple>().is_ok() {
+        np.call_method1("asarray", (obj,))?
+    } else {
+        return Err(PyTypeError::new_err(format!(
+            "{}: expected a float64 array of shape {}, got {}",
+            expected.name,
+            expected.describe(),
+            obj.get_type().name()?
+        )));
+    };
+    let untyped = arr.downcast::<PyUntypedArray>()?;
+    let kind: char = untyped.dtype().getattr("kind")?.extract()?;
+    if !matches!(kind, 'f' | 'i' | 'u') {
+        return Err(PyTypeError::new_err(format!(
+            "{}: expected real numbers (float64) of shape {}, got dtype {}",
+            expected.name,
+            expected.describe(),
+            untyped.dtype().str()?
+        )));
+    }
+    let shape = untyped.shape().to_vec();
+    let matches = shape.len() == expected.dims.len()
+        && shape
+            .iter()
+            .zip(&expected.dims)
+            .all(|(got, (_, want))| want.is_none_or(|w| w == *got));
+    if !matches {
+        return Err(PyValueError::new_err(format!(
+            "{}: expected shape {}, got {:?}",
+            expected.name,
+            expected.describe(),
+            shape
+        )));
+    }
+    let floats = match arr.downcast::<PyArrayDyn<f64>>() {
+        Ok(_) => arr,
+        Err(_) => arr.call_method1("astype", (np.getattr("float64")?,))?,
+    };
+    let typed = floats.downcast::<PyArrayDyn<f64>>()?.readonly();
+    let view = typed.as_array();
+    Ok(match view.as_slice() {
+        Some(s) => s.to_vec(),
+        None => view.iter().copied().collect(),
+    })
+}
+
+/// The first dimension of an array-like, when it has one (for sizing a batch).
+pub(crate) fn leading_len(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
+    let arr = py.import("numpy")?.call_method1("shape", (obj,))?;
+    let shape: Vec<usize> = arr.extract()?;
+    Ok(shape.first().copied())
+}
+
+/// The number of dimensions of an array-like (`numpy.ndim`).
+pub(crate) fn ndim(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<usize> {
+    py.import("numpy")?.call_method1("ndim", (obj,))?.extract()
+}

@@ -1,0 +1,583 @@
+//! `graspstab.evaluate_batch` and `graspstab.sweep`: many evaluations of one grasp with
+//! rows of changed values, on all cores with the GIL released, stacked into arrays.
+//!
+//! The rows are cut into chunks; each chunk (one rayon task) owns a copy of the grasp and
+//! an [`Evaluator`], writes the changed values into its copy, re-solves the balance forces
+//! ([`graspstab_core::forces::balance`]) and evaluates. Results are in row order.
+
+use graspstab_core::analysis::{Evaluator, GraspAnalysis, Options};
+use graspstab_core::file::{FileError, ForcesMode, GraspFile};
+use graspstab_core::forces::balance;
+use graspstab_core::GraspError;
+use pyo3::prelude::*;
+use pyo3::types::PyList;
+use rayon::prelude::*;
+
+use crate::arrays::{array, bool_array, float_input, leading_len, ndim, Expected};
+use crate::errors::{bad_option, key_error};
+use crate::grasp::PyGrasp;
+
+/// Rows per rayon task: large enough to amortise the grasp copy, small enough to balance.
+const CHUNK_ROWS: usize = 512;
+
+/// The stacked results, flat in row-major order.
+struct Outputs {
+    stiffness: Vec<f64>,
+    wrench: Vec<f64>,
+    eigenvalues: Vec<f64>,
+    eigenvectors: Vec<f64>,
+    stable: Vec<bool>,
+    equilibrium: Vec<bool>,
+    ok: Vec<bool>,
+    joint_torques: Vec<f64>,
+    forces: Vec<f64>,
+    finger_stable: Vec<bool>,
+    condition_min_eigenvalue: Vec<f64>,
+}
+
+/// One chunk's rows of every output.
+struct OutChunk<'a> {
+    first_row: usize,
+    stiffness: &'a mut [f64],
+    wrench: &'a mut [f64],
+    eigenvalues: &'a mut [f64],
+    eigenvectors: &'a mut [f64],
+    stable: &'a mut [bool],
+    equilibrium: &'a mut [bool],
+    ok: &'a mut [bool],
+    joint_torques: &'a mut [f64],
+    forces: &'a mut [f64],
+    finger_stable: &'a mut [bool],
+    condition_min_eigenvalue: &'a mut [f64],
+}
+
+/// Sizes of one row: fingers and the largest joint count (shorter fingers are padded).
+#[derive(Clone, Copy)]
+struct Dims {
+    fingers: usize,
+    joints: usize,
+}
+
+impl Outputs {
+    /// NaN / false everywhere: rows that fail keep these (and `ok = false`).
+    fn new(rows: usize, d: Dims) -> Self {
+        let nan = |k: usize| vec![f64::NAN; rows * k];
+        Outputs {
+            stiffness: nan(9),
+            wrench: nan(3),
+            eigenvalues: nan(3),
+            eigenvectors: nan(9),
+            stable: vec![false; rows],
+            equilibrium: vec![false; rows],
+            ok: vec![false; rows],
+            joint_torques: nan(d.fingers * d.joints),
+            forces: nan(d.fingers * 2),
+            finger_stable: vec![false; rows * d.fingers],
+            condition_min_eigenvalue: nan(d.fingers),
+        }
+    }
+
+    fn chunks(&mut self, d: Dims) -> Vec<OutChunk<'_>> {
+        let c = CHUNK_ROWS;
+        let (f, j) = (d.fingers, d.joints);
+        let mut s = self.stiffness.chunks_mut(9 * c);
+        let mut w = self.wrench.chunks_mut(3 * c);
+        let mut ev = self.eigenvalues.chunks_mut(3 * c);
+        let mut evec = self.eigenvectors.chunks_mut(9 * c);
+        let mut st = self.stable.chunks_mut(c);
+        let mut eq = self.equilibrium.chunks_mut(c);
+        let mut ok = self.ok.chunks_mut(c);
+        let mut jt = self.joint_torques.chunks_mut((f * j).max(1) * c);
+        let mut fo = self.forces.chunks_mut((2 * f).max(1) * c);
+        let mut fs = self.finger_stable.chunks_mut(f.max(1) * c);
+        let mut cm = self.condition_min_eigenvalue.chunks_mut(f.max(1) * c);
+        let mut out = Vec::new();
+        let mut first_row = 0;
+        while let (Some(stiffness), Some(stable)) = (s.next(), st.next()) {
+            let rows = stable.len();
+            out.push(OutChunk {
+                first_row,
+                stiffness,
+                wrench: w.next().unwrap_or_default(),
+                eigenvalues: ev.next().unwrap_or_default(),
+                eigenvectors: evec.next().unwrap_or_default(),
+                stable,
+                equilibrium: eq.next().unwrap_or_default(),
+                ok: ok.next().unwrap_or_default(),
+                joint_torques: jt.next().unwrap_or_default(),
+                forces: fo.next().unwrap_or_default(),
+                finger_stable: fs.next().unwrap_or_default(),
+                condition_min_eigenvalue: cm.next().unwrap_or_default(),
+            });
+            first_row += rows;
+        }
+        out
+    }
+}
+
+impl OutChunk<'_> {
+    /// Writes the analysis of local row `r`.
+    fn write(&mut self, r: usize, a: &GraspAnalysis, d: Dims) {
+        for i in 0..9 {
+            self.stiffness[9 * r + i] = a.stiffness[(i / 3, i % 3)];
+            self.eigenvectors[9 * r + i] = a.eigenvectors[(i / 3, i % 3)];
+        }
+        for i in 0..3 {
+            self.wrench[3 * r + i] = a.wrench[i];
+            self.eigenvalues[3 * r + i] = a.eigenvalues[i];
+        }
+        self.stable[r] = a.stable();
+        self.equilibrium[r] = a.equilibrium;
+        self.ok[r] = true;
+        for (k, fa) in a.fingers.iter().enumerate() {
+            let row_f = r * d.fingers + k;
+            for (l, t) in fa.joint_torques.iter().enumerate() {
+                self.joint_torques[row_f * d.joints + l] = *t;
+            }
+            self.forces[2 * row_f] = fa.force.x;
+            self.forces[2 * row_f + 1] = fa.force.y;
+            self.finger_stable[row_f] = fa.is_stable();
+            self.condition_min_eigenvalue[row_f] = fa.condition.min_eigenvalue();
+        }
+    }
+}
+
+/// Evaluates `rows` rows: `prepare(work, row)` turns the chunk's copy of the file into
+/// that row's grasp. Returns the outputs and the failing rows with their errors.
+fn run<P>(
+    base: &GraspFile,
+    rows: usize,
+    options: &Options,
+    prepare: P,
+) -> (Outputs, Vec<(usize, FileError)>)
+where
+    P: Fn(&mut GraspFile, usize) -> Result<(), FileError> + Sync,
+{
+    let g = &base.grasp;
+    let d = Dims {
+        fingers: g.fingers.len(),
+        joints: g.fingers.iter().map(|f| f.joints.len()).max().unwrap_or(0),
+    };
+    let mut out = Outputs::new(rows, d);
+    let errors: Vec<(usize, FileError)> = out
+        .chunks(d)
+        .into_par_iter()
+        .flat_map_iter(|mut chunk| {
+            let mut work = base.clone();
+            let mut ev = Evaluator::new(*options);
+            let mut errors = Vec::new();
+            for r in 0..chunk.stable.len() {
+                let row = chunk.first_row + r;
+                let result = prepare(&mut work, row)
+                    .and_then(|()| ev.evaluate(&work.grasp).map_err(|e| base.locate(&e)));
+                match result {
+                    Ok(a) => chunk.write(r, a, d),
+                    Err(e) => errors.push((row, e)),
+                }
+            }
+            errors
+        })
+        .collect();
+    (out, errors)
+}
+
+/// Stacked results of `evaluate_batch` / `sweep`: row i is the grasp of input row i.
+///
+/// Arrays (N = rows, F = fingers, J = the largest joint count; frames as in `Analysis`):
+/// `stiffness` (N, 3, 3) H in Σ_bo; `wrench` (N, 3) G; `eigenvalues` (N, 3) ascending;
+/// `eigenvectors` (N, 3, 3) with eigenvectors as COLUMNS (`eigenvectors[i, :, j]` belongs
+/// to `eigenvalues[i, j]`); `stable`, `equilibrium`, `ok` (N,) bool; `joint_torques`
+/// (N, F, J) τ_s (fingers with fewer joints padded with NaN); `forces` (N, F, 2) the
+/// contact forces Lfk f used (solved in balance mode); `finger_stable` (N, F) bool;
+/// `condition_min_eigenvalue` (N, F) the smallest eigenvalue of each finger's stability
+/// condition. Rows that could not be evaluated (`on_error="mask"`) have `ok = False`, NaN
+/// in the float arrays, False in the others, and are listed in `errors` as
+/// `(row, key, reason)`. `sweep` adds `key` and `parameter` (N,).
+#[pyclass(module = "graspstab", name = "BatchResult", frozen)]
+pub struct PyBatchResult {
+    #[pyo3(get)]
+    stiffness: PyObject,
+    #[pyo3(get)]
+    wrench: PyObject,
+    #[pyo3(get)]
+    eigenvalues: PyObject,
+    #[pyo3(get)]
+    eigenvectors: PyObject,
+    #[pyo3(get)]
+    stable: PyObject,
+    #[pyo3(get)]
+    equilibrium: PyObject,
+    #[pyo3(get)]
+    ok: PyObject,
+    #[pyo3(get)]
+    joint_torques: PyObject,
+    #[pyo3(get)]
+    forces: PyObject,
+    #[pyo3(get)]
+    finger_stable: PyObject,
+    #[pyo3(get)]
+    condition_min_eigenvalue: PyObject,
+    #[pyo3(get)]
+    errors: PyObject,
+    #[pyo3(get)]
+    key: Option<String>,
+    #[pyo3(get)]
+    parameter: PyObject,
+    rows: usize,
+}
+
+const FIELDS: [&str; 11] = [
+    "stiffness",
+    "wrench",
+    "eigenvalues",
+    "eigenvectors",
+    "stable",
+    "equilibrium",
+    "ok",
+    "joint_torques",
+    "forces",
+    "finger_stable",
+    "condition_min_eigenvalue",
+];
+
+#[pymethods]
+impl PyBatchResult {
+    fn __len__(&self) -> usize {
+        self.rows
+    }
+
+    /// The arrays by name (plus `parameter` for a sweep), e.g. for `pandas` or `numpy.savez`.
+    fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let d = pyo3::types::PyDict::new(slf.py());
+        for name in FIELDS {
+            d.set_item(name, slf.getattr(name)?)?;
+        }
+        if slf.get().key.is_some() {
+            d.set_item("parameter", slf.getattr("parameter")?)?;
+        }
+        Ok(d)
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let stable: usize = self.stable.bind(py).call_method0("sum")?.extract()?;
+        let ok: usize = self.ok.bind(py).call_method0("sum")?.extract()?;
+        let key = self
+            .key
+            .as_ref()
+            .map(|k| format!(", key={k:?}"))
+            .unwrap_or_default();
+        Ok(format!(
+            "BatchResult(rows={}{key}, evaluated={ok}, stable={stable})",
+            self.rows
+        ))
+    }
+}
+
+enum OnError {
+    Raise,
+    Mask,
+}
+
+fn on_error(s: &str) -> PyResult<OnError> {
+    match s {
+        "raise" => Ok(OnError::Raise),
+        "mask" => Ok(OnError::Mask),
+        other => Err(bad_option("on_error", other, &["raise", "mask"])),
+    }
+}
+
+/// Packs the outputs into a `BatchResult` (or raises the first row's error).
+fn finish(
+    py: Python<'_>,
+    grasp: &PyGrasp,
+    rows: usize,
+    (out, mut errors): (Outputs, Vec<(usize, FileError)>),
+    policy: OnError,
+    sweep: Option<(String, Vec<f64>)>,
+) -> PyResult<PyBatchResult> {
+    errors.sort_by_key(|(row, _)| *row);
+    if let (OnError::Raise, Some((row, e))) = (&policy, errors.first()) {
+        let mut e = e.clone();
+        e.reason = format!("row {row}: {}", e.reason);
+        return Err(grasp.error(py, e));
+    }
+    let g = &grasp.file.grasp;
+    let f = g.fingers.len();
+    let j = g.fingers.iter().map(|f| f.joints.len()).max().unwrap_or(0);
+    let error_list = PyList::empty(py);
+    for (row, e) in &errors {
+        error_list.append((row, &e.key, &e.reason))?;
+    }
+    let (key, parameter) = match sweep {
+        Some((key, values)) => (Some(key), array(py, values, &[rows])?.unbind()),
+        None => (None, py.None()),
+    };
+    Ok(PyBatchResult {
+        stiffness: array(py, out.stiffness, &[rows, 3, 3])?.unbind(),
+        wrench: array(py, out.wrench, &[rows, 3])?.unbind(),
+        eigenvalues: array(py, out.eigenvalues, &[rows, 3])?.unbind(),
+        eigenvectors: array(py, out.eigenvectors, &[rows, 3, 3])?.unbind(),
+        stable: bool_array(py, out.stable, &[rows])?.unbind(),
+        equilibrium: bool_array(py, out.equilibrium, &[rows])?.unbind(),
+        ok: bool_array(py, out.ok, &[rows])?.unbind(),
+        joint_torques: array(py, out.joint_torques, &[rows, f, j])?.unbind(),
+        forces: array(py, out.forces, &[rows, f, 2])?.unbind(),
+        finger_stable: bool_array(py, out.finger_stable, &[rows, f])?.unbind(),
+        condition_min_eigenvalue: array(py, out.condition_min_eigenvalue, &[rows, f])?.unbind(),
+        errors: error_list.into_any().unbind(),
+        key,
+        parameter,
+        rows,
+    })
+}
+
+/// Link masses per row: one value for every link, or one per (finger, joint).
+enum LinkMasses {
+    All(Vec<f64>),
+    PerLink(Vec<f64>),
+}
+
+/// The validated batch inputs, flat in C order.
+struct Inputs {
+    joint_positions: Option<Vec<f64>>,
+    object_mass: Option<Vec<f64>>,
+    link_masses: Option<LinkMasses>,
+    grip: Option<Vec<f64>>,
+    forces: Option<Vec<f64>>,
+}
+
+impl Inputs {
+    /// Writes row `i` into `work` and re-solves the balance forces.
+    fn prepare(
+        &self,
+        base: &GraspFile,
+        work: &mut GraspFile,
+        i: usize,
+        joints: usize,
+    ) -> Result<(), GraspError> {
+        let g = &mut work.grasp;
+        let f = g.fingers.len();
+        if let Some(q) = &self.joint_positions {
+            for (k, finger) in g.fingers.iter_mut().enumerate() {
+                for (l, joint) in finger.joints.iter_mut().enumerate() {
+                    joint.position = q[(i * f + k) * joints + l];
+                }
+            }
+        }
+        if let Some(m) = &self.object_mass {
+            g.object.mass = m[i];
+        }
+        match &self.link_masses {
+            Some(LinkMasses::All(m)) => g
+                .fingers
+                .iter_mut()
+                .flat_map(|f| f.joints.iter_mut())
+                .for_each(|j| j.mass = m[i]),
+            Some(LinkMasses::PerLink(m)) => {
+                for (k, finger) in g.fingers.iter_mut().enumerate() {
+                    for (l, joint) in finger.joints.iter_mut().enumerate() {
+                        joint.mass = m[(i * f + k) * joints + l];
+                    }
+                }
+            }
+            None => {}
+        }
+        if let Some(fs) = &self.forces {
+            for (k, finger) in g.fingers.iter_mut().enumerate() {
+                finger.contact.force.x = fs[2 * (i * f + k)];
+                finger.contact.force.y = fs[2 * (i * f + k) + 1];
+            }
+        }
+        if let ForcesMode::Balance { grip } = base.forces {
+            let grip = self.grip.as_ref().map_or(grip, |g| g[i]);
+            if let Some(v) = &self.grip {
+                if !v[i].is_finite() {
+                    return Err(GraspError::NonFinite {
+                        key: "forces.grip".into(),
+                        value: v[i],
+                    });
+                }
+            }
+            balance(g, grip)?;
+        }
+        Ok(())
+    }
+}
+
+/// Evaluates many variants of `grasp` at once, on all cores, without the GIL.
+///
+/// Row i of the batch is `grasp` with every given input replaced by its row i (any input
+/// left as None keeps the grasp's value); in balance mode the contact forces of each row
+/// are solved again. Equal, row by row, to setting the same values on a copy of the grasp
+/// and calling `evaluate` (tested), but about as fast as the Rust batch.
+///
+/// joint_positions: (N, F, J) joint positions q (rad, or m for prismatic joints); every
+///     finger must have J joints.
+/// object_mass: (N,) object mass m_o (kg).
+/// link_masses: (N,) one mass for every link, or (N, F, J) per link (kg).
+/// grip: (N,) squeezing force (N), only for `forces.mode = "balance"`.
+/// forces: (N, F, 2) contact forces Lfk f (N), only for explicit forces.
+/// terms: `"full"` or `"structural"`.
+/// on_error: `"raise"` (default: a `GraspError` for the first failing row, naming the row
+///     and the key) or `"mask"` (failing rows get `ok = False` and are listed in `errors`).
+///
+/// Returns a `BatchResult`. Wrong shapes raise `ValueError`, non-real dtypes `TypeError`,
+/// both naming the expected shape.
+#[pyfunction]
+#[pyo3(signature = (grasp, *, joint_positions = None, object_mass = None, link_masses = None, grip = None, forces = None, terms = "full", on_error = "raise"))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn evaluate_batch(
+    py: Python<'_>,
+    grasp: &PyGrasp,
+    joint_positions: Option<&Bound<'_, PyAny>>,
+    object_mass: Option<&Bound<'_, PyAny>>,
+    link_masses: Option<&Bound<'_, PyAny>>,
+    grip: Option<&Bound<'_, PyAny>>,
+    forces: Option<&Bound<'_, PyAny>>,
+    terms: &str,
+    on_error: &str,
+) -> PyResult<PyBatchResult> {
+    let options = PyGrasp::options(terms)?;
+    let policy = self::on_error(on_error)?;
+    let base = &grasp.file;
+    let g = &base.grasp;
+    let f = g.fingers.len();
+    let counts: Vec<usize> = g.fingers.iter().map(|f| f.joints.len()).collect();
+    let j = counts.iter().copied().max().unwrap_or(0);
+    let given = [joint_positions, object_mass, link_masses, grip, forces];
+    let mut rows = None;
+    for a in given.iter().flatten() {
+        rows = rows.or(leading_len(py, a)?);
+    }
+    let Some(rows) = rows else {
+        return Err(pyo3::exceptions::PyValueError::new_err(
+            "evaluate_batch: give at least one of joint_positions, object_mass, link_masses, grip, forces (each with N rows)",
+        ));
+    };
+    let n = Some(rows);
+    let per_joint = |name: &'static str| Expected {
+        name,
+        dims: vec![("N", n), ("fingers", Some(f)), ("joints", Some(j))],
+    };
+    let per_row = |name: &'static str| Expected {
+        name,
+        dims: vec![("N", n)],
+    };
+    let uniform = counts.iter().all(|&c| c == j);
+    let need_uniform = |what: &str| {
+        if uniform {
+            Ok(())
+        } else {
+            Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "{what}: the fingers have different joint counts {counts:?}; a (N, fingers, joints) array needs equal counts"
+            )))
+        }
+    };
+    let joint_positions = match joint_positions {
+        Some(a) => {
+            need_uniform("joint_positions")?;
+            Some(float_input(py, a, &per_joint("joint_positions"))?)
+        }
+        None => None,
+    };
+    let link_masses = match link_masses {
+        Some(a) if ndim(py, a)? == 1 => Some(LinkMasses::All(float_input(
+            py,
+            a,
+            &per_row("link_masses"),
+        )?)),
+        Some(a) => {
+            need_uniform("link_masses")?;
+            Some(LinkMasses::PerLink(float_input(
+                py,
+                a,
+                &per_joint("link_masses"),
+            )?))
+        }
+        None => None,
+    };
+    let object_mass = object_mass
+        .map(|a| float_input(py, a, &per_row("object_mass")))
+        .transpose()?;
+    let balance_mode = matches!(base.forces, ForcesMode::Balance { .. });
+    if grip.is_some() && !balance_mode {
+        return Err(key_error(py, &base.origin, "forces.grip", "a grip applies only with forces.mode = \"balance\"; this grasp gives explicit forces (use `forces=`)"));
+    }
+    if forces.is_some() && balance_mode {
+        return Err(key_error(py, &base.origin, "finger[*].contact.force", "the contact forces are solved in balance mode; change `grip` or `object_mass` instead of `forces=`"));
+    }
+    let grip = grip
+        .map(|a| float_input(py, a, &per_row("grip")))
+        .transpose()?;
+    let forces = match forces {
+        Some(a) => Some(float_input(
+            py,
+            a,
+            &Expected {
+                name: "forces",
+                dims: vec![("N", n), ("fingers", Some(f)), ("xy", Some(2))],
+            },
+        )?),
+        None => None,
+    };
+    let inputs = Inputs {
+        joint_positions,
+        object_mass,
+        link_masses,
+        grip,
+        forces,
+    };
+    let result = py.allow_threads(|| {
+        run(base, rows, &options, |work, i| {
+            inputs
+                .prepare(base, work, i, j)
+                .map_err(|e| base.locate(&e))
+        })
+    });
+    finish(py, grasp, rows, result, policy, None)
+}
+
+/// Evaluates `grasp` with the file key `key` set to each of `values` (as `Grasp.set`,
+/// `*` wildcards allowed, forces re-solved in balance mode), on all cores without the GIL.
+///
+/// Like the paper's Figures 3-8: `sweep(g, "object.mass", numpy.linspace(0, 1, 101))`.
+/// Returns a `BatchResult` with `key` and `parameter` (the values); `on_error` as in
+/// `evaluate_batch` (a value the key cannot take, e.g. a negative mass, is a row error).
+#[pyfunction]
+#[pyo3(signature = (grasp, key, values, *, terms = "full", on_error = "raise"))]
+pub(crate) fn sweep(
+    py: Python<'_>,
+    grasp: &PyGrasp,
+    key: &str,
+    values: &Bound<'_, PyAny>,
+    terms: &str,
+    on_error: &str,
+) -> PyResult<PyBatchResult> {
+    let options = PyGrasp::options(terms)?;
+    let policy = self::on_error(on_error)?;
+    let base = &grasp.file;
+    // Check the key once, so that a typo is one clear error (with "did you mean").
+    base.get(key).map_err(|e| grasp.error(py, e))?;
+    let values = float_input(
+        py,
+        values,
+        &Expected {
+            name: "values",
+            dims: vec![("N", None)],
+        },
+    )?;
+    let rows = values.len();
+    let result = py.allow_threads(|| {
+        run(base, rows, &options, |work, i| {
+            work.set(key, values[i]).map(|_| ())
+        })
+    });
+    finish(
+        py,
+        grasp,
+        rows,
+        result,
+        policy,
+        Some((key.to_owned(), values)),
+    )
+}

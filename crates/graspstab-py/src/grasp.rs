@@ -1,0 +1,587 @@
+//! `graspstab.Grasp`: a grasp file held in memory ([`GraspFile`]), read, written, changed
+//! key by key and evaluated.
+
+use std::path::PathBuf;
+
+use graspstab_core::analysis::sensitivity::sensitivity;
+use graspstab_core::analysis::{analyse, Options, Terms};
+use graspstab_core::file::{self, FileError, ForcesMode, GraspFile};
+use graspstab_core::model::Fingertip;
+use graspstab_core::GraspError;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+
+use crate::analysis::PyAnalysis;
+use crate::arrays::{array, float_input, Expected};
+use crate::build::{toml_text, PYTHON_ORIGIN};
+use crate::errors::{bad_option, file_error, key_error};
+
+/// Parses `terms="full" | "structural"`.
+pub(crate) fn parse_terms(terms: &str) -> PyResult<Terms> {
+    match terms {
+        "full" => Ok(Terms::Full),
+        "structural" => Ok(Terms::Structural),
+        other => Err(bad_option("terms", other, &["full", "structural"])),
+    }
+}
+
+/// A planar grasp (Yamada et al. 2015): an object held by spring-loaded fingers under
+/// gravity, as described by a grasp file (format 1, docs/grasp-format.md).
+///
+/// Build it with `graspstab.load(path)`, `graspstab.loads(text)`, or
+/// `Grasp(fingers=[Finger(...), ...], gravity=(0.0, -9.8), object=Object(mass=0.5),
+/// grip=10.0)`; SI units throughout (m, kg, N, rad), poses in the base frame Σ_b.
+#[pyclass(module = "graspstab", name = "Grasp")]
+#[derive(Clone)]
+pub struct PyGrasp {
+    pub(crate) file: GraspFile,
+    /// True when file positions (line, column) refer to text the user wrote.
+    pub(crate) has_source: bool,
+}
+
+impl PyGrasp {
+    /// A `GraspError` for a file error of this grasp (positions dropped for built grasps).
+    pub(crate) fn error(&self, py: Python<'_>, e: FileError) -> PyErr {
+        file_error(py, &self.clean(e))
+    }
+
+    fn clean(&self, mut e: FileError) -> FileError {
+        if !self.has_source {
+            e.line = None;
+            e.column = None;
+        }
+        e
+    }
+
+    /// A `GraspError` for an error of the analysis, located at its key in the file.
+    pub(crate) fn core_error(&self, py: Python<'_>, e: &GraspError) -> PyErr {
+        self.error(py, self.file.locate(e))
+    }
+
+    pub(crate) fn options(terms: &str) -> PyResult<Options> {
+        Ok(Options {
+            terms: parse_terms(terms)?,
+            ..Options::default()
+        })
+    }
+
+    /// Sets several keys together: all or nothing.
+    fn set_all(&mut self, py: Python<'_>, pairs: &[(String, f64)]) -> PyResult<()> {
+        let mut next = self.file.clone();
+        for (key, value) in pairs {
+            next.set(key, *value).map_err(|e| self.error(py, e))?;
+        }
+        self.file = next;
+        Ok(())
+    }
+
+    fn joint_counts(&self) -> Vec<usize> {
+        self.file
+            .grasp
+            .fingers
+            .iter()
+            .map(|f| f.joints.len())
+            .collect()
+    }
+
+    /// The common joint count of every finger (per-joint arrays need one).
+    fn uniform_joints(&self, what: &str) -> PyResult<usize> {
+        let counts = self.joint_counts();
+        match counts.first() {
+            Some(&n) if counts.iter().all(|&c| c == n) => Ok(n),
+            _ => Err(PyValueError::new_err(format!(
+                "{what}: the fingers have different joint counts {counts:?}; use grasp.get/set with `finger[k].joint[l]...` keys"
+            ))),
+        }
+    }
+
+    /// Per-joint values as a (fingers, joints) array.
+    fn per_joint(
+        &self,
+        py: Python<'_>,
+        what: &str,
+        f: impl Fn(usize, usize) -> f64,
+    ) -> PyResult<PyObject> {
+        let j = self.uniform_joints(what)?;
+        let n = self.file.grasp.fingers.len();
+        let data = (0..n * j).map(|i| f(i / j, i % j)).collect();
+        Ok(array(py, data, &[n, j])?.unbind())
+    }
+
+    /// Sets per-joint values from a (fingers, joints) array through `key(k, l)`.
+    fn set_per_joint(
+        &mut self,
+        py: Python<'_>,
+        what: &str,
+        values: &Bound<'_, PyAny>,
+        key: impl Fn(usize, usize) -> String,
+    ) -> PyResult<()> {
+        let j = self.uniform_joints(what)?;
+        let n = self.file.grasp.fingers.len();
+        let data = float_input(
+            py,
+            values,
+            &Expected {
+                name: what,
+                dims: vec![("fingers", Some(n)), ("joints", Some(j))],
+            },
+        )?;
+        let pairs: Vec<(String, f64)> = (0..n * j)
+            .map(|i| (key(i / j + 1, i % j + 1), data[i]))
+            .collect();
+        self.set_all(py, &pairs)
+    }
+
+    /// Sets one value per finger from an (fingers,) array through `key(k)`.
+    fn set_per_finger(
+        &mut self,
+        py: Python<'_>,
+        what: &str,
+        values: &Bound<'_, PyAny>,
+        key: impl Fn(usize) -> String,
+    ) -> PyResult<()> {
+        let n = self.file.grasp.fingers.len();
+        let data = float_input(
+            py,
+            values,
+            &Expected {
+                name: what,
+                dims: vec![("fingers", Some(n))],
+            },
+        )?;
+        let pairs: Vec<(String, f64)> = data
+            .iter()
+            .enumerate()
+            .map(|(k, &v)| (key(k + 1), v))
+            .collect();
+        self.set_all(py, &pairs)
+    }
+
+    fn from_text(py: Python<'_>, text: &str, origin: &str, has_source: bool) -> PyResult<Self> {
+        let g = PyGrasp {
+            file: file::parse_str(text, origin).map_err(|e| {
+                let mut e = e;
+                if !has_source {
+                    e.line = None;
+                    e.column = None;
+                }
+                file_error(py, &e)
+            })?,
+            has_source,
+        };
+        Ok(g)
+    }
+}
+
+/// Reads a grasp file (TOML, format 1) from `path`.
+///
+/// Raises `GraspError` (a `ValueError`) naming the file, line, column, key and reason when
+/// the file is invalid, and when it cannot be read.
+#[pyfunction]
+pub(crate) fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyGrasp> {
+    let file = file::load(&path).map_err(|e| file_error(py, &e))?;
+    Ok(PyGrasp {
+        file,
+        has_source: true,
+    })
+}
+
+/// Reads a grasp file from its text; `origin` names it in errors (default `"<string>"`).
+#[pyfunction]
+#[pyo3(signature = (text, origin = "<string>"))]
+pub(crate) fn loads(py: Python<'_>, text: &str, origin: &str) -> PyResult<PyGrasp> {
+    // Text written by `to_toml` of a built grasp (pickles) keeps its positions hidden.
+    PyGrasp::from_text(py, text, origin, origin != PYTHON_ORIGIN)
+}
+
+/// A grasp from a dict with the tables and keys of the grasp file (`format` defaults to 1;
+/// `None` values are left out so that the file format's defaults apply).
+#[pyfunction]
+pub(crate) fn from_dict(py: Python<'_>, table: &Bound<'_, PyDict>) -> PyResult<PyGrasp> {
+    let text = toml_text(table)?;
+    PyGrasp::from_text(py, &text, PYTHON_ORIGIN, false)
+}
+
+#[pymethods]
+impl PyGrasp {
+    /// Builds a grasp from Python objects, with the grasp file's keys and defaults.
+    ///
+    /// fingers: a list of `Finger` (or dicts with the keys of a `[[finger]]` table).
+    /// gravity: gravity acceleration [g_x, g_y] in the base frame (m/s²).
+    /// object: an `Object` (or a dict with the keys of `[object]`).
+    /// grip: the squeezing force (N); given, the contact forces are solved
+    ///     (`forces.mode = "balance"`); omitted, every contact gives `force` ("explicit").
+    /// name: echoed in reports.
+    ///
+    /// Raises `GraspError` naming the key path (e.g. `finger[2].joint[1].stiffness`).
+    #[new]
+    #[pyo3(signature = (fingers, *, gravity, object, grip = None, name = None))]
+    fn new(
+        py: Python<'_>,
+        fingers: &Bound<'_, PyAny>,
+        gravity: &Bound<'_, PyAny>,
+        object: &Bound<'_, PyAny>,
+        grip: Option<f64>,
+        name: Option<String>,
+    ) -> PyResult<Self> {
+        let d = PyDict::new(py);
+        d.set_item("format", 1)?;
+        if let Some(name) = name {
+            d.set_item("name", name)?;
+        }
+        d.set_item("gravity", gravity)?;
+        d.set_item("object", object)?;
+        if let Some(grip) = grip {
+            let forces = PyDict::new(py);
+            forces.set_item("mode", "balance")?;
+            forces.set_item("grip", grip)?;
+            d.set_item("forces", forces)?;
+        }
+        d.set_item("finger", fingers)?;
+        from_dict(py, &d)
+    }
+
+    /// The grasp file (TOML, format 1) of this grasp; `graspstab.loads` reads it back to
+    /// the same grasp (poses written as `{ x, y, angle }`, forces as the file gave them).
+    fn to_toml(&self) -> String {
+        self.file.to_toml()
+    }
+
+    /// The values of every number matching `key` (file key paths, 1-based `finger[k]` and
+    /// `joint[l]`, 0-based array elements, `[*]` for all), in file order, as a 1-D array.
+    ///
+    /// Examples: `"object.mass"`, `"forces.grip"`, `"finger[*].joint[*].position"`,
+    /// `"finger[2].contact.force[0]"`, `"finger[1].tip.contact_angle_deg"`.
+    fn get(&self, py: Python<'_>, key: &str) -> PyResult<PyObject> {
+        let values = self.file.get(key).map_err(|e| self.error(py, e))?;
+        let n = values.len();
+        Ok(array(py, values, &[n])?.unbind())
+    }
+
+    /// Sets every number matching `key` (see `get`) to `value`; returns how many were set.
+    ///
+    /// In balance mode the contact forces are solved again; the object frame stays where it
+    /// is. The grasp is validated again; on an error (`GraspError`) nothing changes.
+    fn set(&mut self, py: Python<'_>, key: &str, value: f64) -> PyResult<usize> {
+        let mut next = self.file.clone();
+        let n = next.set(key, value).map_err(|e| self.error(py, e))?;
+        self.file = next;
+        Ok(n)
+    }
+
+    /// Every concrete numeric key of this grasp, in file order.
+    fn keys(&self) -> Vec<String> {
+        self.file.keys()
+    }
+
+    /// Analyses the grasp: wrench G, stiffness H (eq 40) in the object frame Σ_bo, their
+    /// eigen-decomposition, the finger conditions and the verdict.
+    ///
+    /// sensitivity: also compute ∂H/∂κ, H_rolling − H_sliding, ∂H/∂m (as `--sensitivity`).
+    /// terms: `"full"` (the complete model) or `"structural"` (joint springs and kinematics
+    ///     only, no force- or gravity-dependent terms).
+    ///
+    /// Raises `GraspError` naming the finger's key when the grasp cannot be analysed (a
+    /// singular finger Jacobian, ...). An unstable grasp is a result, not an error.
+    #[pyo3(signature = (sensitivity = false, terms = "full"))]
+    fn evaluate(&self, py: Python<'_>, sensitivity: bool, terms: &str) -> PyResult<PyAnalysis> {
+        let options = Self::options(terms)?;
+        let grasp = &self.file.grasp;
+        let analysis = analyse(grasp, &options).map_err(|e| self.core_error(py, &e))?;
+        let sens = if sensitivity {
+            Some(self::sensitivity(grasp, &analysis).map_err(|e| self.core_error(py, &e))?)
+        } else {
+            None
+        };
+        Ok(PyAnalysis::new(
+            grasp.clone(),
+            analysis,
+            sens,
+            options.terms,
+        ))
+    }
+
+    /// A copy that can be changed independently.
+    fn copy(&self) -> Self {
+        self.clone()
+    }
+
+    fn __copy__(&self) -> Self {
+        self.clone()
+    }
+
+    #[pyo3(signature = (_memo = None))]
+    fn __deepcopy__(&self, _memo: Option<&Bound<'_, PyAny>>) -> Self {
+        self.clone()
+    }
+
+    /// Pickling goes through the grasp file text (`to_toml`).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let this = slf.borrow();
+        let loads = py.import("graspstab")?.getattr("loads")?;
+        PyTuple::new(
+            py,
+            [
+                loads.into_any(),
+                PyTuple::new(py, [this.file.to_toml(), this.file.origin.clone()])?.into_any(),
+            ],
+        )
+    }
+
+    /// Grasps are equal when their files are equal (same grasp, same forces mode).
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        match other.downcast::<PyGrasp>() {
+            Ok(o) => {
+                let o = o.borrow();
+                o.file.grasp == self.file.grasp && o.file.forces == self.file.forces
+            }
+            Err(_) => false,
+        }
+    }
+
+    fn __repr__(&self) -> String {
+        let g = &self.file.grasp;
+        let forces = match self.file.forces {
+            ForcesMode::Explicit => "explicit".to_owned(),
+            ForcesMode::Balance { grip } => format!("balance, grip={grip} N"),
+        };
+        let name = if g.name.is_empty() {
+            String::new()
+        } else {
+            format!("{:?}, ", g.name)
+        };
+        format!(
+            "Grasp({name}fingers={}, joints={:?}, object_mass={} kg, forces={forces})",
+            g.fingers.len(),
+            self.joint_counts(),
+            g.object.mass
+        )
+    }
+
+    /// The grasp's name (empty when the file gives none).
+    #[getter]
+    fn name(&self) -> String {
+        self.file.grasp.name.clone()
+    }
+
+    /// The file name used in errors (`"<python>"` for grasps built from objects).
+    #[getter]
+    fn origin(&self) -> String {
+        self.file.origin.clone()
+    }
+
+    /// `"explicit"` or `"balance"` (`forces.mode`).
+    #[getter]
+    fn forces_mode(&self) -> &'static str {
+        match self.file.forces {
+            ForcesMode::Explicit => "explicit",
+            ForcesMode::Balance { .. } => "balance",
+        }
+    }
+
+    /// The finger names, in file order.
+    #[getter]
+    fn finger_names(&self) -> Vec<String> {
+        self.file
+            .grasp
+            .fingers
+            .iter()
+            .map(|f| f.name.clone())
+            .collect()
+    }
+
+    /// The number of joints of each finger.
+    #[getter]
+    fn n_joints(&self) -> Vec<usize> {
+        self.joint_counts()
+    }
+
+    /// Gravity acceleration [g_x, g_y] in the base frame (m/s²).
+    #[getter]
+    fn gravity(&self, py: Python<'_>) -> PyResult<PyObject> {
+        let g = self.file.grasp.gravity;
+        Ok(array(py, vec![g.x, g.y], &[2])?.unbind())
+    }
+
+    #[setter]
+    fn set_gravity(&mut self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let g = float_input(
+            py,
+            value,
+            &Expected {
+                name: "gravity",
+                dims: vec![("xy", Some(2))],
+            },
+        )?;
+        self.set_all(
+            py,
+            &[("gravity[0]".into(), g[0]), ("gravity[1]".into(), g[1])],
+        )
+    }
+
+    /// The object's mass m_o (kg); setting it re-solves the forces in balance mode.
+    #[getter]
+    fn object_mass(&self) -> f64 {
+        self.file.grasp.object.mass
+    }
+
+    #[setter]
+    fn set_object_mass(&mut self, py: Python<'_>, value: f64) -> PyResult<()> {
+        self.set_all(py, &[("object.mass".into(), value)])
+    }
+
+    /// The grip (N) of `forces.mode = "balance"`; `None` with explicit forces (setting it
+    /// then raises `GraspError`).
+    #[getter]
+    fn grip(&self) -> Option<f64> {
+        match self.file.forces {
+            ForcesMode::Balance { grip } => Some(grip),
+            ForcesMode::Explicit => None,
+        }
+    }
+
+    #[setter]
+    fn set_grip(&mut self, py: Python<'_>, value: f64) -> PyResult<()> {
+        self.set_all(py, &[("forces.grip".into(), value)])
+    }
+
+    /// Joint positions q as a (fingers, joints) array (rad, or m for prismatic joints).
+    #[getter]
+    fn joint_positions(&self, py: Python<'_>) -> PyResult<PyObject> {
+        let g = &self.file.grasp;
+        self.per_joint(py, "joint_positions", |k, l| {
+            g.fingers[k].joints[l].position
+        })
+    }
+
+    #[setter]
+    fn set_joint_positions(&mut self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.set_per_joint(py, "joint_positions", value, |k, l| {
+            format!("finger[{k}].joint[{l}].position")
+        })
+    }
+
+    /// Link masses m_kl as a (fingers, joints) array (kg).
+    #[getter]
+    fn link_masses(&self, py: Python<'_>) -> PyResult<PyObject> {
+        let g = &self.file.grasp;
+        self.per_joint(py, "link_masses", |k, l| g.fingers[k].joints[l].mass)
+    }
+
+    #[setter]
+    fn set_link_masses(&mut self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.set_per_joint(py, "link_masses", value, |k, l| {
+            format!("finger[{k}].joint[{l}].mass")
+        })
+    }
+
+    /// Contact forces Lfk f = [f_x, f_y] (N) as a (fingers, 2) array: the force the object
+    /// exerts on finger k in its contact frame Σ_Lfk (f_x < 0 presses). Solved in balance
+    /// mode (setting them then raises `GraspError`).
+    #[getter]
+    fn forces(&self, py: Python<'_>) -> PyResult<PyObject> {
+        let fs: Vec<f64> = self
+            .file
+            .grasp
+            .fingers
+            .iter()
+            .flat_map(|f| [f.contact.force.x, f.contact.force.y])
+            .collect();
+        let n = fs.len() / 2;
+        Ok(array(py, fs, &[n, 2])?.unbind())
+    }
+
+    #[setter]
+    fn set_forces(&mut self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let n = self.file.grasp.fingers.len();
+        let data = float_input(
+            py,
+            value,
+            &Expected {
+                name: "forces",
+                dims: vec![("fingers", Some(n)), ("xy", Some(2))],
+            },
+        )?;
+        let pairs: Vec<(String, f64)> = (0..2 * n)
+            .map(|i| {
+                (
+                    format!("finger[{}].contact.force[{}]", i / 2 + 1, i % 2),
+                    data[i],
+                )
+            })
+            .collect();
+        self.set_all(py, &pairs)
+    }
+
+    /// Object surface curvatures κ_ok at the contacts (1/m), a (fingers,) array.
+    #[getter]
+    fn object_curvatures(&self, py: Python<'_>) -> PyResult<PyObject> {
+        let v: Vec<f64> = self
+            .file
+            .grasp
+            .fingers
+            .iter()
+            .map(|f| f.contact.object_curvature)
+            .collect();
+        let n = v.len();
+        Ok(array(py, v, &[n])?.unbind())
+    }
+
+    #[setter]
+    fn set_object_curvatures(&mut self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.set_per_finger(py, "object_curvatures", value, |k| {
+            format!("finger[{k}].contact.object_curvature")
+        })
+    }
+
+    /// Fingertip curvatures κ_fk (1/m), a (fingers,) array: 1/radius for round tips, the
+    /// `curvature` key for tips given by their frame. Setting a round tip's curvature sets
+    /// its `radius` to 1/κ_f (κ_f must then be > 0).
+    #[getter]
+    fn finger_curvatures(&self, py: Python<'_>) -> PyResult<PyObject> {
+        let v: Vec<f64> = self
+            .file
+            .grasp
+            .fingers
+            .iter()
+            .map(|f| f.tip_curvature())
+            .collect();
+        let n = v.len();
+        Ok(array(py, v, &[n])?.unbind())
+    }
+
+    #[setter]
+    fn set_finger_curvatures(&mut self, py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let n = self.file.grasp.fingers.len();
+        let data = float_input(
+            py,
+            value,
+            &Expected {
+                name: "finger_curvatures",
+                dims: vec![("fingers", Some(n))],
+            },
+        )?;
+        let mut pairs = Vec::with_capacity(n);
+        for (k, (finger, &kappa)) in self.file.grasp.fingers.iter().zip(&data).enumerate() {
+            match finger.tip {
+                Fingertip::Frame { .. } => {
+                    pairs.push((format!("finger[{}].tip.curvature", k + 1), kappa))
+                }
+                Fingertip::Round { .. } => {
+                    if !(kappa > 0.0) {
+                        return Err(key_error(
+                            py,
+                            &self.file.origin,
+                            &format!("finger[{}].tip.radius", k + 1),
+                            format!("a round fingertip has curvature 1/radius > 0 (got κ_f = {kappa}); give the tip a `frame` and `curvature` for flat or concave tips"),
+                        ));
+                    }
+                    pairs.push((format!("finger[{}].tip.radius", k + 1), 1.0 / kappa));
+                }
+            }
+        }
+        self.set_all(py, &pairs)
+    }
+}
