@@ -444,10 +444,29 @@ pub(crate) fn evaluate_batch(
     let f = g.fingers.len();
     let counts: Vec<usize> = g.fingers.iter().map(|f| f.joints.len()).collect();
     let j = counts.iter().copied().max().unwrap_or(0);
-    let given = [joint_positions, object_mass, link_masses, grip, forces];
+    let given = [
+        ("joint_positions", joint_positions),
+        ("object_mass", object_mass),
+        ("link_masses", link_masses),
+        ("grip", grip),
+        ("forces", forces),
+    ];
     let mut rows = None;
-    for a in given.iter().flatten() {
-        rows = rows.or(leading_len(py, a)?);
+    for (name, a) in given.iter().filter_map(|(n, a)| a.map(|a| (*n, a))) {
+        match leading_len(py, a)? {
+            Some(len) => rows = rows.or(Some(len)),
+            // A scalar or a non-array: let the input check say what was expected.
+            None => {
+                float_input(
+                    py,
+                    a,
+                    &Expected {
+                        name,
+                        dims: vec![("N", None)],
+                    },
+                )?;
+            }
+        }
     }
     let Some(rows) = rows else {
         return Err(pyo3::exceptions::PyValueError::new_err(

@@ -1,0 +1,159 @@
+"""evaluate_batch and sweep: equal to a Python loop over evaluate, shapes, errors, GIL."""
+
+from __future__ import annotations
+
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import graspstab as gs
+
+
+def loop_reference(g: gs.Grasp, q: np.ndarray, m: np.ndarray, grip: np.ndarray, ml: np.ndarray) -> list:
+    out = []
+    for i in range(len(m)):
+        h = g.copy()
+        h.joint_positions = q[i]
+        h.object_mass = float(m[i])
+        h.grip = float(grip[i])
+        h.link_masses = ml[i]
+        out.append(h.evaluate())
+    return out
+
+
+def test_batch_equals_loop(balanced: gs.Grasp) -> None:
+    rng = np.random.default_rng(7)
+    n = 40
+    q = balanced.joint_positions + rng.uniform(-0.05, 0.05, size=(n, 2, 3))
+    m = rng.uniform(0.0, 1.0, size=n)
+    grip = rng.uniform(5.0, 15.0, size=n)
+    ml = rng.uniform(0.0, 0.08, size=(n, 2, 3))
+    r = gs.evaluate_batch(balanced, joint_positions=q, object_mass=m, grip=grip, link_masses=ml)
+    assert len(r) == n
+    assert r.stiffness.shape == (n, 3, 3) and r.eigenvectors.shape == (n, 3, 3)
+    assert r.wrench.shape == (n, 3) and r.eigenvalues.shape == (n, 3)
+    assert r.joint_torques.shape == (n, 2, 3) and r.forces.shape == (n, 2, 2)
+    assert r.stable.dtype == np.bool_ and r.finger_stable.shape == (n, 2)
+    assert r.ok.all() and r.errors == []
+    for i, a in enumerate(loop_reference(balanced, q, m, grip, ml)):
+        np.testing.assert_array_equal(r.stiffness[i], a.stiffness)
+        np.testing.assert_array_equal(r.wrench[i], a.wrench)
+        np.testing.assert_array_equal(r.eigenvalues[i], a.eigenvalues)
+        np.testing.assert_array_equal(r.eigenvectors[i], a.eigenvectors)
+        assert r.stable[i] == a.stable and r.equilibrium[i] == a.equilibrium
+        for k, f in enumerate(a.fingers):
+            np.testing.assert_array_equal(r.joint_torques[i, k], f.joint_torques)
+            np.testing.assert_array_equal(r.forces[i, k], f.force)
+            assert r.finger_stable[i, k] == f.stable
+            assert r.condition_min_eigenvalue[i, k] == f.stability_condition_eigenvalues.min()
+
+
+def test_batch_one_mass_for_all_links_and_explicit_forces(example1_file: Path) -> None:
+    g = gs.load(example1_file)
+    ml = np.array([0.0, 0.02, 0.08])
+    forces = np.array([g.forces * s for s in (1.0, 1.1, 1.2)])
+    r = gs.evaluate_batch(g, link_masses=ml, forces=forces)
+    for i in range(3):
+        h = g.copy()
+        h.set("finger[*].joint[*].mass", float(ml[i]))
+        h.forces = forces[i]
+        np.testing.assert_array_equal(r.stiffness[i], h.evaluate().stiffness)
+    with pytest.raises(gs.GraspError) as e:
+        gs.evaluate_batch(g, grip=[1.0, 2.0])
+    assert e.value.key == "forces.grip"
+
+
+def test_batch_in_structural_terms(balanced: gs.Grasp) -> None:
+    r = gs.evaluate_batch(balanced, object_mass=[0.1, 0.2], terms="structural")
+    h = balanced.copy()
+    h.object_mass = 0.2
+    np.testing.assert_array_equal(r.stiffness[1], h.evaluate(terms="structural").stiffness)
+
+
+def test_batch_row_errors(balanced: gs.Grasp) -> None:
+    m = np.array([0.5, -1.0, 0.2, np.nan])
+    with pytest.raises(gs.GraspError) as e:
+        gs.evaluate_batch(balanced, object_mass=m)
+    assert e.value.key == "object.mass" and e.value.reason.startswith("row 1: ")
+    r = gs.evaluate_batch(balanced, object_mass=m, on_error="mask")
+    assert r.ok.tolist() == [True, False, True, False]
+    assert [row for row, _, _ in r.errors] == [1, 3]
+    assert all(key == "object.mass" for _, key, _ in r.errors)
+    assert np.isnan(r.stiffness[1]).all() and not r.stable[1]
+    assert np.isfinite(r.stiffness[[0, 2]]).all()
+
+
+def test_batch_shape_and_dtype_errors(balanced: gs.Grasp) -> None:
+    with pytest.raises(ValueError, match=r"joint_positions: expected shape \(5, 2, 3\) = \(N, fingers, joints\), got \[5, 3\]"):
+        gs.evaluate_batch(balanced, joint_positions=np.zeros((5, 3)))
+    with pytest.raises(ValueError, match=r"grip: expected shape \(5,\)"):
+        gs.evaluate_batch(balanced, object_mass=np.ones(5), grip=np.ones(4))
+    with pytest.raises(TypeError, match="dtype"):
+        gs.evaluate_batch(balanced, object_mass=np.array(["a", "b"]))
+    with pytest.raises(TypeError, match="expected a float64 array"):
+        gs.evaluate_batch(balanced, object_mass="0.5")  # type: ignore[arg-type]
+    with pytest.raises(ValueError, match="give at least one"):
+        gs.evaluate_batch(balanced)
+    with pytest.raises(ValueError, match="on_error must be one of"):
+        gs.evaluate_batch(balanced, object_mass=[0.1], on_error="ignore")  # type: ignore[arg-type]
+    # Integer and float32 arrays and lists are converted; non-contiguous views work.
+    q = np.repeat(balanced.joint_positions[None], 4, axis=0)
+    a = gs.evaluate_batch(balanced, object_mass=[0, 1, 0, 1], joint_positions=q[:, :, :])
+    b = gs.evaluate_batch(balanced, object_mass=np.array([0, 1, 0, 1], dtype=np.int32), joint_positions=np.asfortranarray(q))
+    np.testing.assert_array_equal(a.stiffness, b.stiffness)
+    c = gs.evaluate_batch(balanced, object_mass=np.array([0.0, 9.0, 1.0, 9.0, 0.0, 9.0, 1.0, 9.0])[::2])
+    np.testing.assert_array_equal(a.stiffness, c.stiffness)
+
+
+def test_sweep_equals_set_and_evaluate(balanced: gs.Grasp) -> None:
+    values = np.linspace(0.0, 1.0, 11)
+    r = gs.sweep(balanced, "object.mass", values)
+    assert r.key == "object.mass"
+    np.testing.assert_array_equal(r.parameter, values)
+    for i, v in enumerate(values):
+        h = balanced.copy()
+        h.set("object.mass", float(v))
+        a = h.evaluate()
+        np.testing.assert_array_equal(r.eigenvalues[i], a.eigenvalues)
+        np.testing.assert_array_equal(r.forces[i], h.forces)
+    # The paper's Fig. 3 trend: the rotational eigenvalue falls with the object mass.
+    assert np.all(np.diff(r.eigenvalues[:, 0]) < 0)
+    d = r.to_dict()
+    assert set(d) >= {"stiffness", "eigenvalues", "parameter"}
+    assert "rows=11" in repr(r)
+
+
+def test_sweep_wildcards_and_errors(balanced: gs.Grasp) -> None:
+    r = gs.sweep(balanced, "finger[*].joint[*].mass", [0.0, 0.04])
+    h = balanced.copy()
+    h.link_masses = np.full((2, 3), 0.04)
+    np.testing.assert_array_equal(r.stiffness[1], h.evaluate().stiffness)
+    with pytest.raises(gs.GraspError, match="did you mean"):
+        gs.sweep(balanced, "object.mas", [1.0])
+    r = gs.sweep(balanced, "object.mass", [0.1, -0.1], on_error="mask")
+    assert r.ok.tolist() == [True, False] and r.errors[0][1] == "object.mass"
+
+
+def test_batch_releases_the_gil(balanced: gs.Grasp) -> None:
+    """A Python thread keeps running while a batch runs."""
+    n = 20000
+    ticks = []
+    done = threading.Event()
+
+    def tick() -> None:
+        while not done.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    t = threading.Thread(target=tick)
+    t.start()
+    start = time.perf_counter()
+    gs.evaluate_batch(balanced, object_mass=np.linspace(0.0, 1.0, n))
+    end = time.perf_counter()
+    done.set()
+    t.join()
+    during = [x for x in ticks if start < x < end]
+    assert end - start < 0.02 or len(during) >= 2, (end - start, len(during))
