@@ -36,9 +36,9 @@ pub mod examples;
 pub mod forces;
 #[cfg(feature = "toml")]
 pub mod file;
+pub mod model;
 #[cfg(feature = "serde")]
 pub mod report;
-pub mod model;
 pub mod se2;
 
 pub use analysis::{analyse, Evaluator, GraspAnalysis, Options, Terms};

@@ -29,7 +29,9 @@ fn rows3(m: &Matrix3<f64>) -> Rows3 {
 }
 
 fn rows_dyn(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows()).map(|r| m.row(r).iter().copied().collect()).collect()
+    (0..m.nrows())
+        .map(|r| m.row(r).iter().copied().collect())
+        .collect()
 }
 
 fn vec3(v: &Vector3<f64>) -> [f64; 3] {
@@ -99,8 +101,13 @@ pub struct FingerReport {
     pub force: [f64; 2],
     /// τ_sk (eq 41).
     pub joint_torques: Vec<f64>,
-    /// U^r_αα as 1×1 (rolling) or U_αα as 2×2 (sliding).
+    /// U^r_αα as 1×1 (rolling) or U_αα as 2×2 (sliding) for three joints; for n ≠ 3
+    /// the tangent-space Hessian, diagonal in its own eigenbasis (see
+    /// `stability_condition_kind`).
     pub stability_condition: Vec<Vec<f64>>,
+    /// `alpha_parametrised` (three joints, eqs 21, 30) or `orthonormal_tangent_eigenbasis`
+    /// (n ≠ 3: the finger energy's Hessian on its closure manifold).
+    pub stability_condition_kind: &'static str,
     /// Its eigenvalues, ascending.
     pub stability_condition_eigenvalues: Vec<f64>,
     /// f_x < 0.
@@ -146,6 +153,10 @@ impl FingerReport {
             force: [f.force.x, f.force.y],
             joint_torques: f.joint_torques.iter().copied().collect(),
             stability_condition: condition_rows(&f.condition),
+            stability_condition_kind: match f.condition {
+                StabilityCondition::Tangent(_) => "orthonormal_tangent_eigenbasis",
+                _ => "alpha_parametrised",
+            },
             stability_condition_eigenvalues: f.condition.eigenvalues(),
             presses: f.presses,
             stable: f.is_stable(),
@@ -198,13 +209,13 @@ pub struct FingerSensitivityReport {
     /// H_k,rolling − H_k,sliding (eq 37), null unless f_y = 0.
     pub contact_condition_difference: Option<Rows3>,
     /// ∂τ_sk/∂m_o.
-    pub d_joint_torques_d_object_mass: Option<[f64; 3]>,
+    pub d_joint_torques_d_object_mass: Option<Vec<f64>>,
     /// ∂(condition)/∂m_o.
     pub d_stability_condition_d_object_mass: Option<Vec<Vec<f64>>>,
     /// ∂H_k/∂m_o.
     pub d_stiffness_d_object_mass: Option<Rows3>,
     /// ∂τ_sk/∂m (all links).
-    pub d_joint_torques_d_link_mass: [f64; 3],
+    pub d_joint_torques_d_link_mass: Vec<f64>,
     /// ∂(condition)/∂m (all links).
     pub d_stability_condition_d_link_mass: Vec<Vec<f64>>,
     /// ∂H_k/∂m (all links of this finger).
@@ -221,13 +232,23 @@ impl From<&FingerSensitivity> for FingerSensitivityReport {
             d_stability_condition_d_kappa_o: condition_rows(&s.d_condition_d_object_curvature),
             d_stability_condition_d_kappa_f: condition_rows(&s.d_condition_d_finger_curvature),
             contact_condition_difference: s.contact_condition_difference.as_ref().map(rows3),
-            d_joint_torques_d_object_mass: s.d_joint_torques_d_object_mass.as_ref().map(vec3),
-            d_stability_condition_d_object_mass: s.d_condition_d_object_mass.as_ref().map(condition_rows),
+            d_joint_torques_d_object_mass: s
+                .d_joint_torques_d_object_mass
+                .as_ref()
+                .map(|v| v.as_slice().to_vec()),
+            d_stability_condition_d_object_mass: s
+                .d_condition_d_object_mass
+                .as_ref()
+                .map(condition_rows),
             d_stiffness_d_object_mass: s.d_stiffness_d_object_mass.as_ref().map(rows3),
-            d_joint_torques_d_link_mass: vec3(&s.d_joint_torques_d_link_mass),
+            d_joint_torques_d_link_mass: s.d_joint_torques_d_link_mass.as_slice().to_vec(),
             d_stability_condition_d_link_mass: condition_rows(&s.d_condition_d_link_mass),
             d_stiffness_d_link_mass: rows3(&s.d_stiffness_d_link_mass),
-            d_stiffness_d_each_link_mass: s.d_stiffness_d_each_link_mass.iter().map(rows3).collect(),
+            d_stiffness_d_each_link_mass: s
+                .d_stiffness_d_each_link_mass
+                .iter()
+                .map(rows3)
+                .collect(),
         }
     }
 }
@@ -334,4 +355,3 @@ impl GraspReport {
         }
     }
 }
-
