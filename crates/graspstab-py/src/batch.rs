@@ -195,32 +195,46 @@ where
 /// `(row, key, reason)`. `sweep` adds `key` and `parameter` (N,).
 #[pyclass(module = "graspstab", name = "BatchResult", frozen)]
 pub struct PyBatchResult {
+    /// (N, 3, 3) H (eq 40) in Σ_bo.
     #[pyo3(get)]
     stiffness: PyObject,
+    /// (N, 3) G (eq 40) in Σ_bo: N, N, N·m.
     #[pyo3(get)]
     wrench: PyObject,
+    /// (N, 3) eigenvalues of H, ascending.
     #[pyo3(get)]
     eigenvalues: PyObject,
+    /// (N, 3, 3) unit eigenvectors as columns: `eigenvectors[i, :, j]` belongs to `eigenvalues[i, j]`.
     #[pyo3(get)]
     eigenvectors: PyObject,
+    /// (N,) bool: the verdict of each row.
     #[pyo3(get)]
     stable: PyObject,
+    /// (N,) bool: G = 0 within tolerance.
     #[pyo3(get)]
     equilibrium: PyObject,
+    /// (N,) bool: the row was evaluated (False: see `errors`).
     #[pyo3(get)]
     ok: PyObject,
+    /// (N, F, J) τ_s (eq 41); fingers with fewer joints padded with NaN.
     #[pyo3(get)]
     joint_torques: PyObject,
+    /// (N, F, 2) contact forces Lfk f (N) used (solved in balance mode).
     #[pyo3(get)]
     forces: PyObject,
+    /// (N, F) bool: finger presses and its condition is positive definite.
     #[pyo3(get)]
     finger_stable: PyObject,
+    /// (N, F) smallest eigenvalue of each finger's stability condition.
     #[pyo3(get)]
     condition_min_eigenvalue: PyObject,
+    /// `(row, key, reason)` of every row that could not be evaluated.
     #[pyo3(get)]
     errors: PyObject,
+    /// The swept key (`sweep`), else None.
     #[pyo3(get)]
     key: Option<String>,
+    /// (N,) the swept values (`sweep`), else None.
     #[pyo3(get)]
     parameter: PyObject,
     rows: usize,

@@ -1,0 +1,51 @@
+"""examples/python/dask_design_grid.py on a small LocalCluster of worker processes: the
+grasp pickles to the workers and the partitioned result equals one local batch."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+from types import ModuleType
+
+import numpy as np
+import pytest
+
+import graspstab as gs
+
+EXAMPLE = Path(__file__).resolve().parents[3] / "examples" / "python" / "dask_design_grid.py"
+
+
+def load_example() -> ModuleType:
+    spec = importlib.util.spec_from_file_location("dask_design_grid", EXAMPLE)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["dask_design_grid"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_design_grid_on_a_local_cluster() -> None:
+    distributed = pytest.importorskip("dask.distributed")
+    example = load_example()
+    grasp = example.paper_example_1()
+    shape = (5, 4, 3)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            client.upload_file(str(EXAMPLE))  # the workers do not have the examples folder
+            result = example.run(client, grasp, *shape, partition_rows=7)
+    assert result["partitions"] == 9  # 60 rows in partitions of 7
+    total = int(np.prod(shape))
+    local = gs.evaluate_batch(grasp, **example.partition_inputs(grasp, result["axes"], 0, total))
+    np.testing.assert_array_equal(result["min_eigenvalue"].ravel(), local.eigenvalues[:, 0])
+    np.testing.assert_array_equal(result["stable"].ravel(), local.stable)
+    assert result["ok"].all()
+    # One design checked by hand: dq = axes[0][1], grip = axes[1][2], mass = axes[2][0].
+    dq, grips, masses = result["axes"]
+    g = grasp.copy()
+    g.joint_positions = grasp.joint_positions + dq[1] * np.array([[1.0], [-1.0]])
+    g.grip = float(grips[2])
+    g.object_mass = float(masses[0])
+    assert result["min_eigenvalue"][1, 2, 0] == g.evaluate().eigenvalues[0]
+    # Heavier objects are held less stiffly in rotation (Fig. 3 of the paper).
+    assert np.all(np.diff(result["min_eigenvalue"], axis=2) < 0)

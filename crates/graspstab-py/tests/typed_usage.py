@@ -1,0 +1,72 @@
+"""A typed use of the whole public API: `mypy --strict` checks it against the stubs
+(test_typing.py). It is also run, so the stubs cannot drift from the module."""
+
+from __future__ import annotations
+
+import math
+import pickle
+from typing import Dict, List, Optional
+
+import numpy as np
+import numpy.typing as npt
+
+import graspstab as gs
+
+
+def finger(side: float) -> gs.Finger:
+    q = math.pi / 4 if side > 0 else 3 * math.pi / 4
+    s = 1.0 if side > 0 else -1.0
+    joints: List[gs.Joint] = [
+        gs.Joint("revolute", q, stiffness=1.0, mass=0.04, com=[0.015, 0.0]),
+        gs.Joint("revolute", s * math.pi / 4, offset=gs.Pose(0.03), stiffness=1.0, mass=0.04, com=[0.015, 0.0]),
+        gs.Joint("revolute", s * math.pi / 4, offset={"x": 0.03}, stiffness=1.0, mass=0.04, com=[0.015, 0.0]),
+    ]
+    tip = gs.Tip(offset=(0.03, 0.0), contact_angle=s * math.pi / 4, radius=0.005)
+    return gs.Finger(joints, tip, gs.Contact("rolling", 100.0), base=(side * 0.025, 0.0))
+
+
+def run() -> Dict[str, float]:
+    grasp: gs.Grasp = gs.Grasp([finger(1.0), finger(-1.0)], gravity=(0.0, -9.8), object=gs.Object(0.5), grip=10.0)
+    analysis: gs.Analysis = grasp.evaluate(sensitivity=True, terms="full")
+    h: npt.NDArray[np.float64] = analysis.stiffness
+    lam: npt.NDArray[np.float64] = analysis.eigenvalues
+    stable: bool = analysis.stable
+    reasons: List[Dict[str, str]] = analysis.reasons
+    torques = [f.joint_torques for f in analysis.fingers]
+    report = analysis.to_dict()
+    sens: Optional[Dict[str, object]] = analysis.sensitivity
+    grasp.object_mass = 0.25
+    grasp.grip = 12.0
+    grasp.joint_positions = grasp.joint_positions + 0.01
+    grip: Optional[float] = grasp.grip
+    n: int = grasp.set("finger[*].joint[*].mass", 0.03)
+    again = gs.loads(grasp.to_toml())
+    same: bool = pickle.loads(pickle.dumps(again)) == again
+    batch: gs.BatchResult = gs.evaluate_batch(grasp, object_mass=np.linspace(0.0, 1.0, 5), grip=[10.0] * 5)
+    study: gs.BatchResult = gs.sweep(grasp, "object.mass", np.linspace(0.0, 1.0, 5), on_error="mask")
+    errors = study.errors
+    try:
+        grasp.set("object.mas", 1.0)
+        key = ""
+    except gs.GraspError as e:
+        key = e.key
+    return {
+        "h00": float(h[0, 0]),
+        "lam0": float(lam[0]),
+        "stable": float(stable),
+        "reasons": float(len(reasons)),
+        "torques": float(len(torques)),
+        "report": float(len(report)),
+        "sens": float(sens is not None),
+        "grip": float(grip or 0.0),
+        "n": float(n),
+        "same": float(same),
+        "batch": float(batch.eigenvalues.shape[0]),
+        "study": float(len(study)),
+        "errors": float(len(errors)),
+        "key": float(key == "object.mas"),
+    }
+
+
+if __name__ == "__main__":
+    print(run())
