@@ -21,10 +21,15 @@ if [ -f crates/graspstab-py/pyproject.toml ]; then
   echo "== python wheel + pytest"
   VENV="${GRASPSTAB_VENV:-target/venv-test}"
   python3 -m venv "$VENV"
+  VENV="$(cd "$VENV" && pwd)"
+  WHEELS="$(mktemp -d)"
   "$VENV/bin/python" -m pip install --quiet --upgrade pip
   "$VENV/bin/python" -m pip install --quiet -r crates/graspstab-py/requirements-test.txt
-  "$VENV/bin/python" -m maturin build --release -m crates/graspstab-py/Cargo.toml -o target/wheels --quiet
-  "$VENV/bin/python" -m pip install --quiet --force-reinstall --no-deps target/wheels/graspstab-*.whl
-  (cd crates/graspstab-py && "../../$VENV/bin/python" -m pytest -q tests)
+  "$VENV/bin/python" -m maturin build --release -m crates/graspstab-py/Cargo.toml -o "$WHEELS" --quiet
+  "$VENV/bin/python" -m pip install --quiet --force-reinstall --no-deps "$WHEELS"/graspstab-*.whl
+  # The suite finds the reference vectors in ../shared (or $GRASPSTAB_VECTORS) and the CLI
+  # built by `cargo test` above (or $GRASPSTAB_CLI) for the JSON-equality test.
+  (cd crates/graspstab-py && "$VENV/bin/python" -m pytest -q tests)
+  rm -rf "$WHEELS"
 fi
 echo "== all tests passed"

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use graspstab_core::analysis::sensitivity::sensitivity;
 use graspstab_core::analysis::{analyse, Options, Terms};
 use graspstab_core::file::{self, FileError, ForcesMode, GraspFile};
-use graspstab_core::model::Fingertip;
+use graspstab_core::model::{Finger, Fingertip};
 use graspstab_core::GraspError;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -107,6 +107,13 @@ impl PyGrasp {
         let n = self.file.grasp.fingers.len();
         let data = (0..n * j).map(|i| f(i / j, i % j)).collect();
         Ok(array(py, data, &[n, j])?.unbind())
+    }
+
+    /// One value per finger as a (fingers,) array.
+    fn per_finger(&self, py: Python<'_>, f: impl Fn(&Finger) -> f64) -> PyResult<PyObject> {
+        let v: Vec<f64> = self.file.grasp.fingers.iter().map(f).collect();
+        let n = v.len();
+        Ok(array(py, v, &[n])?.unbind())
     }
 
     /// Sets per-joint values from a (fingers, joints) array through `key(k, l)`.
@@ -518,15 +525,7 @@ impl PyGrasp {
     /// Object surface curvatures κ_ok at the contacts (1/m), a (fingers,) array.
     #[getter]
     fn object_curvatures(&self, py: Python<'_>) -> PyResult<PyObject> {
-        let v: Vec<f64> = self
-            .file
-            .grasp
-            .fingers
-            .iter()
-            .map(|f| f.contact.object_curvature)
-            .collect();
-        let n = v.len();
-        Ok(array(py, v, &[n])?.unbind())
+        self.per_finger(py, |f| f.contact.object_curvature)
     }
 
     #[setter]
@@ -541,15 +540,7 @@ impl PyGrasp {
     /// its `radius` to 1/κ_f (κ_f must then be > 0).
     #[getter]
     fn finger_curvatures(&self, py: Python<'_>) -> PyResult<PyObject> {
-        let v: Vec<f64> = self
-            .file
-            .grasp
-            .fingers
-            .iter()
-            .map(|f| f.tip_curvature())
-            .collect();
-        let n = v.len();
-        Ok(array(py, v, &[n])?.unbind())
+        self.per_finger(py, Finger::tip_curvature)
     }
 
     #[setter]

@@ -5,13 +5,38 @@ from __future__ import annotations
 import math
 import os
 from pathlib import Path
-from typing import List
+from typing import List, Optional
 
 import pytest
 
 import graspstab as gs
 
-VECTORS = Path(os.environ.get("GRASPSTAB_VECTORS", "/work/shared/vectors/yamada"))
+REPO = Path(__file__).resolve().parents[3]
+
+
+def _vectors_dir() -> Path:
+    """$GRASPSTAB_VECTORS, else the shared folder next to the repository (../shared)."""
+    if "GRASPSTAB_VECTORS" in os.environ:
+        return Path(os.environ["GRASPSTAB_VECTORS"])
+    for candidate in (REPO.parent / "shared" / "vectors" / "yamada", Path("/work/shared/vectors/yamada")):
+        if candidate.is_dir():
+            return candidate
+    return REPO.parent / "shared" / "vectors" / "yamada"
+
+
+VECTORS = _vectors_dir()
+
+
+def cli_binary() -> Optional[Path]:
+    """The `graspstab` command line: $GRASPSTAB_CLI, else a cargo build of it."""
+    if "GRASPSTAB_CLI" in os.environ:
+        return Path(os.environ["GRASPSTAB_CLI"])
+    target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
+    for profile in ("release", "debug"):
+        exe = target / profile / "graspstab"
+        if exe.is_file() and os.access(exe, os.X_OK):
+            return exe
+    return None
 
 
 def vector_cases() -> List[Path]:

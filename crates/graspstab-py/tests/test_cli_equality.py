@@ -1,0 +1,27 @@
+"""Analysis.to_dict() has the same content as `graspstab eval` (the CLI's JSON)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+from pathlib import Path
+
+import pytest
+
+import graspstab as gs
+from conftest import cli_binary, vector_cases
+
+CASES = [p for p in vector_cases() if p.stem in ("yamada_ex1_mo0.50", "yamada_ex2_mo0.25", "random_07_3f", "njoint_01_2-4", "yamada_ex3_sliding_nograv")]
+
+
+@pytest.mark.parametrize("path", CASES, ids=lambda p: p.stem)
+@pytest.mark.parametrize("sensitivity", [False, True])
+def test_to_dict_equals_cli_json(path: Path, sensitivity: bool) -> None:
+    exe = cli_binary()
+    if exe is None:
+        pytest.skip("the graspstab CLI is not built (set GRASPSTAB_CLI or cargo build -p graspstab-cli)")
+    args = [str(exe), "eval", str(path)] + (["--sensitivity"] if sensitivity else [])
+    out = subprocess.run(args, capture_output=True, text=True, check=True)
+    cli = json.loads(out.stdout)
+    py = gs.load(path).evaluate(sensitivity=sensitivity).to_dict()
+    assert py == cli
