@@ -36,8 +36,6 @@ pub mod examples;
 #[cfg(feature = "toml")]
 pub mod file;
 pub mod forces;
-#[cfg(feature = "toml")]
-pub mod file;
 pub mod model;
 #[cfg(feature = "serde")]
 pub mod report;
