@@ -258,6 +258,14 @@ impl PyAnalysis {
         }
     }
 
+    /// The constant-force rotational stiffness of the contact forces (Svinin et al.: the
+    /// fingers as ideal force sources) next to the spring model's H_ζζ, as the
+    /// `constant_force` object of the JSON; None when it cannot be computed.
+    #[getter]
+    fn constant_force<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, &self.report_value()?["constant_force"], false)
+    }
+
     /// The same content as the JSON of `graspstab eval` (matrices as lists of rows,
     /// eigenvectors as rows), as plain Python dicts, lists, floats and strings.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {

@@ -133,12 +133,15 @@ pub(crate) fn float_input(
 
 /// The first dimension of an array-like, when it has one (for sizing a batch).
 pub(crate) fn leading_len(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Option<usize>> {
-    let arr = py.import("numpy")?.call_method1("shape", (obj,))?;
-    let shape: Vec<usize> = arr.extract()?;
-    Ok(shape.first().copied())
+    Ok(shape(py, obj)?.first().copied())
 }
 
 /// The number of dimensions of an array-like (`numpy.ndim`).
 pub(crate) fn ndim(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<usize> {
     py.import("numpy")?.call_method1("ndim", (obj,))?.extract()
+}
+
+/// The shape of an array-like (`numpy.shape`).
+pub(crate) fn shape(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Vec<usize>> {
+    py.import("numpy")?.call_method1("shape", (obj,))?.extract()
 }

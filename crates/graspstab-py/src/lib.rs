@@ -13,6 +13,7 @@ mod analysis;
 mod arrays;
 mod batch;
 mod build;
+mod constant_force;
 mod errors;
 mod grasp;
 
@@ -25,11 +26,15 @@ fn _graspstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<analysis::PyAnalysis>()?;
     m.add_class::<analysis::PyFingerResult>()?;
     m.add_class::<batch::PyBatchResult>()?;
+    m.add_class::<constant_force::PyConstantForce>()?;
     m.add_function(wrap_pyfunction!(grasp::load, m)?)?;
     m.add_function(wrap_pyfunction!(grasp::loads, m)?)?;
     m.add_function(wrap_pyfunction!(grasp::from_dict, m)?)?;
     m.add_function(wrap_pyfunction!(batch::evaluate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(batch::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(constant_force::constant_force, m)?)?;
+    m.add_function(wrap_pyfunction!(constant_force::constant_force_loads, m)?)?;
+    m.add_function(wrap_pyfunction!(constant_force::constant_force_load, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -9,6 +9,7 @@ Read a grasp file, or build a grasp from Python objects, and analyse it::
     g.object_mass = 1.0              # change values in place (forces re-balanced)
     r = gs.sweep(g, "object.mass", [0.0, 0.5, 1.0])   # stacked arrays
     r.eigenvalues.shape              # (3, 3)
+    gs.constant_force([[0.02, 0.0], [-0.02, 0.0]], [[-10.0, 0.0], [10.0, 0.0]])  # Svinin et al.
 
 Units are SI (m, kg, N, rad). Results are in the object frame Σ_bo, for the displacement
 ε_o = (x_o, y_o, ζ_o); grasp inputs are in the base frame Σ_b, as in the grasp file
@@ -23,9 +24,13 @@ from ._errors import GraspError
 from ._graspstab import (
     Analysis,
     BatchResult,
+    ConstantForceAnalysis,
     FingerResult,
     Grasp,
     __version__,
+    constant_force,
+    constant_force_load,
+    constant_force_loads,
     evaluate_batch,
     from_dict,
     load,
@@ -36,6 +41,7 @@ from ._graspstab import (
 __all__ = [
     "Analysis",
     "BatchResult",
+    "ConstantForceAnalysis",
     "Contact",
     "Finger",
     "FingerResult",
@@ -46,6 +52,9 @@ __all__ = [
     "Pose",
     "Tip",
     "__version__",
+    "constant_force",
+    "constant_force_load",
+    "constant_force_loads",
     "evaluate_batch",
     "from_dict",
     "load",
