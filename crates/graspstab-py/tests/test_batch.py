@@ -157,3 +157,25 @@ def test_batch_releases_the_gil(balanced: gs.Grasp) -> None:
     t.join()
     during = [x for x in ticks if start < x < end]
     assert end - start < 0.02 or len(during) >= 2, (end - start, len(during))
+
+
+def test_batch_of_fingers_with_different_joint_counts() -> None:
+    from conftest import VECTORS
+
+    path = VECTORS / "njoint_01_2-4.toml"
+    if not path.exists():
+        pytest.skip("reference vectors not found")
+    g = gs.load(path)
+    assert sorted(g.n_joints) == [2, 4]
+    r = gs.evaluate_batch(g, link_masses=[0.0, 0.01])
+    assert r.joint_torques.shape == (2, 2, 4)
+    for k, n in enumerate(g.n_joints):
+        assert np.isnan(r.joint_torques[:, k, n:]).all()  # padding of the shorter finger
+    h = g.copy()
+    h.set("finger[*].joint[*].mass", 0.01)
+    a = h.evaluate()
+    np.testing.assert_array_equal(r.stiffness[1], a.stiffness)
+    for k, f in enumerate(a.fingers):
+        np.testing.assert_array_equal(r.joint_torques[1, k, : g.n_joints[k]], f.joint_torques)
+    with pytest.raises(ValueError, match="different joint counts"):
+        gs.evaluate_batch(g, joint_positions=np.zeros((2, 2, 4)))
