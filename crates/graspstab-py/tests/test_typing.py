@@ -50,7 +50,7 @@ def test_stubs_name_every_public_object() -> None:
     stub = (Path(gs.__file__).parent / "__init__.pyi").read_text()
     for name in gs.__all__:
         assert f"class {name}" in stub or f"def {name}" in stub or f"{name}:" in stub, name
-    for cls in (gs.Grasp, gs.Analysis, gs.FingerResult, gs.BatchResult):
+    for cls in (gs.Grasp, gs.Analysis, gs.FingerResult, gs.BatchResult, gs.ConstantForceAnalysis):
         for attr in dir(cls):
             if not attr.startswith("_"):
                 assert f"def {attr}(" in stub, f"{cls.__name__}.{attr} missing from the stubs"
@@ -61,7 +61,7 @@ def test_everything_public_has_a_docstring() -> None:
         obj = getattr(gs, name)
         if callable(obj):
             assert obj.__doc__, name
-    for cls in (gs.Grasp, gs.Analysis, gs.FingerResult, gs.BatchResult):
+    for cls in (gs.Grasp, gs.Analysis, gs.FingerResult, gs.BatchResult, gs.ConstantForceAnalysis):
         for attr in dir(cls):
             if not attr.startswith("_"):
                 assert getattr(cls, attr).__doc__, f"{cls.__name__}.{attr}"

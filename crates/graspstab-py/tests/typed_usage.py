@@ -45,6 +45,8 @@ def run() -> Dict[str, float]:
     batch: gs.BatchResult = gs.evaluate_batch(grasp, object_mass=np.linspace(0.0, 1.0, 5), grip=[10.0] * 5)
     study: gs.BatchResult = gs.sweep(grasp, "object.mass", np.linspace(0.0, 1.0, 5), on_error="mask")
     errors = study.errors
+    cf: gs.ConstantForceAnalysis = gs.constant_force([[0.02, 0.0], [-0.02, 0.0]], [[-10.0, 0.0], [10.0, 0.0]])
+    k: npt.NDArray[np.float64] = cf.stiffness
     try:
         grasp.set("object.mas", 1.0)
         key = ""
@@ -65,6 +67,7 @@ def run() -> Dict[str, float]:
         "study": float(len(study)),
         "errors": float(len(errors)),
         "key": float(key == "object.mas"),
+        "cf": float(k[0, 0]),
     }
 
 
