@@ -27,7 +27,7 @@ if [ -f crates/graspstab-py/pyproject.toml ]; then
   "$VENV/bin/python" -m pip install --quiet -r crates/graspstab-py/requirements-test.txt
   "$VENV/bin/python" -m maturin build --release -m crates/graspstab-py/Cargo.toml -o "$WHEELS" --quiet
   "$VENV/bin/python" -m pip install --quiet --force-reinstall --no-deps "$WHEELS"/graspstab-*.whl
-  # The suite finds the reference vectors in ../shared (or $GRASPSTAB_VECTORS) and the CLI
+  # The suite reads the vectors in tests/vectors (or $GRASPSTAB_VECTORS) and uses the CLI
   # built by `cargo test` above (or $GRASPSTAB_CLI) for the JSON-equality test.
   (cd crates/graspstab-py && "$VENV/bin/python" -m pytest -q tests)
   rm -rf "$WHEELS"

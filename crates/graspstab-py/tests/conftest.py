@@ -15,13 +15,10 @@ REPO = Path(__file__).resolve().parents[3]
 
 
 def _vectors_dir() -> Path:
-    """$GRASPSTAB_VECTORS, else the shared folder next to the repository (../shared)."""
+    """$GRASPSTAB_VECTORS, else the copy vendored in tests/vectors of the repository."""
     if "GRASPSTAB_VECTORS" in os.environ:
         return Path(os.environ["GRASPSTAB_VECTORS"])
-    for candidate in (REPO.parent / "shared" / "vectors" / "yamada", Path("/work/shared/vectors/yamada")):
-        if candidate.is_dir():
-            return candidate
-    return REPO.parent / "shared" / "vectors" / "yamada"
+    return REPO / "tests" / "vectors" / "yamada"
 
 
 VECTORS = _vectors_dir()

@@ -42,6 +42,10 @@ def evaluate_or_skip(path: Path, sensitivity: bool = False) -> gs.Analysis:
         raise
 
 
+def test_the_vectors_are_there() -> None:
+    assert len(vector_cases()) >= 50, f"reference vectors missing in {VECTORS}"
+
+
 @pytest.mark.parametrize("path", vector_cases(), ids=lambda p: p.stem)
 def test_analysis_matches_reference(path: Path) -> None:
     want = reference(path)["output"]
