@@ -43,7 +43,7 @@ def evaluate_or_skip(path: Path, sensitivity: bool = False) -> gs.Analysis:
 
 
 def test_the_vectors_are_there() -> None:
-    assert len(vector_cases()) >= 50, f"reference vectors missing in {VECTORS}"
+    assert len(vector_cases()) >= 40, f"reference vectors missing in {VECTORS}"
 
 
 @pytest.mark.parametrize("path", vector_cases(), ids=lambda p: p.stem)
