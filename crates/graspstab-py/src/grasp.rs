@@ -26,6 +26,16 @@ pub(crate) fn parse_terms(terms: &str) -> PyResult<Terms> {
     }
 }
 
+/// Drops the line and column of an error about text the user did not write (the TOML
+/// generated for a grasp built from Python objects).
+fn positioned(mut e: FileError, has_source: bool) -> FileError {
+    if !has_source {
+        e.line = None;
+        e.column = None;
+    }
+    e
+}
+
 /// A planar grasp (Yamada et al. 2015): an object held by spring-loaded fingers under
 /// gravity, as described by a grasp file (format 1, docs/grasp-format.md).
 ///
@@ -46,12 +56,8 @@ impl PyGrasp {
         file_error(py, &self.clean(e))
     }
 
-    fn clean(&self, mut e: FileError) -> FileError {
-        if !self.has_source {
-            e.line = None;
-            e.column = None;
-        }
-        e
+    fn clean(&self, e: FileError) -> FileError {
+        positioned(e, self.has_source)
     }
 
     /// A `GraspError` for an error of the analysis, located at its key in the file.
@@ -166,18 +172,9 @@ impl PyGrasp {
     }
 
     fn from_text(py: Python<'_>, text: &str, origin: &str, has_source: bool) -> PyResult<Self> {
-        let g = PyGrasp {
-            file: file::parse_str(text, origin).map_err(|e| {
-                let mut e = e;
-                if !has_source {
-                    e.line = None;
-                    e.column = None;
-                }
-                file_error(py, &e)
-            })?,
-            has_source,
-        };
-        Ok(g)
+        let file = file::parse_str(text, origin)
+            .map_err(|e| file_error(py, &positioned(e, has_source)))?;
+        Ok(PyGrasp { file, has_source })
     }
 }
 
