@@ -1,7 +1,9 @@
 //! NumPy conversions: small nalgebra values out, validated float64 arrays in.
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
-use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{
+    PyArray1, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
+};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
@@ -72,16 +74,17 @@ impl Expected<'_> {
     }
 }
 
-/// `obj` as a float64 array of the expected shape, flattened in C order.
+/// `obj` as a C-contiguous float64 array of the expected shape, borrowed when it is one
+/// already (no copy), converted otherwise.
 ///
 /// Accepts float64 arrays as they are, other real NumPy dtypes (integers, float32) and
 /// nested lists/tuples of numbers converted to float64. A complex, boolean, object or
 /// string array is a `TypeError`; a wrong shape a `ValueError` naming the expected shape.
-pub(crate) fn float_input(
-    py: Python<'_>,
-    obj: &Bound<'_, PyAny>,
+pub(crate) fn float_array<'py>(
+    py: Python<'py>,
+    obj: &Bound<'py, PyAny>,
     expected: &Expected<'_>,
-) -> PyResult<Vec<f64>> {
+) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
     let np = py.import("numpy")?;
     let arr = if obj.downcast::<PyUntypedArray>().is_ok() {
         obj.clone()
@@ -119,16 +122,26 @@ pub(crate) fn float_input(
             shape
         )));
     }
-    let floats = match arr.downcast::<PyArrayDyn<f64>>() {
-        Ok(_) => arr,
-        Err(_) => arr.call_method1("astype", (np.getattr("float64")?,))?,
+    let ready = arr
+        .downcast::<PyArrayDyn<f64>>()
+        .is_ok_and(|a| a.is_c_contiguous());
+    let floats = if ready {
+        arr
+    } else {
+        let kwargs = pyo3::types::PyDict::new(py);
+        kwargs.set_item("dtype", np.getattr("float64")?)?;
+        np.call_method("ascontiguousarray", (arr,), Some(&kwargs))?
     };
-    let typed = floats.downcast::<PyArrayDyn<f64>>()?.readonly();
-    let view = typed.as_array();
-    Ok(match view.as_slice() {
-        Some(s) => s.to_vec(),
-        None => view.iter().copied().collect(),
-    })
+    Ok(floats.downcast_into::<PyArrayDyn<f64>>()?.readonly())
+}
+
+/// [`float_array`] copied into a vector (C order), for small inputs.
+pub(crate) fn float_input(
+    py: Python<'_>,
+    obj: &Bound<'_, PyAny>,
+    expected: &Expected<'_>,
+) -> PyResult<Vec<f64>> {
+    Ok(float_array(py, obj, expected)?.as_slice()?.to_vec())
 }
 
 /// The first dimension of an array-like, when it has one (for sizing a batch).

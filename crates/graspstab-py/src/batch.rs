@@ -13,7 +13,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyList;
 use rayon::prelude::*;
 
-use crate::arrays::{array, bool_array, float_input, leading_len, ndim, Expected};
+use crate::arrays::{array, bool_array, float_array, float_input, leading_len, ndim, Expected};
 use crate::errors::{bad_option, key_error};
 use crate::grasp::PyGrasp;
 
@@ -59,21 +59,22 @@ struct Dims {
 }
 
 impl Outputs {
-    /// NaN / false everywhere: rows that fail keep these (and `ok = false`).
+    /// Zeroed buffers (fresh zero pages, not written until used): every row is then
+    /// written, by [`OutChunk::write`] or [`OutChunk::fail`].
     fn new(rows: usize, d: Dims) -> Self {
-        let nan = |k: usize| vec![f64::NAN; rows * k];
+        let zeros = |k: usize| vec![0.0; rows * k];
         Outputs {
-            stiffness: nan(9),
-            wrench: nan(3),
-            eigenvalues: nan(3),
-            eigenvectors: nan(9),
+            stiffness: zeros(9),
+            wrench: zeros(3),
+            eigenvalues: zeros(3),
+            eigenvectors: zeros(9),
             stable: vec![false; rows],
             equilibrium: vec![false; rows],
             ok: vec![false; rows],
-            joint_torques: nan(d.fingers * d.joints),
-            forces: nan(d.fingers * 2),
+            joint_torques: zeros(d.fingers * d.joints),
+            forces: zeros(d.fingers * 2),
             finger_stable: vec![false; rows * d.fingers],
-            condition_min_eigenvalue: nan(d.fingers),
+            condition_min_eigenvalue: zeros(d.fingers),
         }
     }
 
@@ -131,14 +132,32 @@ impl OutChunk<'_> {
         self.ok[r] = true;
         for (k, fa) in a.fingers.iter().enumerate() {
             let row_f = r * d.fingers + k;
-            for (l, t) in fa.joint_torques.iter().enumerate() {
-                self.joint_torques[row_f * d.joints + l] = *t;
+            let torques = &mut self.joint_torques[row_f * d.joints..(row_f + 1) * d.joints];
+            for (l, out) in torques.iter_mut().enumerate() {
+                // Fingers with fewer joints than the longest are padded with NaN.
+                *out = fa.joint_torques.get(l).copied().unwrap_or(f64::NAN);
             }
             self.forces[2 * row_f] = fa.force.x;
             self.forces[2 * row_f + 1] = fa.force.y;
             self.finger_stable[row_f] = fa.is_stable();
             self.condition_min_eigenvalue[row_f] = fa.condition.min_eigenvalue();
         }
+    }
+
+    /// Marks local row `r` as not evaluated: NaN in every number, false in every flag.
+    fn fail(&mut self, r: usize, d: Dims) {
+        let nan = |s: &mut [f64], per_row: usize| s[r * per_row..(r + 1) * per_row].fill(f64::NAN);
+        nan(self.stiffness, 9);
+        nan(self.eigenvectors, 9);
+        nan(self.wrench, 3);
+        nan(self.eigenvalues, 3);
+        nan(self.joint_torques, d.fingers * d.joints);
+        nan(self.forces, 2 * d.fingers);
+        nan(self.condition_min_eigenvalue, d.fingers);
+        self.stable[r] = false;
+        self.equilibrium[r] = false;
+        self.ok[r] = false;
+        self.finger_stable[r * d.fingers..(r + 1) * d.fingers].fill(false);
     }
 }
 
@@ -172,7 +191,10 @@ where
                     .and_then(|()| ev.evaluate(&work.grasp).map_err(|e| base.locate(&e)));
                 match result {
                     Ok(a) => chunk.write(r, a, d),
-                    Err(e) => errors.push((row, e)),
+                    Err(e) => {
+                        chunk.fail(r, d);
+                        errors.push((row, e));
+                    }
                 }
             }
             errors
@@ -346,21 +368,21 @@ fn finish(
 }
 
 /// Link masses per row: one value for every link, or one per (finger, joint).
-enum LinkMasses {
-    All(Vec<f64>),
-    PerLink(Vec<f64>),
+enum LinkMasses<'a> {
+    All(&'a [f64]),
+    PerLink(&'a [f64]),
 }
 
 /// The validated batch inputs, flat in C order.
-struct Inputs {
-    joint_positions: Option<Vec<f64>>,
-    object_mass: Option<Vec<f64>>,
-    link_masses: Option<LinkMasses>,
-    grip: Option<Vec<f64>>,
-    forces: Option<Vec<f64>>,
+struct Inputs<'a> {
+    joint_positions: Option<&'a [f64]>,
+    object_mass: Option<&'a [f64]>,
+    link_masses: Option<LinkMasses<'a>>,
+    grip: Option<&'a [f64]>,
+    forces: Option<&'a [f64]>,
 }
 
-impl Inputs {
+impl Inputs<'_> {
     /// Writes row `i` into `work` and re-solves the balance forces.
     fn prepare(
         &self,
@@ -506,31 +528,24 @@ pub(crate) fn evaluate_batch(
             )))
         }
     };
+    // The arrays are borrowed (no copy) when they are C-contiguous float64 already.
     let joint_positions = match joint_positions {
         Some(a) => {
             need_uniform("joint_positions")?;
-            Some(float_input(py, a, &per_joint("joint_positions"))?)
+            Some(float_array(py, a, &per_joint("joint_positions"))?)
         }
         None => None,
     };
     let link_masses = match link_masses {
-        Some(a) if ndim(py, a)? == 1 => Some(LinkMasses::All(float_input(
-            py,
-            a,
-            &per_row("link_masses"),
-        )?)),
+        Some(a) if ndim(py, a)? == 1 => Some((true, float_array(py, a, &per_row("link_masses"))?)),
         Some(a) => {
             need_uniform("link_masses")?;
-            Some(LinkMasses::PerLink(float_input(
-                py,
-                a,
-                &per_joint("link_masses"),
-            )?))
+            Some((false, float_array(py, a, &per_joint("link_masses"))?))
         }
         None => None,
     };
     let object_mass = object_mass
-        .map(|a| float_input(py, a, &per_row("object_mass")))
+        .map(|a| float_array(py, a, &per_row("object_mass")))
         .transpose()?;
     let balance_mode = matches!(base.forces, ForcesMode::Balance { .. });
     if grip.is_some() && !balance_mode {
@@ -540,10 +555,10 @@ pub(crate) fn evaluate_batch(
         return Err(key_error(py, &base.origin, "finger[*].contact.force", "the contact forces are solved in balance mode; change `grip` or `object_mass` instead of `forces=`"));
     }
     let grip = grip
-        .map(|a| float_input(py, a, &per_row("grip")))
+        .map(|a| float_array(py, a, &per_row("grip")))
         .transpose()?;
     let forces = match forces {
-        Some(a) => Some(float_input(
+        Some(a) => Some(float_array(
             py,
             a,
             &Expected {
@@ -554,11 +569,15 @@ pub(crate) fn evaluate_batch(
         None => None,
     };
     let inputs = Inputs {
-        joint_positions,
-        object_mass,
-        link_masses,
-        grip,
-        forces,
+        joint_positions: joint_positions.as_ref().map(|a| a.as_slice()).transpose()?,
+        object_mass: object_mass.as_ref().map(|a| a.as_slice()).transpose()?,
+        link_masses: match &link_masses {
+            Some((true, a)) => Some(LinkMasses::All(a.as_slice()?)),
+            Some((false, a)) => Some(LinkMasses::PerLink(a.as_slice()?)),
+            None => None,
+        },
+        grip: grip.as_ref().map(|a| a.as_slice()).transpose()?,
+        forces: forces.as_ref().map(|a| a.as_slice()).transpose()?,
     };
     let result = py.allow_threads(|| {
         run(base, rows, &options, |work, i| {
