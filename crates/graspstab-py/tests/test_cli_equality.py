@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 import graspstab as gs
-from conftest import cli_binary, vector_cases
+from conftest import REPO, cli_binary, vector_cases
 
 CASES = [p for p in vector_cases() if p.stem in ("yamada_ex1_mo0.50", "yamada_ex2_mo0.25", "random_07_3f", "njoint_01_2-4", "yamada_ex3_sliding_nograv")]
 
@@ -25,3 +25,22 @@ def test_to_dict_equals_cli_json(path: Path, sensitivity: bool) -> None:
     cli = json.loads(out.stdout)
     py = gs.load(path).evaluate(sensitivity=sensitivity).to_dict()
     assert py == cli
+
+
+@pytest.mark.parametrize("terms", ["full", "structural"])
+def test_structural_terms_equal_cli(terms: str) -> None:
+    exe = cli_binary()
+    if exe is None or not CASES:
+        pytest.skip("the graspstab CLI is not built")
+    path = CASES[0]
+    out = subprocess.run([str(exe), "eval", str(path), "--terms", terms], capture_output=True, text=True, check=True)
+    assert gs.load(path).evaluate(terms=terms).to_dict() == json.loads(out.stdout)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("path", sorted((REPO / "examples").glob("constant-force-*.toml")), ids=lambda p: p.stem)
+def test_constant_force_equals_cli_forces(path: Path) -> None:
+    exe = cli_binary()
+    if exe is None:
+        pytest.skip("the graspstab CLI is not built")
+    out = subprocess.run([str(exe), "forces", str(path)], capture_output=True, text=True, check=True)
+    assert gs.constant_force_load(path).to_dict() == json.loads(out.stdout)
