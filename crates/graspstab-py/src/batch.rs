@@ -445,7 +445,8 @@ impl Inputs<'_> {
 /// Row i of the batch is `grasp` with every given input replaced by its row i (any input
 /// left as None keeps the grasp's value); in balance mode the contact forces of each row
 /// are solved again. Equal, row by row, to setting the same values on a copy of the grasp
-/// and calling `evaluate` (tested), but about as fast as the Rust batch.
+/// and calling `evaluate` (tested); C-contiguous float64 inputs are read in place, so the
+/// time is that of the Rust evaluation plus the output arrays.
 ///
 /// joint_positions: (N, F, J) joint positions q (rad, or m for prismatic joints); every
 ///     finger must have J joints.
