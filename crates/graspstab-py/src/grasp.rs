@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use graspstab_core::analysis::sensitivity::sensitivity;
 use graspstab_core::analysis::{analyse, Options, Terms};
+use graspstab_core::draw::DrawOptions;
 use graspstab_core::file::{self, FileError, ForcesMode, GraspFile};
 use graspstab_core::model::{Finger, Fingertip};
 use graspstab_core::GraspError;
@@ -15,6 +16,7 @@ use pyo3::types::{PyDict, PyTuple};
 use crate::analysis::PyAnalysis;
 use crate::arrays::{array, float_input, Expected};
 use crate::build::{toml_text, PYTHON_ORIGIN};
+use crate::draw::grasp_picture;
 use crate::errors::{bad_option, file_error, key_error};
 
 /// Parses `terms="full" | "structural"`.
@@ -304,6 +306,47 @@ impl PyGrasp {
             sens,
             options.terms,
         ))
+    }
+
+    /// The grasp as an SVG picture (text): palm, links, joints (revolute as circles,
+    /// prismatic as sliders), fingertips, the object surface at each contact, contact
+    /// frames, contact-force arrows with a scale legend, the centre of mass and gravity, in
+    /// metres in the base frame.
+    ///
+    /// stiffness: also draw the translational stiffness ellipse and the eigen-directions
+    ///     (an unstable direction in a warning colour); raises `GraspError` when the grasp
+    ///     cannot be analysed.
+    /// width, height: pixels. labels: finger names, force magnitudes, frame axes.
+    /// title: default the grasp's name and its verdict.
+    /// force_scale: metres of arrow per newton (default: the largest force is drawn 0.6
+    ///     times the largest contact-to-object distance).
+    #[pyo3(signature = (*, stiffness = false, width = 1000, height = 680, labels = true, title = None, force_scale = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn draw(
+        &self,
+        py: Python<'_>,
+        stiffness: bool,
+        width: u32,
+        height: u32,
+        labels: bool,
+        title: Option<String>,
+        force_scale: Option<f64>,
+    ) -> PyResult<String> {
+        let options = DrawOptions {
+            stiffness,
+            width,
+            height,
+            labels,
+            title,
+            force_scale,
+            ..DrawOptions::default()
+        };
+        grasp_picture(py, self, &options)
+    }
+
+    /// The picture of `draw()` for Jupyter; None when the grasp cannot be drawn.
+    fn _repr_svg_(&self, py: Python<'_>) -> Option<String> {
+        grasp_picture(py, self, &DrawOptions::default()).ok()
     }
 
     /// A copy that can be changed independently.

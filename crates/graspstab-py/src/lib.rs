@@ -14,6 +14,7 @@ mod arrays;
 mod batch;
 mod build;
 mod constant_force;
+mod draw;
 mod errors;
 mod grasp;
 
@@ -32,6 +33,7 @@ fn _graspstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(grasp::from_dict, m)?)?;
     m.add_function(wrap_pyfunction!(batch::evaluate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(batch::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(draw::sweep_plot, m)?)?;
     m.add_function(wrap_pyfunction!(constant_force::constant_force, m)?)?;
     m.add_function(wrap_pyfunction!(constant_force::constant_force_loads, m)?)?;
     m.add_function(wrap_pyfunction!(constant_force::constant_force_load, m)?)?;

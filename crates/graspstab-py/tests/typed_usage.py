@@ -47,6 +47,7 @@ def run() -> Dict[str, float]:
     errors = study.errors
     cf: gs.ConstantForceAnalysis = gs.constant_force([[0.02, 0.0], [-0.02, 0.0]], [[-10.0, 0.0], [10.0, 0.0]])
     k: npt.NDArray[np.float64] = cf.stiffness
+    svg: str = grasp.draw(stiffness=True) + gs.sweep_plot(grasp, "object.mass", [0.0, 0.5], unit="kg")
     try:
         grasp.set("object.mas", 1.0)
         key = ""
@@ -68,6 +69,7 @@ def run() -> Dict[str, float]:
         "errors": float(len(errors)),
         "key": float(key == "object.mas"),
         "cf": float(k[0, 0]),
+        "svg": float(svg.startswith("<svg")),
     }
 
 

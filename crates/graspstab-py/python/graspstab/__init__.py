@@ -10,6 +10,7 @@ Read a grasp file, or build a grasp from Python objects, and analyse it::
     r = gs.sweep(g, "object.mass", [0.0, 0.5, 1.0])   # stacked arrays
     r.eigenvalues.shape              # (3, 3)
     gs.constant_force([[0.02, 0.0], [-0.02, 0.0]], [[-10.0, 0.0], [10.0, 0.0]])  # Svinin et al.
+    svg = g.draw(stiffness=True)     # SVG text; notebooks show grasps by themselves
 
 Units are SI (m, kg, N, rad). Results are in the object frame Σ_bo, for the displacement
 ε_o = (x_o, y_o, ζ_o); grasp inputs are in the base frame Σ_b, as in the grasp file
@@ -36,6 +37,7 @@ from ._graspstab import (
     load,
     loads,
     sweep,
+    sweep_plot,
 )
 
 __all__ = [
@@ -60,6 +62,7 @@ __all__ = [
     "load",
     "loads",
     "sweep",
+    "sweep_plot",
 ]
 
 PoseLike = Union["Pose", Mapping[str, float], Sequence[float]]

@@ -1,0 +1,52 @@
+"""Grasp.draw / _repr_svg_ and sweep_plot: SVG that parses, with the expected elements."""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+import graspstab as gs
+
+
+def classes(svg: str, name: str) -> int:
+    return svg.count(f'class="{name}"')
+
+
+def test_grasp_picture(balanced: gs.Grasp) -> None:
+    svg = balanced.draw()
+    root = ET.fromstring(svg)
+    assert root.tag.endswith("svg")
+    assert classes(svg, "link") == 6  # 2 fingers x 3 links
+    assert classes(svg, "force-arrow") == 2  # one per contact
+    assert classes(svg, "stiffness-ellipse") == 0
+    with_k = balanced.draw(stiffness=True, width=800, height=600, title="Example 1")
+    ET.fromstring(with_k)
+    assert classes(with_k, "stiffness-ellipse") == 1
+    assert "Example 1" in with_k
+    assert balanced._repr_svg_() == svg
+
+
+def test_draw_errors(balanced: gs.Grasp) -> None:
+    with pytest.raises(gs.GraspError):
+        balanced.draw(width=10, height=10)  # too small for its legend
+    g = balanced.copy()
+    g.joint_positions = [[np.pi / 4] * 3, [1e-9, 0.0, 0.0]]
+    g.set("finger[2].tip.contact_angle", 0.0)  # a singular finger: no analysis
+    assert g.draw().startswith("<svg")  # still drawn, without the verdict
+    with pytest.raises(gs.GraspError) as e:
+        g.draw(stiffness=True)
+    assert e.value.key.startswith("finger[2]")
+
+
+def test_sweep_plot(balanced: gs.Grasp) -> None:
+    svg = gs.sweep_plot(balanced, "object.mass", np.linspace(0.0, 1.0, 11).tolist(), unit="kg")
+    ET.fromstring(svg)
+    assert classes(svg, "panel-title") >= 9  # force, torques, conditions, eigenvalues
+    assert classes(svg, "stability-boundary") >= 1  # Example 1 turns unstable with mass
+    with pytest.raises(gs.GraspError, match="did you mean"):
+        gs.sweep_plot(balanced, "object.mas", [0.0, 1.0])
+    with pytest.raises(gs.GraspError) as e:
+        gs.sweep_plot(balanced, "object.mass", [0.1, -1.0])
+    assert e.value.key == "object.mass"
