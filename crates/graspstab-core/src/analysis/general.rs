@@ -36,7 +36,7 @@
 //! assert!((a.stiffness - a.stiffness.transpose()).norm() < 1e-9 * a.stiffness.norm());
 //! ```
 
-use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Matrix3x2, SymmetricEigen, Vector2, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Matrix3x2, Vector2, Vector3};
 
 use super::chain::ChainN;
 use super::finger::{
@@ -209,16 +209,7 @@ fn lagrangian_hessian(
 
 /// Eigen-decomposition with ascending eigenvalues and matching eigenvector columns.
 fn sorted_eigen(m: DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
-    let k = m.nrows();
-    if k == 0 {
-        return (Vec::new(), m); // nalgebra panics on an empty matrix
-    }
-    let eig = SymmetricEigen::new(m);
-    let mut idx: Vec<usize> = (0..k).collect();
-    idx.sort_by(|&x, &y| eig.eigenvalues[x].total_cmp(&eig.eigenvalues[y]));
-    let values = idx.iter().map(|&i| eig.eigenvalues[i]).collect();
-    let vectors = DMatrix::from_fn(k, k, |r, c| eig.eigenvectors[(r, idx[c])]);
-    (values, vectors)
+    crate::linalg::symmetric_eigen(&m)
 }
 
 /// Orthonormal bases of the row space (Q₁, m×3, with `A_yᵀ = Q₁ R`) and of the null
@@ -454,16 +445,20 @@ fn alpha_parametrised_condition(
 }
 
 /// The change of W for a change `dw_qq` of the joint-space stiffness and `df` of the
-/// contact force (W is linear in both), at fixed curvatures and frames.
+/// contact force at the finger's curvatures `(κ_o, κ_f)`, frames fixed. W is linear in
+/// (w_qq, f) at fixed curvatures, so this is W evaluated at (dw_qq, df) — including the
+/// contact law's `df_x [[κ_o, κ_o], [κ_o, −κ_f]]` (B6).
 pub(crate) fn d_hessian_load(
     model: ContactModel,
     dw_qq: &DMatrix<f64>,
     df: &Vector2<f64>,
     object_in_contact: &Matrix3<f64>,
+    curvatures: (f64, f64),
 ) -> DMatrix<f64> {
     // Lfk p_o from the last column of Lfk B_o = [[R, −Ω p], [0, 1]].
     let p_o = Vector2::new(-object_in_contact[(1, 2)], object_in_contact[(0, 2)]);
-    lagrangian_hessian(model, dw_qq, df.x, p_o.dot(df), 0.0, 0.0)
+    let (ko, kf) = curvatures;
+    lagrangian_hessian(model, dw_qq, df.x, p_o.dot(df), ko, kf)
 }
 
 /// dW and dA_y per unit κ_o (`object = true`) or κ_f: both are affine in κ.

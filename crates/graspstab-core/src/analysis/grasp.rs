@@ -1,6 +1,6 @@
 //! The grasp wrench and stiffness (eqs 38-40), the eigen-decomposition and the verdict.
 
-use nalgebra::{Matrix3, SymmetricEigen, Vector2, Vector3};
+use nalgebra::{Matrix3, Vector2, Vector3};
 
 use super::finger::{analyse_finger3, FingerAnalysis};
 use super::general::analyse_finger_general;
@@ -156,12 +156,21 @@ impl GraspAnalysis {
 /// assert_eq!(h.norm(), 0.0);
 /// ```
 pub fn object_gravity_terms(grasp: &Grasp) -> (Vector3<f64>, Matrix3<f64>) {
+    object_gravity_terms_for_mass(grasp, grasp.object.mass)
+}
+
+/// [`object_gravity_terms`] for an object of mass `mass` instead of the grasp's (both
+/// terms are linear in it: `mass = 1` gives ∂/∂m_o).
+pub(crate) fn object_gravity_terms_for_mass(
+    grasp: &Grasp,
+    mass: f64,
+) -> (Vector3<f64>, Matrix3<f64>) {
     let o = &grasp.object;
     let g_o = o.pose.inverse_transform_vector(&grasp.gravity); // gravity in Σ_bo
-    let force = -o.mass * g_o;
-    let moment = -o.mass * g_o.dot(&(OMEGA * o.com));
+    let force = -mass * g_o;
+    let moment = -mass * g_o.dot(&(OMEGA * o.com));
     let mut h = Matrix3::zeros();
-    h[(2, 2)] = o.mass * g_o.dot(&o.com);
+    h[(2, 2)] = mass * g_o.dot(&o.com);
     (Vector3::new(force.x, force.y, moment), h)
 }
 
@@ -237,7 +246,7 @@ pub fn evaluate_into(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) 
     }
     out.wrench = g;
     out.stiffness = h;
-    let (values, vectors) = sorted_eigen(&h);
+    let (values, vectors) = crate::linalg::sorted_eigen3(&h);
     out.eigenvalues = values;
     out.eigenvectors = vectors;
     out.equilibrium = in_equilibrium(grasp, out, options.equilibrium_tolerance);
@@ -259,30 +268,6 @@ pub fn analyse(grasp: &Grasp, options: &Options) -> Result<GraspAnalysis> {
     Ok(out)
 }
 
-/// The symmetric eigen-decomposition, ascending, with signed unit eigenvectors.
-pub(crate) fn sorted_eigen(h: &Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
-    let sym = 0.5 * (h + h.transpose());
-    let eig = SymmetricEigen::new(sym);
-    let mut idx = [0usize, 1, 2];
-    idx.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
-    let mut values = Vector3::zeros();
-    let mut vectors = Matrix3::zeros();
-    for (i, &k) in idx.iter().enumerate() {
-        values[i] = eig.eigenvalues[k];
-        let mut v = eig.eigenvectors.column(k).into_owned();
-        let norm = v.norm();
-        if norm > 0.0 {
-            v /= norm;
-        }
-        let big = v.iamax();
-        if v[big] < 0.0 {
-            v = -v;
-        }
-        vectors.set_column(i, &v);
-    }
-    (values, vectors)
-}
-
 fn in_equilibrium(grasp: &Grasp, a: &GraspAnalysis, tol: f64) -> bool {
     let weight = grasp.object.mass * grasp.gravity.norm();
     let mut force = weight;
@@ -299,6 +284,8 @@ fn in_equilibrium(grasp: &Grasp, a: &GraspAnalysis, tol: f64) -> bool {
 
 fn judge(a: &mut GraspAnalysis, eigen_tol: f64) {
     a.reasons.clear();
+    // Room for every reason at once, so a changing verdict never allocates again.
+    a.reasons.reserve(1 + 3 + 2 * a.fingers.len());
     if !a.equilibrium {
         a.reasons
             .push(Reason::NotInEquilibrium { residual: a.wrench });

@@ -204,11 +204,9 @@ pub fn sensitivity(grasp: &Grasp, analysis: &GraspAnalysis) -> Result<Sensitivit
     };
     let mut fingers = Vec::with_capacity(grasp.fingers.len());
     let mut d_link_total = Matrix3::zeros();
-    let mut d_mass_total = mass_dir.as_ref().map(|_| {
-        let mut unit = grasp.clone();
-        unit.object.mass = 1.0;
-        super::object_gravity_terms(&unit).1
-    });
+    let mut d_mass_total = mass_dir
+        .as_ref()
+        .map(|_| super::grasp::object_gravity_terms_for_mass(grasp, 1.0).1);
     for (k, (finger, fa)) in grasp.fingers.iter().zip(&analysis.fingers).enumerate() {
         let df_dm = mass_dir.as_ref().map(|d| d[k]);
         let fs = if finger.joints.len() == 3 {
@@ -304,12 +302,13 @@ fn finger_sensitivity_general(
 
     // Curvatures (eqs 28, 36 generalised): the contact law and the closure change.
     let fx = finger.contact.force.x;
+    let curvatures = (finger.contact.object_curvature, finger.tip.curvature());
     let (dw_o, da_o) = d_curvature(&red, model, fx, true);
     let (dw_f, da_f) = d_curvature(&red, model, fx, false);
 
     // Object mass: the forces follow the gravity-balancing direction (E1-E9).
     let object = df_dm.map(|df| {
-        let dw = d_hessian_load(model, &chain.contact_term(&df), &df, &b_o);
+        let dw = d_hessian_load(model, &chain.contact_term(&df), &df, &b_o, curvatures);
         let dtau = scratch.jacobian.transpose() * Vector3::new(df.x, df.y, 0.0); // eq (42)
         (red.d_stiffness(&dw, None), tangent(&dw, None), dtau)
     });
@@ -320,7 +319,7 @@ fn finger_sensitivity_general(
     let mut dtau_g_all = DVector::zeros(n);
     for l in 0..n {
         let (dtau_g, d_sg) = chain.gravity_terms(finger, gravity, Some(l));
-        let dw = d_hessian_load(model, &d_sg, &Vector2::zeros(), &b_o);
+        let dw = d_hessian_load(model, &d_sg, &Vector2::zeros(), &b_o, curvatures);
         each.push(red.d_stiffness(&dw, None));
         dw_all += dw;
         dtau_g_all += dtau_g;
