@@ -1,11 +1,15 @@
 //! `graspstab.evaluate_batch` and `graspstab.sweep`: many evaluations of one grasp with
 //! rows of changed values, on all cores with the GIL released, stacked into arrays.
 //!
-//! The rows are cut into chunks; each chunk (one rayon task) owns a copy of the grasp and
-//! an [`Evaluator`], writes the changed values into its copy, re-solves the balance forces
-//! ([`graspstab_core::forces::balance`]) and evaluates. Results are in row order.
+//! `evaluate_batch` is [`graspstab_core::batch::evaluate_batch`]. `sweep` (any file key,
+//! set by [`GraspFile::set`]) and a batch with per-row contact forces (not an input of the
+//! core's batch) run here the same way: the rows are cut into chunks; each chunk (one
+//! rayon task) owns a copy of the grasp and an [`Evaluator`], writes the row's values into
+//! its copy, re-solves the balance forces ([`graspstab_core::forces::balance`]) and
+//! evaluates. Results are in row order.
 
 use graspstab_core::analysis::{Evaluator, GraspAnalysis, Options};
+use graspstab_core::batch::BatchInputs;
 use graspstab_core::file::{FileError, ForcesMode, GraspFile};
 use graspstab_core::forces::balance;
 use graspstab_core::GraspError;
@@ -14,7 +18,7 @@ use pyo3::types::PyList;
 use rayon::prelude::*;
 
 use crate::arrays::{array, bool_array, float_array, float_input, leading_len, ndim, Expected};
-use crate::errors::{bad_option, key_error};
+use crate::errors::{bad_option, file_error, key_error};
 use crate::grasp::PyGrasp;
 
 /// Rows per rayon task: large enough to amortise the grasp copy, small enough to balance.
@@ -27,11 +31,8 @@ struct Outputs {
     eigenvalues: Vec<f64>,
     eigenvectors: Vec<f64>,
     stable: Vec<bool>,
-    equilibrium: Vec<bool>,
     ok: Vec<bool>,
     joint_torques: Vec<f64>,
-    forces: Vec<f64>,
-    finger_stable: Vec<bool>,
     condition_min_eigenvalue: Vec<f64>,
 }
 
@@ -43,11 +44,8 @@ struct OutChunk<'a> {
     eigenvalues: &'a mut [f64],
     eigenvectors: &'a mut [f64],
     stable: &'a mut [bool],
-    equilibrium: &'a mut [bool],
     ok: &'a mut [bool],
     joint_torques: &'a mut [f64],
-    forces: &'a mut [f64],
-    finger_stable: &'a mut [bool],
     condition_min_eigenvalue: &'a mut [f64],
 }
 
@@ -69,11 +67,8 @@ impl Outputs {
             eigenvalues: zeros(3),
             eigenvectors: zeros(9),
             stable: vec![false; rows],
-            equilibrium: vec![false; rows],
             ok: vec![false; rows],
             joint_torques: zeros(d.fingers * d.joints),
-            forces: zeros(d.fingers * 2),
-            finger_stable: vec![false; rows * d.fingers],
             condition_min_eigenvalue: zeros(d.fingers),
         }
     }
@@ -86,11 +81,8 @@ impl Outputs {
         let mut ev = self.eigenvalues.chunks_mut(3 * c);
         let mut evec = self.eigenvectors.chunks_mut(9 * c);
         let mut st = self.stable.chunks_mut(c);
-        let mut eq = self.equilibrium.chunks_mut(c);
         let mut ok = self.ok.chunks_mut(c);
         let mut jt = self.joint_torques.chunks_mut((f * j).max(1) * c);
-        let mut fo = self.forces.chunks_mut((2 * f).max(1) * c);
-        let mut fs = self.finger_stable.chunks_mut(f.max(1) * c);
         let mut cm = self.condition_min_eigenvalue.chunks_mut(f.max(1) * c);
         let mut out = Vec::new();
         let mut first_row = 0;
@@ -103,11 +95,8 @@ impl Outputs {
                 eigenvalues: ev.next().unwrap_or_default(),
                 eigenvectors: evec.next().unwrap_or_default(),
                 stable,
-                equilibrium: eq.next().unwrap_or_default(),
                 ok: ok.next().unwrap_or_default(),
                 joint_torques: jt.next().unwrap_or_default(),
-                forces: fo.next().unwrap_or_default(),
-                finger_stable: fs.next().unwrap_or_default(),
                 condition_min_eigenvalue: cm.next().unwrap_or_default(),
             });
             first_row += rows;
@@ -128,7 +117,6 @@ impl OutChunk<'_> {
             self.eigenvalues[3 * r + i] = a.eigenvalues[i];
         }
         self.stable[r] = a.stable();
-        self.equilibrium[r] = a.equilibrium;
         self.ok[r] = true;
         for (k, fa) in a.fingers.iter().enumerate() {
             let row_f = r * d.fingers + k;
@@ -137,9 +125,6 @@ impl OutChunk<'_> {
                 // Fingers with fewer joints than the longest are padded with NaN.
                 *out = fa.joint_torques.get(l).copied().unwrap_or(f64::NAN);
             }
-            self.forces[2 * row_f] = fa.force.x;
-            self.forces[2 * row_f + 1] = fa.force.y;
-            self.finger_stable[row_f] = fa.is_stable();
             self.condition_min_eigenvalue[row_f] = fa.condition.min_eigenvalue();
         }
     }
@@ -152,12 +137,9 @@ impl OutChunk<'_> {
         nan(self.wrench, 3);
         nan(self.eigenvalues, 3);
         nan(self.joint_torques, d.fingers * d.joints);
-        nan(self.forces, 2 * d.fingers);
         nan(self.condition_min_eigenvalue, d.fingers);
         self.stable[r] = false;
-        self.equilibrium[r] = false;
         self.ok[r] = false;
-        self.finger_stable[r * d.fingers..(r + 1) * d.fingers].fill(false);
     }
 }
 
@@ -208,13 +190,13 @@ where
 /// Arrays (N = rows, F = fingers, J = the largest joint count; frames as in `Analysis`):
 /// `stiffness` (N, 3, 3) H in Σ_bo; `wrench` (N, 3) G; `eigenvalues` (N, 3) ascending;
 /// `eigenvectors` (N, 3, 3) with eigenvectors as COLUMNS (`eigenvectors[i, :, j]` belongs
-/// to `eigenvalues[i, j]`); `stable`, `equilibrium`, `ok` (N,) bool; `joint_torques`
-/// (N, F, J) τ_s (fingers with fewer joints padded with NaN); `forces` (N, F, 2) the
-/// contact forces Lfk f used (solved in balance mode); `finger_stable` (N, F) bool;
-/// `condition_min_eigenvalue` (N, F) the smallest eigenvalue of each finger's stability
-/// condition. Rows that could not be evaluated (`on_error="mask"`) have `ok = False`, NaN
-/// in the float arrays, False in the others, and are listed in `errors` as
-/// `(row, key, reason)`. `sweep` adds `key` and `parameter` (N,).
+/// to `eigenvalues[i, j]`); `stable`, `ok` (N,) bool; `joint_torques` (N, F, J) τ_s
+/// (fingers with fewer joints padded with NaN); `condition_min_eigenvalue` (N, F) the
+/// smallest eigenvalue of each finger's stability condition. These are the outputs of the
+/// core's batch (`graspstab_core::batch`). Rows that could not be evaluated
+/// (`on_error="mask"`) have `ok = False`, NaN in the float arrays, `stable = False`, and
+/// are listed in `errors` as `(row, key, reason)`. `sweep` adds `key` and `parameter`
+/// (N,). For forces, equilibrium or reasons of a row, evaluate that row's grasp.
 #[pyclass(module = "graspstab", name = "BatchResult", frozen)]
 pub struct PyBatchResult {
     /// (N, 3, 3) H (eq 40) in Σ_bo.
@@ -232,21 +214,12 @@ pub struct PyBatchResult {
     /// (N,) bool: the verdict of each row.
     #[pyo3(get)]
     stable: PyObject,
-    /// (N,) bool: G = 0 within tolerance.
-    #[pyo3(get)]
-    equilibrium: PyObject,
     /// (N,) bool: the row was evaluated (False: see `errors`).
     #[pyo3(get)]
     ok: PyObject,
     /// (N, F, J) τ_s (eq 41); fingers with fewer joints padded with NaN.
     #[pyo3(get)]
     joint_torques: PyObject,
-    /// (N, F, 2) contact forces Lfk f (N) used (solved in balance mode).
-    #[pyo3(get)]
-    forces: PyObject,
-    /// (N, F) bool: finger presses and its condition is positive definite.
-    #[pyo3(get)]
-    finger_stable: PyObject,
     /// (N, F) smallest eigenvalue of each finger's stability condition.
     #[pyo3(get)]
     condition_min_eigenvalue: PyObject,
@@ -262,17 +235,14 @@ pub struct PyBatchResult {
     rows: usize,
 }
 
-const FIELDS: [&str; 11] = [
+const FIELDS: [&str; 8] = [
     "stiffness",
     "wrench",
     "eigenvalues",
     "eigenvectors",
     "stable",
-    "equilibrium",
     "ok",
     "joint_torques",
-    "forces",
-    "finger_stable",
     "condition_min_eigenvalue",
 ];
 
@@ -354,11 +324,8 @@ fn finish(
         eigenvalues: array(py, out.eigenvalues, &[rows, 3])?.unbind(),
         eigenvectors: array(py, out.eigenvectors, &[rows, 3, 3])?.unbind(),
         stable: bool_array(py, out.stable, &[rows])?.unbind(),
-        equilibrium: bool_array(py, out.equilibrium, &[rows])?.unbind(),
         ok: bool_array(py, out.ok, &[rows])?.unbind(),
         joint_torques: array(py, out.joint_torques, &[rows, f, j])?.unbind(),
-        forces: array(py, out.forces, &[rows, f, 2])?.unbind(),
-        finger_stable: bool_array(py, out.finger_stable, &[rows, f])?.unbind(),
         condition_min_eigenvalue: array(py, out.condition_min_eigenvalue, &[rows, f])?.unbind(),
         errors: error_list.into_any().unbind(),
         key,
@@ -580,14 +547,92 @@ pub(crate) fn evaluate_batch(
         grip: grip.as_ref().map(|a| a.as_slice()).transpose()?,
         forces: forces.as_ref().map(|a| a.as_slice()).transpose()?,
     };
-    let result = py.allow_threads(|| {
-        run(base, rows, &options, |work, i| {
-            inputs
-                .prepare(base, work, i, j)
-                .map_err(|e| base.locate(&e))
+    let result = if inputs.forces.is_some() {
+        // Per-row contact forces are not an input of the core's batch: evaluate each row
+        // with the core's Evaluator here (same chunking, same outputs).
+        py.allow_threads(|| {
+            run(base, rows, &options, |work, i| {
+                inputs
+                    .prepare(base, work, i, j)
+                    .map_err(|e| base.locate(&e))
+            })
         })
-    });
+    } else {
+        core_batch(py, base, &inputs, rows, &options)?
+    };
     finish(py, grasp, rows, result, policy, None)
+}
+
+/// The batch by [`graspstab_core::batch::evaluate_batch`], without the GIL. In balance
+/// mode every row is re-balanced (with the file's grip unless `grip` is given), as
+/// `Grasp.set` does; explicit forces are kept.
+fn core_batch(
+    py: Python<'_>,
+    base: &GraspFile,
+    inputs: &Inputs<'_>,
+    rows: usize,
+    options: &Options,
+) -> PyResult<(Outputs, Vec<(usize, FileError)>)> {
+    let g = &base.grasp;
+    let counts: Vec<usize> = g.fingers.iter().map(|f| f.joints.len()).collect();
+    let total: usize = counts.iter().sum();
+    let all_links: Option<Vec<f64>> = match inputs.link_masses {
+        Some(LinkMasses::All(m)) => Some(
+            m.iter()
+                .flat_map(|&v| std::iter::repeat_n(v, total))
+                .collect(),
+        ),
+        _ => None,
+    };
+    let file_grip: Option<Vec<f64>> = match (base.forces, inputs.grip) {
+        (ForcesMode::Balance { grip }, None) => Some(vec![grip; rows]),
+        _ => None,
+    };
+    let core_inputs = BatchInputs {
+        joint_positions: inputs.joint_positions,
+        object_mass: inputs.object_mass,
+        link_masses: match inputs.link_masses {
+            Some(LinkMasses::PerLink(m)) => Some(m),
+            _ => all_links.as_deref(),
+        },
+        grip: inputs.grip.or(file_grip.as_deref()),
+    };
+    let r = py
+        .allow_threads(|| graspstab_core::batch::evaluate_batch(g, &core_inputs, options))
+        .map_err(|e| file_error(py, &base.locate(&e)))?;
+    let joints = counts.iter().copied().max().unwrap_or(0);
+    // The core lists each row's joint torques finger after finger; pad shorter fingers.
+    let joint_torques = if counts.iter().all(|&c| c == joints) {
+        r.joint_torques
+    } else {
+        let mut padded = vec![f64::NAN; rows * counts.len() * joints];
+        for i in 0..rows {
+            let mut from = i * total;
+            for (k, &c) in counts.iter().enumerate() {
+                let to = (i * counts.len() + k) * joints;
+                padded[to..to + c].copy_from_slice(&r.joint_torques[from..from + c]);
+                from += c;
+            }
+        }
+        padded
+    };
+    let errors = r
+        .errors
+        .iter()
+        .enumerate()
+        .filter_map(|(i, e)| e.as_ref().map(|e| (i, base.locate(e))))
+        .collect();
+    let out = Outputs {
+        stiffness: r.stiffness,
+        wrench: r.wrench,
+        eigenvalues: r.eigenvalues,
+        eigenvectors: r.eigenvectors,
+        stable: r.stable,
+        ok: r.errors.iter().map(Option::is_none).collect(),
+        joint_torques,
+        condition_min_eigenvalue: r.finger_condition_min,
+    };
+    Ok((out, errors))
 }
 
 /// Evaluates `grasp` with the file key `key` set to each of `values` (as `Grasp.set`,

@@ -35,19 +35,17 @@ def test_batch_equals_loop(balanced: gs.Grasp) -> None:
     assert len(r) == n
     assert r.stiffness.shape == (n, 3, 3) and r.eigenvectors.shape == (n, 3, 3)
     assert r.wrench.shape == (n, 3) and r.eigenvalues.shape == (n, 3)
-    assert r.joint_torques.shape == (n, 2, 3) and r.forces.shape == (n, 2, 2)
-    assert r.stable.dtype == np.bool_ and r.finger_stable.shape == (n, 2)
+    assert r.joint_torques.shape == (n, 2, 3) and r.condition_min_eigenvalue.shape == (n, 2)
+    assert r.stable.dtype == np.bool_
     assert r.ok.all() and r.errors == []
     for i, a in enumerate(loop_reference(balanced, q, m, grip, ml)):
         np.testing.assert_array_equal(r.stiffness[i], a.stiffness)
         np.testing.assert_array_equal(r.wrench[i], a.wrench)
         np.testing.assert_array_equal(r.eigenvalues[i], a.eigenvalues)
         np.testing.assert_array_equal(r.eigenvectors[i], a.eigenvectors)
-        assert r.stable[i] == a.stable and r.equilibrium[i] == a.equilibrium
+        assert r.stable[i] == a.stable
         for k, f in enumerate(a.fingers):
             np.testing.assert_array_equal(r.joint_torques[i, k], f.joint_torques)
-            np.testing.assert_array_equal(r.forces[i, k], f.force)
-            assert r.finger_stable[i, k] == f.stable
             assert r.condition_min_eigenvalue[i, k] == f.stability_condition_eigenvalues.min()
 
 
@@ -118,7 +116,7 @@ def test_sweep_equals_set_and_evaluate(balanced: gs.Grasp) -> None:
         h.set("object.mass", float(v))
         a = h.evaluate()
         np.testing.assert_array_equal(r.eigenvalues[i], a.eigenvalues)
-        np.testing.assert_array_equal(r.forces[i], h.forces)
+        np.testing.assert_array_equal(r.joint_torques[i], np.array([f.joint_torques for f in a.fingers]))
     # The paper's Fig. 3 trend: the rotational eigenvalue falls with the object mass.
     assert np.all(np.diff(r.eigenvalues[:, 0]) < 0)
     d = r.to_dict()

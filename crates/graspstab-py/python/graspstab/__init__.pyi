@@ -218,17 +218,10 @@ class BatchResult:
     @property
     def stable(self) -> BoolArray: ...
     @property
-    def equilibrium(self) -> BoolArray: ...
-    @property
     def ok(self) -> BoolArray: ...
     @property
     def joint_torques(self) -> FloatArray:
         """(N, F, J)."""
-    @property
-    def forces(self) -> FloatArray:
-        """(N, F, 2)."""
-    @property
-    def finger_stable(self) -> BoolArray: ...
     @property
     def condition_min_eigenvalue(self) -> FloatArray: ...
     @property
