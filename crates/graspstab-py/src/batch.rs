@@ -11,8 +11,6 @@
 use graspstab_core::analysis::{Evaluator, GraspAnalysis, Options};
 use graspstab_core::batch::BatchInputs;
 use graspstab_core::file::{FileError, ForcesMode, GraspFile};
-use graspstab_core::forces::balance;
-use graspstab_core::GraspError;
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 use rayon::prelude::*;
@@ -351,13 +349,8 @@ struct Inputs<'a> {
 
 impl Inputs<'_> {
     /// Writes row `i` into `work` and re-solves the balance forces.
-    fn prepare(
-        &self,
-        base: &GraspFile,
-        work: &mut GraspFile,
-        i: usize,
-        joints: usize,
-    ) -> Result<(), GraspError> {
+    /// Writes row `i` (explicit forces: nothing is re-balanced) into `work`.
+    fn prepare_explicit(&self, work: &mut GraspFile, i: usize, joints: usize) {
         let g = &mut work.grasp;
         let f = g.fingers.len();
         if let Some(q) = &self.joint_positions {
@@ -391,19 +384,6 @@ impl Inputs<'_> {
                 finger.contact.force.y = fs[2 * (i * f + k) + 1];
             }
         }
-        if let ForcesMode::Balance { grip } = base.forces {
-            let grip = self.grip.as_ref().map_or(grip, |g| g[i]);
-            if let Some(v) = &self.grip {
-                if !v[i].is_finite() {
-                    return Err(GraspError::NonFinite {
-                        key: "forces.grip".into(),
-                        value: v[i],
-                    });
-                }
-            }
-            balance(g, grip)?;
-        }
-        Ok(())
     }
 }
 
@@ -548,13 +528,12 @@ pub(crate) fn evaluate_batch(
         forces: forces.as_ref().map(|a| a.as_slice()).transpose()?,
     };
     let result = if inputs.forces.is_some() {
-        // Per-row contact forces are not an input of the core's batch: evaluate each row
-        // with the core's Evaluator here (same chunking, same outputs).
+        // Per-row contact forces (explicit mode only) are not an input of the core's
+        // batch: evaluate each row with the core's Evaluator here (same outputs).
         py.allow_threads(|| {
             run(base, rows, &options, |work, i| {
-                inputs
-                    .prepare(base, work, i, j)
-                    .map_err(|e| base.locate(&e))
+                inputs.prepare_explicit(work, i, j);
+                Ok(())
             })
         })
     } else {
