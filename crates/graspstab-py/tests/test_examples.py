@@ -1,5 +1,6 @@
-"""examples/python/dask_design_grid.py on a small LocalCluster of worker processes: the
-grasp pickles to the workers and the partitioned result equals one local batch."""
+"""The scripts of examples/python. The Dask design grid runs on a small LocalCluster of
+worker processes: the grasp pickles to the workers and the partitioned result equals one
+local batch. The throughput script runs at a small size."""
 
 from __future__ import annotations
 
@@ -49,3 +50,12 @@ def test_design_grid_on_a_local_cluster() -> None:
     assert result["min_eigenvalue"][1, 2, 0] == g.evaluate().eigenvalues[0]
     # Heavier objects are held less stiffly in rotation (Fig. 3 of the paper).
     assert np.all(np.diff(result["min_eigenvalue"], axis=2) < 0)
+
+
+def test_batch_throughput_script_runs() -> None:
+    spec = importlib.util.spec_from_file_location("batch_throughput", EXAMPLE.parent / "batch_throughput.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    times = module.measure(1000, 2)
+    assert len(times) == 2 and all(t > 0 for t in times)
