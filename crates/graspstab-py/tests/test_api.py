@@ -241,7 +241,6 @@ class TestErrors:
         assert e2.value.key.startswith("finger[2]"), e2.value
         assert "singular" in e2.value.reason
 
-    @pytest.mark.xfail(reason="core bug: an exactly singular Jacobian (try_inverse fails) passes the rcond test", strict=False)
     def test_exactly_singular_finger_is_an_error(self, balanced: gs.Grasp) -> None:
         g = balanced.copy()
         g.joint_positions = [[math.pi / 4] * 3, [0.0, 0.0, 0.0]]

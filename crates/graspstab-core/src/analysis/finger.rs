@@ -258,14 +258,17 @@ pub(crate) fn analyse_finger3(
 
     // Eq (14) and its inverse; a singular finger cannot follow the object.
     let j = chain.jacobian();
-    let j_inv = j.try_inverse().unwrap_or_else(Matrix3::zeros);
     let length = chain
         .in_contact
         .iter()
         .map(|p| p.translation().norm())
         .fold(0.0_f64, f64::max)
         .max(1e-9);
-    let rcond = jacobian_rcond(&j, &j_inv, length);
+    // An exactly singular J has no inverse: its reciprocal condition number is 0.
+    let (j_inv, rcond) = match j.try_inverse() {
+        Some(inv) => (inv, jacobian_rcond(&j, &inv, length)),
+        None => (Matrix3::zeros(), 0.0),
+    };
     if !(rcond > SINGULAR_RCOND) {
         return Err(GraspError::SingularJacobian {
             finger: finger.name.clone(),

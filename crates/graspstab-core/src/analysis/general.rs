@@ -719,6 +719,37 @@ mod tests {
     }
 
     #[test]
+    fn an_exactly_singular_finger_is_an_error_on_both_paths() {
+        // A stretched finger touching straight ahead: all three joint axes see the
+        // contact on one line, so J has no inverse (and [J, -C] loses rank).
+        let mut grasp = yamada_example(1, 0.0).unwrap();
+        let finger = &mut grasp.fingers[1];
+        for j in &mut finger.joints {
+            j.position = 0.0;
+        }
+        if let crate::model::Fingertip::Round { contact_angle, .. } = &mut finger.tip {
+            *contact_angle = 0.0;
+        }
+        let name = finger.name.clone();
+        match analyse(&grasp, &Options::default()) {
+            Err(GraspError::SingularJacobian { finger, rcond }) => {
+                assert_eq!(finger, name);
+                assert!(rcond < 1e-10);
+            }
+            other => panic!("expected a singular finger, got {other:?}"),
+        }
+        let mut out = FingerAnalysis::empty();
+        let general = analyse_finger_general(
+            &grasp.fingers[1],
+            &grasp.object.pose,
+            &grasp.gravity,
+            Terms::Full,
+            &mut out,
+        );
+        assert!(matches!(general, Err(GraspError::SingularJacobian { .. })));
+    }
+
+    #[test]
     fn deficient_fingers_use_the_contact_freedom() {
         // One prismatic joint sliding: the contact's two parameters complete the closure.
         let mut grasp = yamada_example_with(1, 0.0, 0.0, ContactModel::Sliding).unwrap();
