@@ -1,7 +1,7 @@
 //! `graspstab forces FILE`: the constant-force rotational stability analysis (Svinin,
 //! Kaneko, Tsuji) of a constant-force file (docs/constant-force.md), as JSON.
 
-use graspstab_core::constant_force::{analyse_toml, ConstantForceFileError};
+use graspstab_core::constant_force::analyse_toml;
 use graspstab_core::file::FileError;
 
 use crate::cli::ForcesArgs;
@@ -12,7 +12,7 @@ use crate::output::{non_finite_paths, write_json};
 /// Runs `graspstab forces`.
 pub fn run(args: &ForcesArgs) -> Result<(), CliError> {
     let (text, origin) = read_text(&args.file)?;
-    let report = analyse_toml(&text, &origin).map_err(file_error)?;
+    let report = analyse_toml(&text, &origin)?;
     if let Some(bad) = non_finite_paths(&report).first() {
         return Err(CliError::Input(vec![FileError {
             file: origin,
@@ -23,14 +23,4 @@ pub fn run(args: &ForcesArgs) -> Result<(), CliError> {
         }]));
     }
     write_json(&report, args.pretty)
-}
-
-fn file_error(e: ConstantForceFileError) -> FileError {
-    FileError {
-        file: e.file,
-        line: e.line,
-        column: e.column,
-        key: e.key,
-        reason: e.reason,
-    }
 }

@@ -1,8 +1,6 @@
 //! The TOML input of a constant-force analysis (format described in
 //! `docs/constant-force.md`) and its JSON report: what `graspstab forces FILE` runs.
 
-use std::fmt;
-
 use nalgebra::{DMatrix, DVector};
 use toml::{Table, Value};
 
@@ -10,13 +8,10 @@ use crate::constant_force::input::{ConstantForceInput, Load};
 use crate::constant_force::report::ConstantForceReport;
 use crate::error::GraspError;
 
-/// What is wrong in a constant-force file, and where: the file name (the `origin`), the
-/// 1-based line and column when the error can be placed, the key path
-/// (`contact[2].force`, `internal.alpha[0]`: `[[contact]]` tables counted from 1, array
-/// elements from 0; empty for whole-file errors) and the reason.
-///
-/// Displayed as `file:line:column: key: reason` (`file: key: reason` when the position is
-/// unknown, without `key: ` when there is no key).
+/// What is wrong in a constant-force file, and where: the same [`crate::file::FileError`]
+/// as grasp files (file, 1-based line and column when known, key path such as
+/// `contact[2].force` or `internal.alpha[0]`, reason), displayed as
+/// `file:line:column: key: reason`.
 ///
 /// ```
 /// use graspstab_core::constant_force::ConstantForceFileError;
@@ -26,37 +21,7 @@ use crate::error::GraspError;
 /// };
 /// assert_eq!(e.to_string(), "f.toml: mass: must be ≥ 0, got -1");
 /// ```
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ConstantForceFileError {
-    /// The file name as given.
-    pub file: String,
-    /// 1-based line, when known.
-    pub line: Option<usize>,
-    /// 1-based column (characters), when known.
-    pub column: Option<usize>,
-    /// The key path; empty for whole-file errors.
-    pub key: String,
-    /// What is wrong.
-    pub reason: String,
-}
-
-impl fmt::Display for ConstantForceFileError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.file)?;
-        if let Some(line) = self.line {
-            write!(f, ":{line}")?;
-            if let Some(column) = self.column {
-                write!(f, ":{column}")?;
-            }
-        }
-        if !self.key.is_empty() {
-            write!(f, ": {}", self.key)?;
-        }
-        write!(f, ": {}", self.reason)
-    }
-}
-
-impl std::error::Error for ConstantForceFileError {}
+pub type ConstantForceFileError = crate::file::FileError;
 
 /// Parses and analyses a constant-force TOML file: the entry of `graspstab forces FILE`
 /// and of the Python binding. `origin` names the file in errors (e.g. the path, or `-`).
