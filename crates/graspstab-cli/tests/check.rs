@@ -99,3 +99,24 @@ fn warns_near_a_singularity() {
         .assert()
         .code(2);
 }
+
+#[test]
+fn the_files_own_warnings_are_printed() {
+    // A full stiffness matrix that overrides a different per-joint value.
+    let text = std::fs::read_to_string(example("yamada-example-1.toml")).unwrap();
+    let text = text.replacen(
+        "[[finger]]",
+        "[[finger]]\nstiffness = [[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]",
+        1,
+    );
+    let dir = std::env::temp_dir().join(format!("graspstab-check-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("override.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = check_output(&[path.to_str().unwrap()]);
+    assert!(
+        out.contains("finger[1].joint[1].stiffness: ignored: the finger's full `stiffness` matrix overrides it"),
+        "{out}"
+    );
+    assert!(!out.contains("warnings: none"), "{out}");
+}

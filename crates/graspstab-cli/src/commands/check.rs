@@ -47,7 +47,8 @@ fn summary(
     threshold: f64,
 ) -> String {
     let mut s = String::new();
-    let mut warnings = Vec::new();
+    // The file's own warnings first (e.g. per-joint stiffness overridden by a full matrix).
+    let mut warnings: Vec<String> = file.warnings().iter().map(|w| w.to_string()).collect();
     header(&mut s, file);
     for (k, finger) in report.fingers.iter().enumerate() {
         let ratio = jacobian_singular_ratio(&file.grasp.fingers[k], &analysis.fingers[k].jacobian);
