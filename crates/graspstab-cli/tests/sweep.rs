@@ -297,3 +297,20 @@ fn a_closed_pipe_ends_the_sweep_quietly() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn keys_of_a_grid_point_are_checked_together_not_one_by_one() {
+    // κ_o = -300 1/m is invalid with the file's fingertip (κ_f = 200 1/m) but valid with a
+    // 2 mm tip (κ_f = 500 1/m): the point is valid, its first key alone is not.
+    let text = sweep_stdout(&[
+        &ex1(),
+        "--vary",
+        "finger[*].contact.object_curvature=-300:-300:1",
+        "--vary",
+        "finger[*].tip.radius=0.002:0.002:1",
+    ]);
+    let (header, rows) = csv_rows(&text);
+    assert_eq!(rows.len(), 1);
+    let error = header.iter().position(|c| c == "error").expect("an error column");
+    assert!(rows[0][error].is_empty(), "the point failed: {:?}", &rows[0]);
+}

@@ -76,11 +76,8 @@ impl PyGrasp {
 
     /// Sets several keys together: all or nothing.
     fn set_all(&mut self, py: Python<'_>, pairs: &[(String, f64)]) -> PyResult<()> {
-        let mut next = self.file.clone();
-        for (key, value) in pairs {
-            next.set(key, *value).map_err(|e| self.error(py, e))?;
-        }
-        self.file = next;
+        let pairs: Vec<(&str, f64)> = pairs.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+        self.file.set_many(&pairs).map_err(|e| self.error(py, e))?;
         Ok(())
     }
 

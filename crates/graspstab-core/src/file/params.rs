@@ -647,6 +647,60 @@ impl GraspFile {
     /// assert!(file.set("object.mass", -1.0).is_err());
     /// ```
     pub fn set(&mut self, key: &str, value: f64) -> Result<usize, FileError> {
+        self.set_many(&[(key, value)])
+    }
+
+    /// Sets several keys together, in order, then solves the forces and validates once:
+    /// all or nothing. Use it when the keys only make a valid grasp together (a sweep
+    /// over two joint positions, say), where setting them one by one could pass through
+    /// an invalid grasp. Returns how many numbers were set; an error names the key that
+    /// was set (the last one, when the final check fails).
+    ///
+    /// ```
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1.toml");
+    /// let mut file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+    /// let n = file.set_many(&[("object.mass", 0.2), ("forces.grip", 5.0)]).unwrap();
+    /// assert_eq!(n, 2);
+    /// assert!((file.grasp.fingers[0].contact.force.x + 5.0).abs() < 1e-12);
+    /// // One bad value: nothing changes.
+    /// assert!(file.set_many(&[("object.mass", 0.3), ("forces.grip", f64::NAN)]).is_err());
+    /// assert_eq!(file.get("object.mass").unwrap(), vec![0.2]);
+    /// ```
+    pub fn set_many(&mut self, pairs: &[(&str, f64)]) -> Result<usize, FileError> {
+        // Only the grasp and the forces change; keep them to undo a failed set.
+        let before = (self.grasp.clone(), self.forces);
+        let mut count = 0;
+        for &(key, value) in pairs {
+            match self.write_key(key, value) {
+                Ok(n) => count += n,
+                Err(err) => {
+                    (self.grasp, self.forces) = before;
+                    return Err(err);
+                }
+            }
+        }
+        let Some(&(key, value)) = pairs.last() else {
+            return Ok(0);
+        };
+        if let Err(mut err) = self.solve_and_validate() {
+            (self.grasp, self.forces) = before;
+            // The error is about the new value, not the file's text: it names the key
+            // that was set, and the key the check failed on.
+            err.line = None;
+            err.column = None;
+            err.reason = if err.key.is_empty() || err.key == key {
+                format!("after setting {key} = {value}: {}", err.reason)
+            } else {
+                format!("after setting {key} = {value}: {}: {}", err.key, err.reason)
+            };
+            err.key = key.to_owned();
+            return Err(err);
+        }
+        Ok(count)
+    }
+
+    /// Writes `value` to every number matching `key`, without solving or validating.
+    fn write_key(&mut self, key: &str, value: f64) -> Result<usize, FileError> {
         let targets = self.targets(key)?;
         if matches!(self.forces, ForcesMode::Balance { .. })
             && targets.iter().any(|t| matches!(t, Target::Force(..)))
@@ -668,28 +722,10 @@ impl GraspFile {
                 reason: format!("the value is not a finite number ({value})"),
             });
         }
-        // Only the grasp and the forces change; keep them to undo a failed set.
-        let before = (self.grasp.clone(), self.forces);
         for &t in &targets {
             if self.write(t, value).is_none() {
-                let err = self.missing_value(key, t);
-                (self.grasp, self.forces) = before;
-                return Err(err);
+                return Err(self.missing_value(key, t));
             }
-        }
-        if let Err(mut err) = self.solve_and_validate() {
-            (self.grasp, self.forces) = before;
-            // The error is about the new value, not the file's text: it names the key
-            // that was set, and the key the check failed on.
-            err.line = None;
-            err.column = None;
-            err.reason = if err.key.is_empty() || err.key == key {
-                format!("after setting {key} = {value}: {}", err.reason)
-            } else {
-                format!("after setting {key} = {value}: {}: {}", err.key, err.reason)
-            };
-            err.key = key.to_owned();
-            return Err(err);
         }
         Ok(targets.len())
     }

@@ -183,8 +183,9 @@ impl Run<'_> {
 }
 
 /// Sets the keys of a grid point: from the first key whose value changed on, every key is
-/// set again in `--vary` order (so overlapping wildcard keys resolve as written). On an
-/// error the keys from the failing one on are marked unknown, to be set at the next point.
+/// set again in `--vary` order (so overlapping wildcard keys resolve as written), together
+/// ([`GraspFile::set_many`]: no invalid in-between grasp). On an error those keys are
+/// marked unknown, to be set at the next point.
 fn apply(
     file: &mut GraspFile,
     keys: &[String],
@@ -194,12 +195,14 @@ fn apply(
     let Some(first) = (0..keys.len()).find(|&i| applied[i] != values[i]) else {
         return Ok(());
     };
-    for i in first..keys.len() {
-        if let Err(e) = file.set(&keys[i], values[i]) {
-            applied[i..].fill(f64::NAN);
-            return Err(e);
-        }
-        applied[i] = values[i];
+    // All changed keys at once: the grasp is checked only in its final state.
+    let pairs: Vec<(&str, f64)> = (first..keys.len())
+        .map(|i| (keys[i].as_str(), values[i]))
+        .collect();
+    if let Err(e) = file.set_many(&pairs) {
+        applied[first..].fill(f64::NAN);
+        return Err(e);
     }
+    applied[first..].copy_from_slice(&values[first..]);
     Ok(())
 }
