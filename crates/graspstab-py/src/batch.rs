@@ -1,0 +1,660 @@
+//! `graspstab.evaluate_batch` and `graspstab.sweep`: many evaluations of one grasp with
+//! rows of changed values, on all cores with the GIL released, stacked into arrays.
+//!
+//! `evaluate_batch` is [`graspstab_core::batch::evaluate_batch`]. `sweep` (any file key,
+//! set by [`GraspFile::set`]) and a batch with per-row contact forces (not an input of the
+//! core's batch) run here the same way: the rows are cut into chunks; each chunk (one
+//! rayon task) owns a copy of the grasp and an [`Evaluator`], writes the row's values into
+//! its copy, re-solves the balance forces ([`graspstab_core::forces::balance`]) and
+//! evaluates. Results are in row order.
+
+use graspstab_core::analysis::{Evaluator, GraspAnalysis, Options};
+use graspstab_core::batch::BatchInputs;
+use graspstab_core::file::{FileError, ForcesMode, GraspFile};
+use pyo3::prelude::*;
+use pyo3::types::PyList;
+use rayon::prelude::*;
+
+use crate::arrays::{array, bool_array, float_array, float_input, leading_len, ndim, Expected};
+use crate::errors::{bad_option, file_error, key_error};
+use crate::grasp::PyGrasp;
+
+/// Rows per rayon task: large enough to amortise the grasp copy, small enough to balance.
+const CHUNK_ROWS: usize = 512;
+
+/// The stacked results, flat in row-major order.
+struct Outputs {
+    stiffness: Vec<f64>,
+    wrench: Vec<f64>,
+    eigenvalues: Vec<f64>,
+    eigenvectors: Vec<f64>,
+    stable: Vec<bool>,
+    ok: Vec<bool>,
+    joint_torques: Vec<f64>,
+    condition_min_eigenvalue: Vec<f64>,
+}
+
+/// One chunk's rows of every output.
+struct OutChunk<'a> {
+    first_row: usize,
+    stiffness: &'a mut [f64],
+    wrench: &'a mut [f64],
+    eigenvalues: &'a mut [f64],
+    eigenvectors: &'a mut [f64],
+    stable: &'a mut [bool],
+    ok: &'a mut [bool],
+    joint_torques: &'a mut [f64],
+    condition_min_eigenvalue: &'a mut [f64],
+}
+
+/// Sizes of one row: fingers and the largest joint count (shorter fingers are padded).
+#[derive(Clone, Copy)]
+struct Dims {
+    fingers: usize,
+    joints: usize,
+}
+
+impl Outputs {
+    /// Zeroed buffers (fresh zero pages, not written until used): every row is then
+    /// written, by [`OutChunk::write`] or [`OutChunk::fail`].
+    fn new(rows: usize, d: Dims) -> Self {
+        let zeros = |k: usize| vec![0.0; rows * k];
+        Outputs {
+            stiffness: zeros(9),
+            wrench: zeros(3),
+            eigenvalues: zeros(3),
+            eigenvectors: zeros(9),
+            stable: vec![false; rows],
+            ok: vec![false; rows],
+            joint_torques: zeros(d.fingers * d.joints),
+            condition_min_eigenvalue: zeros(d.fingers),
+        }
+    }
+
+    fn chunks(&mut self, d: Dims) -> Vec<OutChunk<'_>> {
+        let c = CHUNK_ROWS;
+        let (f, j) = (d.fingers, d.joints);
+        let mut s = self.stiffness.chunks_mut(9 * c);
+        let mut w = self.wrench.chunks_mut(3 * c);
+        let mut ev = self.eigenvalues.chunks_mut(3 * c);
+        let mut evec = self.eigenvectors.chunks_mut(9 * c);
+        let mut st = self.stable.chunks_mut(c);
+        let mut ok = self.ok.chunks_mut(c);
+        let mut jt = self.joint_torques.chunks_mut((f * j).max(1) * c);
+        let mut cm = self.condition_min_eigenvalue.chunks_mut(f.max(1) * c);
+        let mut out = Vec::new();
+        let mut first_row = 0;
+        while let (Some(stiffness), Some(stable)) = (s.next(), st.next()) {
+            let rows = stable.len();
+            out.push(OutChunk {
+                first_row,
+                stiffness,
+                wrench: w.next().unwrap_or_default(),
+                eigenvalues: ev.next().unwrap_or_default(),
+                eigenvectors: evec.next().unwrap_or_default(),
+                stable,
+                ok: ok.next().unwrap_or_default(),
+                joint_torques: jt.next().unwrap_or_default(),
+                condition_min_eigenvalue: cm.next().unwrap_or_default(),
+            });
+            first_row += rows;
+        }
+        out
+    }
+}
+
+impl OutChunk<'_> {
+    /// Writes the analysis of local row `r`.
+    fn write(&mut self, r: usize, a: &GraspAnalysis, d: Dims) {
+        for i in 0..9 {
+            self.stiffness[9 * r + i] = a.stiffness[(i / 3, i % 3)];
+            self.eigenvectors[9 * r + i] = a.eigenvectors[(i / 3, i % 3)];
+        }
+        for i in 0..3 {
+            self.wrench[3 * r + i] = a.wrench[i];
+            self.eigenvalues[3 * r + i] = a.eigenvalues[i];
+        }
+        self.stable[r] = a.stable();
+        self.ok[r] = true;
+        for (k, fa) in a.fingers.iter().enumerate() {
+            let row_f = r * d.fingers + k;
+            let torques = &mut self.joint_torques[row_f * d.joints..(row_f + 1) * d.joints];
+            for (l, out) in torques.iter_mut().enumerate() {
+                // Fingers with fewer joints than the longest are padded with NaN.
+                *out = fa.joint_torques.get(l).copied().unwrap_or(f64::NAN);
+            }
+            self.condition_min_eigenvalue[row_f] = fa.condition.min_eigenvalue();
+        }
+    }
+
+    /// Marks local row `r` as not evaluated: NaN in every number, false in every flag.
+    fn fail(&mut self, r: usize, d: Dims) {
+        let nan = |s: &mut [f64], per_row: usize| s[r * per_row..(r + 1) * per_row].fill(f64::NAN);
+        nan(self.stiffness, 9);
+        nan(self.eigenvectors, 9);
+        nan(self.wrench, 3);
+        nan(self.eigenvalues, 3);
+        nan(self.joint_torques, d.fingers * d.joints);
+        nan(self.condition_min_eigenvalue, d.fingers);
+        self.stable[r] = false;
+        self.ok[r] = false;
+    }
+}
+
+/// Evaluates `rows` rows: `prepare(work, row)` turns the chunk's copy of the file into
+/// that row's grasp. Returns the outputs and the failing rows with their errors.
+fn run<P>(
+    base: &GraspFile,
+    rows: usize,
+    options: &Options,
+    prepare: P,
+) -> (Outputs, Vec<(usize, FileError)>)
+where
+    P: Fn(&mut GraspFile, usize) -> Result<(), FileError> + Sync,
+{
+    let g = &base.grasp;
+    let d = Dims {
+        fingers: g.fingers.len(),
+        joints: g.fingers.iter().map(|f| f.joints.len()).max().unwrap_or(0),
+    };
+    let mut out = Outputs::new(rows, d);
+    let errors: Vec<(usize, FileError)> = out
+        .chunks(d)
+        .into_par_iter()
+        .flat_map_iter(|mut chunk| {
+            let mut work = base.clone();
+            let mut ev = Evaluator::new(*options);
+            let mut errors = Vec::new();
+            for r in 0..chunk.stable.len() {
+                let row = chunk.first_row + r;
+                let result = prepare(&mut work, row)
+                    .and_then(|()| ev.evaluate(&work.grasp).map_err(|e| base.locate(&e)));
+                match result {
+                    Ok(a) => chunk.write(r, a, d),
+                    Err(e) => {
+                        chunk.fail(r, d);
+                        errors.push((row, e));
+                    }
+                }
+            }
+            errors
+        })
+        .collect();
+    (out, errors)
+}
+
+/// Stacked results of `evaluate_batch` / `sweep`: row i is the grasp of input row i.
+///
+/// Arrays (N = rows, F = fingers, J = the largest joint count; frames as in `Analysis`):
+/// `stiffness` (N, 3, 3) H in Σ_bo; `wrench` (N, 3) G; `eigenvalues` (N, 3) ascending;
+/// `eigenvectors` (N, 3, 3) with eigenvectors as COLUMNS (`eigenvectors[i, :, j]` belongs
+/// to `eigenvalues[i, j]`); `stable`, `ok` (N,) bool; `joint_torques` (N, F, J) τ_s
+/// (fingers with fewer joints padded with NaN); `condition_min_eigenvalue` (N, F) the
+/// smallest eigenvalue of each finger's stability condition. These are the outputs of the
+/// core's batch (`graspstab_core::batch`). Rows that could not be evaluated
+/// (`on_error="mask"`) have `ok = False`, NaN in the float arrays, `stable = False`, and
+/// are listed in `errors` as `(row, key, reason)`. `sweep` adds `key` and `parameter`
+/// (N,). For forces, equilibrium or reasons of a row, evaluate that row's grasp.
+#[pyclass(module = "graspstab", name = "BatchResult", frozen)]
+pub struct PyBatchResult {
+    /// (N, 3, 3) H (eq 40) in Σ_bo.
+    #[pyo3(get)]
+    stiffness: PyObject,
+    /// (N, 3) G (eq 40) in Σ_bo: N, N, N·m.
+    #[pyo3(get)]
+    wrench: PyObject,
+    /// (N, 3) eigenvalues of H, ascending.
+    #[pyo3(get)]
+    eigenvalues: PyObject,
+    /// (N, 3, 3) unit eigenvectors as columns: `eigenvectors[i, :, j]` belongs to `eigenvalues[i, j]`.
+    #[pyo3(get)]
+    eigenvectors: PyObject,
+    /// (N,) bool: the verdict of each row.
+    #[pyo3(get)]
+    stable: PyObject,
+    /// (N,) bool: the row was evaluated (False: see `errors`).
+    #[pyo3(get)]
+    ok: PyObject,
+    /// (N, F, J) τ_s (eq 41); fingers with fewer joints padded with NaN.
+    #[pyo3(get)]
+    joint_torques: PyObject,
+    /// (N, F) smallest eigenvalue of each finger's stability condition.
+    #[pyo3(get)]
+    condition_min_eigenvalue: PyObject,
+    /// `(row, key, reason)` of every row that could not be evaluated.
+    #[pyo3(get)]
+    errors: PyObject,
+    /// The swept key (`sweep`), else None.
+    #[pyo3(get)]
+    key: Option<String>,
+    /// (N,) the swept values (`sweep`), else None.
+    #[pyo3(get)]
+    parameter: PyObject,
+    rows: usize,
+}
+
+const FIELDS: [&str; 8] = [
+    "stiffness",
+    "wrench",
+    "eigenvalues",
+    "eigenvectors",
+    "stable",
+    "ok",
+    "joint_torques",
+    "condition_min_eigenvalue",
+];
+
+#[pymethods]
+impl PyBatchResult {
+    fn __len__(&self) -> usize {
+        self.rows
+    }
+
+    /// The arrays by name (plus `parameter` for a sweep), e.g. for `pandas` or `numpy.savez`.
+    fn to_dict<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let d = pyo3::types::PyDict::new(slf.py());
+        for name in FIELDS {
+            d.set_item(name, slf.getattr(name)?)?;
+        }
+        if slf.get().key.is_some() {
+            d.set_item("parameter", slf.getattr("parameter")?)?;
+        }
+        Ok(d)
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+        let stable: usize = self.stable.bind(py).call_method0("sum")?.extract()?;
+        let ok: usize = self.ok.bind(py).call_method0("sum")?.extract()?;
+        let key = self
+            .key
+            .as_ref()
+            .map(|k| format!(", key={k:?}"))
+            .unwrap_or_default();
+        Ok(format!(
+            "BatchResult(rows={}{key}, evaluated={ok}, stable={stable})",
+            self.rows
+        ))
+    }
+}
+
+enum OnError {
+    Raise,
+    Mask,
+}
+
+fn on_error(s: &str) -> PyResult<OnError> {
+    match s {
+        "raise" => Ok(OnError::Raise),
+        "mask" => Ok(OnError::Mask),
+        other => Err(bad_option("on_error", other, &["raise", "mask"])),
+    }
+}
+
+/// Packs the outputs into a `BatchResult` (or raises the first row's error).
+fn finish(
+    py: Python<'_>,
+    grasp: &PyGrasp,
+    rows: usize,
+    (out, mut errors): (Outputs, Vec<(usize, FileError)>),
+    policy: OnError,
+    sweep: Option<(String, Vec<f64>)>,
+) -> PyResult<PyBatchResult> {
+    errors.sort_by_key(|(row, _)| *row);
+    if let (OnError::Raise, Some((row, e))) = (&policy, errors.first()) {
+        let mut e = e.clone();
+        e.reason = format!("row {row}: {}", e.reason);
+        return Err(grasp.error(py, e));
+    }
+    let g = &grasp.file.grasp;
+    let f = g.fingers.len();
+    let j = g.fingers.iter().map(|f| f.joints.len()).max().unwrap_or(0);
+    let error_list = PyList::empty(py);
+    for (row, e) in &errors {
+        error_list.append((row, &e.key, &e.reason))?;
+    }
+    let (key, parameter) = match sweep {
+        Some((key, values)) => (Some(key), array(py, values, &[rows])?.unbind()),
+        None => (None, py.None()),
+    };
+    Ok(PyBatchResult {
+        stiffness: array(py, out.stiffness, &[rows, 3, 3])?.unbind(),
+        wrench: array(py, out.wrench, &[rows, 3])?.unbind(),
+        eigenvalues: array(py, out.eigenvalues, &[rows, 3])?.unbind(),
+        eigenvectors: array(py, out.eigenvectors, &[rows, 3, 3])?.unbind(),
+        stable: bool_array(py, out.stable, &[rows])?.unbind(),
+        ok: bool_array(py, out.ok, &[rows])?.unbind(),
+        joint_torques: array(py, out.joint_torques, &[rows, f, j])?.unbind(),
+        condition_min_eigenvalue: array(py, out.condition_min_eigenvalue, &[rows, f])?.unbind(),
+        errors: error_list.into_any().unbind(),
+        key,
+        parameter,
+        rows,
+    })
+}
+
+/// Link masses per row: one value for every link, or one per (finger, joint).
+enum LinkMasses<'a> {
+    All(&'a [f64]),
+    PerLink(&'a [f64]),
+}
+
+/// The validated batch inputs, flat in C order.
+struct Inputs<'a> {
+    joint_positions: Option<&'a [f64]>,
+    object_mass: Option<&'a [f64]>,
+    link_masses: Option<LinkMasses<'a>>,
+    grip: Option<&'a [f64]>,
+    forces: Option<&'a [f64]>,
+}
+
+impl Inputs<'_> {
+    /// Writes row `i` into `work` and re-solves the balance forces.
+    /// Writes row `i` (explicit forces: nothing is re-balanced) into `work`.
+    fn prepare_explicit(&self, work: &mut GraspFile, i: usize, joints: usize) {
+        let g = &mut work.grasp;
+        let f = g.fingers.len();
+        if let Some(q) = &self.joint_positions {
+            for (k, finger) in g.fingers.iter_mut().enumerate() {
+                for (l, joint) in finger.joints.iter_mut().enumerate() {
+                    joint.position = q[(i * f + k) * joints + l];
+                }
+            }
+        }
+        if let Some(m) = &self.object_mass {
+            g.object.mass = m[i];
+        }
+        match &self.link_masses {
+            Some(LinkMasses::All(m)) => g
+                .fingers
+                .iter_mut()
+                .flat_map(|f| f.joints.iter_mut())
+                .for_each(|j| j.mass = m[i]),
+            Some(LinkMasses::PerLink(m)) => {
+                for (k, finger) in g.fingers.iter_mut().enumerate() {
+                    for (l, joint) in finger.joints.iter_mut().enumerate() {
+                        joint.mass = m[(i * f + k) * joints + l];
+                    }
+                }
+            }
+            None => {}
+        }
+        if let Some(fs) = &self.forces {
+            for (k, finger) in g.fingers.iter_mut().enumerate() {
+                finger.contact.force.x = fs[2 * (i * f + k)];
+                finger.contact.force.y = fs[2 * (i * f + k) + 1];
+            }
+        }
+    }
+}
+
+/// Evaluates many variants of `grasp` at once, on all cores, without the GIL.
+///
+/// Row i of the batch is `grasp` with every given input replaced by its row i (any input
+/// left as None keeps the grasp's value); in balance mode the contact forces of each row
+/// are solved again. Equal, row by row, to setting the same values on a copy of the grasp
+/// and calling `evaluate` (tested); C-contiguous float64 inputs are read in place, so the
+/// time is that of the Rust evaluation plus the output arrays.
+///
+/// joint_positions: (N, F, J) joint positions q (rad, or m for prismatic joints); every
+///     finger must have J joints.
+/// object_mass: (N,) object mass m_o (kg).
+/// link_masses: (N,) one mass for every link, or (N, F, J) per link (kg).
+/// grip: (N,) squeezing force (N), only for `forces.mode = "balance"`.
+/// forces: (N, F, 2) contact forces Lfk f (N), only for explicit forces.
+/// terms: `"full"` or `"structural"`.
+/// on_error: `"raise"` (default: a `GraspError` for the first failing row, naming the row
+///     and the key) or `"mask"` (failing rows get `ok = False` and are listed in `errors`).
+///
+/// Returns a `BatchResult`. Wrong shapes raise `ValueError`, non-real dtypes `TypeError`,
+/// both naming the expected shape.
+#[pyfunction]
+#[pyo3(signature = (grasp, *, joint_positions = None, object_mass = None, link_masses = None, grip = None, forces = None, terms = "full", on_error = "raise"))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn evaluate_batch(
+    py: Python<'_>,
+    grasp: &PyGrasp,
+    joint_positions: Option<&Bound<'_, PyAny>>,
+    object_mass: Option<&Bound<'_, PyAny>>,
+    link_masses: Option<&Bound<'_, PyAny>>,
+    grip: Option<&Bound<'_, PyAny>>,
+    forces: Option<&Bound<'_, PyAny>>,
+    terms: &str,
+    on_error: &str,
+) -> PyResult<PyBatchResult> {
+    let options = PyGrasp::options(terms)?;
+    let policy = self::on_error(on_error)?;
+    let base = &grasp.file;
+    let g = &base.grasp;
+    let f = g.fingers.len();
+    let counts: Vec<usize> = g.fingers.iter().map(|f| f.joints.len()).collect();
+    let j = counts.iter().copied().max().unwrap_or(0);
+    let given = [
+        ("joint_positions", joint_positions),
+        ("object_mass", object_mass),
+        ("link_masses", link_masses),
+        ("grip", grip),
+        ("forces", forces),
+    ];
+    let mut rows = None;
+    for (name, a) in given.iter().filter_map(|(n, a)| a.map(|a| (*n, a))) {
+        match leading_len(py, a)? {
+            Some(len) => rows = rows.or(Some(len)),
+            // A scalar or a non-array: let the input check say what was expected.
+            None => {
+                float_input(
+                    py,
+                    a,
+                    &Expected {
+                        name,
+                        dims: vec![("N", None)],
+                    },
+                )?;
+            }
+        }
+    }
+    let Some(rows) = rows else {
+        return Err(pyo3::exceptions::PyValueError::new_err(
+            "evaluate_batch: give at least one of joint_positions, object_mass, link_masses, grip, forces (each with N rows)",
+        ));
+    };
+    let n = Some(rows);
+    let per_joint = |name: &'static str| Expected {
+        name,
+        dims: vec![("N", n), ("fingers", Some(f)), ("joints", Some(j))],
+    };
+    let per_row = |name: &'static str| Expected {
+        name,
+        dims: vec![("N", n)],
+    };
+    let uniform = counts.iter().all(|&c| c == j);
+    let need_uniform = |what: &str| {
+        if uniform {
+            Ok(())
+        } else {
+            Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "{what}: the fingers have different joint counts {counts:?}; a (N, fingers, joints) array needs equal counts"
+            )))
+        }
+    };
+    // The arrays are borrowed (no copy) when they are C-contiguous float64 already.
+    let joint_positions = match joint_positions {
+        Some(a) => {
+            need_uniform("joint_positions")?;
+            Some(float_array(py, a, &per_joint("joint_positions"))?)
+        }
+        None => None,
+    };
+    let link_masses = match link_masses {
+        Some(a) if ndim(py, a)? == 1 => Some((true, float_array(py, a, &per_row("link_masses"))?)),
+        Some(a) => {
+            need_uniform("link_masses")?;
+            Some((false, float_array(py, a, &per_joint("link_masses"))?))
+        }
+        None => None,
+    };
+    let object_mass = object_mass
+        .map(|a| float_array(py, a, &per_row("object_mass")))
+        .transpose()?;
+    let balance_mode = matches!(base.forces, ForcesMode::Balance { .. });
+    if grip.is_some() && !balance_mode {
+        return Err(key_error(py, &base.origin, "forces.grip", "a grip applies only with forces.mode = \"balance\"; this grasp gives explicit forces (use `forces=`)"));
+    }
+    if forces.is_some() && balance_mode {
+        return Err(key_error(py, &base.origin, "finger[*].contact.force", "the contact forces are solved in balance mode; change `grip` or `object_mass` instead of `forces=`"));
+    }
+    let grip = grip
+        .map(|a| float_array(py, a, &per_row("grip")))
+        .transpose()?;
+    let forces = match forces {
+        Some(a) => Some(float_array(
+            py,
+            a,
+            &Expected {
+                name: "forces",
+                dims: vec![("N", n), ("fingers", Some(f)), ("xy", Some(2))],
+            },
+        )?),
+        None => None,
+    };
+    let inputs = Inputs {
+        joint_positions: joint_positions.as_ref().map(|a| a.as_slice()).transpose()?,
+        object_mass: object_mass.as_ref().map(|a| a.as_slice()).transpose()?,
+        link_masses: match &link_masses {
+            Some((true, a)) => Some(LinkMasses::All(a.as_slice()?)),
+            Some((false, a)) => Some(LinkMasses::PerLink(a.as_slice()?)),
+            None => None,
+        },
+        grip: grip.as_ref().map(|a| a.as_slice()).transpose()?,
+        forces: forces.as_ref().map(|a| a.as_slice()).transpose()?,
+    };
+    let result = if inputs.forces.is_some() {
+        // Per-row contact forces (explicit mode only) are not an input of the core's
+        // batch: evaluate each row with the core's Evaluator here (same outputs).
+        py.allow_threads(|| {
+            run(base, rows, &options, |work, i| {
+                inputs.prepare_explicit(work, i, j);
+                Ok(())
+            })
+        })
+    } else {
+        core_batch(py, base, &inputs, rows, &options)?
+    };
+    finish(py, grasp, rows, result, policy, None)
+}
+
+/// The batch by [`graspstab_core::batch::evaluate_batch`], without the GIL. In balance
+/// mode every row is re-balanced (with the file's grip unless `grip` is given), as
+/// `Grasp.set` does; explicit forces are kept.
+fn core_batch(
+    py: Python<'_>,
+    base: &GraspFile,
+    inputs: &Inputs<'_>,
+    rows: usize,
+    options: &Options,
+) -> PyResult<(Outputs, Vec<(usize, FileError)>)> {
+    let g = &base.grasp;
+    let counts: Vec<usize> = g.fingers.iter().map(|f| f.joints.len()).collect();
+    let total: usize = counts.iter().sum();
+    let all_links: Option<Vec<f64>> = match inputs.link_masses {
+        Some(LinkMasses::All(m)) => Some(
+            m.iter()
+                .flat_map(|&v| std::iter::repeat_n(v, total))
+                .collect(),
+        ),
+        _ => None,
+    };
+    let file_grip: Option<Vec<f64>> = match (base.forces, inputs.grip) {
+        (ForcesMode::Balance { grip }, None) => Some(vec![grip; rows]),
+        _ => None,
+    };
+    let core_inputs = BatchInputs {
+        joint_positions: inputs.joint_positions,
+        object_mass: inputs.object_mass,
+        link_masses: match inputs.link_masses {
+            Some(LinkMasses::PerLink(m)) => Some(m),
+            _ => all_links.as_deref(),
+        },
+        grip: inputs.grip.or(file_grip.as_deref()),
+    };
+    let r = py
+        .allow_threads(|| graspstab_core::batch::evaluate_batch(g, &core_inputs, options))
+        .map_err(|e| file_error(py, &base.locate(&e)))?;
+    let joints = counts.iter().copied().max().unwrap_or(0);
+    // The core lists each row's joint torques finger after finger; pad shorter fingers.
+    let joint_torques = if counts.iter().all(|&c| c == joints) {
+        r.joint_torques
+    } else {
+        let mut padded = vec![f64::NAN; rows * counts.len() * joints];
+        for i in 0..rows {
+            let mut from = i * total;
+            for (k, &c) in counts.iter().enumerate() {
+                let to = (i * counts.len() + k) * joints;
+                padded[to..to + c].copy_from_slice(&r.joint_torques[from..from + c]);
+                from += c;
+            }
+        }
+        padded
+    };
+    let errors = r
+        .errors
+        .iter()
+        .enumerate()
+        .filter_map(|(i, e)| e.as_ref().map(|e| (i, base.locate(e))))
+        .collect();
+    let out = Outputs {
+        stiffness: r.stiffness,
+        wrench: r.wrench,
+        eigenvalues: r.eigenvalues,
+        eigenvectors: r.eigenvectors,
+        stable: r.stable,
+        ok: r.errors.iter().map(Option::is_none).collect(),
+        joint_torques,
+        condition_min_eigenvalue: r.finger_condition_min,
+    };
+    Ok((out, errors))
+}
+
+/// Evaluates `grasp` with the file key `key` set to each of `values` (as `Grasp.set`,
+/// `*` wildcards allowed, forces re-solved in balance mode), on all cores without the GIL.
+///
+/// Like the paper's Figures 3-8: `sweep(g, "object.mass", numpy.linspace(0, 1, 101))`.
+/// Returns a `BatchResult` with `key` and `parameter` (the values); `on_error` as in
+/// `evaluate_batch` (a value the key cannot take, e.g. a negative mass, is a row error).
+#[pyfunction]
+#[pyo3(signature = (grasp, key, values, *, terms = "full", on_error = "raise"))]
+pub(crate) fn sweep(
+    py: Python<'_>,
+    grasp: &PyGrasp,
+    key: &str,
+    values: &Bound<'_, PyAny>,
+    terms: &str,
+    on_error: &str,
+) -> PyResult<PyBatchResult> {
+    let options = PyGrasp::options(terms)?;
+    let policy = self::on_error(on_error)?;
+    let base = &grasp.file;
+    // Check the key once, so that a typo is one clear error (with "did you mean").
+    base.get(key).map_err(|e| grasp.error(py, e))?;
+    let values = float_input(
+        py,
+        values,
+        &Expected {
+            name: "values",
+            dims: vec![("N", None)],
+        },
+    )?;
+    let rows = values.len();
+    let result = py.allow_threads(|| {
+        run(base, rows, &options, |work, i| {
+            work.set(key, values[i]).map(|_| ())
+        })
+    });
+    finish(
+        py,
+        grasp,
+        rows,
+        result,
+        policy,
+        Some((key.to_owned(), values)),
+    )
+}
