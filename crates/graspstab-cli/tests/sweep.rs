@@ -311,6 +311,13 @@ fn keys_of_a_grid_point_are_checked_together_not_one_by_one() {
     ]);
     let (header, rows) = csv_rows(&text);
     assert_eq!(rows.len(), 1);
-    let error = header.iter().position(|c| c == "error").expect("an error column");
-    assert!(rows[0][error].is_empty(), "the point failed: {:?}", &rows[0]);
+    let error = header
+        .iter()
+        .position(|c| c == "error")
+        .expect("an error column");
+    assert!(
+        rows[0][error].is_empty(),
+        "the point failed: {:?}",
+        &rows[0]
+    );
 }

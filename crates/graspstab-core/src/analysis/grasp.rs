@@ -210,13 +210,16 @@ impl Evaluator {
         Ok(&self.analysis)
     }
 
-    /// The last successful analysis.
+    /// The analysis of the last call of [`Evaluator::evaluate`]: complete when that call
+    /// succeeded; after an error found during the analysis (a singular finger, a
+    /// stiffness that is not positive definite, ...) partly overwritten.
     pub fn last(&self) -> &GraspAnalysis {
         &self.analysis
     }
 }
 
-/// Evaluates `grasp` into `out`, reusing its buffers.
+/// Evaluates `grasp` into `out`, reusing its buffers. On an error `out` may be partly
+/// overwritten.
 pub fn evaluate_into(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) -> Result<()> {
     validate_for_closed_forms(grasp)?;
     analyse_validated(grasp, options, out).map_err(|e| match validate(grasp, None) {
