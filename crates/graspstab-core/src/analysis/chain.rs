@@ -184,10 +184,12 @@ fn jacobian_into<R: Dim, C: Dim, S: RawStorageMut<f64, R, C>>(
     j: &mut Matrix<f64, R, C, S>,
 ) {
     for (l, (pose, kind)) in in_contact.iter().zip(kinds).enumerate() {
-        let col = pose.b_matrix() * Vector3::new(kind.v(), 0.0, kind.omega());
-        for r in 0..3 {
-            j[(r, l)] = col[r];
-        }
+        // B [v, 0, ω]ᵀ with B's middle column and constant last row left out of the sums.
+        let b = pose.b_matrix();
+        let (v, w) = (kind.v(), kind.omega());
+        j[(0, l)] = b[(0, 0)] * v + b[(0, 2)] * w;
+        j[(1, l)] = b[(1, 0)] * v + b[(1, 2)] * w;
+        j[(2, l)] = w;
     }
 }
 
