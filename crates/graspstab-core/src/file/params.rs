@@ -654,7 +654,8 @@ impl GraspFile {
     /// all or nothing. Use it when the keys only make a valid grasp together (a sweep
     /// over two joint positions, say), where setting them one by one could pass through
     /// an invalid grasp. Returns how many numbers were set; an error names the key that
-    /// was set (the last one, when the final check fails).
+    /// was set and is to blame: when the final check fails, the set key it failed on, else
+    /// a set key of the same finger, else the last one.
     ///
     /// ```
     /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1.toml");
@@ -679,21 +680,25 @@ impl GraspFile {
                 }
             }
         }
-        let Some(&(key, value)) = pairs.last() else {
+        if pairs.is_empty() {
             return Ok(0);
-        };
+        }
         if let Err(mut err) = self.solve_and_validate() {
             (self.grasp, self.forces) = before;
-            // The error is about the new value, not the file's text: it names the key
-            // that was set, and the key the check failed on.
+            // The error is about the new values, not the file's text: it names the key
+            // that was set and is to blame (the one the check failed on, else one of the
+            // same finger, else the last), and lists what was set.
             err.line = None;
             err.column = None;
-            err.reason = if err.key.is_empty() || err.key == key {
-                format!("after setting {key} = {value}: {}", err.reason)
+            let blamed = blamed_key(pairs, &err.key);
+            let set: Vec<String> = pairs.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+            let set = set.join(", ");
+            err.reason = if err.key.is_empty() || err.key == blamed {
+                format!("after setting {set}: {}", err.reason)
             } else {
-                format!("after setting {key} = {value}: {}: {}", err.key, err.reason)
+                format!("after setting {set}: {}: {}", err.key, err.reason)
             };
-            err.key = key.to_owned();
+            err.key = blamed.to_owned();
             return Err(err);
         }
         Ok(count)
@@ -801,9 +806,44 @@ impl GraspFile {
     }
 }
 
+/// The key of `pairs` to blame for a check that failed on `failed`: the same key, else a
+/// key of the same finger (`finger[2].…`), else the last key set.
+fn blamed_key<'a>(pairs: &[(&'a str, f64)], failed: &str) -> &'a str {
+    let finger = |key: &str| key.split_once('.').map(|(head, _)| head.to_owned());
+    pairs
+        .iter()
+        .find(|(k, _)| *k == failed)
+        .or_else(|| {
+            let failed_finger = finger(failed).filter(|f| f.starts_with("finger["))?;
+            pairs
+                .iter()
+                .find(|(k, _)| finger(k).as_deref() == Some(&failed_finger))
+        })
+        .or(pairs.last())
+        .map_or("", |(k, _)| k)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn blames_the_failed_key_else_its_finger_else_the_last() {
+        let pairs = [
+            ("finger[1].contact.object_curvature", -300.0),
+            ("finger[2].contact.object_curvature", 100.0),
+        ];
+        assert_eq!(
+            blamed_key(&pairs, "finger[1].contact.object_curvature"),
+            pairs[0].0
+        );
+        assert_eq!(
+            blamed_key(&pairs, "finger[2].joint[1].position"),
+            pairs[1].0
+        );
+        assert_eq!(blamed_key(&pairs, "object.mass"), pairs[1].0);
+        assert_eq!(blamed_key(&[], "object.mass"), "");
+    }
 
     #[test]
     fn parses_key_paths() {
