@@ -321,3 +321,42 @@ fn keys_of_a_grid_point_are_checked_together_not_one_by_one() {
         &rows[0]
     );
 }
+
+#[test]
+fn rows_come_in_grid_order_whatever_the_thread_count() {
+    // 75 × 70 = 5 250 points: more than one block of rows, many chunks, and failed points
+    // (negative masses) among them.
+    let args = [
+        "sweep",
+        &ex1(),
+        "--vary",
+        "object.mass=-0.02:0.05:75",
+        "--vary",
+        "finger[1].joint[1].position=1.0:1.2:70",
+        "--format",
+        "json",
+    ];
+    let run = |threads: &str| {
+        let out = graspstab()
+            .env("RAYON_NUM_THREADS", threads)
+            .args(args)
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        out.stdout
+    };
+    let serial = run("1");
+    assert_eq!(serial, run("3"), "the rows depend on the thread count");
+    let json: Value = serde_json::from_slice(&serial).unwrap();
+    let rows = json["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 75 * 70);
+    for (i, row) in rows.iter().enumerate() {
+        let mass = -0.02 + 0.07 * (i / 70) as f64 / 74.0;
+        let got = row["parameters"]["object.mass"].as_f64().unwrap();
+        assert!(
+            (got - mass).abs() < 1e-12,
+            "row {i}: mass {got}, expected {mass}"
+        );
+        assert_eq!(row["error"].is_null(), got >= 0.0, "row {i}");
+    }
+}

@@ -164,15 +164,67 @@ pub fn evaluate_batch_into(
     out.resize(len, fingers, joints);
     let rows_per_chunk = chunk_rows(len);
     let chunks = Rows::whole(out).split_into(rows_per_chunk);
-    let run = |rows: Rows| evaluate_chunk(grasp, inputs, options, rows);
+    run_chunks(chunks, |rows: Rows| {
+        evaluate_chunk(grasp, inputs, options, rows)
+    });
+    Ok(())
+}
+
+/// Fills `out[i] = row(&mut state, i)` for every row, in chunks of consecutive rows on all
+/// cores (with the `parallel` feature; one after the other without), each chunk with its
+/// own `state = init()`: the batch machinery for per-row work that is not
+/// [`evaluate_batch`]'s, such as the CLI's sweep over any key of a grasp file, whose state
+/// is a copy of the file and an [`Evaluator`]. Row `i` always lands in `out[i]`; results do
+/// not depend on the chunking as long as `row` gives the same value for the same `i`
+/// whatever the state's history.
+///
+/// ```
+/// use graspstab_core::batch::map_rows_into;
+/// use graspstab_core::{examples::yamada_example, forces, Evaluator, Options};
+/// let grasp = yamada_example(1, 0.0).unwrap();
+/// let mut lowest = vec![0.0; 100];
+/// map_rows_into(
+///     &mut lowest,
+///     || (grasp.clone(), Evaluator::new(Options::default())),
+///     |(work, eval), i| {
+///         work.object.mass = 0.01 * i as f64;
+///         forces::balance(work, 10.0) // grip 10 N, as in the paper
+///             .and_then(|()| eval.evaluate(work))
+///             .map_or(f64::NAN, |a| a.eigenvalues[0])
+///     },
+/// );
+/// assert!(lowest[0] > 0.0 && lowest[99] < 0.0); // Section 4.1: heavier tips it over
+/// ```
+pub fn map_rows_into<T, S>(
+    out: &mut [T],
+    init: impl Fn() -> S + Sync,
+    row: impl Fn(&mut S, usize) -> T + Sync,
+) where
+    T: Send,
+{
+    let rows_per_chunk = chunk_rows(out.len());
+    let chunks: Vec<(usize, &mut [T])> = out
+        .chunks_mut(rows_per_chunk)
+        .enumerate()
+        .map(|(c, chunk)| (c * rows_per_chunk, chunk))
+        .collect();
+    run_chunks(chunks, |(first, chunk): (usize, &mut [T])| {
+        let mut state = init();
+        for (i, slot) in chunk.iter_mut().enumerate() {
+            *slot = row(&mut state, first + i);
+        }
+    });
+}
+
+/// Runs every chunk, on rayon's pool with the `parallel` feature.
+fn run_chunks<C: Send>(chunks: Vec<C>, run: impl Fn(C) + Sync) {
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
-        chunks.into_par_iter().for_each(run);
+        chunks.into_par_iter().for_each(&run);
     }
     #[cfg(not(feature = "parallel"))]
     chunks.into_iter().for_each(run);
-    Ok(())
 }
 
 /// N from the given inputs, checking that they agree.
@@ -497,6 +549,26 @@ mod tests {
         let part = evaluate_batch(&grasp, &tail, &Options::default()).unwrap();
         assert_eq!(&all.stiffness[9 * 1500..], &part.stiffness[..]);
         assert_eq!(&all.stable[1500..], &part.stable[..]);
+    }
+
+    #[test]
+    fn map_rows_into_fills_every_row_in_order_whatever_the_length() {
+        for len in [0, 1, 15, 16, 17, 1000, 5000] {
+            let mut out = vec![usize::MAX; len];
+            // The state counts the rows its chunk did: every chunk starts afresh.
+            map_rows_into(
+                &mut out,
+                || 0usize,
+                |done, i| {
+                    *done += 1;
+                    i * 2
+                },
+            );
+            assert!(
+                out.iter().enumerate().all(|(i, &v)| v == 2 * i),
+                "len {len}"
+            );
+        }
     }
 
     #[test]

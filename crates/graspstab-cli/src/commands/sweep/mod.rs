@@ -1,14 +1,16 @@
 //! `graspstab sweep FILE --vary KEY=FROM:TO:STEPS ...`: a parameter study over a grid.
 //!
-//! The file is parsed once; every grid point changes the varied numbers in place
-//! ([`GraspFile::set`], which solves balance forces again and re-validates) and is
-//! evaluated with one reused [`Evaluator`].
+//! The file is parsed once. The grid points run in blocks, each block split into chunks
+//! of consecutive points on all cores ([`graspstab_core::batch::map_rows_into`]); a chunk
+//! works on its own copy of the file with its own [`Evaluator`], changing the varied
+//! numbers in place ([`GraspFile::set_many`], which solves balance forces again and
+//! re-validates). Rows are written in grid order as each block completes, so the output
+//! does not depend on the thread count and memory stays bounded for long sweeps.
 //!
-//! Not `graspstab_core::batch`: it varies only joint positions, masses and grip (a sweep
-//! takes any numeric key of the file) and returns no contact forces, no verdict reasons
-//! and only the smallest eigenvalue of each finger condition, all of which a row shows.
-//! Serially a point costs about 5 µs (10 000 points in ~60 ms, most of it re-balancing
-//! and writing), so the sweep is not worth a second, parallel code path.
+//! Not [`graspstab_core::batch::evaluate_batch`]: that varies only joint positions, masses
+//! and grip (a sweep takes any numeric key of the file) and returns no contact forces, no
+//! verdict reasons and only the smallest eigenvalue of each finger condition, all of which
+//! a row shows.
 
 mod grid;
 mod progress;
@@ -16,6 +18,7 @@ mod row;
 mod sink;
 mod units;
 
+use graspstab_core::batch::map_rows_into;
 use graspstab_core::draw::{sweep_svg, SweepPlot};
 use graspstab_core::file::{FileError, GraspFile};
 use graspstab_core::{Evaluator, GraspAnalysis, Options, Terms};
@@ -24,7 +27,7 @@ use grid::Grid;
 pub use grid::VarySpec;
 use progress::Progress;
 use row::RowOutcome;
-use sink::{CsvSink, JsonSink, Layout, RowSink};
+use sink::{CsvSink, JsonSink, Layout, RowFormat, RowSink};
 
 use crate::cli::{SweepArgs, SweepFormat};
 use crate::error::{file_error, CliError};
@@ -48,7 +51,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             args.vary.len()
         )));
     }
-    let mut file = read_grasp_file(&args.file)?;
+    let file = read_grasp_file(&args.file)?;
     for key in &keys {
         // Unknown keys fail here, with a "did you mean" suggestion.
         file.get(key)?;
@@ -64,10 +67,10 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         analyses: analyses.as_mut(),
     };
     let summary = match args.format {
-        SweepFormat::Csv => run.sweep(&mut file, CsvSink::new(out, layout)?)?,
+        SweepFormat::Csv => run.sweep(&file, CsvSink::new(out, layout)?)?,
         SweepFormat::Json => {
             let sink = JsonSink::new(out, layout, &file.origin.clone(), terms.as_str())?;
-            run.sweep(&mut file, sink)?
+            run.sweep(&file, sink)?
         }
     };
     summary.into_result(grid.rows())?;
@@ -131,6 +134,10 @@ impl Summary {
     }
 }
 
+/// Grid points evaluated between two writes of rows: large enough to keep the cores busy,
+/// small enough that a long sweep's rows are not all held in memory.
+const BLOCK_ROWS: usize = 4096;
+
 /// How to run a sweep.
 struct Run<'a> {
     grid: &'a Grid<'a>,
@@ -140,46 +147,110 @@ struct Run<'a> {
     analyses: Option<&'a mut Vec<Option<GraspAnalysis>>>,
 }
 
+/// What one chunk of grid points works on.
+struct ChunkState<F> {
+    file: GraspFile,
+    evaluator: Evaluator,
+    format: F,
+    values: Vec<f64>,
+    /// The value each key currently has in `file` (NaN: unknown, must be set).
+    applied: Vec<f64>,
+}
+
+/// A grid point: its formatted row, why it failed (if it did), and its analysis when the
+/// sweep is plotted.
+#[derive(Default)]
+struct Point {
+    row: Vec<u8>,
+    failure: Option<FileError>,
+    analysis: Option<GraspAnalysis>,
+}
+
 impl Run<'_> {
-    /// Evaluates every grid point into `sink`.
-    fn sweep(mut self, file: &mut GraspFile, mut sink: impl RowSink) -> Result<Summary, CliError> {
+    /// Evaluates every grid point into `sink`, in grid order.
+    fn sweep(mut self, file: &GraspFile, mut sink: impl RowSink) -> Result<Summary, CliError> {
         let grid = self.grid;
-        let names: Vec<String> = file.grasp.fingers.iter().map(|f| f.name.clone()).collect();
-        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        let names: Vec<&str> = file.grasp.fingers.iter().map(|f| f.name.as_str()).collect();
         let keys: Vec<String> = grid.keys().map(str::to_owned).collect();
-        let mut evaluator = Evaluator::new(Options {
+        let keep_analyses = self.analyses.is_some();
+        let options = Options {
             terms: self.terms,
             ..Options::default()
-        });
-        let mut values = vec![0.0; keys.len()];
-        // The value each key currently has in `file` (NaN: unknown, must be set).
-        let mut applied = vec![f64::NAN; keys.len()];
+        };
+        let format = sink.format();
+        let init = || ChunkState {
+            file: file.clone(),
+            evaluator: Evaluator::new(options),
+            format: format.clone(),
+            values: vec![0.0; keys.len()],
+            applied: vec![f64::NAN; keys.len()],
+        };
         let mut progress = Progress::new(grid.rows(), self.no_progress);
         let mut summary = Summary {
             failed: 0,
             first_error: None,
         };
-        for row in 0..grid.rows() {
-            grid.values(row, &mut values);
-            let outcome = match apply(file, &keys, &values, &mut applied) {
-                Err(e) => RowOutcome::Failed(e),
-                Ok(()) => RowOutcome::from_result(file, evaluator.evaluate(&file.grasp), &names),
-            };
-            if let Some(analyses) = self.analyses.as_deref_mut() {
-                let analysed = matches!(outcome, RowOutcome::Analysed(_));
-                analyses.push(analysed.then(|| evaluator.last().clone()));
+        let mut block: Vec<Result<Point, CliError>> = Vec::new();
+        for start in (0..grid.rows()).step_by(BLOCK_ROWS) {
+            let len = BLOCK_ROWS.min(grid.rows() - start);
+            block.clear();
+            block.resize_with(len, || Ok(Point::default()));
+            map_rows_into(&mut block, init, |state, i| {
+                evaluate_point(state, grid, &keys, &names, start + i, keep_analyses)
+            });
+            for point in block.drain(..) {
+                let point = point?;
+                if let Some(analyses) = self.analyses.as_deref_mut() {
+                    analyses.push(point.analysis);
+                }
+                if let Some(error) = point.failure {
+                    summary.failed += 1;
+                    summary.first_error.get_or_insert(error);
+                }
+                sink.write_row(&point.row)?;
             }
-            if let RowOutcome::Failed(error) = &outcome {
-                summary.failed += 1;
-                summary.first_error.get_or_insert_with(|| error.clone());
-            }
-            sink.row(&values, &outcome)?;
-            progress.tick(row + 1);
+            progress.tick(start + len);
         }
         progress.finish();
         sink.finish()?;
         Ok(summary)
     }
+}
+
+/// Sets grid point `row` on the chunk's file, evaluates and formats it.
+fn evaluate_point<F: RowFormat>(
+    state: &mut ChunkState<F>,
+    grid: &Grid,
+    keys: &[String],
+    names: &[&str],
+    row: usize,
+    keep_analysis: bool,
+) -> Result<Point, CliError> {
+    let ChunkState {
+        file,
+        evaluator,
+        format,
+        values,
+        applied,
+    } = state;
+    grid.values(row, values);
+    let outcome = match apply(file, keys, values, applied) {
+        Err(e) => RowOutcome::Failed(e),
+        Ok(()) => RowOutcome::from_result(file, evaluator.evaluate(&file.grasp), names),
+    };
+    let mut bytes = Vec::new();
+    format.row(values, &outcome, &mut bytes)?;
+    let analysis = (keep_analysis && matches!(outcome, RowOutcome::Analysed(_)))
+        .then(|| evaluator.last().clone());
+    let failure = match outcome {
+        RowOutcome::Failed(error) => Some(error),
+        RowOutcome::Analysed(_) => None,
+    };
+    Ok(Point {
+        row: bytes,
+        failure,
+        analysis,
+    })
 }
 
 /// Sets the keys of a grid point: from the first key whose value changed on, every key is

@@ -1,4 +1,9 @@
 //! Writing sweep rows as CSV or JSON, streamed row by row.
+//!
+//! Formatting a row costs about as much as analysing it, so it is split from writing: a
+//! [`RowFormat`] (one per chunk of grid points, running on any core) turns a row into
+//! bytes, and the [`RowSink`] writes those bytes in grid order with what goes around them
+//! (the CSV header; the JSON head, separators and closing).
 
 use std::io::Write;
 
@@ -42,10 +47,25 @@ impl Layout {
     }
 }
 
-/// Where the rows go.
+/// Turns rows into bytes; each chunk of grid points formats with its own clone.
+pub trait RowFormat: Clone + Send + Sync {
+    /// Appends the bytes of one grid point to `out`.
+    fn row(
+        &mut self,
+        values: &[f64],
+        outcome: &RowOutcome,
+        out: &mut Vec<u8>,
+    ) -> Result<(), CliError>;
+}
+
+/// Where the formatted rows go, in grid order.
 pub trait RowSink {
-    /// Writes one grid point.
-    fn row(&mut self, values: &[f64], outcome: &RowOutcome) -> Result<(), CliError>;
+    /// How this sink's rows are formatted.
+    type Format: RowFormat;
+    /// A formatter of this sink's rows.
+    fn format(&self) -> Self::Format;
+    /// Writes one row formatted by [`RowSink::format`].
+    fn write_row(&mut self, row: &[u8]) -> Result<(), CliError>;
     /// Writes what follows the last row and flushes.
     fn finish(&mut self) -> Result<(), CliError>;
 }
@@ -63,21 +83,17 @@ pub fn number(x: f64) -> String {
 
 /// CSV with one header line.
 pub struct CsvSink<W: Write> {
-    writer: csv::Writer<W>,
+    out: W,
     layout: Layout,
-    record: Vec<String>,
 }
 
 impl<W: Write> CsvSink<W> {
     /// Writes the header to `out`.
-    pub fn new(out: W, layout: Layout) -> Result<Self, CliError> {
-        let mut writer = csv::Writer::from_writer(out);
-        writer.write_record(Self::header(&layout))?;
-        Ok(CsvSink {
-            writer,
-            layout,
-            record: Vec::new(),
-        })
+    pub fn new(mut out: W, layout: Layout) -> Result<Self, CliError> {
+        let mut header = Vec::new();
+        write_csv_record(&Self::header(&layout), &mut header)?;
+        out.write_all(&header)?;
+        Ok(CsvSink { out, layout })
     }
 
     fn header(layout: &Layout) -> Vec<String> {
@@ -94,6 +110,50 @@ impl<W: Write> CsvSink<W> {
         }
         h.push("error".into());
         h
+    }
+}
+
+impl<W: Write> RowSink for CsvSink<W> {
+    type Format = CsvFormat;
+
+    fn format(&self) -> CsvFormat {
+        CsvFormat::new(self.layout.clone())
+    }
+
+    fn write_row(&mut self, row: &[u8]) -> Result<(), CliError> {
+        self.out.write_all(row)?;
+        Ok(())
+    }
+
+    fn finish(&mut self) -> Result<(), CliError> {
+        self.out.flush()?;
+        Ok(())
+    }
+}
+
+/// Appends `record` as one CSV line (quoting by the `csv` crate) to `out`.
+fn write_csv_record(record: &[String], out: &mut Vec<u8>) -> Result<(), CliError> {
+    let mut writer = csv::WriterBuilder::new()
+        .buffer_capacity(512)
+        .from_writer(std::mem::take(out));
+    writer.write_record(record)?;
+    *out = writer.into_inner().map_err(|e| e.into_error())?;
+    Ok(())
+}
+
+/// One CSV record per row.
+#[derive(Clone)]
+pub struct CsvFormat {
+    layout: Layout,
+    record: Vec<String>,
+}
+
+impl CsvFormat {
+    fn new(layout: Layout) -> Self {
+        CsvFormat {
+            layout,
+            record: Vec::new(),
+        }
     }
 
     /// The finger's columns; all empty for a failed row (`None`).
@@ -115,8 +175,13 @@ impl<W: Write> CsvSink<W> {
     }
 }
 
-impl<W: Write> RowSink for CsvSink<W> {
-    fn row(&mut self, values: &[f64], outcome: &RowOutcome) -> Result<(), CliError> {
+impl RowFormat for CsvFormat {
+    fn row(
+        &mut self,
+        values: &[f64],
+        outcome: &RowOutcome,
+        out: &mut Vec<u8>,
+    ) -> Result<(), CliError> {
         let r = &mut self.record;
         r.clear();
         r.extend(values.iter().map(|&v| number(v)));
@@ -145,13 +210,7 @@ impl<W: Write> RowSink for CsvSink<W> {
                 r.push(message.to_string());
             }
         }
-        self.writer.write_record(&self.record)?;
-        Ok(())
-    }
-
-    fn finish(&mut self) -> Result<(), CliError> {
-        self.writer.flush()?;
-        Ok(())
+        write_csv_record(&self.record, out)
     }
 }
 
@@ -294,22 +353,48 @@ impl<W: Write> JsonSink<W> {
 }
 
 impl<W: Write> RowSink for JsonSink<W> {
-    fn row(&mut self, values: &[f64], outcome: &RowOutcome) -> Result<(), CliError> {
-        let parameters = Parameters(&self.layout.keys, values);
-        let row = match outcome {
-            RowOutcome::Analysed(d) => JsonRow::analysed(parameters, d, &self.layout),
-            RowOutcome::Failed(error) => JsonRow::failed(parameters, error.to_string()),
-        };
+    type Format = JsonFormat;
+
+    fn format(&self) -> JsonFormat {
+        JsonFormat {
+            layout: self.layout.clone(),
+        }
+    }
+
+    fn write_row(&mut self, row: &[u8]) -> Result<(), CliError> {
         let sep = if self.first { "\n" } else { ",\n" };
         self.first = false;
         self.out.write_all(sep.as_bytes())?;
-        serde_json::to_writer(&mut self.out, &row).map_err(|e| CliError::Output(e.into()))?;
+        self.out.write_all(row)?;
         Ok(())
     }
 
     fn finish(&mut self) -> Result<(), CliError> {
         self.out.write_all(b"\n]}\n")?;
         self.out.flush()?;
+        Ok(())
+    }
+}
+
+/// One JSON object per row.
+#[derive(Clone)]
+pub struct JsonFormat {
+    layout: Layout,
+}
+
+impl RowFormat for JsonFormat {
+    fn row(
+        &mut self,
+        values: &[f64],
+        outcome: &RowOutcome,
+        out: &mut Vec<u8>,
+    ) -> Result<(), CliError> {
+        let parameters = Parameters(&self.layout.keys, values);
+        let row = match outcome {
+            RowOutcome::Analysed(d) => JsonRow::analysed(parameters, d, &self.layout),
+            RowOutcome::Failed(error) => JsonRow::failed(parameters, error.to_string()),
+        };
+        serde_json::to_writer(out, &row).map_err(|e| CliError::Output(e.into()))?;
         Ok(())
     }
 }
