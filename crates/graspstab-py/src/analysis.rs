@@ -4,10 +4,11 @@
 
 use graspstab_core::analysis::sensitivity::Sensitivity;
 use graspstab_core::analysis::{FingerAnalysis, GraspAnalysis, Terms};
+use graspstab_core::file::{grasp_to_toml, ForcesMode};
 use graspstab_core::model::Grasp;
 use graspstab_core::report::GraspReport;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PyTuple};
 use serde_json::Value;
 
 use crate::arrays::{array, dmat, dvec, mat3, rows, vec3};
@@ -284,6 +285,21 @@ impl PyAnalysis {
         s.map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(format!("cannot serialise: {e}")))
     }
 
+    /// Pickling (the results of Dask tasks, say): an analysis is stored as its grasp (a
+    /// grasp file with the contact forces it was analysed with) and its options, and
+    /// evaluated again on loading. The analysis is deterministic and the file round-trips
+    /// bit for bit, so the copy has the same numbers.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let this = slf.get();
+        let restore = py
+            .import("graspstab._graspstab")?
+            .getattr("_analysis_from_toml")?;
+        let text = grasp_to_toml(&this.grasp, ForcesMode::Explicit);
+        let args = (text, this.sensitivity.is_some(), this.terms.as_str()).into_pyobject(py)?;
+        PyTuple::new(py, [restore, args.into_any()])
+    }
+
     fn __repr__(&self) -> String {
         let a = &self.analysis;
         let names: Vec<&str> = self.grasp.fingers.iter().map(|f| f.name.as_str()).collect();
@@ -513,4 +529,15 @@ impl PyFingerResult {
             a.condition.eigenvalues()
         )
     }
+}
+
+/// Loads a pickled [`PyAnalysis`]: the grasp file of `__reduce__`, evaluated again.
+#[pyfunction]
+pub(crate) fn _analysis_from_toml(
+    py: Python<'_>,
+    text: &str,
+    sensitivity: bool,
+    terms: &str,
+) -> PyResult<PyAnalysis> {
+    crate::grasp::loads(py, text, "<pickled analysis>")?.evaluate(py, sensitivity, terms)
 }

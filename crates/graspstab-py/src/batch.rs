@@ -262,6 +262,23 @@ impl PyBatchResult {
         Ok(d)
     }
 
+    /// Pickling (the results of Dask tasks, say): the arrays, errors, sweep key and
+    /// parameter as they are, in a dict.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
+        let py = slf.py();
+        let b = slf.get();
+        let state = Self::to_dict(slf)?;
+        state.set_item("parameter", b.parameter.bind(py))?;
+        state.set_item("errors", b.errors.bind(py))?;
+        state.set_item("key", &b.key)?;
+        state.set_item("rows", b.rows)?;
+        let restore = py
+            .import("graspstab._graspstab")?
+            .getattr("_batch_result_from_state")?;
+        let args = pyo3::types::PyTuple::new(py, [state])?;
+        pyo3::types::PyTuple::new(py, [restore, args.into_any()])
+    }
+
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
         let stable: usize = self.stable.bind(py).call_method0("sum")?.extract()?;
         let ok: usize = self.ok.bind(py).call_method0("sum")?.extract()?;
@@ -275,6 +292,33 @@ impl PyBatchResult {
             self.rows
         ))
     }
+}
+
+/// Loads a pickled [`PyBatchResult`] from the dict of its `__reduce__`.
+#[pyfunction]
+pub(crate) fn _batch_result_from_state(
+    state: &Bound<'_, pyo3::types::PyDict>,
+) -> PyResult<PyBatchResult> {
+    let get = |name: &str| -> PyResult<Bound<'_, PyAny>> {
+        state.get_item(name)?.ok_or_else(|| {
+            pyo3::exceptions::PyKeyError::new_err(format!("BatchResult state without `{name}`"))
+        })
+    };
+    let array = |name: &str| get(name).map(Bound::unbind);
+    Ok(PyBatchResult {
+        stiffness: array("stiffness")?,
+        wrench: array("wrench")?,
+        eigenvalues: array("eigenvalues")?,
+        eigenvectors: array("eigenvectors")?,
+        stable: array("stable")?,
+        ok: array("ok")?,
+        joint_torques: array("joint_torques")?,
+        condition_min_eigenvalue: array("condition_min_eigenvalue")?,
+        errors: array("errors")?,
+        key: get("key")?.extract()?,
+        parameter: array("parameter")?,
+        rows: get("rows")?.extract()?,
+    })
 }
 
 enum OnError {

@@ -288,7 +288,12 @@ impl PyGrasp {
     /// Raises `GraspError` naming the finger's key when the grasp cannot be analysed (a
     /// singular finger Jacobian, ...). An unstable grasp is a result, not an error.
     #[pyo3(signature = (sensitivity = false, terms = "full"))]
-    fn evaluate(&self, py: Python<'_>, sensitivity: bool, terms: &str) -> PyResult<PyAnalysis> {
+    pub(crate) fn evaluate(
+        &self,
+        py: Python<'_>,
+        sensitivity: bool,
+        terms: &str,
+    ) -> PyResult<PyAnalysis> {
         let options = Self::options(terms)?;
         let grasp = &self.file.grasp;
         let analysis = analyse(grasp, &options).map_err(|e| self.core_error(py, &e))?;

@@ -33,6 +33,8 @@ fn _graspstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(grasp::from_dict, m)?)?;
     m.add_function(wrap_pyfunction!(batch::evaluate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(batch::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::_batch_result_from_state, m)?)?;
+    m.add_function(wrap_pyfunction!(analysis::_analysis_from_toml, m)?)?;
     m.add_function(wrap_pyfunction!(draw::sweep_plot, m)?)?;
     m.add_function(wrap_pyfunction!(constant_force::constant_force, m)?)?;
     m.add_function(wrap_pyfunction!(constant_force::constant_force_loads, m)?)?;

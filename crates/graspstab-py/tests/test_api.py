@@ -281,6 +281,23 @@ def test_grasp_pickles(balanced: gs.Grasp, example1_file: Path) -> None:
         np.testing.assert_array_equal(again.evaluate().stiffness, g.evaluate().stiffness)
 
 
+def test_analysis_pickles_with_the_same_numbers(balanced: gs.Grasp, example1_file: Path) -> None:
+    # Dask and multiprocessing return results from workers by pickling them.
+    built = balanced
+    built.object_mass = 0.123  # changed in place: the pickle must carry the changed grasp
+    for a in (
+        gs.load(example1_file).evaluate(sensitivity=True),
+        built.evaluate(),
+        gs.load(example1_file).evaluate(terms="structural"),
+    ):
+        again = pickle.loads(pickle.dumps(a))
+        assert isinstance(again, gs.Analysis)
+        assert again.to_dict() == a.to_dict()
+        np.testing.assert_array_equal(again.stiffness, a.stiffness)
+        np.testing.assert_array_equal(again.eigenvectors, a.eigenvectors)
+        assert again.reasons == a.reasons and repr(again) == repr(a)
+
+
 def test_pose_helpers() -> None:
     assert gs.Pose(1.0, 2.0)._table() == {"x": 1.0, "y": 2.0, "angle": 0.0}
     with pytest.raises(ValueError, match="a pose is"):

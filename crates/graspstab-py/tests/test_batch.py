@@ -177,3 +177,20 @@ def test_batch_of_fingers_with_different_joint_counts() -> None:
         np.testing.assert_array_equal(r.joint_torques[1, k, : g.n_joints[k]], f.joint_torques)
     with pytest.raises(ValueError, match="different joint counts"):
         gs.evaluate_batch(g, joint_positions=np.zeros((2, 2, 4)))
+
+
+def test_batch_results_pickle(balanced: gs.Grasp) -> None:
+    import pickle
+
+    swept = gs.sweep(balanced, "object.mass", np.array([0.0, 0.5, -1.0]), on_error="mask")
+    q = balanced.joint_positions + np.linspace(-0.02, 0.02, 4)[:, None, None]
+    batch = gs.evaluate_batch(balanced, joint_positions=q)
+    for r in (swept, batch):
+        again = pickle.loads(pickle.dumps(r))
+        assert isinstance(again, gs.BatchResult)
+        assert len(again) == len(r) and repr(again) == repr(r)
+        assert again.key == r.key and again.errors == r.errors
+        mine, theirs = again.to_dict(), r.to_dict()
+        assert mine.keys() == theirs.keys()
+        for name in mine:
+            np.testing.assert_array_equal(mine[name], theirs[name])

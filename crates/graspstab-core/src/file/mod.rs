@@ -85,6 +85,7 @@ use std::path::Path;
 
 pub use error::FileError;
 use error::Position;
+pub use write::grasp_to_toml;
 
 use crate::analysis::{analyse, validate, GraspAnalysis, Options};
 use crate::error::GraspError;

@@ -3,7 +3,7 @@
 use std::fmt::Write;
 
 use super::{ForcesMode, GraspFile};
-use crate::model::{Finger, Fingertip};
+use crate::model::{Finger, Fingertip, Grasp};
 use crate::se2::Pose;
 
 /// An f64 as TOML: Rust's shortest round-trip form (`0.1`, `1e-7`, `-0.0`) is valid TOML.
@@ -87,34 +87,49 @@ impl GraspFile {
     /// assert_eq!(again.grasp.fingers[1].joints, file.grasp.fingers[1].joints);
     /// ```
     pub fn to_toml(&self) -> String {
-        let g = &self.grasp;
-        let mut out = String::new();
-        // Writing to a String cannot fail: the results of writeln! are ignored below.
-        let _ = writeln!(
-            out,
-            "# grasp file written by graspstab (format 1, docs/grasp-files.md)"
-        );
-        let _ = writeln!(out, "format = 1");
-        let _ = writeln!(out, "name = {}", string(&g.name));
-        let _ = writeln!(out, "gravity = {}", vec2(g.gravity.x, g.gravity.y));
-        let _ = writeln!(out, "\n[object]");
-        let _ = writeln!(out, "mass = {}", num(g.object.mass));
-        let _ = writeln!(out, "com = {}", vec2(g.object.com.x, g.object.com.y));
-        let _ = writeln!(out, "pose = {}", pose(&g.object.pose));
-        let _ = writeln!(out, "\n[forces]");
-        match self.forces {
-            ForcesMode::Explicit => {
-                let _ = writeln!(out, "mode = \"explicit\"");
-            }
-            ForcesMode::Balance { grip } => {
-                let _ = writeln!(out, "mode = \"balance\"\ngrip = {}", num(grip));
-            }
-        }
-        for f in &g.fingers {
-            write_finger(&mut out, f, self.forces);
-        }
-        out
+        grasp_to_toml(&self.grasp, self.forces)
     }
+}
+
+/// A complete grasp file for `grasp` with forces given as `forces` says, like
+/// [`GraspFile::to_toml`]: for a grasp built or changed in code rather than read from a
+/// file. In explicit mode its contact forces are written as they are, so reading the file
+/// back gives the same grasp bit for bit.
+///
+/// ```
+/// use graspstab_core::file::{grasp_to_toml, parse_str, ForcesMode};
+/// let grasp = graspstab_core::examples::yamada_example(1, 0.5).unwrap();
+/// let file = parse_str(&grasp_to_toml(&grasp, ForcesMode::Explicit), "copy.toml").unwrap();
+/// assert_eq!(file.grasp.fingers, grasp.fingers);
+/// assert_eq!(file.grasp.object, grasp.object);
+/// ```
+pub fn grasp_to_toml(g: &Grasp, forces: ForcesMode) -> String {
+    let mut out = String::new();
+    // Writing to a String cannot fail: the results of writeln! are ignored below.
+    let _ = writeln!(
+        out,
+        "# grasp file written by graspstab (format 1, docs/grasp-files.md)"
+    );
+    let _ = writeln!(out, "format = 1");
+    let _ = writeln!(out, "name = {}", string(&g.name));
+    let _ = writeln!(out, "gravity = {}", vec2(g.gravity.x, g.gravity.y));
+    let _ = writeln!(out, "\n[object]");
+    let _ = writeln!(out, "mass = {}", num(g.object.mass));
+    let _ = writeln!(out, "com = {}", vec2(g.object.com.x, g.object.com.y));
+    let _ = writeln!(out, "pose = {}", pose(&g.object.pose));
+    let _ = writeln!(out, "\n[forces]");
+    match forces {
+        ForcesMode::Explicit => {
+            let _ = writeln!(out, "mode = \"explicit\"");
+        }
+        ForcesMode::Balance { grip } => {
+            let _ = writeln!(out, "mode = \"balance\"\ngrip = {}", num(grip));
+        }
+    }
+    for f in &g.fingers {
+        write_finger(&mut out, f, forces);
+    }
+    out
 }
 
 fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode) {
