@@ -13,7 +13,7 @@ use crate::constant_force::decomposition::{
 };
 use crate::constant_force::springs::{stack, unstack, VirtualSprings};
 use crate::constant_force::stiffness::stiffness_tensor;
-use crate::constant_force::verdict::{Verdict, VerdictInputs};
+use crate::constant_force::verdict::{Condition, Verdict, VerdictInputs};
 use crate::error::{GraspError, Result};
 use crate::linalg::symmetric_eigen;
 
@@ -195,6 +195,66 @@ pub struct ConstantForceAnalysis {
 }
 
 impl ConstantForceAnalysis {
+    /// The name (as serialised) of the first result that is not a finite number, if any.
+    fn first_non_finite(&self) -> Option<&'static str> {
+        fn finite<'a>(xs: impl IntoIterator<Item = &'a f64>) -> bool {
+            xs.into_iter().all(|x| x.is_finite())
+        }
+        let condition = |c: &Option<Condition>| c.as_ref().is_none_or(|c| c.value.is_finite());
+        let v = &self.verdict;
+        [
+            ("K", finite(&self.stiffness)),
+            ("K_symmetric", finite(&self.stiffness_symmetric)),
+            ("eigenvalues", finite(&self.eigenvalues)),
+            ("eigenvectors", finite(&self.eigenvectors)),
+            ("residuals.force", finite(&self.residuals.force)),
+            ("residuals.moment", finite(&self.residuals.moment)),
+            (
+                "residuals.asymmetry",
+                self.residuals.asymmetry.as_ref().is_none_or(finite),
+            ),
+            ("rho_c", finite(&self.rho_c)),
+            ("r", finite(&self.r)),
+            ("J_c", finite(&self.j_c)),
+            ("f_G", finite(&self.f_gravity)),
+            ("f_I", finite(&self.f_internal)),
+            (
+                "f_unbalanced",
+                self.f_unbalanced.as_ref().is_none_or(finite),
+            ),
+            ("alpha", finite(&self.alpha)),
+            ("beta", finite(&self.beta)),
+            ("K_G", finite(&self.k_gravity)),
+            ("K_G_eigenvalues", finite(&self.k_gravity_eigenvalues)),
+            ("K_I", finite(&self.k_internal)),
+            ("K_I_eigenvalues", finite(&self.k_internal_eigenvalues)),
+            ("lambda1", self.lambda1.is_finite()),
+            ("gamma", self.gamma.is_none_or(f64::is_finite)),
+            (
+                "beta_Gamma_beta",
+                self.gamma_form.is_none_or(f64::is_finite),
+            ),
+            (
+                "det_M",
+                self.spring_moment_determinant.is_none_or(f64::is_finite),
+            ),
+            (
+                "eq30_eigenvalues",
+                self.eq30_eigenvalues.as_ref().is_none_or(finite),
+            ),
+            ("verdict.min_eigenvalue", v.min_eigenvalue.is_finite()),
+            ("verdict.gravity", v.gravity.value.is_finite()),
+            (
+                "verdict.internal_linear",
+                v.internal_linear.value.is_finite(),
+            ),
+            ("verdict.internal_quadric", condition(&v.internal_quadric)),
+            ("verdict.internal_general", condition(&v.internal_general)),
+        ]
+        .into_iter()
+        .find_map(|(name, ok)| (!ok).then_some(name))
+    }
+
     /// P_I = I − B_c⁺ B_c (eq 11), the orthogonal projector onto the internal forces, as a
     /// (dim·n)² matrix acting on the block vector {f_1ᵀ, …, f_nᵀ}ᵀ.
     ///
@@ -677,7 +737,7 @@ fn analyse_embedded(
     }
     .verdict();
 
-    Ok(ConstantForceAnalysis {
+    let analysis = ConstantForceAnalysis {
         dim,
         n,
         mass,
@@ -713,5 +773,16 @@ fn analyse_embedded(
         eigenvectors,
         residuals,
         springs,
-    })
+    };
+    // Products of four lengths and two forces (βᵀ Γ_β β, det M) overflow long before the
+    // inputs do: an error, not an infinity in the results.
+    match analysis.first_non_finite() {
+        None => Ok(analysis),
+        Some(name) => Err(GraspError::OutOfRange {
+            key: "contact".into(),
+            reason: format!(
+                "{name} overflows (not a finite number): the contact points, forces or spring parameters α are too large for double precision; use other units"
+            ),
+        }),
+    }
 }
