@@ -158,7 +158,9 @@ in CSV), the eigenvalues of H ascending, and per finger the contact force, the j
 torques, the eigenvalues of the stability condition and whether the finger is stable.
 A grid point where the grasp is invalid (e.g. a singular finger) gives a row with the
 `error` column set; the exit code is 1 only when no point at all could be evaluated.
-A progress bar appears on stderr when it is a terminal and the sweep takes long.
+The grid points are evaluated on all cores (RAYON_NUM_THREADS=N limits them); the rows
+come out in grid order whatever the thread count. A progress bar appears on stderr when
+it is a terminal and the sweep takes long.
 --plot OUT.svg (one --vary) draws the panels of Figs 3c-h against the parameter, with the
 zero line and the stability boundary marked; the rows are still printed on stdout.
 
