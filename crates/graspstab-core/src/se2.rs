@@ -229,8 +229,55 @@ impl std::ops::Mul for Pose {
     }
 }
 
+/// The rotations `A_r(angle)` of a few angles from the last evaluation (a finger's
+/// joints and round tip), keyed on the exact bits of each angle: evaluating the same
+/// angle again returns the same rotation without another `sin_cos`, and a changed angle
+/// recomputes only its own slot. The results are bit-for-bit those of
+/// [`Pose::rotation_of`].
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RotationCache<const N: usize> {
+    slots: [(u64, UnitComplex<f64>); N],
+}
+
+impl<const N: usize> Default for RotationCache<N> {
+    fn default() -> Self {
+        // sin 0 = 0 and cos 0 = 1 exactly: the identity is `rotation_of(0.0)`.
+        RotationCache {
+            slots: [(0.0_f64.to_bits(), UnitComplex::identity()); N],
+        }
+    }
+}
+
+impl<const N: usize> RotationCache<N> {
+    /// `Pose::rotation_of(angle)`, from slot `slot` when it holds this very angle.
+    #[inline]
+    pub fn rotation(&mut self, slot: usize, angle: f64) -> Pose {
+        let (bits, rotation) = &mut self.slots[slot];
+        if *bits != angle.to_bits() {
+            *bits = angle.to_bits();
+            *rotation = UnitComplex::new(angle);
+        }
+        Pose(Isometry2::from_parts(Translation2::identity(), *rotation))
+    }
+}
+
+/// A cache is not part of a result: analyses that hold different caches compare equal.
+impl<const N: usize> PartialEq for RotationCache<N> {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn cached_rotations_equal_rotation_of() {
+        let mut cache = RotationCache::<2>::default();
+        for angle in [0.0, -0.0, 0.78, 0.78, -2.5, 0.0, 1e-300] {
+            assert_eq!(cache.rotation(1, angle), Pose::rotation_of(angle));
+            assert_eq!(cache.rotation(0, angle), Pose::rotation_of(angle));
+        }
+    }
     use super::*;
 
     #[test]

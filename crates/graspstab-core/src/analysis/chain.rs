@@ -13,7 +13,7 @@ use nalgebra::{
 };
 
 use crate::model::{Finger, Joint, JointKind};
-use crate::se2::{cross, Pose};
+use crate::se2::{cross, Pose, RotationCache};
 
 /// Kinematics of a three-joint finger at its initial configuration (q_d = 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,8 +32,18 @@ impl Chain3 {
     /// Forward kinematics (eq 3) for a finger known to have three joints.
     #[inline]
     pub fn new(finger: &Finger) -> Self {
+        Self::with_rotations(finger, &mut RotationCache::default())
+    }
+
+    /// [`Chain3::new`] taking the rotations of the joints (slots 0-2) and of the round
+    /// tip's contact angle (slot 3) from `rotations`, which keeps them for the next call.
+    #[inline]
+    pub fn with_rotations(finger: &Finger, rotations: &mut RotationCache<4>) -> Self {
         let mut frames = [Pose::identity(); 3];
-        let contact = finger.for_each_link_frame(|l, f| frames[l] = *f);
+        let contact = finger.for_each_link_frame_with(
+            |slot, angle| rotations.rotation(slot, angle),
+            |l, f| frames[l] = *f,
+        );
         let inv = contact.inverse();
         let kinds = [
             finger.joints[0].kind,

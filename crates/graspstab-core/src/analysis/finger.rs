@@ -8,7 +8,7 @@ use super::chain::Chain3;
 use super::Terms;
 use crate::error::{GraspError, Result};
 use crate::model::{ContactModel, Finger};
-use crate::se2::Pose;
+use crate::se2::{Pose, RotationCache};
 
 /// z = [1, −1]ᵀ: pure rolling moves α = z α_o (D1).
 const Z: Vector2<f64> = Vector2::new(1.0, -1.0);
@@ -150,6 +150,9 @@ pub struct FingerAnalysis {
     /// The forward kinematics of a three-joint finger, kept for the sensitivities (which
     /// would otherwise evaluate the joints' sines and cosines again).
     pub(crate) chain: Option<Chain3>,
+    /// The joints' and the round tip's rotations of the last evaluation, so evaluating
+    /// unchanged angles again skips their `sin_cos` (see [`RotationCache`]).
+    pub(crate) rotations: RotationCache<4>,
 }
 
 impl FingerAnalysis {
@@ -177,6 +180,7 @@ impl FingerAnalysis {
             presses: false,
             chain_inverse: Matrix3::zeros(),
             chain: None,
+            rotations: RotationCache::default(),
         }
     }
 
@@ -314,7 +318,7 @@ pub(crate) fn analyse_finger3(
     terms: Terms,
     out: &mut FingerAnalysis,
 ) -> Result<()> {
-    let chain = Chain3::new(finger);
+    let chain = Chain3::with_rotations(finger, &mut out.rotations);
     let f = finger.contact.force;
     let (kappa_o, kappa_f) = (finger.contact.object_curvature, finger.tip.curvature());
     let model = finger.contact.model;

@@ -58,16 +58,19 @@ impl Fingertip {
     /// ```
     #[inline]
     pub fn contact_frame(&self) -> Pose {
+        self.contact_frame_with(Pose::rotation_of)
+    }
+
+    /// [`Fingertip::contact_frame`] with `A_r(θ)` of a round tip from `rotation(θ)`
+    /// (which may return a cached `Pose::rotation_of(θ)`).
+    #[inline]
+    pub(crate) fn contact_frame_with(&self, rotation: impl FnOnce(f64) -> Pose) -> Pose {
         match *self {
             Fingertip::Round {
                 offset,
                 contact_angle,
                 radius,
-            } => {
-                offset
-                    * Pose::rotation_of(contact_angle)
-                    * Pose::translation_of(Vector2::new(radius, 0.0))
-            }
+            } => offset * rotation(contact_angle) * Pose::translation_of(Vector2::new(radius, 0.0)),
             Fingertip::Frame { frame, .. } => frame,
         }
     }

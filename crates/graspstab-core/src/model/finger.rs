@@ -71,13 +71,26 @@ impl Finger {
     /// (eq 3 truncated after joint l). Calls `visit(l, frame)` from the base outwards and
     /// returns the finger contact frame Σ_Lfk in the base frame.
     #[inline]
-    pub fn for_each_link_frame(&self, mut visit: impl FnMut(usize, &Pose)) -> Pose {
+    pub fn for_each_link_frame(&self, visit: impl FnMut(usize, &Pose)) -> Pose {
+        self.for_each_link_frame_with(|_, angle| Pose::rotation_of(angle), visit)
+    }
+
+    /// [`Finger::for_each_link_frame`] with every rotation `A_r(angle)` (of a revolute
+    /// joint l, or of the round tip's contact angle as slot n) from
+    /// `rotation(slot, angle)`, which may return a cached `Pose::rotation_of(angle)`.
+    #[inline]
+    pub(crate) fn for_each_link_frame_with(
+        &self,
+        mut rotation: impl FnMut(usize, f64) -> Pose,
+        mut visit: impl FnMut(usize, &Pose),
+    ) -> Pose {
         let mut frame = self.base;
         for (l, joint) in self.joints.iter().enumerate() {
-            frame = frame * joint.transform(0.0);
+            frame = frame * joint.transform_with(0.0, |q| rotation(l, q));
             visit(l, &frame);
         }
-        frame * self.tip.contact_frame()
+        let n = self.joints.len();
+        frame * self.tip.contact_frame_with(|angle| rotation(n, angle))
     }
 
     /// The finger contact frame Σ_Lfk in the base frame (eq 3).

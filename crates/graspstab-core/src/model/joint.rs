@@ -36,8 +36,15 @@ impl JointKind {
     /// ```
     #[inline]
     pub fn motion(self, q: f64) -> Pose {
+        self.motion_with(q, Pose::rotation_of)
+    }
+
+    /// [`JointKind::motion`] with `A_r(q)` of a revolute joint from `rotation(q)` (which
+    /// may return a cached `Pose::rotation_of(q)`).
+    #[inline]
+    pub(crate) fn motion_with(self, q: f64, rotation: impl FnOnce(f64) -> Pose) -> Pose {
         match self {
-            JointKind::Revolute => Pose::rotation_of(q),
+            JointKind::Revolute => rotation(q),
             JointKind::Prismatic => Pose::translation_of(Vector2::new(q, 0.0)),
         }
     }
@@ -99,6 +106,13 @@ impl Joint {
     /// `Σ_k,l−1 → Σ_kl` at the joint position plus a displacement `q_d`.
     #[inline]
     pub fn transform(&self, q_d: f64) -> Pose {
-        self.offset * self.kind.motion(self.position + q_d)
+        self.transform_with(q_d, Pose::rotation_of)
+    }
+
+    /// [`Joint::transform`] with the rotation `A_r` from `rotation` (see
+    /// [`JointKind::motion_with`]).
+    #[inline]
+    pub(crate) fn transform_with(&self, q_d: f64, rotation: impl FnOnce(f64) -> Pose) -> Pose {
+        self.offset * self.kind.motion_with(self.position + q_d, rotation)
     }
 }
