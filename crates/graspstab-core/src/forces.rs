@@ -18,6 +18,7 @@ use nalgebra::{DMatrix, DVector, Vector2};
 use crate::constant_force::{planar_gravity_part, planar_internal_part};
 use crate::error::{GraspError, Result};
 use crate::model::{ContactModel, Grasp};
+use crate::se2::Pose;
 
 /// Up to this many fingers the balance needs no heap allocation (rolling contacts).
 const STACK_FINGERS: usize = 8;
@@ -44,10 +45,26 @@ pub struct BalanceParts {
 /// assert!((parts.per_unit_grip[0] - nalgebra::Vector2::new(-1.0, 0.0)).norm() < 1e-12);
 /// ```
 pub fn balance_parts(grasp: &Grasp) -> Result<BalanceParts> {
+    balance_parts_at(grasp, |k| grasp.fingers[k].contact_frame())
+}
+
+/// [`balance_parts`] with finger k's contact frame Σ_Lfk given by `contact_frame(k)`
+/// (the sensitivities pass the frames their analysis already computed, saving the
+/// forward kinematics and its sines and cosines).
+pub(crate) fn balance_parts_at(
+    grasp: &Grasp,
+    contact_frame: impl Fn(usize) -> Pose,
+) -> Result<BalanceParts> {
     let n = grasp.fingers.len();
     let mut per_unit_mass = vec![Vector2::zeros(); n];
     let mut per_unit_grip = vec![Vector2::zeros(); n];
-    parts_into(grasp, &mut per_unit_mass, &mut per_unit_grip, true)?;
+    parts_into(
+        grasp,
+        contact_frame,
+        &mut per_unit_mass,
+        &mut per_unit_grip,
+        true,
+    )?;
     Ok(BalanceParts {
         per_unit_mass,
         per_unit_grip,
@@ -73,17 +90,18 @@ pub fn balance(grasp: &mut Grasp, grip: f64) -> Result<()> {
     let m = grasp.object.mass;
     // A weightless object needs no gravity part (sliding contacts could not carry one).
     let weighs = m != 0.0;
+    let frame_of = |k: usize| grasp.fingers[k].contact_frame();
     if n <= STACK_FINGERS {
         let mut a = [Vector2::zeros(); STACK_FINGERS];
         let mut b = [Vector2::zeros(); STACK_FINGERS];
-        parts_into(grasp, &mut a[..n], &mut b[..n], weighs)?;
+        parts_into(grasp, frame_of, &mut a[..n], &mut b[..n], weighs)?;
         for (k, finger) in grasp.fingers.iter_mut().enumerate() {
             finger.contact.force = m * a[k] + grip * b[k];
         }
     } else {
         let mut a = vec![Vector2::zeros(); n];
         let mut b = vec![Vector2::zeros(); n];
-        parts_into(grasp, &mut a, &mut b, weighs)?;
+        parts_into(grasp, frame_of, &mut a, &mut b, weighs)?;
         for (k, finger) in grasp.fingers.iter_mut().enumerate() {
             finger.contact.force = m * a[k] + grip * b[k];
         }
@@ -91,10 +109,12 @@ pub fn balance(grasp: &mut Grasp, grip: f64) -> Result<()> {
     Ok(())
 }
 
-/// The two parts into `mass_part` and `grip_part`; with `gravity = false` the gravity
-/// part is left zero (a weightless object).
+/// The two parts into `mass_part` and `grip_part`, with finger k's contact frame
+/// `contact_frame(k)`; with `gravity = false` the gravity part is left zero (a
+/// weightless object).
 fn parts_into(
     grasp: &Grasp,
+    contact_frame: impl Fn(usize) -> Pose,
     mass_part: &mut [Vector2<f64>],
     grip_part: &mut [Vector2<f64>],
     gravity: bool,
@@ -127,8 +147,8 @@ fn parts_into(
             &mut heap_frames[..],
         )
     };
-    for (k, finger) in grasp.fingers.iter().enumerate() {
-        let lf = finger.contact_frame();
+    for k in 0..n {
+        let lf = contact_frame(k);
         frames[k] = lf;
         pts[k] = lf.translation() - com;
         // The finger pushes the object along the x axis of Σ_Lfk (into the object).

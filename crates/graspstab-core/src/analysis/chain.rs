@@ -188,6 +188,7 @@ impl ChainN {
 
 /// Column l of eq (14): `Lfk B_kl [v_kl u₁; ω_kl]`, the twist of Σ_Lfk (in Σ_Lfk) per
 /// unit displacement of joint l.
+#[inline]
 fn jacobian_into<R: Dim, C: Dim, S: RawStorageMut<f64, R, C>>(
     in_contact: &[Pose],
     kinds: &[JointKind],
@@ -206,6 +207,7 @@ fn jacobian_into<R: Dim, C: Dim, S: RawStorageMut<f64, R, C>>(
 /// τ_gk (A2) and S_gk (A4) of the link masses under gravity `g` (base frame), written
 /// into zeroed `tau`, `s`. With `unit_link = Some(l)` only link l counts, with unit mass:
 /// the derivatives with respect to m_kl.
+#[inline]
 fn gravity_terms_into<D: Dim, S1, S2>(
     frames: &[Pose],
     kinds: &[JointKind],
@@ -250,6 +252,7 @@ fn gravity_terms_into<D: Dim, S1, S2>(
 /// S_Lfk of (B6): the second-order term of the contact force `f` (in Σ_Lfk) through
 /// the joint chain, `−Σ_l c_l E_l` with
 /// `c_l = v_kl · u₂ᵀ(klR_Lfk f) + ω_kl · (Lfk p_klᵀ f)`; written into a zeroed `s`.
+#[inline]
 fn contact_term_into<D: Dim, S: RawStorageMut<f64, D, D>>(
     in_contact: &[Pose],
     kinds: &[JointKind],

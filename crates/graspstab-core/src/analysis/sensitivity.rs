@@ -224,7 +224,8 @@ pub fn sensitivity_into(
         ));
     }
     (out.d_force_d_object_mass, out.object_mass_unavailable) =
-        match crate::forces::balance_parts(grasp) {
+        // The analysis's contact frames are those `balance_parts` would compute.
+        match crate::forces::balance_parts_at(grasp, |k| analysis.fingers[k].contact_frame) {
             Ok(parts) => (Some(parts.per_unit_mass), None),
             Err(e) => (None, Some(e.to_string())),
         };
