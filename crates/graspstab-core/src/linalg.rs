@@ -149,8 +149,14 @@ fn rotate_rows(m: &mut DMatrix<f64>, p: usize, q: usize, c: f64, s: f64) {
 /// The symmetric eigen-decomposition, ascending, with signed unit eigenvectors.
 pub(crate) fn sorted_eigen3(h: &Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
     let (eigenvalues, eigenvectors) = symmetric_eigen3(&(0.5 * (h + h.transpose())));
+    // A stable sort of three indices as bubble sort's three compare-and-swaps: the
+    // order of `sort_by` without its general-purpose machinery.
     let mut idx = [0usize, 1, 2];
-    idx.sort_by(|&a, &b| eigenvalues[a].total_cmp(&eigenvalues[b]));
+    for (a, b) in [(0, 1), (1, 2), (0, 1)] {
+        if eigenvalues[idx[a]].total_cmp(&eigenvalues[idx[b]]).is_gt() {
+            idx.swap(a, b);
+        }
+    }
     let mut values = Vector3::zeros();
     let mut vectors = Matrix3::zeros();
     for (i, &k) in idx.iter().enumerate() {
