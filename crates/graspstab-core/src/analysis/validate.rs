@@ -69,15 +69,17 @@ enum StiffnessCheck {
     DeferCholesky3,
 }
 
-/// Accumulates `v · 0` over values: the sum stays exactly zero while every value is
-/// finite (∞ · 0 and NaN · 0 are NaN), so many values are checked without a branch each.
+/// Sums the values: the sum is finite when every value is (an ∞ or a NaN makes it ∞ or
+/// NaN), so many values are checked with one addition each and no branch. A sum of
+/// finite values can still overflow (values near 1e308); that only sends the caller to
+/// the detailed checks, which then pass.
 #[derive(Default)]
 struct FiniteSum(f64);
 
 impl FiniteSum {
     #[inline(always)]
     fn add(&mut self, v: f64) {
-        self.0 += v * 0.0;
+        self.0 += v;
     }
 
     #[inline(always)]
@@ -91,7 +93,7 @@ impl FiniteSum {
 
     #[inline(always)]
     fn all_finite(&self) -> bool {
-        self.0 == 0.0
+        self.0.is_finite()
     }
 }
 
@@ -385,5 +387,14 @@ mod tests {
             );
             assert_eq!(validate(&g, None).is_ok(), detailed, "{name}");
         }
+    }
+
+    #[test]
+    fn finite_values_whose_sum_overflows_still_validate() {
+        let mut g = yamada_example(1, 0.5).unwrap();
+        g.fingers[0].joints[0].com.x = f64::MAX;
+        g.fingers[0].joints[1].com.x = f64::MAX;
+        assert!(!inputs_pass(&g, None, StiffnessCheck::Full)); // the quick sum is ∞ ...
+        assert_eq!(validate(&g, None), Ok(())); // ... the detailed checks accept them
     }
 }
