@@ -318,7 +318,10 @@ pub(crate) fn analyse_finger3(
     terms: Terms,
     out: &mut FingerAnalysis,
 ) -> Result<()> {
-    let chain = Chain3::with_rotations(finger, &mut out.rotations);
+    // Built in place in `out` (kept for the sensitivities) rather than moved there at the end.
+    let chain = &*out
+        .chain
+        .insert(Chain3::with_rotations(finger, &mut out.rotations));
     let f = finger.contact.force;
     let (kappa_o, kappa_f) = (finger.contact.object_curvature, finger.tip.curvature());
     let model = finger.contact.model;
@@ -455,7 +458,6 @@ pub(crate) fn analyse_finger3(
     out.condition = condition;
     out.presses = f.x < 0.0;
     out.chain_inverse = j_inv;
-    out.chain = Some(chain);
     Ok(())
 }
 
