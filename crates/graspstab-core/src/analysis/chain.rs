@@ -102,10 +102,13 @@ impl Chain3 {
     ) -> (Vector3<f64>, Matrix3<f64>) {
         let mut tau = Vector3::zeros();
         let mut s = Matrix3::zeros();
+        // The joints after `link` have no mass outside them: their terms are zero, left
+        // as the zeros of `tau`, `s` (only the sign of a zero differs).
+        let inner = ..=link;
         gravity_terms_into(
-            &self.frames,
-            &self.kinds,
-            &finger.joints,
+            &self.frames[inner],
+            &self.kinds[inner],
+            &finger.joints[inner],
             g,
             Some(link),
             &mut tau,
@@ -207,7 +210,8 @@ fn jacobian_into<R: Dim, C: Dim, S: RawStorageMut<f64, R, C>>(
 /// τ_gk (A2) and S_gk (A4) of the link masses under gravity `g` (base frame), written
 /// into zeroed `tau`, `s`. With `unit_link = Some(l)` only link l counts, with unit mass:
 /// the derivatives with respect to m_kl.
-#[inline]
+// Always inlined: each caller then knows its (constant) number of links and unrolls.
+#[inline(always)]
 fn gravity_terms_into<D: Dim, S1, S2>(
     frames: &[Pose],
     kinds: &[JointKind],
