@@ -155,6 +155,23 @@ fn rebalancing_rolling_contacts_does_not_allocate() {
 }
 
 #[test]
+fn sensitivities_into_a_reused_sensitivity_do_not_allocate() {
+    use graspstab::analysis::sensitivity::{sensitivity_into, Sensitivity};
+    let mut grasp = yamada_example(1, 0.5).unwrap();
+    let mut evaluator = Evaluator::new(Options::default());
+    let mut out = Sensitivity::default();
+    sensitivity_into(&grasp, evaluator.evaluate(&grasp).unwrap(), &mut out).unwrap();
+    let n = allocations_in(|| {
+        for i in 0..200 {
+            grasp.object.mass = 0.3 + 1e-3 * i as f64;
+            let analysis = evaluator.evaluate(&grasp).expect("still valid");
+            sensitivity_into(&grasp, analysis, &mut out).expect("sensitivities");
+        }
+    });
+    assert_eq!(n, 0, "{n} heap allocations in 200 sensitivity_into calls");
+}
+
+#[test]
 fn the_counter_sees_allocations() {
     // Guards against a counter that silently counts nothing.
     let n = allocations_in(|| {

@@ -45,22 +45,12 @@ pub struct BalanceParts {
 /// assert!((parts.per_unit_grip[0] - nalgebra::Vector2::new(-1.0, 0.0)).norm() < 1e-12);
 /// ```
 pub fn balance_parts(grasp: &Grasp) -> Result<BalanceParts> {
-    balance_parts_at(grasp, |k| grasp.fingers[k].contact_frame())
-}
-
-/// [`balance_parts`] with finger k's contact frame Σ_Lfk given by `contact_frame(k)`
-/// (the sensitivities pass the frames their analysis already computed, saving the
-/// forward kinematics and its sines and cosines).
-pub(crate) fn balance_parts_at(
-    grasp: &Grasp,
-    contact_frame: impl Fn(usize) -> Pose,
-) -> Result<BalanceParts> {
     let n = grasp.fingers.len();
     let mut per_unit_mass = vec![Vector2::zeros(); n];
     let mut per_unit_grip = vec![Vector2::zeros(); n];
     parts_into(
         grasp,
-        contact_frame,
+        |k| grasp.fingers[k].contact_frame(),
         &mut per_unit_mass,
         &mut per_unit_grip,
         true,
@@ -69,6 +59,27 @@ pub(crate) fn balance_parts_at(
         per_unit_mass,
         per_unit_grip,
     })
+}
+
+/// The gravity part of [`balance_parts`] alone, into `per_unit_mass` (resized to the
+/// finger count, its storage reused), with finger k's contact frame Σ_Lfk given by
+/// `contact_frame(k)`: the sensitivities pass the frames their analysis already
+/// computed, saving the forward kinematics and its sines and cosines.
+pub(crate) fn gravity_part_into(
+    grasp: &Grasp,
+    contact_frame: impl Fn(usize) -> Pose,
+    per_unit_mass: &mut Vec<Vector2<f64>>,
+) -> Result<()> {
+    let n = grasp.fingers.len();
+    per_unit_mass.clear();
+    per_unit_mass.resize(n, Vector2::zeros());
+    if n <= STACK_FINGERS {
+        let mut grip = [Vector2::zeros(); STACK_FINGERS];
+        parts_into(grasp, contact_frame, per_unit_mass, &mut grip[..n], true)
+    } else {
+        let mut grip = vec![Vector2::zeros(); n];
+        parts_into(grasp, contact_frame, per_unit_mass, &mut grip, true)
+    }
 }
 
 /// Sets every finger's contact force to the balancing forces with the given `grip` (N).

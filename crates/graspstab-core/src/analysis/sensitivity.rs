@@ -200,9 +200,9 @@ pub fn sensitivity(grasp: &Grasp, analysis: &GraspAnalysis) -> Result<Sensitivit
 }
 
 /// [`sensitivity`] into `out`, reusing its storage: for three-joint fingers the
-/// per-finger vectors are overwritten in place, so evaluating the same-shaped grasp
-/// again allocates only inside the force balance. On an error `out` is left partly
-/// updated.
+/// per-finger vectors and the force balance's per-unit-mass forces are overwritten in
+/// place, so evaluating the same-shaped grasp again does not allocate (up to 8
+/// three-joint fingers; `tests/alloc_free.rs`). On an error `out` is left partly updated.
 ///
 /// ```
 /// use graspstab_core::analysis::sensitivity::{sensitivity, sensitivity_into, Sensitivity};
@@ -223,10 +223,13 @@ pub fn sensitivity_into(
             "the analysis does not belong to this grasp (finger count differs)".into(),
         ));
     }
+    // The analysis's contact frames are those `balance_parts` would compute; the
+    // previous call's vector is reused.
+    let mut per_unit_mass = out.d_force_d_object_mass.take().unwrap_or_default();
+    let frames = |k: usize| analysis.fingers[k].contact_frame;
     (out.d_force_d_object_mass, out.object_mass_unavailable) =
-        // The analysis's contact frames are those `balance_parts` would compute.
-        match crate::forces::balance_parts_at(grasp, |k| analysis.fingers[k].contact_frame) {
-            Ok(parts) => (Some(parts.per_unit_mass), None),
+        match crate::forces::gravity_part_into(grasp, frames, &mut per_unit_mass) {
+            Ok(()) => (Some(per_unit_mass), None),
             Err(e) => (None, Some(e.to_string())),
         };
     let mass_dir = out.d_force_d_object_mass.as_deref();
