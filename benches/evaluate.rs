@@ -22,11 +22,11 @@
 //! |---|---|
 //! | finger/example1_one_finger_grasp | 755 ns (CPU) |
 //! | finger/example1_two_finger_grasp | 704 ns (CPU) (±10 % between runs) |
-//! | grasp/example1_evaluate | 481 ns (CPU), 6 830 instructions (second round, load ~1.5; before it 618 ns, 7 895) |
+//! | grasp/example1_evaluate | 481 ns (CPU), 6 830 instructions (second round, load ~1.5; before it 618 ns, 7 895); third round 5 411 instructions (705 ns against 935 ns before it on a slower machine) |
 //! | grasp/example1_evaluate_moving_joint | 872 ns (CPU) |
 //! | grasp/example1_analyse_owned | 1.16 µs (CPU) |
-//! | sensitivity/example1_evaluate_and_all_sensitivities | 1.32 µs (CPU), 19 700 instructions (before: 1.72 µs, 23 600) |
-//! | sensitivity/example1_evaluate_and_all_sensitivities_into | 1.23 µs (CPU), 17 800 instructions |
+//! | sensitivity/example1_evaluate_and_all_sensitivities | 1.32 µs (CPU), 19 700 instructions (before: 1.72 µs, 23 600); third round 15 917 instructions |
+//! | sensitivity/example1_evaluate_and_all_sensitivities_into | 1.23 µs (CPU), 17 800 instructions; third round 13 771 instructions, no allocation |
 //! | sensitivity/example1_sensitivities_only | 752 ns (CPU) (before: 1.04 µs) |
 //! | file/yamada_example_1_parse_and_evaluate | 100 µs (CPU) |
 //! | file/three_finger_prismatic_parse_and_evaluate | 153 µs (CPU) |
