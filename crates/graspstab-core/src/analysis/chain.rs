@@ -13,7 +13,7 @@ use nalgebra::{
 };
 
 use crate::model::{Finger, Joint, JointKind};
-use crate::se2::{cross, Pose};
+use crate::se2::{cross, Pose, RotationCache};
 
 /// Kinematics of a three-joint finger at its initial configuration (q_d = 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,8 +32,18 @@ impl Chain3 {
     /// Forward kinematics (eq 3) for a finger known to have three joints.
     #[inline]
     pub fn new(finger: &Finger) -> Self {
+        Self::with_rotations(finger, &mut RotationCache::default())
+    }
+
+    /// [`Chain3::new`] taking the rotations of the joints (slots 0-2) and of the round
+    /// tip's contact angle (slot 3) from `rotations`, which keeps them for the next call.
+    #[inline]
+    pub fn with_rotations(finger: &Finger, rotations: &mut RotationCache<4>) -> Self {
         let mut frames = [Pose::identity(); 3];
-        let contact = finger.for_each_link_frame(|l, f| frames[l] = *f);
+        let contact = finger.for_each_link_frame_with(
+            |slot, angle| rotations.rotation(slot, angle),
+            |l, f| frames[l] = *f,
+        );
         let inv = contact.inverse();
         let kinds = [
             finger.joints[0].kind,
@@ -92,10 +102,13 @@ impl Chain3 {
     ) -> (Vector3<f64>, Matrix3<f64>) {
         let mut tau = Vector3::zeros();
         let mut s = Matrix3::zeros();
+        // The joints after `link` have no mass outside them: their terms are zero, left
+        // as the zeros of `tau`, `s` (only the sign of a zero differs).
+        let inner = ..=link;
         gravity_terms_into(
-            &self.frames,
-            &self.kinds,
-            &finger.joints,
+            &self.frames[inner],
+            &self.kinds[inner],
+            &finger.joints[inner],
             g,
             Some(link),
             &mut tau,
@@ -178,6 +191,7 @@ impl ChainN {
 
 /// Column l of eq (14): `Lfk B_kl [v_kl u₁; ω_kl]`, the twist of Σ_Lfk (in Σ_Lfk) per
 /// unit displacement of joint l.
+#[inline]
 fn jacobian_into<R: Dim, C: Dim, S: RawStorageMut<f64, R, C>>(
     in_contact: &[Pose],
     kinds: &[JointKind],
@@ -196,6 +210,8 @@ fn jacobian_into<R: Dim, C: Dim, S: RawStorageMut<f64, R, C>>(
 /// τ_gk (A2) and S_gk (A4) of the link masses under gravity `g` (base frame), written
 /// into zeroed `tau`, `s`. With `unit_link = Some(l)` only link l counts, with unit mass:
 /// the derivatives with respect to m_kl.
+// Always inlined: each caller then knows its (constant) number of links and unrolls.
+#[inline(always)]
 fn gravity_terms_into<D: Dim, S1, S2>(
     frames: &[Pose],
     kinds: &[JointKind],
@@ -240,6 +256,7 @@ fn gravity_terms_into<D: Dim, S1, S2>(
 /// S_Lfk of (B6): the second-order term of the contact force `f` (in Σ_Lfk) through
 /// the joint chain, `−Σ_l c_l E_l` with
 /// `c_l = v_kl · u₂ᵀ(klR_Lfk f) + ω_kl · (Lfk p_klᵀ f)`; written into a zeroed `s`.
+#[inline]
 fn contact_term_into<D: Dim, S: RawStorageMut<f64, D, D>>(
     in_contact: &[Pose],
     kinds: &[JointKind],
