@@ -15,23 +15,24 @@
 //!
 //! For comparisons between commits use instruction counts: `scripts/bench.sh callgrind`.
 //!
-//! Figures of 2026-12-12 (2-vCPU AMD EPYC VM, load average ~10; medians; details and the
-//! targets in docs/performance.md):
+//! Figures of 2026-12-17 (2-vCPU AMD EPYC VM, quiet: load average 0.9-1.6; criterion
+//! medians; instruction counts from `scripts/bench.sh callgrind`; the targets and the
+//! history in docs/performance.md):
 //!
 //! | bench | median |
 //! |---|---|
-//! | finger/example1_one_finger_grasp | 755 ns (CPU) |
-//! | finger/example1_two_finger_grasp | 704 ns (CPU) (±10 % between runs) |
-//! | grasp/example1_evaluate | 481 ns (CPU), 6 830 instructions (second round, load ~1.5; before it 618 ns, 7 895); third round 5 411 instructions (705 ns against 935 ns before it on a slower machine) |
-//! | grasp/example1_evaluate_moving_joint | 872 ns (CPU) |
-//! | grasp/example1_analyse_owned | 1.16 µs (CPU) |
-//! | sensitivity/example1_evaluate_and_all_sensitivities | 1.32 µs (CPU), 19 700 instructions (before: 1.72 µs, 23 600); third round 15 917 instructions |
-//! | sensitivity/example1_evaluate_and_all_sensitivities_into | 1.23 µs (CPU), 17 800 instructions; third round 13 771 instructions, no allocation |
-//! | sensitivity/example1_sensitivities_only | 752 ns (CPU) (before: 1.04 µs) |
-//! | file/yamada_example_1_parse_and_evaluate | 100 µs (CPU) |
-//! | file/three_finger_prismatic_parse_and_evaluate | 153 µs (CPU) |
-//! | file/three_finger_prismatic_evaluate | 1.15 µs (CPU) |
-//! | batch/1e6_positions_masses_* | 1.03 × 10⁶ grasps per CPU-second, 0.84 × 10⁶ balanced (`time_evaluate --batch`); wall 2.0 s on 2 busy cores |
+//! | finger/example1_one_finger_grasp | 766 ns (CPU) |
+//! | finger/example1_two_finger_grasp | 674 ns (CPU) |
+//! | grasp/example1_evaluate | 667-701 ns (CPU), 5 417 instructions |
+//! | grasp/example1_evaluate_moving_joint | 944 ns (CPU) |
+//! | grasp/example1_analyse_owned | 1.41 µs (CPU) |
+//! | sensitivity/example1_evaluate_and_all_sensitivities | 1.87-1.93 µs (CPU), 15 932 instructions |
+//! | sensitivity/example1_evaluate_and_all_sensitivities_into | 1.57 µs (CPU), 13 790 instructions, no allocation |
+//! | sensitivity/example1_sensitivities_only | 1.07 µs (CPU) |
+//! | file/yamada_example_1_parse_and_evaluate | 131 µs (CPU) |
+//! | file/three_finger_prismatic_parse_and_evaluate | 190 µs (CPU) |
+//! | file/three_finger_prismatic_evaluate | 1.17 µs (CPU) |
+//! | batch/1e6_positions_masses_* | `time_evaluate --batch 1000000`: 0.54 s wall on 2 cores (1.85 × 10⁶ /s), 0.68 s re-balanced |
 use std::hint::black_box;
 
 use cpu_time::ThreadTime;
