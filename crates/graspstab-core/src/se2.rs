@@ -270,6 +270,8 @@ impl<const N: usize> PartialEq for RotationCache<N> {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
     #[test]
     fn cached_rotations_equal_rotation_of() {
         let mut cache = RotationCache::<2>::default();
@@ -278,7 +280,6 @@ mod tests {
             assert_eq!(cache.rotation(0, angle), Pose::rotation_of(angle));
         }
     }
-    use super::*;
 
     #[test]
     fn surface_motion_matches_the_product_of_eq1() {
