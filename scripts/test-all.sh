@@ -14,6 +14,11 @@ cargo fmt --all -- --check
 echo "== cargo clippy"
 cargo clippy --workspace --all-targets --all-features -- -D warnings
 
+echo "== cargo doc (rustdoc warnings are errors)"
+# graspstab-py is left out: rustdoc 1.95 stops with an internal error on rust-numpy's
+# intra-doc links; its API is documented by its Python docstrings and stubs.
+RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps --all-features -p graspstab-core -p graspstab-cli
+
 echo "== cargo test"
 cargo test --workspace --all-features
 

@@ -163,7 +163,7 @@ fn curvature_effects(fa: &FingerAnalysis) -> Option<CurvatureEffects> {
     })
 }
 
-/// H^fd = (det U_αα / U^r_αα) (Q^fs [1,1]ᵀ)(Q^fs [1,1]ᵀ)ᵀ (eq 37 as corrected in the
+/// H^fd = (det U_αα / U^r_αα) (Q^fs \[1,1\]ᵀ)(Q^fs \[1,1\]ᵀ)ᵀ (eq 37 as corrected in the
 /// theory notes), valid when f_y = 0 so both contact conditions are at equilibrium.
 ///
 /// ```

@@ -103,7 +103,7 @@ pub struct ConstantForceAnalysis {
     #[cfg_attr(feature = "serde", serde(serialize_with = "ser::vector"))]
     pub eigenvalues: DVector<f64>,
     /// Unit eigenvectors as columns matching `eigenvalues`, each signed so that its
-    /// largest-magnitude component is positive (rotation axes; in the plane just [1]).
+    /// largest-magnitude component is positive (rotation axes; in the plane just \[1\]).
     #[cfg_attr(feature = "serde", serde(serialize_with = "ser::columns"))]
     pub eigenvectors: DMatrix<f64>,
     /// Equilibrium residuals.
