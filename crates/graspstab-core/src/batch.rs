@@ -82,6 +82,9 @@ pub struct BatchResults {
     /// The smallest eigenvalue of each finger's stability condition (eqs 21, 30),
     /// N × fingers.
     pub finger_condition_min: Vec<f64>,
+    /// Lfk f, each finger's contact force in its contact frame Σ_fk (N), N × fingers × 2:
+    /// the template's, or re-balanced when `grip` is given.
+    pub forces: Vec<f64>,
     /// Why a sample could not be analysed; `None` for the samples that were.
     pub errors: Vec<Option<GraspError>>,
 }
@@ -104,6 +107,7 @@ impl BatchResults {
         self.stable.resize(len, false);
         self.joint_torques.resize(len * joints, f64::NAN);
         self.finger_condition_min.resize(len * fingers, f64::NAN);
+        self.forces.resize(len * fingers * 2, f64::NAN);
         self.errors.resize(len, None);
     }
 }
@@ -284,6 +288,7 @@ struct Rows<'a> {
     stable: &'a mut [bool],
     joint_torques: &'a mut [f64],
     finger_condition_min: &'a mut [f64],
+    forces: &'a mut [f64],
     errors: &'a mut [Option<GraspError>],
     joints: usize,
     fingers: usize,
@@ -301,6 +306,7 @@ impl<'a> Rows<'a> {
             stable: &mut r.stable,
             joint_torques: &mut r.joint_torques,
             finger_condition_min: &mut r.finger_condition_min,
+            forces: &mut r.forces,
             errors: &mut r.errors,
             joints: r.joints,
             fingers: r.fingers,
@@ -316,8 +322,9 @@ impl<'a> Rows<'a> {
         let (b0, b1) = self.stable.split_at_mut(rows);
         let (t0, t1) = self.joint_torques.split_at_mut(rows * self.joints);
         let (c0, c1) = self.finger_condition_min.split_at_mut(rows * self.fingers);
+        let (f0, f1) = self.forces.split_at_mut(rows * self.fingers * 2);
         let (r0, r1) = self.errors.split_at_mut(rows);
-        let part = |first, len, s, w, e, v, b, t, c, r| Rows {
+        let part = |first, len, s, w, e, v, b, t, c, f, r| Rows {
             first,
             len,
             stiffness: s,
@@ -327,12 +334,13 @@ impl<'a> Rows<'a> {
             stable: b,
             joint_torques: t,
             finger_condition_min: c,
+            forces: f,
             errors: r,
             joints: self.joints,
             fingers: self.fingers,
         };
         (
-            part(self.first, rows, s0, w0, e0, v0, b0, t0, c0, r0),
+            part(self.first, rows, s0, w0, e0, v0, b0, t0, c0, f0, r0),
             part(
                 self.first + rows,
                 self.len - rows,
@@ -343,6 +351,7 @@ impl<'a> Rows<'a> {
                 b1,
                 t1,
                 c1,
+                f1,
                 r1,
             ),
         )
@@ -371,12 +380,15 @@ impl<'a> Rows<'a> {
         self.eigenvectors[9 * i..9 * i + 9].copy_from_slice(a.eigenvectors.transpose().as_slice());
         self.stable[i] = a.stable();
         let mut torques = self.joint_torques[self.joints * i..self.joints * (i + 1)].iter_mut();
-        for (fa, cond) in a
+        let forces = self.forces[2 * self.fingers * i..2 * self.fingers * (i + 1)].chunks_mut(2);
+        for ((fa, cond), force) in a
             .fingers
             .iter()
             .zip(&mut self.finger_condition_min[self.fingers * i..self.fingers * (i + 1)])
+            .zip(forces)
         {
             *cond = fa.condition.min_eigenvalue();
+            force.copy_from_slice(fa.force.as_slice());
             // The finger's torques first: `zip` stops on it without consuming a slot.
             for (src, dst) in fa.joint_torques.iter().zip(torques.by_ref()) {
                 *dst = *src;
@@ -394,6 +406,7 @@ impl<'a> Rows<'a> {
         self.stable[i] = false;
         self.joint_torques[self.joints * i..self.joints * (i + 1)].fill(f64::NAN);
         self.finger_condition_min[self.fingers * i..self.fingers * (i + 1)].fill(f64::NAN);
+        self.forces[2 * self.fingers * i..2 * self.fingers * (i + 1)].fill(f64::NAN);
         self.errors[i] = Some(error);
     }
 }
@@ -503,6 +516,13 @@ mod tests {
                 r.finger_condition_min[2 * i + 1],
                 a.fingers[1].condition.min_eigenvalue()
             );
+            for k in 0..2 {
+                // The re-balanced forces of this sample.
+                assert_eq!(
+                    &r.forces[4 * i + 2 * k..4 * i + 2 * k + 2],
+                    a.fingers[k].force.as_slice()
+                );
+            }
         }
     }
 
@@ -525,6 +545,7 @@ mod tests {
             Some(GraspError::SingularJacobian { ref finger, .. }) if finger == "finger-1"
         ));
         assert!(r.stiffness[9 * 20..9 * 21].iter().all(|v| v.is_nan()));
+        assert!(r.forces[4 * 20..4 * 21].iter().all(|v| v.is_nan()));
         assert!(!r.stable[20]);
         assert!(r.eigenvalues[3 * 19..3 * 20].iter().all(|v| v.is_finite()));
         assert!(r.eigenvalues[3 * 21..3 * 22].iter().all(|v| v.is_finite()));

@@ -32,6 +32,7 @@ struct Outputs {
     ok: Vec<bool>,
     joint_torques: Vec<f64>,
     condition_min_eigenvalue: Vec<f64>,
+    forces: Vec<f64>,
 }
 
 /// One chunk's rows of every output.
@@ -45,6 +46,7 @@ struct OutChunk<'a> {
     ok: &'a mut [bool],
     joint_torques: &'a mut [f64],
     condition_min_eigenvalue: &'a mut [f64],
+    forces: &'a mut [f64],
 }
 
 /// Sizes of one row: fingers and the largest joint count (shorter fingers are padded).
@@ -68,6 +70,7 @@ impl Outputs {
             ok: vec![false; rows],
             joint_torques: zeros(d.fingers * d.joints),
             condition_min_eigenvalue: zeros(d.fingers),
+            forces: zeros(d.fingers * 2),
         }
     }
 
@@ -82,6 +85,7 @@ impl Outputs {
         let mut ok = self.ok.chunks_mut(c);
         let mut jt = self.joint_torques.chunks_mut((f * j).max(1) * c);
         let mut cm = self.condition_min_eigenvalue.chunks_mut(f.max(1) * c);
+        let mut fo = self.forces.chunks_mut(2 * f.max(1) * c);
         let mut out = Vec::new();
         let mut first_row = 0;
         while let (Some(stiffness), Some(stable)) = (s.next(), st.next()) {
@@ -96,6 +100,7 @@ impl Outputs {
                 ok: ok.next().unwrap_or_default(),
                 joint_torques: jt.next().unwrap_or_default(),
                 condition_min_eigenvalue: cm.next().unwrap_or_default(),
+                forces: fo.next().unwrap_or_default(),
             });
             first_row += rows;
         }
@@ -124,6 +129,7 @@ impl OutChunk<'_> {
                 *out = fa.joint_torques.get(l).copied().unwrap_or(f64::NAN);
             }
             self.condition_min_eigenvalue[row_f] = fa.condition.min_eigenvalue();
+            self.forces[2 * row_f..2 * row_f + 2].copy_from_slice(fa.force.as_slice());
         }
     }
 
@@ -136,6 +142,7 @@ impl OutChunk<'_> {
         nan(self.eigenvalues, 3);
         nan(self.joint_torques, d.fingers * d.joints);
         nan(self.condition_min_eigenvalue, d.fingers);
+        nan(self.forces, 2 * d.fingers);
         self.stable[r] = false;
         self.ok[r] = false;
     }
@@ -190,11 +197,12 @@ where
 /// `eigenvectors` (N, 3, 3) with eigenvectors as COLUMNS (`eigenvectors[i, :, j]` belongs
 /// to `eigenvalues[i, j]`); `stable`, `ok` (N,) bool; `joint_torques` (N, F, J) τ_s
 /// (fingers with fewer joints padded with NaN); `condition_min_eigenvalue` (N, F) the
-/// smallest eigenvalue of each finger's stability condition. These are the outputs of the
-/// core's batch (`graspstab_core::batch`). Rows that could not be evaluated
+/// smallest eigenvalue of each finger's stability condition; `forces` (N, F, 2) each
+/// finger's contact force Lfk f in its contact frame (as given, or as re-balanced). These
+/// are the outputs of the core's batch (`graspstab_core::batch`). Rows that could not be evaluated
 /// (`on_error="mask"`) have `ok = False`, NaN in the float arrays, `stable = False`, and
 /// are listed in `errors` as `(row, key, reason)`. `sweep` adds `key` and `parameter`
-/// (N,). For forces, equilibrium or reasons of a row, evaluate that row's grasp.
+/// (N,). For equilibrium or reasons of a row, evaluate that row's grasp.
 #[pyclass(module = "graspstab", name = "BatchResult", frozen)]
 pub struct PyBatchResult {
     /// (N, 3, 3) H (eq 40) in Σ_bo.
@@ -221,6 +229,10 @@ pub struct PyBatchResult {
     /// (N, F) smallest eigenvalue of each finger's stability condition.
     #[pyo3(get)]
     condition_min_eigenvalue: PyObject,
+    /// (N, F, 2) Lfk f, each finger's contact force in its contact frame Σ_fk (N): as
+    /// given, or as re-balanced in balance mode.
+    #[pyo3(get)]
+    forces: PyObject,
     /// `(row, key, reason)` of every row that could not be evaluated.
     #[pyo3(get)]
     errors: PyObject,
@@ -233,7 +245,7 @@ pub struct PyBatchResult {
     rows: usize,
 }
 
-const FIELDS: [&str; 8] = [
+const FIELDS: [&str; 9] = [
     "stiffness",
     "wrench",
     "eigenvalues",
@@ -242,6 +254,7 @@ const FIELDS: [&str; 8] = [
     "ok",
     "joint_torques",
     "condition_min_eigenvalue",
+    "forces",
 ];
 
 #[pymethods]
@@ -314,6 +327,7 @@ pub(crate) fn _batch_result_from_state(
         ok: array("ok")?,
         joint_torques: array("joint_torques")?,
         condition_min_eigenvalue: array("condition_min_eigenvalue")?,
+        forces: array("forces")?,
         errors: array("errors")?,
         key: get("key")?.extract()?,
         parameter: array("parameter")?,
@@ -369,6 +383,7 @@ fn finish(
         ok: bool_array(py, out.ok, &[rows])?.unbind(),
         joint_torques: array(py, out.joint_torques, &[rows, f, j])?.unbind(),
         condition_min_eigenvalue: array(py, out.condition_min_eigenvalue, &[rows, f])?.unbind(),
+        forces: array(py, out.forces, &[rows, f, 2])?.unbind(),
         errors: error_list.into_any().unbind(),
         key,
         parameter,
@@ -654,6 +669,7 @@ fn core_batch(
         ok: r.errors.iter().map(Option::is_none).collect(),
         joint_torques,
         condition_min_eigenvalue: r.finger_condition_min,
+        forces: r.forces,
     };
     Ok((out, errors))
 }

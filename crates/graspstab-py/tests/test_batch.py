@@ -36,6 +36,7 @@ def test_batch_equals_loop(balanced: gs.Grasp) -> None:
     assert r.stiffness.shape == (n, 3, 3) and r.eigenvectors.shape == (n, 3, 3)
     assert r.wrench.shape == (n, 3) and r.eigenvalues.shape == (n, 3)
     assert r.joint_torques.shape == (n, 2, 3) and r.condition_min_eigenvalue.shape == (n, 2)
+    assert r.forces.shape == (n, 2, 2)
     assert r.stable.dtype == np.bool_
     assert r.ok.all() and r.errors == []
     for i, a in enumerate(loop_reference(balanced, q, m, grip, ml)):
@@ -47,6 +48,7 @@ def test_batch_equals_loop(balanced: gs.Grasp) -> None:
         for k, f in enumerate(a.fingers):
             np.testing.assert_array_equal(r.joint_torques[i, k], f.joint_torques)
             assert r.condition_min_eigenvalue[i, k] == f.stability_condition_eigenvalues.min()
+            np.testing.assert_array_equal(r.forces[i, k], f.force)  # re-balanced per row
 
 
 def test_batch_one_mass_for_all_links_and_explicit_forces(example1_file: Path) -> None:
@@ -59,6 +61,7 @@ def test_batch_one_mass_for_all_links_and_explicit_forces(example1_file: Path) -
         h.set("finger[*].joint[*].mass", float(ml[i]))
         h.forces = forces[i]
         np.testing.assert_array_equal(r.stiffness[i], h.evaluate().stiffness)
+        np.testing.assert_array_equal(r.forces[i], forces[i])  # explicit forces as given
     with pytest.raises(gs.GraspError) as e:
         gs.evaluate_batch(g, grip=[1.0, 2.0])
     assert e.value.key == "forces.grip"
@@ -117,6 +120,7 @@ def test_sweep_equals_set_and_evaluate(balanced: gs.Grasp) -> None:
         a = h.evaluate()
         np.testing.assert_array_equal(r.eigenvalues[i], a.eigenvalues)
         np.testing.assert_array_equal(r.joint_torques[i], np.array([f.joint_torques for f in a.fingers]))
+        np.testing.assert_array_equal(r.forces[i], np.array([f.force for f in a.fingers]))
     # The paper's Fig. 3 trend: the rotational eigenvalue falls with the object mass.
     assert np.all(np.diff(r.eigenvalues[:, 0]) < 0)
     d = r.to_dict()

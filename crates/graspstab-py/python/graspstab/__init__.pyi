@@ -225,6 +225,9 @@ class BatchResult:
     @property
     def condition_min_eigenvalue(self) -> FloatArray: ...
     @property
+    def forces(self) -> FloatArray:
+        """(N, F, 2): each finger's contact force in its contact frame (N)."""
+    @property
     def errors(self) -> List[Tuple[int, str, str]]:
         """(row, key, reason) of every row that could not be evaluated."""
     @property
