@@ -7,6 +7,11 @@
 //! limit it); without it they run one after the other. Either way row `i` of the results
 //! belongs to sample `i` and its numbers do not depend on the chunking or the thread count.
 //!
+//! The template's inputs are validated once per chunk, and each sample checks only the
+//! values it sets before its analysis; a sample (or template) that fails those checks
+//! is evaluated by [`Evaluator::evaluate`] itself, so every result and error is the one
+//! a separate [`Evaluator::evaluate`] of the sample's grasp gives.
+//!
 //! A sample that cannot be analysed (a singular finger, a negative mass, forces that
 //! cannot balance the object...) does not stop the batch: its `errors[i]` holds the
 //! reason, its numbers are NaN and `stable[i]` is false. Only inputs of the wrong shape
@@ -28,7 +33,7 @@
 //! assert!(r.eigenvalues[6].is_nan()); // row 2 has no numbers
 //! ```
 
-use crate::analysis::{Evaluator, GraspAnalysis, Options};
+use crate::analysis::{sample_values_pass, validate, Evaluator, GraspAnalysis, Options};
 use crate::error::{GraspError, Result};
 use crate::forces;
 use crate::model::Grasp;
@@ -399,9 +404,17 @@ impl<'a> Rows<'a> {
 }
 
 /// The samples of one chunk, on one copy of the grasp with one evaluator.
+///
+/// A sample changes only its object mass, joint positions, link masses and (with a grip)
+/// contact forces, so the template's other inputs are validated once per chunk: when the
+/// template passes [`validate`] and a sample's own values pass
+/// [`sample_values_pass`] (the same checks on just those values), the sample's grasp
+/// passes [`validate`] too and is analysed without validating it again. Otherwise
+/// the sample goes through [`Evaluator::evaluate`], whose error it then gets.
 fn evaluate_chunk(grasp: &Grasp, inputs: &BatchInputs, options: &Options, mut rows: Rows) {
     let mut work = grasp.clone();
     let mut evaluator = Evaluator::new(*options);
+    let template_valid = validate(grasp, None).is_ok();
     for i in 0..rows.len {
         let sample = rows.first + i;
         apply_sample(&mut work, inputs, sample, rows.joints);
@@ -409,7 +422,13 @@ fn evaluate_chunk(grasp: &Grasp, inputs: &BatchInputs, options: &Options, mut ro
             Some(grip) => forces::balance(&mut work, grip[sample]),
             None => Ok(()),
         }
-        .and_then(|()| evaluator.evaluate(&work));
+        .and_then(|()| {
+            if template_valid && sample_values_pass(&work) {
+                evaluator.evaluate_prevalidated(&work)
+            } else {
+                evaluator.evaluate(&work)
+            }
+        });
         match result {
             Ok(analysis) => rows.write(i, analysis),
             Err(e) => rows.write_error(i, e),
@@ -528,6 +547,150 @@ mod tests {
         assert!(!r.stable[20]);
         assert!(r.eigenvalues[3 * 19..3 * 20].iter().all(|v| v.is_finite()));
         assert!(r.eigenvalues[3 * 21..3 * 22].iter().all(|v| v.is_finite()));
+    }
+
+    /// Asserts that every row of the batch equals a fresh [`Evaluator::evaluate`] of the
+    /// sample's grasp, built as `apply_sample` does (and balanced with the sample's grip):
+    /// the numbers bit for bit, the errors exactly (as their `Debug` text).
+    fn assert_rows_equal_fresh_evaluations(grasp: &Grasp, inputs: &BatchInputs, what: &str) {
+        let r = evaluate_batch(grasp, inputs, &Options::default()).unwrap();
+        let joints = r.joints;
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let mut ev = Evaluator::new(Options::default());
+        for i in 0..r.len {
+            let mut g = grasp.clone();
+            apply_sample(&mut g, inputs, i, joints);
+            let fresh = match inputs.grip {
+                Some(grip) => forces::balance(&mut g, grip[i]),
+                None => Ok(()),
+            }
+            .and_then(|()| ev.evaluate(&g));
+            match fresh {
+                Ok(a) => {
+                    assert_eq!(r.errors[i], None, "{what}, sample {i}");
+                    let mut row = GraspAnalysis::default();
+                    row.stiffness
+                        .copy_from_slice(&r.stiffness[9 * i..9 * i + 9]);
+                    assert_eq!(
+                        bits(row.stiffness.transpose().as_slice()),
+                        bits(a.stiffness.as_slice()),
+                        "{what}, sample {i}"
+                    );
+                    assert_eq!(
+                        bits(&r.eigenvalues[3 * i..3 * i + 3]),
+                        bits(a.eigenvalues.as_slice()),
+                        "{what}, sample {i}"
+                    );
+                    assert_eq!(
+                        bits(&r.wrench[3 * i..3 * i + 3]),
+                        bits(a.wrench.as_slice()),
+                        "{what}, sample {i}"
+                    );
+                    let torques: Vec<f64> = a
+                        .fingers
+                        .iter()
+                        .flat_map(|f| f.joint_torques.iter().copied())
+                        .collect();
+                    assert_eq!(
+                        bits(&r.joint_torques[joints * i..joints * (i + 1)]),
+                        bits(&torques),
+                        "{what}, sample {i}"
+                    );
+                    assert_eq!(r.stable[i], a.stable(), "{what}, sample {i}");
+                }
+                Err(e) => {
+                    // As text: an error holding a NaN value is not `==` to itself.
+                    assert_eq!(
+                        r.errors[i].as_ref().map(|e| format!("{e:?}")),
+                        Some(format!("{e:?}")),
+                        "{what}, sample {i}"
+                    );
+                    assert!(r.stiffness[9 * i..9 * i + 9].iter().all(|v| v.is_nan()));
+                    assert!(!r.stable[i]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_row_and_error_equals_a_fresh_evaluation_of_its_grasp() {
+        let n = 40;
+        let mut q = example1_positions(n);
+        let mut mass: Vec<f64> = (0..n).map(|i| 0.02 * i as f64).collect();
+        let mut links = vec![0.03; n * 6];
+        let mut grip = vec![10.0; n];
+        // Bad samples of several kinds, some of them in the same chunk.
+        mass[1] = -0.5;
+        mass[2] = f64::NAN;
+        mass[3] = f64::INFINITY;
+        q[6 * 4 + 5] = f64::NAN;
+        q[6 * 5] = f64::NEG_INFINITY;
+        links[6 * 6 + 2] = -0.01;
+        links[6 * 7 + 4] = f64::INFINITY;
+        grip[8] = f64::NAN;
+        grip[9] = -10.0; // pulls: analysed, not stable
+        q[6 * 10 + 1] = 0.0; // finger 1 stretched out: singular
+        q[6 * 10 + 2] = 0.0;
+        mass[11] = 1e308; // finite, but its forces are not
+        q[6 * 12 + 3] = 1e308; // finite: the quick sums overflow, the checks pass
+        q[6 * 12 + 4] = 1e308;
+        let all = BatchInputs {
+            joint_positions: Some(&q),
+            object_mass: Some(&mass),
+            link_masses: Some(&links),
+            grip: Some(&grip),
+        };
+        let fixed_forces = BatchInputs { grip: None, ..all };
+        let masses_only = BatchInputs {
+            object_mass: Some(&mass),
+            ..Default::default()
+        };
+        let example1 = yamada_example(1, 0.5).unwrap();
+        let mut sliding = example1.clone();
+        for f in &mut sliding.fingers {
+            f.contact.model = crate::model::ContactModel::Sliding;
+        }
+        let mut bad_gravity = example1.clone(); // no sample changes it
+        bad_gravity.gravity.x = f64::NAN;
+        let mut bad_template_mass = example1.clone(); // every sample replaces it
+        bad_template_mass.object.mass = -1.0;
+        let mut indefinite = example1.clone(); // found by the Cholesky of the closed forms
+        indefinite.fingers[1].stiffness[(0, 0)] = -1.0;
+        let mut bad_friction = example1.clone();
+        bad_friction.fingers[0].contact.friction = Some(-0.1);
+        for (name, grasp) in [
+            ("example 1", &example1),
+            ("sliding", &sliding),
+            ("NaN gravity", &bad_gravity),
+            ("negative template mass", &bad_template_mass),
+            ("indefinite stiffness", &indefinite),
+            ("negative friction", &bad_friction),
+        ] {
+            for (kind, inputs) in [
+                ("balanced", &all),
+                ("fixed forces", &fixed_forces),
+                ("masses only", &masses_only),
+            ] {
+                assert_rows_equal_fresh_evaluations(grasp, inputs, &format!("{name}, {kind}"));
+            }
+        }
+        // The bad samples are errors indeed, of several kinds.
+        let r = evaluate_batch(&example1, &all, &Options::default()).unwrap();
+        for i in [1, 2, 3, 4, 5, 6, 7, 8, 10, 11] {
+            assert!(r.errors[i].is_some(), "sample {i}");
+        }
+        assert!(r.errors[9].is_none() && !r.stable[9]);
+        assert!(r.errors[12].is_none(), "{:?}", r.errors[12]);
+        assert!(matches!(r.errors[8], Some(GraspError::NonFinite { .. })));
+        let r = evaluate_batch(&example1, &fixed_forces, &Options::default()).unwrap();
+        let message = |i: usize| r.errors[i].as_ref().unwrap().to_string();
+        assert!(message(1).contains("object.mass"), "{}", message(1));
+        assert!(message(4).contains("finger[2].joint[3].position"));
+        assert!(message(6).contains("finger[1].joint[3].mass"));
+        assert!(matches!(
+            r.errors[10],
+            Some(GraspError::SingularJacobian { .. })
+        ));
     }
 
     #[test]

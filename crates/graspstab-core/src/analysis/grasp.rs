@@ -210,6 +210,16 @@ impl Evaluator {
         Ok(&self.analysis)
     }
 
+    /// [`Evaluator::evaluate`] without its input validation, for a `grasp` that passes
+    /// [`validate`]`(grasp, None)`; the batch establishes that once for its template and
+    /// per sample for the values it sets ([`super::validate::sample_values_pass`]).
+    /// Given that, the result and any error are those of [`Evaluator::evaluate`]: its
+    /// validation would pass, and an error of the analysis would be returned unchanged.
+    pub(crate) fn evaluate_prevalidated(&mut self, grasp: &Grasp) -> Result<&GraspAnalysis> {
+        analyse_validated(grasp, &self.options, &mut self.analysis)?;
+        Ok(&self.analysis)
+    }
+
     /// The analysis of the last call of [`Evaluator::evaluate`]: complete when that call
     /// succeeded; after an error found during the analysis (a singular finger, a
     /// stiffness that is not positive definite, ...) partly overwritten.
@@ -230,7 +240,10 @@ pub fn evaluate_into(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) 
 }
 
 /// [`evaluate_into`] after [`validate_for_closed_forms`]: a three-joint stiffness that
-/// is not positive definite is reported by `analyse_finger3`.
+/// is not positive definite is reported by `analyse_finger3`. Always inlined into its
+/// two callers ([`evaluate_into`] and [`Evaluator::evaluate_prevalidated`]): one shared
+/// copy out of line cost [`Evaluator::evaluate`] 17 instructions.
+#[inline(always)]
 fn analyse_validated(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) -> Result<()> {
     let n = grasp.fingers.len();
     if out.fingers.len() > n {
@@ -296,6 +309,9 @@ fn in_equilibrium(grasp: &Grasp, a: &GraspAnalysis, tol: f64) -> bool {
     Vector2::new(r.x, r.y).norm() <= tol * force && r.z.abs() <= tol * force * length
 }
 
+/// Always inlined, like its caller [`analyse_validated`]: left out of line once that had
+/// two callers, it cost [`Evaluator::evaluate`] 23 instructions.
+#[inline(always)]
 fn judge(a: &mut GraspAnalysis, eigen_tol: f64) {
     a.reasons.clear();
     // Room for every reason at once, so a changing verdict never allocates again.

@@ -175,6 +175,30 @@ fn inputs_pass(grasp: &Grasp, joints: Option<usize>, stiffness: StiffnessCheck) 
     pass && sum.all_finite()
 }
 
+/// The checks of [`explain`] on the values a batch sample sets (see
+/// [`crate::batch`]): the object mass, every joint position and link mass, every contact
+/// force. `true` only when none of these checks fails; every other check of [`validate`]
+/// reads none of these values, so a grasp that passed [`validate`] still passes it after
+/// values that pass here are written into it. A `false` merely sends the caller to the
+/// full validation for the error. Finiteness as in [`inputs_pass`], by one sum.
+pub(crate) fn sample_values_pass(grasp: &Grasp) -> bool {
+    let mut sum = FiniteSum::default();
+    sum.add(grasp.object.mass);
+    let mut pass = grasp.object.mass >= 0.0;
+    for finger in &grasp.fingers {
+        for joint in &finger.joints {
+            sum.add(joint.position);
+            sum.add(joint.mass);
+            pass &= joint.mass >= 0.0;
+        }
+        let c = &finger.contact;
+        sum.add(c.force.x);
+        sum.add(c.force.y);
+        pass &= !sliding_with_tangential_force(c);
+    }
+    pass && sum.all_finite()
+}
+
 /// Symmetry of the column-major `n×n` `entries` to 1e-12 of the largest magnitude `scale`.
 #[inline]
 fn is_symmetric(entries: &[f64], n: usize, scale: f64) -> bool {
