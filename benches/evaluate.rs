@@ -32,7 +32,7 @@
 //! | file/yamada_example_1_parse_and_evaluate | 131 µs (CPU) |
 //! | file/three_finger_prismatic_parse_and_evaluate | 190 µs (CPU) |
 //! | file/three_finger_prismatic_evaluate | 1.17 µs (CPU) |
-//! | batch/1e6_positions_masses_* | `time_evaluate --batch 1000000`: 0.54 s wall on 2 cores (1.85 × 10⁶ /s), 0.68 s re-balanced |
+//! | batch/1e6_positions_masses_* | `time_evaluate --batch 1000000`: 0.51 s wall on 2 cores (1.95 × 10⁶ /s), 0.65 s re-balanced; 7 161 / 9 699 instructions per sample |
 use std::hint::black_box;
 
 use cpu_time::ThreadTime;
