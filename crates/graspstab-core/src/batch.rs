@@ -617,6 +617,17 @@ mod tests {
                         bits(&torques),
                         "{what}, sample {i}"
                     );
+                    let forces: Vec<f64> = a
+                        .fingers
+                        .iter()
+                        .flat_map(|f| [f.force.x, f.force.y])
+                        .collect();
+                    let fingers = r.fingers;
+                    assert_eq!(
+                        bits(&r.forces[2 * fingers * i..2 * fingers * (i + 1)]),
+                        bits(&forces),
+                        "{what}, sample {i}"
+                    );
                     assert_eq!(r.stable[i], a.stable(), "{what}, sample {i}");
                 }
                 Err(e) => {

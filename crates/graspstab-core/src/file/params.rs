@@ -807,20 +807,27 @@ impl GraspFile {
 }
 
 /// The key of `pairs` to blame for a check that failed on `failed`: the same key, else a
-/// key of the same finger (`finger[2].…`), else the last key set.
+/// key addressing the same finger (`finger[2].…` or `finger[*].…`), else the last key set.
 fn blamed_key<'a>(pairs: &[(&'a str, f64)], failed: &str) -> &'a str {
-    let finger = |key: &str| key.split_once('.').map(|(head, _)| head.to_owned());
     pairs
         .iter()
         .find(|(k, _)| *k == failed)
-        .or_else(|| {
-            let failed_finger = finger(failed).filter(|f| f.starts_with("finger["))?;
-            pairs
-                .iter()
-                .find(|(k, _)| finger(k).as_deref() == Some(&failed_finger))
-        })
+        .or_else(|| pairs.iter().find(|(k, _)| addresses_finger_of(k, failed)))
         .or(pairs.last())
         .map_or("", |(k, _)| k)
+}
+
+/// Whether key `set` addresses the finger that key `failed` is about.
+fn addresses_finger_of(set: &str, failed: &str) -> bool {
+    let finger = |key| parse_key(key).and_then(|segs| segs.into_iter().next());
+    match (finger(set), finger(failed)) {
+        (Some(s), Some(f)) => {
+            s.name == "finger"
+                && f.name == "finger"
+                && (s.indices == f.indices || s.indices == [Index::All])
+        }
+        _ => false,
+    }
 }
 
 #[cfg(test)]
