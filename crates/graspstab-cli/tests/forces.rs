@@ -88,3 +88,22 @@ fn a_bad_constant_force_file_exits_1_naming_the_key() {
         .assert()
         .code(1);
 }
+
+#[test]
+fn a_file_given_to_the_wrong_command_names_the_right_one() {
+    // Each command reads one kind of file; the error on the other kind says which reads it.
+    let constant_force = example("constant-force-planar-springs.toml");
+    graspstab()
+        .args(["eval", constant_force.to_str().unwrap()])
+        .assert()
+        .code(1)
+        .stdout("")
+        .stderr(predicate::str::contains(":9:1: mass: unknown key"))
+        .stderr(predicate::str::contains("use `graspstab forces`"));
+    let grasp = example("yamada-example-1.toml");
+    graspstab()
+        .args(["forces", grasp.to_str().unwrap()])
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("use `graspstab eval`"));
+}

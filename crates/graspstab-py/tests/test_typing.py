@@ -30,6 +30,26 @@ def test_mypy_strict_accepts_the_typed_usage() -> None:
     assert out.returncode == 0, out.stdout + out.stderr
 
 
+def test_stubs_match_the_runtime_module() -> None:
+    # Every name, signature and class property of the stubs against the installed module
+    # (the compiled part included): a stub that drifts from the runtime fails here.
+    pytest.importorskip("mypy")
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mypy.stubtest",
+            "graspstab",
+            "--allowlist",
+            str(HERE / "stubtest-allowlist.txt"),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=HERE.parent.parent,  # not the package source: stubtest must see the installed one
+    )
+    assert out.returncode == 0, out.stdout + out.stderr
+
+
 def test_mypy_rejects_misuse(tmp_path: Path) -> None:
     pytest.importorskip("mypy")
     bad = tmp_path / "bad.py"
@@ -46,9 +66,16 @@ def test_stubs_and_marker_are_installed() -> None:
     assert (pkg / "__init__.pyi").exists()
 
 
+# Names for annotations (type aliases): defined, not documented objects.
+TYPE_ALIASES = {"ArrayLike", "BoolArray", "FloatArray", "OnError", "Terms"}
+
+
 def test_stubs_name_every_public_object() -> None:
     stub = (Path(gs.__file__).parent / "__init__.pyi").read_text()
     for name in gs.__all__:
+        if name in TYPE_ALIASES:
+            assert f"\n{name} = " in stub, name
+            continue
         assert f"class {name}" in stub or f"def {name}" in stub or f"{name}:" in stub, name
     for cls in (gs.Grasp, gs.Analysis, gs.FingerResult, gs.BatchResult, gs.ConstantForceAnalysis):
         for attr in dir(cls):
@@ -57,7 +84,7 @@ def test_stubs_name_every_public_object() -> None:
 
 
 def test_everything_public_has_a_docstring() -> None:
-    for name in gs.__all__:
+    for name in sorted(set(gs.__all__) - TYPE_ALIASES):
         obj = getattr(gs, name)
         if callable(obj):
             assert obj.__doc__, name

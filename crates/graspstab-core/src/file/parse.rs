@@ -19,6 +19,9 @@ type Res<T> = Result<T, FileError>;
 type StrAt<'n> = (&'n str, Option<Range<usize>>);
 
 const TOP_KEYS: &[&str] = &["format", "name", "gravity", "object", "finger", "forces"];
+/// Top-level keys of a constant-force file (`crate::constant_force::file`) that a grasp
+/// file does not have.
+const CONSTANT_FORCE_ONLY_KEYS: &[&str] = &["kind", "dim", "mass", "contact", "internal"];
 const OBJECT_KEYS: &[&str] = &["mass", "com", "pose"];
 const FORCES_KEYS: &[&str] = &["mode", "grip"];
 const FINGER_KEYS: &[&str] = &["name", "base", "stiffness", "joint", "tip", "contact"];
@@ -294,7 +297,13 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         span: None,
         entries,
     };
-    r.check_keys(&top, TOP_KEYS)?;
+    r.check_keys(&top, TOP_KEYS).map_err(|mut e| {
+        // A constant-force file read as a grasp file: say which command reads it.
+        if CONSTANT_FORCE_ONLY_KEYS.contains(&e.key.as_str()) {
+            e.reason += " (this looks like a constant-force file: use `graspstab forces`)";
+        }
+        e
+    })?;
     check_format(&r, &top)?;
     let name = r.string(&top, "name")?.map(|(s, _)| s.to_owned());
     let gravity = r.vector2(&top, "gravity")?.ok_or_else(|| {

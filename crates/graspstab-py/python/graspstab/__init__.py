@@ -19,7 +19,10 @@ Units are SI (m, kg, N, rad). Results are in the object frame Σ_bo, for the dis
 
 from __future__ import annotations
 
-from typing import Any, Dict, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Literal, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
 
 from ._errors import GraspError
 from ._graspstab import (
@@ -40,18 +43,30 @@ from ._graspstab import (
     sweep_plot,
 )
 
+# Names for annotations, the same at run time as in the stubs.
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+ArrayLike = npt.ArrayLike
+Terms = Literal["full", "structural"]
+OnError = Literal["raise", "mask"]
+
 __all__ = [
     "Analysis",
+    "ArrayLike",
     "BatchResult",
+    "BoolArray",
     "ConstantForceAnalysis",
     "Contact",
     "Finger",
     "FingerResult",
+    "FloatArray",
     "Grasp",
     "GraspError",
     "Joint",
     "Object",
+    "OnError",
     "Pose",
+    "Terms",
     "Tip",
     "__version__",
     "constant_force",

@@ -1,10 +1,40 @@
 """Type stubs of graspstab (the compiled part is graspstab._graspstab)."""
 
 from os import PathLike
-from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "Analysis",
+    "ArrayLike",
+    "BatchResult",
+    "BoolArray",
+    "ConstantForceAnalysis",
+    "Contact",
+    "Finger",
+    "FingerResult",
+    "FloatArray",
+    "Grasp",
+    "GraspError",
+    "Joint",
+    "Object",
+    "OnError",
+    "Pose",
+    "Terms",
+    "Tip",
+    "__version__",
+    "constant_force",
+    "constant_force_load",
+    "constant_force_loads",
+    "evaluate_batch",
+    "from_dict",
+    "load",
+    "loads",
+    "sweep",
+    "sweep_plot",
+]
 
 __version__: str
 
@@ -112,6 +142,7 @@ class Object:
     ) -> None: ...
 
 
+@final
 class FingerResult:
     """One finger's results; frames as in the grasp file."""
 
@@ -160,6 +191,7 @@ class FingerResult:
     @property
     def kappa_f(self) -> float: ...
 
+@final
 class Analysis:
     """The analysis of a grasp, in the object frame Σ_bo (eigenvectors as columns)."""
 
@@ -200,6 +232,7 @@ class Analysis:
     def to_json(self, pretty: bool = ...) -> str: ...
     def _repr_html_(self) -> str: ...
 
+@final
 class BatchResult:
     """Stacked results of `evaluate_batch` / `sweep` (N rows, F fingers, J joints)."""
 
@@ -237,6 +270,7 @@ class BatchResult:
     def __len__(self) -> int: ...
     def to_dict(self) -> Dict[str, Any]: ...
 
+@final
 class ConstantForceAnalysis:
     """Constant-force rotational stability (Svinin et al.); eigenvectors as columns."""
 
@@ -276,18 +310,19 @@ class ConstantForceAnalysis:
     def to_dict(self) -> Dict[str, Any]:
         """The JSON of `graspstab forces`."""
 
+@final
 class Grasp:
     """A planar grasp (a grasp file in memory), SI units, poses in the base frame."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         fingers: Sequence[Union[Finger, Mapping[str, Any]]],
         *,
         gravity: Sequence[float],
         object: Union[Object, Mapping[str, Any]],
         grip: Optional[float] = ...,
         name: Optional[str] = ...,
-    ) -> None: ...
+    ) -> Grasp: ...
     def to_toml(self) -> str: ...
     def get(self, key: str) -> FloatArray: ...
     def set(self, key: str, value: float) -> int: ...
