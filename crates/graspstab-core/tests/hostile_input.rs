@@ -4,10 +4,11 @@
 //! and a result that comes back `Ok` must not hide a NaN or an infinity.
 
 mod file_support;
+mod support {
+    pub mod hostile;
+}
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
-
-use file_support::{example_files, file_name, repo_root};
+use file_support::{constant_force_example_files, example_files, file_name};
 use graspstab_core::analysis::sensitivity::sensitivity;
 use graspstab_core::constant_force::analyse_toml;
 use graspstab_core::draw::{grasp_svg, DrawOptions};
@@ -15,6 +16,7 @@ use graspstab_core::file::parse_str;
 use graspstab_core::report::GraspReport;
 use graspstab_core::verify::{compare, VerifyOptions};
 use graspstab_core::Options;
+use support::hostile::{finite_report, Findings, Outcome};
 
 /// The values put in place of each number.
 const HOSTILE: [&str; 9] = [
@@ -71,40 +73,17 @@ fn number_spans(text: &str) -> Vec<(usize, usize)> {
     spans
 }
 
-/// The names of the non-finite numbers of `value`.
-fn non_finite(value: &toml::Value, path: &str, found: &mut Vec<String>) {
-    match value {
-        toml::Value::Float(x) if !x.is_finite() => found.push(format!("{path} = {x}")),
-        toml::Value::Array(items) => {
-            for (i, v) in items.iter().enumerate() {
-                non_finite(v, &format!("{path}[{i}]"), found);
-            }
-        }
-        toml::Value::Table(t) => {
-            for (k, v) in t {
-                non_finite(v, &format!("{path}.{k}"), found);
-            }
-        }
-        _ => {}
-    }
-}
-
 /// Everything a user can do with one grasp file's text; `Err` for a finding.
-fn exercise(text: &str, origin: &str, slow_checks: bool) -> Result<(), String> {
+fn exercise(text: &str, origin: &str, slow_checks: bool) -> Result<Outcome, String> {
+    // An error is a fine answer to a hostile number.
     let Ok(file) = parse_str(text, origin) else {
-        return Ok(()); // an error is a fine answer to a hostile number
+        return Ok("read error");
     };
     let Ok(analysis) = file.analyse(&Options::default()) else {
-        return Ok(());
+        return Ok("analysis error");
     };
     let sens = sensitivity(&file.grasp, &analysis).ok();
-    let report = GraspReport::new(&file.grasp, &analysis, sens.as_ref());
-    let value = toml::Value::try_from(&report).map_err(|e| format!("report: {e}"))?;
-    let mut found = Vec::new();
-    non_finite(&value, "report", &mut found);
-    if !found.is_empty() {
-        return Err(format!("Ok with non-finite numbers: {}", found.join(", ")));
-    }
+    finite_report(&GraspReport::new(&file.grasp, &analysis, sens.as_ref()))?;
     if slow_checks {
         let _ = grasp_svg(&file.grasp, Some(&analysis), &DrawOptions::default());
         let quick = VerifyOptions {
@@ -113,31 +92,23 @@ fn exercise(text: &str, origin: &str, slow_checks: bool) -> Result<(), String> {
         };
         let _ = compare(&file.grasp, &analysis, &quick);
     }
-    Ok(())
+    Ok("analysed")
 }
 
 /// The constant-force analysis of one file's text; `Err` for a finding.
-fn exercise_constant_force(text: &str, origin: &str) -> Result<(), String> {
-    let Ok(report) = analyse_toml(text, origin) else {
-        return Ok(());
-    };
-    let value = toml::Value::try_from(&report).map_err(|e| format!("report: {e}"))?;
-    let mut found = Vec::new();
-    non_finite(&value, "report", &mut found);
-    if found.is_empty() {
-        Ok(())
-    } else {
-        Err(format!("Ok with non-finite numbers: {}", found.join(", ")))
+fn exercise_constant_force(text: &str, origin: &str) -> Result<Outcome, String> {
+    match analyse_toml(text, origin) {
+        Ok(report) => finite_report(&report).map(|()| "analysed"),
+        Err(_) => Ok("error"),
     }
 }
 
-/// Runs `check` on every hostile variant of every file of `paths`; the findings.
+/// Runs `check` on every hostile variant of every file of `paths`.
 fn hostile_variants(
     paths: &[std::path::PathBuf],
-    check: impl Fn(&str, &str, bool) -> Result<(), String>,
-) -> (usize, Vec<String>) {
-    let mut findings = Vec::new();
-    let mut cases = 0;
+    check: impl Fn(&str, &str, bool) -> Result<Outcome, String>,
+) -> Findings {
+    let mut findings = Findings::default();
     for path in paths {
         let text = std::fs::read_to_string(path).unwrap();
         let name = file_name(path);
@@ -154,46 +125,29 @@ fn hostile_variants(
                 let what = format!("{name}:{line}: `{}` -> {value}", &text[start..end]);
                 // The drawing and the verifier are slower: every 17th case.
                 let slow = (n * HOSTILE.len() + v) % 17 == 0;
-                cases += 1;
-                match catch_unwind(AssertUnwindSafe(|| check(&changed, &name, slow))) {
-                    Ok(Ok(())) => {}
-                    Ok(Err(finding)) => findings.push(format!("{what}: {finding}")),
-                    Err(_) => findings.push(format!("{what}: PANIC")),
-                }
+                findings.run(&what, || check(&changed, &name, slow));
             }
         }
     }
-    (cases, findings)
-}
-
-/// At least `min_cases` cases ran and none gave a finding.
-fn assert_no_findings((cases, findings): (usize, Vec<String>), min_cases: usize) {
-    eprintln!("{cases} hostile cases, {} findings", findings.len());
-    assert!(cases >= min_cases, "only {cases} cases");
-    assert!(
-        findings.is_empty(),
-        "{} of {cases} cases:\n{}",
-        findings.len(),
-        findings.join("\n")
-    );
+    findings
 }
 
 #[test]
 fn hostile_numbers_in_every_example_are_errors_or_finite_results() {
-    assert_no_findings(hostile_variants(&example_files(), exercise), 1000);
+    let expected = [
+        ("read error", 100),
+        ("analysis error", 100),
+        ("analysed", 1000),
+    ];
+    hostile_variants(&example_files(), exercise).assert_none("hostile", 1000, &expected);
 }
 
 #[test]
 fn hostile_numbers_in_the_constant_force_examples_are_errors_or_finite_results() {
-    let mut paths: Vec<_> = std::fs::read_dir(repo_root().join("examples"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| file_name(p).starts_with("constant-force-"))
-        .collect();
-    paths.sort();
+    let paths = constant_force_example_files();
     assert_eq!(paths.len(), 4);
     let outcome = hostile_variants(&paths, |text, name, _| exercise_constant_force(text, name));
-    assert_no_findings(outcome, 200);
+    outcome.assert_none("hostile", 200, &[("error", 50), ("analysed", 50)]);
 }
 
 #[test]

@@ -111,13 +111,19 @@ impl Parser<'_> {
             Some(v) => {
                 return Err(self.error(
                     "format",
-                    format!("unsupported format {v}; this version reads `format = 1`"),
+                    format!(
+                        "unsupported format {}; this version reads `format = 1`",
+                        shown(v)
+                    ),
                 ))
             }
         }
         if let Some(kind) = top.get("kind") {
             if kind.as_str() != Some("constant-force") {
-                return Err(self.error("kind", format!("must be \"constant-force\", got {kind}")));
+                return Err(self.error(
+                    "kind",
+                    format!("must be \"constant-force\", got {}", shown(kind)),
+                ));
             }
         }
         let name = match top.get("name") {
@@ -208,7 +214,7 @@ impl Parser<'_> {
     fn dimension(&self, top: &Table, points: &[Vec<f64>]) -> Parsed<usize> {
         match top.get("dim") {
             Some(Value::Integer(d)) if *d == 2 || *d == 3 => Ok(*d as usize),
-            Some(v) => Err(self.error("dim", format!("must be 2 or 3, got {v}"))),
+            Some(v) => Err(self.error("dim", format!("must be 2 or 3, got {}", shown(v)))),
             None => match points.first().map(Vec::len) {
                 Some(d @ (2 | 3)) => Ok(d),
                 Some(d) => Err(self.error(
@@ -370,6 +376,15 @@ impl Parser<'_> {
             }
         }
         Ok(())
+    }
+}
+
+/// A value as the file writes it. A datetime is shown by its text: toml's `Display` of a
+/// lone datetime value writes its private marker table instead.
+fn shown(v: &Value) -> String {
+    match v {
+        Value::Datetime(d) => d.to_string(),
+        other => other.to_string(),
     }
 }
 

@@ -87,16 +87,69 @@ impl<'de> Visitor<'de> for NodeVisitor {
 
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Node, A::Error> {
         let mut out = Vec::new();
-        while let Some(key) = map.next_key::<Spanned<String>>()? {
-            if key.get_ref() == DATETIME_KEY {
-                // Consume the datetime's text; the format has no datetime keys.
-                let _: de::IgnoredAny = map.next_value()?;
-                return Ok(Node::Datetime);
-            }
+        while let Some(key) = map.next_key::<Key>()? {
+            let key = match key {
+                Key::Spanned(key) => key,
+                Key::Plain(key) if key == DATETIME_KEY => {
+                    // Consume the datetime's text; the format has no datetime values.
+                    let _: de::IgnoredAny = map.next_value()?;
+                    return Ok(Node::Datetime);
+                }
+                Key::Plain(key) => Spanned::new(0..0, key), // no span: none is known
+            };
             let value = map.next_value::<Spanned<Node>>()?;
             out.push((key, value));
         }
         Ok(Node::Table(out))
+    }
+}
+
+/// A table key with its span, or a key toml gives as a plain string: the marker key of
+/// a datetime value, which `Spanned<String>` cannot read ("expected a spanned value").
+enum Key {
+    Spanned(Spanned<String>),
+    Plain(String),
+}
+
+impl<'de> Deserialize<'de> for Key {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde_spanned::__unstable::{END_FIELD, NAME, START_FIELD, VALUE_FIELD};
+        const FIELDS: &[&str] = &[START_FIELD, END_FIELD, VALUE_FIELD];
+
+        struct KeyVisitor;
+
+        impl<'de> Visitor<'de> for KeyVisitor {
+            type Value = Key;
+
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a table key")
+            }
+
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Key, E> {
+                Ok(Key::Plain(v.to_owned()))
+            }
+
+            // The protocol of `Spanned`'s own deserializer (serde_spanned 0.6).
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Key, A::Error> {
+                let (mut start, mut end, mut value) = (None, None, None);
+                while let Some(field) = map.next_key::<String>()? {
+                    match field.as_str() {
+                        START_FIELD => start = Some(map.next_value::<usize>()?),
+                        END_FIELD => end = Some(map.next_value::<usize>()?),
+                        VALUE_FIELD => value = Some(map.next_value::<String>()?),
+                        other => return Err(de::Error::unknown_field(other, FIELDS)),
+                    }
+                }
+                match (start, end, value) {
+                    (Some(start), Some(end), Some(value)) => {
+                        Ok(Key::Spanned(Spanned::new(start..end, value)))
+                    }
+                    _ => Err(de::Error::custom("a spanned key without its span")),
+                }
+            }
+        }
+
+        d.deserialize_struct(NAME, FIELDS, KeyVisitor)
     }
 }
 
@@ -138,5 +191,25 @@ mod tests {
         assert_eq!(&text[items[1].span()], "nan");
         eprintln!("finger span {:?} = {:?}", f1.span(), &text[f1.span()]);
         eprintln!("tip span {:?} = {:?}", tip.span(), &text[tip.span()]);
+    }
+
+    #[test]
+    fn datetimes_are_values_of_their_own_kind() {
+        let text = "a = 1979-05-27T07:32:00Z\nb = [1979-05-27]\nc = { d = 07:32:00 }\n";
+        let root: Node = toml::from_str(text).unwrap();
+        let Node::Table(top) = root else { panic!() };
+        assert_eq!(top.len(), 3);
+        let (a, va) = &top[0];
+        assert_eq!(&text[a.span()], "a");
+        assert_eq!(va.get_ref().kind(), "a datetime");
+        let Node::Array(items) = top[1].1.get_ref() else {
+            panic!()
+        };
+        assert_eq!(items[0].get_ref().kind(), "a datetime");
+        let Node::Table(inner) = top[2].1.get_ref() else {
+            panic!()
+        };
+        assert_eq!(&text[inner[0].0.span()], "d");
+        assert_eq!(inner[0].1.get_ref().kind(), "a datetime");
     }
 }

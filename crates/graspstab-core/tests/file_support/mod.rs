@@ -31,6 +31,14 @@ pub fn example_files() -> Vec<PathBuf> {
         .collect()
 }
 
+/// Every `examples/constant-force-*.toml` (the constant-force format), sorted.
+pub fn constant_force_example_files() -> Vec<PathBuf> {
+    toml_files(&repo_root().join("examples"))
+        .into_iter()
+        .filter(|p| file_name(p).starts_with("constant-force-"))
+        .collect()
+}
+
 /// `tests/data/errors/` of the repository.
 pub fn errors_dir() -> PathBuf {
     repo_root().join("tests/data/errors")
