@@ -33,6 +33,11 @@
 //! | file/three_finger_prismatic_parse_and_evaluate | 190 µs (CPU) |
 //! | file/three_finger_prismatic_evaluate | 1.17 µs (CPU) |
 //! | batch/1e6_positions_masses_* | `time_evaluate --batch 1000000`: 0.51 s wall on 2 cores (1.95 × 10⁶ /s), 0.65 s re-balanced; 7 161 / 9 699 instructions per sample |
+//!
+//! Recounted 2026-12-18 on `main` (70d73da): evaluate 5 551 instructions, with all
+//! sensitivities 15 850, with `sensitivity_into` 13 696 (code-generation drift of the
+//! commits since; the same code). That day's machine ran the same binary at about 750 ns
+//! or about 1 150 ns per evaluation, from run to run: compare times only in alternating runs.
 use std::hint::black_box;
 
 use cpu_time::ThreadTime;
