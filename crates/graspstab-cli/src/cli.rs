@@ -17,6 +17,7 @@ Examples:
   graspstab eval examples/yamada-example-1.toml --pretty
   graspstab check examples/yamada-example-1.toml
   graspstab sweep examples/yamada-example-1.toml --vary object.mass=0:1:101 > mass.csv
+  graspstab boundary examples/yamada-example-3.toml --vary object.mass=0:2:65
   graspstab verify examples/three-finger-prismatic.toml
   graspstab forces examples/constant-force-planar-squeeze.toml
   graspstab draw examples/yamada-example-1.toml -o grasp.svg --stiffness";
@@ -39,6 +40,8 @@ pub enum Command {
     Check(CheckArgs),
     /// Vary file parameters over a grid and print one result row per grid point.
     Sweep(SweepArgs),
+    /// Find where the grasp turns unstable (or invalid) as one file parameter varies.
+    Boundary(BoundaryArgs),
     /// Compare the closed forms with the exact-energy verifier on a grasp file.
     Verify(VerifyArgs),
     /// Constant-force rotational stability (Svinin et al.) of a constant-force file, as JSON.
@@ -98,6 +101,54 @@ pub struct EvalArgs {
     /// rolling-minus-sliding difference (eq 37), dH/d(object mass) and dH/d(link masses).
     #[arg(long)]
     pub sensitivity: bool,
+    /// Which terms enter the stiffness.
+    #[arg(long, value_enum, default_value_t = TermsArg::Full)]
+    pub terms: TermsArg,
+    /// Indent the JSON.
+    #[arg(long)]
+    pub pretty: bool,
+}
+
+const BOUNDARY_AFTER_HELP: &str = "\
+KEY is any key `graspstab sweep` takes (`object.mass`, `forces.grip`,
+`finger[*].joint[2].position`, ...). The interval FROM..TO is first sampled at SAMPLES
+evenly spaced values (both ends included, SAMPLES >= 2); every change of the verdict
+between neighbouring samples is then narrowed by bisection to a bracket of --tolerance
+times the interval's width. The verdict has three states: stable, unstable, and invalid
+(a value the grasp cannot take, e.g. a negative mass or a singular finger). Changes
+closer together than the sample spacing can be missed: raise SAMPLES.
+
+Output (JSON): `key`, `lower`, `upper`, the states `at_lower` and `at_upper`, and
+`boundaries` in increasing value, each with `value` (the middle of its bracket), and
+`below` and `above`: the value, state, eigenvalues of H and reasons (codes and messages)
+just below and just above it. At a boundary caused by H the smallest eigenvalue crosses
+the verdict's threshold (1e-12 times the largest; see `eval`). In balance mode the
+forces are solved again at every value. An interval with no change gives `boundaries: []`
+and exits 0.
+
+Examples:
+  graspstab boundary examples/yamada-example-1.toml --vary object.mass=0:0.01:65
+  graspstab boundary examples/yamada-example-3.toml --vary object.mass=0:2:65 --pretty
+  graspstab boundary ex1.toml --vary forces.grip=1:20:39 --tolerance 1e-6";
+
+/// Arguments of `graspstab boundary`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Find the values of one grasp-file parameter at which the grasp changes \
+from stable to unstable or invalid (the heaviest object it holds, the least grip that holds \
+it, the joint range over which it is stable), located by bisection and printed as JSON.",
+    after_help = BOUNDARY_AFTER_HELP
+)]
+pub struct BoundaryArgs {
+    /// The grasp file (TOML); `-` reads it from standard input.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The parameter, its interval and the number of first samples: KEY=FROM:TO:SAMPLES.
+    #[arg(long = "vary", value_name = "KEY=FROM:TO:SAMPLES")]
+    pub vary: VarySpec,
+    /// Width of the final bracket of each boundary, relative to TO - FROM.
+    #[arg(long, value_name = "REL", default_value_t = 1e-12)]
+    pub tolerance: f64,
     /// Which terms enter the stiffness.
     #[arg(long, value_enum, default_value_t = TermsArg::Full)]
     pub terms: TermsArg,

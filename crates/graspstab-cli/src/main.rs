@@ -39,6 +39,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Eval(args) => commands::eval::run(&args),
         Command::Check(args) => commands::check::run(&args),
         Command::Sweep(args) => commands::sweep::run(&args),
+        Command::Boundary(args) => commands::boundary::run(&args),
         Command::Verify(args) => commands::verify::run(&args),
         Command::Forces(args) => commands::forces::run(&args),
         Command::Draw(args) => commands::draw::run(&args),

@@ -11,6 +11,7 @@ fn every_command_has_help_with_examples() {
         ("eval", "print the results as JSON"),
         ("check", "Validate a grasp file"),
         ("sweep", "Vary file parameters over a grid"),
+        ("boundary", "Find where the grasp turns unstable"),
         (
             "verify",
             "Compare the closed forms with the exact-energy verifier",

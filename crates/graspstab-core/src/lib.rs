@@ -13,6 +13,7 @@
 //! | [`model`] | object, fingers, joints, tips, contacts | Section 2 |
 //! | [`analysis`] | G, H, finger conditions, verdict | eqs (14)-(41), App. A-D |
 //! | [`batch`] | many variants of a grasp at once, on all cores (feature `parallel`) | |
+//! | `boundary` (feature `toml`) | where the verdict changes as one file parameter varies | Section 4 |
 //! | [`analysis::sensitivity`] | ∂H/∂κ, H_rolling − H_sliding, ∂H/∂m | eqs (28), (36), (37), App. E, F |
 //! | [`forces`] | balancing contact forces (grip + weight) | Svinin eqs (12), (13) |
 //! | [`constant_force`] | constant-force rotational stability | Svinin et al. |
@@ -34,6 +35,8 @@
 
 pub mod analysis;
 pub mod batch;
+#[cfg(feature = "toml")]
+pub mod boundary;
 pub mod constant_force;
 #[cfg(feature = "draw")]
 pub mod draw;

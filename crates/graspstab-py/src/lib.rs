@@ -12,6 +12,7 @@
 mod analysis;
 mod arrays;
 mod batch;
+mod boundary;
 mod build;
 mod constant_force;
 mod draw;
@@ -33,6 +34,7 @@ fn _graspstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(grasp::from_dict, m)?)?;
     m.add_function(wrap_pyfunction!(batch::evaluate_batch, m)?)?;
     m.add_function(wrap_pyfunction!(batch::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(boundary::boundaries, m)?)?;
     m.add_function(wrap_pyfunction!(batch::_batch_result_from_state, m)?)?;
     m.add_function(wrap_pyfunction!(analysis::_analysis_from_toml, m)?)?;
     m.add_function(wrap_pyfunction!(draw::sweep_plot, m)?)?;

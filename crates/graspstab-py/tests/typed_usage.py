@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 import pickle
-from typing import Dict, List, Optional
+from typing import Any, Dict, List, Optional
 
 import numpy as np
 import numpy.typing as npt
@@ -45,6 +45,7 @@ def run() -> Dict[str, float]:
     batch: gs.BatchResult = gs.evaluate_batch(grasp, object_mass=np.linspace(0.0, 1.0, 5), grip=[10.0] * 5)
     study: gs.BatchResult = gs.sweep(grasp, "object.mass", np.linspace(0.0, 1.0, 5), on_error="mask")
     errors = study.errors
+    edges: Dict[str, Any] = gs.boundaries(grasp, "object.mass", 0.0, 1.0, samples=9)
     cf: gs.ConstantForceAnalysis = gs.constant_force([[0.02, 0.0], [-0.02, 0.0]], [[-10.0, 0.0], [10.0, 0.0]])
     k: npt.NDArray[np.float64] = cf.stiffness
     svg: str = grasp.draw(stiffness=True) + gs.sweep_plot(grasp, "object.mass", [0.0, 0.5], unit="kg")

@@ -60,9 +60,15 @@ impl Reason {
                 value,
                 direction,
             } => format!(
-                "eigenvalue {} of H is {:.6e} <= 0 along (x, y, zeta) = [{:.4}, {:.4}, {:.4}]",
+                "eigenvalue {} of H is {:.6e} {} along (x, y, zeta) = [{:.4}, {:.4}, {:.4}]",
                 index + 1,
                 value,
+                if value > 0.0 {
+                    // Positive, but not above `Options::eigen_tolerance` times the largest.
+                    "(too small against the largest eigenvalue to count as positive)"
+                } else {
+                    "<= 0"
+                },
                 direction.x,
                 direction.y,
                 direction.z

@@ -9,6 +9,7 @@ Read a grasp file, or build a grasp from Python objects, and analyse it::
     g.object_mass = 1.0              # change values in place (forces re-balanced)
     r = gs.sweep(g, "object.mass", [0.0, 0.5, 1.0])   # stacked arrays
     r.eigenvalues.shape              # (3, 3)
+    gs.boundaries(g, "object.mass", 0.0, 0.01)["boundaries"][0]["value"]  # ~0.00217 kg
     gs.constant_force([[0.02, 0.0], [-0.02, 0.0]], [[-10.0, 0.0], [10.0, 0.0]])  # Svinin et al.
     svg = g.draw(stiffness=True)     # SVG text; notebooks show grasps by themselves
 
@@ -32,6 +33,7 @@ from ._graspstab import (
     FingerResult,
     Grasp,
     __version__,
+    boundaries,
     constant_force,
     constant_force_load,
     constant_force_loads,
@@ -69,6 +71,7 @@ __all__ = [
     "Terms",
     "Tip",
     "__version__",
+    "boundaries",
     "constant_force",
     "constant_force_load",
     "constant_force_loads",

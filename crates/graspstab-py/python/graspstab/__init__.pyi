@@ -25,6 +25,7 @@ __all__ = [
     "Terms",
     "Tip",
     "__version__",
+    "boundaries",
     "constant_force",
     "constant_force_load",
     "constant_force_loads",
@@ -408,6 +409,20 @@ def sweep(
     terms: Terms = ...,
     on_error: OnError = ...,
 ) -> BatchResult: ...
+def boundaries(
+    grasp: Grasp,
+    key: str,
+    lower: float,
+    upper: float,
+    *,
+    samples: int = ...,
+    tolerance: float = ...,
+    terms: Terms = ...,
+) -> Dict[str, Any]:
+    """Where the verdict changes (stable / unstable / invalid) as `key` goes from `lower`
+    to `upper`: sampled at `samples` values, each change narrowed by bisection to
+    `tolerance` times the width. The dict of `graspstab boundary`'s JSON."""
+
 def constant_force(
     points: ArrayLike,
     forces: Optional[ArrayLike] = ...,

@@ -1,0 +1,133 @@
+//! `graspstab boundary`: stability boundaries of the examples as JSON, and its errors.
+
+mod common;
+
+use common::{example, graspstab, json_of};
+use predicates::prelude::*;
+
+#[test]
+fn example_3_turns_unstable_near_0_93_kg() {
+    let file = example("yamada-example-3.toml");
+    let v = json_of(&[
+        "boundary",
+        file.to_str().unwrap(),
+        "--vary",
+        "object.mass=0:2:65",
+    ]);
+    assert_eq!(v["key"], "object.mass");
+    assert_eq!(
+        (v["lower"].as_f64(), v["upper"].as_f64()),
+        (Some(0.0), Some(2.0))
+    );
+    assert_eq!(
+        (v["at_lower"].as_str(), v["at_upper"].as_str()),
+        (Some("stable"), Some("unstable"))
+    );
+    let edges = v["boundaries"].as_array().unwrap();
+    assert_eq!(edges.len(), 1);
+    let edge = &edges[0];
+    let value = edge["value"].as_f64().unwrap();
+    assert!((value - 0.93).abs() < 0.01, "{value}");
+    let (below, above) = (&edge["below"], &edge["above"]);
+    assert_eq!(below["state"], "stable");
+    assert_eq!(below["reasons"].as_array().unwrap().len(), 0);
+    assert_eq!(above["state"], "unstable");
+    assert_eq!(above["reasons"][0]["code"], "non_positive_eigenvalue");
+    let width = above["value"].as_f64().unwrap() - below["value"].as_f64().unwrap();
+    assert!(width > 0.0 && width <= 2.0 * 1.01e-12, "{width}");
+    assert_eq!(below["eigenvalues"].as_array().unwrap().len(), 3);
+    assert!(v["evaluations"].as_u64().unwrap() > 65);
+}
+
+#[test]
+fn the_keys_come_in_a_readable_order() {
+    let file = example("yamada-example-1.toml");
+    let out = common::stdout_of(&[
+        "boundary",
+        file.to_str().unwrap(),
+        "--vary",
+        "object.mass=0:0.01:9",
+    ]);
+    let at = |k: &str| out.find(&format!("\"{k}\"")).unwrap();
+    assert!(
+        at("file") < at("key") && at("key") < at("at_lower") && at("at_lower") < at("boundaries")
+    );
+    assert!(
+        at("boundaries") < at("below")
+            && at("below") < at("above")
+            && at("above") < at("evaluations")
+    );
+}
+
+#[test]
+fn no_change_is_an_empty_list_and_exit_0() {
+    let file = example("yamada-example-2.toml");
+    let v = json_of(&[
+        "boundary",
+        file.to_str().unwrap(),
+        "--vary",
+        "object.mass=0:1:9",
+    ]);
+    assert_eq!(v["boundaries"].as_array().unwrap().len(), 0);
+    assert_eq!(v["at_lower"], "stable");
+}
+
+#[test]
+fn a_grasp_from_stdin_and_an_invalid_range() {
+    let file = example("yamada-example-1.toml");
+    let out = graspstab()
+        .args([
+            "boundary",
+            "-",
+            "--vary",
+            "object.mass=-0.01:0.001:5",
+            "--pretty",
+        ])
+        .pipe_stdin(&file)
+        .unwrap()
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["file"], "<stdin>");
+    assert_eq!(v["at_lower"], "invalid");
+    let edge = &v["boundaries"][0];
+    assert_eq!(edge["below"]["state"], "invalid");
+    assert!(edge["below"]["eigenvalues"].is_null());
+    assert!(edge["below"]["reasons"][0]["message"]
+        .as_str()
+        .unwrap()
+        .contains("object mass must be >= 0"));
+    assert!(edge["value"].as_f64().unwrap().abs() < 1e-13);
+}
+
+#[test]
+fn bad_arguments_exit_2_and_bad_keys_exit_1_naming_the_key() {
+    let file = example("yamada-example-1.toml");
+    let path = file.to_str().unwrap();
+    for vary in ["object.mass=0:1:1", "object.mass=1:1:5", "object.mass=0:1"] {
+        graspstab()
+            .args(["boundary", path, "--vary", vary])
+            .assert()
+            .code(2)
+            .stdout("");
+    }
+    graspstab()
+        .args([
+            "boundary",
+            path,
+            "--vary",
+            "object.mass=0:1:5",
+            "--tolerance",
+            "0",
+        ])
+        .assert()
+        .code(2);
+    graspstab()
+        .args(["boundary", path, "--vary", "object.mas=0:1:5"])
+        .assert()
+        .code(1)
+        .stdout("")
+        .stderr(predicate::str::contains("object.mas"))
+        .stderr(predicate::str::contains("did you mean `mass`"));
+}

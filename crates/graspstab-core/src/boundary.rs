@@ -1,0 +1,283 @@
+//! Stability boundaries: where a grasp turns from stable to unstable (or invalid) as one
+//! parameter of its file varies — the heaviest object it holds, the least grip that holds
+//! it, the joint range over which it is stable.
+//!
+//! [`stability_boundaries`] samples the interval evenly, then locates every change of the
+//! verdict between two neighbouring samples by bisection, to a bracket of relative width
+//! [`BoundaryOptions::tolerance`]. The verdict is that of [`crate::analysis`]: at a
+//! boundary where the grasp stops being stable because of H, its smallest eigenvalue
+//! crosses the verdict's threshold ([`Options::eigen_tolerance`] times the largest).
+//! Two changes closer together than the sample spacing can be missed: raise
+//! [`BoundaryOptions::samples`] to resolve them.
+
+use serde::Serialize;
+
+use crate::analysis::{Options, Reason};
+use crate::file::{FileError, GraspFile};
+
+/// How [`stability_boundaries`] searches.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoundaryOptions {
+    /// Evenly spaced values tried first, both ends included (at least 2).
+    pub samples: usize,
+    /// Each boundary is bracketed to this fraction of the interval's width (and never
+    /// below a few ulps of the value).
+    pub tolerance: f64,
+    /// The analysis options of every evaluation.
+    pub analysis: Options,
+}
+
+impl Default for BoundaryOptions {
+    fn default() -> Self {
+        BoundaryOptions {
+            samples: 65,
+            tolerance: 1e-12,
+            analysis: Options::default(),
+        }
+    }
+}
+
+/// The verdict at one parameter value (serialised as [`State::as_str`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum State {
+    /// The grasp is stable.
+    Stable,
+    /// The grasp is valid but not stable.
+    Unstable,
+    /// The grasp cannot be evaluated there (the value is invalid, a finger is singular).
+    Invalid,
+}
+
+impl State {
+    /// `"stable"`, `"unstable"` or `"invalid"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            State::Stable => "stable",
+            State::Unstable => "unstable",
+            State::Invalid => "invalid",
+        }
+    }
+}
+
+/// Why a grasp is not stable, in words: a [`Reason::code`] and its
+/// [`Reason::describe`] message, or `"invalid"` and the error.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Why {
+    /// A stable machine-readable tag.
+    pub code: String,
+    /// A sentence for humans.
+    pub message: String,
+}
+
+/// The grasp at one side of a boundary.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Side {
+    /// The parameter value (an end of the final bracket).
+    pub value: f64,
+    /// The verdict there.
+    pub state: State,
+    /// The eigenvalues of H there, ascending (`None` when invalid).
+    pub eigenvalues: Option<[f64; 3]>,
+    /// Why it is not stable: the reasons of an unstable grasp or the error of an invalid
+    /// one; empty when stable.
+    pub reasons: Vec<Why>,
+}
+
+/// One change of the verdict.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Boundary {
+    /// Where the verdict changes: the middle of the final bracket.
+    pub value: f64,
+    /// The grasp just below `value` (the smaller parameter value).
+    pub below: Side,
+    /// The grasp just above `value`.
+    pub above: Side,
+}
+
+/// The result of [`stability_boundaries`]; serialised, the JSON of `graspstab boundary`
+/// (without its `file`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Boundaries {
+    /// The key varied.
+    pub key: String,
+    /// The interval searched, `lower < upper`.
+    pub lower: f64,
+    /// The upper end.
+    pub upper: f64,
+    /// The verdict at `lower`.
+    pub at_lower: State,
+    /// The verdict at `upper`.
+    pub at_upper: State,
+    /// Every change of the verdict found, in increasing parameter value.
+    pub boundaries: Vec<Boundary>,
+    /// Evaluations made (samples and bisection steps).
+    pub evaluations: usize,
+}
+
+/// Finds where the verdict of `file` changes as the number(s) at `key` (any key of
+/// [`GraspFile::set`], e.g. `object.mass`, `forces.grip`, `finger[*].joint[2].position`)
+/// go from `from` to `to`. In balance mode the contact forces are solved again at every
+/// value, as in a sweep.
+///
+/// Errors: a key that does not exist or cannot be set (named as [`GraspFile::set`]
+/// names it), a non-finite or empty interval, fewer than 2 samples, a tolerance that is
+/// not in (0, 1). A value at which the grasp cannot be evaluated is not an error: it is
+/// the [`State::Invalid`] state, and its boundaries are located like the others.
+///
+/// ```
+/// use graspstab_core::boundary::{stability_boundaries, BoundaryOptions, State};
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1.toml");
+/// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+/// // Example 1 holds only very light objects (theory notes: up to about 2.2 g).
+/// let b = stability_boundaries(&file, "object.mass", 0.0, 0.01, &BoundaryOptions::default()).unwrap();
+/// assert_eq!(b.boundaries.len(), 1);
+/// let edge = &b.boundaries[0];
+/// assert!((edge.value - 0.00216).abs() < 1e-5);
+/// assert_eq!((edge.below.state, edge.above.state), (State::Stable, State::Unstable));
+/// ```
+pub fn stability_boundaries(
+    file: &GraspFile,
+    key: &str,
+    from: f64,
+    to: f64,
+    options: &BoundaryOptions,
+) -> Result<Boundaries, FileError> {
+    let usage = |reason: String| FileError {
+        file: file.origin.clone(),
+        line: None,
+        column: None,
+        key: key.to_owned(),
+        reason,
+    };
+    if !(from.is_finite() && to.is_finite()) || from == to {
+        return Err(usage(format!(
+            "the interval [{from}, {to}] must have two different finite ends"
+        )));
+    }
+    if options.samples < 2 {
+        return Err(usage(format!(
+            "at least 2 samples are needed, got {}",
+            options.samples
+        )));
+    }
+    if !(options.tolerance > 0.0 && options.tolerance < 1.0) {
+        return Err(usage(format!(
+            "the tolerance must be in (0, 1), got {}",
+            options.tolerance
+        )));
+    }
+    // The key itself must exist and take numbers (an invalid value is a state, not this).
+    file.get(key)?;
+    let (lower, upper) = if from < to { (from, to) } else { (to, from) };
+    let mut probe = Probe {
+        file: file.clone(),
+        key,
+        options: &options.analysis,
+        evaluations: 0,
+    };
+    let n = options.samples;
+    let grid: Vec<f64> = (0..n)
+        .map(|i| lower + (upper - lower) * (i as f64) / ((n - 1) as f64))
+        .collect();
+    let sides: Vec<Side> = grid.iter().map(|&x| probe.side(x)).collect();
+    let width = (upper - lower) * options.tolerance;
+    // Brackets still to narrow: neighbouring values whose verdicts differ.
+    let mut brackets: Vec<(Side, Side)> = sides
+        .windows(2)
+        .filter(|w| w[0].state != w[1].state)
+        .map(|w| (w[0].clone(), w[1].clone()))
+        .collect();
+    let mut boundaries = Vec::new();
+    while let Some((mut below, mut above)) = brackets.pop() {
+        loop {
+            let mid = 0.5 * (below.value + above.value);
+            let resolution = width.max(4.0 * f64::EPSILON * mid.abs());
+            if above.value - below.value <= resolution || mid <= below.value || mid >= above.value {
+                break;
+            }
+            let side = probe.side(mid);
+            if side.state == below.state {
+                below = side;
+            } else if side.state == above.state {
+                above = side;
+            } else {
+                // A third state between two others: two boundaries; the upper one is
+                // narrowed later as a bracket of its own.
+                brackets.push((side.clone(), above));
+                above = side;
+            }
+        }
+        boundaries.push(Boundary {
+            value: 0.5 * (below.value + above.value),
+            below,
+            above,
+        });
+    }
+    boundaries.sort_by(|a, b| a.value.total_cmp(&b.value));
+    Ok(Boundaries {
+        key: key.to_owned(),
+        lower,
+        upper,
+        at_lower: sides[0].state,
+        at_upper: sides[n - 1].state,
+        boundaries,
+        evaluations: probe.evaluations,
+    })
+}
+
+/// Evaluates the verdict of a copy of the file with `key` set to a value.
+struct Probe<'a> {
+    file: GraspFile,
+    key: &'a str,
+    options: &'a Options,
+    evaluations: usize,
+}
+
+impl Probe<'_> {
+    fn side(&mut self, value: f64) -> Side {
+        self.evaluations += 1;
+        let invalid = |e: FileError| Side {
+            value,
+            state: State::Invalid,
+            reasons: vec![Why {
+                code: "invalid".to_owned(),
+                message: e.to_string(),
+            }],
+            eigenvalues: None,
+        };
+        if let Err(e) = self.file.set(self.key, value) {
+            return invalid(e);
+        }
+        match self.file.analyse(self.options) {
+            Err(e) => invalid(e),
+            Ok(a) => {
+                let names: Vec<&str> = self
+                    .file
+                    .grasp
+                    .fingers
+                    .iter()
+                    .map(|f| f.name.as_str())
+                    .collect();
+                let reasons: Vec<Why> = a
+                    .reasons
+                    .iter()
+                    .map(|r: &Reason| Why {
+                        code: r.code().to_owned(),
+                        message: r.describe(&names),
+                    })
+                    .collect();
+                Side {
+                    value,
+                    state: if a.stable() {
+                        State::Stable
+                    } else {
+                        State::Unstable
+                    },
+                    reasons,
+                    eigenvalues: Some([a.eigenvalues[0], a.eigenvalues[1], a.eigenvalues[2]]),
+                }
+            }
+        }
+    }
+}
