@@ -105,7 +105,13 @@ fn a_grasp_from_stdin_and_an_invalid_range() {
 fn bad_arguments_exit_2_and_bad_keys_exit_1_naming_the_key() {
     let file = example("yamada-example-1.toml");
     let path = file.to_str().unwrap();
-    for vary in ["object.mass=0:1:1", "object.mass=1:1:5", "object.mass=0:1"] {
+    for vary in [
+        "object.mass=0:1:1",
+        "object.mass=1:1:5",
+        "object.mass=0:1",
+        "object.mass=0:1:1000001",
+        "object.mass=-1e308:1e308:5",
+    ] {
         graspstab()
             .args(["boundary", path, "--vary", vary])
             .assert()

@@ -15,10 +15,14 @@ use serde::Serialize;
 use crate::analysis::{Options, Reason};
 use crate::file::{FileError, GraspFile};
 
+/// The most samples [`stability_boundaries`] takes (each is a full evaluation, kept with
+/// its reasons until the search ends).
+pub const MAX_SAMPLES: usize = 1_000_000;
+
 /// How [`stability_boundaries`] searches.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BoundaryOptions {
-    /// Evenly spaced values tried first, both ends included (at least 2).
+    /// Evenly spaced values tried first, both ends included (2 to [`MAX_SAMPLES`]).
     pub samples: usize,
     /// Each boundary is bracketed to this fraction of the interval's width (and never
     /// below a few ulps of the value).
@@ -121,8 +125,8 @@ pub struct Boundaries {
 /// value, as in a sweep.
 ///
 /// Errors: a key that does not exist or cannot be set (named as [`GraspFile::set`]
-/// names it), a non-finite or empty interval, fewer than 2 samples, a tolerance that is
-/// not in (0, 1). A value at which the grasp cannot be evaluated is not an error: it is
+/// names it), a non-finite, empty or overflowing interval, fewer than 2 or more than
+/// [`MAX_SAMPLES`] samples, a tolerance that is not in (0, 1). A value at which the grasp cannot be evaluated is not an error: it is
 /// the [`State::Invalid`] state, and its boundaries are located like the others.
 ///
 /// ```
@@ -155,9 +159,14 @@ pub fn stability_boundaries(
             "the interval [{from}, {to}] must have two different finite ends"
         )));
     }
-    if options.samples < 2 {
+    if !(to - from).is_finite() {
         return Err(usage(format!(
-            "at least 2 samples are needed, got {}",
+            "the interval [{from}, {to}] is too wide: its width is not a finite number"
+        )));
+    }
+    if !(2..=MAX_SAMPLES).contains(&options.samples) {
+        return Err(usage(format!(
+            "the samples must be from 2 to {MAX_SAMPLES}, got {}",
             options.samples
         )));
     }

@@ -182,9 +182,14 @@ fn bad_arguments_are_errors_naming_the_key() {
             e.reason
         );
     }
-    assert!(run("object.mass", 0.0, 1.0, 1, 1e-12)
+    for samples in [0, 1, graspstab_core::boundary::MAX_SAMPLES + 1] {
+        assert!(run("object.mass", 0.0, 1.0, samples, 1e-12)
+            .reason
+            .contains("the samples must be from 2 to"));
+    }
+    assert!(run("object.mass", -1e308, 1e308, 65, 1e-12)
         .reason
-        .contains("at least 2 samples"));
+        .contains("too wide"));
     assert!(run("object.mass", 0.0, 1.0, 65, 0.0)
         .reason
         .contains("tolerance"));

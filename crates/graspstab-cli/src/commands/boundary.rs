@@ -1,7 +1,7 @@
 //! `graspstab boundary FILE --vary KEY=FROM:TO:SAMPLES`: where the verdict changes as one
 //! parameter varies (`graspstab_core::boundary`), as JSON.
 
-use graspstab_core::boundary::{stability_boundaries, Boundaries, BoundaryOptions};
+use graspstab_core::boundary::{stability_boundaries, Boundaries, BoundaryOptions, MAX_SAMPLES};
 use graspstab_core::Options;
 use serde::Serialize;
 
@@ -13,14 +13,14 @@ use crate::output::write_json;
 /// Runs `graspstab boundary`.
 pub fn run(args: &BoundaryArgs) -> Result<(), CliError> {
     let vary = &args.vary;
-    if vary.steps < 2 {
+    if !(2..=MAX_SAMPLES).contains(&vary.steps) {
         return Err(CliError::Usage(format!(
-            "--vary {vary}: SAMPLES must be at least 2 (both ends of the interval)"
+            "--vary {vary}: SAMPLES must be from 2 (both ends of the interval) to {MAX_SAMPLES}"
         )));
     }
-    if vary.from == vary.to {
+    if vary.from == vary.to || !(vary.to - vary.from).is_finite() {
         return Err(CliError::Usage(format!(
-            "--vary {vary}: FROM and TO must differ"
+            "--vary {vary}: FROM and TO must differ, by a finite number"
         )));
     }
     if !(args.tolerance > 0.0 && args.tolerance < 1.0) {
