@@ -121,6 +121,18 @@ pub enum GraspError {
         /// What went wrong.
         reason: String,
     },
+    /// Valid inputs whose analysis does not fit in double precision: a result overflows
+    /// (or is 0·∞) although every input is finite.
+    #[error("the analysis overflows: {quantity} is not a finite number; the inputs are too large for double precision (the largest in magnitude is {largest_key} = {largest_value:e}): use other units")]
+    Overflow {
+        /// The first result that is not finite, e.g. `stiffness` or `finger[2].joint_torques`.
+        quantity: String,
+        /// The key of the input of largest magnitude (lengths, angles, masses, forces,
+        /// gravity, stiffness, curvatures), e.g. `object.pose.y`.
+        largest_key: String,
+        /// Its value.
+        largest_value: f64,
+    },
     /// Any other invalid input to a computation (shapes, counts).
     #[error("{0}")]
     Invalid(String),

@@ -310,14 +310,16 @@ fn write_mat(dst: &mut DMatrix<f64>, src: &Matrix3<f64>) {
 ///
 /// `object_pose` is Σ_bo in the base frame, `gravity` in the base frame. The finger is
 /// assumed validated (three joints, symmetric stiffness, finite numbers, κ_o + κ_f > 0);
-/// a stiffness that is not positive definite is an error.
+/// a stiffness that is not positive definite is an error. Returns the sum of the joint
+/// torques, the preload and the stability condition, which is finite when they all are
+/// (the grasp's overflow check; the finger's wrench and stiffness are checked in G, H).
 pub(crate) fn analyse_finger3(
     finger: &Finger,
     object_pose: &Pose,
     gravity: &Vector2<f64>,
     terms: Terms,
     out: &mut FingerAnalysis,
-) -> Result<()> {
+) -> Result<f64> {
     // Built in place in `out` (kept for the sensitivities) rather than moved there at the end.
     let chain = &*out
         .chain
@@ -396,7 +398,7 @@ pub(crate) fn analyse_finger3(
         alpha_alpha: u_aa,
     };
 
-    let (q, h, g_k, condition) = match model {
+    let (q, h, g_k, condition, condition_sum) = match model {
         ContactModel::Rolling => {
             // Eqs (32)-(34), (D2): one free parameter α_o with α_f = −α_o.
             let u = u_ea * Z;
@@ -413,7 +415,7 @@ pub(crate) fn analyse_finger3(
             q2.set_column(0, &q);
             q2.set_column(1, &(-q));
             let g_k = b_transpose_times(&b_o, &w);
-            (q2, h, g_k, StabilityCondition::Rolling(s))
+            (q2, h, g_k, StabilityCondition::Rolling(s), s)
         }
         ContactModel::Sliding => {
             // Eqs (24)-(26): both parameters free, f_y = 0.
@@ -433,6 +435,7 @@ pub(crate) fn analyse_finger3(
                 h,
                 b_transpose_times(&b_o, &w_s),
                 StabilityCondition::Sliding(u_aa),
+                u_aa.sum(),
             )
         }
     };
@@ -458,7 +461,7 @@ pub(crate) fn analyse_finger3(
     out.condition = condition;
     out.presses = f.x < 0.0;
     out.chain_inverse = j_inv;
-    Ok(())
+    Ok(tau_s.sum() + preload.sum() + condition_sum)
 }
 
 #[cfg(test)]

@@ -2,11 +2,11 @@
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
-use super::finger::{analyse_finger3, FingerAnalysis};
+use super::finger::{analyse_finger3, FingerAnalysis, StabilityCondition};
 use super::general::analyse_finger_general;
 use super::validate::validate_for_closed_forms;
 use super::{validate, Options};
-use crate::error::Result;
+use crate::error::{GraspError, Result};
 use crate::model::Grasp;
 use crate::se2::OMEGA;
 
@@ -268,11 +268,17 @@ fn analyse_validated(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) 
     };
     out.object_wrench = g;
     out.object_stiffness = h;
+    // Finite when every result is (an ∞ or a NaN makes a sum non-finite, as in
+    // validation); a sum of finite values can overflow too, which only sends the check
+    // to `overflow`.
+    let mut check = 0.0;
     for (finger, fa) in grasp.fingers.iter().zip(out.fingers.iter_mut()) {
         if finger.joints.len() == 3 {
-            analyse_finger3(finger, &object_pose, &grasp.gravity, options.terms, fa)?;
+            check += analyse_finger3(finger, &object_pose, &grasp.gravity, options.terms, fa)?;
         } else {
             analyse_finger_general(finger, &object_pose, &grasp.gravity, options.terms, fa)?;
+            check +=
+                fa.joint_torques.sum() + fa.spring_preload.sum() + condition_sum(&fa.condition);
         }
         g += fa.wrench;
         h += fa.stiffness;
@@ -282,6 +288,14 @@ fn analyse_validated(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) 
     let (values, vectors) = crate::linalg::sorted_eigen3(&h);
     out.eigenvalues = values;
     out.eigenvectors = vectors;
+    // Finite inputs can still overflow (lengths of 1e300 squared): an error, never an
+    // infinity or a NaN in an `Ok` analysis.
+    check += g.sum() + h.sum() + values.sum();
+    if !check.is_finite() {
+        if let Some(e) = overflow(grasp, out) {
+            return Err(e);
+        }
+    }
     out.equilibrium = in_equilibrium(grasp, out, options.equilibrium_tolerance);
     judge(out, options.eigen_tolerance);
     Ok(())
@@ -299,6 +313,62 @@ pub fn analyse(grasp: &Grasp, options: &Options) -> Result<GraspAnalysis> {
     let mut out = GraspAnalysis::default();
     evaluate_into(grasp, options, &mut out)?;
     Ok(out)
+}
+
+/// The sum of the condition's numbers (none for a point manifold).
+#[inline(always)]
+fn condition_sum(c: &StabilityCondition) -> f64 {
+    match c {
+        StabilityCondition::Rolling(v) => *v,
+        StabilityCondition::Sliding(m) => m.sum(),
+        StabilityCondition::Tangent(ev) => ev.iter().sum(),
+    }
+}
+
+/// The [`GraspError::Overflow`] naming the first result that is not finite, or `None`
+/// when every one is (the quick sum of `analyse_validated` itself overflowed).
+#[cold]
+#[inline(never)]
+fn overflow(grasp: &Grasp, a: &GraspAnalysis) -> Option<GraspError> {
+    let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
+    let mut quantity = None;
+    for (name, ok) in [
+        ("wrench", finite(a.wrench.as_slice())),
+        ("stiffness", finite(a.stiffness.as_slice())),
+        ("eigenvalues", finite(a.eigenvalues.as_slice())),
+    ] {
+        if !ok {
+            quantity = Some(name.to_owned());
+            break;
+        }
+    }
+    for (k, f) in a.fingers.iter().enumerate() {
+        if quantity.is_some() {
+            break;
+        }
+        for (name, ok) in [
+            ("joint_torques", finite(f.joint_torques.as_slice())),
+            ("spring_preload", finite(f.spring_preload.as_slice())),
+            (
+                "stability_condition",
+                condition_sum(&f.condition).is_finite()
+                    || f.condition.eigenvalues().iter().all(|x| x.is_finite()),
+            ),
+        ] {
+            if !ok {
+                quantity = Some(format!("finger[{}].{name}", k + 1));
+                break;
+            }
+        }
+    }
+    quantity.map(|quantity| {
+        let (largest_key, largest_value) = super::validate::largest_input(grasp);
+        GraspError::Overflow {
+            quantity,
+            largest_key,
+            largest_value,
+        }
+    })
 }
 
 fn in_equilibrium(grasp: &Grasp, a: &GraspAnalysis, tol: f64) -> bool {

@@ -357,6 +357,64 @@ fn explain(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
     Ok(())
 }
 
+/// The input of largest magnitude and its key, for [`GraspError::Overflow`]: every number
+/// a result scales with (lengths, masses, forces, gravity, stiffness, curvatures; not
+/// the bounded rotations).
+#[cold]
+pub(crate) fn largest_input(grasp: &Grasp) -> (String, f64) {
+    let mut best = (String::new(), 0.0_f64);
+    let mut see = |key: &dyn Fn() -> String, v: f64| {
+        if v.abs() > best.1.abs() || best.0.is_empty() {
+            best = (key(), v);
+        }
+    };
+    let see_pose = |key: &str, p: &Pose, see: &mut dyn FnMut(&dyn Fn() -> String, f64)| {
+        let t = p.translation();
+        see(&|| format!("{key}.x"), t.x);
+        see(&|| format!("{key}.y"), t.y);
+    };
+    see(&|| "gravity[0]".into(), grasp.gravity.x);
+    see(&|| "gravity[1]".into(), grasp.gravity.y);
+    see(&|| "object.mass".into(), grasp.object.mass);
+    see(&|| "object.com[0]".into(), grasp.object.com.x);
+    see(&|| "object.com[1]".into(), grasp.object.com.y);
+    see_pose("object.pose", &grasp.object.pose, &mut see);
+    for (k, finger) in grasp.fingers.iter().enumerate() {
+        let fk = |s: &str| format!("finger[{}].{s}", k + 1);
+        see_pose(&fk("base"), &finger.base, &mut see);
+        for (l, joint) in finger.joints.iter().enumerate() {
+            let jk = |s: &str| format!("finger[{}].joint[{}].{s}", k + 1, l + 1);
+            see_pose(&jk("offset"), &joint.offset, &mut see);
+            see(&|| jk("position"), joint.position);
+            see(&|| jk("mass"), joint.mass);
+            see(&|| jk("com[0]"), joint.com.x);
+            see(&|| jk("com[1]"), joint.com.y);
+        }
+        let n = finger.stiffness.nrows();
+        for (i, v) in finger.stiffness.iter().enumerate() {
+            see(
+                &|| fk(&format!("stiffness[{}][{}]", i % n.max(1), i / n.max(1))),
+                *v,
+            );
+        }
+        match finger.tip {
+            Fingertip::Round { offset, radius, .. } => {
+                see_pose(&fk("tip.offset"), &offset, &mut see);
+                see(&|| fk("tip.radius"), radius);
+            }
+            Fingertip::Frame { frame, curvature } => {
+                see_pose(&fk("tip.frame"), &frame, &mut see);
+                see(&|| fk("tip.curvature"), curvature);
+            }
+        }
+        let c = &finger.contact;
+        see(&|| fk("contact.object_curvature"), c.object_curvature);
+        see(&|| fk("contact.force[0]"), c.force.x);
+        see(&|| fk("contact.force[1]"), c.force.y);
+    }
+    best
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

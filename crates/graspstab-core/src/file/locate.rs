@@ -40,6 +40,7 @@ fn key_and_reason(err: &GraspError, grasp: &Grasp) -> (String, String) {
             (format!("{}.contact.force[1]", finger(f)), err.to_string())
         }
         GraspError::InfeasibleBalance { .. } => ("forces.mode".into(), err.to_string()),
+        GraspError::Overflow { largest_key, .. } => (largest_key.clone(), err.to_string()),
         _ => (String::new(), err.to_string()),
     }
 }
