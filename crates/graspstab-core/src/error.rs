@@ -138,5 +138,37 @@ pub enum GraspError {
     Invalid(String),
 }
 
+/// A number as error messages show it: as written for ordinary magnitudes, in exponent
+/// form when very large or very small (`1e300`, not its 301 digits).
+pub(crate) struct Shown(pub f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a != 0.0 && a.is_finite() && !(1e-5..1e16).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
+}
+
 /// `Result<T, GraspError>`.
 pub type Result<T> = std::result::Result<T, GraspError>;
+
+#[cfg(test)]
+mod tests {
+    use super::Shown;
+
+    #[test]
+    fn numbers_in_messages_are_short() {
+        let shown = |v: f64| Shown(v).to_string();
+        assert_eq!(shown(-1.0), "-1");
+        assert_eq!(shown(0.5), "0.5");
+        assert_eq!(shown(0.0), "0");
+        assert_eq!(shown(1e300), "1e300");
+        assert_eq!(shown(-9223372036854775808.0), "-9.223372036854776e18");
+        assert_eq!(shown(1e-300), "1e-300");
+        assert_eq!(shown(f64::NAN), "NaN");
+    }
+}

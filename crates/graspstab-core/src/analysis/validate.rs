@@ -1,7 +1,7 @@
 //! Input checks that turn every would-be NaN, panic or division by zero into a
 //! [`GraspError`] naming the key.
 
-use crate::error::{GraspError, Result};
+use crate::error::{GraspError, Result, Shown};
 use crate::model::{ContactModel, Fingertip, Grasp};
 use crate::se2::Pose;
 
@@ -232,7 +232,10 @@ fn explain(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
     if grasp.object.mass < 0.0 {
         return Err(GraspError::OutOfRange {
             key: "object.mass".into(),
-            reason: format!("the object mass must be >= 0 (got {})", grasp.object.mass),
+            reason: format!(
+                "the object mass must be >= 0 (got {})",
+                Shown(grasp.object.mass)
+            ),
         });
     }
     finite(|| "object.com[0]".into(), grasp.object.com.x)?;
@@ -272,7 +275,7 @@ fn explain(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
             if joint.mass < 0.0 {
                 return Err(GraspError::OutOfRange {
                     key: jk("mass"),
-                    reason: format!("a link mass must be >= 0 (got {})", joint.mass),
+                    reason: format!("a link mass must be >= 0 (got {})", Shown(joint.mass)),
                 });
             }
         }
@@ -317,7 +320,7 @@ fn explain(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
                 if radius <= 0.0 {
                     return Err(GraspError::OutOfRange {
                         key: fk("tip.radius"),
-                        reason: format!("the fingertip radius must be > 0 (got {radius}); give `frame` and `curvature` for a flat or concave tip"),
+                        reason: format!("the fingertip radius must be > 0 (got {}); give `frame` and `curvature` for a flat or concave tip", Shown(radius)),
                     });
                 }
             }
@@ -349,7 +352,7 @@ fn explain(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
             if mu < 0.0 {
                 return Err(GraspError::OutOfRange {
                     key: fk("contact.friction"),
-                    reason: format!("a friction coefficient must be >= 0 (got {mu})"),
+                    reason: format!("a friction coefficient must be >= 0 (got {})", Shown(mu)),
                 });
             }
         }

@@ -2,6 +2,7 @@
 
 use super::error::{closest, unknown_key_reason, FileError};
 use super::{ForcesMode, GraspFile};
+use crate::error::Shown;
 use crate::model::{Fingertip, Grasp, JointKind};
 use crate::se2::Pose;
 
@@ -691,7 +692,10 @@ impl GraspFile {
             err.line = None;
             err.column = None;
             let blamed = blamed_key(pairs, &err.key);
-            let set: Vec<String> = pairs.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+            let set: Vec<String> = pairs
+                .iter()
+                .map(|(k, v)| format!("{k} = {}", Shown(*v)))
+                .collect();
             let set = set.join(", ");
             err.reason = if err.key.is_empty() || err.key == blamed {
                 format!("after setting {set}: {}", err.reason)

@@ -10,6 +10,7 @@ use serde_spanned::Spanned;
 use super::error::{unknown_key_reason, FileError, LineIndex, Position};
 use super::node::{span_of, Node};
 use super::ForcesMode;
+use crate::error::Shown;
 use crate::model::{Contact, ContactModel, Finger, Fingertip, Grasp, Joint, JointKind, Object};
 use crate::se2::Pose;
 
@@ -425,7 +426,7 @@ fn read_forces(r: &mut Reader, top: &Table) -> Res<ForcesMode> {
                 return Err(r.error(
                     &t.child("grip"),
                     t.get("grip").and_then(span_of),
-                    format!("the grip must be >= 0 N (got {grip})"),
+                    format!("the grip must be >= 0 N (got {})", Shown(grip)),
                 ));
             }
             Ok(ForcesMode::Balance { grip })
@@ -580,7 +581,7 @@ fn read_joint(r: &mut Reader, jt: &Table, has_full: bool) -> Res<(Joint, Option<
             return Err(r.error(
                 &jt.child("stiffness"),
                 jt.get("stiffness").and_then(span_of),
-                format!("a joint stiffness must be > 0 (got {s})"),
+                format!("a joint stiffness must be > 0 (got {})", Shown(s)),
             ))
         }
         _ => {}
