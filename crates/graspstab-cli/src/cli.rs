@@ -147,7 +147,7 @@ pub struct BoundaryArgs {
     #[arg(long = "vary", value_name = "KEY=FROM:TO:SAMPLES")]
     pub vary: VarySpec,
     /// Width of the final bracket of each boundary, relative to TO - FROM.
-    #[arg(long, value_name = "REL", default_value_t = 1e-12)]
+    #[arg(long, value_name = "REL", default_value = "1e-12")]
     pub tolerance: f64,
     /// Which terms enter the stiffness.
     #[arg(long, value_enum, default_value_t = TermsArg::Full)]
