@@ -186,8 +186,15 @@ pub fn stability_boundaries(
         evaluations: 0,
     };
     let n = options.samples;
+    // Both ends exactly (the last value is `upper` itself, not a rounded sum).
     let grid: Vec<f64> = (0..n)
-        .map(|i| lower + (upper - lower) * (i as f64) / ((n - 1) as f64))
+        .map(|i| {
+            if i + 1 == n {
+                upper
+            } else {
+                lower + (upper - lower) * (i as f64) / ((n - 1) as f64)
+            }
+        })
         .collect();
     let sides: Vec<Side> = grid.iter().map(|&x| probe.side(x)).collect();
     let width = (upper - lower) * options.tolerance;
