@@ -36,8 +36,8 @@
 //!
 //! Recounted 2026-12-18 on `main` (70d73da): evaluate 5 551 instructions, with all
 //! sensitivities 15 850, with `sensitivity_into` 13 696 (code-generation drift of the
-//! commits since; the same code); after that day's overflow check (results summed, an
-//! error when not finite): 5 709, 16 223, 14 078. That day's machine ran the same binary at about 750 ns
+//! commits since; the same code); after that day's overflow checks (results summed, an
+//! error when not finite): 5 553, 16 589, 14 448. That day's machine ran the same binary at about 750 ns
 //! or about 1 150 ns per evaluation, from run to run: compare times only in alternating runs.
 use std::hint::black_box;
 

@@ -4,16 +4,17 @@ mod common;
 
 use common::{example, graspstab, json_of};
 use predicates::prelude::*;
+use serde_json::Value;
+
+/// `graspstab boundary examples/NAME --vary VARY` as JSON.
+fn boundary_json(name: &str, vary: &str) -> Value {
+    let file = example(name);
+    json_of(&["boundary", file.to_str().unwrap(), "--vary", vary])
+}
 
 #[test]
 fn example_3_turns_unstable_near_0_93_kg() {
-    let file = example("yamada-example-3.toml");
-    let v = json_of(&[
-        "boundary",
-        file.to_str().unwrap(),
-        "--vary",
-        "object.mass=0:2:65",
-    ]);
+    let v = boundary_json("yamada-example-3.toml", "object.mass=0:2:65");
     assert_eq!(v["key"], "object.mass");
     assert_eq!(
         (v["lower"].as_f64(), v["upper"].as_f64()),
@@ -61,13 +62,7 @@ fn the_keys_come_in_a_readable_order() {
 
 #[test]
 fn no_change_is_an_empty_list_and_exit_0() {
-    let file = example("yamada-example-2.toml");
-    let v = json_of(&[
-        "boundary",
-        file.to_str().unwrap(),
-        "--vary",
-        "object.mass=0:1:9",
-    ]);
+    let v = boundary_json("yamada-example-2.toml", "object.mass=0:1:9");
     assert_eq!(v["boundaries"].as_array().unwrap().len(), 0);
     assert_eq!(v["at_lower"], "stable");
 }

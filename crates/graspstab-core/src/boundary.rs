@@ -42,8 +42,7 @@ impl Default for BoundaryOptions {
 }
 
 /// The verdict at one parameter value (serialised as [`State::as_str`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum State {
     /// The grasp is stable.
     Stable,
@@ -61,6 +60,12 @@ impl State {
             State::Unstable => "unstable",
             State::Invalid => "invalid",
         }
+    }
+}
+
+impl Serialize for State {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.as_str())
     }
 }
 
@@ -125,9 +130,9 @@ pub struct Boundaries {
 /// value, as in a sweep.
 ///
 /// Errors: a key that does not exist or cannot be set (named as [`GraspFile::set`]
-/// names it), a non-finite, empty or overflowing interval, fewer than 2 or more than
-/// [`MAX_SAMPLES`] samples, a tolerance that is not in (0, 1). A value at which the grasp cannot be evaluated is not an error: it is
-/// the [`State::Invalid`] state, and its boundaries are located like the others.
+/// names it), and the arguments [`check_arguments`] rejects. A value at which the grasp
+/// cannot be evaluated is not an error: it is the [`State::Invalid`] state, and its
+/// boundaries are located like the others.
 ///
 /// ```
 /// use graspstab_core::boundary::{stability_boundaries, BoundaryOptions, State};
@@ -147,35 +152,13 @@ pub fn stability_boundaries(
     to: f64,
     options: &BoundaryOptions,
 ) -> Result<Boundaries, FileError> {
-    let usage = |reason: String| FileError {
+    check_arguments(from, to, options).map_err(|reason| FileError {
         file: file.origin.clone(),
         line: None,
         column: None,
         key: key.to_owned(),
         reason,
-    };
-    if !(from.is_finite() && to.is_finite()) || from == to {
-        return Err(usage(format!(
-            "the interval [{from}, {to}] must have two different finite ends"
-        )));
-    }
-    if !(to - from).is_finite() {
-        return Err(usage(format!(
-            "the interval [{from}, {to}] is too wide: its width is not a finite number"
-        )));
-    }
-    if !(2..=MAX_SAMPLES).contains(&options.samples) {
-        return Err(usage(format!(
-            "the samples must be from 2 to {MAX_SAMPLES}, got {}",
-            options.samples
-        )));
-    }
-    if !(options.tolerance > 0.0 && options.tolerance < 1.0) {
-        return Err(usage(format!(
-            "the tolerance must be in (0, 1), got {}",
-            options.tolerance
-        )));
-    }
+    })?;
     // The key itself must exist and take numbers (an invalid value is a state, not this).
     file.get(key)?;
     let (lower, upper) = if from < to { (from, to) } else { (to, from) };
@@ -242,6 +225,42 @@ pub fn stability_boundaries(
     })
 }
 
+/// The checks of [`stability_boundaries`] on its numeric arguments, with the reason of
+/// the first that fails (front ends call it to report a usage error before reading a
+/// file): two different finite ends whose difference is finite, 2 to [`MAX_SAMPLES`]
+/// samples, a tolerance in (0, 1).
+///
+/// ```
+/// use graspstab_core::boundary::{check_arguments, BoundaryOptions};
+/// assert!(check_arguments(0.0, 1.0, &BoundaryOptions::default()).is_ok());
+/// assert!(check_arguments(1.0, 1.0, &BoundaryOptions::default()).is_err());
+/// ```
+pub fn check_arguments(from: f64, to: f64, options: &BoundaryOptions) -> Result<(), String> {
+    if !(from.is_finite() && to.is_finite()) || from == to {
+        return Err(format!(
+            "the interval [{from}, {to}] must have two different finite ends"
+        ));
+    }
+    if !(to - from).is_finite() {
+        return Err(format!(
+            "the interval [{from}, {to}] is too wide: its width is not a finite number"
+        ));
+    }
+    if !(2..=MAX_SAMPLES).contains(&options.samples) {
+        return Err(format!(
+            "the samples must be from 2 to {MAX_SAMPLES}, got {}",
+            options.samples
+        ));
+    }
+    if !(options.tolerance > 0.0 && options.tolerance < 1.0) {
+        return Err(format!(
+            "the tolerance must be in (0, 1), got {}",
+            options.tolerance
+        ));
+    }
+    Ok(())
+}
+
 /// Evaluates the verdict of a copy of the file with `key` set to a value.
 struct Probe<'a> {
     file: GraspFile,
@@ -291,7 +310,7 @@ impl Probe<'_> {
                         State::Unstable
                     },
                     reasons,
-                    eigenvalues: Some([a.eigenvalues[0], a.eigenvalues[1], a.eigenvalues[2]]),
+                    eigenvalues: Some(a.eigenvalues.into()),
                 }
             }
         }

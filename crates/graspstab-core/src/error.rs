@@ -127,8 +127,9 @@ pub enum GraspError {
     Overflow {
         /// The first result that is not finite, e.g. `stiffness` or `finger[2].joint_torques`.
         quantity: String,
-        /// The key of the input of largest magnitude (lengths, angles, masses, forces,
-        /// gravity, stiffness, curvatures), e.g. `object.pose.y`.
+        /// The key of the input of largest magnitude among those the results scale with
+        /// (lengths, joint positions, masses, forces, gravity, stiffness, curvatures; not
+        /// the pose angles), e.g. `object.pose.y`.
         largest_key: String,
         /// Its value.
         largest_value: f64,

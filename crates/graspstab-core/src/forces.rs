@@ -220,6 +220,14 @@ fn parts_into(
             grip_part[k].y = 0.0;
         }
     }
+    // Finite inputs can still overflow here (a gravity of 1e300): an error, not NaN forces.
+    let finite = |parts: &[Vector2<f64>]| parts.iter().all(|f| f.x.is_finite() && f.y.is_finite());
+    if !(finite(mass_part) && finite(grip_part)) {
+        return Err(crate::analysis::overflow_error(
+            grasp,
+            "the balancing contact forces".into(),
+        ));
+    }
     Ok(())
 }
 

@@ -5,52 +5,49 @@
 //! all of them, so buffers sized for one shape meet the next. Nothing may panic; an `Ok`
 //! analysis must be finite; the batch must give the same verdict as a single evaluation.
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
+mod support {
+    pub mod hostile;
+    pub mod random;
+}
 
 use graspstab_core::analysis::sensitivity::{sensitivity_into, Sensitivity};
 use graspstab_core::batch::{evaluate_batch, BatchInputs};
 use graspstab_core::examples::yamada_example;
+use graspstab_core::report::GraspReport;
 use graspstab_core::verify::{compare, VerifyOptions};
-use graspstab_core::{Evaluator, Grasp, GraspAnalysis, Joint, JointKind, Options, Pose};
+use graspstab_core::{Evaluator, Grasp, Joint, JointKind, Options, Pose};
 use nalgebra::DMatrix;
+use support::hostile::{finite_report, Findings, Outcome};
+use support::random::Rng;
 
-/// A small deterministic generator (xorshift), so failures are reproducible by seed.
-struct Rng(u64);
+/// The values put into single fields.
+const HOSTILE: [f64; 10] = [
+    0.0,
+    -0.0,
+    -1.0,
+    1e-300,
+    1e300,
+    -1e300,
+    f64::NAN,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    123456789.0,
+];
 
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
+/// A uniform index below `n` (≥ 1).
+fn below(rng: &mut Rng, n: usize) -> usize {
+    rng.int(0, n - 1)
+}
 
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-
-    fn hostile(&mut self) -> f64 {
-        const VALUES: [f64; 10] = [
-            0.0,
-            -0.0,
-            -1.0,
-            1e-300,
-            1e300,
-            -1e300,
-            f64::NAN,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            123456789.0,
-        ];
-        VALUES[self.below(VALUES.len())]
-    }
+fn hostile(rng: &mut Rng) -> f64 {
+    HOSTILE[below(rng, HOSTILE.len())]
 }
 
 /// One random structural or numeric change of `g`.
 fn mutate(g: &mut Grasp, rng: &mut Rng) -> String {
     let nf = g.fingers.len();
-    let k = if nf == 0 { 0 } else { rng.below(nf) };
-    match rng.below(14) {
+    let k = if nf == 0 { 0 } else { below(rng, nf) };
+    match below(rng, 14) {
         0 if nf > 0 => {
             g.fingers.remove(k);
             format!("finger {k} removed")
@@ -61,12 +58,12 @@ fn mutate(g: &mut Grasp, rng: &mut Rng) -> String {
             format!("finger {k} duplicated")
         }
         2 if nf > 0 && !g.fingers[k].joints.is_empty() => {
-            let l = rng.below(g.fingers[k].joints.len());
+            let l = below(rng, g.fingers[k].joints.len());
             g.fingers[k].joints.remove(l);
             format!("finger {k} joint {l} removed (stiffness not resized)")
         }
         3 if nf > 0 && g.fingers[k].joints.len() < 7 => {
-            let kind = if rng.below(2) == 0 {
+            let kind = if below(rng, 2) == 0 {
                 JointKind::Revolute
             } else {
                 JointKind::Prismatic
@@ -81,7 +78,7 @@ fn mutate(g: &mut Grasp, rng: &mut Rng) -> String {
             format!("finger {k}: a {kind:?} joint added (stiffness not resized)")
         }
         4 if nf > 0 => {
-            let (r, c) = (rng.below(5), rng.below(5));
+            let (r, c) = (below(rng, 5), below(rng, 5));
             g.fingers[k].stiffness = DMatrix::from_element(r, c, 1.0);
             format!("finger {k} stiffness {r}x{c}")
         }
@@ -91,9 +88,9 @@ fn mutate(g: &mut Grasp, rng: &mut Rng) -> String {
             format!("finger {k} stiffness resized to {n}x{n}")
         }
         6 if nf > 0 && !g.fingers[k].joints.is_empty() => {
-            let l = rng.below(g.fingers[k].joints.len());
-            let v = rng.hostile();
-            match rng.below(3) {
+            let l = below(rng, g.fingers[k].joints.len());
+            let v = hostile(rng);
+            match below(rng, 3) {
                 0 => g.fingers[k].joints[l].position = v,
                 1 => g.fingers[k].joints[l].mass = v,
                 _ => g.fingers[k].joints[l].com.x = v,
@@ -101,8 +98,8 @@ fn mutate(g: &mut Grasp, rng: &mut Rng) -> String {
             format!("finger {k} joint {l} value {v}")
         }
         7 if nf > 0 => {
-            let v = rng.hostile();
-            match rng.below(3) {
+            let v = hostile(rng);
+            match below(rng, 3) {
                 0 => g.fingers[k].contact.force.x = v,
                 1 => g.fingers[k].contact.force.y = v,
                 _ => g.fingers[k].contact.object_curvature = v,
@@ -112,17 +109,17 @@ fn mutate(g: &mut Grasp, rng: &mut Rng) -> String {
         8 if nf > 0 => {
             let n = g.fingers[k].stiffness.len();
             if n > 0 {
-                let i = rng.below(n);
-                g.fingers[k].stiffness[i] = rng.hostile();
+                let i = below(rng, n);
+                g.fingers[k].stiffness[i] = hostile(rng);
             }
             format!("finger {k} stiffness entry")
         }
         9 => {
-            g.object.mass = rng.hostile();
+            g.object.mass = hostile(rng);
             format!("object mass {}", g.object.mass)
         }
         10 => {
-            g.gravity.x = rng.hostile();
+            g.gravity.x = hostile(rng);
             format!("gravity x {}", g.gravity.x)
         }
         11 if nf > 0 => {
@@ -133,26 +130,14 @@ fn mutate(g: &mut Grasp, rng: &mut Rng) -> String {
             format!("finger {k} contact model switched")
         }
         12 if nf > 0 => {
-            g.fingers[k].base = Pose::new(rng.hostile(), 0.0, rng.hostile());
+            g.fingers[k].base = Pose::new(hostile(rng), 0.0, hostile(rng));
             format!("finger {k} base pose")
         }
         _ => {
-            g.object.pose = Pose::new(0.0, rng.hostile(), 0.0);
+            g.object.pose = Pose::new(0.0, hostile(rng), 0.0);
             "object pose".to_owned()
         }
     }
-}
-
-fn finite(a: &GraspAnalysis) -> bool {
-    a.wrench.iter().all(|v| v.is_finite())
-        && a.stiffness.iter().all(|v| v.is_finite())
-        && a.eigenvalues.iter().all(|v| v.is_finite())
-        && a.eigenvectors.iter().all(|v| v.is_finite())
-        && a.fingers.iter().all(|f| {
-            f.stiffness.iter().all(|v| v.is_finite())
-                && f.joint_torques.iter().all(|v| v.is_finite())
-                && f.condition.eigenvalues().iter().all(|v| v.is_finite())
-        })
 }
 
 /// Everything a planner calls on one grasp, with reused state; `Err` for a finding.
@@ -161,23 +146,18 @@ fn exercise(
     evaluator: &mut Evaluator,
     sens: &mut Sensitivity,
     slow: bool,
-) -> Result<&'static str, String> {
+) -> Result<Outcome, String> {
     let analysis = match evaluator.evaluate(g) {
         Ok(a) => a.clone(),
         Err(_) => return Ok("error"),
     };
-    if !finite(&analysis) {
-        return Err("Ok analysis with a non-finite number".into());
-    }
-    if sensitivity_into(g, &analysis, sens).is_ok()
-        && !sens
-            .d_stiffness_d_object_mass
-            .iter()
-            .flatten()
-            .all(|v| v.is_finite())
-    {
-        return Err("Ok sensitivity with a non-finite number".into());
-    }
+    // The analysis, and the sensitivities when they exist, as the report shows them.
+    let with_sensitivity = sensitivity_into(g, &analysis, sens).is_ok();
+    finite_report(&GraspReport::new(
+        g,
+        &analysis,
+        with_sensitivity.then_some(&*sens),
+    ))?;
     // The batch of one sample (the template's own values) agrees with the evaluation.
     let mass = [g.object.mass];
     let inputs = BatchInputs {
@@ -207,10 +187,9 @@ fn exercise(
 fn hostile_grasps_through_the_api_never_panic_and_ok_results_are_finite() {
     let mut evaluator = Evaluator::new(Options::default());
     let mut sens = Sensitivity::default();
-    let mut findings = Vec::new();
-    let (mut cases, mut analysed) = (0, 0);
+    let mut findings = Findings::default();
     for seed in 1..=400u64 {
-        let mut rng = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+        let mut rng = Rng::new(seed);
         let example = 1 + (seed % 6) as u8;
         let mut g = yamada_example(example, 0.1).unwrap();
         let mut history = Vec::new();
@@ -218,24 +197,12 @@ fn hostile_grasps_through_the_api_never_panic_and_ok_results_are_finite() {
         // buffers see every shape on the way.
         for step in 0..6 {
             history.push(mutate(&mut g, &mut rng));
-            cases += 1;
             let slow = (seed + step) % 37 == 0;
-            match catch_unwind(AssertUnwindSafe(|| {
-                exercise(&g, &mut evaluator, &mut sens, slow)
-            })) {
-                Ok(Ok("analysed")) => analysed += 1,
-                Ok(Ok(_)) => {}
-                Ok(Err(f)) => findings.push(format!("seed {seed}: {}: {f}", history.join(" > "))),
-                Err(_) => findings.push(format!("seed {seed}: {}: PANIC", history.join(" > "))),
-            }
+            let what = format!("seed {seed}: {}", history.join(" > "));
+            findings.run(&what, || exercise(&g, &mut evaluator, &mut sens, slow));
         }
     }
-    eprintln!(
-        "{cases} API cases, {analysed} analysed, {} findings",
-        findings.len()
-    );
-    assert!(analysed > 100, "only {analysed} of {cases} analysed");
-    assert!(findings.is_empty(), "{}", findings.join("\n"));
+    findings.assert_none("API", 2400, &[("analysed", 101)]);
 }
 
 #[test]

@@ -1,7 +1,9 @@
 //! `graspstab boundary FILE --vary KEY=FROM:TO:SAMPLES`: where the verdict changes as one
 //! parameter varies (`graspstab_core::boundary`), as JSON.
 
-use graspstab_core::boundary::{stability_boundaries, Boundaries, BoundaryOptions, MAX_SAMPLES};
+use graspstab_core::boundary::{
+    check_arguments, stability_boundaries, Boundaries, BoundaryOptions,
+};
 use graspstab_core::Options;
 use serde::Serialize;
 
@@ -13,23 +15,6 @@ use crate::output::write_json;
 /// Runs `graspstab boundary`.
 pub fn run(args: &BoundaryArgs) -> Result<(), CliError> {
     let vary = &args.vary;
-    if !(2..=MAX_SAMPLES).contains(&vary.steps) {
-        return Err(CliError::Usage(format!(
-            "--vary {vary}: SAMPLES must be from 2 (both ends of the interval) to {MAX_SAMPLES}"
-        )));
-    }
-    if vary.from == vary.to || !(vary.to - vary.from).is_finite() {
-        return Err(CliError::Usage(format!(
-            "--vary {vary}: FROM and TO must differ, by a finite number"
-        )));
-    }
-    if !(args.tolerance > 0.0 && args.tolerance < 1.0) {
-        return Err(CliError::Usage(format!(
-            "--tolerance {}: must be in (0, 1)",
-            args.tolerance
-        )));
-    }
-    let file = read_grasp_file(&args.file)?;
     let options = BoundaryOptions {
         samples: vary.steps,
         tolerance: args.tolerance,
@@ -38,6 +23,15 @@ pub fn run(args: &BoundaryArgs) -> Result<(), CliError> {
             ..Options::default()
         },
     };
+    // Bad numbers on the command line are a usage error (exit 2), found before the file
+    // is read; the core's own check would report them as an input error.
+    check_arguments(vary.from, vary.to, &options).map_err(|reason| {
+        CliError::Usage(format!(
+            "--vary {vary} --tolerance {}: {reason}",
+            args.tolerance
+        ))
+    })?;
+    let file = read_grasp_file(&args.file)?;
     let found = stability_boundaries(&file, &vary.key, vary.from, vary.to, &options)?;
     let report = Report {
         file: &file.origin,

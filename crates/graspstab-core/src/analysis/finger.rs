@@ -43,6 +43,16 @@ impl StabilityCondition {
         }
     }
 
+    /// The condition's stored numbers: the value, the 2×2 matrix (column-major) or the
+    /// eigenvalues (none for a point manifold). No allocation.
+    pub(crate) fn numbers(&self) -> &[f64] {
+        match self {
+            StabilityCondition::Rolling(v) => std::slice::from_ref(v),
+            StabilityCondition::Sliding(m) => m.as_slice(),
+            StabilityCondition::Tangent(ev) => ev,
+        }
+    }
+
     /// Eigenvalues, ascending.
     pub fn eigenvalues(&self) -> Vec<f64> {
         match self {

@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
-use super::finger::{analyse_finger3, FingerAnalysis, StabilityCondition};
+use super::finger::{analyse_finger3, FingerAnalysis};
 use super::general::analyse_finger_general;
 use super::validate::validate_for_closed_forms;
 use super::{validate, Options};
@@ -277,8 +277,9 @@ fn analyse_validated(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) 
             check += analyse_finger3(finger, &object_pose, &grasp.gravity, options.terms, fa)?;
         } else {
             analyse_finger_general(finger, &object_pose, &grasp.gravity, options.terms, fa)?;
-            check +=
-                fa.joint_torques.sum() + fa.spring_preload.sum() + condition_sum(&fa.condition);
+            check += fa.joint_torques.sum()
+                + fa.spring_preload.sum()
+                + fa.condition.numbers().iter().sum::<f64>();
         }
         g += fa.wrench;
         h += fa.stiffness;
@@ -315,60 +316,30 @@ pub fn analyse(grasp: &Grasp, options: &Options) -> Result<GraspAnalysis> {
     Ok(out)
 }
 
-/// The sum of the condition's numbers (none for a point manifold).
-#[inline(always)]
-fn condition_sum(c: &StabilityCondition) -> f64 {
-    match c {
-        StabilityCondition::Rolling(v) => *v,
-        StabilityCondition::Sliding(m) => m.sum(),
-        StabilityCondition::Tangent(ev) => ev.iter().sum(),
-    }
-}
-
 /// The [`GraspError::Overflow`] naming the first result that is not finite, or `None`
 /// when every one is (the quick sum of `analyse_validated` itself overflowed).
 #[cold]
 #[inline(never)]
 fn overflow(grasp: &Grasp, a: &GraspAnalysis) -> Option<GraspError> {
     let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
-    let mut quantity = None;
-    for (name, ok) in [
-        ("wrench", finite(a.wrench.as_slice())),
-        ("stiffness", finite(a.stiffness.as_slice())),
-        ("eigenvalues", finite(a.eigenvalues.as_slice())),
-    ] {
-        if !ok {
-            quantity = Some(name.to_owned());
-            break;
-        }
-    }
-    for (k, f) in a.fingers.iter().enumerate() {
-        if quantity.is_some() {
-            break;
-        }
-        for (name, ok) in [
-            ("joint_torques", finite(f.joint_torques.as_slice())),
-            ("spring_preload", finite(f.spring_preload.as_slice())),
-            (
-                "stability_condition",
-                condition_sum(&f.condition).is_finite()
-                    || f.condition.eigenvalues().iter().all(|x| x.is_finite()),
-            ),
-        ] {
-            if !ok {
-                quantity = Some(format!("finger[{}].{name}", k + 1));
-                break;
-            }
-        }
-    }
-    quantity.map(|quantity| {
-        let (largest_key, largest_value) = super::validate::largest_input(grasp);
-        GraspError::Overflow {
-            quantity,
-            largest_key,
-            largest_value,
-        }
-    })
+    let grasp_results = [
+        ("wrench".to_owned(), a.wrench.as_slice()),
+        ("stiffness".to_owned(), a.stiffness.as_slice()),
+        ("eigenvalues".to_owned(), a.eigenvalues.as_slice()),
+    ];
+    let finger_results = a.fingers.iter().enumerate().flat_map(|(k, f)| {
+        let name = move |what: &str| format!("finger[{}].{what}", k + 1);
+        [
+            (name("joint_torques"), f.joint_torques.as_slice()),
+            (name("spring_preload"), f.spring_preload.as_slice()),
+            (name("stability_condition"), f.condition.numbers()),
+        ]
+    });
+    let (quantity, _) = grasp_results
+        .into_iter()
+        .chain(finger_results)
+        .find(|(_, values)| !finite(values))?;
+    Some(super::validate::overflow_error(grasp, quantity))
 }
 
 fn in_equilibrium(grasp: &Grasp, a: &GraspAnalysis, tol: f64) -> bool {

@@ -26,7 +26,7 @@ pub(crate) use finger::{
     b_transpose_times, contact_matrix_transpose_times, curvature_block, times_b,
     times_contact_matrix,
 };
-pub(crate) use validate::sample_values_pass;
+pub(crate) use validate::{overflow_error, sample_values_pass};
 
 /// Which terms enter the stiffness.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]

@@ -259,7 +259,92 @@ pub fn sensitivity_into(
     }
     out.d_stiffness_d_object_mass = d_mass_total;
     out.d_stiffness_d_link_mass = d_link_total;
-    Ok(())
+    // Finite inputs can still overflow (as in the analysis): an error, never a NaN.
+    if out.sum_of_all().is_finite() {
+        return Ok(());
+    }
+    match out.first_non_finite() {
+        None => Ok(()), // only the sum of finite numbers overflowed
+        Some(quantity) => Err(super::overflow_error(grasp, quantity)),
+    }
+}
+
+impl Sensitivity {
+    /// The sum of every derivative: finite when all are (an ∞ or a NaN makes it
+    /// non-finite, as in validation), by one addition each.
+    fn sum_of_all(&self) -> f64 {
+        let sum = |xs: &[f64]| xs.iter().sum::<f64>();
+        let mut total = self.d_stiffness_d_object_mass.map_or(0.0, |m| m.sum())
+            + self.d_stiffness_d_link_mass.sum();
+        for f in self.d_force_d_object_mass.iter().flatten() {
+            total += f.sum();
+        }
+        for f in &self.fingers {
+            total += f.d_stiffness_d_object_curvature.sum()
+                + f.d_stiffness_d_finger_curvature.sum()
+                + sum(f.d_condition_d_object_curvature.numbers())
+                + sum(f.d_condition_d_finger_curvature.numbers())
+                + f.contact_condition_difference.map_or(0.0, |m| m.sum())
+                + f.d_joint_torques_d_object_mass
+                    .as_ref()
+                    .map_or(0.0, |v| v.sum())
+                + f.d_condition_d_object_mass
+                    .as_ref()
+                    .map_or(0.0, |c| sum(c.numbers()))
+                + f.d_stiffness_d_object_mass.map_or(0.0, |m| m.sum())
+                + f.d_joint_torques_d_link_mass.sum()
+                + sum(f.d_condition_d_link_mass.numbers())
+                + f.d_stiffness_d_link_mass.sum()
+                + f.d_stiffness_d_each_link_mass
+                    .iter()
+                    .map(|m| m.sum())
+                    .sum::<f64>();
+        }
+        total
+    }
+
+    /// The name (as reported) of the first derivative that is not a finite number.
+    #[cold]
+    fn first_non_finite(&self) -> Option<String> {
+        let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
+        let finite_condition = |c: &StabilityCondition| finite(c.numbers());
+        if !self
+            .d_stiffness_d_object_mass
+            .is_none_or(|m| finite(m.as_slice()))
+        {
+            return Some("sensitivity.d_stiffness_d_object_mass".into());
+        }
+        let mut forces = self.d_force_d_object_mass.iter().flatten();
+        if !forces.all(|f| finite(f.as_slice())) {
+            return Some("sensitivity.d_force_d_object_mass".into());
+        }
+        if !finite(self.d_stiffness_d_link_mass.as_slice()) {
+            return Some("sensitivity.d_stiffness_d_link_mass".into());
+        }
+        self.fingers.iter().enumerate().find_map(|(k, f)| {
+            let ok = finite(f.d_stiffness_d_object_curvature.as_slice())
+                && finite(f.d_stiffness_d_finger_curvature.as_slice())
+                && finite_condition(&f.d_condition_d_object_curvature)
+                && finite_condition(&f.d_condition_d_finger_curvature)
+                && f.contact_condition_difference
+                    .is_none_or(|m| finite(m.as_slice()))
+                && f.d_joint_torques_d_object_mass
+                    .as_ref()
+                    .is_none_or(|v| finite(v.as_slice()))
+                && f.d_condition_d_object_mass
+                    .as_ref()
+                    .is_none_or(finite_condition)
+                && f.d_stiffness_d_object_mass
+                    .is_none_or(|m| finite(m.as_slice()))
+                && finite(f.d_joint_torques_d_link_mass.as_slice())
+                && finite_condition(&f.d_condition_d_link_mass)
+                && finite(f.d_stiffness_d_link_mass.as_slice())
+                && f.d_stiffness_d_each_link_mass
+                    .iter()
+                    .all(|m| finite(m.as_slice()));
+            (!ok).then(|| format!("sensitivity.fingers[{k}]"))
+        })
+    }
 }
 
 impl Default for Sensitivity {

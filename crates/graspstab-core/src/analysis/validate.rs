@@ -360,11 +360,21 @@ fn explain(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
     Ok(())
 }
 
+/// The [`GraspError::Overflow`] for a `quantity` computed from `grasp` that is not finite.
+#[cold]
+pub(crate) fn overflow_error(grasp: &Grasp, quantity: String) -> GraspError {
+    let (largest_key, largest_value) = largest_input(grasp);
+    GraspError::Overflow {
+        quantity,
+        largest_key,
+        largest_value,
+    }
+}
+
 /// The input of largest magnitude and its key, for [`GraspError::Overflow`]: every number
 /// a result scales with (lengths, masses, forces, gravity, stiffness, curvatures; not
 /// the bounded rotations).
-#[cold]
-pub(crate) fn largest_input(grasp: &Grasp) -> (String, f64) {
+fn largest_input(grasp: &Grasp) -> (String, f64) {
     let mut best = (String::new(), 0.0_f64);
     let mut see = |key: &dyn Fn() -> String, v: f64| {
         if v.abs() > best.1.abs() || best.0.is_empty() {

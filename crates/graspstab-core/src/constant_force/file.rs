@@ -75,7 +75,7 @@ pub fn parse_toml(text: &str, origin: &str) -> Result<ConstantForceInput, Consta
     Parser { text, origin }.input(&table)
 }
 
-const TOP_KEYS: &[&str] = &[
+pub(crate) const TOP_KEYS: &[&str] = &[
     "format", "kind", "name", "dim", "mass", "gravity", "contact", "internal",
 ];
 const CONTACT_KEYS: &[&str] = &["point", "force"];
@@ -361,11 +361,14 @@ impl Parser<'_> {
                 let hint = suggest(k, known)
                     .map(|s| format!("; did you mean `{s}`?"))
                     .unwrap_or_default();
-                let extra = if prefix.is_empty() && k == "finger" {
-                    " (this looks like a grasp file: use `graspstab eval`)"
-                } else {
-                    ""
-                };
+                // An unknown top-level key that a grasp file has (`finger`, `object`,
+                // `forces`): say which command reads such files.
+                let extra =
+                    if prefix.is_empty() && crate::file::parse::TOP_KEYS.contains(&k.as_str()) {
+                        " (this looks like a grasp file: use `graspstab eval`)"
+                    } else {
+                        ""
+                    };
                 return Err(self.error(
                     &key,
                     format!(

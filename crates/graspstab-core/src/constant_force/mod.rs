@@ -41,7 +41,7 @@ mod analysis;
 mod checks;
 pub mod decomposition;
 #[cfg(feature = "toml")]
-mod file;
+pub(crate) mod file;
 mod grasp;
 mod grasp_matrix;
 mod input;

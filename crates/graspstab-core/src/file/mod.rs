@@ -77,7 +77,7 @@ mod error;
 mod locate;
 mod node;
 mod params;
-mod parse;
+pub(crate) mod parse;
 mod write;
 
 use std::collections::HashMap;

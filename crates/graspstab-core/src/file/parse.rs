@@ -19,10 +19,7 @@ type Res<T> = Result<T, FileError>;
 /// A string value and where it is in the file.
 type StrAt<'n> = (&'n str, Option<Range<usize>>);
 
-const TOP_KEYS: &[&str] = &["format", "name", "gravity", "object", "finger", "forces"];
-/// Top-level keys of a constant-force file (`crate::constant_force::file`) that a grasp
-/// file does not have.
-const CONSTANT_FORCE_ONLY_KEYS: &[&str] = &["kind", "dim", "mass", "contact", "internal"];
+pub(crate) const TOP_KEYS: &[&str] = &["format", "name", "gravity", "object", "finger", "forces"];
 const OBJECT_KEYS: &[&str] = &["mass", "com", "pose"];
 const FORCES_KEYS: &[&str] = &["mode", "grip"];
 const FINGER_KEYS: &[&str] = &["name", "base", "stiffness", "joint", "tip", "contact"];
@@ -299,8 +296,9 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         entries,
     };
     r.check_keys(&top, TOP_KEYS).map_err(|mut e| {
-        // A constant-force file read as a grasp file: say which command reads it.
-        if CONSTANT_FORCE_ONLY_KEYS.contains(&e.key.as_str()) {
+        // An unknown top-level key that a constant-force file has: say which command
+        // reads such files.
+        if crate::constant_force::file::TOP_KEYS.contains(&e.key.as_str()) {
             e.reason += " (this looks like a constant-force file: use `graspstab forces`)";
         }
         e
