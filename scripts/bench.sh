@@ -3,6 +3,8 @@
 #
 #   scripts/bench.sh criterion [FILTER]  criterion benches, short runs (wall clock)
 #   scripts/bench.sh callgrind           instructions per evaluation (stable on a busy machine)
+#   scripts/bench.sh mix [ARGS]          the same by function and kind of instruction
+#                                        (scripts/instruction_mix.py; e.g. --batch-mix)
 #   scripts/bench.sh numpy               the NumPy comparison (scripts/compare_numpy.py)
 #
 # Wall-clock figures on a shared machine move by ±20 %; compare commits with `callgrind`.
@@ -37,11 +39,17 @@ case "${1:-criterion}" in
       echo "instructions per evaluation${mode:+ with $mode}: $(( (large - small) / 10000 ))"
     done
     ;;
+  mix)
+    shift
+    command -v valgrind >/dev/null || { echo "valgrind is required" >&2; exit 1; }
+    cargo build --quiet --release --example time_evaluate
+    python3 scripts/instruction_mix.py "$@"
+    ;;
   numpy)
     python3 scripts/compare_numpy.py
     ;;
   *)
-    echo "usage: $0 [criterion [FILTER] | callgrind | numpy]" >&2
+    echo "usage: $0 [criterion [FILTER] | callgrind | mix [ARGS] | numpy]" >&2
     exit 2
     ;;
 esac
