@@ -14,10 +14,11 @@
 //!
 //! A sample that cannot be analysed (a singular finger, a negative mass, forces that
 //! cannot balance the object...) does not stop the batch: its `errors[i]` holds the
-//! reason, its numbers are NaN and `stable[i]` is false. Only inputs of the wrong shape
-//! are an error of the whole call.
+//! reason, its numbers are NaN, `stable[i]` and `equilibrium[i]` are false and
+//! `reasons[i]` is empty. Only inputs of the wrong shape are an error of the whole call.
 //!
 //! ```
+//! use graspstab_core::analysis::ReasonCodes;
 //! use graspstab_core::batch::{evaluate_batch, BatchInputs};
 //! use graspstab_core::{examples::yamada_example, Options};
 //! let grasp = yamada_example(1, 0.5).unwrap();
@@ -29,11 +30,14 @@
 //! // Section 4.1: over the palm, Example 1 holds a massless object but not 0.5 kg.
 //! assert!(r.stable[0] && !r.stable[1] && r.errors[1].is_none());
 //! assert!(r.eigenvalues[3] < 0.0); // sample 1's rotational eigenvalue
+//! assert_eq!(r.reasons[1], ReasonCodes::NON_POSITIVE_EIGENVALUE); // it tips over
 //! assert!(r.errors[2].as_ref().unwrap().to_string().contains("object.mass"));
 //! assert!(r.eigenvalues[6].is_nan()); // row 2 has no numbers
 //! ```
 
-use crate::analysis::{sample_values_pass, validate, Evaluator, GraspAnalysis, Options};
+use crate::analysis::{
+    sample_values_pass, validate, Evaluator, GraspAnalysis, Options, ReasonCodes,
+};
 use crate::error::{GraspError, Result};
 use crate::forces;
 use crate::model::Grasp;
@@ -82,6 +86,13 @@ pub struct BatchResults {
     pub eigenvectors: Vec<f64>,
     /// The verdict of each sample (false for a sample that failed).
     pub stable: Vec<bool>,
+    /// G = 0 within [`Options::equilibrium_tolerance`], per sample (false for a sample
+    /// that failed).
+    pub equilibrium: Vec<bool>,
+    /// The kinds of reason each sample's verdict gives (empty when it is stable, and for
+    /// a sample that failed: see `errors`). The full reasons of a row, with their numbers,
+    /// come from evaluating its grasp.
+    pub reasons: Vec<ReasonCodes>,
     /// τ_sk (eq 41), N × (total joints), finger-major.
     pub joint_torques: Vec<f64>,
     /// The smallest eigenvalue of each finger's stability condition (eqs 21, 30),
@@ -110,6 +121,8 @@ impl BatchResults {
         self.eigenvalues.resize(len * 3, f64::NAN);
         self.eigenvectors.resize(len * 9, f64::NAN);
         self.stable.resize(len, false);
+        self.equilibrium.resize(len, false);
+        self.reasons.resize(len, ReasonCodes::empty());
         self.joint_torques.resize(len * joints, f64::NAN);
         self.finger_condition_min.resize(len * fingers, f64::NAN);
         self.forces.resize(len * fingers * 2, f64::NAN);
@@ -291,6 +304,8 @@ struct Rows<'a> {
     eigenvalues: &'a mut [f64],
     eigenvectors: &'a mut [f64],
     stable: &'a mut [bool],
+    equilibrium: &'a mut [bool],
+    reasons: &'a mut [ReasonCodes],
     joint_torques: &'a mut [f64],
     finger_condition_min: &'a mut [f64],
     forces: &'a mut [f64],
@@ -309,6 +324,8 @@ impl<'a> Rows<'a> {
             eigenvalues: &mut r.eigenvalues,
             eigenvectors: &mut r.eigenvectors,
             stable: &mut r.stable,
+            equilibrium: &mut r.equilibrium,
+            reasons: &mut r.reasons,
             joint_torques: &mut r.joint_torques,
             finger_condition_min: &mut r.finger_condition_min,
             forces: &mut r.forces,
@@ -325,11 +342,13 @@ impl<'a> Rows<'a> {
         let (e0, e1) = self.eigenvalues.split_at_mut(rows * 3);
         let (v0, v1) = self.eigenvectors.split_at_mut(rows * 9);
         let (b0, b1) = self.stable.split_at_mut(rows);
+        let (q0, q1) = self.equilibrium.split_at_mut(rows);
+        let (y0, y1) = self.reasons.split_at_mut(rows);
         let (t0, t1) = self.joint_torques.split_at_mut(rows * self.joints);
         let (c0, c1) = self.finger_condition_min.split_at_mut(rows * self.fingers);
         let (f0, f1) = self.forces.split_at_mut(rows * self.fingers * 2);
         let (r0, r1) = self.errors.split_at_mut(rows);
-        let part = |first, len, s, w, e, v, b, t, c, f, r| Rows {
+        let part = |first, len, s, w, e, v, (b, q, y), t, c, f, r| Rows {
             first,
             len,
             stiffness: s,
@@ -337,6 +356,8 @@ impl<'a> Rows<'a> {
             eigenvalues: e,
             eigenvectors: v,
             stable: b,
+            equilibrium: q,
+            reasons: y,
             joint_torques: t,
             finger_condition_min: c,
             forces: f,
@@ -345,7 +366,19 @@ impl<'a> Rows<'a> {
             fingers: self.fingers,
         };
         (
-            part(self.first, rows, s0, w0, e0, v0, b0, t0, c0, f0, r0),
+            part(
+                self.first,
+                rows,
+                s0,
+                w0,
+                e0,
+                v0,
+                (b0, q0, y0),
+                t0,
+                c0,
+                f0,
+                r0,
+            ),
             part(
                 self.first + rows,
                 self.len - rows,
@@ -353,7 +386,7 @@ impl<'a> Rows<'a> {
                 w1,
                 e1,
                 v1,
-                b1,
+                (b1, q1, y1),
                 t1,
                 c1,
                 f1,
@@ -384,6 +417,8 @@ impl<'a> Rows<'a> {
         self.eigenvalues[3 * i..3 * i + 3].copy_from_slice(a.eigenvalues.as_slice());
         self.eigenvectors[9 * i..9 * i + 9].copy_from_slice(a.eigenvectors.transpose().as_slice());
         self.stable[i] = a.stable();
+        self.equilibrium[i] = a.equilibrium;
+        self.reasons[i] = a.reason_codes();
         let mut torques = self.joint_torques[self.joints * i..self.joints * (i + 1)].iter_mut();
         let forces = self.forces[2 * self.fingers * i..2 * self.fingers * (i + 1)].chunks_mut(2);
         for ((fa, cond), force) in a
@@ -409,6 +444,8 @@ impl<'a> Rows<'a> {
         self.eigenvalues[3 * i..3 * i + 3].fill(f64::NAN);
         self.eigenvectors[9 * i..9 * i + 9].fill(f64::NAN);
         self.stable[i] = false;
+        self.equilibrium[i] = false;
+        self.reasons[i] = ReasonCodes::empty();
         self.joint_torques[self.joints * i..self.joints * (i + 1)].fill(f64::NAN);
         self.finger_condition_min[self.fingers * i..self.fingers * (i + 1)].fill(f64::NAN);
         self.forces[2 * self.fingers * i..2 * self.fingers * (i + 1)].fill(f64::NAN);
@@ -546,6 +583,30 @@ mod tests {
     }
 
     #[test]
+    fn each_sample_keeps_its_equilibrium_and_the_kinds_of_its_reasons() {
+        // Example 1 at m_o = 0 is stable; its forces, kept for a heavier object, no
+        // longer balance it; re-balanced with a negative grip, the fingers pull.
+        let grasp = yamada_example(1, 0.0).unwrap();
+        let kept = BatchInputs {
+            object_mass: Some(&[0.0, 0.5]),
+            ..Default::default()
+        };
+        let r = evaluate_batch(&grasp, &kept, &Options::default()).unwrap();
+        assert_eq!(r.equilibrium, [true, false]);
+        assert_eq!(r.reasons[0], ReasonCodes::empty());
+        assert!(r.reasons[1].contains(ReasonCodes::NOT_IN_EQUILIBRIUM));
+        let pulled = BatchInputs {
+            grip: Some(&[10.0, -10.0]),
+            ..Default::default()
+        };
+        let r = evaluate_batch(&grasp, &pulled, &Options::default()).unwrap();
+        assert_eq!(r.stable, [true, false]);
+        assert_eq!(r.equilibrium, [true, true]);
+        assert_eq!(r.reasons, [ReasonCodes::empty(), ReasonCodes::FINGER_PULLS]);
+        assert_eq!(r.reasons[1].names().collect::<Vec<_>>(), ["finger_pulls"]);
+    }
+
+    #[test]
     fn a_failing_sample_is_reported_and_does_not_disturb_its_neighbours() {
         let grasp = yamada_example(1, 0.5).unwrap();
         let mut q = example1_positions(40);
@@ -629,6 +690,8 @@ mod tests {
                         "{what}, sample {i}"
                     );
                     assert_eq!(r.stable[i], a.stable(), "{what}, sample {i}");
+                    assert_eq!(r.equilibrium[i], a.equilibrium, "{what}, sample {i}");
+                    assert_eq!(r.reasons[i], a.reason_codes(), "{what}, sample {i}");
                 }
                 Err(e) => {
                     // As text: an error holding a NaN value is not `==` to itself.
@@ -638,7 +701,7 @@ mod tests {
                         "{what}, sample {i}"
                     );
                     assert!(r.stiffness[9 * i..9 * i + 9].iter().all(|v| v.is_nan()));
-                    assert!(!r.stable[i]);
+                    assert!(!r.stable[i] && !r.equilibrium[i] && r.reasons[i].is_empty());
                 }
             }
         }

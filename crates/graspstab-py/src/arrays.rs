@@ -8,19 +8,11 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyTuple};
 
-/// A flat row-major vector as a NumPy array of `shape`.
-pub(crate) fn array<'py>(
+/// A flat row-major vector (of `f64`, `bool`, `u8`, ...) as a NumPy array of `shape`,
+/// without a copy.
+pub(crate) fn array<'py, T: numpy::Element>(
     py: Python<'py>,
-    data: Vec<f64>,
-    shape: &[usize],
-) -> PyResult<Bound<'py, PyAny>> {
-    Ok(PyArray1::from_vec(py, data).reshape(shape)?.into_any())
-}
-
-/// A boolean NumPy array of `shape`.
-pub(crate) fn bool_array<'py>(
-    py: Python<'py>,
-    data: Vec<bool>,
+    data: Vec<T>,
     shape: &[usize],
 ) -> PyResult<Bound<'py, PyAny>> {
     Ok(PyArray1::from_vec(py, data).reshape(shape)?.into_any())

@@ -8,14 +8,14 @@
 //! its copy, re-solves the balance forces ([`graspstab_core::forces::balance`]) and
 //! evaluates. Results are in row order.
 
-use graspstab_core::analysis::{Evaluator, GraspAnalysis, Options};
+use graspstab_core::analysis::{Evaluator, GraspAnalysis, Options, ReasonCodes};
 use graspstab_core::batch::BatchInputs;
 use graspstab_core::file::{FileError, ForcesMode, GraspFile};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 use rayon::prelude::*;
 
-use crate::arrays::{array, bool_array, float_array, float_input, leading_len, ndim, Expected};
+use crate::arrays::{array, float_array, float_input, leading_len, ndim, Expected};
 use crate::errors::{bad_option, file_error, key_error};
 use crate::grasp::PyGrasp;
 
@@ -29,6 +29,8 @@ struct Outputs {
     eigenvalues: Vec<f64>,
     eigenvectors: Vec<f64>,
     stable: Vec<bool>,
+    equilibrium: Vec<bool>,
+    reason_flags: Vec<u8>,
     ok: Vec<bool>,
     joint_torques: Vec<f64>,
     condition_min_eigenvalue: Vec<f64>,
@@ -43,6 +45,8 @@ struct OutChunk<'a> {
     eigenvalues: &'a mut [f64],
     eigenvectors: &'a mut [f64],
     stable: &'a mut [bool],
+    equilibrium: &'a mut [bool],
+    reason_flags: &'a mut [u8],
     ok: &'a mut [bool],
     joint_torques: &'a mut [f64],
     condition_min_eigenvalue: &'a mut [f64],
@@ -67,6 +71,8 @@ impl Outputs {
             eigenvalues: zeros(3),
             eigenvectors: zeros(9),
             stable: vec![false; rows],
+            equilibrium: vec![false; rows],
+            reason_flags: vec![0; rows],
             ok: vec![false; rows],
             joint_torques: zeros(d.fingers * d.joints),
             condition_min_eigenvalue: zeros(d.fingers),
@@ -82,6 +88,8 @@ impl Outputs {
         let mut ev = self.eigenvalues.chunks_mut(3 * c);
         let mut evec = self.eigenvectors.chunks_mut(9 * c);
         let mut st = self.stable.chunks_mut(c);
+        let mut eq = self.equilibrium.chunks_mut(c);
+        let mut rf = self.reason_flags.chunks_mut(c);
         let mut ok = self.ok.chunks_mut(c);
         let mut jt = self.joint_torques.chunks_mut((f * j).max(1) * c);
         let mut cm = self.condition_min_eigenvalue.chunks_mut(f.max(1) * c);
@@ -97,6 +105,8 @@ impl Outputs {
                 eigenvalues: ev.next().unwrap_or_default(),
                 eigenvectors: evec.next().unwrap_or_default(),
                 stable,
+                equilibrium: eq.next().unwrap_or_default(),
+                reason_flags: rf.next().unwrap_or_default(),
                 ok: ok.next().unwrap_or_default(),
                 joint_torques: jt.next().unwrap_or_default(),
                 condition_min_eigenvalue: cm.next().unwrap_or_default(),
@@ -120,6 +130,8 @@ impl OutChunk<'_> {
             self.eigenvalues[3 * r + i] = a.eigenvalues[i];
         }
         self.stable[r] = a.stable();
+        self.equilibrium[r] = a.equilibrium;
+        self.reason_flags[r] = a.reason_codes().bits();
         self.ok[r] = true;
         for (k, fa) in a.fingers.iter().enumerate() {
             let row_f = r * d.fingers + k;
@@ -144,6 +156,8 @@ impl OutChunk<'_> {
         nan(self.condition_min_eigenvalue, d.fingers);
         nan(self.forces, 2 * d.fingers);
         self.stable[r] = false;
+        self.equilibrium[r] = false;
+        self.reason_flags[r] = 0;
         self.ok[r] = false;
     }
 }
@@ -199,10 +213,13 @@ where
 /// (fingers with fewer joints padded with NaN); `condition_min_eigenvalue` (N, F) the
 /// smallest eigenvalue of each finger's stability condition; `forces` (N, F, 2) each
 /// finger's contact force Lfk f in its contact frame (as given, or as re-balanced). These
-/// are the outputs of the core's batch (`graspstab_core::batch`). Rows that could not be evaluated
-/// (`on_error="mask"`) have `ok = False`, NaN in the float arrays, `stable = False`, and
-/// are listed in `errors` as `(row, key, reason)`. `sweep` adds `key` and `parameter`
-/// (N,). For equilibrium or reasons of a row, evaluate that row's grasp.
+/// are the outputs of the core's batch (`graspstab_core::batch`). `equilibrium` (N,) bool
+/// says G = 0 within the tolerance; `reason_flags` (N,) uint8 holds the kinds of reason
+/// each row's verdict gives, bit i for `REASONS[i]` (0 when stable); `reason(code)` is
+/// one of them as a bool array, `reason_counts()` counts them all. Rows that could not be
+/// evaluated (`on_error="mask"`) have `ok = False`, NaN in the float arrays, False and 0
+/// in the flags, and are listed in `errors` as `(row, key, reason)`. `sweep` adds `key`
+/// and `parameter` (N,). For the numbers behind a row's reasons, evaluate its grasp.
 #[pyclass(module = "graspstab", name = "BatchResult", frozen)]
 pub struct PyBatchResult {
     /// (N, 3, 3) H (eq 40) in Σ_bo.
@@ -220,6 +237,14 @@ pub struct PyBatchResult {
     /// (N,) bool: the verdict of each row.
     #[pyo3(get)]
     stable: PyObject,
+    /// (N,) bool: G = 0 within the relative tolerance (1e-9), as `Analysis.equilibrium`.
+    #[pyo3(get)]
+    equilibrium: PyObject,
+    /// (N,) uint8: bit i set when the row's verdict gives reason `REASONS[i]`
+    /// (`not_in_equilibrium`, `non_positive_eigenvalue`, `finger_condition_fails`,
+    /// `finger_pulls`); 0 for a stable row and for a row that failed.
+    #[pyo3(get)]
+    reason_flags: PyObject,
     /// (N,) bool: the row was evaluated (False: see `errors`).
     #[pyo3(get)]
     ok: PyObject,
@@ -245,12 +270,14 @@ pub struct PyBatchResult {
     rows: usize,
 }
 
-const FIELDS: [&str; 9] = [
+const FIELDS: [&str; 11] = [
     "stiffness",
     "wrench",
     "eigenvalues",
     "eigenvectors",
     "stable",
+    "equilibrium",
+    "reason_flags",
     "ok",
     "joint_torques",
     "condition_min_eigenvalue",
@@ -261,6 +288,28 @@ const FIELDS: [&str; 9] = [
 impl PyBatchResult {
     fn __len__(&self) -> usize {
         self.rows
+    }
+
+    /// (N,) bool: the rows whose verdict gives reason `code` (one of `REASONS`, the codes
+    /// of `Analysis.reasons`), e.g. `r.reason("finger_pulls")`. An unknown code raises
+    /// `ValueError` listing the codes.
+    fn reason<'py>(&self, py: Python<'py>, code: &str) -> PyResult<Bound<'py, PyAny>> {
+        let flag = reason_flag(code)?;
+        let flags = self.reason_flags.bind(py);
+        flags
+            .call_method1("__and__", (flag.bits(),))?
+            .call_method1("astype", ("bool",))
+    }
+
+    /// `{code: rows}` for every code of `REASONS`: how many rows give each reason (a row
+    /// may give several).
+    fn reason_counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyDict>> {
+        let d = pyo3::types::PyDict::new(py);
+        for code in ReasonCodes::CODES {
+            let rows: usize = self.reason(py, code)?.call_method0("sum")?.extract()?;
+            d.set_item(code, rows)?;
+        }
+        Ok(d)
     }
 
     /// The arrays by name (plus `parameter` for a sweep), e.g. for `pandas` or `numpy.savez`.
@@ -324,6 +373,8 @@ pub(crate) fn _batch_result_from_state(
         eigenvalues: array("eigenvalues")?,
         eigenvectors: array("eigenvectors")?,
         stable: array("stable")?,
+        equilibrium: array("equilibrium")?,
+        reason_flags: array("reason_flags")?,
         ok: array("ok")?,
         joint_torques: array("joint_torques")?,
         condition_min_eigenvalue: array("condition_min_eigenvalue")?,
@@ -333,6 +384,11 @@ pub(crate) fn _batch_result_from_state(
         parameter: array("parameter")?,
         rows: get("rows")?.extract()?,
     })
+}
+
+/// The flag of a reason code, or a `ValueError` naming the codes.
+fn reason_flag(code: &str) -> PyResult<ReasonCodes> {
+    ReasonCodes::from_code(code).ok_or_else(|| bad_option("code", code, &ReasonCodes::CODES))
 }
 
 enum OnError {
@@ -379,8 +435,10 @@ fn finish(
         wrench: array(py, out.wrench, &[rows, 3])?.unbind(),
         eigenvalues: array(py, out.eigenvalues, &[rows, 3])?.unbind(),
         eigenvectors: array(py, out.eigenvectors, &[rows, 3, 3])?.unbind(),
-        stable: bool_array(py, out.stable, &[rows])?.unbind(),
-        ok: bool_array(py, out.ok, &[rows])?.unbind(),
+        stable: array(py, out.stable, &[rows])?.unbind(),
+        equilibrium: array(py, out.equilibrium, &[rows])?.unbind(),
+        reason_flags: array(py, out.reason_flags, &[rows])?.unbind(),
+        ok: array(py, out.ok, &[rows])?.unbind(),
         joint_torques: array(py, out.joint_torques, &[rows, f, j])?.unbind(),
         condition_min_eigenvalue: array(py, out.condition_min_eigenvalue, &[rows, f])?.unbind(),
         forces: array(py, out.forces, &[rows, f, 2])?.unbind(),
@@ -666,6 +724,8 @@ fn core_batch(
         eigenvalues: r.eigenvalues,
         eigenvectors: r.eigenvectors,
         stable: r.stable,
+        equilibrium: r.equilibrium,
+        reason_flags: r.reasons.iter().map(|c| c.bits()).collect(),
         ok: r.errors.iter().map(Option::is_none).collect(),
         joint_torques,
         condition_min_eigenvalue: r.finger_condition_min,

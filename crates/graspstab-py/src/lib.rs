@@ -42,5 +42,10 @@ fn _graspstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(constant_force::constant_force_loads, m)?)?;
     m.add_function(wrap_pyfunction!(constant_force::constant_force_load, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    // The reason codes in the bit order of `BatchResult.reason_flags`.
+    m.add(
+        "REASONS",
+        pyo3::types::PyTuple::new(m.py(), graspstab_core::analysis::ReasonCodes::CODES)?,
+    )?;
     Ok(())
 }

@@ -12,6 +12,11 @@ import pytest
 import graspstab as gs
 
 
+def flags_of(a: gs.Analysis) -> int:
+    """The `reason_flags` value of an analysis: bit i for each reason with code REASONS[i]."""
+    return sum(1 << gs.REASONS.index(code) for code in {r["code"] for r in a.reasons})
+
+
 def loop_reference(g: gs.Grasp, q: np.ndarray, m: np.ndarray, grip: np.ndarray, ml: np.ndarray) -> list:
     out = []
     for i in range(len(m)):
@@ -45,6 +50,7 @@ def test_batch_equals_loop(balanced: gs.Grasp) -> None:
         np.testing.assert_array_equal(r.eigenvalues[i], a.eigenvalues)
         np.testing.assert_array_equal(r.eigenvectors[i], a.eigenvectors)
         assert r.stable[i] == a.stable
+        assert r.equilibrium[i] == a.equilibrium and r.reason_flags[i] == flags_of(a)
         for k, f in enumerate(a.fingers):
             np.testing.assert_array_equal(r.joint_torques[i, k], f.joint_torques)
             assert r.condition_min_eigenvalue[i, k] == f.stability_condition_eigenvalues.min()
@@ -60,8 +66,10 @@ def test_batch_one_mass_for_all_links_and_explicit_forces(example1_file: Path) -
         h = g.copy()
         h.set("finger[*].joint[*].mass", float(ml[i]))
         h.forces = forces[i]
-        np.testing.assert_array_equal(r.stiffness[i], h.evaluate().stiffness)
+        a = h.evaluate()
+        np.testing.assert_array_equal(r.stiffness[i], a.stiffness)
         np.testing.assert_array_equal(r.forces[i], forces[i])  # explicit forces as given
+        assert r.equilibrium[i] == a.equilibrium and r.reason_flags[i] == flags_of(a)
     with pytest.raises(gs.GraspError) as e:
         gs.evaluate_batch(g, grip=[1.0, 2.0])
     assert e.value.key == "forces.grip"
@@ -84,6 +92,7 @@ def test_batch_row_errors(balanced: gs.Grasp) -> None:
     assert [row for row, _, _ in r.errors] == [1, 3]
     assert all(key == "object.mass" for _, key, _ in r.errors)
     assert np.isnan(r.stiffness[1]).all() and not r.stable[1]
+    assert not r.equilibrium[1] and r.reason_flags[1] == 0  # a failed row gives no reason
     assert np.isfinite(r.stiffness[[0, 2]]).all()
 
 
@@ -121,6 +130,7 @@ def test_sweep_equals_set_and_evaluate(balanced: gs.Grasp) -> None:
         np.testing.assert_array_equal(r.eigenvalues[i], a.eigenvalues)
         np.testing.assert_array_equal(r.joint_torques[i], np.array([f.joint_torques for f in a.fingers]))
         np.testing.assert_array_equal(r.forces[i], np.array([f.force for f in a.fingers]))
+        assert r.equilibrium[i] == a.equilibrium and r.reason_flags[i] == flags_of(a)
     # The paper's Fig. 3 trend: the rotational eigenvalue falls with the object mass.
     assert np.all(np.diff(r.eigenvalues[:, 0]) < 0)
     d = r.to_dict()
@@ -198,3 +208,24 @@ def test_batch_results_pickle(balanced: gs.Grasp) -> None:
         assert mine.keys() == theirs.keys()
         for name in mine:
             np.testing.assert_array_equal(mine[name], theirs[name])
+
+
+def test_batch_says_why_each_row_is_unstable(balanced: gs.Grasp, example1_file: Path) -> None:
+    # Rows: stable (no object weight); the fingers pulling (a negative grip); tipping over.
+    r = gs.evaluate_batch(balanced, grip=[10.0, -10.0, 10.0], object_mass=[0.0, 0.0, 0.5])
+    assert gs.REASONS == ("not_in_equilibrium", "non_positive_eigenvalue", "finger_condition_fails", "finger_pulls")
+    assert r.reason_flags.dtype == np.uint8 and r.equilibrium.dtype == np.bool_
+    assert r.stable.tolist() == [True, False, False] and r.equilibrium.all()
+    assert r.reason_flags.tolist() == [0, 8, 2]
+    assert r.reason("finger_pulls").tolist() == [False, True, False]
+    assert r.reason("non_positive_eigenvalue").tolist() == [False, False, True]
+    assert r.reason_counts() == {"not_in_equilibrium": 0, "non_positive_eigenvalue": 1, "finger_condition_fails": 0, "finger_pulls": 1}
+    with pytest.raises(ValueError, match="code must be one of"):
+        r.reason("unstable")
+    d = r.to_dict()
+    np.testing.assert_array_equal(d["reason_flags"], r.reason_flags)
+    np.testing.assert_array_equal(d["equilibrium"], r.equilibrium)
+    # Explicit forces that hold 0.5 kg do not hold a lighter object.
+    kept = gs.evaluate_batch(gs.load(example1_file), object_mass=[0.5, 0.0])
+    assert kept.equilibrium.tolist() == [True, False]
+    assert kept.reason("not_in_equilibrium").tolist() == [False, True]

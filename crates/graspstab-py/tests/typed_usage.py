@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 import pickle
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -45,6 +45,10 @@ def run() -> Dict[str, float]:
     batch: gs.BatchResult = gs.evaluate_batch(grasp, object_mass=np.linspace(0.0, 1.0, 5), grip=[10.0] * 5)
     study: gs.BatchResult = gs.sweep(grasp, "object.mass", np.linspace(0.0, 1.0, 5), on_error="mask")
     errors = study.errors
+    pulls: npt.NDArray[np.bool_] = batch.reason("finger_pulls") & batch.equilibrium
+    counts: Dict[str, int] = batch.reason_counts()
+    flags: npt.NDArray[np.uint8] = batch.reason_flags
+    codes: Tuple[str, ...] = gs.REASONS
     edges: Dict[str, Any] = gs.boundaries(grasp, "object.mass", 0.0, 1.0, samples=9)
     cf: gs.ConstantForceAnalysis = gs.constant_force([[0.02, 0.0], [-0.02, 0.0]], [[-10.0, 0.0], [10.0, 0.0]])
     k: npt.NDArray[np.float64] = cf.stiffness
@@ -68,6 +72,8 @@ def run() -> Dict[str, float]:
         "batch": float(batch.eigenvalues.shape[0]),
         "study": float(len(study)),
         "errors": float(len(errors)),
+        "pulls": float(pulls.sum()),
+        "counts": float(sum(counts.values()) + flags.sum() + len(codes)),
         "key": float(key == "object.mas"),
         "cf": float(k[0, 0]),
         "svg": float(svg.startswith("<svg")),

@@ -101,6 +101,67 @@ impl Reason {
             Reason::FingerPulls { .. } => "finger_pulls",
         }
     }
+
+    /// The kind of the reason as a flag of [`ReasonCodes`].
+    pub fn flag(&self) -> ReasonCodes {
+        match self {
+            Reason::NotInEquilibrium { .. } => ReasonCodes::NOT_IN_EQUILIBRIUM,
+            Reason::NonPositiveEigenvalue { .. } => ReasonCodes::NON_POSITIVE_EIGENVALUE,
+            Reason::FingerConditionFails { .. } => ReasonCodes::FINGER_CONDITION_FAILS,
+            Reason::FingerPulls { .. } => ReasonCodes::FINGER_PULLS,
+        }
+    }
+}
+
+bitflags::bitflags! {
+    /// The kinds of [`Reason`] a verdict gives, one bit each, without their numbers: what
+    /// a batch keeps per sample ([`crate::batch::BatchResults::reasons`]). Empty for a
+    /// stable grasp. The bits are fixed (they are part of the Python API's `reason_flags`):
+    /// bit i is the i-th of [`ReasonCodes::CODES`].
+    ///
+    /// ```
+    /// use graspstab_core::analysis::{analyse, Options, ReasonCodes};
+    /// let g = graspstab_core::examples::yamada_example(1, 0.5).unwrap();
+    /// let codes = analyse(&g, &Options::default()).unwrap().reason_codes();
+    /// assert_eq!(codes, ReasonCodes::NON_POSITIVE_EIGENVALUE); // it tips over
+    /// assert_eq!(codes.names().collect::<Vec<_>>(), ["non_positive_eigenvalue"]);
+    /// ```
+    #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+    pub struct ReasonCodes: u8 {
+        /// [`Reason::NotInEquilibrium`].
+        const NOT_IN_EQUILIBRIUM = 1;
+        /// [`Reason::NonPositiveEigenvalue`].
+        const NON_POSITIVE_EIGENVALUE = 1 << 1;
+        /// [`Reason::FingerConditionFails`].
+        const FINGER_CONDITION_FAILS = 1 << 2;
+        /// [`Reason::FingerPulls`].
+        const FINGER_PULLS = 1 << 3;
+    }
+}
+
+impl ReasonCodes {
+    /// The [`Reason::code`] of each bit, from bit 0 up.
+    pub const CODES: [&'static str; 4] = [
+        "not_in_equilibrium",
+        "non_positive_eigenvalue",
+        "finger_condition_fails",
+        "finger_pulls",
+    ];
+
+    /// The flag of a [`Reason::code`], `None` for an unknown code.
+    pub fn from_code(code: &str) -> Option<Self> {
+        let bit = Self::CODES.iter().position(|c| *c == code)?;
+        Self::from_bits(1 << bit)
+    }
+
+    /// The codes of the set flags, in bit order.
+    pub fn names(self) -> impl Iterator<Item = &'static str> {
+        Self::CODES
+            .into_iter()
+            .enumerate()
+            .filter(move |(bit, _)| self.bits() & (1 << bit) != 0)
+            .map(|(_, code)| code)
+    }
 }
 
 /// The analysis of a grasp: G, H (eq 40) in Σ_bo, their eigen-structure, per-finger
@@ -149,6 +210,13 @@ impl GraspAnalysis {
     /// definite and every finger pressing.
     pub fn stable(&self) -> bool {
         self.reasons.is_empty()
+    }
+
+    /// The kinds of the [`reasons`](GraspAnalysis::reasons), as flags.
+    pub fn reason_codes(&self) -> ReasonCodes {
+        self.reasons
+            .iter()
+            .fold(ReasonCodes::empty(), |set, r| set | r.flag())
     }
 }
 
@@ -391,5 +459,40 @@ fn judge(a: &mut GraspAnalysis, eigen_tol: f64) {
                 min_eigenvalue: f.condition.min_eigenvalue(),
             });
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_reason_flag_is_the_bit_of_its_code() {
+        let reasons = [
+            Reason::NotInEquilibrium {
+                residual: Vector3::zeros(),
+            },
+            Reason::NonPositiveEigenvalue {
+                index: 0,
+                value: -1.0,
+                direction: Vector3::x(),
+            },
+            Reason::FingerConditionFails {
+                finger: 0,
+                min_eigenvalue: -1.0,
+            },
+            Reason::FingerPulls {
+                finger: 1,
+                normal_force: 1.0,
+            },
+        ];
+        for (bit, r) in reasons.iter().enumerate() {
+            assert_eq!(r.flag().bits(), 1 << bit);
+            assert_eq!(ReasonCodes::CODES[bit], r.code());
+            assert_eq!(ReasonCodes::from_code(r.code()), Some(r.flag()));
+            assert_eq!(r.flag().names().collect::<Vec<_>>(), [r.code()]);
+        }
+        assert_eq!(ReasonCodes::all().names().count(), 4);
+        assert_eq!(ReasonCodes::from_code("stable"), None);
     }
 }

@@ -18,7 +18,7 @@ pub mod sensitivity;
 mod validate;
 
 pub use finger::{EnergyDerivatives, FingerAnalysis, StabilityCondition, SINGULAR_RCOND};
-pub use grasp::{analyse, object_gravity_terms, Evaluator, GraspAnalysis, Reason};
+pub use grasp::{analyse, object_gravity_terms, Evaluator, GraspAnalysis, Reason, ReasonCodes};
 pub use validate::validate;
 
 pub(crate) use chain::Chain3;

@@ -22,6 +22,7 @@ __all__ = [
     "Object",
     "OnError",
     "Pose",
+    "REASONS",
     "Terms",
     "Tip",
     "__version__",
@@ -38,6 +39,9 @@ __all__ = [
 ]
 
 __version__: str
+
+REASONS: Tuple[str, ...]
+"""The codes of `Analysis.reasons`, in the bit order of `BatchResult.reason_flags`."""
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -251,6 +255,16 @@ class BatchResult:
         """(N, 3, 3), eigenvectors as columns."""
     @property
     def stable(self) -> BoolArray: ...
+    @property
+    def equilibrium(self) -> BoolArray:
+        """(N,): G = 0 within the tolerance."""
+    @property
+    def reason_flags(self) -> npt.NDArray[np.uint8]:
+        """(N,): bit i set when the row's verdict gives reason `REASONS[i]`."""
+    def reason(self, code: str) -> BoolArray:
+        """(N,): the rows whose verdict gives reason `code` (one of `REASONS`)."""
+    def reason_counts(self) -> Dict[str, int]:
+        """How many rows give each reason of `REASONS`."""
     @property
     def ok(self) -> BoolArray: ...
     @property
