@@ -3,7 +3,8 @@
 //! off the frames, gravity in any direction, convex/flat/concave surfaces, rolling and
 //! sliding contacts, balancing forces with a grip of 1-50 N): every entry of
 //! `verify::compare` (G, H, eigenvalues, G_k, H_k, τ_s, q_c, τ_g, J, the finger
-//! conditions) within 1e-9 of its block's scale.
+//! conditions) within 1e-9 of its block's scale. `GRASPSTAB_RANDOM_CASES=N` runs seeds
+//! 0..N instead (a longer campaign; run it with `--release`).
 
 mod support {
     pub mod random;
@@ -16,6 +17,7 @@ use graspstab_core::verify::{compare, VerifyOptions};
 use support::random::{seeded, Spec};
 use support::tally::Tally;
 
+/// Seeds 0..CASES unless `GRASPSTAB_RANDOM_CASES` says otherwise.
 const CASES: u64 = 200;
 /// The reference vectors' tolerance; the verifier itself is good to ~1e-12.
 const TOL: f64 = 1e-9;
@@ -42,7 +44,11 @@ fn closed_forms_match_the_exact_energy_on_200_random_grasps() {
     let started = std::time::Instant::now();
     let mut cover = Coverage::default();
     let mut tally = Tally::default();
-    for seed in 0..CASES {
+    let cases = std::env::var("GRASPSTAB_RANDOM_CASES")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(CASES);
+    for seed in 0..cases {
         let grasp = seeded(seed, &Spec::default());
         cover.fingers[grasp.fingers.len()] += 1;
         for f in &grasp.fingers {
@@ -81,17 +87,55 @@ fn closed_forms_match_the_exact_energy_on_200_random_grasps() {
         tally.record(&format!("seed {seed}"), result, TOL);
     }
     eprintln!(
-        "{CASES} random grasps in {:.2?}: worst relative difference {:.2e} ({})\ncoverage {cover:?}",
+        "{cases} random grasps in {:.2?}: worst relative difference {:.2e} ({})\ncoverage {cover:?}",
         started.elapsed(),
         tally.worst,
         tally.worst_entry
     );
     tally.assert_ok();
-    // The generator must keep covering what the test promises.
-    assert!(cover.fingers[2] > 10 && cover.fingers[3] > 10 && cover.fingers[4] > 10);
-    assert!(cover.sliding > 30 && cover.rolling > 30);
-    assert!(cover.prismatic > 20 && cover.revolute > 20);
-    assert!(cover.convex_object > 20 && cover.flat_object > 20 && cover.concave_object > 20);
-    assert!(cover.flat_tip > 10 && cover.concave_tip > 5);
-    assert!(cover.com_offset > 100 && cover.strong_grip > 20);
+    // The generator must keep covering what the test promises (counts for 200 seeds,
+    // scaled for more; a shorter run is too small to judge).
+    if cases < CASES {
+        return;
+    }
+    let at_least = |n: usize| n * cases as usize / CASES as usize;
+    assert!(cover.fingers[2..].iter().all(|&c| c > at_least(10)));
+    assert!(cover.sliding > at_least(30) && cover.rolling > at_least(30));
+    assert!(cover.prismatic > at_least(20) && cover.revolute > at_least(20));
+    assert!(cover.convex_object > at_least(20) && cover.flat_object > at_least(20));
+    assert!(cover.concave_object > at_least(20) && cover.flat_tip > at_least(10));
+    assert!(cover.concave_tip > at_least(5) && cover.com_offset > at_least(100));
+    assert!(cover.strong_grip > at_least(20));
+}
+
+/// Seed 259 (four fingers): the stationary point of its fourth finger ceases to exist
+/// (folds away) 8.6 µm of object motion along x and 4.4 µm along x + y from the initial
+/// point, so the verifier's first steps (0.3 mm, then 74, 18 and 4.6 µm) all fail; a
+/// fourth and fifth retry reach steps inside the fold and verify the closed forms.
+#[test]
+fn a_finger_that_folds_away_within_micrometres_still_verifies() {
+    let grasp = seeded(259, &Spec::default());
+    let closed = analyse(&grasp, &Options::default()).unwrap();
+    let options = VerifyOptions::default();
+    let exact = graspstab_core::verify::exact_derivatives(&grasp, &options).unwrap();
+    assert!(
+        exact.first_rotation_step < 1e-4,
+        "{}",
+        exact.first_rotation_step
+    );
+    let comparison = compare(&grasp, &closed, &options).unwrap();
+    assert!(
+        comparison.agrees(TOL),
+        "{}",
+        comparison.largest_relative_diff_entry
+    );
+    // With the earlier three retries it could not be verified.
+    let three = VerifyOptions {
+        step_retries: 3,
+        ..options
+    };
+    assert!(matches!(
+        graspstab_core::verify::exact_derivatives(&grasp, &three),
+        Err(graspstab_core::GraspError::NoConvergence { .. })
+    ));
 }

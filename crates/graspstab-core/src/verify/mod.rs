@@ -63,6 +63,10 @@ use richardson::extrapolate;
 
 /// Each retry after a failed constrained solve divides the first step by this.
 const STEP_RETRY_FACTOR: f64 = 4.0;
+/// Retries for accuracy alone (an error estimate above the target) stop after this many:
+/// smaller steps only add rounding error, which the estimate does not fully see. Retries
+/// after failed solves go on to `step_retries`.
+const ACCURACY_RETRIES: i32 = 3;
 
 /// Step sizes and tolerances of the verifier.
 ///
@@ -83,9 +87,14 @@ const STEP_RETRY_FACTOR: f64 = 4.0;
 ///   stiff finger may be nonlinear on a scale shorter than the first step. A solve that
 ///   does not converge, even along a bisected path, or an error estimate above
 ///   `target_relative_error` (1e-10) restarts the whole tableau with the steps divided
-///   by 4, at most `step_retries` (3) times; the result with the smallest error estimate
-///   is returned, and the step it used is reported in
-///   [`ExactDerivatives::first_rotation_step`].
+///   by 4: for accuracy at most 3 times, for solves that fail at most `step_retries` (6)
+///   times, down to a first rotation step of 2.4e-6 rad. The result with the smallest
+///   error estimate is returned, and the step it used is reported in
+///   [`ExactDerivatives::first_rotation_step`]. (Three retries in all, the earlier
+///   default, left 11 of 6 000 random grasps unverified: a finger's stationary point
+///   folded away within 4-9 µm of object motion; with up to six, all 11 verify, at a first
+///   step of 3.9e-5 or 9.8e-6 rad, and agree with the closed forms to 5e-10. More
+///   retries for accuracy alone made one of the 6 000 worse: 1.5e-9 instead of ~3e-10.)
 /// * **Tolerances.** Newton stops when the closure residual is below
 ///   `closure_tolerance` (1e-14: translation relative to the finger length, and angle;
 ///   a few units of rounding) and the Lagrange stationarity below
@@ -110,7 +119,8 @@ pub struct VerifyOptions {
     /// Number of Richardson levels (2-30).
     pub levels: usize,
     /// How often the tableau is restarted with 4× smaller steps when a constrained solve
-    /// fails or the error estimate is above `target_relative_error`.
+    /// fails; when the error estimate is above `target_relative_error`, at most 3 times
+    /// (or this, if fewer).
     pub step_retries: i32,
     /// The relative error estimate (of H against max|H|, of G against the largest finger
     /// wrench) below which no retry with smaller steps is made.
@@ -131,7 +141,7 @@ impl Default for VerifyOptions {
             rotation_step: 1e-2,
             translation_step: None,
             levels: 6,
-            step_retries: 3,
+            step_retries: 6,
             target_relative_error: 1e-10,
             closure_tolerance: 1e-14,
             stationarity_tolerance: 1e-9,
@@ -525,6 +535,9 @@ pub fn exact_derivatives(grasp: &Grasp, options: &VerifyOptions) -> Result<Exact
     let mut best: Option<ExactDerivatives> = None;
     let mut failure = None;
     for attempt in 0..=options.step_retries.max(0) {
+        if attempt > ACCURACY_RETRIES && best.is_some() {
+            break;
+        }
         let first = base_step / STEP_RETRY_FACTOR.powi(attempt);
         let mut residuals = Residuals::default();
         match tableau(grasp, &models, &first, options.levels, &tol, &mut residuals) {
