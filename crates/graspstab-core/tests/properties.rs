@@ -37,14 +37,18 @@ proptest! {
     #[test]
     fn wrench_stiffness_is_symmetric_exactly_at_equilibrium(seed in any::<u64>()) {
         let grasp = seeded(seed, &Spec::default());
-        let k = wrench_stiffness(&grasp);
+        let Some(k) = wrench_stiffness(&grasp) else {
+            return Err(TestCaseError::reject("no step size gives a converged wrench stiffness"));
+        };
         let scale = k.amax();
         prop_assert!((k - k.transpose()).amax() < 1e-8 * scale, "{k}");
 
         let mut off = grasp.clone();
         off.fingers[0].contact.force *= 1.2;
         let g = analysed(&off).wrench;
-        let k = wrench_stiffness(&off);
+        let Some(k) = wrench_stiffness(&off) else {
+            return Err(TestCaseError::reject("no step size gives a converged wrench stiffness"));
+        };
         let skew = k - k.transpose();
         let force_scale = g.x.abs().max(g.y.abs());
         prop_assert!(force_scale > 1e-3);
@@ -87,15 +91,20 @@ proptest! {
         let a = analysed(&grasp);
         prop_assert!(a.equilibrium);
         let mut total = a.object_stiffness;
+        let mut terms = a.object_stiffness.amax();
         for f in &a.fingers {
-            let raw = f.energy.eps_eps + f.dalpha_deps * f.energy.eps_alpha.transpose();
-            let scale = raw.amax();
+            let correction = f.dalpha_deps * f.energy.eps_alpha.transpose();
+            let raw = f.energy.eps_eps + correction;
+            // Rounding is relative to the terms, which can cancel to a much smaller H_k
+            // (large curvatures: U_εε ~ 1e9, H_k ~ 1e3).
+            let scale = f.energy.eps_eps.amax().max(correction.amax());
+            terms = terms.max(scale);
             prop_assert!((raw - raw.transpose()).amax() <= 1e-12 * scale, "{raw}");
             prop_assert!((raw - f.stiffness).amax() <= 1e-12 * scale);
             total += raw;
         }
-        prop_assert!((total - total.transpose()).amax() <= 1e-12 * total.amax());
-        prop_assert!((total - a.stiffness).amax() <= 1e-12 * total.amax());
+        prop_assert!((total - total.transpose()).amax() <= 1e-12 * terms);
+        prop_assert!((total - a.stiffness).amax() <= 1e-12 * terms);
     }
 
     /// A pressing finger gets softer on more curved surfaces: ∂H/∂κ_o and ∂H/∂κ_f are
@@ -150,15 +159,17 @@ proptest! {
             if a_s.fingers[k].condition.holds() {
                 prop_assert!(by_size[2] > 0.0, "{e}");
             }
-            // The rank-one form is the difference of the two stiffnesses. The sliding H_k
-            // goes through U_αα⁻¹ and loses digits with its condition number (seen: 3e-9
-            // at cond 3e4, where the exact energy confirms the rank-one form to 6e-12).
+            // The rank-one form is the difference of the two stiffnesses, to rounding: of
+            // the terms that cancel in them (U_εε can be ~1e6 times H_k), or of H_k
+            // times the condition number of U_αα (nearly singular: H_k itself is
+            // ill-conditioned in the inputs).
             let (h_r, h_s) = (a_r.fingers[k].stiffness, a_s.fingers[k].stiffness);
             let scale = h_r.amax().max(h_s.amax());
+            let terms = a_s.fingers[k].energy.eps_eps.amax().max(scale);
             let u = a_s.fingers[k].energy.alpha_alpha.symmetric_eigenvalues().abs();
             let cond = u.max() / u.min();
             let err = (h_r - h_s - d).amax();
-            prop_assert!(err < 1e-12 * cond.max(1.0) * scale, "{} vs {d}", h_r - h_s);
+            prop_assert!(err < 1e-12 * terms.max(cond * scale), "{} vs {d}", h_r - h_s);
         }
     }
 
@@ -227,7 +238,9 @@ proptest! {
         let exact = exact_derivatives(&grasp, &VerifyOptions::default()).unwrap();
         let scale = exact.fingers.iter().map(|f| f.stiffness.amax()).fold(0.0, f64::max);
         let h = exact.stiffness;
-        prop_assert!(h[(0, 1)].abs() < 1e-10 * scale && h[(1, 2)].abs() < 1e-10 * scale, "{h}");
+        // To the verifier's accuracy: 1e-10, or three times its own error estimate.
+        let tol = (1e-10 * scale).max(3.0 * exact.error_estimate.stiffness);
+        prop_assert!(h[(0, 1)].abs() < tol && h[(1, 2)].abs() < tol, "{h}");
     }
 }
 
@@ -236,8 +249,11 @@ proptest! {
 /// U the exact energy. Unlike the Hessian in the fixed coordinates ε, K carries the
 /// bracket of the two motions acting on the wrench G, so it is symmetric exactly when G
 /// is zero: `K_ij − K_ji = G · (∂²ε(t e_j, s e_i) − ∂²ε(t e_i, s e_j))`. Four-corner
-/// differences at steps h and h/2, extrapolated once.
-fn wrench_stiffness(grasp: &Grasp) -> Matrix3<f64> {
+/// differences at steps h and h/2, extrapolated once, for h = 4e-3 rad (and 4e-3 × the
+/// grasp size), h/4, h/16, ... until two successive results agree to 1e-9: near a fold
+/// of a finger's stationary point the energy is far from quadratic over the larger
+/// steps, or not defined there. `None` if no two agree down to h/256.
+fn wrench_stiffness(grasp: &Grasp) -> Option<Matrix3<f64>> {
     let size = grasp
         .fingers
         .iter()
@@ -250,16 +266,31 @@ fn wrench_stiffness(grasp: &Grasp) -> Matrix3<f64> {
             v[i] = a * step[i];
             Pose::new(v.x, v.y, v.z)
         };
-        Matrix3::from_fn(|i, j| {
-            let u = |t: f64, s: f64| {
-                let eps = (motion(j, t) * motion(i, s)).to_vector();
-                grasp_energy_change(grasp, eps).unwrap()
-            };
-            (u(1.0, 1.0) - u(1.0, -1.0) - u(-1.0, 1.0) + u(-1.0, -1.0)) / (4.0 * step[i] * step[j])
-        })
+        let mut k = Matrix3::zeros();
+        for i in 0..3 {
+            for j in 0..3 {
+                let u = |t: f64, s: f64| {
+                    let eps = (motion(j, t) * motion(i, s)).to_vector();
+                    grasp_energy_change(grasp, eps).ok()
+                };
+                k[(i, j)] = (u(1.0, 1.0)? - u(1.0, -1.0)? - u(-1.0, 1.0)? + u(-1.0, -1.0)?)
+                    / (4.0 * step[i] * step[j]);
+            }
+        }
+        Some(k)
     };
-    let (coarse, fine) = (estimate(4e-3), estimate(2e-3));
-    (4.0 * fine - coarse) / 3.0
+    let extrapolated = |h: f64| Some((4.0 * estimate(h / 2.0)? - estimate(h)?) / 3.0);
+    let mut previous: Option<Matrix3<f64>> = None;
+    for h in [4e-3, 1e-3, 2.5e-4, 6.25e-5, 1.5625e-5] {
+        let k = extrapolated(h);
+        if let (Some(k), Some(p)) = (k, previous) {
+            if (k - p).amax() <= 1e-9 * k.amax() {
+                return Some(k);
+            }
+        }
+        previous = k;
+    }
+    None
 }
 
 /// `F A F` with F = diag(1, −1): a local transform seen in mirrored (y-flipped) frames.

@@ -139,3 +139,36 @@ fn a_finger_that_folds_away_within_micrometres_still_verifies() {
         Err(graspstab_core::GraspError::NoConvergence { .. })
     ));
 }
+
+/// A sliding finger whose U_αα has eigenvalues 4.8e9 and 331 (large curvatures; found by
+/// the rolling − sliding property test at 3 000 cases): H_k through U_αα⁻¹ lost digits
+/// to 4.6e-5 of its largest entry (the rounding of det U_αα, scaled up by the large
+/// terms that cancel in U_εε − U_εα U_αα⁻¹ U_αε); through U_αα's eigenvectors it
+/// matches the exact energy to 4.7e-10.
+#[test]
+fn a_sliding_finger_with_an_ill_conditioned_contact_block_matches_the_exact_energy() {
+    let spec = Spec {
+        sliding: 1.0,
+        gravity: false,
+        ..Spec::default()
+    };
+    let mut rng = support::random::Rng::new(9269929812323594687);
+    let mut grasp = support::random::raw_grasp(&mut rng, &spec);
+    for f in &mut grasp.fingers {
+        f.contact.force = nalgebra::Vector2::new(-rng.range(1.0, 50.0), 0.0);
+    }
+    let closed = analyse(&grasp, &Options::default()).unwrap();
+    let u = closed.fingers[2].energy.alpha_alpha.symmetric_eigenvalues();
+    let cond = u.amax() / u.amin();
+    assert!(cond > 1e7, "cond U_αα = {cond:.3e}");
+    let exact =
+        graspstab_core::verify::exact_derivatives(&grasp, &VerifyOptions::default()).unwrap();
+    for (k, (c, e)) in closed.fingers.iter().zip(&exact.fingers).enumerate() {
+        let scale = e.stiffness.amax();
+        let diff = (c.stiffness - e.stiffness).amax() / scale;
+        assert!(
+            diff < 1e-9,
+            "finger {k}: H_k differs by {diff:.2e} of its largest entry"
+        );
+    }
+}

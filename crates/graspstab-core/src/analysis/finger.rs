@@ -273,6 +273,64 @@ pub(crate) fn curvature_block(kappa_o: f64, kappa_f: f64) -> Matrix2<f64> {
     Matrix2::new(kappa_o, kappa_o, kappa_o, -kappa_f)
 }
 
+/// Q = −U_εα U_αα⁻¹ and H_k = U_εε + Q U_εαᵀ of a sliding contact (eqs 25, 26), or
+/// `None` when U_αα is singular (or not finite).
+///
+/// U_αα⁻¹ is applied through the eigenvectors v₁, v₂ of the symmetric U_αα, the eigenvalue
+/// of larger magnitude first: `Q = −Σ (U_εα vᵢ) vᵢᵀ / λᵢ`, `H_k = U_εε − Σ (U_εα vᵢ)(U_εα
+/// vᵢ)ᵀ / λᵢ`. The same numbers as `adj(U_αα) / det U_αα` in exact arithmetic, but
+/// when U_αα is ill-conditioned (large curvatures make its entries ~1e9 while its small
+/// eigenvalue is ~1e2) the rounding error of `det U_αα = ad − b²` then stays in the small
+/// eigenvalue's term, instead of scaling the large term that cancels most of U_εε: on a
+/// random grasp with cond U_αα = 1.5e7 the inverse gave H_k to 4.6e-5 of its largest
+/// entry, this to 4.7e-10 (both against the exact energy; `tests/random_grasps.rs`).
+fn sliding_reduction(
+    u_ee: &Matrix3<f64>,
+    u_ea: &Matrix3x2<f64>,
+    u_aa: &Matrix2<f64>,
+) -> Option<(Matrix3x2<f64>, Matrix3<f64>)> {
+    let (a, b, d) = (
+        u_aa[(0, 0)],
+        0.5 * (u_aa[(0, 1)] + u_aa[(1, 0)]),
+        u_aa[(1, 1)],
+    );
+    let det = a * d - b * b;
+    if !(det.is_finite() && det != 0.0) {
+        return None;
+    }
+    let (mean, half_gap) = (0.5 * (a + d), 0.5 * (a - d));
+    let radius = half_gap.hypot(b);
+    // The eigenvalue of larger magnitude without cancellation, the other from det.
+    let big = if mean >= 0.0 {
+        mean + radius
+    } else {
+        mean - radius
+    };
+    let small = det / big;
+    // Its eigenvector from the better of the two rows of (U_αα − λ I) (U_αα = a·I:
+    // any basis).
+    let (r1, r2) = (Vector2::new(b, big - a), Vector2::new(big - d, b));
+    let v = if r1.norm_squared() >= r2.norm_squared() {
+        r1
+    } else {
+        r2
+    };
+    let v1 = if v.norm_squared() > 0.0 {
+        v.normalize()
+    } else {
+        Vector2::x()
+    };
+    let v2 = Vector2::new(-v1.y, v1.x);
+    let mut q = Matrix3x2::zeros();
+    let mut h = *u_ee;
+    for (lambda, v) in [(big, v1), (small, v2)] {
+        let c = u_ea * v;
+        q -= c * v.transpose() / lambda;
+        h -= c * c.transpose() / lambda;
+    }
+    Some((q, h))
+}
+
 /// A reciprocal condition number of the finger Jacobian with its translational rows
 /// made dimensionless by the finger's length scale, so the test does not depend on units.
 ///
@@ -429,16 +487,12 @@ pub(crate) fn analyse_finger3(
         }
         ContactModel::Sliding => {
             // Eqs (24)-(26): both parameters free, f_y = 0.
-            let det = u_aa.determinant();
-            let inv = u_aa.try_inverse().filter(|_| det.is_finite() && det != 0.0);
-            let Some(inv) = inv else {
+            let Some((q, h)) = sliding_reduction(&u_ee, &u_ea, &u_aa) else {
                 return Err(GraspError::DegenerateContact {
                     finger: finger.name.clone(),
-                    value: det,
+                    value: u_aa.determinant(),
                 });
             };
-            let q = -u_ea * inv;
-            let h = u_ee + q * u_ea.transpose();
             let w_s = Vector3::new(f.x, 0.0, 0.0);
             (
                 q,
@@ -477,6 +531,32 @@ pub(crate) fn analyse_finger3(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sliding_reduction_is_the_schur_complement_of_u_alpha_alpha() {
+        let u_ee = Matrix3::new(9.0, 1.0, -2.0, 1.0, 7.0, 0.5, -2.0, 0.5, 3.0);
+        let u_ea = Matrix3x2::new(1.0, -0.5, 2.0, 0.3, -1.0, 4.0);
+        // Positive definite, indefinite, diagonal, a multiple of the identity.
+        for u_aa in [
+            Matrix2::new(5.0, 1.5, 1.5, 2.0),
+            Matrix2::new(-3.0, 2.0, 2.0, 1.0),
+            Matrix2::new(4.0, 0.0, 0.0, -0.5),
+            Matrix2::new(2.5, 0.0, 0.0, 2.5),
+        ] {
+            let inv = u_aa.try_inverse().unwrap();
+            let (q, h) = sliding_reduction(&u_ee, &u_ea, &u_aa).unwrap();
+            assert!((q - (-u_ea * inv)).amax() < 1e-14, "{u_aa}");
+            assert!(
+                (h - (u_ee - u_ea * inv * u_ea.transpose())).amax() < 1e-13,
+                "{u_aa}"
+            );
+            assert_eq!(h, h.transpose());
+        }
+        let singular = Matrix2::new(1.0, 2.0, 2.0, 4.0);
+        assert!(sliding_reduction(&u_ee, &u_ea, &singular).is_none());
+        let not_finite = Matrix2::new(f64::NAN, 0.0, 0.0, 1.0);
+        assert!(sliding_reduction(&u_ee, &u_ea, &not_finite).is_none());
+    }
 
     #[test]
     fn contact_matrix_products_equal_the_full_products() {
