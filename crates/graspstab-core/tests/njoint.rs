@@ -15,7 +15,7 @@ use graspstab_core::model::{Fingertip, Joint, JointKind};
 use graspstab_core::se2::Pose;
 use graspstab_core::verify::{compare, VerifyOptions};
 use nalgebra::DMatrix;
-use support::random::{seeded, Spec};
+use support::random::{campaign_cases, seeded, Spec};
 use support::tally::Tally;
 
 /// Random grasps per joint count.
@@ -40,7 +40,7 @@ fn general_path_matches_the_exact_energy_for_1_2_4_and_5_joints() {
     for joints in [1, 2, 4, 5] {
         let mut tally = Tally::default();
         let mut tangent_dims = std::collections::BTreeSet::new();
-        for seed in 0..CASES {
+        for seed in 0..campaign_cases(CASES) {
             let grasp = seeded(1000 * joints as u64 + seed, &spec(joints));
             assert!(grasp.fingers.iter().all(|f| f.joint_count() == joints));
             let closed = analyse(&grasp, &Options::default()).expect("well posed");

@@ -14,7 +14,7 @@ mod support {
 use graspstab_core::analysis::{analyse, Options};
 use graspstab_core::model::{ContactModel, Fingertip, JointKind};
 use graspstab_core::verify::{compare, VerifyOptions};
-use support::random::{seeded, Spec};
+use support::random::{campaign_cases, seeded, Spec};
 use support::tally::Tally;
 
 /// Seeds 0..CASES unless `GRASPSTAB_RANDOM_CASES` says otherwise.
@@ -44,10 +44,7 @@ fn closed_forms_match_the_exact_energy_on_200_random_grasps() {
     let started = std::time::Instant::now();
     let mut cover = Coverage::default();
     let mut tally = Tally::default();
-    let cases = std::env::var("GRASPSTAB_RANDOM_CASES")
-        .ok()
-        .and_then(|n| n.parse().ok())
-        .unwrap_or(CASES);
+    let cases = campaign_cases(CASES);
     for seed in 0..cases {
         let grasp = seeded(seed, &Spec::default());
         cover.fingers[grasp.fingers.len()] += 1;

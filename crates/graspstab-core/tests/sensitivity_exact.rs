@@ -15,46 +15,62 @@ use graspstab_core::model::{Fingertip, Grasp};
 use graspstab_core::verify::{exact_derivatives, VerifyOptions};
 use graspstab_core::GraspError;
 use nalgebra::Matrix3;
-use support::random::{seeded, Spec};
+use support::random::{campaign_cases, seeded, Spec};
 
 const GRASPS: u64 = 6;
 
 /// `d/dp H` of the exact energy, `change(grasp, p)` moving the parameter by p: central
 /// differences at δ and δ/2, extrapolated once. `part` picks H (None) or one H_k.
-/// `None` when the verifier finds no constrained stationary point for a perturbed grasp
-/// (a finger within micrometres of a fold, where no derivative check is meaningful).
+/// Returns the slope and its noise: the verifier's largest error estimate E of the four
+/// Hessians it differences, propagated (3E/δ), times 3. `None` when the verifier finds no
+/// constrained stationary point for a perturbed grasp (a finger within micrometres of a
+/// fold, where no derivative check is meaningful).
 fn exact_slope(
     grasp: &Grasp,
     delta: f64,
     part: Option<usize>,
     change: impl Fn(&mut Grasp, f64),
-) -> Option<Matrix3<f64>> {
+) -> Option<(Matrix3<f64>, f64)> {
     let h = |p: f64| {
         let mut g = grasp.clone();
         change(&mut g, p);
         match exact_derivatives(&g, &VerifyOptions::default()) {
             Ok(e) => Some(match part {
-                Some(k) => e.fingers[k].stiffness,
-                None => e.stiffness,
+                Some(k) => (
+                    e.fingers[k].stiffness,
+                    e.fingers[k].error_estimate.stiffness,
+                ),
+                None => (e.stiffness, e.error_estimate.stiffness),
             }),
             Err(GraspError::NoConvergence { .. }) => None,
             Err(e) => panic!("{e}"),
         }
     };
-    let slope = |d: f64| Some((h(d)? - h(-d)?) / (2.0 * d));
-    Some((4.0 * slope(0.5 * delta)? - slope(delta)?) / 3.0)
+    let slope = |d: f64| {
+        let ((plus, e1), (minus, e2)) = (h(d)?, h(-d)?);
+        Some(((plus - minus) / (2.0 * d), e1.max(e2)))
+    };
+    let ((half, e1), (full, e2)) = (slope(0.5 * delta)?, slope(delta)?);
+    Some(((4.0 * half - full) / 3.0, 9.0 * e1.max(e2) / delta))
 }
 
-/// Asserts agreement; false (and a note) when the exact slope could not be computed.
-fn check(what: &str, exact: Option<Matrix3<f64>>, analytic: &Matrix3<f64>, noise: f64) -> bool {
-    let Some(exact) = exact else {
+/// Asserts agreement to 1e-6 plus the noise of the differences (the larger of `noise`
+/// and the verifier's); false (and a note) when the exact slope could not be computed.
+fn check(
+    what: &str,
+    exact: Option<(Matrix3<f64>, f64)>,
+    analytic: &Matrix3<f64>,
+    noise: f64,
+) -> bool {
+    let Some((exact, verifier_noise)) = exact else {
         eprintln!("{what}: skipped, the verifier found no stationary point nearby");
         return false;
     };
     let err = (exact - analytic).amax();
     assert!(
-        err <= 1e-6 * analytic.amax() + noise,
-        "{what}: exact {exact}analytic {analytic}difference {err:.3e}"
+        err <= 1e-6 * analytic.amax() + noise.max(verifier_noise),
+        "{what}: exact {exact}analytic {analytic}difference {err:.3e} (noise {:.3e})",
+        noise.max(verifier_noise)
     );
     true
 }
@@ -136,7 +152,7 @@ fn spec(joints: (usize, usize)) -> Spec {
 
 #[test]
 fn three_joint_sensitivities_match_differences_of_the_exact_energy() {
-    for seed in 500..500 + GRASPS {
+    for seed in 500..500 + campaign_cases(GRASPS) {
         let grasp = seeded(seed, &spec((3, 3)));
         let label = format!("seed {seed}");
         assert!(check_curvature(&label, &grasp));
@@ -148,14 +164,15 @@ fn three_joint_sensitivities_match_differences_of_the_exact_energy() {
 #[test]
 fn n_joint_curvature_and_link_mass_sensitivities_match_the_exact_energy() {
     let mut checked = 0;
-    for seed in 600..600 + GRASPS {
+    let grasps = campaign_cases(GRASPS);
+    for seed in 600..600 + grasps {
         let grasp = seeded(seed, &spec((2, 4)));
         let label = format!("seed {seed}");
         checked += usize::from(check_curvature(&label, &grasp));
         checked += usize::from(check_link_mass(&label, &grasp));
     }
     assert!(
-        checked as u64 >= 2 * GRASPS - 2,
+        checked as u64 >= 2 * grasps - 2,
         "only {checked} checks ran"
     );
 }
@@ -167,9 +184,10 @@ fn n_joint_curvature_and_link_mass_sensitivities_match_the_exact_energy() {
 #[test]
 fn n_joint_object_mass_sensitivity_matches_the_exact_energy() {
     let mut checked = 0;
-    for seed in 600..600 + GRASPS {
+    let grasps = campaign_cases(GRASPS);
+    for seed in 600..600 + grasps {
         let grasp = seeded(seed, &spec((2, 4)));
         checked += usize::from(check_object_mass(&format!("seed {seed}"), &grasp));
     }
-    assert!(checked as u64 >= GRASPS - 1, "only {checked} checks ran");
+    assert!(checked as u64 >= grasps - 1, "only {checked} checks ran");
 }

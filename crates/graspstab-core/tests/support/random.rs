@@ -321,6 +321,15 @@ pub fn grasp(rng: &mut Rng, spec: &Spec) -> Grasp {
     panic!("no well-posed random grasp in 10 000 draws for {spec:?}");
 }
 
+/// How many seeded grasps a campaign test runs: `default`, or `GRASPSTAB_RANDOM_CASES`
+/// when set (a longer campaign; run it with `--release`).
+pub fn campaign_cases(default: u64) -> u64 {
+    std::env::var("GRASPSTAB_RANDOM_CASES")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(default)
+}
+
 /// The grasp of `seed`.
 pub fn seeded(seed: u64, spec: &Spec) -> Grasp {
     let mut rng = Rng::new(seed);
