@@ -18,7 +18,7 @@ use graspstab_core::verify::{compare, VerifyOptions};
 use graspstab_core::{Evaluator, Grasp, Joint, JointKind, Options, Pose};
 use nalgebra::DMatrix;
 use support::hostile::{finite_report, Findings, Outcome};
-use support::random::Rng;
+use support::random::{campaign_cases, Rng};
 
 /// The values put into single fields.
 const HOSTILE: [f64; 10] = [
@@ -188,7 +188,9 @@ fn hostile_grasps_through_the_api_never_panic_and_ok_results_are_finite() {
     let mut evaluator = Evaluator::new(Options::default());
     let mut sens = Sensitivity::default();
     let mut findings = Findings::default();
-    for seed in 1..=400u64 {
+    // 400 chains by default, `GRASPSTAB_RANDOM_CASES` for a longer campaign.
+    let chains = campaign_cases(400);
+    for seed in 1..=chains {
         let mut rng = Rng::new(seed);
         let example = 1 + (seed % 6) as u8;
         let mut g = yamada_example(example, 0.1).unwrap();
@@ -202,7 +204,8 @@ fn hostile_grasps_through_the_api_never_panic_and_ok_results_are_finite() {
             findings.run(&what, || exercise(&g, &mut evaluator, &mut sens, slow));
         }
     }
-    findings.assert_none("API", 2400, &[("analysed", 101)]);
+    let cases = 6 * chains as usize;
+    findings.assert_none("API", cases, &[("analysed", cases / 24)]);
 }
 
 #[test]
