@@ -1,12 +1,17 @@
 //! Stability boundaries (`boundary::stability_boundaries`): the limits that theory-notes
 //! gives for the paper's examples, the eigenvalue crossing zero there, agreement with a
-//! fine sweep, invalid ranges, three verdicts within one sample spacing, bad arguments.
+//! fine sweep, invalid ranges, three verdicts within one sample spacing, bad arguments,
+//! and on seeded random grasps every boundary against evaluations of its two sides.
 
 mod file_support;
+mod support {
+    pub mod random;
+}
 
 use graspstab_core::boundary::{stability_boundaries, Boundaries, BoundaryOptions, State};
-use graspstab_core::file::{load, GraspFile};
+use graspstab_core::file::{grasp_to_toml, load, parse_str, ForcesMode, GraspFile};
 use graspstab_core::Options;
+use support::random::{campaign_cases, seeded, Spec};
 
 fn example(name: &str) -> GraspFile {
     load(&file_support::example(name)).unwrap()
@@ -193,4 +198,58 @@ fn bad_arguments_are_errors_naming_the_key() {
     assert!(run("object.mass", 0.0, 1.0, 65, 0.0)
         .reason
         .contains("tolerance"));
+}
+
+/// The verdict of `file` with `key` set to `value`, evaluated on its own.
+fn state_at(file: &GraspFile, key: &str, value: f64) -> State {
+    let mut f = file.clone();
+    if f.set(key, value).is_err() {
+        return State::Invalid;
+    }
+    match f.analyse(&Options::default()) {
+        Ok(a) if a.stable() => State::Stable,
+        Ok(_) => State::Unstable,
+        Err(_) => State::Invalid,
+    }
+}
+
+/// On random 2-4 finger grasps in balance mode (100 by default, `GRASPSTAB_RANDOM_CASES`
+/// for more; 400 gave 800 searches and 751 boundaries), over the object mass and the
+/// grip: the boundaries are ordered, each side's state is what evaluating that side's
+/// value alone gives, the states chain from `at_lower` to `at_upper`, and each boundary
+/// lies within its bracket.
+#[test]
+fn boundaries_of_random_grasps_agree_with_evaluations_of_their_sides() {
+    let mut boundaries = 0;
+    for seed in 0..campaign_cases(100) {
+        let grasp = seeded(seed, &Spec::default());
+        let text = grasp_to_toml(&grasp, ForcesMode::Balance { grip: 10.0 });
+        let file = parse_str(&text, "random.toml").unwrap();
+        for (key, from, to) in [("object.mass", 0.0, 3.0), ("forces.grip", 0.5, 60.0)] {
+            let b = search(&file, key, from, to);
+            let mut state = b.at_lower;
+            let mut last = f64::NEG_INFINITY;
+            for edge in &b.boundaries {
+                let what = format!("seed {seed}, {key} = {}", edge.value);
+                assert!(edge.value >= last, "{what}: out of order");
+                assert!(edge.below.value <= edge.value && edge.value <= edge.above.value);
+                assert_eq!(edge.below.state, state, "{what}");
+                assert_ne!(edge.below.state, edge.above.state, "{what}");
+                assert_eq!(
+                    state_at(&file, key, edge.below.value),
+                    edge.below.state,
+                    "{what}"
+                );
+                assert_eq!(
+                    state_at(&file, key, edge.above.value),
+                    edge.above.state,
+                    "{what}"
+                );
+                (state, last) = (edge.above.state, edge.value);
+                boundaries += 1;
+            }
+            assert_eq!(state, b.at_upper, "seed {seed}, {key}");
+        }
+    }
+    assert!(boundaries > 0);
 }
