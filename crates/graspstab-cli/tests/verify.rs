@@ -79,3 +79,24 @@ fn invalid_input_and_usage() {
         .assert()
         .code(2);
 }
+
+/// A grasp whose fourth finger's stationary point folds away within 4-9 µm of object
+/// motion: the verifier agrees after retrying with smaller steps, and says so.
+#[test]
+fn a_grasp_that_needs_smaller_steps_still_agrees_and_says_so() {
+    let path = common::repo_root().join("tests/data/verify/fold-within-micrometres.toml");
+    let path = path.to_str().unwrap();
+    let v = json_of(&["verify", "--format", "json", path]);
+    assert_eq!(v["agrees"], true, "{}", v["largest_relative_diff_entry"]);
+    let step = v["first_rotation_step"].as_f64().unwrap();
+    assert!(step < 1e-4, "{step}");
+    let text = stdout_of(&["verify", path]);
+    assert!(
+        text.contains("verifier's first rotation step: 3.90625e-5 rad (default 0.01"),
+        "{text}"
+    );
+    assert!(text.contains("within 1e-9: agree"), "{text}");
+    // At the default steps the first-step line is not shown.
+    let example = stdout_of(&["verify", example("yamada-example-1.toml").to_str().unwrap()]);
+    assert!(!example.contains("first rotation step"), "{example}");
+}

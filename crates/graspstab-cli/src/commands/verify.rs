@@ -112,6 +112,17 @@ fn table(origin: &str, c: &Comparison, tolerance: f64, all: bool) -> String {
         num(c.exact_stiffness_error_estimate),
         num(c.max_closure_residual)
     );
+    let default_step = VerifyOptions::default().rotation_step;
+    if c.first_rotation_step < default_step {
+        let _ = writeln!(
+            s,
+            "verifier's first rotation step: {} rad (default {}; smaller steps were needed: \
+             with the larger ones a finger's stationary point was not found, e.g. it folds \
+             away nearby, or the differences did not converge)",
+            num(c.first_rotation_step),
+            num(default_step)
+        );
+    }
     let verdict = if c.agrees(tolerance) {
         "agree"
     } else {

@@ -45,6 +45,11 @@ pub struct Comparison {
     pub exact_stiffness_error_estimate: f64,
     /// The largest closure residual of the verifier's constrained solves.
     pub max_closure_residual: f64,
+    /// The first rotation step (rad) of the differences the verifier kept
+    /// ([`ExactDerivatives::first_rotation_step`]): the default 1e-2, or smaller after
+    /// retries, when with the larger steps a finger's stationary point was not found
+    /// (it folds away nearby) or the differences did not reach the target accuracy.
+    pub first_rotation_step: f64,
 }
 
 impl Comparison {
@@ -321,5 +326,6 @@ pub fn comparison_of(analysis: &GraspAnalysis, exact: &ExactDerivatives) -> Resu
         largest_relative_diff_entry: which,
         exact_stiffness_error_estimate: exact.error_estimate.stiffness / h_scale,
         max_closure_residual: exact.max_closure_residual,
+        first_rotation_step: exact.first_rotation_step,
     })
 }
