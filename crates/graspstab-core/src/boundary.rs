@@ -12,8 +12,9 @@
 
 use serde::Serialize;
 
-use crate::analysis::{Options, Reason};
+use crate::analysis::Options;
 use crate::file::{FileError, GraspFile};
+use crate::report::ReasonReport;
 
 /// The most samples [`stability_boundaries`] takes (each is a full evaluation, kept with
 /// its reasons until the search ends).
@@ -69,16 +70,6 @@ impl Serialize for State {
     }
 }
 
-/// Why a grasp is not stable, in words: a [`Reason::code`] and its
-/// [`Reason::describe`] message, or `"invalid"` and the error.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Why {
-    /// A stable machine-readable tag.
-    pub code: String,
-    /// A sentence for humans.
-    pub message: String,
-}
-
 /// The grasp at one side of a boundary.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Side {
@@ -88,9 +79,9 @@ pub struct Side {
     pub state: State,
     /// The eigenvalues of H there, ascending (`None` when invalid).
     pub eigenvalues: Option<[f64; 3]>,
-    /// Why it is not stable: the reasons of an unstable grasp or the error of an invalid
-    /// one; empty when stable.
-    pub reasons: Vec<Why>,
+    /// Why it is not stable: the reasons of an unstable grasp, or for an invalid one its
+    /// error with the code `invalid`; empty when stable.
+    pub reasons: Vec<ReasonReport>,
 }
 
 /// One change of the verdict.
@@ -275,8 +266,8 @@ impl Probe<'_> {
         let invalid = |e: FileError| Side {
             value,
             state: State::Invalid,
-            reasons: vec![Why {
-                code: "invalid".to_owned(),
+            reasons: vec![ReasonReport {
+                code: "invalid",
                 message: e.to_string(),
             }],
             eigenvalues: None,
@@ -286,33 +277,16 @@ impl Probe<'_> {
         }
         match self.file.analyse(self.options) {
             Err(e) => invalid(e),
-            Ok(a) => {
-                let names: Vec<&str> = self
-                    .file
-                    .grasp
-                    .fingers
-                    .iter()
-                    .map(|f| f.name.as_str())
-                    .collect();
-                let reasons: Vec<Why> = a
-                    .reasons
-                    .iter()
-                    .map(|r: &Reason| Why {
-                        code: r.code().to_owned(),
-                        message: r.describe(&names),
-                    })
-                    .collect();
-                Side {
-                    value,
-                    state: if a.stable() {
-                        State::Stable
-                    } else {
-                        State::Unstable
-                    },
-                    reasons,
-                    eigenvalues: Some(a.eigenvalues.into()),
-                }
-            }
+            Ok(a) => Side {
+                value,
+                state: if a.stable() {
+                    State::Stable
+                } else {
+                    State::Unstable
+                },
+                reasons: ReasonReport::all(&self.file.grasp, &a),
+                eigenvalues: Some(a.eigenvalues.into()),
+            },
         }
     }
 }

@@ -17,7 +17,7 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use serde::Serialize;
 
 use crate::analysis::sensitivity::{FingerSensitivity, Sensitivity};
-use crate::analysis::{FingerAnalysis, GraspAnalysis, StabilityCondition};
+use crate::analysis::{FingerAnalysis, GraspAnalysis, Reason, StabilityCondition};
 use crate::constant_force::ConstantForceSummary;
 use crate::model::{ContactModel, Grasp};
 use crate::se2::Pose;
@@ -48,12 +48,36 @@ fn condition_rows(c: &StabilityCondition) -> Vec<Vec<f64>> {
 }
 
 /// One reason why the grasp is not stable.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ReasonReport {
-    /// Machine-readable tag, e.g. `non_positive_eigenvalue`.
+    /// Machine-readable tag, e.g. `non_positive_eigenvalue` (a [`Reason::code`]; the
+    /// stability boundaries also use `invalid`).
     pub code: &'static str,
     /// A sentence naming the finger or direction.
     pub message: String,
+}
+
+impl ReasonReport {
+    /// The reasons of `analysis` (of `grasp`, whose finger names they use).
+    ///
+    /// ```
+    /// use graspstab_core::analysis::{analyse, Options};
+    /// use graspstab_core::report::ReasonReport;
+    /// let g = graspstab_core::examples::yamada_example(1, 0.5).unwrap();
+    /// let reasons = ReasonReport::all(&g, &analyse(&g, &Options::default()).unwrap());
+    /// assert_eq!(reasons[0].code, "non_positive_eigenvalue");
+    /// ```
+    pub fn all(grasp: &Grasp, analysis: &GraspAnalysis) -> Vec<ReasonReport> {
+        let names: Vec<&str> = grasp.fingers.iter().map(|f| f.name.as_str()).collect();
+        analysis
+            .reasons
+            .iter()
+            .map(|r: &Reason| ReasonReport {
+                code: r.code(),
+                message: r.describe(&names),
+            })
+            .collect()
+    }
 }
 
 /// The object's own terms G_go, H_go (eq 39).
@@ -326,7 +350,6 @@ pub struct GraspReport {
 impl GraspReport {
     /// The report of `analysis` (of `grasp`), with sensitivities when given.
     pub fn new(grasp: &Grasp, analysis: &GraspAnalysis, sensitivity: Option<&Sensitivity>) -> Self {
-        let names: Vec<&str> = grasp.fingers.iter().map(|f| f.name.as_str()).collect();
         let vectors = analysis.eigenvectors.transpose();
         GraspReport {
             name: grasp.name.clone(),
@@ -337,14 +360,7 @@ impl GraspReport {
             eigenvalues: vec3(&analysis.eigenvalues),
             eigenvectors: rows3(&vectors),
             stable: analysis.stable(),
-            reasons: analysis
-                .reasons
-                .iter()
-                .map(|r| ReasonReport {
-                    code: r.code(),
-                    message: r.describe(&names),
-                })
-                .collect(),
+            reasons: ReasonReport::all(grasp, analysis),
             object: ObjectReport {
                 mass: grasp.object.mass,
                 pose: pose3(&grasp.object.pose),

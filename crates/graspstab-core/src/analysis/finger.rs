@@ -87,10 +87,55 @@ impl StabilityCondition {
 
 /// Eigenvalues of a symmetric 2×2 matrix, ascending.
 pub(crate) fn sym2_eigenvalues(m: &Matrix2<f64>) -> (f64, f64) {
-    let (a, b, d) = (m[(0, 0)], 0.5 * (m[(0, 1)] + m[(1, 0)]), m[(1, 1)]);
-    let mean = 0.5 * (a + d);
-    let r = (0.25 * (a - d) * (a - d) + b * b).sqrt();
-    (mean - r, mean + r)
+    let (big, small) = sym2_eigenvalues_by_magnitude(m);
+    (big.min(small), big.max(small))
+}
+
+/// The symmetric part's entries (a, b, d) of a 2×2 matrix.
+fn sym2_entries(m: &Matrix2<f64>) -> (f64, f64, f64) {
+    (m[(0, 0)], 0.5 * (m[(0, 1)] + m[(1, 0)]), m[(1, 1)])
+}
+
+/// Eigenvalues of a symmetric 2×2 matrix (its off-diagonal averaged), the one of larger
+/// magnitude first. That one is `mean ± radius` with the sign of the mean (no
+/// cancellation), the other `det / it`, so a small eigenvalue of an ill-conditioned
+/// matrix keeps the relative accuracy of the determinant instead of losing the digits of
+/// the large one.
+fn sym2_eigenvalues_by_magnitude(m: &Matrix2<f64>) -> (f64, f64) {
+    let (a, b, d) = sym2_entries(m);
+    let (mean, half_gap) = (0.5 * (a + d), 0.5 * (a - d));
+    let radius = half_gap.hypot(b);
+    let big = if mean >= 0.0 {
+        mean + radius
+    } else {
+        mean - radius
+    };
+    let small = if big != 0.0 {
+        (a * d - b * b) / big
+    } else {
+        0.0
+    };
+    (big, small)
+}
+
+/// [`sym2_eigenvalues_by_magnitude`] with their unit eigenvectors.
+pub(crate) fn sym2_eigen(m: &Matrix2<f64>) -> [(f64, Vector2<f64>); 2] {
+    let (a, b, d) = sym2_entries(m);
+    let (big, small) = sym2_eigenvalues_by_magnitude(m);
+    // The eigenvector of `big` from the better of the two rows of (m − big·I) (m = a·I:
+    // any basis).
+    let (r1, r2) = (Vector2::new(b, big - a), Vector2::new(big - d, b));
+    let v = if r1.norm_squared() >= r2.norm_squared() {
+        r1
+    } else {
+        r2
+    };
+    let v1 = if v.norm_squared() > 0.0 {
+        v.normalize()
+    } else {
+        Vector2::x()
+    };
+    [(big, v1), (small, Vector2::new(-v1.y, v1.x))]
 }
 
 /// The energy derivatives of eq (20) at the initial point, over ε_o = (x_o, y_o, ζ_o) and
@@ -194,6 +239,16 @@ impl FingerAnalysis {
         }
     }
 
+    /// The finger's own results that the grasp's overflow check covers besides G_k and
+    /// H_k (which enter G and H), by their report names.
+    pub(crate) fn checked_results(&self) -> [(&'static str, &[f64]); 3] {
+        [
+            ("joint_torques", self.joint_torques.as_slice()),
+            ("spring_preload", self.spring_preload.as_slice()),
+            ("stability_condition", self.condition.numbers()),
+        ]
+    }
+
     /// True when the finger presses and its stability condition holds.
     pub fn is_stable(&self) -> bool {
         self.presses && self.condition.holds()
@@ -289,41 +344,16 @@ fn sliding_reduction(
     u_ea: &Matrix3x2<f64>,
     u_aa: &Matrix2<f64>,
 ) -> Option<(Matrix3x2<f64>, Matrix3<f64>)> {
-    let (a, b, d) = (
-        u_aa[(0, 0)],
-        0.5 * (u_aa[(0, 1)] + u_aa[(1, 0)]),
-        u_aa[(1, 1)],
-    );
-    let det = a * d - b * b;
-    if !(det.is_finite() && det != 0.0) {
+    let eigen = sym2_eigen(u_aa);
+    if !eigen
+        .iter()
+        .all(|(lambda, _)| lambda.is_finite() && *lambda != 0.0)
+    {
         return None;
     }
-    let (mean, half_gap) = (0.5 * (a + d), 0.5 * (a - d));
-    let radius = half_gap.hypot(b);
-    // The eigenvalue of larger magnitude without cancellation, the other from det.
-    let big = if mean >= 0.0 {
-        mean + radius
-    } else {
-        mean - radius
-    };
-    let small = det / big;
-    // Its eigenvector from the better of the two rows of (U_αα − λ I) (U_αα = a·I:
-    // any basis).
-    let (r1, r2) = (Vector2::new(b, big - a), Vector2::new(big - d, b));
-    let v = if r1.norm_squared() >= r2.norm_squared() {
-        r1
-    } else {
-        r2
-    };
-    let v1 = if v.norm_squared() > 0.0 {
-        v.normalize()
-    } else {
-        Vector2::x()
-    };
-    let v2 = Vector2::new(-v1.y, v1.x);
     let mut q = Matrix3x2::zeros();
     let mut h = *u_ee;
-    for (lambda, v) in [(big, v1), (small, v2)] {
+    for (lambda, v) in eigen {
         let c = u_ea * v;
         q -= c * v.transpose() / lambda;
         h -= c * c.transpose() / lambda;
@@ -379,8 +409,9 @@ fn write_mat(dst: &mut DMatrix<f64>, src: &Matrix3<f64>) {
 /// `object_pose` is Σ_bo in the base frame, `gravity` in the base frame. The finger is
 /// assumed validated (three joints, symmetric stiffness, finite numbers, κ_o + κ_f > 0);
 /// a stiffness that is not positive definite is an error. Returns the sum of the joint
-/// torques, the preload and the stability condition, which is finite when they all are
-/// (the grasp's overflow check; the finger's wrench and stiffness are checked in G, H).
+/// torques, the preload and the stability condition ([`FingerAnalysis::checked_results`],
+/// summed from the locals), which is finite when they all are (the grasp's overflow
+/// check; the finger's wrench and stiffness are checked in G, H).
 pub(crate) fn analyse_finger3(
     finger: &Finger,
     object_pose: &Pose,

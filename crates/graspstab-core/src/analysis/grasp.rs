@@ -345,9 +345,9 @@ fn analyse_validated(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) 
             check += analyse_finger3(finger, &object_pose, &grasp.gravity, options.terms, fa)?;
         } else {
             analyse_finger_general(finger, &object_pose, &grasp.gravity, options.terms, fa)?;
-            check += fa.joint_torques.sum()
-                + fa.spring_preload.sum()
-                + fa.condition.numbers().iter().sum::<f64>();
+            for (_, values) in fa.checked_results() {
+                check += values.iter().sum::<f64>();
+            }
         }
         g += fa.wrench;
         h += fa.stiffness;
@@ -396,12 +396,8 @@ fn overflow(grasp: &Grasp, a: &GraspAnalysis) -> Option<GraspError> {
         ("eigenvalues".to_owned(), a.eigenvalues.as_slice()),
     ];
     let finger_results = a.fingers.iter().enumerate().flat_map(|(k, f)| {
-        let name = move |what: &str| format!("finger[{}].{what}", k + 1);
-        [
-            (name("joint_torques"), f.joint_torques.as_slice()),
-            (name("spring_preload"), f.spring_preload.as_slice()),
-            (name("stability_condition"), f.condition.numbers()),
-        ]
+        f.checked_results()
+            .map(|(what, values)| (format!("finger[{}].{what}", k + 1), values))
     });
     let (quantity, _) = grasp_results
         .into_iter()

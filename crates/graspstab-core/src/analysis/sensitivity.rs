@@ -270,80 +270,101 @@ pub fn sensitivity_into(
 }
 
 impl Sensitivity {
+    /// Visits every derivative block once, with the finger it belongs to (`None` for the
+    /// grasp's) and its field name.
+    fn for_each_block(&self, mut visit: impl FnMut(Option<usize>, &'static str, &[f64])) {
+        if let Some(m) = &self.d_stiffness_d_object_mass {
+            visit(None, "d_stiffness_d_object_mass", m.as_slice());
+        }
+        for f in self.d_force_d_object_mass.iter().flatten() {
+            visit(None, "d_force_d_object_mass", f.as_slice());
+        }
+        visit(
+            None,
+            "d_stiffness_d_link_mass",
+            self.d_stiffness_d_link_mass.as_slice(),
+        );
+        for (k, f) in self.fingers.iter().enumerate() {
+            let k = Some(k);
+            let matrices = [
+                (
+                    "d_stiffness_d_object_curvature",
+                    Some(&f.d_stiffness_d_object_curvature),
+                ),
+                (
+                    "d_stiffness_d_finger_curvature",
+                    Some(&f.d_stiffness_d_finger_curvature),
+                ),
+                (
+                    "contact_condition_difference",
+                    f.contact_condition_difference.as_ref(),
+                ),
+                (
+                    "d_stiffness_d_object_mass",
+                    f.d_stiffness_d_object_mass.as_ref(),
+                ),
+                ("d_stiffness_d_link_mass", Some(&f.d_stiffness_d_link_mass)),
+            ];
+            for (name, m) in matrices {
+                if let Some(m) = m {
+                    visit(k, name, m.as_slice());
+                }
+            }
+            for m in &f.d_stiffness_d_each_link_mass {
+                visit(k, "d_stiffness_d_each_link_mass", m.as_slice());
+            }
+            let conditions = [
+                (
+                    "d_condition_d_object_curvature",
+                    Some(&f.d_condition_d_object_curvature),
+                ),
+                (
+                    "d_condition_d_finger_curvature",
+                    Some(&f.d_condition_d_finger_curvature),
+                ),
+                (
+                    "d_condition_d_object_mass",
+                    f.d_condition_d_object_mass.as_ref(),
+                ),
+                ("d_condition_d_link_mass", Some(&f.d_condition_d_link_mass)),
+            ];
+            for (name, c) in conditions {
+                if let Some(c) = c {
+                    visit(k, name, c.numbers());
+                }
+            }
+            if let Some(v) = &f.d_joint_torques_d_object_mass {
+                visit(k, "d_joint_torques_d_object_mass", v.as_slice());
+            }
+            visit(
+                k,
+                "d_joint_torques_d_link_mass",
+                f.d_joint_torques_d_link_mass.as_slice(),
+            );
+        }
+    }
+
     /// The sum of every derivative: finite when all are (an ∞ or a NaN makes it
     /// non-finite, as in validation), by one addition each.
     fn sum_of_all(&self) -> f64 {
-        let sum = |xs: &[f64]| xs.iter().sum::<f64>();
-        let mut total = self.d_stiffness_d_object_mass.map_or(0.0, |m| m.sum())
-            + self.d_stiffness_d_link_mass.sum();
-        for f in self.d_force_d_object_mass.iter().flatten() {
-            total += f.sum();
-        }
-        for f in &self.fingers {
-            total += f.d_stiffness_d_object_curvature.sum()
-                + f.d_stiffness_d_finger_curvature.sum()
-                + sum(f.d_condition_d_object_curvature.numbers())
-                + sum(f.d_condition_d_finger_curvature.numbers())
-                + f.contact_condition_difference.map_or(0.0, |m| m.sum())
-                + f.d_joint_torques_d_object_mass
-                    .as_ref()
-                    .map_or(0.0, |v| v.sum())
-                + f.d_condition_d_object_mass
-                    .as_ref()
-                    .map_or(0.0, |c| sum(c.numbers()))
-                + f.d_stiffness_d_object_mass.map_or(0.0, |m| m.sum())
-                + f.d_joint_torques_d_link_mass.sum()
-                + sum(f.d_condition_d_link_mass.numbers())
-                + f.d_stiffness_d_link_mass.sum()
-                + f.d_stiffness_d_each_link_mass
-                    .iter()
-                    .map(|m| m.sum())
-                    .sum::<f64>();
-        }
+        let mut total = 0.0;
+        self.for_each_block(|_, _, xs| total += xs.iter().sum::<f64>());
         total
     }
 
     /// The name (as reported) of the first derivative that is not a finite number.
     #[cold]
     fn first_non_finite(&self) -> Option<String> {
-        let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
-        let finite_condition = |c: &StabilityCondition| finite(c.numbers());
-        if !self
-            .d_stiffness_d_object_mass
-            .is_none_or(|m| finite(m.as_slice()))
-        {
-            return Some("sensitivity.d_stiffness_d_object_mass".into());
-        }
-        let mut forces = self.d_force_d_object_mass.iter().flatten();
-        if !forces.all(|f| finite(f.as_slice())) {
-            return Some("sensitivity.d_force_d_object_mass".into());
-        }
-        if !finite(self.d_stiffness_d_link_mass.as_slice()) {
-            return Some("sensitivity.d_stiffness_d_link_mass".into());
-        }
-        self.fingers.iter().enumerate().find_map(|(k, f)| {
-            let ok = finite(f.d_stiffness_d_object_curvature.as_slice())
-                && finite(f.d_stiffness_d_finger_curvature.as_slice())
-                && finite_condition(&f.d_condition_d_object_curvature)
-                && finite_condition(&f.d_condition_d_finger_curvature)
-                && f.contact_condition_difference
-                    .is_none_or(|m| finite(m.as_slice()))
-                && f.d_joint_torques_d_object_mass
-                    .as_ref()
-                    .is_none_or(|v| finite(v.as_slice()))
-                && f.d_condition_d_object_mass
-                    .as_ref()
-                    .is_none_or(finite_condition)
-                && f.d_stiffness_d_object_mass
-                    .is_none_or(|m| finite(m.as_slice()))
-                && finite(f.d_joint_torques_d_link_mass.as_slice())
-                && finite_condition(&f.d_condition_d_link_mass)
-                && finite(f.d_stiffness_d_link_mass.as_slice())
-                && f.d_stiffness_d_each_link_mass
-                    .iter()
-                    .all(|m| finite(m.as_slice()));
-            (!ok).then(|| format!("sensitivity.fingers[{k}]"))
-        })
+        let mut first = None;
+        self.for_each_block(|k, name, xs| {
+            if first.is_none() && !xs.iter().all(|x| x.is_finite()) {
+                first = Some(match k {
+                    Some(k) => format!("sensitivity.fingers[{k}].{name}"),
+                    None => format!("sensitivity.{name}"),
+                });
+            }
+        });
+        first
     }
 }
 
