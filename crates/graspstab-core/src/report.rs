@@ -312,9 +312,60 @@ impl From<&Sensitivity> for SensitivityReport {
     }
 }
 
+/// The value of [`GraspReport::report_format`]: raised when a key changes meaning or
+/// goes away (new keys are additions and keep it).
+pub const REPORT_FORMAT: u32 = 1;
+
+/// The units of the report's numbers ([`GraspReport::units`]), by key.
+#[derive(Clone, Debug, Serialize)]
+pub struct Units {
+    /// G and every finger `wrench`: (x, y, moment).
+    pub wrench: &'static str,
+    /// H and every finger `stiffness`, by entry (row, column).
+    pub stiffness: &'static str,
+    /// `eigenvalues`: of H, each in the unit its eigenvector mixes.
+    pub eigenvalues: &'static str,
+    /// `eigenvectors`: components (x_o, y_o, ζ_o) of a unit vector.
+    pub eigenvectors: &'static str,
+    /// `length`.
+    pub length: &'static str,
+    /// `scaled_eigenvalues`.
+    pub scaled_eigenvalues: &'static str,
+    /// Per finger `force` (Lfk f).
+    pub force: &'static str,
+    /// Per finger `joint_torques` and `gravity_torque`.
+    pub joint_torques: &'static str,
+    /// Per finger `spring_preload`.
+    pub spring_preload: &'static str,
+    /// Poses `[x, y, angle]` (`object.pose`, contact frames).
+    pub pose: &'static str,
+    /// Curvatures κ_o, κ_f.
+    pub curvature: &'static str,
+    /// The why-breakdown's parts (`why`).
+    pub why: &'static str,
+}
+
+/// The units of [`GraspReport`].
+pub const UNITS: Units = Units {
+    wrench: "[N, N, N m]",
+    stiffness: "[[N/m, N/m, N], [N/m, N/m, N], [N, N, N m/rad]]",
+    eigenvalues: "N/m for a translation, N m/rad for a rotation (mixed when the eigenvector mixes them: compare scaled_eigenvalues instead)",
+    eigenvectors: "unit vector in (x [m], y [m], zeta [rad])",
+    length: "m",
+    scaled_eigenvalues: "N/m (eigenvalues of D H D, D = diag(1, 1, 1/length))",
+    force: "N",
+    joint_torques: "N m (revolute), N (prismatic)",
+    spring_preload: "rad (revolute), m (prismatic)",
+    pose: "[m, m, rad]",
+    curvature: "1/m",
+    why: "N/m (parts of the smallest scaled eigenvalue)",
+};
+
 /// The whole report of one grasp.
 #[derive(Clone, Debug, Serialize)]
 pub struct GraspReport {
+    /// The report's format version, [`REPORT_FORMAT`].
+    pub report_format: u32,
     /// The grasp's name.
     pub name: String,
     /// `full` or `structural` (set by the caller; `full` by default).
@@ -329,6 +380,11 @@ pub struct GraspReport {
     pub eigenvalues: [f64; 3],
     /// `eigenvectors[i]` belongs to `eigenvalues[i]`.
     pub eigenvectors: Rows3,
+    /// The length L (m) of the scaled eigenvalues.
+    pub length: f64,
+    /// Eigenvalues of D H D, D = diag(1, 1, 1/L), ascending (N/m); the first is the
+    /// stability margin, and the verdict's positivity test is on these.
+    pub scaled_eigenvalues: [f64; 3],
     /// The verdict.
     pub stable: bool,
     /// Why not stable (empty when stable).
@@ -345,6 +401,8 @@ pub struct GraspReport {
     /// coincident contact points).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub constant_force: Option<ConstantForceSummary>,
+    /// The units of the numbers, by key.
+    pub units: &'static Units,
 }
 
 impl GraspReport {
@@ -352,6 +410,7 @@ impl GraspReport {
     pub fn new(grasp: &Grasp, analysis: &GraspAnalysis, sensitivity: Option<&Sensitivity>) -> Self {
         let vectors = analysis.eigenvectors.transpose();
         GraspReport {
+            report_format: REPORT_FORMAT,
             name: grasp.name.clone(),
             terms: "full",
             wrench: vec3(&analysis.wrench),
@@ -359,6 +418,8 @@ impl GraspReport {
             stiffness: rows3(&analysis.stiffness),
             eigenvalues: vec3(&analysis.eigenvalues),
             eigenvectors: rows3(&vectors),
+            length: analysis.length,
+            scaled_eigenvalues: vec3(&analysis.scaled_eigenvalues),
             stable: analysis.stable(),
             reasons: ReasonReport::all(grasp, analysis),
             object: ObjectReport {
@@ -375,6 +436,7 @@ impl GraspReport {
                 .collect(),
             sensitivity: sensitivity.map(SensitivityReport::from),
             constant_force: ConstantForceSummary::of_grasp(grasp, analysis).ok(),
+            units: &UNITS,
         }
     }
 }

@@ -19,14 +19,27 @@ pub enum Reason {
         /// The residual wrench G.
         residual: Vector3<f64>,
     },
-    /// An eigenvalue of H is ≤ 0: the object is not held against a displacement along
-    /// `direction` (x_o, y_o, ζ_o in Σ_bo).
+    /// A scaled eigenvalue (of D H D, [`super::margin`]) is ≤ 0: the object is not held
+    /// against a displacement along `direction`.
     NonPositiveEigenvalue {
-        /// Index in the ascending eigenvalues.
+        /// Index in the ascending scaled eigenvalues.
         index: usize,
-        /// The eigenvalue.
+        /// The scaled eigenvalue (N/m).
         value: f64,
-        /// Its unit eigenvector.
+        /// Its unit eigenvector in (x_o, y_o, L·ζ_o) (Σ_bo, L the analysis's length).
+        direction: Vector3<f64>,
+    },
+    /// A scaled eigenvalue is positive but not above `threshold` =
+    /// [`Options::eigen_tolerance`](super::Options::eigen_tolerance) · max|λ̃|: too small
+    /// against the largest to count as positive (round-off of H could change its sign).
+    EigenvalueBelowTolerance {
+        /// Index in the ascending scaled eigenvalues.
+        index: usize,
+        /// The scaled eigenvalue (N/m), > 0.
+        value: f64,
+        /// τ · max|λ̃| (N/m).
+        threshold: f64,
+        /// Its unit eigenvector in (x_o, y_o, L·ζ_o).
         direction: Vector3<f64>,
     },
     /// A finger's stability condition (eqs 21, 30) is not positive definite: the
@@ -60,15 +73,23 @@ impl Reason {
                 value,
                 direction,
             } => format!(
-                "eigenvalue {} of H is {:.6e} {} along (x, y, zeta) = [{:.4}, {:.4}, {:.4}]",
+                "scaled eigenvalue {} of H is {:.6e} N/m <= 0 along (x, y, L*zeta) = [{:.4}, {:.4}, {:.4}]",
                 index + 1,
                 value,
-                if value > 0.0 {
-                    // Positive, but not above `Options::eigen_tolerance` times the largest.
-                    "(too small against the largest eigenvalue to count as positive)"
-                } else {
-                    "<= 0"
-                },
+                direction.x,
+                direction.y,
+                direction.z
+            ),
+            Reason::EigenvalueBelowTolerance {
+                index,
+                value,
+                threshold,
+                direction,
+            } => format!(
+                "scaled eigenvalue {} of H is {:.6e} N/m: positive, but not above the tolerance {:.3e} N/m (tau times the largest in magnitude), so it does not count as positive; along (x, y, L*zeta) = [{:.4}, {:.4}, {:.4}]",
+                index + 1,
+                value,
+                threshold,
                 direction.x,
                 direction.y,
                 direction.z
@@ -97,6 +118,7 @@ impl Reason {
         match self {
             Reason::NotInEquilibrium { .. } => "not_in_equilibrium",
             Reason::NonPositiveEigenvalue { .. } => "non_positive_eigenvalue",
+            Reason::EigenvalueBelowTolerance { .. } => "eigenvalue_below_tolerance",
             Reason::FingerConditionFails { .. } => "finger_condition_fails",
             Reason::FingerPulls { .. } => "finger_pulls",
         }
@@ -107,6 +129,7 @@ impl Reason {
         match self {
             Reason::NotInEquilibrium { .. } => ReasonCodes::NOT_IN_EQUILIBRIUM,
             Reason::NonPositiveEigenvalue { .. } => ReasonCodes::NON_POSITIVE_EIGENVALUE,
+            Reason::EigenvalueBelowTolerance { .. } => ReasonCodes::EIGENVALUE_BELOW_TOLERANCE,
             Reason::FingerConditionFails { .. } => ReasonCodes::FINGER_CONDITION_FAILS,
             Reason::FingerPulls { .. } => ReasonCodes::FINGER_PULLS,
         }
@@ -136,16 +159,19 @@ bitflags::bitflags! {
         const FINGER_CONDITION_FAILS = 1 << 2;
         /// [`Reason::FingerPulls`].
         const FINGER_PULLS = 1 << 3;
+        /// [`Reason::EigenvalueBelowTolerance`].
+        const EIGENVALUE_BELOW_TOLERANCE = 1 << 4;
     }
 }
 
 impl ReasonCodes {
     /// The [`Reason::code`] of each bit, from bit 0 up.
-    pub const CODES: [&'static str; 4] = [
+    pub const CODES: [&'static str; 5] = [
         "not_in_equilibrium",
         "non_positive_eigenvalue",
         "finger_condition_fails",
         "finger_pulls",
+        "eigenvalue_below_tolerance",
     ];
 
     /// The flag of a [`Reason::code`], `None` for an unknown code.
@@ -181,6 +207,15 @@ pub struct GraspAnalysis {
     /// Unit eigenvectors as columns (`eigenvectors.column(i)` belongs to
     /// `eigenvalues[i]`), each signed so its largest-magnitude component is positive.
     pub eigenvectors: Matrix3<f64>,
+    /// The length L (m) of the scaled eigenvalues ([`super::margin::resolve_length`]).
+    pub length: f64,
+    /// Eigenvalues of D H D, D = diag(1, 1, 1/L), ascending, all in N/m: the verdict's
+    /// "positive" test is on these ([`super::margin`]).
+    pub scaled_eigenvalues: Vector3<f64>,
+    /// Their unit eigenvectors as columns, in (x_o, y_o, L·ζ_o), signed like
+    /// [`GraspAnalysis::eigenvectors`]. The object displacement of column i is
+    /// D · column i.
+    pub scaled_eigenvectors: Matrix3<f64>,
     /// True when G is zero within the tolerance of [`Options::equilibrium_tolerance`].
     pub equilibrium: bool,
     /// Per-finger results, in the order of the grasp's fingers.
@@ -198,6 +233,9 @@ impl Default for GraspAnalysis {
             object_stiffness: Matrix3::zeros(),
             eigenvalues: Vector3::zeros(),
             eigenvectors: Matrix3::identity(),
+            length: 1.0,
+            scaled_eigenvalues: Vector3::zeros(),
+            scaled_eigenvectors: Matrix3::identity(),
             equilibrium: false,
             fingers: Vec::new(),
             reasons: Vec::new(),
@@ -206,10 +244,23 @@ impl Default for GraspAnalysis {
 }
 
 impl GraspAnalysis {
-    /// Stable: in equilibrium, every eigenvalue of H > 0, every finger condition positive
-    /// definite and every finger pressing.
+    /// Stable: in equilibrium, every scaled eigenvalue of H above the tolerance, every
+    /// finger condition positive definite and every finger pressing.
     pub fn stable(&self) -> bool {
         self.reasons.is_empty()
+    }
+
+    /// The unit-free stability margin: the smallest scaled eigenvalue (N/m).
+    ///
+    /// ```
+    /// use graspstab_core::analysis::{analyse, Options};
+    /// let g = graspstab_core::examples::yamada_example(1, 0.0).unwrap();
+    /// let a = analyse(&g, &Options::default()).unwrap();
+    /// assert_eq!(a.margin(), a.scaled_eigenvalues[0]);
+    /// assert!(a.margin() > 0.0 && a.stable());
+    /// ```
+    pub fn margin(&self) -> f64 {
+        self.scaled_eigenvalues[0]
     }
 
     /// The kinds of the [`reasons`](GraspAnalysis::reasons), as flags.
@@ -357,9 +408,19 @@ fn analyse_validated(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) 
     let (values, vectors) = crate::linalg::sorted_eigen3(&h);
     out.eigenvalues = values;
     out.eigenvectors = vectors;
+    let fingers = &out.fingers;
+    out.length = super::margin::resolve_length_with(grasp, options, || {
+        fingers
+            .iter()
+            .map(|f| f.object_contact_frame.translation().norm())
+            .fold(0.0, f64::max)
+    });
+    let (scaled, scaled_vectors) = super::margin::scaled_eigen(&h, out.length);
+    out.scaled_eigenvalues = scaled;
+    out.scaled_eigenvectors = scaled_vectors;
     // Finite inputs can still overflow (lengths of 1e300 squared): an error, never an
     // infinity or a NaN in an `Ok` analysis.
-    check += g.sum() + h.sum() + values.sum();
+    check += g.sum() + h.sum() + values.sum() + scaled.sum();
     if !check.is_finite() {
         if let Some(e) = overflow(grasp, out) {
             return Err(e);
@@ -394,6 +455,10 @@ fn overflow(grasp: &Grasp, a: &GraspAnalysis) -> Option<GraspError> {
         ("wrench".to_owned(), a.wrench.as_slice()),
         ("stiffness".to_owned(), a.stiffness.as_slice()),
         ("eigenvalues".to_owned(), a.eigenvalues.as_slice()),
+        (
+            "scaled_eigenvalues".to_owned(),
+            a.scaled_eigenvalues.as_slice(),
+        ),
     ];
     let finger_results = a.fingers.iter().enumerate().flat_map(|(k, f)| {
         f.checked_results()
@@ -431,14 +496,24 @@ fn judge(a: &mut GraspAnalysis, eigen_tol: f64) {
         a.reasons
             .push(Reason::NotInEquilibrium { residual: a.wrench });
     }
-    let scale = a.eigenvalues.amax();
+    let threshold = eigen_tol * a.scaled_eigenvalues.amax();
     for i in 0..3 {
-        let v = a.eigenvalues[i];
-        if !(v > eigen_tol * scale) {
-            a.reasons.push(Reason::NonPositiveEigenvalue {
-                index: i,
-                value: v,
-                direction: a.eigenvectors.column(i).into_owned(),
+        let value = a.scaled_eigenvalues[i];
+        if !(value > threshold) {
+            let direction = a.scaled_eigenvectors.column(i).into_owned();
+            a.reasons.push(if value > 0.0 {
+                Reason::EigenvalueBelowTolerance {
+                    index: i,
+                    value,
+                    threshold,
+                    direction,
+                }
+            } else {
+                Reason::NonPositiveEigenvalue {
+                    index: i,
+                    value,
+                    direction,
+                }
             });
         }
     }
@@ -481,6 +556,12 @@ mod tests {
                 finger: 1,
                 normal_force: 1.0,
             },
+            Reason::EigenvalueBelowTolerance {
+                index: 0,
+                value: 1e-20,
+                threshold: 1e-9,
+                direction: Vector3::z(),
+            },
         ];
         for (bit, r) in reasons.iter().enumerate() {
             assert_eq!(r.flag().bits(), 1 << bit);
@@ -488,7 +569,7 @@ mod tests {
             assert_eq!(ReasonCodes::from_code(r.code()), Some(r.flag()));
             assert_eq!(r.flag().names().collect::<Vec<_>>(), [r.code()]);
         }
-        assert_eq!(ReasonCodes::all().names().count(), 4);
+        assert_eq!(ReasonCodes::all().names().count(), reasons.len());
         assert_eq!(ReasonCodes::from_code("stable"), None);
     }
 }

@@ -14,6 +14,7 @@ mod chain;
 mod finger;
 pub mod general;
 mod grasp;
+pub mod margin;
 pub mod sensitivity;
 mod validate;
 
@@ -59,8 +60,13 @@ pub struct Options {
     /// |G_moment| ≤ tol · F · L, with F the sum of force magnitudes (contact forces and
     /// the object's weight) and L the largest object-to-contact distance.
     pub equilibrium_tolerance: f64,
-    /// An eigenvalue of H counts as positive only above `eigen_tolerance · max|λ|`.
+    /// τ: a *scaled* eigenvalue (of D H D, [`margin`]) counts as positive only above
+    /// `eigen_tolerance · max|λ̃|`, all of them in N/m.
     pub eigen_tolerance: f64,
+    /// The length L (m, > 0) of the scaled eigenvalues, overriding the grasp's
+    /// [`Grasp::length`](crate::model::Grasp::length) (the command line's `--length`);
+    /// `None`: see [`margin::resolve_length`].
+    pub length: Option<f64>,
 }
 
 impl Default for Options {
@@ -69,6 +75,7 @@ impl Default for Options {
             terms: Terms::Full,
             equilibrium_tolerance: 1e-9,
             eigen_tolerance: 1e-12,
+            length: None,
         }
     }
 }

@@ -60,6 +60,11 @@ pub(crate) fn validate_for_closed_forms(grasp: &Grasp) -> Result<()> {
     explain(grasp, None)
 }
 
+/// A length L of the scaled eigenvalues ([`super::margin`]) is finite and > 0.
+pub(crate) fn length_passes(l: f64) -> bool {
+    l > 0.0 && l.is_finite()
+}
+
 /// Whether the positive definiteness of a stiffness matrix is checked here.
 #[derive(Clone, Copy, PartialEq)]
 enum StiffnessCheck {
@@ -111,7 +116,7 @@ fn inputs_pass(grasp: &Grasp, joints: Option<usize>, stiffness: StiffnessCheck) 
     sum.add(grasp.object.com.x);
     sum.add(grasp.object.com.y);
     sum.add_pose(&grasp.object.pose);
-    let mut pass = grasp.object.mass >= 0.0;
+    let mut pass = grasp.object.mass >= 0.0 && grasp.length.is_none_or(length_passes);
     for finger in &grasp.fingers {
         let n = finger.joints.len();
         let freedom = match finger.contact.model {
@@ -241,6 +246,17 @@ fn explain(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
     finite(|| "object.com[0]".into(), grasp.object.com.x)?;
     finite(|| "object.com[1]".into(), grasp.object.com.y)?;
     finite_pose(&|| "object.pose".into(), &grasp.object.pose)?;
+    if let Some(l) = grasp.length {
+        if !length_passes(l) {
+            return Err(GraspError::OutOfRange {
+                key: "length".into(),
+                reason: format!(
+                    "the length of the scaled eigenvalues must be a finite number > 0 (m) (got {})",
+                    Shown(l)
+                ),
+            });
+        }
+    }
 
     for (k, finger) in grasp.fingers.iter().enumerate() {
         let fk = |s: &str| format!("finger[{}].{}", k + 1, s);

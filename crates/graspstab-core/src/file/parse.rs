@@ -19,7 +19,9 @@ type Res<T> = Result<T, FileError>;
 /// A string value and where it is in the file.
 type StrAt<'n> = (&'n str, Option<Range<usize>>);
 
-pub(crate) const TOP_KEYS: &[&str] = &["format", "name", "gravity", "object", "finger", "forces"];
+pub(crate) const TOP_KEYS: &[&str] = &[
+    "format", "name", "gravity", "length", "object", "finger", "forces",
+];
 const OBJECT_KEYS: &[&str] = &["mass", "com", "pose"];
 const FORCES_KEYS: &[&str] = &["mode", "grip"];
 const FINGER_KEYS: &[&str] = &["name", "base", "stiffness", "joint", "tip", "contact"];
@@ -312,6 +314,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
             " (gravity acceleration [g_x, g_y] in m/s², e.g. [0.0, -9.8])",
         )
     })?;
+    let length = r.number(&top, "length")?;
     let forces = read_forces(&mut r, &top)?;
 
     let object_table = r.table(&top, "object")?.ok_or_else(|| {
@@ -355,6 +358,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
     object.com = com;
     let mut grasp = Grasp::new([gravity.x, gravity.y], object, fingers);
     grasp.name = name.unwrap_or_default();
+    grasp.length = length;
     Ok(Parsed {
         grasp,
         forces,

@@ -113,6 +113,9 @@ pub fn grasp_to_toml(g: &Grasp, forces: ForcesMode) -> String {
     let _ = writeln!(out, "format = 1");
     let _ = writeln!(out, "name = {}", string(&g.name));
     let _ = writeln!(out, "gravity = {}", vec2(g.gravity.x, g.gravity.y));
+    if let Some(l) = g.length {
+        let _ = writeln!(out, "length = {}", num(l));
+    }
     let _ = writeln!(out, "\n[object]");
     let _ = writeln!(out, "mass = {}", num(g.object.mass));
     let _ = writeln!(out, "com = {}", vec2(g.object.com.x, g.object.com.y));

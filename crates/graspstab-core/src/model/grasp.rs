@@ -43,6 +43,10 @@ pub struct Grasp {
     pub object: Object,
     /// The fingers.
     pub fingers: Vec<Finger>,
+    /// The characteristic length L (m, > 0) of the unit-free stability margin (the file
+    /// key `length`); `None`: the largest distance from the object-frame origin to a
+    /// contact point ([`crate::analysis::margin`]).
+    pub length: Option<f64>,
 }
 
 impl Grasp {
@@ -53,6 +57,7 @@ impl Grasp {
             gravity: Vector2::new(gravity[0], gravity[1]),
             object,
             fingers,
+            length: None,
         }
     }
 
