@@ -19,7 +19,7 @@ instructions() {
   local out
   out="$(mktemp)"
   valgrind --tool=callgrind --callgrind-out-file="$out" \
-    "$target/release/examples/time_evaluate" --repeats "$n" --rounds 1 "$@" >/dev/null 2>&1
+    "$target/profiling/examples/time_evaluate" --repeats "$n" --rounds 1 "$@" >/dev/null 2>&1
   awk '/^(summary|totals):/ { print $2; exit }' "$out"
   rm -f "$out"
 }
@@ -31,7 +31,7 @@ case "${1:-criterion}" in
     ;;
   callgrind)
     command -v valgrind >/dev/null || { echo "valgrind is required" >&2; exit 1; }
-    cargo build --quiet --release --example time_evaluate
+    cargo build --quiet --profile profiling --example time_evaluate
     # The difference of two runs removes start-up, set-up and the final report.
     for mode in "" "--sensitivity" "--sensitivity --into"; do
       small=$(instructions 1000 $mode)
@@ -42,7 +42,7 @@ case "${1:-criterion}" in
   mix)
     shift
     command -v valgrind >/dev/null || { echo "valgrind is required" >&2; exit 1; }
-    cargo build --quiet --release --example time_evaluate
+    cargo build --quiet --profile profiling --example time_evaluate
     python3 scripts/instruction_mix.py "$@"
     ;;
   numpy)

@@ -12,8 +12,8 @@ the data movement (register copies, shuffles, vector loads and stores).
     python3 scripts/instruction_mix.py --sensitivity --into
     python3 scripts/instruction_mix.py --batch-mix      # per batch sample, one thread
 
-Needs valgrind, objdump and a release build of the example (scripts/bench.sh mix builds
-it). Used for docs/performance.md, "Where the time of one evaluation goes".
+Needs valgrind, objdump and a profiling build (release with debug info) of the example
+(scripts/bench.sh mix builds it). Used for docs/performance.md, "Where the time of one evaluation goes".
 """
 
 import collections
@@ -25,7 +25,7 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TARGET = os.environ.get("CARGO_TARGET_DIR", os.path.join(ROOT, "target"))
-BINARY = os.path.join(TARGET, "release", "examples", "time_evaluate")
+BINARY = os.path.join(TARGET, "profiling", "examples", "time_evaluate")
 
 SCALAR_ARITH = {"addsd", "subsd", "mulsd", "divsd", "sqrtsd", "minsd", "maxsd"}
 PACKED_ARITH = {"addpd", "subpd", "mulpd", "divpd", "sqrtpd", "minpd", "maxpd"}

@@ -17,7 +17,7 @@
 //! | [`analysis::sensitivity`] | ∂H/∂κ, H_rolling − H_sliding, ∂H/∂m | eqs (28), (36), (37), App. E, F |
 //! | [`forces`] | balancing contact forces (grip + weight) | Svinin eqs (12), (13) |
 //! | [`constant_force`] | constant-force rotational stability | Svinin et al. |
-//! | `report` (feature `serde`) | the JSON report of `graspstab eval` | grasp-format.md |
+//! | `report` (feature `serde`) | the JSON report of `graspstab eval` | eq (40), docs/grasp-files.md |
 //! | [`examples`] | the paper's Examples 1-6 | Section 4, Table 2 |
 //! | [`verify`] | exact-energy verifier: G, H by differentiating the exact energy numerically | eqs (2)-(12), (38)-(40) |
 //! | `draw` (feature `draw`) | SVG grasp pictures and sweep plots | Figs 3-7 |

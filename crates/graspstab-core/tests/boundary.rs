@@ -1,4 +1,4 @@
-//! Stability boundaries (`boundary::stability_boundaries`): the limits that theory-notes
+//! Stability boundaries (`boundary::stability_boundaries`): the limits that docs/theory.md
 //! gives for the paper's examples, the eigenvalue crossing zero there, agreement with a
 //! fine sweep, invalid ranges, three verdicts within one sample spacing, bad arguments,
 //! and on seeded random grasps every boundary against evaluations of its two sides.
@@ -46,7 +46,7 @@ fn assert_eigenvalue_crosses_the_threshold(b: &Boundaries) {
 
 #[test]
 fn example_1_holds_objects_up_to_about_2_2_grams() {
-    // theory-notes: the rotational eigenvalue turns negative above m_o ≈ 2.2 g.
+    // docs/theory.md: the rotational eigenvalue turns negative above m_o ≈ 2.2 g.
     let b = search(&example("yamada-example-1.toml"), "object.mass", 0.0, 0.01);
     assert_eq!((b.at_lower, b.at_upper), (State::Stable, State::Unstable));
     assert_eq!(b.boundaries.len(), 1);
@@ -61,8 +61,8 @@ fn example_1_holds_objects_up_to_about_2_2_grams() {
 }
 
 #[test]
-fn examples_3_and_4_fail_near_the_masses_of_the_theory_notes() {
-    // theory-notes: Examples 3 and 4 become unstable near 0.93 kg and 0.78 kg.
+fn examples_3_and_4_fail_near_0_93_and_0_78_kilograms() {
+    // docs/theory.md: Examples 3 and 4 become unstable near 0.93 kg and 0.78 kg.
     for (name, limit) in [
         ("yamada-example-3.toml", 0.93),
         ("yamada-example-4.toml", 0.78),
@@ -79,7 +79,7 @@ fn examples_3_and_4_fail_near_the_masses_of_the_theory_notes() {
 
 #[test]
 fn example_1_without_gravity_is_stable_below_a_grip_of_about_10_01_newtons() {
-    // theory-notes: the critical grip at m_o = 0 is ≈ 10.01 N.
+    // docs/theory.md: the critical grip at m_o = 0 is ≈ 10.01 N.
     let mut file = example("yamada-example-1.toml");
     file.set("object.mass", 0.0).unwrap();
     let b = search(&file, "forces.grip", 5.0, 15.0);

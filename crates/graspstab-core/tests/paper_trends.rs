@@ -1,5 +1,5 @@
 //! The trends of Yamada 2015, Sections 4.1-4.6, that hold for the model (see
-//! `shared/docs/theory-notes.md`, "Claims that do hold"), one test per trend; and, named
+//! `docs/theory.md`, "Claims that do hold"), one test per trend; and, named
 //! `paper_claim_*`, the claims the notes list as false, each documenting how it fails.
 //!
 //! Masses are swept over 0-1 kg (object) as in Figs 3-7, with the paper's forces
@@ -292,7 +292,7 @@ fn frictionless_examples_are_unstable_while_their_rolling_twins_are_stable() {
     }
 }
 
-// ---- Claims of the paper that do not hold (theory-notes.md) ----
+// ---- Claims of the paper that do not hold (docs/theory.md) ----
 
 #[test]
 fn paper_claim_example_1_is_stable_fails_above_about_2_grams() {

@@ -39,7 +39,7 @@ fn positioned(mut e: FileError, has_source: bool) -> FileError {
 }
 
 /// A planar grasp (Yamada et al. 2015): an object held by spring-loaded fingers under
-/// gravity, as described by a grasp file (format 1, docs/grasp-format.md).
+/// gravity, as described by a grasp file (format 1, described in docs/grasp-files.md of the repository).
 ///
 /// Build it with `graspstab.load(path)`, `graspstab.loads(text)`, or
 /// `Grasp(fingers=[Finger(...), ...], gravity=(0.0, -9.8), object=Object(mass=0.5),

@@ -32,7 +32,7 @@ def test_example_1_holds_objects_up_to_about_2_2_grams() -> None:
 def test_the_least_grip_and_an_invalid_range() -> None:
     g = gs.load(EXAMPLE_1)
     g.object_mass = 0.0
-    # theory-notes: at m_o = 0 Example 1 is stable below a grip of about 10.01 N.
+    # docs/theory.md: at m_o = 0 Example 1 is stable below a grip of about 10.01 N.
     [edge] = gs.boundaries(g, "forces.grip", 5.0, 15.0, samples=11)["boundaries"]
     assert abs(edge["value"] - 10.01) < 0.005
     b = gs.boundaries(gs.load(EXAMPLE_1), "object.mass", -0.001, 0.001, tolerance=1e-6)

@@ -1,5 +1,5 @@
 //! JSON shapes of nalgebra values in the constant-force report: matrices as arrays of rows,
-//! vectors as flat arrays (the layout of `shared/vectors/svinin`).
+//! vectors as flat arrays (the layout of the reference vectors in `tests/vectors/svinin`).
 
 use nalgebra::{DMatrix, DVector};
 use serde::ser::{SerializeSeq, Serializer};

@@ -15,7 +15,7 @@ Read a grasp file, or build a grasp from Python objects, and analyse it::
 
 Units are SI (m, kg, N, rad). Results are in the object frame Σ_bo, for the displacement
 ε_o = (x_o, y_o, ζ_o); grasp inputs are in the base frame Σ_b, as in the grasp file
-(docs/grasp-format.md). The analysis itself is the Rust crate ``graspstab-core``.
+(docs/grasp-files.md of the repository). The analysis itself is the Rust crate ``graspstab-core``.
 """
 
 from __future__ import annotations
