@@ -75,9 +75,14 @@ Output (docs/grasp-files.md): `wrench` G and `stiffness` H in the object frame (
 `eigenvalues` ascending with `eigenvectors[i]` belonging to `eigenvalues[i]`, `stable`
 and `reasons`, the object's own terms, and per finger `force`, `joint_torques` (eq 41),
 `stability_condition` (1x1 rolling, 2x2 sliding), `wrench`, `stiffness` and more.
-One JSON object for one file, a JSON array of objects (in argument order) for several.
-If any file is invalid, nothing is printed on stdout, every error goes to stderr and the
-exit code is 1. An unstable grasp exits 0: `stable` is false and `reasons` says why.
+One file: its JSON object; if it is invalid, nothing on stdout, the error on stderr,
+exit code 1. Several files: one JSON array in argument order with an element per file:
+its report with a `file` key added, or, for a file that cannot be read or analysed,
+{\"file\": ..., \"error\": {\"line\", \"column\", \"key\", \"reason\", \"message\"}} in its place;
+each error is also printed on stderr and the exit code is 1 when any file failed.
+A constant-force file (docs/constant-force.md) gives what `graspstab forces` prints.
+An unstable grasp exits 0: `stable` is false and `reasons` says why. Files larger than
+16 MiB, or with more than 64 fingers or 64 joints in a finger, are refused.
 
 Examples:
   graspstab eval examples/yamada-example-1.toml --pretty

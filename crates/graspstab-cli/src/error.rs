@@ -15,13 +15,16 @@ pub enum CliError {
     Usage(String),
     /// Writing the results failed. Exit code 1 (0 for a closed pipe).
     Output(std::io::Error),
+    /// Some inputs failed after the results (with their errors) were printed and each
+    /// error shown; this summary closes the list. Exit code 1.
+    Reported(String),
 }
 
 impl CliError {
     /// The process exit code of this error.
     pub fn exit_code(&self) -> u8 {
         match self {
-            CliError::Input(_) | CliError::Output(_) => 1,
+            CliError::Input(_) | CliError::Output(_) | CliError::Reported(_) => 1,
             CliError::Usage(_) => 2,
         }
     }
@@ -69,6 +72,7 @@ impl fmt::Display for CliError {
                 write!(f, "error: {msg}\n\nFor more information, try '--help'.")
             }
             CliError::Output(e) => write!(f, "error: cannot write the output: {e}"),
+            CliError::Reported(msg) => write!(f, "error: {msg}"),
         }
     }
 }

@@ -1,14 +1,15 @@
 //! Reading grasp files (from disk or stdin) and analysing them, with every error mapped
 //! to the file, line and key it is about.
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use graspstab_core::analysis::sensitivity::{sensitivity, Sensitivity};
-use graspstab_core::file::{load, parse_str, FileError, GraspFile};
+use graspstab_core::file::{
+    load, parse_str, read_file_capped, read_text_capped, FileError, GraspFile,
+};
 use graspstab_core::{analyse, GraspAnalysis, Options, Terms};
 
-use crate::error::{file_error, CliError};
+use crate::error::CliError;
 
 /// The file argument that means "read standard input".
 pub const STDIN_ARG: &str = "-";
@@ -39,25 +40,15 @@ pub fn read_grasp_file(path: &Path) -> Result<GraspFile, FileError> {
     parse_str(&text, &origin)
 }
 
-/// The text of `path` (`-`: standard input) and the name errors give it.
+/// The text of `path` (`-`: standard input) and the name errors give it. At most
+/// [`graspstab_core::file::MAX_FILE_BYTES`] are read: a larger input, or an endless one (`/dev/zero`), is an
+/// error as soon as the cap is passed.
 pub fn read_text(path: &Path) -> Result<(String, String), FileError> {
     if is_stdin(path) {
-        let mut text = String::new();
-        std::io::stdin()
-            .lock()
-            .read_to_string(&mut text)
-            .map_err(|e| file_error(STDIN_NAME, "", format!("cannot read standard input: {e}")))?;
+        let text = read_text_capped(std::io::stdin().lock(), STDIN_NAME)?;
         return Ok((text, STDIN_NAME.to_owned()));
     }
-    let origin = path.display().to_string();
-    match std::fs::read_to_string(path) {
-        Ok(text) => Ok((text, origin)),
-        Err(e) => Err(file_error(
-            &origin,
-            "",
-            format!("cannot read the file: {e}"),
-        )),
-    }
+    Ok((read_file_capped(path)?, path.display().to_string()))
 }
 
 /// The analysis of the file's grasp; an invalid grasp (e.g. a singular finger) is reported

@@ -93,7 +93,7 @@ fn errors_of_stdin_are_reported_as_stdin() {
 }
 
 #[test]
-fn several_files_report_every_error_and_print_nothing() {
+fn several_files_report_every_error_in_place_and_exit_1() {
     let files = error_files();
     let good = example("yamada-example-1.toml");
     let mut args = vec!["eval".to_owned(), good.to_string_lossy().into_owned()];
@@ -101,11 +101,20 @@ fn several_files_report_every_error_and_print_nothing() {
     let out = graspstab().args(&args).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1));
-    assert!(out.stdout.is_empty());
-    assert_eq!(stderr.lines().count(), files.len(), "{stderr}");
-    for path in &files {
+    // One line per error, then the summary.
+    assert_eq!(stderr.lines().count(), files.len() + 1, "{stderr}");
+    let items: Vec<serde_json::Value> = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(items.len(), files.len() + 1);
+    assert_eq!(items[0]["name"], "yamada2015-example-1");
+    for (path, item) in files.iter().zip(&items[1..]) {
+        let (location, reason) = expected_message(path, &path.to_string_lossy());
+        let message = item["error"]["message"].as_str().unwrap();
         assert!(
-            stderr.contains(&*path.to_string_lossy()),
+            message.starts_with(&location) && message.contains(&reason),
+            "{message}"
+        );
+        assert!(
+            stderr.contains(message),
             "{} missing: {stderr}",
             path.display()
         );

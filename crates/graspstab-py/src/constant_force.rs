@@ -166,18 +166,7 @@ pub(crate) fn constant_force_loads(
 #[pyfunction]
 pub(crate) fn constant_force_load(py: Python<'_>, path: PathBuf) -> PyResult<PyConstantForce> {
     let origin = path.display().to_string();
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        file_error(
-            py,
-            &FileError {
-                file: origin.clone(),
-                line: None,
-                column: None,
-                key: String::new(),
-                reason: format!("cannot read the file: {e}"),
-            },
-        )
-    })?;
+    let text = graspstab_core::file::read_file_capped(&path).map_err(|e| file_error(py, &e))?;
     constant_force_loads(py, &text, &origin)
 }
 

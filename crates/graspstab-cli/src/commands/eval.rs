@@ -1,18 +1,68 @@
 //! `graspstab eval FILE...`: the JSON report of docs/grasp-files.md for each file.
+//!
+//! One file prints its report (or, when it is invalid, nothing on stdout and the error on
+//! stderr). Several files print one JSON array in argument order, with an element for
+//! every file: its report with a `file` key added, or `{"file", "error"}` when the file
+//! cannot be analysed; every error is also printed on stderr, and the exit code is 1 when
+//! any file failed. A constant-force file gives the report of `graspstab forces`.
 
 use std::path::Path;
 
-use graspstab_core::file::FileError;
+use graspstab_core::constant_force::{is_constant_force_text, ConstantForceReport};
+use graspstab_core::file::{parse_str, FileError, GraspFile};
 use graspstab_core::report::GraspReport;
 use graspstab_core::Terms;
+use serde::Serialize;
 
 use crate::cli::EvalArgs;
+use crate::commands::forces;
 use crate::error::{file_error, CliError};
-use crate::input::{analyse_file, check_stdin_once, read_grasp_file, sensitivity_of};
-use crate::output::{non_finite_paths, write_json};
+use crate::input::{analyse_file, check_stdin_once, read_text, sensitivity_of};
+use crate::output::{non_finite_paths, warn, write_json};
 
-/// Runs `graspstab eval`: every file is analysed; if all succeed their reports are printed
-/// (an object for one file, an array for several), otherwise every error is returned.
+/// What `eval` prints for one file.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum Outcome {
+    /// A grasp file's report; with several files, `file` (the name errors give it)
+    /// comes first.
+    Grasp {
+        #[serde(skip_serializing_if = "Option::is_none")]
+        file: Option<String>,
+        #[serde(flatten)]
+        report: Box<GraspReport>,
+    },
+    /// A constant-force file's report (it names its `file` itself).
+    ConstantForce(Box<ConstantForceReport>),
+    /// With several files: a file that failed, in its place.
+    Failed { file: String, error: ErrorObject },
+}
+
+/// A [`FileError`] as JSON: its parts and the one-line message printed on stderr.
+#[derive(Serialize)]
+struct ErrorObject {
+    line: Option<usize>,
+    column: Option<usize>,
+    key: String,
+    reason: String,
+    message: String,
+}
+
+impl From<&FileError> for ErrorObject {
+    fn from(e: &FileError) -> Self {
+        ErrorObject {
+            line: e.line,
+            column: e.column,
+            key: e.key.clone(),
+            reason: e.reason.clone(),
+            message: e.to_string(),
+        }
+    }
+}
+
+/// Runs `graspstab eval`: every file is analysed. One file: its report, or its error.
+/// Several: an array with every report and an error object in place of each failure;
+/// exit code 1 when any failed.
 pub fn run(args: &EvalArgs) -> Result<(), CliError> {
     check_stdin_once(&args.files)?;
     let terms = Terms::from(args.terms);
@@ -21,30 +71,65 @@ pub fn run(args: &EvalArgs) -> Result<(), CliError> {
             "--sensitivity is defined for the full model only; drop --terms structural".into(),
         ));
     }
-    let mut reports = Vec::with_capacity(args.files.len());
-    let mut errors = Vec::new();
+    if let [path] = args.files.as_slice() {
+        let outcome = match outcome_of(path, terms, args.sensitivity)? {
+            Outcome::Grasp { report, .. } => Outcome::Grasp { file: None, report },
+            other => other,
+        };
+        return write_json(&outcome, args.pretty);
+    }
+    let mut outcomes = Vec::with_capacity(args.files.len());
+    let mut failed = 0;
     for path in &args.files {
-        match report_of(path, terms, args.sensitivity) {
-            Ok(report) => reports.push(report),
-            Err(e) => errors.push(e),
-        }
+        outcomes.push(match outcome_of(path, terms, args.sensitivity) {
+            Ok(outcome) => outcome,
+            Err(e) => {
+                warn(&e.to_string());
+                failed += 1;
+                Outcome::Failed {
+                    file: e.file.clone(),
+                    error: ErrorObject::from(&e),
+                }
+            }
+        });
     }
-    if !errors.is_empty() {
-        return Err(CliError::Input(errors));
+    write_json(&outcomes, args.pretty)?;
+    if failed > 0 {
+        return Err(CliError::Reported(format!(
+            "{failed} of {} files could not be analysed (their `error` objects are in the output)",
+            args.files.len()
+        )));
     }
-    if reports.len() == 1 {
-        write_json(&reports[0], args.pretty)
-    } else {
-        write_json(&reports, args.pretty)
-    }
+    Ok(())
 }
 
-/// The report of one file, refused when it would contain a NaN or an infinity.
-fn report_of(path: &Path, terms: Terms, with_sensitivity: bool) -> Result<GraspReport, FileError> {
-    let file = read_grasp_file(path)?;
-    let analysis = analyse_file(&file, terms)?;
+/// The report of one file (a grasp file or a constant-force file).
+fn outcome_of(path: &Path, terms: Terms, with_sensitivity: bool) -> Result<Outcome, FileError> {
+    let (text, origin) = read_text(path)?;
+    let file = match parse_str(&text, &origin) {
+        Ok(file) => file,
+        // Only a file that is not a grasp file is looked at again.
+        Err(_) if is_constant_force_text(&text) => {
+            let report = forces::report_of(&text, &origin)?;
+            return Ok(Outcome::ConstantForce(Box::new(report)));
+        }
+        Err(e) => return Err(e),
+    };
+    Ok(Outcome::Grasp {
+        file: Some(origin),
+        report: Box::new(report_of(&file, terms, with_sensitivity)?),
+    })
+}
+
+/// The report of one grasp file, refused when it would contain a NaN or an infinity.
+fn report_of(
+    file: &GraspFile,
+    terms: Terms,
+    with_sensitivity: bool,
+) -> Result<GraspReport, FileError> {
+    let analysis = analyse_file(file, terms)?;
     let sensitivity = if with_sensitivity {
-        Some(sensitivity_of(&file, &analysis)?)
+        Some(sensitivity_of(file, &analysis)?)
     } else {
         None
     };

@@ -7,6 +7,7 @@ use toml::{Table, Value};
 use crate::constant_force::input::{ConstantForceInput, Load};
 use crate::constant_force::report::ConstantForceReport;
 use crate::error::GraspError;
+use crate::file::MAX_FINGERS;
 
 /// What is wrong in a constant-force file, and where: the same [`crate::file::FileError`]
 /// as grasp files (file, 1-based line and column when known, key path such as
@@ -44,8 +45,29 @@ pub fn analyse_toml(
     ConstantForceReport::new(&input, origin).map_err(|e| from_grasp_error(e, text, origin))
 }
 
+/// True when `text` is a constant-force file rather than a grasp file: valid TOML whose
+/// top level says `kind = "constant-force"`, or has `[[contact]]` tables and no
+/// `[[finger]]`. What `graspstab eval` uses to read either kind of file.
+///
+/// ```
+/// use graspstab_core::constant_force::is_constant_force_text;
+/// assert!(is_constant_force_text("format = 1\n[[contact]]\npoint = [0.0, 0.0]\n"));
+/// assert!(is_constant_force_text("format = 1\nkind = \"constant-force\"\n"));
+/// assert!(!is_constant_force_text("format = 1\n[[finger]]\nname = \"a\"\n"));
+/// assert!(!is_constant_force_text("not toml ["));
+/// ```
+pub fn is_constant_force_text(text: &str) -> bool {
+    let Ok(table) = text.parse::<Table>() else {
+        return false;
+    };
+    table.get("kind").and_then(Value::as_str) == Some("constant-force")
+        || (table.contains_key("contact") && !table.contains_key("finger"))
+}
+
 /// Parses a constant-force TOML file into a [`ConstantForceInput`] (shapes and types
 /// checked; the physics — coincident points, balance — is checked by the analysis).
+/// A text longer than [`crate::file::MAX_FILE_BYTES`] or with more than
+/// [`MAX_FINGERS`] contacts is refused.
 ///
 /// ```
 /// use graspstab_core::constant_force::{parse_toml, Load};
@@ -59,6 +81,7 @@ pub fn analyse_toml(
 /// assert!(e.reason.contains("did you mean `force`"));
 /// ```
 pub fn parse_toml(text: &str, origin: &str) -> Result<ConstantForceInput, ConstantForceFileError> {
+    crate::file::limits::check_text_size(text, origin)?;
     let table: Table = text.parse().map_err(|e: toml::de::Error| {
         let (line, column) = e
             .span()
@@ -151,6 +174,15 @@ impl Parser<'_> {
                 ))
             }
         };
+        if contacts.len() > MAX_FINGERS {
+            return Err(self.error(
+                &format!("contact[{}]", MAX_FINGERS + 1),
+                format!(
+                    "{} contacts; at most {MAX_FINGERS} are allowed (MAX_FINGERS)",
+                    contacts.len()
+                ),
+            ));
+        }
         let mut points = Vec::with_capacity(contacts.len());
         let mut forces = Vec::with_capacity(contacts.len());
         for (i, c) in contacts.iter().enumerate() {

@@ -61,7 +61,7 @@ pub use decomposition::{
     planar_gravity_part, planar_internal_part, spatial_gravity_part, spatial_internal_part,
 };
 #[cfg(feature = "toml")]
-pub use file::{analyse_toml, parse_toml, ConstantForceFileError};
+pub use file::{analyse_toml, is_constant_force_text, parse_toml, ConstantForceFileError};
 pub use grasp::{analyse_grasp_forces, grasp_contact_forces, ConstantForceSummary};
 pub use grasp_matrix::{centred_grasp_matrices, centred_pseudo_inverse, grasp_matrix};
 pub use input::{ConstantForceInput, Load};

@@ -74,6 +74,7 @@
 //! A complete example: `examples/yamada-example-1.toml` of the repository.
 
 mod error;
+pub(crate) mod limits;
 mod locate;
 mod node;
 mod params;
@@ -85,6 +86,7 @@ use std::path::Path;
 
 pub use error::FileError;
 use error::Position;
+pub use limits::{read_file_capped, read_text_capped, MAX_FILE_BYTES, MAX_FINGERS, MAX_JOINTS};
 pub use write::grasp_to_toml;
 
 use crate::analysis::{analyse, validate, GraspAnalysis, Options};
@@ -137,7 +139,8 @@ pub struct GraspFile {
     warnings: Vec<FileError>,
 }
 
-/// Reads a grasp file from text; `origin` names it in errors.
+/// Reads a grasp file from text; `origin` names it in errors. A text longer than
+/// [`MAX_FILE_BYTES`] is refused before it is parsed.
 ///
 /// ```
 /// let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1.toml")).unwrap();
@@ -146,6 +149,7 @@ pub struct GraspFile {
 /// assert!((f.x + 10.0).abs() < 1e-12 && (f.y - 2.45).abs() < 1e-12); // [-grip, m_o g / 2]
 /// ```
 pub fn parse_str(text: &str, origin: &str) -> Result<GraspFile, FileError> {
+    limits::check_text_size(text, origin)?;
     let parsed = parse::parse_document(text, origin)?;
     let mut file = GraspFile {
         grasp: parsed.grasp,
@@ -159,7 +163,9 @@ pub fn parse_str(text: &str, origin: &str) -> Result<GraspFile, FileError> {
     Ok(file)
 }
 
-/// Reads a grasp file from disk (the path names it in errors).
+/// Reads a grasp file from disk (the path names it in errors). At most
+/// [`MAX_FILE_BYTES`] are read ([`read_file_capped`]): a larger file, or an endless one
+/// such as `/dev/zero`, is an error.
 ///
 /// ```
 /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/three-finger-prismatic.toml");
@@ -167,15 +173,8 @@ pub fn parse_str(text: &str, origin: &str) -> Result<GraspFile, FileError> {
 /// assert_eq!(file.grasp.fingers.len(), 3);
 /// ```
 pub fn load(path: &Path) -> Result<GraspFile, FileError> {
-    let origin = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| FileError {
-        file: origin.clone(),
-        line: None,
-        column: None,
-        key: String::new(),
-        reason: format!("cannot read the file: {e}"),
-    })?;
-    parse_str(&text, &origin)
+    let text = read_file_capped(path)?;
+    parse_str(&text, &path.display().to_string())
 }
 
 impl GraspFile {

@@ -9,7 +9,7 @@ use serde_spanned::Spanned;
 
 use super::error::{unknown_key_reason, FileError, LineIndex, Position};
 use super::node::{span_of, Node};
-use super::ForcesMode;
+use super::{ForcesMode, MAX_FINGERS, MAX_JOINTS};
 use crate::error::Shown;
 use crate::model::{Contact, ContactModel, Finger, Fingertip, Grasp, Joint, JointKind, Object};
 use crate::se2::Pose;
@@ -214,8 +214,15 @@ impl Reader<'_> {
         }
     }
 
-    /// An array of tables (`[[finger]]`), each with its 1-based key path.
-    fn tables<'n>(&mut self, t: &Table<'n>, key: &str) -> Res<Vec<Table<'n>>> {
+    /// An array of tables (`[[finger]]`), each with its 1-based key path; more than `max`
+    /// tables (`limit` names the limit) is an error at the first one too many.
+    fn tables<'n>(
+        &mut self,
+        t: &Table<'n>,
+        key: &str,
+        max: usize,
+        limit: &str,
+    ) -> Res<Vec<Table<'n>>> {
         let Some(v) = t.get(key) else {
             return Ok(Vec::new());
         };
@@ -223,6 +230,16 @@ impl Reader<'_> {
         let Node::Array(items) = v.get_ref() else {
             return Err(self.wrong_type(&path, v, &format!("an array of tables `[[{path}]]`")));
         };
+        if items.len() > max {
+            return Err(self.error(
+                &format!("{path}[{}]", max + 1),
+                span_of(&items[max]),
+                format!(
+                    "{} `[[{path}]]` tables; at most {max} are allowed ({limit})",
+                    items.len()
+                ),
+            ));
+        }
         let mut out = Vec::with_capacity(items.len());
         for (i, item) in items.iter().enumerate() {
             let p = format!("{path}[{}]", i + 1);
@@ -328,7 +345,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         .unwrap_or_else(Vector2::zeros);
     let pose = r.pose(&object_table, "pose")?;
 
-    let finger_tables = r.tables(&top, "finger")?;
+    let finger_tables = r.tables(&top, "finger", MAX_FINGERS, "MAX_FINGERS")?;
     if finger_tables.is_empty() {
         return Err(r.missing(&top, "finger", " (at least one `[[finger]]` table)"));
     }
@@ -453,7 +470,7 @@ fn read_finger(r: &mut Reader, ft: &Table, k: usize, forces: &ForcesMode) -> Res
         None => None,
         Some(v) => Some(read_matrix(r, &ft.child("stiffness"), v)?),
     };
-    let joint_tables = r.tables(ft, "joint")?;
+    let joint_tables = r.tables(ft, "joint", MAX_JOINTS, "MAX_JOINTS")?;
     let n = joint_tables.len();
     let mut joints = Vec::with_capacity(n);
     let mut diagonal = Vec::with_capacity(n);
