@@ -180,3 +180,41 @@ fn the_counter_sees_allocations() {
     });
     assert_eq!(n, 1);
 }
+
+#[test]
+fn placing_a_finger_again_does_not_allocate() {
+    use graspstab::placement::{PlaceOptions, Placer, Target, TipAngle};
+    // A redundant finger (revolute, prismatic, revolute, revolute, θ_k solved: 5 unknowns,
+    // so every local solver runs) and Example 1's right finger (3 unknowns).
+    let mut redundant = yamada_example(1, 0.0).unwrap().fingers[0].clone();
+    redundant.joints.insert(
+        1,
+        Joint::new(JointKind::Prismatic, Pose::new(0.01, 0.0, 0.0), 0.005),
+    );
+    let three = yamada_example(1, 0.0).unwrap().fingers[0].clone();
+    let mut placer = Placer::new(PlaceOptions::default());
+    let target = |i: usize| Target {
+        point: nalgebra::Vector2::new(0.02, 0.0724 + 1e-4 * (i % 13) as f64),
+        normal: nalgebra::Vector2::new(1.0, 0.0),
+        size: 0.02,
+    };
+    let mut sizing = |finger: &Finger, tip| {
+        let placed = placer.place(finger, &target(0), tip).map(|p| p.residual);
+        assert!(matches!(placed, Ok(r) if r <= 1e-12), "{placed:?}");
+    };
+    sizing(&redundant, TipAngle::Solve);
+    sizing(&three, TipAngle::Keep);
+    let n = allocations_in(|| {
+        for i in 0..50 {
+            let a = placer
+                .place(&redundant, &target(i), TipAngle::Solve)
+                .map(|p| p.residual);
+            assert!(matches!(a, Ok(r) if r <= 1e-12));
+            let b = placer
+                .place(&three, &target(i), TipAngle::Keep)
+                .map(|p| p.residual);
+            assert!(matches!(b, Ok(r) if r <= 1e-12));
+        }
+    });
+    assert_eq!(n, 0, "{n} heap allocations in 100 placements");
+}
