@@ -20,7 +20,8 @@ Examples:
   graspstab boundary examples/yamada-example-3.toml --vary object.mass=0:2:65
   graspstab verify examples/three-finger-prismatic.toml
   graspstab forces examples/constant-force-planar-squeeze.toml
-  graspstab draw examples/yamada-example-1.toml -o grasp.svg --stiffness";
+  graspstab draw examples/yamada-example-1.toml -o grasp.svg --stiffness
+  graspstab export mjcf examples/yamada-example-2.toml -o grasp.xml";
 
 /// Static stability of planar grasps held by spring-loaded fingers (Yamada et al. 2015).
 #[derive(Debug, Parser)]
@@ -48,6 +49,8 @@ pub enum Command {
     Forces(ForcesArgs),
     /// Draw a grasp file as an SVG picture.
     Draw(DrawArgs),
+    /// Export a grasp file for a simulator (MuJoCo MJCF).
+    Export(ExportArgs),
 }
 
 /// Which terms enter the grasp stiffness.
@@ -376,6 +379,71 @@ pub struct DrawArgs {
 }
 
 /// A finite number > 0.
+const EXPORT_AFTER_HELP: &str = "\
+The MuJoCo model (docs/mujoco.md) is planar in MuJoCo's x-z plane (grasp y = MuJoCo z,
+gravity along -z), hinges turn about (0, -1, 0) so positive angles are counter-clockwise
+as in the file, and qpos = 0 is the file's configuration, in equilibrium: the joint
+springs give the analysis's joint torques (eq 41). The object is the body `object` with
+the joints object_x, object_y, object_zeta, whose qpos is the displacement (x_o, y_o,
+zeta_o) of the analysis, so the model's static stiffness is H. Rolling contacts stick
+(friction with noslip iterations), sliding contacts are frictionless (condim 1); the
+contacts' solref is a direct stiffness and damping (negative values).
+Masses and inertias: the file's `object.inertia` and `joint.inertia` (kg m^2 about the
+centre of mass), else a uniform disc for the object and a uniform rod per link.
+A concave object patch or fingertip cannot be exported without the object's outline,
+and a grasp out of equilibrium would not start at rest: both are errors (exit 1).
+
+Watch it: python -m mujoco.viewer --mjcf=grasp.xml (double-click the object, then
+Ctrl + right-drag to push it).
+
+Examples:
+  graspstab export mjcf examples/yamada-example-2.toml -o grasp.xml
+  graspstab export mjcf examples/yamada-example-1.toml -o - --damping 1.0
+  graspstab export mjcf grasp.toml -o grasp.xml --contact-stiffness 4e7";
+
+/// Arguments of `graspstab export`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Export a grasp file as a simulator model: `graspstab export mjcf FILE -o \
+OUT.xml` writes a MuJoCo model that starts in the file's equilibrium.",
+    after_help = EXPORT_AFTER_HELP
+)]
+pub struct ExportArgs {
+    /// The format to write (only `mjcf`, MuJoCo's XML, for now).
+    #[arg(value_enum, value_name = "FORMAT")]
+    pub format: ExportFormat,
+    /// The grasp file (TOML); `-` reads it from standard input.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The model file to write; `-` writes to standard output.
+    #[arg(short, long, value_name = "OUT.xml")]
+    pub output: PathBuf,
+    /// Joint damping as a fraction of each joint spring's critical damping (default 0.5).
+    #[arg(long, value_name = "RATIO", value_parser = non_negative_number)]
+    pub damping: Option<f64>,
+    /// The contacts' direct stiffness K of solref = (-K, -B), per unit effective mass in
+    /// 1/s^2 (default 1e7).
+    #[arg(long, value_name = "K", value_parser = positive_number)]
+    pub contact_stiffness: Option<f64>,
+    /// Simulation time step in seconds (default 0.05/sqrt(K)).
+    #[arg(long, value_name = "SECONDS", value_parser = positive_number)]
+    pub timestep: Option<f64>,
+}
+
+/// The export formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ExportFormat {
+    /// MuJoCo's MJCF XML.
+    Mjcf,
+}
+
+fn non_negative_number(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x >= 0.0 && x.is_finite() => Ok(x),
+        _ => Err(format!("'{s}' is not a non-negative number")),
+    }
+}
+
 fn positive_number(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(x) if x > 0.0 && x.is_finite() => Ok(x),

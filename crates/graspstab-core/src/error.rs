@@ -134,6 +134,15 @@ pub enum GraspError {
         /// Its value.
         largest_value: f64,
     },
+    /// A grasp the MuJoCo export cannot write (a concave patch without an object shape,
+    /// a grasp out of equilibrium, ...).
+    #[error("cannot export to MuJoCo: {what}: {reason}")]
+    NotExportable {
+        /// What it is about: `finger 'name'`, `the grasp`, an option.
+        what: String,
+        /// Why, and what to do instead.
+        reason: String,
+    },
     /// Any other invalid input to a computation (shapes, counts).
     #[error("{0}")]
     Invalid(String),

@@ -19,6 +19,7 @@
 //! | [`constant_force`] | constant-force rotational stability | Svinin et al. |
 //! | `report` (feature `serde`) | the JSON report of `graspstab eval` | grasp-format.md |
 //! | [`examples`] | the paper's Examples 1-6 | Section 4, Table 2 |
+//! | [`export`] | the grasp as a MuJoCo model (MJCF) | eqs (2), (4)-(7), (41) |
 //! | [`verify`] | exact-energy verifier: G, H by differentiating the exact energy numerically | eqs (2)-(12), (38)-(40) |
 //! | `draw` (feature `draw`) | SVG grasp pictures and sweep plots | Figs 3-7 |
 //!
@@ -42,6 +43,7 @@ pub mod constant_force;
 pub mod draw;
 pub mod error;
 pub mod examples;
+pub mod export;
 #[cfg(feature = "toml")]
 pub mod file;
 pub mod forces;

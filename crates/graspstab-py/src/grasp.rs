@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use graspstab_core::analysis::sensitivity::sensitivity;
 use graspstab_core::analysis::{analyse, Options, Terms};
 use graspstab_core::draw::DrawOptions;
+use graspstab_core::export::{to_mjcf, MjcfOptions};
 use graspstab_core::file::{self, FileError, ForcesMode, GraspFile};
 use graspstab_core::model::{Finger, Fingertip};
 use graspstab_core::GraspError;
@@ -344,6 +345,39 @@ impl PyGrasp {
             ..DrawOptions::default()
         };
         grasp_picture(py, self, &options)
+    }
+
+    /// The grasp as a MuJoCo model (MJCF XML text) that starts in this grasp's equilibrium:
+    /// planar in MuJoCo's x-z plane, `qpos` = 0 at the file's configuration, the object a
+    /// body `object` with the joints `object_x`, `object_y`, `object_zeta` (its `qpos` is
+    /// the displacement (x_o, y_o, zeta_o), so the model's static stiffness is H), joint
+    /// springs holding the analysis's joint torques, rolling contacts sticking and sliding
+    /// contacts frictionless (docs/mujoco.md).
+    ///
+    /// damping: joint damping as a fraction of each joint spring's critical damping
+    ///     (default 0.5). contact_stiffness: K of the contacts' solref = (-K, -B), MuJoCo's
+    ///     direct stiffness per unit effective mass in 1/s^2 (default 1e7). timestep:
+    ///     seconds (default 0.05/sqrt(K)).
+    /// Raises `GraspError` for what cannot be exported (a concave object patch or
+    /// fingertip, a grasp out of equilibrium) or analysed.
+    ///
+    /// Example: `mujoco.MjModel.from_xml_string(gs.load("grasp.toml").to_mjcf())`.
+    #[pyo3(signature = (*, damping = None, contact_stiffness = None, timestep = None))]
+    fn to_mjcf(
+        &self,
+        py: Python<'_>,
+        damping: Option<f64>,
+        contact_stiffness: Option<f64>,
+        timestep: Option<f64>,
+    ) -> PyResult<String> {
+        let defaults = MjcfOptions::default();
+        let options = MjcfOptions {
+            damping_ratio: damping.unwrap_or(defaults.damping_ratio),
+            contact_stiffness: contact_stiffness.unwrap_or(defaults.contact_stiffness),
+            timestep: timestep.or(defaults.timestep),
+            ..defaults
+        };
+        to_mjcf(&self.file.grasp, &options).map_err(|e| self.core_error(py, &e))
     }
 
     /// The picture of `draw()` for Jupyter; None when the grasp cannot be drawn.

@@ -4,6 +4,7 @@ pub mod boundary;
 pub mod check;
 pub mod draw;
 pub mod eval;
+pub mod export;
 pub mod forces;
 pub mod sweep;
 pub mod verify;

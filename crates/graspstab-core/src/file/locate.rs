@@ -41,6 +41,14 @@ fn key_and_reason(err: &GraspError, grasp: &Grasp) -> (String, String) {
         }
         GraspError::InfeasibleBalance { .. } => ("forces.mode".into(), err.to_string()),
         GraspError::Overflow { largest_key, .. } => (largest_key.clone(), err.to_string()),
+        GraspError::NotExportable { what, .. } => {
+            let named = grasp
+                .fingers
+                .iter()
+                .find(|f| *what == format!("finger '{}'", f.name));
+            let key = named.map_or_else(String::new, |f| finger(&f.name));
+            (key, err.to_string())
+        }
         _ => (String::new(), err.to_string()),
     }
 }

@@ -20,7 +20,7 @@ type Res<T> = Result<T, FileError>;
 type StrAt<'n> = (&'n str, Option<Range<usize>>);
 
 pub(crate) const TOP_KEYS: &[&str] = &["format", "name", "gravity", "object", "finger", "forces"];
-const OBJECT_KEYS: &[&str] = &["mass", "com", "pose"];
+const OBJECT_KEYS: &[&str] = &["mass", "com", "pose", "inertia"];
 const FORCES_KEYS: &[&str] = &["mode", "grip"];
 const FINGER_KEYS: &[&str] = &["name", "base", "stiffness", "joint", "tip", "contact"];
 const JOINT_KEYS: &[&str] = &[
@@ -31,6 +31,7 @@ const JOINT_KEYS: &[&str] = &[
     "stiffness",
     "mass",
     "com",
+    "inertia",
 ];
 const TIP_KEYS: &[&str] = &[
     "offset",
@@ -152,6 +153,22 @@ impl Reader<'_> {
     fn number(&mut self, t: &Table, key: &str) -> Res<Option<f64>> {
         let path = t.child(key);
         t.get(key).map(|v| self.number_value(&path, v)).transpose()
+    }
+
+    /// An optional moment of inertia (kg·m² about the centre of mass), > 0.
+    fn inertia(&mut self, t: &Table, key: &str) -> Res<Option<f64>> {
+        let value = self.number(t, key)?;
+        match value {
+            Some(i) if !(i > 0.0) => Err(self.error(
+                &t.child(key),
+                t.get(key).and_then(span_of),
+                format!(
+                    "a moment of inertia must be > 0 kg m^2 (got {}); leave the key out for the default",
+                    Shown(i)
+                ),
+            )),
+            _ => Ok(value),
+        }
     }
 
     fn required_number(&mut self, t: &Table, key: &str, why: &str) -> Res<f64> {
@@ -327,6 +344,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         .vector2(&object_table, "com")?
         .unwrap_or_else(Vector2::zeros);
     let pose = r.pose(&object_table, "pose")?;
+    let object_inertia = r.inertia(&object_table, "inertia")?;
 
     let finger_tables = r.tables(&top, "finger")?;
     if finger_tables.is_empty() {
@@ -352,6 +370,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
     let pose_defaulted = pose.is_none();
     let pose = pose.unwrap_or_else(|| default_object_pose(&fingers));
     let mut object = Object::new(mass, pose);
+    object.inertia = object_inertia;
     object.com = com;
     let mut grasp = Grasp::new([gravity.x, gravity.y], object, fingers);
     grasp.name = name.unwrap_or_default();
@@ -589,6 +608,7 @@ fn read_joint(r: &mut Reader, jt: &Table, has_full: bool) -> Res<(Joint, Option<
     let mut joint = Joint::new(kind, offset, position);
     joint.mass = mass;
     joint.com = com;
+    joint.inertia = r.inertia(jt, "inertia")?;
     Ok((joint, stiffness))
 }
 

@@ -65,12 +65,6 @@ fn vec2(x: f64, y: f64) -> String {
     format!("[{}, {}]", num(x), num(y))
 }
 
-/// True when the joint stiffness matrix is diagonal (then per-joint values say it all).
-fn is_diagonal(f: &Finger) -> bool {
-    let s = &f.stiffness;
-    (0..s.nrows()).all(|i| (0..s.ncols()).all(|j| i == j || s[(i, j)] == 0.0))
-}
-
 impl GraspFile {
     /// A complete grasp file for this grasp. Reading it back gives the same grasp, bit for
     /// bit: numbers are written in Rust's shortest round-trip form and poses as
@@ -117,6 +111,9 @@ pub fn grasp_to_toml(g: &Grasp, forces: ForcesMode) -> String {
     let _ = writeln!(out, "mass = {}", num(g.object.mass));
     let _ = writeln!(out, "com = {}", vec2(g.object.com.x, g.object.com.y));
     let _ = writeln!(out, "pose = {}", pose(&g.object.pose));
+    if let Some(i) = g.object.inertia {
+        let _ = writeln!(out, "inertia = {}", num(i));
+    }
     let _ = writeln!(out, "\n[forces]");
     match forces {
         ForcesMode::Explicit => {
@@ -136,7 +133,7 @@ fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode) {
     let _ = writeln!(out, "\n[[finger]]");
     let _ = writeln!(out, "name = {}", string(&f.name));
     let _ = writeln!(out, "base = {}", pose(&f.base));
-    let diagonal = is_diagonal(f);
+    let diagonal = f.has_diagonal_stiffness();
     if !diagonal {
         let rows: Vec<String> = f
             .stiffness
@@ -160,6 +157,9 @@ fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode) {
         }
         let _ = writeln!(out, "  mass = {}", num(j.mass));
         let _ = writeln!(out, "  com = {}", vec2(j.com.x, j.com.y));
+        if let Some(i) = j.inertia {
+            let _ = writeln!(out, "  inertia = {}", num(i));
+        }
     }
     let _ = writeln!(out, "\n  [finger.tip]");
     match f.tip {

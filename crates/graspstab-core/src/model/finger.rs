@@ -61,6 +61,13 @@ impl Finger {
         self.joints.len()
     }
 
+    /// True when the joint stiffness matrix S_k is diagonal (then per-joint springs say
+    /// it all).
+    pub fn has_diagonal_stiffness(&self) -> bool {
+        let s = &self.stiffness;
+        (0..s.nrows()).all(|i| (0..s.ncols()).all(|j| i == j || s[(i, j)] == 0.0))
+    }
+
     /// κ_f of the fingertip.
     #[inline]
     pub fn tip_curvature(&self) -> f64 {

@@ -12,6 +12,10 @@ pub struct Object {
     pub com: Vector2<f64>,
     /// The initial object frame Σ_bo in the base frame: results are expressed in it.
     pub pose: Pose,
+    /// Moment of inertia about the centre of mass (kg·m²), file key `object.inertia`.
+    /// Not used by the statics; the MuJoCo export ([`crate::export`]) takes a default
+    /// when `None`.
+    pub inertia: Option<f64>,
 }
 
 impl Object {
@@ -21,6 +25,7 @@ impl Object {
             mass,
             com: Vector2::zeros(),
             pose,
+            inertia: None,
         }
     }
 }

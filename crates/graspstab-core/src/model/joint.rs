@@ -82,6 +82,10 @@ pub struct Joint {
     pub mass: f64,
     /// Link centre of mass in the link frame Σ_kl (m).
     pub com: Vector2<f64>,
+    /// Link moment of inertia about its centre of mass (kg·m²), file key
+    /// `finger[k].joint[l].inertia`. Not used by the statics; the MuJoCo export
+    /// ([`crate::export`]) takes a default when `None`.
+    pub inertia: Option<f64>,
 }
 
 impl Joint {
@@ -93,6 +97,7 @@ impl Joint {
             position,
             mass: 0.0,
             com: Vector2::zeros(),
+            inertia: None,
         }
     }
 

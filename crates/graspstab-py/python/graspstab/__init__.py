@@ -26,6 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._errors import GraspError
+from ._simulate import Simulation, StiffnessMeasurement, measure_stiffness, simulate
 from ._graspstab import (
     Analysis,
     BatchResult,
@@ -54,6 +55,10 @@ Terms = Literal["full", "structural"]
 OnError = Literal["raise", "mask"]
 
 __all__ = [
+    "Simulation",
+    "StiffnessMeasurement",
+    "measure_stiffness",
+    "simulate",
     "Analysis",
     "ArrayLike",
     "BatchResult",

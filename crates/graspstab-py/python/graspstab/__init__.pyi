@@ -23,6 +23,8 @@ __all__ = [
     "OnError",
     "Pose",
     "REASONS",
+    "Simulation",
+    "StiffnessMeasurement",
     "Terms",
     "Tip",
     "__version__",
@@ -34,6 +36,8 @@ __all__ = [
     "from_dict",
     "load",
     "loads",
+    "measure_stiffness",
+    "simulate",
     "sweep",
     "sweep_plot",
 ]
@@ -354,6 +358,14 @@ class Grasp:
         force_scale: Optional[float] = ...,
     ) -> str:
         """The grasp as SVG text (metres, base frame)."""
+    def to_mjcf(
+        self,
+        *,
+        damping: Optional[float] = ...,
+        contact_stiffness: Optional[float] = ...,
+        timestep: Optional[float] = ...,
+    ) -> str:
+        """The grasp as a MuJoCo model (MJCF XML) starting in its equilibrium."""
     def _repr_svg_(self) -> Optional[str]: ...
     def copy(self) -> Grasp: ...
     def __copy__(self) -> Grasp: ...
@@ -458,3 +470,74 @@ def sweep_plot(
     title: Optional[str] = ...,
     terms: Terms = ...,
 ) -> str: ...
+
+class StiffnessMeasurement:
+    """The static stiffness of the exported MuJoCo model, measured on the object."""
+
+    stiffness: FloatArray
+    by_contact_stiffness: FloatArray
+    contact_stiffness: FloatArray
+    following: FloatArray
+    mass_matrix: FloatArray
+    effective_mass: FloatArray
+    penetration: float
+    simulated_seconds: float
+    def __init__(
+        self,
+        stiffness: FloatArray,
+        by_contact_stiffness: FloatArray,
+        contact_stiffness: FloatArray,
+        following: FloatArray,
+        mass_matrix: FloatArray,
+        effective_mass: FloatArray,
+        penetration: float,
+        simulated_seconds: float,
+    ) -> None: ...
+
+class Simulation:
+    """A pushed grasp, simulated in MuJoCo."""
+
+    time: FloatArray
+    displacement: FloatArray
+    length: float
+    deviation: FloatArray
+    peak: float
+    returned: bool
+    stiffness: Optional[StiffnessMeasurement]
+    def __init__(
+        self,
+        time: FloatArray,
+        displacement: FloatArray,
+        length: float,
+        deviation: FloatArray,
+        peak: float,
+        returned: bool,
+        stiffness: Optional[StiffnessMeasurement],
+    ) -> None: ...
+
+def measure_stiffness(
+    grasp: Grasp,
+    *,
+    contact_stiffness: Sequence[float] = ...,
+    stabiliser: Optional[Sequence[Tuple[float, Sequence[float]]]] = ...,
+    load: Optional[float] = ...,
+    damping: float = ...,
+    settle_tolerance: float = ...,
+    timestep_factor: float = ...,
+    max_seconds: float = ...,
+) -> StiffnessMeasurement:
+    """Static stiffness of the exported model: +-loads on the object, settled, central
+    differences, extrapolated to rigid contacts (needs `mujoco`)."""
+
+def simulate(
+    grasp: Grasp,
+    push: Sequence[float] = ...,
+    *,
+    push_seconds: float = ...,
+    seconds: float = ...,
+    damping: Optional[float] = ...,
+    contact_stiffness: Optional[float] = ...,
+    stop_deviation: Optional[float] = ...,
+    measure: bool = ...,
+) -> Simulation:
+    """Pushes the object of the exported model and simulates it (needs `mujoco`)."""
