@@ -180,3 +180,52 @@ fn the_counter_sees_allocations() {
     });
     assert_eq!(n, 1);
 }
+
+#[test]
+fn outline_queries_do_not_allocate() {
+    use graspstab::shape::Shape;
+    use nalgebra::Vector2;
+    let shapes = [
+        Shape::circle(0.03).unwrap(),
+        Shape::ellipse(0.04, 0.015).unwrap(),
+        Shape::stadium(0.02, 0.01).unwrap(),
+        Shape::rectangle(0.04, 0.02, 0.004).unwrap(),
+        Shape::polygon(
+            &[
+                [-0.01, -0.01],
+                [0.03, -0.01],
+                [0.03, 0.005],
+                [0.005, 0.005],
+                [0.005, 0.03],
+                [-0.01, 0.03],
+            ],
+            0.002,
+        )
+        .unwrap(),
+        Shape::spline(&[
+            [0.03, 0.0],
+            [0.01, 0.02],
+            [0.0, 0.012],
+            [-0.01, 0.02],
+            [-0.03, 0.0],
+            [0.0, -0.02],
+        ])
+        .unwrap(),
+    ];
+    for shape in &shapes {
+        let mut sink = 0.0;
+        let n = allocations_in(|| {
+            for k in 0..50 {
+                let s = (f64::from(k) + 0.5) / 50.0;
+                let p = Vector2::new(0.05 * s - 0.02, 0.01);
+                sink += shape.at_s(s).map_or(0.0, |q| q.curvature);
+                sink += shape.at_angle(6.0 * s - 3.0).map_or(0.0, |q| q.arc_length);
+                sink += shape.closest_point(&p).s + shape.signed_distance(&p);
+                sink += shape.segment_depth(&p, &Vector2::new(0.0, -0.03));
+                sink += shape.perimeter() + shape.size();
+            }
+        });
+        assert!(sink.is_finite());
+        assert_eq!(n, 0, "{shape:?}");
+    }
+}

@@ -10,6 +10,7 @@
 //! | module | what lives there | paper |
 //! |---|---|---|
 //! | [`se2`] | planar frames, A_t, A_r, B, W | Yamada eq (1) |
+//! | [`shape`] | object outlines: circle, ellipse, stadium, rounded rectangle and polygon, spline | |
 //! | [`model`] | object, fingers, joints, tips, contacts | Section 2 |
 //! | [`analysis`] | G, H, finger conditions, verdict | eqs (14)-(41), App. A-D |
 //! | [`batch`] | many variants of a grasp at once, on all cores (feature `parallel`) | |
@@ -50,6 +51,7 @@ pub mod model;
 #[cfg(feature = "serde")]
 pub mod report;
 pub mod se2;
+pub mod shape;
 pub mod verify;
 
 pub use analysis::{analyse, Evaluator, GraspAnalysis, Options, Terms};
