@@ -10,6 +10,7 @@
 //! | module | what lives there | paper |
 //! |---|---|---|
 //! | [`se2`] | planar frames, A_t, A_r, B, W | Yamada eq (1) |
+//! | [`shape`] | object outlines: circle, ellipse, stadium, rounded rectangle and polygon, spline | |
 //! | [`model`] | object, fingers, joints, tips, contacts | Section 2 |
 //! | [`placement`] | finger placement: joint positions that put a fingertip on a target point, normals opposed | eq (3), (12) |
 //! | [`analysis`] | G, H, finger conditions, verdict | eqs (14)-(41), App. A-D |
@@ -54,6 +55,7 @@ pub mod placement;
 #[cfg(feature = "serde")]
 pub mod report;
 pub mod se2;
+pub mod shape;
 pub mod verify;
 
 pub use analysis::{analyse, Evaluator, GraspAnalysis, Options, Terms};
