@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 
 use graspstab_core::constant_force::{analyse_rows, ConstantForceAnalysis};
+use graspstab_core::verify::{max_abs, nan_max};
 use nalgebra::{DMatrix, DVector};
 use serde_json::Value;
 
@@ -59,7 +60,7 @@ fn vector(v: &Value) -> DVector<f64> {
 /// max |got − want| / max |want| (absolute when want is all zero).
 fn relative(got: &DMatrix<f64>, want: &DMatrix<f64>) -> f64 {
     assert_eq!(got.shape(), want.shape());
-    (got - want).amax() / want.amax().max(f64::MIN_POSITIVE)
+    max_abs(&(got - want)) / nan_max(max_abs(want), f64::MIN_POSITIVE)
 }
 
 fn analyse(case: &Value) -> ConstantForceAnalysis {
@@ -77,7 +78,7 @@ fn check(name: &str, what: &str, got: &DMatrix<f64>, want: &DMatrix<f64>, worst:
         e <= TOLERANCE,
         "{name}: {what} off by {e:.3e} (relative)\n got {got}\n want {want}"
     );
-    *worst = worst.max(e);
+    *worst = nan_max(*worst, e);
 }
 
 fn col(v: &DVector<f64>) -> DMatrix<f64> {

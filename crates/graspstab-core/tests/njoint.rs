@@ -54,7 +54,7 @@ fn general_path_matches_the_exact_energy_for_1_2_4_and_5_joints() {
         }
         lines.push(format!(
             "n = {joints}: worst {:.2e} ({}), tangent dimensions {tangent_dims:?}",
-            tally.worst, tally.worst_entry
+            tally.worst.value, tally.worst.name
         ));
         all.extend(tally.failures);
     }

@@ -14,7 +14,9 @@ use graspstab_core::analysis::{analyse, GraspAnalysis, Options};
 use graspstab_core::forces::balance;
 use graspstab_core::model::{ContactModel, Finger, Fingertip, Grasp, JointKind};
 use graspstab_core::se2::Pose;
-use graspstab_core::verify::{exact_derivatives, grasp_energy_change, VerifyOptions};
+use graspstab_core::verify::{
+    exact_derivatives, grasp_energy_change, max_abs, nan_max, VerifyOptions,
+};
 use nalgebra::{DMatrix, Matrix3, Vector2, Vector3};
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
@@ -40,8 +42,8 @@ proptest! {
         let Some(k) = wrench_stiffness(&grasp) else {
             return Err(TestCaseError::reject("no step size gives a converged wrench stiffness"));
         };
-        let scale = k.amax();
-        prop_assert!((k - k.transpose()).amax() < 1e-8 * scale, "{k}");
+        let scale = max_abs(&k);
+        prop_assert!(max_abs(&(k - k.transpose())) < 1e-8 * scale, "{k}");
 
         let mut off = grasp.clone();
         off.fingers[0].contact.force *= 1.2;
@@ -72,7 +74,7 @@ fn config(cases: u32) -> ProptestConfig {
 }
 
 fn relative(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
-    (a - b).amax() / b.amax().max(f64::MIN_POSITIVE)
+    max_abs(&(a - b)) / nan_max(max_abs(b), f64::MIN_POSITIVE)
 }
 
 fn analysed(grasp: &Grasp) -> GraspAnalysis {
@@ -91,20 +93,20 @@ proptest! {
         let a = analysed(&grasp);
         prop_assert!(a.equilibrium);
         let mut total = a.object_stiffness;
-        let mut terms = a.object_stiffness.amax();
+        let mut terms = max_abs(&a.object_stiffness);
         for f in &a.fingers {
             let correction = f.dalpha_deps * f.energy.eps_alpha.transpose();
             let raw = f.energy.eps_eps + correction;
             // Rounding is relative to the terms, which can cancel to a much smaller H_k
             // (large curvatures: U_εε ~ 1e9, H_k ~ 1e3).
-            let scale = f.energy.eps_eps.amax().max(correction.amax());
-            terms = terms.max(scale);
-            prop_assert!((raw - raw.transpose()).amax() <= 1e-12 * scale, "{raw}");
-            prop_assert!((raw - f.stiffness).amax() <= 1e-12 * scale);
+            let scale = nan_max(max_abs(&f.energy.eps_eps), max_abs(&correction));
+            terms = nan_max(terms, scale);
+            prop_assert!(max_abs(&(raw - raw.transpose())) <= 1e-12 * scale, "{raw}");
+            prop_assert!(max_abs(&(raw - f.stiffness)) <= 1e-12 * scale);
             total += raw;
         }
-        prop_assert!((total - total.transpose()).amax() <= 1e-12 * terms);
-        prop_assert!((total - a.stiffness).amax() <= 1e-12 * terms);
+        prop_assert!(max_abs(&(total - total.transpose())) <= 1e-12 * terms);
+        prop_assert!(max_abs(&(total - a.stiffness)) <= 1e-12 * terms);
     }
 
     /// A pressing finger gets softer on more curved surfaces: ∂H/∂κ_o and ∂H/∂κ_f are
@@ -164,11 +166,11 @@ proptest! {
             // times the condition number of U_αα (nearly singular: H_k itself is
             // ill-conditioned in the inputs).
             let (h_r, h_s) = (a_r.fingers[k].stiffness, a_s.fingers[k].stiffness);
-            let scale = h_r.amax().max(h_s.amax());
-            let terms = a_s.fingers[k].energy.eps_eps.amax().max(scale);
+            let scale = nan_max(max_abs(&h_r), max_abs(&h_s));
+            let terms = nan_max(max_abs(&a_s.fingers[k].energy.eps_eps), scale);
             let u = a_s.fingers[k].energy.alpha_alpha.symmetric_eigenvalues().abs();
             let cond = u.max() / u.min();
-            let err = (h_r - h_s - d).amax();
+            let err = max_abs(&(h_r - h_s - d));
             prop_assert!(err < 1e-12 * terms.max(cond * scale), "{} vs {d}", h_r - h_s);
         }
     }
@@ -183,11 +185,11 @@ proptest! {
         let grasp = seeded(seed, &any_joints());
         let (a, b) = (analysed(&grasp), analysed(&grasp.rotated(angle)));
         prop_assert!(relative(&b.stiffness, &a.stiffness) < 1e-10);
-        let scale = a.fingers.iter().map(|f| f.wrench.amax()).fold(0.0, f64::max);
-        prop_assert!((b.wrench - a.wrench).amax() < 1e-10 * scale);
+        let scale = a.fingers.iter().map(|f| max_abs(&f.wrench)).fold(0.0, nan_max);
+        prop_assert!(max_abs(&(b.wrench - a.wrench)) < 1e-10 * scale);
         for (fa, fb) in a.fingers.iter().zip(&b.fingers) {
             prop_assert!(relative(&fb.stiffness, &fa.stiffness) < 1e-10);
-            prop_assert!((fb.wrench - fa.wrench).amax() < 1e-10 * scale);
+            prop_assert!(max_abs(&(fb.wrench - fa.wrench)) < 1e-10 * scale);
         }
     }
 
@@ -199,7 +201,7 @@ proptest! {
             return Err(TestCaseError::reject("no balanced mirror grasp for this seed"));
         };
         let a = analysed(&grasp);
-        let scale = a.fingers.iter().map(|f| f.stiffness.amax()).fold(0.0, f64::max);
+        let scale = a.fingers.iter().map(|f| max_abs(&f.stiffness)).fold(0.0, nan_max);
         let h = a.stiffness;
         // Each finger's H_k is full; the mirror pairs cancel h12 and h23 (to rounding
         // of the fingers' stiffness).
@@ -225,8 +227,8 @@ proptest! {
             exact_derivatives(&grasp.rotated(angle), &o).unwrap(),
         );
         prop_assert!(relative(&b.stiffness, &a.stiffness) < 1e-9);
-        let scale = a.fingers.iter().map(|f| f.wrench.amax()).fold(0.0, f64::max);
-        prop_assert!((b.wrench - a.wrench).amax() < 1e-9 * scale);
+        let scale = a.fingers.iter().map(|f| max_abs(&f.wrench)).fold(0.0, nan_max);
+        prop_assert!(max_abs(&(b.wrench - a.wrench)) < 1e-9 * scale);
     }
 
     /// And the exact Hessian of a mirror-symmetric grasp has the zeros of eq (44).
@@ -236,7 +238,7 @@ proptest! {
             return Err(TestCaseError::reject("no balanced mirror grasp for this seed"));
         };
         let exact = exact_derivatives(&grasp, &VerifyOptions::default()).unwrap();
-        let scale = exact.fingers.iter().map(|f| f.stiffness.amax()).fold(0.0, f64::max);
+        let scale = exact.fingers.iter().map(|f| max_abs(&f.stiffness)).fold(0.0, nan_max);
         let h = exact.stiffness;
         // To the verifier's accuracy: 1e-10, or three times its own error estimate.
         let tol = (1e-10 * scale).max(3.0 * exact.error_estimate.stiffness);
@@ -258,7 +260,7 @@ fn wrench_stiffness(grasp: &Grasp) -> Option<Matrix3<f64>> {
         .fingers
         .iter()
         .map(|f| (f.contact_frame().translation() - grasp.object.pose.translation()).norm())
-        .fold(1e-3, f64::max);
+        .fold(1e-3, nan_max);
     let estimate = |h: f64| {
         let step = Vector3::new(h * size, h * size, h);
         let motion = |i: usize, a: f64| {
@@ -284,7 +286,7 @@ fn wrench_stiffness(grasp: &Grasp) -> Option<Matrix3<f64>> {
     for h in [4e-3, 1e-3, 2.5e-4, 6.25e-5, 1.5625e-5] {
         let k = extrapolated(h);
         if let (Some(k), Some(p)) = (k, previous) {
-            if (k - p).amax() <= 1e-9 * k.amax() {
+            if max_abs(&(k - p)) <= 1e-9 * max_abs(&k) {
                 return Some(k);
             }
         }

@@ -56,9 +56,9 @@ pub fn numbers(v: &Value) -> Vec<f64> {
     }
 }
 
-/// The largest magnitude of a list.
+/// The largest magnitude of a list (NaN-sticky).
 pub fn max_abs(xs: &[f64]) -> f64 {
-    xs.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
+    graspstab_core::verify::max_abs(xs)
 }
 
 /// The vectors' tolerance (README): every entry within `1e-9 · scale`, `scale` being the
@@ -81,11 +81,7 @@ pub fn assert_close(ours: &Value, reference: &Value, scale: f64, what: &str) -> 
         scale > 0.0,
         "{what}: reference is all zeros and no scale is given"
     );
-    let worst = a
-        .iter()
-        .zip(&b)
-        .map(|(x, y)| (x - y).abs() / scale)
-        .fold(0.0_f64, f64::max);
+    let worst = graspstab_core::verify::max_abs_diff(&a, &b) / scale;
     assert!(
         worst <= 1e-9,
         "{what}: relative error {worst:.3e} > 1e-9\n ours {a:?}\n ref  {b:?}"

@@ -3,6 +3,7 @@
 
 use nalgebra::{DMatrix, Matrix3};
 
+use super::worst::{max_abs, nan_max, Worst};
 use super::{exact_derivatives, ExactDerivatives, VerifyOptions};
 use crate::analysis::{GraspAnalysis, StabilityCondition};
 use crate::error::{GraspError, Result};
@@ -37,7 +38,8 @@ pub struct Comparison {
     /// the contact parameters; otherwise its eigenvalues in orthonormal tangent
     /// coordinates).
     pub entries: Vec<ComparisonEntry>,
-    /// The largest `relative_diff` of all entries.
+    /// The largest `relative_diff` of all entries; NaN when any entry's is NaN (a NaN is
+    /// never passed over, see [`super::Worst`]).
     pub largest_relative_diff: f64,
     /// The name of that entry.
     pub largest_relative_diff_entry: String,
@@ -53,7 +55,8 @@ pub struct Comparison {
 }
 
 impl Comparison {
-    /// True when every entry agrees to `relative_tolerance` of its scale.
+    /// True when every entry agrees to `relative_tolerance` of its scale (false when any
+    /// difference is NaN).
     pub fn agrees(&self, relative_tolerance: f64) -> bool {
         self.largest_relative_diff <= relative_tolerance
     }
@@ -105,7 +108,7 @@ enum Shape {
 }
 
 /// Appends the entries of one vector or matrix, measured against `scale` (default: its
-/// own largest closed-form magnitude).
+/// own largest closed-form magnitude, NaN when it holds a NaN).
 fn push(
     entries: &mut Vec<ComparisonEntry>,
     name: &str,
@@ -114,7 +117,7 @@ fn push(
     shape: Shape,
     scale: Option<f64>,
 ) {
-    let scale = scale.unwrap_or_else(|| max_abs(closed));
+    let scale = scale.unwrap_or_else(|| max_abs(closed.iter().copied()));
     for (i, (c, e)) in closed.iter().zip(exact).enumerate() {
         let name = match shape {
             Shape::Vector => format!("{name}[{i}]"),
@@ -135,10 +138,6 @@ fn push(
             relative_diff,
         });
     }
-}
-
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
 }
 
 fn rows3(m: &Matrix3<f64>) -> Vec<f64> {
@@ -211,11 +210,14 @@ pub fn comparison_of(analysis: &GraspAnalysis, exact: &ExactDerivatives) -> Resu
     }
     let mut entries = Vec::new();
     let e = &mut entries;
-    let finger_wrench_scale = analysis
-        .fingers
-        .iter()
-        .map(|f| f.wrench.amax())
-        .fold(analysis.wrench.amax(), f64::max);
+    let finger_wrench_scale = max_abs(
+        analysis
+            .fingers
+            .iter()
+            .flat_map(|f| f.wrench.iter())
+            .chain(analysis.wrench.iter())
+            .copied(),
+    );
     let (v, m3) = (Shape::Vector, Shape::Matrix(3));
     push(
         e,
@@ -311,21 +313,128 @@ pub fn comparison_of(analysis: &GraspAnalysis, exact: &ExactDerivatives) -> Resu
             }
         }
     }
-    let (largest, which) = entries.iter().fold((0.0_f64, String::new()), |(m, n), e| {
-        // `!(e ≤ m)` also picks a NaN difference, which must not hide.
-        if !(e.relative_diff <= m) {
-            (e.relative_diff, e.name.clone())
-        } else {
-            (m, n)
-        }
-    });
-    let h_scale = exact.stiffness.amax().max(f64::MIN_POSITIVE);
+    let mut largest = Worst::default();
+    for e in &entries {
+        largest.record(e.relative_diff, || e.name.clone());
+    }
+    let h_scale = nan_max(max_abs(exact.stiffness.iter().copied()), f64::MIN_POSITIVE);
     Ok(Comparison {
         entries,
-        largest_relative_diff: largest,
-        largest_relative_diff_entry: which,
+        largest_relative_diff: largest.value,
+        largest_relative_diff_entry: largest.name,
         exact_stiffness_error_estimate: exact.error_estimate.stiffness / h_scale,
         max_closure_residual: exact.max_closure_residual,
         first_rotation_step: exact.first_rotation_step,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analysis::{analyse, Options};
+
+    /// Example 1 (m_o = 0.5 kg), its closed forms and its verifier result.
+    fn example_1() -> (GraspAnalysis, ExactDerivatives) {
+        let grasp = crate::examples::yamada_example(1, 0.5).unwrap();
+        let closed = analyse(&grasp, &Options::default()).unwrap();
+        let exact = exact_derivatives(&grasp, &VerifyOptions::default()).unwrap();
+        (closed, exact)
+    }
+
+    /// One NaN planted in any compared field of either side makes the comparison
+    /// disagree, names that entry and reports NaN (the old `!(d <= m)` fold took a NaN
+    /// and replaced it by the next finite entry: `agrees(1e-9)` stayed true).
+    #[test]
+    fn nan_difference_never_agrees() {
+        let (closed, exact) = example_1();
+        let clean = comparison_of(&closed, &exact).unwrap();
+        assert!(clean.agrees(1e-9), "{clean}");
+        type Plant = fn(&mut GraspAnalysis, &mut ExactDerivatives);
+        let plants: [(&str, Plant); 22] = [
+            ("G[1]", |_, x| x.wrench[1] = f64::NAN),
+            ("H[1][1]", |_, x| x.stiffness[(1, 1)] = f64::NAN),
+            ("eigenvalues[0]", |_, x| x.eigenvalues[0] = f64::NAN),
+            ("finger[2].G[0]", |_, x| x.fingers[1].wrench[0] = f64::NAN),
+            ("finger[2].H[0][0]", |_, x| {
+                x.fingers[1].stiffness[(0, 0)] = f64::NAN
+            }),
+            ("finger[1].joint_torques[2]", |_, x| {
+                x.fingers[0].joint_torques[2] = f64::NAN
+            }),
+            ("finger[1].spring_preload[0]", |_, x| {
+                x.fingers[0].spring_preload[0] = f64::NAN
+            }),
+            ("finger[2].gravity_torque[1]", |_, x| {
+                x.fingers[1].gravity_torque[1] = f64::NAN
+            }),
+            ("finger[2].jacobian[1][2]", |_, x| {
+                x.fingers[1].jacobian[(1, 2)] = f64::NAN
+            }),
+            ("finger[1].stability_condition[0][0]", |_, x| {
+                x.fingers[0].finger_condition.as_mut().unwrap()[(0, 0)] = f64::NAN
+            }),
+            // The tangent-eigenvalue form (fingers with other than three joints).
+            ("finger[2].stability_condition_eigenvalues[0]", |_, x| {
+                x.fingers[1].finger_condition = None;
+                x.fingers[1].finger_condition_eigenvalues[0] = f64::NAN;
+            }),
+            // The closed-form side: a NaN there also poisons its block's scale.
+            ("G[2]", |c, _| c.wrench[2] = f64::NAN),
+            ("H[0][1]", |c, _| c.stiffness[(0, 1)] = f64::NAN),
+            ("eigenvalues[2]", |c, _| c.eigenvalues[2] = f64::NAN),
+            ("finger[1].G[2]", |c, _| c.fingers[0].wrench[2] = f64::NAN),
+            ("finger[1].H[2][2]", |c, _| {
+                c.fingers[0].stiffness[(2, 2)] = f64::NAN
+            }),
+            ("finger[2].joint_torques[0]", |c, _| {
+                c.fingers[1].joint_torques[0] = f64::NAN
+            }),
+            ("finger[2].spring_preload[2]", |c, _| {
+                c.fingers[1].spring_preload[2] = f64::NAN
+            }),
+            ("finger[1].gravity_torque[0]", |c, _| {
+                c.fingers[0].gravity_torque[0] = f64::NAN
+            }),
+            ("finger[1].jacobian[0][1]", |c, _| {
+                c.fingers[0].jacobian[(0, 1)] = f64::NAN
+            }),
+            ("finger[2].stability_condition[0][0]", |c, _| {
+                if let StabilityCondition::Rolling(u) = &mut c.fingers[1].condition {
+                    *u = f64::NAN;
+                }
+            }),
+            // The case: three NaNs in one result, the last followed by finite
+            // entries.
+            ("H[1][1]", |_, x| {
+                x.stiffness[(1, 1)] = f64::NAN;
+                x.fingers[1].stiffness[(0, 0)] = f64::NAN;
+                x.fingers[1].jacobian[(1, 2)] = f64::NAN;
+            }),
+        ];
+        for (first_nan, plant) in plants {
+            let (mut c, mut x) = (closed.clone(), exact.clone());
+            plant(&mut c, &mut x);
+            let cmp = comparison_of(&c, &x).unwrap();
+            assert!(!cmp.agrees(1e-9), "{first_nan}: a NaN agrees\n{cmp}");
+            assert!(
+                !cmp.agrees(f64::INFINITY),
+                "{first_nan}: agrees at tolerance inf"
+            );
+            assert!(cmp.largest_relative_diff.is_nan(), "{first_nan}");
+            let names: Vec<&str> = cmp
+                .entries
+                .iter()
+                .filter(|e| e.relative_diff.is_nan())
+                .map(|e| e.name.as_str())
+                .collect();
+            assert_eq!(
+                cmp.largest_relative_diff_entry, names[0],
+                "{first_nan}: the first NaN entry is the one named"
+            );
+            assert!(
+                names.contains(&first_nan),
+                "{first_nan}: not among the NaN entries {names:?}"
+            );
+        }
+    }
 }

@@ -214,10 +214,12 @@ impl<'a> FingerModel<'a> {
                 h0,
                 EXTRAPOLATION_LEVELS,
             );
-            for r in 0..3 {
-                self.jacobian[(r, l)] = twist.value.get(r).copied().unwrap_or(f64::NAN);
+            let column: [f64; 3] = twist.entries("the twist Jacobian")?;
+            for (r, v) in column.into_iter().enumerate() {
+                self.jacobian[(r, l)] = v;
             }
-            self.gravity_torque[l] = torque.value.first().copied().unwrap_or(f64::NAN);
+            let [torque] = torque.entries("the gravity torque")?;
+            self.gravity_torque[l] = torque;
         }
         self.joint_torques = self.jacobian.transpose() * w - &self.gravity_torque;
         let chol = Cholesky::new(self.finger.stiffness.clone()).ok_or_else(|| {
@@ -398,7 +400,7 @@ impl<'a> FingerModel<'a> {
     /// extrapolated derivatives), and how well the initial point is stationary.
     fn initial_multipliers(&mut self) -> Result<()> {
         let zero = Vector3::zeros();
-        let (grad, jac) = self.extrapolated_first_order(&zero);
+        let (grad, jac) = self.extrapolated_first_order(&zero)?;
         let a = &jac * jac.transpose();
         let chol = Cholesky::new(a.clone()).ok_or_else(|| GraspError::SingularJacobian {
             finger: self.finger.name.clone(),
@@ -427,7 +429,7 @@ impl<'a> FingerModel<'a> {
     }
 
     /// ∇_y U and J_c at y = 0, ε = 0 to near machine precision (extrapolated).
-    fn extrapolated_first_order(&self, eps: &Vector3<f64>) -> (DVector<f64>, DMatrix<f64>) {
+    fn extrapolated_first_order(&self, eps: &Vector3<f64>) -> Result<(DVector<f64>, DMatrix<f64>)> {
         let d = self.unknowns();
         let mut grad = DVector::zeros(d);
         let mut jac = DMatrix::zeros(3, d);
@@ -442,12 +444,13 @@ impl<'a> FingerModel<'a> {
                 EXTRAPOLATION_STEP,
                 EXTRAPOLATION_LEVELS,
             );
-            grad[i] = e.value.first().copied().unwrap_or(f64::NAN);
-            for r in 0..3 {
-                jac[(r, i)] = e.value.get(r + 1).copied().unwrap_or(f64::NAN);
+            let [u, c0, c1, c2] = e.entries("the energy gradient and closure Jacobian")?;
+            grad[i] = u;
+            for (r, c) in [c0, c1, c2].into_iter().enumerate() {
+                jac[(r, i)] = c;
             }
         }
-        (grad, jac)
+        Ok((grad, jac))
     }
 
     /// The finger stability condition (eqs 21, 30) from the exact energy: the Hessian of
@@ -460,16 +463,16 @@ impl<'a> FingerModel<'a> {
     /// Both are `Tᵀ ∇²L T` with T a basis of the tangent space of the closure (the
     /// initial point is stationary, so the constraint curvature enters through the
     /// multipliers of L = U − λᵀc).
-    pub fn condition(&self) -> ManifoldCondition {
+    pub fn condition(&self) -> Result<ManifoldCondition> {
         let d = self.unknowns();
         if d <= 3 {
-            return ManifoldCondition {
+            return Ok(ManifoldCondition {
                 eigenvalues: Vec::new(),
                 in_contact_parameters: None,
-            };
+            });
         }
         let zero = Vector3::zeros();
-        let (_, jac_y) = self.extrapolated_first_order(&zero);
+        let (_, jac_y) = self.extrapolated_first_order(&zero)?;
         // The Hessian of the Lagrangian, extrapolated over halving steps.
         let y0 = DVector::zeros(d);
         let levels: Vec<Vec<f64>> = (0..5)
@@ -517,10 +520,10 @@ impl<'a> FingerModel<'a> {
                 Some(symmetric_part(&(t.transpose() * &hess_x * &t)))
             })
             .flatten();
-        ManifoldCondition {
+        Ok(ManifoldCondition {
             eigenvalues,
             in_contact_parameters,
-        }
+        })
     }
 
     /// Newton on the Lagrange system from `start`.

@@ -50,8 +50,10 @@ mod compare;
 mod finger;
 mod motion;
 mod richardson;
+mod worst;
 
 pub use compare::{compare, comparison_of, Comparison, ComparisonEntry};
+pub use worst::{max_abs, max_abs_diff, nan_max, Worst};
 
 use nalgebra::{DVector, Matrix3, Vector3};
 
@@ -246,19 +248,17 @@ impl ExactDerivatives {
     /// assert!(exact.relative_error_estimate() < 1e-10);
     /// ```
     pub fn relative_error_estimate(&self) -> f64 {
-        let h = self.error_estimate.stiffness / self.stiffness.amax().max(f64::MIN_POSITIVE);
-        let g_scale = self
-            .fingers
-            .iter()
-            .map(|f| f.wrench.amax())
-            .fold(self.wrench.amax(), f64::max)
-            .max(f64::MIN_POSITIVE);
-        let g = self.error_estimate.wrench / g_scale;
-        if h.is_nan() || g.is_nan() {
-            f64::NAN
-        } else {
-            h.max(g)
-        }
+        let h_scale = max_abs(self.stiffness.iter().copied());
+        let h = self.error_estimate.stiffness / nan_max(h_scale, f64::MIN_POSITIVE);
+        let g_scale = max_abs(
+            self.fingers
+                .iter()
+                .flat_map(|f| f.wrench.iter())
+                .chain(self.wrench.iter())
+                .copied(),
+        );
+        let g = self.error_estimate.wrench / nan_max(g_scale, f64::MIN_POSITIVE);
+        nan_max(h, g)
     }
 }
 
@@ -392,8 +392,8 @@ fn energy_changes(
     out.push(object_energy_change(grasp, eps));
     for m in models {
         let s = m.stationary(eps, tol)?;
-        residuals.closure = residuals.closure.max(s.closure);
-        residuals.stationarity = residuals.stationarity.max(s.stationarity);
+        residuals.closure = nan_max(residuals.closure, s.closure);
+        residuals.stationarity = nan_max(residuals.stationarity, s.stationarity);
         out.push(s.energy_change);
     }
     Ok(out)
@@ -475,10 +475,9 @@ fn tableau(
         .collect()
 }
 
-fn unpack_hessian(packed: &[f64]) -> Matrix3<f64> {
+fn unpack_hessian([h00, h10, h11, h20, h21, h22]: [f64; 6]) -> Matrix3<f64> {
     // Lower triangle, row by row: (0,0), (1,0), (1,1), (2,0), (2,1), (2,2).
-    let g = |k: usize| packed.get(k).copied().unwrap_or(f64::NAN);
-    Matrix3::new(g(0), g(1), g(3), g(1), g(2), g(4), g(3), g(4), g(5))
+    Matrix3::new(h00, h10, h20, h10, h11, h21, h20, h21, h22)
 }
 
 /// The gradient G, Hessian H (eq 40) of the exact grasp energy at ε = 0, per part, with
@@ -531,7 +530,10 @@ pub fn exact_derivatives(grasp: &Grasp, options: &VerifyOptions) -> Result<Exact
             .unwrap_or(options.rotation_step * grasp_size(grasp)),
         options.rotation_step,
     );
-    let conditions: Vec<_> = models.iter().map(|m| m.condition()).collect();
+    let conditions = models
+        .iter()
+        .map(|m| m.condition())
+        .collect::<Result<Vec<_>>>()?;
     let mut best: Option<ExactDerivatives> = None;
     let mut failure = None;
     for attempt in 0..=options.step_retries.max(0) {
@@ -542,7 +544,7 @@ pub fn exact_derivatives(grasp: &Grasp, options: &VerifyOptions) -> Result<Exact
         let mut residuals = Residuals::default();
         match tableau(grasp, &models, &first, options.levels, &tol, &mut residuals) {
             Ok(levels) => {
-                let result = assemble(grasp, &models, &conditions, &levels, residuals, &first);
+                let result = assemble(grasp, &models, &conditions, &levels, residuals, &first)?;
                 let error = result.relative_error_estimate();
                 if best
                     .as_ref()
@@ -571,7 +573,7 @@ fn assemble(
     levels: &[Level],
     mut residuals: Residuals,
     first_step: &Vector3<f64>,
-) -> ExactDerivatives {
+) -> Result<ExactDerivatives> {
     let part = |p: usize| {
         let g: Vec<Vec<f64>> = levels
             .iter()
@@ -582,33 +584,29 @@ fn assemble(
             .map(|l| l.hessians.get(p).cloned().unwrap_or_default())
             .collect();
         let (g, h) = (extrapolate(&g), extrapolate(&h));
-        (
-            Vector3::new(
-                g.value.first().copied().unwrap_or(f64::NAN),
-                g.value.get(1).copied().unwrap_or(f64::NAN),
-                g.value.get(2).copied().unwrap_or(f64::NAN),
-            ),
-            unpack_hessian(&h.value),
+        Ok::<_, GraspError>((
+            Vector3::from(g.entries::<3>("the energy gradient")?),
+            unpack_hessian(h.entries("the energy Hessian")?),
             ErrorEstimate {
                 wrench: g.error,
                 stiffness: h.error,
             },
-        )
+        ))
     };
-    let (object_wrench, object_stiffness, object_error) = part(0);
+    let (object_wrench, object_stiffness, object_error) = part(0)?;
     let mut wrench = object_wrench;
     let mut stiffness = object_stiffness;
     let mut error = object_error;
     let mut energy = object_energy(grasp);
     let mut fingers = Vec::with_capacity(models.len());
     for (k, m) in models.iter().enumerate() {
-        let (g, h, e) = part(k + 1);
+        let (g, h, e) = part(k + 1)?;
         wrench += g;
         stiffness += h;
         error.wrench += e.wrench;
         error.stiffness += e.stiffness;
         energy += m.energy_at_zero;
-        residuals.stationarity = residuals.stationarity.max(m.stationarity_at_zero);
+        residuals.stationarity = nan_max(residuals.stationarity, m.stationarity_at_zero);
         let condition = conditions
             .get(k)
             .cloned()
@@ -637,7 +635,7 @@ fn assemble(
         .copied()
         .collect();
     eigenvalues.sort_by(f64::total_cmp);
-    ExactDerivatives {
+    Ok(ExactDerivatives {
         energy,
         wrench,
         stiffness,
@@ -650,5 +648,5 @@ fn assemble(
         max_stationarity_residual: residuals.stationarity,
         first_rotation_step: first_step.z,
         first_translation_step: first_step.x,
-    }
+    })
 }

@@ -5,7 +5,8 @@
 //! entry with the smallest error estimate is kept, so the result stops improving where
 //! rounding starts to dominate instead of getting worse.
 
-/// The best extrapolated estimate of a (flattened) derivative and its error estimate.
+/// The best extrapolated estimate of a (flattened) derivative and its error estimate
+/// (NaN-sticky: a NaN entry makes a tableau entry's error NaN, and it is never kept).
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Extrapolated {
     /// The estimate, one value per flattened entry.
@@ -14,10 +15,23 @@ pub(crate) struct Extrapolated {
     pub error: f64,
 }
 
-fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+use super::worst::max_abs_diff;
+use crate::error::{GraspError, Result};
+
+impl Extrapolated {
+    /// The first `N` entries of the estimate, or an error naming `what` when the
+    /// estimate has fewer (a stencil that returned fewer values than its caller reads).
+    pub(crate) fn entries<const N: usize>(&self, what: &str) -> Result<[f64; N]> {
+        self.value
+            .get(..N)
+            .and_then(|v| <[f64; N]>::try_from(v).ok())
+            .ok_or_else(|| {
+                GraspError::Invalid(format!(
+                    "verifier: {what} has {} extrapolated entries, {N} expected",
+                    self.value.len()
+                ))
+            })
+    }
 }
 
 /// Extrapolates `levels[i]`, an estimate made with step `h0 / 2^i` whose error is a series
@@ -103,6 +117,21 @@ mod tests {
         assert!((d.value[0] - 1.0).abs() < 1e-13, "{:?}", d);
         assert!((d.value[1] - 3.0).abs() < 1e-13, "{:?}", d);
         assert!(d.error < 1e-11);
+    }
+
+    #[test]
+    fn a_nan_entry_is_never_the_best_estimate() {
+        // Levels whose second entry is NaN: with a NaN-dropping error the extrapolated
+        // entries would get a small error estimate and look converged.
+        let levels = [
+            vec![1.0, f64::NAN],
+            vec![1.0, f64::NAN],
+            vec![1.0, f64::NAN],
+        ];
+        let e = extrapolate(&levels);
+        assert!(e.error.is_infinite(), "{e:?}");
+        assert!(e.entries::<3>("short").is_err());
+        assert_eq!(e.entries::<1>("first").unwrap(), [1.0]);
     }
 
     #[test]

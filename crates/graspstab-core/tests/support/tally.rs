@@ -1,16 +1,14 @@
 //! The worst agreement and the failures over many `verify::compare` runs.
 #![allow(dead_code)]
 
-use graspstab_core::verify::Comparison;
+use graspstab_core::verify::{Comparison, Worst};
 use graspstab_core::GraspError;
 
 /// Collects comparisons: the worst relative difference and every case over tolerance.
 #[derive(Debug, Default)]
 pub struct Tally {
-    /// The largest relative difference seen.
-    pub worst: f64,
-    /// Which case and entry it was.
-    pub worst_entry: String,
+    /// The largest relative difference seen (NaN-sticky) and which case and entry it was.
+    pub worst: Worst,
     /// Cases over tolerance or where the verifier failed.
     pub failures: Vec<String>,
 }
@@ -25,12 +23,9 @@ impl Tally {
                 return;
             }
         };
-        // `!(d <= worst)` also records a NaN difference.
-        #[allow(clippy::neg_cmp_op_on_partial_ord)]
-        if !(c.largest_relative_diff <= self.worst) {
-            self.worst = c.largest_relative_diff;
-            self.worst_entry = format!("{label}: {}", c.largest_relative_diff_entry);
-        }
+        self.worst.record(c.largest_relative_diff, || {
+            format!("{label}: {}", c.largest_relative_diff_entry)
+        });
         if !c.agrees(tol) {
             self.failures.push(format!(
                 "{label}: {} differs by {:.3e} (verifier error estimate {:.1e})",
