@@ -4,7 +4,10 @@
 //! sliding contacts, balancing forces with a grip of 1-50 N): every entry of
 //! `verify::compare` (G, H, eigenvalues, G_k, H_k, τ_s, q_c, τ_g, J, the finger
 //! conditions) within 1e-9 of its block's scale. `GRASPSTAB_RANDOM_CASES=N` runs seeds
-//! 0..N instead (a longer campaign; run it with `--release`).
+//! 0..N instead (a longer campaign; run it with `--release`). Its generator redraws until
+//! a grasp balances, which rarely keeps a sliding contact (7 % of fingers); a second
+//! campaign of 3-4 fingers, all sliding except two rolling ones that carry the weight,
+//! reaches sliding in about a third of its fingers.
 
 mod support {
     pub mod random;
@@ -14,7 +17,7 @@ mod support {
 use graspstab_core::analysis::{analyse, Options};
 use graspstab_core::model::{ContactModel, Fingertip, JointKind};
 use graspstab_core::verify::{compare, VerifyOptions};
-use support::random::{campaign_cases, seeded, Spec};
+use support::random::{campaign_cases, seeded, seeded_counting, Spec};
 use support::tally::Tally;
 
 /// Seeds 0..CASES unless `GRASPSTAB_RANDOM_CASES` says otherwise.
@@ -45,8 +48,10 @@ fn closed_forms_match_the_exact_energy_on_200_random_grasps() {
     let mut cover = Coverage::default();
     let mut tally = Tally::default();
     let cases = campaign_cases(CASES);
+    let mut draws = 0;
     for seed in 0..cases {
-        let grasp = seeded(seed, &Spec::default());
+        let (grasp, drawn) = seeded_counting(seed, &Spec::default());
+        draws += drawn;
         cover.fingers[grasp.fingers.len()] += 1;
         for f in &grasp.fingers {
             match f.contact.model {
@@ -84,10 +89,10 @@ fn closed_forms_match_the_exact_energy_on_200_random_grasps() {
         tally.record(&format!("seed {seed}"), result, TOL);
     }
     eprintln!(
-        "{cases} random grasps in {:.2?}: worst relative difference {:.2e} ({})\ncoverage {cover:?}",
+        "{cases} random grasps ({draws} draws) in {:.2?}: worst relative difference {:.2e} ({})\ncoverage {cover:?}",
         started.elapsed(),
-        tally.worst,
-        tally.worst_entry
+        tally.worst.value,
+        tally.worst.name
     );
     tally.assert_ok();
     // The generator must keep covering what the test promises (counts for 200 seeds,
@@ -96,8 +101,12 @@ fn closed_forms_match_the_exact_energy_on_200_random_grasps() {
         return;
     }
     let at_least = |n: usize| n * cases as usize / CASES as usize;
+    // Seeds 0..200 take 1 425 draws: the generator keeps one in 7, mostly discarding
+    // grasps whose sliding contacts cannot balance. Only 36 of 520 fingers slide here;
+    // `closed_forms_match_the_exact_energy_where_contacts_slide` is the sliding campaign.
+    assert!(draws <= at_least(1_600), "{draws} draws for {cases} grasps");
     assert!(cover.fingers[2..].iter().all(|&c| c > at_least(10)));
-    assert!(cover.sliding > at_least(30) && cover.rolling > at_least(30));
+    assert!(cover.sliding >= at_least(33) && cover.rolling > at_least(30));
     assert!(cover.prismatic > at_least(20) && cover.revolute > at_least(20));
     assert!(cover.convex_object > at_least(20) && cover.flat_object > at_least(20));
     assert!(cover.concave_object > at_least(20) && cover.flat_tip > at_least(10));
@@ -169,3 +178,55 @@ fn a_sliding_finger_with_an_ill_conditioned_contact_block_matches_the_exact_ener
         );
     }
 }
+
+/// Sliding where it is hard: 3-4 fingers under gravity in any direction, every contact
+/// sliding except two rolling ones (which carry the weight and the tangential load a
+/// sliding contact cannot), each checked entry by entry against the exact energy as in
+/// the main campaign. Seeds 1000..1100 unless `GRASPSTAB_RANDOM_CASES` says otherwise
+/// (`SLIDING_CASES / CASES` of it).
+#[test]
+fn closed_forms_match_the_exact_energy_where_contacts_slide() {
+    let started = std::time::Instant::now();
+    let spec = Spec {
+        fingers: (3, 4),
+        sliding: 1.0,
+        rolling_at_least: 2,
+        ..Spec::default()
+    };
+    let cases = campaign_cases(CASES) * SLIDING_CASES / CASES;
+    let (mut draws, mut sliding, mut fingers) = (0, 0, 0);
+    let mut tally = Tally::default();
+    for seed in 1000..1000 + cases {
+        let (grasp, drawn) = seeded_counting(seed, &spec);
+        draws += drawn;
+        let s = grasp
+            .fingers
+            .iter()
+            .filter(|f| f.contact.model == ContactModel::Sliding)
+            .count();
+        sliding += s;
+        fingers += grasp.fingers.len();
+        let closed = analyse(&grasp, &Options::default()).expect("well-posed by construction");
+        let result = compare(&grasp, &closed, &VerifyOptions::default());
+        tally.record(&format!("seed {seed}"), result, TOL);
+    }
+    eprintln!(
+        "{cases} sliding-heavy grasps ({draws} draws) in {:.2?}: {sliding} of {fingers} \
+         fingers sliding; worst relative difference {:.2e} ({})",
+        started.elapsed(),
+        tally.worst.value,
+        tally.worst.name
+    );
+    tally.assert_ok();
+    if cases < SLIDING_CASES {
+        return;
+    }
+    let scaled = |n: usize| n * cases as usize / SLIDING_CASES as usize;
+    // Seeds 1000..1100: 113 of 313 fingers slide; 1 853 draws (the generator keeps one
+    // in 18.5: most draws put a sliding contact where it cannot balance).
+    assert!(sliding >= scaled(105), "{sliding} sliding fingers");
+    assert!(draws <= scaled(2_050), "{draws} draws");
+}
+
+/// Grasps of the sliding campaign (seeds 1000..1100).
+const SLIDING_CASES: u64 = 100;

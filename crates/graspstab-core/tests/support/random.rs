@@ -69,6 +69,10 @@ pub struct Spec {
     pub prismatic: f64,
     /// Gravity and masses on.
     pub gravity: bool,
+    /// At least this many rolling contacts (sliding ones drawn beyond are made rolling,
+    /// first fingers first): rolling fingers can carry the weight and the tangential
+    /// load that sliding ones cannot, so a grasp with sliding contacts can balance.
+    pub rolling_at_least: usize,
 }
 
 impl Default for Spec {
@@ -79,6 +83,7 @@ impl Default for Spec {
             sliding: 0.5,
             prismatic: 0.3,
             gravity: true,
+            rolling_at_least: 0,
         }
     }
 }
@@ -209,7 +214,7 @@ pub fn raw_grasp(rng: &mut Rng, spec: &Spec) -> Grasp {
         rng.range(-PI, PI),
     );
     let start = rng.range(-PI, PI);
-    let fingers = (0..count)
+    let mut fingers: Vec<Finger> = (0..count)
         .map(|k| {
             let phi = start + 2.0 * PI * k as f64 / count as f64 + rng.range(-0.3, 0.3);
             let r = rng.range(0.015, 0.03);
@@ -218,6 +223,17 @@ pub fn raw_grasp(rng: &mut Rng, spec: &Spec) -> Grasp {
             finger(rng, spec, k, &contact)
         })
         .collect();
+    let rolling = |fs: &[Finger]| {
+        fs.iter()
+            .filter(|f| f.contact.model == ContactModel::Rolling)
+            .count()
+    };
+    for k in 0..fingers.len() {
+        if rolling(&fingers) >= spec.rolling_at_least {
+            break;
+        }
+        fingers[k].contact.model = ContactModel::Rolling;
+    }
     let (mass, com, gravity) = if spec.gravity {
         let dir = rng.range(-PI, PI);
         (
@@ -311,11 +327,17 @@ pub fn jacobian_condition(f: &FingerAnalysis, finger: &Finger) -> f64 {
 /// A random balanced grasp: forces from `forces::balance` with a grip of 1-50 N; drawn
 /// again (from the same generator) until it is well posed.
 pub fn grasp(rng: &mut Rng, spec: &Spec) -> Grasp {
-    for _ in 0..10_000 {
+    grasp_counting(rng, spec).0
+}
+
+/// [`grasp`] and how many draws it took (1: the first draw was kept), so that a campaign
+/// can report and guard how much its generator discards.
+pub fn grasp_counting(rng: &mut Rng, spec: &Spec) -> (Grasp, usize) {
+    for draw in 1..=10_000 {
         let mut g = raw_grasp(rng, spec);
         let grip = rng.range(1.0, 50.0);
         if balance(&mut g, grip).is_ok() && well_posed(&g) {
-            return g;
+            return (g, draw);
         }
     }
     panic!("no well-posed random grasp in 10 000 draws for {spec:?}");
@@ -332,8 +354,13 @@ pub fn campaign_cases(default: u64) -> u64 {
 
 /// The grasp of `seed`.
 pub fn seeded(seed: u64, spec: &Spec) -> Grasp {
+    seeded_counting(seed, spec).0
+}
+
+/// The grasp of `seed` and how many draws it took (see [`grasp_counting`]).
+pub fn seeded_counting(seed: u64, spec: &Spec) -> (Grasp, usize) {
     let mut rng = Rng::new(seed);
-    let mut g = grasp(&mut rng, spec);
+    let (mut g, draws) = grasp_counting(&mut rng, spec);
     g.name = format!("random-seed-{seed}");
-    g
+    (g, draws)
 }
