@@ -1,20 +1,26 @@
-//! `graspstab eval --sensitivity` on every reference grasp of `shared/vectors/yamada/`
-//! (their `.toml` files, read in place), compared number by number with the reference
+//! `graspstab eval --sensitivity` on every reference grasp of `shared/vectors/yamada/` and
+//! `shared/vectors/yamada-sliding/` (their `.toml` files, read in place), compared number by number with the reference
 //! JSON within the tolerance of `shared/vectors/README.md`: 1e-9 of the largest entry of
 //! each matrix or vector.
 
 mod common;
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use common::{assert_close, example, json_of, max_abs, numbers, vectors_dir};
+use graspstab_core::verify::Worst;
 use serde_json::Value;
 
-/// Every case (`njoint_*` has fingers of 2 and 4 joints: the general n-joint path).
-fn all_cases() -> Vec<String> {
-    let dir = vectors_dir().join("yamada");
+/// The folders of Yamada-model cases: the paper's examples and variants, and sliding mixed
+/// with rolling.
+const CASE_FOLDERS: [&str; 2] = ["yamada", "yamada-sliding"];
+
+/// Every case of `folder` (`njoint_*` and some `public_sliding_*` have fingers of 2 and 4
+/// joints: the general n-joint path).
+fn cases_of(folder: &str) -> Vec<String> {
+    let dir = vectors_dir().join(folder);
     let mut names: Vec<String> = std::fs::read_dir(&dir)
-        .expect("the yamada vectors are readable")
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .filter_map(|e| e.ok()?.file_name().into_string().ok())
         .filter_map(|n| n.strip_suffix(".toml").map(str::to_owned))
         .collect();
@@ -22,14 +28,24 @@ fn all_cases() -> Vec<String> {
     names
 }
 
-struct Worst(f64, String);
+/// `NAME.EXT` of a case, in whichever of [`CASE_FOLDERS`] holds it.
+fn case_file(name: &str, ext: &str) -> PathBuf {
+    CASE_FOLDERS
+        .iter()
+        .map(|f| vectors_dir().join(f).join(format!("{name}.{ext}")))
+        .find(|p| p.is_file())
+        .unwrap_or_else(|| panic!("no case {name}.{ext} in {CASE_FOLDERS:?}"))
+}
 
-impl Worst {
+/// Asserts each comparison and keeps the worst (NaN-sticky).
+trait Check {
+    fn check(&mut self, ours: &Value, reference: &Value, scale: f64, what: String);
+}
+
+impl Check for Worst {
     fn check(&mut self, ours: &Value, reference: &Value, scale: f64, what: String) {
         let e = assert_close(ours, reference, scale, &what);
-        if e > self.0 {
-            *self = Worst(e, what);
-        }
+        self.record(e, || what);
     }
 }
 
@@ -89,7 +105,7 @@ fn compare_case(toml: &Path, vector: &str, worst: &mut Worst) {
         toml.file_name().unwrap().to_string_lossy()
     );
     let ours = json_of(&["eval", "--sensitivity", toml.to_str().unwrap()]);
-    let json = vectors_dir().join("yamada").join(format!("{vector}.json"));
+    let json = case_file(vector, "json");
     let text = std::fs::read_to_string(json).unwrap();
     let reference: Value = serde_json::from_str(&text).unwrap();
     let (r, d) = (&reference["output"], &reference["derivatives"]);
@@ -223,18 +239,23 @@ fn compare_case(toml: &Path, vector: &str, worst: &mut Worst) {
 
 #[test]
 fn eval_matches_every_reference_vector() {
-    let cases = all_cases();
-    assert!(cases.len() >= 40, "only {} cases found", cases.len());
-    let mut worst = Worst(0.0, String::new());
+    let sliding = cases_of("yamada-sliding");
+    assert!(
+        sliding.len() >= 8,
+        "only {} sliding cases found",
+        sliding.len()
+    );
+    let cases: Vec<String> = cases_of("yamada").into_iter().chain(sliding).collect();
+    assert!(cases.len() >= 50, "only {} cases found", cases.len());
+    let mut worst = Worst::default();
     for name in &cases {
-        let toml = vectors_dir().join("yamada").join(format!("{name}.toml"));
-        compare_case(&toml, name, &mut worst);
+        compare_case(&case_file(name, "toml"), name, &mut worst);
     }
     eprintln!(
         "{} cases; largest relative error {:.3e} ({})",
         cases.len(),
-        worst.0,
-        worst.1
+        worst.value,
+        worst.name
     );
 }
 
@@ -251,12 +272,12 @@ fn examples_match_the_reference_vectors() {
         ("yamada-example-6.toml", "yamada_ex6_ml0.08"),
         ("yamada-example-1-sliding.toml", "yamada_ex1_sliding_nograv"),
     ];
-    let mut worst = Worst(0.0, String::new());
+    let mut worst = Worst::default();
     for (file, vector) in pairs {
         compare_case(&example(file), vector, &mut worst);
     }
     eprintln!(
         "examples: largest relative error {:.3e} ({})",
-        worst.0, worst.1
+        worst.value, worst.name
     );
 }

@@ -1,10 +1,11 @@
 //! The closed forms of `analysis` (Yamada 2015 eqs 14-41, App. A-F; the bordered n-joint
 //! path for fingers with other than three joints) against every reference case of
-//! `shared/vectors/yamada`, within the README's tolerance:
+//! `shared/vectors/yamada` and `shared/vectors/yamada-sliding`, within the README's tolerance:
 //! entries to 1e-9 · max|entry| of the same matrix or vector, eigenvalues to
 //! 1e-9 · max|λ|, and the verdicts exactly.
 // `!(d <= tol)` is deliberate: a NaN difference must fail.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Every difference and scale goes through the NaN-sticky `max_abs`/`max_abs_diff`/`Worst`.
 
 mod support {
     pub mod locate;
@@ -13,8 +14,9 @@ mod support {
 
 use graspstab_core::analysis::sensitivity::{sensitivity, Sensitivity};
 use graspstab_core::analysis::{analyse, GraspAnalysis, Options, StabilityCondition};
-use graspstab_core::model::ContactModel;
-use nalgebra::DMatrix;
+use graspstab_core::model::{ContactModel, Fingertip, Grasp};
+use graspstab_core::verify::{max_abs, max_abs_diff, nan_max, Worst};
+use nalgebra::{DMatrix, Matrix3};
 use serde_json::Value;
 use support::vectors::{case_names, load_case, matrix, numbers, rows, rows3};
 
@@ -25,8 +27,7 @@ const TOL: f64 = 1e-9;
 #[derive(Default)]
 struct Check {
     failures: Vec<String>,
-    worst: f64,
-    worst_what: String,
+    worst: Worst,
     compared: usize,
 }
 
@@ -41,19 +42,10 @@ impl Check {
             ));
             return;
         }
-        let scale = scale
-            .unwrap_or_else(|| reference.iter().fold(0.0_f64, |m, v| m.max(v.abs())))
-            .max(1e-300);
-        let diff = ours
-            .iter()
-            .zip(reference)
-            .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()))
-            / scale;
+        let scale = nan_max(scale.unwrap_or_else(|| max_abs(reference)), 1e-300);
+        let diff = max_abs_diff(ours, reference) / scale;
         self.compared += 1;
-        if !(diff <= self.worst) {
-            self.worst = diff;
-            self.worst_what = what.to_string();
-        }
+        self.worst.record(diff, || what.to_string());
         if !(diff <= TOL) {
             self.failures.push(format!(
                 "{what}: relative difference {diff:.3e}\n  ours {ours:?}\n  ref  {reference:?}"
@@ -102,12 +94,12 @@ fn pose_values(ours: [f64; 3], reference: &Value, what: &str) -> (Vec<f64>, Vec<
     (ours.to_vec(), vec![r[0], r[1], angle])
 }
 
-fn check_grasp(c: &mut Check, a: &GraspAnalysis, out: &Value) {
+fn check_grasp(c: &mut Check, grasp: &Grasp, a: &GraspAnalysis, out: &Value) {
     let finger_scale = a
         .fingers
         .iter()
-        .map(|f| f.wrench.amax())
-        .fold(0.0_f64, f64::max);
+        .map(|f| max_abs(&f.wrench))
+        .fold(0.0, nan_max);
     c.values(
         "wrench",
         a.wrench.as_slice(),
@@ -134,6 +126,13 @@ fn check_grasp(c: &mut Check, a: &GraspAnalysis, out: &Value) {
         "object.wrench",
         a.object_wrench.as_slice(),
         &out["object"]["wrench"],
+    );
+    // The object's own gravity stiffness is often ~0: measure it against max|H|.
+    c.values(
+        "object.stiffness",
+        &rows3(&a.object_stiffness),
+        &flatten(&out["object"]["stiffness"], "object.stiffness"),
+        Some(max_abs(flatten(&out["stiffness"], "stiffness"))),
     );
     for (k, (fa, reference)) in a
         .fingers
@@ -222,12 +221,78 @@ fn check_grasp(c: &mut Check, a: &GraspAnalysis, out: &Value) {
             "object_contact_frame",
         );
         c.values(&w("object_contact_frame"), &ours, &r, None);
+        if let Some(coms) = reference.get("link_com_base") {
+            let ours: Vec<f64> = grasp.fingers[k]
+                .link_coms()
+                .iter()
+                .flat_map(|p| [p.x, p.y])
+                .collect();
+            c.json(&w("link_com_base"), &ours, coms);
+        }
         c.flag(&w("presses"), fa.presses, &reference["presses"]);
         c.flag(&w("stable"), fa.is_stable(), &reference["stable"]);
     }
 }
 
-fn check_derivatives(c: &mut Check, s: &Sensitivity, json: &Value) {
+/// Ascending eigenvalues of a symmetric 3×3 matrix.
+fn sym_eigenvalues(m: &Matrix3<f64>) -> Vec<f64> {
+    let mut e: Vec<f64> = m.symmetric_eigenvalues().iter().copied().collect();
+    e.sort_by(f64::total_cmp);
+    e
+}
+
+/// The closed forms' dG_k/dκ_o (or dG_k/dκ_f) by central differences, varying only κ in
+/// the contact law (the vectors' convention: contact frame and forces fixed; a round tip
+/// is replaced by its contact frame so that κ_f moves alone). G_k = ᵒW_k f (eqs 24, 32)
+/// does not involve κ, so this is ~0; the test is that the analysis agrees.
+fn d_wrench_d_curvature(grasp: &Grasp, k: usize, fingertip: bool) -> Vec<f64> {
+    let f = &grasp.fingers[k];
+    let kappa = if fingertip {
+        f.tip.curvature()
+    } else {
+        f.contact.object_curvature
+    };
+    let h = 1e-4 * kappa.abs().max(1.0);
+    let at = |dk: f64| {
+        let mut g = grasp.clone();
+        let f = &mut g.fingers[k];
+        if fingertip {
+            f.tip = Fingertip::Frame {
+                frame: f.tip.contact_frame(),
+                curvature: kappa + dk,
+            };
+        } else {
+            f.contact.object_curvature = kappa + dk;
+        }
+        analyse(&g, &Options::default())
+            .unwrap_or_else(|e| panic!("κ {kappa} + {dk}: {e}"))
+            .fingers[k]
+            .wrench
+    };
+    ((at(h) - at(-h)) / (2.0 * h)).as_slice().to_vec()
+}
+
+/// H_k and the finger condition of finger `k` with the other contact model (same
+/// forces; f_y = 0 where the vectors give both).
+fn with_other_model(grasp: &Grasp, k: usize) -> (Matrix3<f64>, Vec<f64>) {
+    let mut g = grasp.clone();
+    let c = &mut g.fingers[k].contact;
+    c.model = match c.model {
+        ContactModel::Rolling => ContactModel::Sliding,
+        ContactModel::Sliding => ContactModel::Rolling,
+    };
+    let a = analyse(&g, &Options::default()).unwrap_or_else(|e| panic!("model switched: {e}"));
+    let f = &a.fingers[k];
+    (f.stiffness, condition_rows(&f.condition))
+}
+
+fn check_derivatives(
+    c: &mut Check,
+    grasp: &Grasp,
+    a: &GraspAnalysis,
+    s: &Sensitivity,
+    json: &Value,
+) {
     let Some(d) = json.get("derivatives") else {
         return;
     };
@@ -248,6 +313,36 @@ fn check_derivatives(c: &mut Check, s: &Sensitivity, json: &Value) {
             &rows3(&fs.d_stiffness_d_finger_curvature),
             &reference["d_stiffness_d_kappa_f"],
         );
+        for (key, m) in [
+            (
+                "d_stiffness_d_kappa_o_eigenvalues",
+                &fs.d_stiffness_d_object_curvature,
+            ),
+            (
+                "d_stiffness_d_kappa_f_eigenvalues",
+                &fs.d_stiffness_d_finger_curvature,
+            ),
+        ] {
+            if let Some(r) = reference.get(key) {
+                c.json(&w(key), &sym_eigenvalues(m), r);
+            }
+        }
+        // dG_k/dκ is ~0: measure it against |G_k| / κ_max, the change of G_k that a
+        // change of κ by its own size would make.
+        let f = &grasp.fingers[k];
+        let kappa_max = f
+            .contact
+            .object_curvature
+            .abs()
+            .max(f.tip.curvature().abs())
+            .max(1.0);
+        let scale = max_abs(&a.fingers[k].wrench) / kappa_max;
+        for (key, fingertip) in [("d_wrench_d_kappa_o", false), ("d_wrench_d_kappa_f", true)] {
+            if let Some(r) = reference.get(key) {
+                let ours = d_wrench_d_curvature(grasp, k, fingertip);
+                c.values(&w(key), &ours, &numbers(r, key), Some(scale));
+            }
+        }
         c.json(
             &w("d_stability_condition_d_kappa_o"),
             &condition_rows(&fs.d_condition_d_object_curvature),
@@ -310,11 +405,42 @@ fn check_derivatives(c: &mut Check, s: &Sensitivity, json: &Value) {
             let ours = s.fingers[k]
                 .contact_condition_difference
                 .expect("f_y = 0: H^fd exists");
+            let w = |x: &str| format!("contact_condition_difference[{k}].{x}");
+            c.json(&w("difference"), &rows3(&ours), &entry["difference"]);
+            let eig = sym_eigenvalues(&ours);
             c.json(
-                &format!("contact_condition_difference[{k}]"),
-                &rows3(&ours),
-                &entry["difference"],
+                &w("difference_eigenvalues"),
+                &eig,
+                &entry["difference_eigenvalues"],
             );
+            if let Some(psd) = entry.get("psd") {
+                // Positive semi-definite to 1e-9 of its largest eigenvalue (rank-1: the
+                // others are 0 up to round-off).
+                let floor = -1e-9 * max_abs(&eig);
+                c.flag(&w("psd"), eig.iter().all(|e| *e >= floor), psd);
+            }
+            // The finger under the other contact model, analysed afresh.
+            let (h_other, cond_other) = with_other_model(grasp, k);
+            let (h_own, cond_own) = (
+                a.fingers[k].stiffness,
+                condition_rows(&a.fingers[k].condition),
+            );
+            let ((h_r, u_r), (h_s, u_s)) = match a.fingers[k].model {
+                ContactModel::Rolling => ((h_own, cond_own), (h_other, cond_other)),
+                ContactModel::Sliding => ((h_other, cond_other), (h_own, cond_own)),
+            };
+            c.json(
+                &w("stiffness_rolling"),
+                &rows3(&h_r),
+                &entry["stiffness_rolling"],
+            );
+            c.json(
+                &w("stiffness_sliding"),
+                &rows3(&h_s),
+                &entry["stiffness_sliding"],
+            );
+            c.json(&w("stability_rolling"), &u_r, &entry["stability_rolling"]);
+            c.json(&w("stability_sliding"), &u_s, &entry["stability_sliding"]);
         }
     }
 }
@@ -332,19 +458,24 @@ fn closed_forms_reproduce_every_reference_case() {
         let a = analyse(&grasp, &Options::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
         let s = sensitivity(&grasp, &a).unwrap_or_else(|e| panic!("{name}: {e}"));
         let mut c = Check::default();
-        check_grasp(&mut c, &a, &json["output"]);
-        check_derivatives(&mut c, &s, &json);
+        check_grasp(&mut c, &grasp, &a, &json["output"]);
+        check_derivatives(&mut c, &grasp, &a, &s, &json);
         report.push(format!(
             "{name:30} {:4} blocks, worst {:.1e} ({})",
-            c.compared, c.worst, c.worst_what
+            c.compared, c.worst.value, c.worst.name
         ));
         failures.extend(c.failures.into_iter().map(|f| format!("{name}: {f}")));
     }
     eprintln!("{}", report.join("\n"));
     assert!(
-        names.len() >= 42,
-        "expected the 42 reference cases, found {}",
+        names.len() >= 50,
+        "expected the 42 + 8 reference cases, found {}",
         names.len()
+    );
+    let sliding = support::vectors::folder_case_names("yamada-sliding").len();
+    assert!(
+        sliding >= 8,
+        "expected the 8 yamada-sliding cases, found {sliding}"
     );
     assert_eq!(joint_counts.into_iter().collect::<Vec<_>>(), vec![2, 3, 4]);
     assert!(failures.is_empty(), "{}", failures.join("\n"));

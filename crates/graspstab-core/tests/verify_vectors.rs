@@ -1,5 +1,5 @@
 //! The exact-energy verifier against the independent reference vectors
-//! (`shared/vectors/yamada`, every case, any joint count): G, H, the eigenvalues, every
+//! (`shared/vectors/yamada` and `yamada-sliding`, every case, any joint count): G, H, the eigenvalues, every
 //! finger's G_k, H_k, τ_s, q_c, Lfk J, τ_g and its stability condition (orthonormal
 //! tangent form; for three joints also over the contact parameters) within the README's
 //! tolerance 1e-9 · max|entry|, and the energy at the initial point.
@@ -9,23 +9,18 @@ mod support {
     pub mod vectors;
 }
 
-use graspstab_core::verify::{exact_derivatives, ExactDerivatives, VerifyOptions};
+use graspstab_core::verify::{
+    exact_derivatives, max_abs, max_abs_diff, nan_max, ExactDerivatives, VerifyOptions,
+};
 use serde_json::Value;
 use support::vectors::{case_names, load_case, matrix, numbers, rows, rows3};
 
 const TOL: f64 = 1e-9;
 
-/// max|a − b| / max|b|.
+/// max|a − b| / max|b| (NaN-sticky).
 fn relative(a: &[f64], b: &[f64]) -> f64 {
     assert_eq!(a.len(), b.len());
-    let scale = b
-        .iter()
-        .fold(0.0_f64, |m, v| m.max(v.abs()))
-        .max(f64::MIN_POSITIVE);
-    a.iter()
-        .zip(b)
-        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
-        / scale
+    max_abs_diff(a, b) / nan_max(max_abs(b), f64::MIN_POSITIVE)
 }
 
 fn flat(m: &[Vec<f64>]) -> Vec<f64> {
@@ -46,14 +41,8 @@ fn compare(name: &str, exact: &ExactDerivatives, json: &Value) -> [f64; 11] {
         .as_array()
         .unwrap()
         .iter()
-        .flat_map(|f| numbers(&f["wrench"], "wrench"))
-        .fold(0.0_f64, |m, v| m.max(v.abs()));
-    let g = exact
-        .wrench
-        .iter()
-        .zip(&g_ref)
-        .fold(0.0_f64, |m, (a, b)| m.max((a - b).abs()))
-        / g_scale;
+        .flat_map(|f| numbers(&f["wrench"], "wrench"));
+    let g = max_abs_diff(exact.wrench.as_slice(), &g_ref) / max_abs(g_scale);
     let eig = relative(
         exact.eigenvalues.as_slice(),
         &numbers(&out["eigenvalues"], "eigenvalues"),
@@ -125,7 +114,7 @@ fn compare(name: &str, exact: &ExactDerivatives, json: &Value) -> [f64; 11] {
             .into_iter()
             .enumerate()
         {
-            worst[i + 3] = worst[i + 3].max(v);
+            worst[i + 3] = nan_max(worst[i + 3], v);
         }
     }
     worst
@@ -135,8 +124,8 @@ fn compare(name: &str, exact: &ExactDerivatives, json: &Value) -> [f64; 11] {
 fn verifier_reproduces_every_reference_case() {
     let names = case_names();
     assert!(
-        names.len() >= 40,
-        "expected the Yamada vectors, found {}",
+        names.len() >= 50,
+        "expected the 42 + 8 Yamada vectors, found {}",
         names.len()
     );
     let labels = [
@@ -166,7 +155,7 @@ fn verifier_reproduces_every_reference_case() {
         eprintln!(
             "{name:26} {} | est {:.1e}",
             summary.join(" "),
-            exact.error_estimate.stiffness / exact.stiffness.amax(),
+            exact.error_estimate.stiffness / max_abs(&exact.stiffness),
         );
         for (i, label) in labels.iter().enumerate() {
             assert!(
@@ -174,7 +163,7 @@ fn verifier_reproduces_every_reference_case() {
                 "{name}: {label} differs from the reference by {:.3e} (relative to max|entry|)",
                 worst[i]
             );
-            overall[i] = overall[i].max(worst[i]);
+            overall[i] = nan_max(overall[i], worst[i]);
         }
         assert!(exact.max_closure_residual <= 1e-14, "{name}: closure");
     }

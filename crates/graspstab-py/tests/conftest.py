@@ -14,33 +14,39 @@ import graspstab as gs
 REPO = Path(__file__).resolve().parents[3]
 
 
-def _vectors_dir() -> Path:
-    """$GRASPSTAB_VECTORS, else the copy vendored in tests/vectors of the repository."""
-    if "GRASPSTAB_VECTORS" in os.environ:
+def _vectors_root() -> Path:
+    """The folder holding `yamada/`, `yamada-sliding/` and `svinin/`: $GRASPSTAB_VECTORS
+    (as for the Rust tests), else the copy vendored in tests/vectors of the repository."""
+    if os.environ.get("GRASPSTAB_VECTORS"):
         return Path(os.environ["GRASPSTAB_VECTORS"])
-    return REPO / "tests" / "vectors" / "yamada"
+    return REPO / "tests" / "vectors"
 
 
-VECTORS = _vectors_dir()
+VECTORS_ROOT = _vectors_root()
+VECTORS = VECTORS_ROOT / "yamada"
+SLIDING_VECTORS = VECTORS_ROOT / "yamada-sliding"
 
 
 def cli_binary() -> Optional[Path]:
-    """The `graspstab` command line: $GRASPSTAB_CLI, else a cargo build of it."""
-    if "GRASPSTAB_CLI" in os.environ:
-        return Path(os.environ["GRASPSTAB_CLI"])
+    """The `graspstab` command line to compare with: $GRASPSTAB_CLI (scripts/test-all.sh
+    sets it to the binary its `cargo test` just built; a missing file there is an error,
+    not a skip), else the most recently built of target/{debug,release}/graspstab, so an
+    old release build never stands in for a fresh debug one."""
+    if os.environ.get("GRASPSTAB_CLI"):
+        exe = Path(os.environ["GRASPSTAB_CLI"])
+        if not (exe.is_file() and os.access(exe, os.X_OK)):
+            pytest.fail(f"GRASPSTAB_CLI={exe} is not an executable file")
+        return exe
     target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
-    for profile in ("release", "debug"):
-        exe = target / profile / "graspstab"
-        if exe.is_file() and os.access(exe, os.X_OK):
-            return exe
-    return None
+    built = [target / p / "graspstab" for p in ("debug", "release")]
+    built = [exe for exe in built if exe.is_file() and os.access(exe, os.X_OK)]
+    return max(built, key=lambda exe: exe.stat().st_mtime, default=None)
 
 
 def vector_cases() -> List[Path]:
-    """Every TOML of the reference vectors (skipped when the folder is absent)."""
-    if not VECTORS.is_dir():
-        return []
-    return sorted(VECTORS.glob("*.toml"))
+    """Every TOML of the Yamada reference vectors, `yamada/` then `yamada-sliding/` (none
+    when the folders are absent; `test_the_vectors_are_there` then fails)."""
+    return [p for d in (VECTORS, SLIDING_VECTORS) if d.is_dir() for p in sorted(d.glob("*.toml"))]
 
 
 def yamada_finger(side: float, name: str) -> gs.Finger:

@@ -43,7 +43,8 @@ def evaluate_or_skip(path: Path, sensitivity: bool = False) -> gs.Analysis:
 
 
 def test_the_vectors_are_there() -> None:
-    assert len(vector_cases()) >= 40, f"reference vectors missing in {VECTORS}"
+    assert len(vector_cases()) >= 50, f"reference vectors missing in {VECTORS}"
+    assert len([p for p in vector_cases() if p.parent.name == "yamada-sliding"]) >= 8
 
 
 @pytest.mark.parametrize("path", vector_cases(), ids=lambda p: p.stem)
@@ -82,9 +83,16 @@ def test_curvature_and_mass_derivatives(path: Path) -> None:
     a = evaluate_or_skip(path, sensitivity=True)
     s = a.sensitivity
     assert s is not None
+    n_joints = [len(f["joint_torques"]) for f in reference(path)["output"]["fingers"]]
     for k, (f, wf) in enumerate(zip(s["fingers"], ref["fingers"])):
         close(f["d_stiffness_d_kappa_o"], wf["d_stiffness_d_kappa_o"], f"finger {k} dH/dκ_o")
         close(f["d_stiffness_d_kappa_f"], wf["d_stiffness_d_kappa_f"], f"finger {k} dH/dκ_f")
+        if n_joints[k] == 3:  # over the contact parameters; other counts: own eigenbasis
+            for key in ("d_stability_condition_d_kappa_o", "d_stability_condition_d_kappa_f"):
+                close(f[key], wf[key], f"finger {k} {key}")
+    for key in ("d_joint_torques_d_object_mass", "d_stability_condition_d_object_mass", "d_joint_torques_d_link_mass", "d_stability_condition_d_link_mass"):
+        for k, want in enumerate(ref.get(key) or []):
+            close(s["fingers"][k][key], want, f"finger {k} {key}")
     if "d_stiffness_d_link_mass" in ref:
         close(s["d_stiffness_d_link_mass"], ref["d_stiffness_d_link_mass"], "dH/dm_links")
     if "d_stiffness_d_object_mass" in ref:

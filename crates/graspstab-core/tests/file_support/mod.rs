@@ -45,11 +45,15 @@ pub fn errors_dir() -> PathBuf {
 }
 
 #[allow(unused_imports)]
-pub use locate::{shared_vectors, vendored_vectors};
+pub use locate::{shared_folder, shared_vectors, vendored_vectors};
 
-/// The reference vectors `yamada/` folder (see `support/locate.rs`).
-pub fn vectors_dir() -> PathBuf {
-    locate::vectors_root().join("yamada")
+/// The folders of Yamada-model grasp files under the vectors root: the paper's examples
+/// and variants, and sliding mixed with rolling.
+pub const CASE_FOLDERS: [&str; 2] = ["yamada", "yamada-sliding"];
+
+/// The reference vectors folder `sub` (`yamada`, `yamada-sliding`; see `support/locate.rs`).
+pub fn vectors_dir(sub: &str) -> PathBuf {
+    locate::vectors_root().join(sub)
 }
 
 /// The `*.toml` files of `dir`, sorted.
@@ -84,9 +88,13 @@ pub fn eval_json(file: &GraspFile) -> Value {
         .expect("serialisable report")
 }
 
-/// The reference JSON of vector `name`.
+/// The reference JSON of vector `name` (in whichever of [`CASE_FOLDERS`] holds it).
 pub fn vector(name: &str) -> Value {
-    let path = vectors_dir().join(format!("{name}.json"));
+    let path = CASE_FOLDERS
+        .iter()
+        .map(|sub| vectors_dir(sub).join(format!("{name}.json")))
+        .find(|p| p.is_file())
+        .unwrap_or_else(|| panic!("no reference vector {name}.json in {CASE_FOLDERS:?}"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
@@ -100,7 +108,7 @@ fn numbers(v: &Value, what: &str) -> Vec<f64> {
 }
 
 fn max_abs(xs: &[f64]) -> f64 {
-    xs.iter().fold(0.0_f64, |m, x| m.max(x.abs()))
+    graspstab_core::verify::max_abs(xs)
 }
 
 /// README tolerance: every entry within `1e-9 · scale`, with `scale` the largest entry
@@ -156,7 +164,7 @@ pub fn assert_matches_vector(got: &Value, reference: &Value, case: &str) {
     let wrench_scale = fingers_want
         .iter()
         .map(|f| max_abs(&numbers(&f["wrench"], "wrench")))
-        .fold(0.0, f64::max);
+        .fold(0.0, graspstab_core::verify::nan_max);
     assert_close(
         &got["wrench"],
         &want["wrench"],

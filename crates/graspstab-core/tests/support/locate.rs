@@ -21,6 +21,16 @@ pub fn shared_vectors() -> Option<PathBuf> {
         .find(|p| p.join("yamada").is_dir())
 }
 
+/// The nearest `shared/` folder above the crate (beside the checkout, e.g. CI's
+/// `<clone>/../shared`), whatever it holds.
+#[allow(dead_code)] // used by file_vectors only
+pub fn shared_folder() -> Option<PathBuf> {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .ancestors()
+        .map(|a| a.join("shared"))
+        .find(|p| p.is_dir())
+}
+
 /// The repository's copy of the vectors.
 pub fn vendored_vectors() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/vectors")

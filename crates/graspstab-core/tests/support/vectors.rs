@@ -1,4 +1,5 @@
-//! Loads the reference cases of `shared/vectors/yamada/*.json` into [`Grasp`]s.
+//! Loads the reference cases of `shared/vectors/{yamada,yamada-sliding}/*.json` into
+//! [`Grasp`]s.
 //!
 //! Shared by the core crate's tests (`mod support { pub mod vectors; }`) and the root
 //! package's tests (`#[path = "../crates/graspstab-core/tests/support/vectors.rs"] mod vectors;`).
@@ -20,24 +21,51 @@ pub fn vectors_dir() -> PathBuf {
     super::locate::vectors_root()
 }
 
-/// Names (without extension) of every `yamada/*.json` case, sorted.
+/// The folders of Yamada-model cases under the vectors root: the paper's examples and
+/// their variants (`yamada/`), and sliding mixed with rolling (`yamada-sliding/`).
+pub const CASE_FOLDERS: [&str; 2] = ["yamada", "yamada-sliding"];
+
+/// Names (without extension) of every `*.json` case of [`CASE_FOLDERS`], sorted.
 pub fn case_names() -> Vec<String> {
-    let dir = vectors_dir().join("yamada");
-    let mut names: Vec<String> = std::fs::read_dir(&dir)
+    let mut names: Vec<String> = CASE_FOLDERS
+        .iter()
+        .flat_map(|sub| folder_case_names(sub))
+        .collect();
+    names.sort();
+    names
+}
+
+/// Names (without extension) of the `*.json` cases of one folder of the vectors root.
+pub fn folder_case_names(sub: &str) -> Vec<String> {
+    let dir = vectors_dir().join(sub);
+    std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", dir.display()))
         .filter_map(|e| e.ok())
         .filter_map(|e| {
             let name = e.file_name().into_string().ok()?;
             name.strip_suffix(".json").map(str::to_string)
         })
-        .collect();
-    names.sort();
-    names
+        .collect()
+}
+
+/// The file `NAME.EXT` of case `name`, in whichever of [`CASE_FOLDERS`] holds it.
+pub fn case_file(name: &str, ext: &str) -> PathBuf {
+    let root = vectors_dir();
+    CASE_FOLDERS
+        .iter()
+        .map(|sub| root.join(sub).join(format!("{name}.{ext}")))
+        .find(|p| p.is_file())
+        .unwrap_or_else(|| {
+            panic!(
+                "case {name}.{ext} is in none of {CASE_FOLDERS:?} of {}",
+                root.display()
+            )
+        })
 }
 
 /// The grasp of case `name` and the whole JSON document (`input`, `output`, ...).
 pub fn load_case(name: &str) -> (Grasp, Value) {
-    let path = vectors_dir().join("yamada").join(format!("{name}.json"));
+    let path = case_file(name, "json");
     let text = std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
     let json: Value = serde_json::from_str(&text)
