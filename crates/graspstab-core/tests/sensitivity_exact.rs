@@ -2,7 +2,8 @@
 //! form) against central differences (extrapolated) of the exact-energy verifier, on
 //! random grasps that are not the paper's symmetric examples: ∂H_k/∂κ_o, ∂H_k/∂κ_f (contact frame and
 //! forces fixed), ∂H/∂m_kl for all links together (forces fixed) and ∂H/∂m_o with the
-//! forces following the gravity-balancing part of `forces::balance`.
+//! forces following the gravity-balancing part of `forces::balance`; ∂H_k/∂m_kl of each
+//! link alone, and ∂f/∂m_o (the forces' change that keeps G zero under the exact energy).
 
 mod support {
     pub mod random;
@@ -12,7 +13,7 @@ use graspstab_core::analysis::sensitivity::sensitivity;
 use graspstab_core::analysis::{analyse, Options};
 use graspstab_core::forces::balance_parts;
 use graspstab_core::model::{Fingertip, Grasp};
-use graspstab_core::verify::{exact_derivatives, VerifyOptions};
+use graspstab_core::verify::{exact_derivatives, max_abs, nan_max, VerifyOptions};
 use graspstab_core::GraspError;
 use nalgebra::Matrix3;
 use support::random::{campaign_cases, seeded, Spec};
@@ -48,10 +49,10 @@ fn exact_slope(
     };
     let slope = |d: f64| {
         let ((plus, e1), (minus, e2)) = (h(d)?, h(-d)?);
-        Some(((plus - minus) / (2.0 * d), e1.max(e2)))
+        Some(((plus - minus) / (2.0 * d), nan_max(e1, e2)))
     };
     let ((half, e1), (full, e2)) = (slope(0.5 * delta)?, slope(delta)?);
-    Some(((4.0 * half - full) / 3.0, 9.0 * e1.max(e2) / delta))
+    Some(((4.0 * half - full) / 3.0, 9.0 * nan_max(e1, e2) / delta))
 }
 
 /// Asserts agreement to 1e-6 plus the noise of the differences (the larger of `noise`
@@ -66,9 +67,9 @@ fn check(
         eprintln!("{what}: skipped, the verifier found no stationary point nearby");
         return false;
     };
-    let err = (exact - analytic).amax();
+    let err = max_abs(&(exact - analytic));
     assert!(
-        err <= 1e-6 * analytic.amax() + noise.max(verifier_noise),
+        err <= 1e-6 * max_abs(analytic) + nan_max(noise, verifier_noise),
         "{what}: exact {exact}analytic {analytic}difference {err:.3e} (noise {:.3e})",
         noise.max(verifier_noise)
     );
@@ -90,7 +91,7 @@ fn check_curvature(label: &str, grasp: &Grasp) -> bool {
     let ko = framed.fingers[0].contact.object_curvature;
     let kf = framed.fingers[0].tip_curvature();
     let dk = 1e-3 * (ko.abs() + kf.abs());
-    let noise = 1e-11 * a.fingers[0].stiffness.amax() / dk;
+    let noise = 1e-11 * max_abs(&a.fingers[0].stiffness) / dk;
     let exact = exact_slope(&framed, dk, Some(0), |g, p| {
         g.fingers[0].contact.object_curvature = ko + p;
     });
@@ -117,7 +118,7 @@ fn check_link_mass(label: &str, grasp: &Grasp) -> bool {
             }
         }
     });
-    let noise = 1e-11 * a.stiffness.amax() / dm;
+    let noise = 1e-11 * max_abs(&a.stiffness) / dm;
     check(
         &format!("{label}: dH/dm_kl"),
         exact,
@@ -139,8 +140,63 @@ fn check_object_mass(label: &str, grasp: &Grasp) -> bool {
         }
     });
     let analytic = s.d_stiffness_d_object_mass.expect("balanced grasp");
-    let noise = 1e-11 * a.stiffness.amax() / dm;
+    let noise = 1e-11 * max_abs(&a.stiffness) / dm;
     check(&format!("{label}: dH/dm_o"), exact, &analytic, noise)
+}
+
+/// ∂H_k/∂m_kl of each link alone (forces fixed) against the exact energy with only that
+/// link heavier: a link-index mix-up (which the sum over links hides) fails here.
+fn check_each_link_mass(label: &str, grasp: &Grasp) -> usize {
+    let a = analyse(grasp, &Options::default()).unwrap();
+    let s = sensitivity(grasp, &a).unwrap();
+    let dm = 1e-3;
+    let noise = 1e-11 * max_abs(&a.stiffness) / dm;
+    let mut checked = 0;
+    for (k, f) in grasp.fingers.iter().enumerate() {
+        let each = &s.fingers[k].d_stiffness_d_each_link_mass;
+        assert_eq!(
+            each.len(),
+            f.joints.len(),
+            "{label}: finger {k}: one per link"
+        );
+        for (l, analytic) in each.iter().enumerate() {
+            let exact = exact_slope(grasp, dm, Some(k), |g, p| g.fingers[k].joints[l].mass += p);
+            let what = format!("{label}: dH_{k}/dm_{k}{l}");
+            checked += usize::from(check(&what, exact, analytic, noise));
+        }
+    }
+    checked
+}
+
+/// ∂(Lfk f)/∂m_o reported by the sensitivity: with the object δ heavier and every force
+/// moved by δ · ∂f/∂m_o the exact energy's gradient G stays zero (G is linear in the
+/// forces and the mass, so this holds for any δ), while a wrong or swapped force
+/// derivative leaves G ≈ δ · |W ∂f/∂m_o| unbalanced.
+fn check_force_derivative(label: &str, grasp: &Grasp) {
+    let a = analyse(grasp, &Options::default()).unwrap();
+    let s = sensitivity(grasp, &a).unwrap();
+    let df = s.d_force_d_object_mass.expect("balanced grasp");
+    let delta = 0.2;
+    let mut g = grasp.clone();
+    g.object.mass += delta;
+    for (f, d) in g.fingers.iter_mut().zip(&df) {
+        f.contact.force += delta * d;
+    }
+    let exact = exact_derivatives(&g, &VerifyOptions::default()).unwrap();
+    let scale = max_abs(exact.fingers.iter().flat_map(|f| f.wrench.iter()));
+    let residual = max_abs(&exact.wrench);
+    assert!(
+        residual <= 1e-10 * scale,
+        "{label}: G = {} after m_o + {delta} with the forces following ∂f/∂m_o = {df:?} \
+         ({residual:.3e} vs finger wrenches {scale:.3e})",
+        exact.wrench
+    );
+    // The unperturbed forces were balanced; the change alone must balance δ m_o g.
+    let unbalanced = delta * max_abs(df.iter().flat_map(|d| d.iter()));
+    assert!(
+        unbalanced > 1e3 * residual,
+        "{label}: the check is not sensitive"
+    );
 }
 
 fn spec(joints: (usize, usize)) -> Spec {
@@ -158,6 +214,28 @@ fn three_joint_sensitivities_match_differences_of_the_exact_energy() {
         assert!(check_curvature(&label, &grasp));
         assert!(check_link_mass(&label, &grasp));
         assert!(check_object_mass(&label, &grasp));
+    }
+}
+
+#[test]
+fn each_link_mass_sensitivity_matches_the_exact_energy() {
+    let mut checked = 0;
+    let mut links = 0;
+    for (seed, joints) in [(510, (3, 3)), (610, (2, 4))] {
+        let grasp = seeded(seed, &spec(joints));
+        links += grasp.fingers.iter().map(|f| f.joints.len()).sum::<usize>();
+        checked += check_each_link_mass(&format!("seed {seed}"), &grasp);
+    }
+    assert!(
+        checked + 1 >= links,
+        "only {checked} of {links} links checked"
+    );
+}
+
+#[test]
+fn object_mass_force_derivative_keeps_the_exact_energy_balanced() {
+    for seed in 500..500 + campaign_cases(GRASPS) {
+        check_force_derivative(&format!("seed {seed}"), &seeded(seed, &spec((3, 3))));
     }
 }
 
