@@ -100,18 +100,25 @@ fn a_grasp_from_stdin_and_an_invalid_range() {
 fn bad_arguments_exit_2_and_bad_keys_exit_1_naming_the_key() {
     let file = example("yamada-example-1.toml");
     let path = file.to_str().unwrap();
-    for vary in [
-        "object.mass=0:1:1",
-        "object.mass=1:1:5",
-        "object.mass=0:1",
-        "object.mass=0:1:1000001",
-        "object.mass=-1e308:1e308:5",
+    for (vary, reason) in [
+        ("object.mass=0:1:1", "one step cannot span 0..1"),
+        ("object.mass=1:1:5", "must have two different finite ends"),
+        ("object.mass=0:1", "'0:1' is not FROM:TO:STEPS"),
+        (
+            "object.mass=0:1:1000001",
+            "the samples must be from 2 to 1000000",
+        ),
+        (
+            "object.mass=-1e308:1e308:5",
+            "its width is not a finite number",
+        ),
     ] {
         graspstab()
             .args(["boundary", path, "--vary", vary])
             .assert()
             .code(2)
-            .stdout("");
+            .stdout("")
+            .stderr(predicate::str::contains(reason));
     }
     graspstab()
         .args([
@@ -123,7 +130,10 @@ fn bad_arguments_exit_2_and_bad_keys_exit_1_naming_the_key() {
             "0",
         ])
         .assert()
-        .code(2);
+        .code(2)
+        .stderr(predicate::str::contains(
+            "the tolerance must be in (0, 1), got 0",
+        ));
     graspstab()
         .args(["boundary", path, "--vary", "object.mas=0:1:5"])
         .assert()

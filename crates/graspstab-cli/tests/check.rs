@@ -97,7 +97,10 @@ fn warns_near_a_singularity() {
         .args(["check", "--singularity-threshold", "2", "-"])
         .write_stdin(text)
         .assert()
-        .code(2);
+        .code(2)
+        .stderr(predicate::str::contains(
+            "--singularity-threshold must be between 0 and 1 (got 2)",
+        ));
 }
 
 #[test]

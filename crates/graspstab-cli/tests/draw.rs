@@ -85,15 +85,26 @@ fn a_grasp_that_cannot_be_analysed_is_drawn_with_a_warning() {
 
 #[test]
 fn draw_usage_and_output_errors() {
-    graspstab().args(["draw", &ex1()]).assert().code(2); // no -o
+    graspstab()
+        .args(["draw", &ex1()])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--output <OUT.svg>")); // no -o
     graspstab()
         .args(["draw", &ex1(), "-o", "-", "--width", "100"])
         .assert()
-        .code(2);
-    graspstab()
-        .args(["draw", &ex1(), "-o", "-", "--force-scale", "-1"])
-        .assert()
-        .code(2);
+        .code(2)
+        .stderr(predicate::str::contains("100 is not in 530..=20000"));
+    // `--force-scale=-1`: with a space clap reads `-1` as an unknown flag and never
+    // reaches the value check this is about.
+    for bad in ["--force-scale=-1", "--force-scale=0"] {
+        graspstab()
+            .args(["draw", &ex1(), "-o", "-", bad])
+            .assert()
+            .code(2)
+            .stdout("")
+            .stderr(predicate::str::contains("is not a positive number"));
+    }
     graspstab()
         .args(["draw", &ex1(), "-o", "/nonexistent-dir/x.svg"])
         .assert()

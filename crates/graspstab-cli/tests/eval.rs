@@ -154,17 +154,37 @@ fn structural_terms_drop_force_and_gravity_terms() {
 
 #[test]
 fn usage_errors_exit_2() {
-    graspstab().args(["eval"]).assert().code(2);
+    graspstab()
+        .args(["eval"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("<FILE>..."));
     graspstab()
         .args(["eval", "--terms", "half", &ex1()])
         .assert()
-        .code(2);
+        .code(2)
+        .stderr(predicate::str::contains(
+            "invalid value 'half' for '--terms",
+        ))
+        .stderr(predicate::str::contains(
+            "[possible values: full, structural]",
+        ));
     graspstab()
         .args(["eval", "--bogus", &ex1()])
         .assert()
-        .code(2);
-    graspstab().args(["frobnicate"]).assert().code(2);
-    graspstab().assert().code(2);
+        .code(2)
+        .stderr(predicate::str::contains("unexpected argument '--bogus'"));
+    graspstab()
+        .args(["frobnicate"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(
+            "unrecognized subcommand 'frobnicate'",
+        ));
+    graspstab()
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("Usage: graspstab <COMMAND>"));
 }
 
 #[test]

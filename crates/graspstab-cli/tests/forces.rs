@@ -86,7 +86,10 @@ fn a_bad_constant_force_file_exits_1_naming_the_key() {
     graspstab()
         .args(["forces", "no/such.toml"])
         .assert()
-        .code(1);
+        .code(1)
+        .stderr(predicate::str::starts_with(
+            "no/such.toml: cannot read the file",
+        ));
 }
 
 #[test]

@@ -199,19 +199,25 @@ fn unknown_keys_exit_1_with_a_suggestion() {
 
 #[test]
 fn malformed_vary_exits_2() {
-    for bad in [
-        "object.mass",
-        "object.mass=0:1",
-        "object.mass=0:1:0",
-        "object.mass=a:1:2",
-        "object.mass=0:1:1",
+    for (bad, reason) in [
+        ("object.mass", "is not KEY=FROM:TO:STEPS (no '=')"),
+        ("object.mass=0:1", "'0:1' is not FROM:TO:STEPS"),
+        ("object.mass=0:1:0", "STEPS must be at least 1"),
+        ("object.mass=a:1:2", "FROM 'a' is not a number"),
+        ("object.mass=0:1:1", "one step cannot span 0..1"),
     ] {
         graspstab()
             .args(["sweep", &ex1(), "--vary", bad])
             .assert()
-            .code(2);
+            .code(2)
+            .stderr(predicate::str::contains(format!("invalid value '{bad}'")))
+            .stderr(predicate::str::contains(reason));
     }
-    graspstab().args(["sweep", &ex1()]).assert().code(2);
+    graspstab()
+        .args(["sweep", &ex1()])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--vary <KEY=FROM:TO:STEPS>"));
     graspstab()
         .args([
             "sweep",

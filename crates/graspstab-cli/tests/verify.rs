@@ -69,15 +69,20 @@ fn invalid_input_and_usage() {
         .assert()
         .code(1)
         .stderr(predicate::str::contains(": finger[1]: "));
-    graspstab()
-        .args([
-            "verify",
-            "--tolerance",
-            "-1",
-            example("yamada-example-1.toml").to_str().unwrap(),
-        ])
-        .assert()
-        .code(2);
+    // `--tolerance=-1`: `--tolerance -1` stops at clap ("unexpected argument '-1'") and
+    // never reaches the tolerance check this is about.
+    for bad in ["--tolerance=-1", "--tolerance=0", "--tolerance=nan"] {
+        graspstab()
+            .args([
+                "verify",
+                bad,
+                example("yamada-example-1.toml").to_str().unwrap(),
+            ])
+            .assert()
+            .code(2)
+            .stdout("")
+            .stderr(predicate::str::contains("--tolerance must be > 0"));
+    }
 }
 
 /// A grasp whose fourth finger's stationary point folds away within 4-9 µm of object

@@ -173,8 +173,9 @@ class TestSetters:
 
     def test_set_is_atomic(self, balanced: gs.Grasp) -> None:
         before = balanced.to_toml()
-        with pytest.raises(gs.GraspError):
+        with pytest.raises(gs.GraspError) as e:
             balanced.link_masses = [[0.1, 0.1, -1.0], [0.1, 0.1, 0.1]]
+        assert e.value.key == "finger[1].joint[3].mass" and ">= 0" in e.value.reason, e.value
         assert balanced.to_toml() == before
 
     def test_set_and_keys(self, balanced: gs.Grasp) -> None:
@@ -251,8 +252,9 @@ class TestErrors:
     def test_bad_values_and_types(self, balanced: gs.Grasp, example1_file: Path) -> None:
         with pytest.raises(gs.GraspError, match="did you mean"):
             balanced.get("object.mas")
-        with pytest.raises(gs.GraspError):
+        with pytest.raises(gs.GraspError) as e:
             balanced.object_mass = float("inf")
+        assert e.value.key == "object.mass" and "finite" in e.value.reason, e.value
         with pytest.raises(gs.GraspError) as e:
             gs.load(example1_file).grip = 3.0
         assert e.value.key == "forces.grip"

@@ -46,10 +46,14 @@ def test_bad_arguments_raise_grasp_errors_naming_the_key() -> None:
     with pytest.raises(gs.GraspError) as e:
         gs.boundaries(g, "object.mas", 0.0, 1.0)
     assert e.value.key == "object.mas" and "did you mean `mass`" in e.value.reason
-    for kwargs in ({"samples": 1}, {"tolerance": 0.0}):
-        with pytest.raises(gs.GraspError):
+    for kwargs, reason in (
+        ({"samples": 1}, "the samples must be from 2 to"),
+        ({"tolerance": 0.0}, "the tolerance must be in (0, 1), got 0"),
+    ):
+        with pytest.raises(gs.GraspError) as e:
             gs.boundaries(g, "object.mass", 0.0, 1.0, **kwargs)  # type: ignore[arg-type]
-    with pytest.raises(gs.GraspError):
+        assert reason in str(e.value), e.value
+    with pytest.raises(gs.GraspError, match="two different finite ends"):
         gs.boundaries(g, "object.mass", 1.0, 1.0)
 
 
