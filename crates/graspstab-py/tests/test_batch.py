@@ -5,11 +5,13 @@ from __future__ import annotations
 import threading
 import time
 from pathlib import Path
+from typing import List
 
 import numpy as np
 import pytest
 
 import graspstab as gs
+from conftest import REPO
 
 
 def flags_of(a: gs.Analysis) -> int:
@@ -149,10 +151,22 @@ def test_sweep_wildcards_and_errors(balanced: gs.Grasp) -> None:
     assert r.ok.tolist() == [True, False] and r.errors[0][1] == "object.mass"
 
 
-def test_batch_releases_the_gil(balanced: gs.Grasp) -> None:
-    """A Python thread keeps running while a batch runs."""
-    n = 20000
-    ticks = []
+def test_batch_releases_the_gil() -> None:
+    """A Python thread makes progress in the middle of a batch that lasts at least 0.2 s.
+
+    The batch is sized first (doubling until one run takes >= 0.25 s); while it runs, a
+    thread records a timestamp every millisecond. Held, the GIL would stop that thread
+    for the whole batch: no timestamp could fall in its middle fifth (>= 40 ms)."""
+    g = gs.load(REPO / "examples" / "four-joint-redundant.toml")  # the n-joint path: slower rows
+    n = 2000
+    for _ in range(12):
+        masses = np.linspace(0.0, 0.2, n)
+        start = time.perf_counter()
+        gs.evaluate_batch(g, object_mass=masses)
+        if time.perf_counter() - start >= 0.25:
+            break
+        n *= 2
+    ticks: List[float] = []
     done = threading.Event()
 
     def tick() -> None:
@@ -160,15 +174,24 @@ def test_batch_releases_the_gil(balanced: gs.Grasp) -> None:
             ticks.append(time.perf_counter())
             time.sleep(0.001)
 
-    t = threading.Thread(target=tick)
-    t.start()
-    start = time.perf_counter()
-    gs.evaluate_batch(balanced, object_mass=np.linspace(0.0, 1.0, n))
-    end = time.perf_counter()
-    done.set()
-    t.join()
-    during = [x for x in ticks if start < x < end]
-    assert end - start < 0.02 or len(during) >= 2, (end - start, len(during))
+    for attempt in range(3):
+        ticks.clear()
+        done.clear()
+        t = threading.Thread(target=tick)
+        t.start()
+        time.sleep(0.01)  # the thread is running before the batch starts
+        start = time.perf_counter()
+        gs.evaluate_batch(g, object_mass=masses)
+        end = time.perf_counter()
+        done.set()
+        t.join()
+        if end - start >= 0.2:
+            break
+        masses = np.linspace(0.0, 0.2, 2 * len(masses))  # faster this time: longer batch
+    took = end - start
+    assert took >= 0.2, f"{len(masses)} rows took only {took:.3f} s"
+    middle = [x for x in ticks if start + 0.4 * took < x < start + 0.6 * took]
+    assert len(middle) >= 3, (len(masses), took, len(middle), len(ticks))
 
 
 def test_batch_of_fingers_with_different_joint_counts() -> None:

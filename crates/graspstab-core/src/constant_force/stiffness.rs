@@ -186,7 +186,11 @@ pub fn gravity_stiffness_parts(
 /// use graspstab_core::constant_force::eq25_eigenvalues;
 /// use nalgebra::Vector3;
 /// let l = eq25_eigenvalues(&Vector3::new(0.0, 0.01, 0.0), &Vector3::new(0.0, 1.0, 1.0));
-/// assert!(l[0] < 0.0 && (l[1] - 0.01).abs() < 1e-15 || (l[2] - 0.01).abs() < 1e-15);
+/// // ρ_cᵀ f_c = 0.01, |ρ_c| |f_c| = 0.01 √2: (0.01 ∓ 0.01 √2)/2 on either side of 0.01.
+/// let half_root2 = 0.5 * std::f64::consts::SQRT_2;
+/// assert!((l[0] - 0.01 * (0.5 - half_root2)).abs() < 1e-15, "{l:?}");
+/// assert!((l[1] - 0.01).abs() < 1e-15, "{l:?}");
+/// assert!((l[2] - 0.01 * (0.5 + half_root2)).abs() < 1e-15, "{l:?}");
 /// ```
 pub fn eq25_eigenvalues(rho_c: &Vector3<f64>, f_c: &Vector3<f64>) -> [f64; 3] {
     let dot = rho_c.dot(f_c);
