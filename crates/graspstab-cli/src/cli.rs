@@ -168,7 +168,9 @@ contact point in the base and in the object frame, the contact forces (solved by
 forces.mode = \"balance\" or given), the equilibrium residual, the verdict, and warnings:
 a finger near a kinematic singularity, a friction cone violated (when contact.friction
 is given), a finger that pulls. Warnings do not change the exit code; an invalid file
-exits 1 with file:line:column: key: reason.
+exits 1 with file:line:column: key: reason. A file that reads but whose grasp cannot be
+analysed (e.g. a singular finger, or forces that cannot be solved) still prints what it
+describes (contact points, normals, the forces when they were solved), then the error.
 
 Examples:
   graspstab check examples/yamada-example-1.toml

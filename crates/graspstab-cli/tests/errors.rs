@@ -44,8 +44,9 @@ fn assert_fails_naming_the_key(args: &[&str], path: &Path, shown_as: &str) {
     let stderr = String::from_utf8_lossy(&out.stderr);
     let (location, reason) = expected_message(path, shown_as);
     assert_eq!(out.status.code(), Some(1), "{args:?}: {stderr}");
-    // A sweep of a file that reads but cannot be analysed prints its (failed) rows.
-    if args[0] != "sweep" {
+    // A sweep of a file that reads but cannot be analysed prints its (failed) rows, and
+    // check prints what such a file describes before the error (tests/check_invalid.rs).
+    if args[0] != "sweep" && args[0] != "check" {
         assert!(out.stdout.is_empty(), "{args:?} printed on stdout");
     }
     assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");

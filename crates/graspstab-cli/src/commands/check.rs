@@ -3,18 +3,23 @@
 use std::fmt::Write as _;
 use std::io::Write as _;
 
-use graspstab_core::file::{ForcesMode, GraspFile};
+use graspstab_core::file::{parse_str_partial, ForcesMode, GraspFile};
 use graspstab_core::report::{FingerReport, GraspReport};
+use graspstab_core::se2::Pose;
 use graspstab_core::{GraspAnalysis, Terms};
+use nalgebra::Vector2;
 
 use crate::cli::CheckArgs;
 use crate::error::{file_error, CliError};
-use crate::input::{analyse_file, read_grasp_file};
+use crate::input::{analyse_file, read_text};
 use crate::output::stdout;
 use crate::singularity::jacobian_singular_ratio;
 use crate::text::{list, num};
 
-/// Runs `graspstab check`: validates and analyses the file, prints the summary.
+/// Runs `graspstab check`: validates and analyses the file, prints the summary. A file
+/// whose keys read but whose grasp cannot be analysed (a singular finger, forces that
+/// cannot be solved, ...) prints what it describes (contact points, frames, the forces
+/// where they could be solved) and then fails with the error (exit 1).
 pub fn run(args: &CheckArgs) -> Result<(), CliError> {
     if !(args.singularity_threshold >= 0.0 && args.singularity_threshold <= 1.0) {
         return Err(CliError::Usage(format!(
@@ -22,8 +27,20 @@ pub fn run(args: &CheckArgs) -> Result<(), CliError> {
             args.singularity_threshold
         )));
     }
-    let file = read_grasp_file(&args.file)?;
-    let analysis = analyse_file(&file, Terms::Full)?;
+    let (text, origin) = read_text(&args.file)?;
+    let partial = parse_str_partial(&text, &origin)?;
+    let file = &partial.file;
+    let failure = match partial.error {
+        Some(e) => Err(e),
+        None => analyse_file(file, Terms::Full),
+    };
+    let analysis = match failure {
+        Ok(analysis) => analysis,
+        Err(e) => {
+            print(&geometry_only(file, partial.forces_solved))?;
+            return Err(e.into());
+        }
+    };
     let report = GraspReport::new(&file.grasp, &analysis, None);
     if let Some(bad) = crate::output::non_finite_paths(&report).first() {
         return Err(CliError::Input(vec![file_error(
@@ -32,11 +49,36 @@ pub fn run(args: &CheckArgs) -> Result<(), CliError> {
             format!("the analysis gives a non-finite number at `{bad}`; the grasp is degenerate"),
         )]));
     }
-    let text = summary(&file, &analysis, &report, args.singularity_threshold);
+    print(&summary(
+        file,
+        &analysis,
+        &report,
+        args.singularity_threshold,
+    ))
+}
+
+fn print(text: &str) -> Result<(), CliError> {
     let mut out = stdout();
     out.write_all(text.as_bytes())?;
     out.flush()?;
     Ok(())
+}
+
+/// What the file describes when its grasp cannot be analysed: the header and each
+/// finger's geometry and force, then a verdict line announcing the error (on stderr).
+fn geometry_only(file: &GraspFile, forces_solved: bool) -> String {
+    let mut s = String::new();
+    header(&mut s, file);
+    for (k, finger) in file.grasp.fingers.iter().enumerate() {
+        let force = forces_solved.then_some((finger.contact.force, finger.contact.presses()));
+        finger_geometry(&mut s, k, file, model_frames(file, k), force);
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "verdict: none, the grasp cannot be analysed (the error follows on stderr)"
+    );
+    s
 }
 
 /// The whole human-readable summary.
@@ -111,55 +153,9 @@ fn header(s: &mut String, file: &GraspFile) {
 }
 
 fn finger_section(s: &mut String, k: usize, f: &FingerReport, file: &GraspFile, ratio: f64) {
-    let finger = &file.grasp.fingers[k];
-    let kinds: Vec<&str> = finger.joints.iter().map(|j| j.kind.as_str()).collect();
-    let _ = writeln!(s);
-    let _ = writeln!(
-        s,
-        "finger[{}] '{}': {} joints ({}), {} contact, kappa_o = {} 1/m, kappa_f = {} 1/m",
-        k + 1,
-        f.name,
-        f.n_joints,
-        kinds.join(", "),
-        f.contact,
-        num(f.curvatures.kappa_o),
-        num(f.curvatures.kappa_f)
-    );
-    let positions: Vec<f64> = finger.joints.iter().map(|j| j.position).collect();
-    let _ = writeln!(s, "  joint positions       {} (rad or m)", list(&positions));
-    let [bx, by, ba] = f.contact_frame_base;
-    let [ox, oy, oa] = f.object_contact_frame;
-    // Round-off (1e-17 m, 1e-14 deg) would only distract here.
-    let size = bx.hypot(by).max(ox.hypot(oy));
-    let (bx, by, ox, oy) = (
-        tidy(bx, size),
-        tidy(by, size),
-        tidy(ox, size),
-        tidy(oy, size),
-    );
-    let (ba, oa) = (tidy(ba.to_degrees(), 360.0), tidy(oa.to_degrees(), 360.0));
-    let _ = writeln!(
-        s,
-        "  contact point         base frame {} m, finger normal at {} deg",
-        list(&[bx, by]),
-        num(ba)
-    );
-    let _ = writeln!(
-        s,
-        "                        object frame {} m, object normal at {} deg",
-        list(&[ox, oy]),
-        num(oa)
-    );
-    let source = match file.forces {
-        ForcesMode::Explicit => "given",
-        ForcesMode::Balance { .. } => "solved",
-    };
-    let presses = if f.presses { "presses" } else { "PULLS" };
-    let _ = writeln!(
-        s,
-        "  contact force Lf f    {} N ({source}; {presses})",
-        list(&f.force)
-    );
+    let force = Vector2::new(f.force[0], f.force[1]);
+    let frames = (f.contact_frame_base, f.object_contact_frame);
+    finger_geometry(s, k, file, frames, Some((force, f.presses)));
     let _ = writeln!(
         s,
         "  joint torques tau_s   {} (N m or N)",
@@ -189,6 +185,82 @@ fn finger_section(s: &mut String, k: usize, f: &FingerReport, file: &GraspFile, 
             num(fr.coefficient)
         );
     }
+}
+
+/// The finger's contact frame Σ_Lfk in the base frame and the object's contact frame in
+/// the object frame, as (x, y, angle), computed from the model alone (eqs 3, 12).
+fn model_frames(file: &GraspFile, k: usize) -> Frames {
+    let base_frame = file.grasp.fingers[k].contact_frame();
+    let object_frame = file.grasp.object.pose.inverse() * base_frame * Pose::half_turn();
+    let v = |p: Pose| p.to_vector().into();
+    (v(base_frame), v(object_frame))
+}
+
+/// Two frames as (x, y, angle): Σ_Lfk in the base frame, Σ_Lok in the object frame.
+type Frames = ([f64; 3], [f64; 3]);
+
+/// A finger's joints, curvatures, contact point and normal in the base and object frames
+/// and its contact force with whether it presses (`None`: not solved).
+fn finger_geometry(
+    s: &mut String,
+    k: usize,
+    file: &GraspFile,
+    frames: Frames,
+    force: Option<(Vector2<f64>, bool)>,
+) {
+    let finger = &file.grasp.fingers[k];
+    let kinds: Vec<&str> = finger.joints.iter().map(|j| j.kind.as_str()).collect();
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "finger[{}] '{}': {} joints ({}), {} contact, kappa_o = {} 1/m, kappa_f = {} 1/m",
+        k + 1,
+        finger.name,
+        finger.joints.len(),
+        kinds.join(", "),
+        finger.contact.model.as_str(),
+        num(finger.contact.object_curvature),
+        num(finger.tip_curvature())
+    );
+    let positions: Vec<f64> = finger.joints.iter().map(|j| j.position).collect();
+    let _ = writeln!(s, "  joint positions       {} (rad or m)", list(&positions));
+    let [bx, by, ba] = frames.0;
+    let [ox, oy, oa] = frames.1;
+    // Round-off (1e-17 m, 1e-14 deg) would only distract here.
+    let size = bx.hypot(by).max(ox.hypot(oy));
+    let (bx, by, ox, oy) = (
+        tidy(bx, size),
+        tidy(by, size),
+        tidy(ox, size),
+        tidy(oy, size),
+    );
+    let (ba, oa) = (tidy(ba.to_degrees(), 360.0), tidy(oa.to_degrees(), 360.0));
+    let _ = writeln!(
+        s,
+        "  contact point         base frame {} m, finger normal at {} deg",
+        list(&[bx, by]),
+        num(ba)
+    );
+    let _ = writeln!(
+        s,
+        "                        object frame {} m, object normal at {} deg",
+        list(&[ox, oy]),
+        num(oa)
+    );
+    let Some((force, presses)) = force else {
+        let _ = writeln!(s, "  contact force Lf f    not solved (see the error)");
+        return;
+    };
+    let source = match file.forces {
+        ForcesMode::Explicit => "given",
+        ForcesMode::Balance { .. } => "solved",
+    };
+    let presses = if presses { "presses" } else { "PULLS" };
+    let _ = writeln!(
+        s,
+        "  contact force Lf f    {} N ({source}; {presses})",
+        list(&[force.x, force.y])
+    );
 }
 
 /// `x`, or 0 when it is round-off relative to `scale`.

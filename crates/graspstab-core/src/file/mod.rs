@@ -149,6 +149,42 @@ pub struct GraspFile {
 /// assert!((f.x + 10.0).abs() < 1e-12 && (f.y - 2.45).abs() < 1e-12); // [-grip, m_o g / 2]
 /// ```
 pub fn parse_str(text: &str, origin: &str) -> Result<GraspFile, FileError> {
+    let partial = parse_str_partial(text, origin)?;
+    match partial.error {
+        Some(e) => Err(e),
+        None => Ok(partial.file),
+    }
+}
+
+/// A grasp file read as far as it goes: what [`parse_str_partial`] returns.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PartialFile {
+    /// The file; its contact forces are the solved ones only when `forces_solved`.
+    pub file: GraspFile,
+    /// False when `forces.mode = "balance"` and the forces could not be solved (they
+    /// are then zero).
+    pub forces_solved: bool,
+    /// Why [`parse_str`] would refuse the file after its keys were read: validating the
+    /// grasp or solving its forces failed.
+    pub error: Option<FileError>,
+}
+
+/// Reads a grasp file for a summary or a picture of what it describes even when its
+/// grasp is invalid: every key is read and checked as by [`parse_str`] (an error there
+/// is returned as such), but an error of validating the grasp or of solving its forces
+/// comes back in [`PartialFile::error`] with the file as far as it was read.
+///
+/// ```
+/// // Two frictionless contacts cannot carry the weight: the balance fails, the geometry
+/// // is still there.
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/errors/infeasible-balance.toml");
+/// let text = std::fs::read_to_string(path).unwrap();
+/// let partial = graspstab_core::file::parse_str_partial(&text, "x.toml").unwrap();
+/// assert!(!partial.forces_solved);
+/// assert_eq!(partial.error.unwrap().key, "forces.mode");
+/// assert_eq!(partial.file.grasp.fingers.len(), 2);
+/// ```
+pub fn parse_str_partial(text: &str, origin: &str) -> Result<PartialFile, FileError> {
     limits::check_text_size(text, origin)?;
     let parsed = parse::parse_document(text, origin)?;
     let mut file = GraspFile {
@@ -159,8 +195,13 @@ pub fn parse_str(text: &str, origin: &str) -> Result<GraspFile, FileError> {
         positions: parsed.positions,
         warnings: parsed.warnings,
     };
-    file.solve_and_validate()?;
-    Ok(file)
+    let mut forces_solved = !matches!(file.forces, ForcesMode::Balance { .. });
+    let error = file.solve_and_validate(&mut forces_solved).err();
+    Ok(PartialFile {
+        file,
+        forces_solved,
+        error,
+    })
 }
 
 /// Reads a grasp file from disk (the path names it in errors). At most
@@ -246,10 +287,13 @@ impl GraspFile {
     }
 
     /// Solves the forces in balance mode, then validates the grasp (any joint count).
-    fn solve_and_validate(&mut self) -> Result<(), FileError> {
+    /// Validates the grasp and solves its forces in balance mode (`solved` is set once
+    /// they are).
+    fn solve_and_validate(&mut self, solved: &mut bool) -> Result<(), FileError> {
         validate(&self.grasp, None).map_err(|e| self.locate(&e))?;
         if let ForcesMode::Balance { grip } = self.forces {
             balance(&mut self.grasp, grip).map_err(|e| self.locate(&e))?;
+            *solved = true;
             validate(&self.grasp, None).map_err(|e| self.locate(&e))?;
         }
         Ok(())

@@ -684,7 +684,7 @@ impl GraspFile {
         if pairs.is_empty() {
             return Ok(0);
         }
-        if let Err(mut err) = self.solve_and_validate() {
+        if let Err(mut err) = self.solve_and_validate(&mut false) {
             (self.grasp, self.forces) = before;
             // The error is about the new values, not the file's text: it names the key
             // that was set and is to blame (the one the check failed on, else one of the
