@@ -149,7 +149,7 @@ pub struct BoundaryArgs {
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
     /// The parameter, its interval and the number of first samples: KEY=FROM:TO:SAMPLES.
-    #[arg(long = "vary", value_name = "KEY=FROM:TO:SAMPLES")]
+    #[arg(long = "vary", value_name = "KEY=FROM:TO:SAMPLES", value_parser = VarySpec::parse_interval)]
     pub vary: VarySpec,
     /// Width of the final bracket of each boundary, relative to TO - FROM.
     #[arg(long, value_name = "REL", default_value = "1e-12")]

@@ -91,10 +91,17 @@ fn a_bad_constant_force_file_exits_1_naming_the_key() {
 
 #[test]
 fn a_file_given_to_the_wrong_command_names_the_right_one() {
-    // Each command reads one kind of file; the error on the other kind says which reads it.
+    // `eval` reads both kinds (a constant-force file gives the `forces` report, so that
+    // `graspstab eval examples/*.toml` works); the grasp-only commands and `forces` name
+    // the command that reads the other kind.
     let constant_force = example("constant-force-planar-springs.toml");
+    let path = constant_force.to_str().unwrap();
+    let eval = graspstab().args(["eval", path]).output().unwrap();
+    let forces = graspstab().args(["forces", path]).output().unwrap();
+    assert!(eval.status.success());
+    assert_eq!(eval.stdout, forces.stdout);
     graspstab()
-        .args(["eval", constant_force.to_str().unwrap()])
+        .args(["check", path])
         .assert()
         .code(1)
         .stdout("")

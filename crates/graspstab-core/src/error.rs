@@ -105,6 +105,18 @@ pub enum GraspError {
         /// Its determinant (sliding) or value (rolling).
         value: f64,
     },
+    /// The contact-parameter Hessian U_αα overflows: the curvatures times the contact
+    /// force (eqs 20, 30) are too large for double precision (e.g. a tip radius of
+    /// 1e-300 m makes κ_f = 1e300 1/m). Not a stability boundary.
+    #[error("finger '{finger}': the contact-parameter Hessian U_αα is not a finite number: the curvatures κ_o = {object_curvature:e} 1/m and κ_f = {finger_curvature:e} 1/m (κ_f = 1/tip radius) times the contact force overflow double precision; use a curvature (or tip radius) within range, or other units")]
+    ContactOverflow {
+        /// Finger name.
+        finger: String,
+        /// κ_o.
+        object_curvature: f64,
+        /// κ_f.
+        finger_curvature: f64,
+    },
     /// No contact forces hold the object against gravity.
     #[error("no contact forces balance the object: {reason}")]
     InfeasibleBalance {

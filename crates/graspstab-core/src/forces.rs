@@ -98,24 +98,55 @@ pub fn balance(grasp: &mut Grasp, grip: f64) -> Result<()> {
         });
     }
     let n = grasp.fingers.len();
-    let m = grasp.object.mass;
     // A weightless object needs no gravity part (sliding contacts could not carry one).
-    let weighs = m != 0.0;
+    let weighs = grasp.object.mass != 0.0;
     let frame_of = |k: usize| grasp.fingers[k].contact_frame();
     if n <= STACK_FINGERS {
         let mut a = [Vector2::zeros(); STACK_FINGERS];
         let mut b = [Vector2::zeros(); STACK_FINGERS];
         parts_into(grasp, frame_of, &mut a[..n], &mut b[..n], weighs)?;
-        for (k, finger) in grasp.fingers.iter_mut().enumerate() {
-            finger.contact.force = m * a[k] + grip * b[k];
-        }
+        set_forces(grasp, grip, &a[..n], &b[..n])
     } else {
         let mut a = vec![Vector2::zeros(); n];
         let mut b = vec![Vector2::zeros(); n];
         parts_into(grasp, frame_of, &mut a, &mut b, weighs)?;
-        for (k, finger) in grasp.fingers.iter_mut().enumerate() {
-            finger.contact.force = m * a[k] + grip * b[k];
+        set_forces(grasp, grip, &a, &b)
+    }
+}
+
+/// Sets finger k's force to `m_o · mass_part[k] + grip · grip_part[k]`; when a force would
+/// not be finite (a mass or grip too large for double precision), nothing is set and the
+/// error names the input whose product overflowed (`object.mass` or `forces.grip`).
+fn set_forces(
+    grasp: &mut Grasp,
+    grip: f64,
+    mass_part: &[Vector2<f64>],
+    grip_part: &[Vector2<f64>],
+) -> Result<()> {
+    let m = grasp.object.mass;
+    for (k, (a, b)) in mass_part.iter().zip(grip_part).enumerate() {
+        let (gravity, squeeze) = (m * a, grip * b);
+        if !(gravity + squeeze).iter().all(|x| x.is_finite()) {
+            let (key, value) = if !gravity.iter().all(|x| x.is_finite()) {
+                ("object.mass", m)
+            } else if !squeeze.iter().all(|x| x.is_finite()) {
+                ("forces.grip", grip)
+            } else {
+                // Each part is finite, their sum is not: both are near the largest f64.
+                ("object.mass", m)
+            };
+            return Err(GraspError::Overflow {
+                quantity: format!(
+                    "the balancing contact force of finger '{}'",
+                    grasp.fingers[k].name
+                ),
+                largest_key: key.into(),
+                largest_value: value,
+            });
         }
+    }
+    for ((finger, a), b) in grasp.fingers.iter_mut().zip(mass_part).zip(grip_part) {
+        finger.contact.force = m * a + grip * b;
     }
     Ok(())
 }

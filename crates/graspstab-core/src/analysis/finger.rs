@@ -339,6 +339,17 @@ pub(crate) fn curvature_block(kappa_o: f64, kappa_f: f64) -> Matrix2<f64> {
 /// eigenvalue's term, instead of scaling the large term that cancels most of U_εε: on a
 /// random grasp with cond U_αα = 1.5e7 the inverse gave H_k to 4.6e-5 of its largest
 /// entry, this to 4.7e-10 (both against the exact energy; `tests/random_grasps.rs`).
+/// U_αα that is not a finite number: the curvatures (times the contact force, eqs 20, 30)
+/// exceed double precision; not a stability boundary.
+#[cold]
+fn contact_overflow(finger: &Finger, kappa_o: f64, kappa_f: f64) -> GraspError {
+    GraspError::ContactOverflow {
+        finger: finger.name.clone(),
+        object_curvature: kappa_o,
+        finger_curvature: kappa_f,
+    }
+}
+
 fn sliding_reduction(
     u_ee: &Matrix3<f64>,
     u_ea: &Matrix3x2<f64>,
@@ -502,7 +513,10 @@ pub(crate) fn analyse_finger3(
             // Eqs (32)-(34), (D2): one free parameter α_o with α_f = −α_o.
             let u = u_ea * Z;
             let s = Z.dot(&(u_aa * Z));
-            if !(s.abs() > 1e-300) || !s.is_finite() {
+            if !s.is_finite() {
+                return Err(contact_overflow(finger, kappa_o, kappa_f));
+            }
+            if !(s.abs() > 1e-300) {
                 return Err(GraspError::DegenerateContact {
                     finger: finger.name.clone(),
                     value: s,
@@ -518,6 +532,9 @@ pub(crate) fn analyse_finger3(
         }
         ContactModel::Sliding => {
             // Eqs (24)-(26): both parameters free, f_y = 0.
+            if !u_aa.iter().all(|x| x.is_finite()) {
+                return Err(contact_overflow(finger, kappa_o, kappa_f));
+            }
             let Some((q, h)) = sliding_reduction(&u_ee, &u_ea, &u_aa) else {
                 return Err(GraspError::DegenerateContact {
                     finger: finger.name.clone(),

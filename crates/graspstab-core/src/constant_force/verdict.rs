@@ -67,6 +67,11 @@ pub struct Condition {
 /// let v = analyse_planar(&pts, &f, 0.1, Vector2::new(0.0, -9.8)).unwrap().verdict;
 /// assert!(!v.stable && v.equilibrium && v.gravity.satisfied && !v.internal_linear.satisfied);
 /// assert!(v.reasons.iter().any(|r| r.contains("(27)")));
+/// // The satisfied condition (22) is a note, not a reason; the 1×1 K_I = α_12/2 < 0 is
+/// // called negative, not indefinite.
+/// assert!(v.notes.iter().any(|r| r.contains("(22)")) && !v.reasons.iter().any(|r| r.contains("(22)")));
+/// assert!(v.reasons.iter().any(|r| r.contains("K_I is negative")));
+/// assert!(!v.reasons.iter().any(|r| r.contains("indefinite")));
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
@@ -94,8 +99,53 @@ pub struct Verdict {
     /// λ₁² + ½ βᵀ Γ_β β ≥ 0 (the value is det K_I). With (27) these are the coefficient
     /// signs of K_I's characteristic polynomial, so they decide K_I ⪰ 0.
     pub internal_general: Option<Condition>,
-    /// Why, in words.
+    /// Why it is not stable, in words: only the failed checks and conditions (empty
+    /// when stable).
     pub reasons: Vec<String>,
+    /// What else was found, in words: the satisfied conditions and those that decide
+    /// nothing here.
+    pub notes: Vec<String>,
+}
+
+/// The failed and the satisfied findings of a verdict, kept apart.
+#[derive(Default)]
+struct Findings {
+    reasons: Vec<String>,
+    notes: Vec<String>,
+}
+
+impl Findings {
+    /// A failed check goes to `reasons`, anything else to `notes`.
+    fn push(&mut self, failed: bool, text: String) {
+        if failed {
+            self.reasons.push(text);
+        } else {
+            self.notes.push(text);
+        }
+    }
+}
+
+/// What the eigenvalues of a symmetric part of K say about its sign, with zero band `tol`:
+/// `negative definite` (1×1: `negative`), `negative semidefinite`, `indefinite`, or
+/// `None` when it is positive semidefinite.
+fn sign_failure(eigenvalues: &DVector<f64>, tol: f64) -> Option<&'static str> {
+    let min = min_of(eigenvalues);
+    if min >= -tol {
+        return None;
+    }
+    let max = eigenvalues
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    Some(if max > tol {
+        "indefinite"
+    } else if eigenvalues.len() == 1 {
+        "negative"
+    } else if max < -tol {
+        "negative definite"
+    } else {
+        "negative semidefinite"
+    })
 }
 
 /// What the verdict is computed from.
@@ -127,44 +177,50 @@ impl VerdictInputs<'_> {
     pub(crate) fn verdict(&self) -> Verdict {
         let planar = self.dim == 2;
         let tol = self.tolerance;
-        let mut reasons = Vec::new();
+        let mut found = Findings::default();
         let min_eigenvalue = min_of(self.eigenvalues);
         let definite = min_eigenvalue > tol;
         if !self.in_equilibrium {
-            reasons.push(format!(
+            found.reasons.push(format!(
                 "not in equilibrium (eq 2): |Σ f_i + m g| = {:.3e} N, |Σ ρ_i × f_i| = {:.3e} N·m; \
                  θ = 0 is not a rest point, K is asymmetric (K − Kᵀ = Ω(Σ ρ_i × f_i)) and \
                  f − f_G − f_I ≠ 0",
                 self.force_residual, self.moment_residual
             ));
         }
-        reasons.push(if definite {
-            format!(
-                "K is positive definite (smallest eigenvalue {min_eigenvalue:.6e} N·m/rad): \
+        found.push(
+            !definite,
+            if definite {
+                format!(
+                    "K is positive definite (smallest eigenvalue {min_eigenvalue:.6e} N·m/rad): \
                  the potential (4) has a strict minimum"
-            )
-        } else {
-            format!(
+                )
+            } else {
+                format!(
                 "K is not positive definite (smallest eigenvalue {min_eigenvalue:.6e} N·m/rad): \
                  the body can turn away under the constant forces"
             )
-        });
+            },
+        );
 
         let gravity = self.gravity_condition(planar);
-        reasons.push(format!(
-            "(22) ρ_cᵀ f_c = {:.6e}: the centre of mass is {} the geometric centre ({})",
-            gravity.value,
-            if gravity.satisfied {
-                "not above"
-            } else {
-                "above"
-            },
-            match (planar, gravity.role) {
-                (true, _) => "this is K_G itself",
-                (false, Role::NecessaryAndSufficient) => "ρ_c ∥ f_c: it decides K_G ⪰ 0",
-                _ => "tr K_G = 2 ρ_cᵀ f_c; necessary only",
-            }
-        ));
+        found.push(
+            !gravity.satisfied,
+            format!(
+                "(22) ρ_cᵀ f_c = {:.6e}: the centre of mass is {} the geometric centre ({})",
+                gravity.value,
+                if gravity.satisfied {
+                    "not above"
+                } else {
+                    "above"
+                },
+                match (planar, gravity.role) {
+                    (true, _) => "this is K_G itself",
+                    (false, Role::NecessaryAndSufficient) => "ρ_c ∥ f_c: it decides K_G ⪰ 0",
+                    _ => "tr K_G = 2 ρ_cᵀ f_c; necessary only",
+                }
+            ),
+        );
         let internal_linear = Condition {
             equation: "(27)",
             statement: "λ₁ = (1/n) Σ α_ij > 0",
@@ -176,46 +232,71 @@ impl VerdictInputs<'_> {
                 Role::Necessary
             },
         };
-        reasons.push(format!(
-            "(27) (1/n) Σ α_ij = {:.6e}: the virtual springs are in net {} ({})",
-            self.lambda1,
-            if internal_linear.satisfied {
-                "tension"
-            } else {
-                "compression (or none)"
-            },
-            if planar {
-                "this is K_I itself"
-            } else {
-                "½ tr K_I; necessary only"
-            }
-        ));
+        found.push(
+            !internal_linear.satisfied,
+            format!(
+                "(27) (1/n) Σ α_ij = {:.6e}: the virtual springs are in net {} ({})",
+                self.lambda1,
+                if internal_linear.satisfied {
+                    "tension"
+                } else {
+                    "compression (or none)"
+                },
+                if planar {
+                    "this is K_I itself"
+                } else {
+                    "½ tr K_I; necessary only"
+                }
+            ),
+        );
         let (internal_quadric, internal_general) = if planar {
             (None, None)
         } else {
-            (self.quadric(&mut reasons), self.general(&mut reasons))
+            (self.quadric(&mut found), self.general(&mut found))
         };
 
         let gravity_part_semidefinite = min_of(self.k_gravity_eigenvalues) >= -tol;
         let internal_part_semidefinite = min_of(self.k_internal_eigenvalues) >= -tol;
-        reasons.push(
-            match (gravity_part_semidefinite, internal_part_semidefinite) {
-                (true, true) => "K_G ⪰ 0 and K_I ⪰ 0, so K = K_G + K_I ⪰ 0 (eq 19)".to_string(),
-                (g, i) => {
+        let parts = [
+            (
+                "K_G",
+                sign_failure(self.k_gravity_eigenvalues, tol),
+                self.k_gravity_eigenvalues,
+            ),
+            (
+                "K_I",
+                sign_failure(self.k_internal_eigenvalues, tol),
+                self.k_internal_eigenvalues,
+            ),
+        ];
+        let failed: Vec<String> = parts
+            .iter()
+            .filter_map(|(name, sign, eigenvalues)| {
+                sign.map(|sign| {
                     format!(
-                        "{}{}{}",
-                        if g { "" } else { "K_G is indefinite" },
-                        if g || i { "" } else { " and " },
-                        if i { "" } else { "K_I is indefinite" }
-                    ) + if definite {
-                        ", yet K is positive definite: the parts' conditions are sufficient for K, \
-                 not necessary"
-                    } else {
-                        ""
-                    }
-                }
-            },
-        );
+                        "{name} is {sign} (eigenvalues {:?} N·m/rad)",
+                        eigenvalues.as_slice()
+                    )
+                })
+            })
+            .collect();
+        if failed.is_empty() {
+            found
+                .notes
+                .push("K_G ⪰ 0 and K_I ⪰ 0, so K = K_G + K_I ⪰ 0 (eq 19)".to_string());
+        } else {
+            let text = failed.join(" and ");
+            // The parts' conditions are sufficient for K, not necessary: a failed part
+            // of a positive definite K is a note.
+            if definite {
+                found.notes.push(format!(
+                    "{text}, yet K is positive definite: the parts' conditions are sufficient \
+                     for K, not necessary"
+                ));
+            } else {
+                found.reasons.push(text);
+            }
+        }
         Verdict {
             stable: definite && self.in_equilibrium,
             equilibrium: self.in_equilibrium,
@@ -226,7 +307,8 @@ impl VerdictInputs<'_> {
             internal_linear,
             internal_quadric,
             internal_general,
-            reasons,
+            reasons: found.reasons,
+            notes: found.notes,
         }
     }
 
@@ -248,7 +330,7 @@ impl VerdictInputs<'_> {
         }
     }
 
-    fn quadric(&self, reasons: &mut Vec<String>) -> Option<Condition> {
+    fn quadric(&self, found: &mut Findings) -> Option<Condition> {
         let form = self.gamma_form?;
         let band = self.tolerance * self.tolerance.max(self.lambda1.abs());
         let c = Condition {
@@ -262,40 +344,48 @@ impl VerdictInputs<'_> {
                 Role::NotApplicable
             },
         };
-        reasons.push(if self.coplanar {
-            format!(
-                "(33) βᵀ Γ_β β = {form:.6e} (= 2 det K_I / λ₁, coplanar contacts): {}",
-                if c.satisfied {
-                    "with (27) K_I is positive semidefinite"
-                } else {
-                    "K_I has a negative eigenvalue"
-                }
-            )
-        } else {
-            format!(
+        let decides = self.coplanar && !c.satisfied;
+        found.push(
+            decides,
+            if self.coplanar {
+                format!(
+                    "(33) βᵀ Γ_β β = {form:.6e} (= 2 det K_I / λ₁, coplanar contacts): {}",
+                    if c.satisfied {
+                        "with (27) K_I is positive semidefinite"
+                    } else {
+                        "K_I has a negative eigenvalue"
+                    }
+                )
+            } else {
+                format!(
                 "(30)-(33) assume coplanar contacts (only then is λ₁ = (1/n) Σ α an eigenvalue \
                  of K_I); these are not, so (33) (βᵀ Γ_β β = {form:.6e}) decides nothing; K_I \
                  has eigenvalues {:?}",
                 self.k_internal_eigenvalues.as_slice()
             )
-        });
+            },
+        );
         Some(c)
     }
 
-    fn general(&self, reasons: &mut Vec<String>) -> Option<Condition> {
+    fn general(&self, found: &mut Findings) -> Option<Condition> {
         let det = self.det_k_internal?;
         let half_form = 0.5 * self.gamma_form?;
         let scale = self.tolerance.max(self.lambda1.abs());
         let second = self.lambda1 * self.lambda1 + half_form;
         let satisfied = det >= -self.tolerance * scale * scale && second >= -self.tolerance * scale;
-        reasons.push(format!(
+        let holds = satisfied && self.lambda1 > self.tolerance;
+        found.push(
+            !holds,
+            format!(
             "det K_I = λ₁ · ½ βᵀ Γ_β β − det M = {det:.6e}, λ₁² + ½ βᵀ Γ_β β = {second:.6e}: {}",
-            if satisfied && self.lambda1 > self.tolerance {
+            if holds {
                 "with (27), K_I ⪰ 0"
             } else {
                 "K_I is not positive semidefinite"
             }
-        ));
+        ),
+        );
         Some(Condition {
             equation: "(30), general",
             statement: "det K_I ≥ 0 and λ₁² + ½ βᵀ Γ_β β ≥ 0",

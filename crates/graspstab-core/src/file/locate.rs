@@ -39,6 +39,19 @@ fn key_and_reason(err: &GraspError, grasp: &Grasp) -> (String, String) {
         GraspError::SlidingTangentialForce { finger: f, .. } => {
             (format!("{}.contact.force[1]", finger(f)), err.to_string())
         }
+        GraspError::ContactOverflow {
+            finger: f,
+            object_curvature,
+            finger_curvature,
+        } => {
+            // The larger curvature overflowed: blame the key that gave it.
+            let key = match grasp.fingers.iter().find(|g| &g.name == f).map(|g| &g.tip) {
+                _ if object_curvature.abs() >= finger_curvature.abs() => "contact.object_curvature",
+                Some(crate::model::Fingertip::Round { .. }) => "tip.radius",
+                _ => "tip.curvature",
+            };
+            (format!("{}.{key}", finger(f)), err.to_string())
+        }
         GraspError::InfeasibleBalance { .. } => ("forces.mode".into(), err.to_string()),
         GraspError::Overflow { largest_key, .. } => (largest_key.clone(), err.to_string()),
         _ => (String::new(), err.to_string()),

@@ -38,10 +38,37 @@ impl fmt::Display for VarySpec {
     }
 }
 
-impl FromStr for VarySpec {
-    type Err = String;
+impl VarySpec {
+    /// `KEY=FROM:TO:SAMPLES` of `graspstab boundary`: SAMPLES >= 2 evenly spaced values
+    /// with both ends included, so FROM and TO must differ (a sweep's one-value form
+    /// `FROM:FROM:1` is no interval to search).
+    pub fn parse_interval(s: &str) -> Result<Self, String> {
+        let spec = Self::parse_parts(s)?;
+        if spec.steps < 2 {
+            return Err(format!(
+                "SAMPLES must be at least 2 (both ends of the interval are sampled), got {}; \
+                 e.g. {}={}:{}:65",
+                spec.steps,
+                spec.key,
+                spec.from,
+                if spec.from == spec.to {
+                    spec.from + 1.0
+                } else {
+                    spec.to
+                }
+            ));
+        }
+        if spec.from == spec.to {
+            return Err(format!(
+                "FROM and TO must differ (got {} for both): give the interval to search",
+                spec.from
+            ));
+        }
+        Ok(spec)
+    }
 
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
+    /// KEY, FROM, TO and STEPS (>= 1) read and checked as numbers.
+    fn parse_parts(s: &str) -> Result<Self, String> {
         let (key, range) = s
             .split_once('=')
             .ok_or_else(|| format!("'{s}' is not KEY=FROM:TO:STEPS (no '=')"))?;
@@ -73,17 +100,28 @@ impl FromStr for VarySpec {
         if steps == 0 {
             return Err("STEPS must be at least 1".into());
         }
-        if steps == 1 && from != to {
-            return Err(format!(
-                "one step cannot span {from}..{to}: use STEPS >= 2, or FROM:FROM:1 for one value"
-            ));
-        }
         Ok(VarySpec {
             key: key.to_owned(),
             from,
             to,
             steps,
         })
+    }
+}
+
+impl FromStr for VarySpec {
+    type Err = String;
+
+    /// `KEY=FROM:TO:STEPS` of `graspstab sweep` (STEPS = 1 means FROM alone, = TO).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let spec = Self::parse_parts(s)?;
+        let (from, to, steps) = (spec.from, spec.to, spec.steps);
+        if steps == 1 && from != to {
+            return Err(format!(
+                "one step cannot span {from}..{to}: use STEPS >= 2, or FROM:FROM:1 for one value"
+            ));
+        }
+        Ok(spec)
     }
 }
 
