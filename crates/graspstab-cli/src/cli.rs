@@ -152,7 +152,7 @@ pub struct BoundaryArgs {
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
     /// The parameter, its interval and the number of first samples: KEY=FROM:TO:SAMPLES.
-    #[arg(long = "vary", value_name = "KEY=FROM:TO:SAMPLES")]
+    #[arg(long = "vary", value_name = "KEY=FROM:TO:SAMPLES", value_parser = VarySpec::parse_interval)]
     pub vary: VarySpec,
     /// Width of the final bracket of each boundary, relative to TO - FROM.
     #[arg(long, value_name = "REL", default_value = "1e-12")]
@@ -171,7 +171,9 @@ contact point in the base and in the object frame, the contact forces (solved by
 forces.mode = \"balance\" or given), the equilibrium residual, the verdict, and warnings:
 a finger near a kinematic singularity, a friction cone violated (when contact.friction
 is given), a finger that pulls. Warnings do not change the exit code; an invalid file
-exits 1 with file:line:column: key: reason.
+exits 1 with file:line:column: key: reason. A file that reads but whose grasp cannot be
+analysed (e.g. a singular finger, or forces that cannot be solved) still prints what it
+describes (contact points, normals, the forces when they were solved), then the error.
 
 Examples:
   graspstab check examples/yamada-example-1.toml
