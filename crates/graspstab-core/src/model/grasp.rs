@@ -12,6 +12,10 @@ pub struct Object {
     pub com: Vector2<f64>,
     /// The initial object frame Σ_bo in the base frame: results are expressed in it.
     pub pose: Pose,
+    /// Moment of inertia about the centre of mass (kg·m²), file key `object.inertia`.
+    /// Not used by the statics; the MuJoCo export ([`crate::export`]) takes a default
+    /// when `None`.
+    pub inertia: Option<f64>,
 }
 
 impl Object {
@@ -21,6 +25,7 @@ impl Object {
             mass,
             com: Vector2::zeros(),
             pose,
+            inertia: None,
         }
     }
 }
@@ -43,6 +48,10 @@ pub struct Grasp {
     pub object: Object,
     /// The fingers.
     pub fingers: Vec<Finger>,
+    /// The characteristic length L (m, > 0) of the unit-free stability margin (the file
+    /// key `length`); `None`: the largest distance from the object-frame origin to a
+    /// contact point ([`crate::analysis::margin`]).
+    pub length: Option<f64>,
 }
 
 impl Grasp {
@@ -53,6 +62,7 @@ impl Grasp {
             gravity: Vector2::new(gravity[0], gravity[1]),
             object,
             fingers,
+            length: None,
         }
     }
 
