@@ -36,6 +36,14 @@ pub enum PlacementError {
         /// What is wrong.
         what: String,
     },
+    /// `at` names no point of the outline a finger can touch.
+    #[error("finger '{finger}': place.at: {source}")]
+    Outline {
+        /// Finger name.
+        finger: String,
+        /// Why the outline has no such point.
+        source: crate::shape::ShapeError,
+    },
     /// θ_k was asked to be solved for a tip that has none.
     #[error("finger '{finger}': only a round tip has a tip angle θ_k to solve; a frame + curvature tip is placed with its frame as given")]
     NoTipAngle {

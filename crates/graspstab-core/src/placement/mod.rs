@@ -53,6 +53,7 @@ mod dense;
 mod error;
 mod kinematics;
 mod local;
+pub mod outline;
 
 use nalgebra::{UnitComplex, Vector2};
 
