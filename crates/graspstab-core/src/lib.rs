@@ -47,6 +47,8 @@ pub mod file;
 pub mod forces;
 mod linalg;
 pub mod model;
+#[cfg(feature = "optimize")]
+pub mod optimize;
 #[cfg(feature = "serde")]
 pub mod report;
 pub mod se2;

@@ -74,6 +74,7 @@ fn mutate(g: &mut Grasp, rng: &mut Rng) -> String {
                 position: 0.1,
                 mass: 0.01,
                 com: nalgebra::Vector2::new(0.005, 0.0),
+                torque_limit: None,
             });
             format!("finger {k}: a {kind:?} joint added (stiffness not resized)")
         }

@@ -22,6 +22,7 @@ pub use grasp::{analyse, object_gravity_terms, Evaluator, GraspAnalysis, Reason,
 pub use validate::validate;
 
 pub(crate) use chain::Chain3;
+pub(crate) use finger::analyse_finger3;
 pub(crate) use finger::{
     b_transpose_times, contact_matrix_transpose_times, curvature_block, times_b,
     times_contact_matrix,

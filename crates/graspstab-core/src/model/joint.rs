@@ -82,6 +82,9 @@ pub struct Joint {
     pub mass: f64,
     /// Link centre of mass in the link frame Σ_kl (m).
     pub com: Vector2<f64>,
+    /// Optional limit τ_max > 0 of the spring torque |τ_s| (N·m revolute, N prismatic):
+    /// a constraint of the force optimiser, not part of the stability analysis.
+    pub torque_limit: Option<f64>,
 }
 
 impl Joint {
@@ -93,6 +96,7 @@ impl Joint {
             position,
             mass: 0.0,
             com: Vector2::zeros(),
+            torque_limit: None,
         }
     }
 
