@@ -11,7 +11,7 @@ use crate::analysis::object_gravity_terms;
 use crate::model::{ContactModel, Grasp};
 
 /// A row counts as active when its slack is below this fraction of its scale.
-const ACTIVE: f64 = 1e-7;
+const ACTIVE: f64 = 1e-6;
 
 /// Where each force component sits in the variable vector (t last).
 #[derive(Clone, Debug, PartialEq)]

@@ -50,8 +50,9 @@ mod constraints;
 pub mod pieces;
 pub mod program;
 
-use nalgebra::{DMatrix, Matrix3, Vector2};
+use nalgebra::{DMatrix, Vector2};
 
+use crate::analysis::margin::resolve_length;
 use crate::analysis::{analyse, object_gravity_terms, GraspAnalysis, Options};
 use crate::error::GraspError;
 use crate::model::{ContactModel, Grasp};
@@ -84,8 +85,8 @@ pub struct OptimizeOptions {
     pub f_min: f64,
     /// Largest normal force of every finger (N), > f_min. Default [`DEFAULT_F_MAX`].
     pub f_max: f64,
-    /// The length L of the margin (m); `None`: the grasp's contact length (the largest
-    /// distance from the object-frame origin to a contact point).
+    /// The length L of the margin (m); `None`: the grasp's own `length`, else its contact
+    /// length (as the analysis resolves it, [`crate::analysis::margin::resolve_length`]).
     pub length: Option<f64>,
     /// Maximise the margin or minimise the squeeze.
     pub objective: Objective,
@@ -102,7 +103,8 @@ impl Default for OptimizeOptions {
     }
 }
 
-/// A constraint active at the optimum (holding with equality, within 1e-7 of its scale).
+/// A constraint active at the optimum (holding with equality, within 1e-6 of its scale;
+/// active bounds are then made to hold exactly by the polish).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Active {
     /// −f_x = f_min at finger `finger` (index in the grasp).
@@ -256,29 +258,17 @@ pub struct ForceOptimum {
     pub analysis: GraspAnalysis,
 }
 
-/// The length of the unit-free margin when none is given: the largest distance from the
-/// object-frame origin to a contact point (m).
-pub fn contact_length(grasp: &Grasp) -> f64 {
-    let inverse = grasp.object.pose.inverse();
-    grasp
-        .fingers
-        .iter()
-        .map(|f| (inverse * f.contact_frame()).translation().norm())
-        .fold(0.0, f64::max)
-}
-
-/// λ_min(D H D), D = diag(1, 1, 1/L): the unit-free stability margin (N/m).
-pub fn scaled_margin(h: &Matrix3<f64>, length: f64) -> f64 {
-    let d = Matrix3::from_diagonal(&nalgebra::Vector3::new(1.0, 1.0, 1.0 / length));
-    crate::linalg::sorted_eigen3(&(d * h * d)).0[0]
-}
-
-/// The margin of `grasp` at its own forces (the analysis' H), with length `length`.
+/// The margin of `grasp` at its own forces, with length `length`.
 pub fn margin_at_own_forces(grasp: &Grasp, length: f64) -> Result<f64, OptimizeError> {
-    Ok(scaled_margin(
-        &analyse(grasp, &Options::default())?.stiffness,
-        length,
-    ))
+    Ok(analyse(grasp, &analysis_options(length))?.margin())
+}
+
+/// The analysis' options with the length of the margin fixed.
+fn analysis_options(length: f64) -> Options {
+    Options {
+        length: Some(length),
+        ..Options::default()
+    }
 }
 
 /// The contact forces of `grasp` (its configuration fixed) that maximise the stability
@@ -296,14 +286,13 @@ pub fn margin_at_own_forces(grasp: &Grasp, length: f64) -> Result<f64, OptimizeE
 pub fn optimize(grasp: &Grasp, options: &OptimizeOptions) -> Result<ForceOptimum, OptimizeError> {
     check_options(options)?;
     crate::analysis::validate(grasp, None)?;
-    let length = options.length.unwrap_or_else(|| contact_length(grasp));
-    if !(length > 0.0 && length.is_finite()) {
-        return Err(OptimizeError::InvalidOption {
-            option: "length",
-            value: length,
-            reason: "the contact length must be > 0 (give a length)",
-        });
-    }
+    let length = resolve_length(
+        grasp,
+        &Options {
+            length: options.length,
+            ..Options::default()
+        },
+    );
     let pieces = grasp
         .fingers
         .iter()
@@ -349,10 +338,9 @@ pub fn optimize(grasp: &Grasp, options: &OptimizeOptions) -> Result<ForceOptimum
             if !sol.solved() {
                 return Err(failure(&cons, &layout, grasp, &sol, Some(margin), &lmi));
             }
+            // The least squeeze misses the margin, so (convexity) the margin binds here.
             let mut best = finish(grasp, &cons, &layout, &sol, length, sol.x[layout.t], false)?;
-            if (best.margin - margin).abs() <= 1e-6 * margin.abs().max(1.0) {
-                best.active.push(Active::Margin);
-            }
+            best.active.push(Active::Margin);
             Ok(best)
         }
     }
@@ -454,9 +442,9 @@ fn finish(
     for (f, force) in optimal.fingers.iter_mut().zip(&forces) {
         f.contact.force = *force;
     }
-    let analysis = analyse(&optimal, &Options::default())?;
+    let analysis = analyse(&optimal, &analysis_options(length))?;
     Ok(ForceOptimum {
-        margin: scaled_margin(&analysis.stiffness, length),
+        margin: analysis.margin(),
         solver_margin,
         length,
         total_normal_force: forces.iter().map(|f| -f.x).sum(),
