@@ -20,7 +20,8 @@ Examples:
   graspstab boundary examples/yamada-example-3.toml --vary object.mass=0:2:65
   graspstab verify examples/three-finger-prismatic.toml
   graspstab forces examples/constant-force-planar-squeeze.toml
-  graspstab draw examples/yamada-example-1.toml -o grasp.svg --stiffness";
+  graspstab draw examples/yamada-example-1.toml -o grasp.svg --stiffness
+  graspstab optimize examples/yamada-example-1.toml --pretty";
 
 /// Static stability of planar grasps held by spring-loaded fingers (Yamada et al. 2015).
 #[derive(Debug, Parser)]
@@ -48,6 +49,66 @@ pub enum Command {
     Forces(ForcesArgs),
     /// Draw a grasp file as an SVG picture.
     Draw(DrawArgs),
+    /// The contact forces that make a grasp most stable (or the least squeeze with a margin).
+    Optimize(OptimizeArgs),
+}
+
+const OPTIMIZE_AFTER_HELP: &str = "\
+The configuration of FILE is kept (explicit or balance forces alike); only the contact
+forces vary. Maximised: the stability margin, the smallest eigenvalue of D H D with
+D = diag(1, 1, 1/L), in N/m (L: --length, else the file's `length`, else the largest
+distance from the object frame to a contact). Constraints: object equilibrium under
+gravity, sliding contacts without tangential force, f_min <= -f_x <= f_max at every finger,
+|f_y| <= friction * (-f_x) where `contact.friction` is given, |joint torque| <=
+`torque_limit` where given, and every finger's stability condition. The margin cannot be
+unbounded (the forces are bounded by f_max). --min-grip MARGIN instead minimises the total
+normal force with a margin >= MARGIN; when the least squeeze already has it, that is the
+answer (`least_squeeze`: true).
+
+Output (JSON): `forces` (one [f_x, f_y] per finger, file order, the contact.force
+convention), `margin` (N/m, by the analysis at these forces), `solver_margin`, `length`,
+`total_normal_force`, `active` (the constraints holding with equality: code, finger,
+joint, side, message), `file_margin` (the file's own forces; null if they cannot be
+analysed), `least_squeeze`, `f_min`, `f_max`, `objective`, `solver` ({status,
+iterations}) and `analysis` (the `eval` report at these forces). No feasible forces: exit
+1 with the binding constraint named (e.g. `torque limit of finger-2 joint 1`).
+
+Examples:
+  graspstab optimize examples/yamada-example-1.toml --pretty
+  graspstab optimize examples/three-finger-prismatic.toml --fmin 0.5 --fmax 20
+  graspstab optimize examples/three-finger-prismatic.toml --min-grip 851
+  graspstab optimize examples/yamada-example-1.toml --write optimal.toml";
+
+/// Arguments of `graspstab optimize`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Find the contact forces that maximise the grasp's stability margin (a \
+semidefinite program solved by an interior-point conic solver), or with --min-grip the \
+least total squeeze that reaches a margin, and print them with their analysis as JSON.",
+    after_help = OPTIMIZE_AFTER_HELP
+)]
+pub struct OptimizeArgs {
+    /// The grasp file (TOML); `-` reads it from standard input.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// Least normal force -f_x of every finger (N).
+    #[arg(long, value_name = "N", default_value_t = graspstab_core::optimize::DEFAULT_F_MIN)]
+    pub fmin: f64,
+    /// Largest normal force -f_x of every finger (N).
+    #[arg(long, value_name = "N", default_value_t = graspstab_core::optimize::DEFAULT_F_MAX)]
+    pub fmax: f64,
+    /// Minimise the total normal force subject to a margin >= MARGIN (N/m).
+    #[arg(long, value_name = "MARGIN", allow_negative_numbers = true)]
+    pub min_grip: Option<f64>,
+    /// The length L of the margin (m).
+    #[arg(long, value_name = "L")]
+    pub length: Option<f64>,
+    /// Also write the grasp file with the optimal forces (explicit) to OUT.
+    #[arg(long, value_name = "OUT")]
+    pub write: Option<PathBuf>,
+    /// Indent the JSON.
+    #[arg(long)]
+    pub pretty: bool,
 }
 
 /// Which terms enter the grasp stiffness.

@@ -43,6 +43,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Verify(args) => commands::verify::run(&args),
         Command::Forces(args) => commands::forces::run(&args),
         Command::Draw(args) => commands::draw::run(&args),
+        Command::Optimize(args) => commands::optimize::run(&args),
     }
 }
 

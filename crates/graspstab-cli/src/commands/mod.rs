@@ -5,5 +5,6 @@ pub mod check;
 pub mod draw;
 pub mod eval;
 pub mod forces;
+pub mod optimize;
 pub mod sweep;
 pub mod verify;

@@ -33,6 +33,7 @@ const JOINT_KEYS: &[&str] = &[
     "stiffness",
     "mass",
     "com",
+    "torque_limit",
 ];
 const TIP_KEYS: &[&str] = &[
     "offset",
@@ -590,9 +591,23 @@ fn read_joint(r: &mut Reader, jt: &Table, has_full: bool) -> Res<(Joint, Option<
     }
     let mass = r.number(jt, "mass")?.unwrap_or(0.0);
     let com = r.vector2(jt, "com")?.unwrap_or_else(Vector2::zeros);
+    let torque_limit = r.number(jt, "torque_limit")?;
+    if let Some(l) = torque_limit {
+        if !(l > 0.0) {
+            return Err(r.error(
+                &jt.child("torque_limit"),
+                jt.get("torque_limit").and_then(span_of),
+                format!(
+                    "a torque limit must be > 0 (N m revolute, N prismatic; got {})",
+                    Shown(l)
+                ),
+            ));
+        }
+    }
     let mut joint = Joint::new(kind, offset, position);
     joint.mass = mass;
     joint.com = com;
+    joint.torque_limit = torque_limit;
     Ok((joint, stiffness))
 }
 

@@ -163,6 +163,9 @@ fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode) {
         }
         let _ = writeln!(out, "  mass = {}", num(j.mass));
         let _ = writeln!(out, "  com = {}", vec2(j.com.x, j.com.y));
+        if let Some(l) = j.torque_limit {
+            let _ = writeln!(out, "  torque_limit = {}", num(l));
+        }
     }
     let _ = writeln!(out, "\n  [finger.tip]");
     match f.tip {

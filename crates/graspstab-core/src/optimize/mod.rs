@@ -204,6 +204,16 @@ pub enum OptimizeError {
         /// What it must be.
         reason: &'static str,
     },
+    /// A joint's torque limit is not a finite value > 0.
+    #[error("{finger} joint {joint}: torque_limit = {value}: must be a finite value > 0 (N m revolute, N prismatic)")]
+    InvalidTorqueLimit {
+        /// Finger name.
+        finger: String,
+        /// Joint number from the base (1-based).
+        joint: usize,
+        /// The value given.
+        value: f64,
+    },
     /// No forces satisfy the constraints; `constraint` is the code of the one that binds
     /// (`sliding_fingers`, `min_force`, `max_force`, `friction_cone`, `torque_limit`,
     /// `finger_condition`, `margin`).
@@ -286,6 +296,19 @@ fn analysis_options(length: f64) -> Options {
 pub fn optimize(grasp: &Grasp, options: &OptimizeOptions) -> Result<ForceOptimum, OptimizeError> {
     check_options(options)?;
     crate::analysis::validate(grasp, None)?;
+    for f in &grasp.fingers {
+        for (j, joint) in f.joints.iter().enumerate() {
+            if let Some(l) = joint.torque_limit {
+                if !(l > 0.0 && l.is_finite()) {
+                    return Err(OptimizeError::InvalidTorqueLimit {
+                        finger: f.name.clone(),
+                        joint: j + 1,
+                        value: l,
+                    });
+                }
+            }
+        }
+    }
     let length = resolve_length(
         grasp,
         &Options {

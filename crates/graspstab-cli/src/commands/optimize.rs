@@ -1,0 +1,115 @@
+//! `graspstab optimize FILE`: the contact forces that make the grasp most stable
+//! (`graspstab_core::optimize`), with their analysis, as JSON.
+
+use graspstab_core::file::{grasp_to_toml, ForcesMode, GraspFile};
+use graspstab_core::optimize::{
+    margin_at_own_forces, optimize, ForceOptimum, Objective, OptimizeError, OptimizeOptions,
+};
+use graspstab_core::report::GraspReport;
+use serde_json::{json, Value};
+
+use crate::cli::OptimizeArgs;
+use crate::error::{file_error, CliError};
+use crate::input::read_grasp_file;
+use crate::output::{non_finite_paths, write_json, write_text_to};
+
+/// Runs `graspstab optimize`.
+pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
+    let file = read_grasp_file(&args.file)?;
+    let options = OptimizeOptions {
+        f_min: args.fmin,
+        f_max: args.fmax,
+        length: args.length,
+        objective: match args.min_grip {
+            Some(margin) => Objective::MinGrip { margin },
+            None => Objective::MaxMargin,
+        },
+    };
+    let best = optimize(&file.grasp, &options).map_err(|e| error_of(&file, e))?;
+    let analysis = GraspReport::new(&best.grasp, &best.analysis, None);
+    let bad = non_finite_paths(&analysis);
+    if let Some(first) = bad.first() {
+        return Err(file_error(
+            &file.origin,
+            "",
+            format!("the optimum gives a non-finite number at `{first}` of the output"),
+        )
+        .into());
+    }
+    let report = report_of(&file, &best, &options, analysis);
+    if let Some(out) = &args.write {
+        write_text_to(out, &grasp_to_toml(&best.grasp, ForcesMode::Explicit))?;
+    }
+    write_json(&report, args.pretty)
+}
+
+/// An optimiser error as the CLI reports it: bad options are usage errors (exit 2), the
+/// rest input errors about the file (exit 1).
+fn error_of(file: &GraspFile, e: OptimizeError) -> CliError {
+    match e {
+        OptimizeError::Grasp(g) => file.locate(&g).into(),
+        OptimizeError::InvalidOption { option, .. } => {
+            let flag = match option {
+                "f_min" => "--fmin",
+                "f_max" => "--fmax",
+                "min_grip" => "--min-grip",
+                other => other,
+            };
+            CliError::Usage(format!("{flag}: {e}"))
+        }
+        OptimizeError::InvalidTorqueLimit { .. } => {
+            file_error(&file.origin, "", e.to_string()).into()
+        }
+        other => file_error(&file.origin, "", other.to_string()).into(),
+    }
+}
+
+fn report_of(
+    file: &GraspFile,
+    best: &ForceOptimum,
+    options: &OptimizeOptions,
+    analysis: GraspReport,
+) -> Value {
+    let active: Vec<Value> = best
+        .active
+        .iter()
+        .map(|a| {
+            let (joint, side) = match *a {
+                graspstab_core::optimize::Active::TorqueLimit { joint, side, .. } => {
+                    (Some(joint + 1), Some(side))
+                }
+                graspstab_core::optimize::Active::FrictionCone { side, .. } => (None, Some(side)),
+                _ => (None, None),
+            };
+            json!({
+                "code": a.code(),
+                "finger": a.finger().map(|k| file.grasp.fingers[k].name.clone()),
+                "joint": joint,
+                "side": side,
+                "message": a.describe(&file.grasp),
+            })
+        })
+        .collect();
+    let (objective, required) = match options.objective {
+        Objective::MaxMargin => ("max_margin", None),
+        Objective::MinGrip { margin } => ("min_grip", Some(margin)),
+    };
+    let solver_margin = best.solver_margin.is_finite().then_some(best.solver_margin);
+    json!({
+        "name": file.grasp.name,
+        "objective": objective,
+        "required_margin": required,
+        "forces": best.forces.iter().map(|f| [f.x, f.y]).collect::<Vec<_>>(),
+        "margin": best.margin,
+        "solver_margin": solver_margin,
+        "length": best.length,
+        "total_normal_force": best.total_normal_force,
+        "least_squeeze": best.least_squeeze,
+        "active": active,
+        "file_margin": margin_at_own_forces(&file.grasp, best.length).ok(),
+        "f_min": options.f_min,
+        "f_max": options.f_max,
+        "solver": {"status": best.solver.status, "iterations": best.solver.iterations},
+        "analysis": analysis,
+    })
+}
