@@ -6,5 +6,6 @@ pub mod draw;
 pub mod eval;
 pub mod export;
 pub mod forces;
+pub mod optimize;
 pub mod sweep;
 pub mod verify;

@@ -163,6 +163,9 @@ fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode) {
         if let Some(i) = j.inertia {
             let _ = writeln!(out, "  inertia = {}", num(i));
         }
+        if let Some(l) = j.torque_limit {
+            let _ = writeln!(out, "  torque_limit = {}", num(l));
+        }
     }
     let _ = writeln!(out, "\n  [finger.tip]");
     match f.tip {
