@@ -1,5 +1,6 @@
 """Type stubs of graspstab (the compiled part is graspstab._graspstab)."""
 
+from dataclasses import dataclass
 from os import PathLike
 from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union, final
 
@@ -471,6 +472,7 @@ def sweep_plot(
     terms: Terms = ...,
 ) -> str: ...
 
+@dataclass
 class StiffnessMeasurement:
     """The static stiffness of the exported MuJoCo model, measured on the object."""
 
@@ -482,18 +484,8 @@ class StiffnessMeasurement:
     effective_mass: FloatArray
     penetration: float
     simulated_seconds: float
-    def __init__(
-        self,
-        stiffness: FloatArray,
-        by_contact_stiffness: FloatArray,
-        contact_stiffness: FloatArray,
-        following: FloatArray,
-        mass_matrix: FloatArray,
-        effective_mass: FloatArray,
-        penetration: float,
-        simulated_seconds: float,
-    ) -> None: ...
 
+@dataclass
 class Simulation:
     """A pushed grasp, simulated in MuJoCo."""
 
@@ -504,16 +496,6 @@ class Simulation:
     peak: float
     returned: bool
     stiffness: Optional[StiffnessMeasurement]
-    def __init__(
-        self,
-        time: FloatArray,
-        displacement: FloatArray,
-        length: float,
-        deviation: FloatArray,
-        peak: float,
-        returned: bool,
-        stiffness: Optional[StiffnessMeasurement],
-    ) -> None: ...
 
 def measure_stiffness(
     grasp: Grasp,

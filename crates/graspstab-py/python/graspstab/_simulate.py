@@ -21,7 +21,7 @@ OBJECT_JOINTS = ("object_x", "object_y", "object_zeta")
 
 def _mujoco() -> Any:
     try:
-        import mujoco
+        import mujoco  # type: ignore[import-untyped]
     except ImportError as e:  # pragma: no cover - depends on the environment
         raise ImportError(
             "graspstab.simulate and graspstab.measure_stiffness need MuJoCo: pip install mujoco"
@@ -136,8 +136,8 @@ def _settle(
     t0 = data.time
     while data.time - t0 < max_seconds:
         mujoco.mj_step(model, data, nstep=chunk)
-        disp = np.linalg.norm((data.qpos[dofs] - ref) * scale)
-        motion = np.linalg.norm(data.qvel[dofs] * scale) * 0.1
+        disp = float(np.linalg.norm((data.qpos[dofs] - ref) * scale))
+        motion = float(np.linalg.norm(data.qvel[dofs] * scale)) * 0.1
         if motion <= rel_tol * max(disp, 1e-300) and data.time - t0 > 0.05:
             break
     return float(data.time - t0)
