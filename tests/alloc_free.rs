@@ -180,3 +180,90 @@ fn the_counter_sees_allocations() {
     });
     assert_eq!(n, 1);
 }
+
+#[test]
+fn placing_a_finger_again_does_not_allocate() {
+    use graspstab::placement::{PlaceOptions, Placer, Target, TipAngle};
+    // A redundant finger (revolute, prismatic, revolute, revolute, θ_k solved: 5 unknowns,
+    // so every local solver runs) and Example 1's right finger (3 unknowns).
+    let mut redundant = yamada_example(1, 0.0).unwrap().fingers[0].clone();
+    redundant.joints.insert(
+        1,
+        Joint::new(JointKind::Prismatic, Pose::new(0.01, 0.0, 0.0), 0.005),
+    );
+    let three = yamada_example(1, 0.0).unwrap().fingers[0].clone();
+    let mut placer = Placer::new(PlaceOptions::default());
+    let target = |i: usize| Target {
+        point: nalgebra::Vector2::new(0.02, 0.0724 + 1e-4 * (i % 13) as f64),
+        normal: nalgebra::Vector2::new(1.0, 0.0),
+        size: 0.02,
+    };
+    let mut sizing = |finger: &Finger, tip| {
+        let placed = placer.place(finger, &target(0), tip).map(|p| p.residual);
+        assert!(matches!(placed, Ok(r) if r <= 1e-12), "{placed:?}");
+    };
+    sizing(&redundant, TipAngle::Solve);
+    sizing(&three, TipAngle::Keep);
+    let n = allocations_in(|| {
+        for i in 0..50 {
+            let a = placer
+                .place(&redundant, &target(i), TipAngle::Solve)
+                .map(|p| p.residual);
+            assert!(matches!(a, Ok(r) if r <= 1e-12));
+            let b = placer
+                .place(&three, &target(i), TipAngle::Keep)
+                .map(|p| p.residual);
+            assert!(matches!(b, Ok(r) if r <= 1e-12));
+        }
+    });
+    assert_eq!(n, 0, "{n} heap allocations in 100 placements");
+}
+
+#[test]
+fn outline_queries_do_not_allocate() {
+    use graspstab::shape::Shape;
+    use nalgebra::Vector2;
+    let shapes = [
+        Shape::circle(0.03).unwrap(),
+        Shape::ellipse(0.04, 0.015).unwrap(),
+        Shape::stadium(0.02, 0.01).unwrap(),
+        Shape::rectangle(0.04, 0.02, 0.004).unwrap(),
+        Shape::polygon(
+            &[
+                [-0.01, -0.01],
+                [0.03, -0.01],
+                [0.03, 0.005],
+                [0.005, 0.005],
+                [0.005, 0.03],
+                [-0.01, 0.03],
+            ],
+            0.002,
+        )
+        .unwrap(),
+        Shape::spline(&[
+            [0.03, 0.0],
+            [0.01, 0.02],
+            [0.0, 0.012],
+            [-0.01, 0.02],
+            [-0.03, 0.0],
+            [0.0, -0.02],
+        ])
+        .unwrap(),
+    ];
+    for shape in &shapes {
+        let mut sink = 0.0;
+        let n = allocations_in(|| {
+            for k in 0..50 {
+                let s = (f64::from(k) + 0.5) / 50.0;
+                let p = Vector2::new(0.05 * s - 0.02, 0.01);
+                sink += shape.at_s(s).map_or(0.0, |q| q.curvature);
+                sink += shape.at_angle(6.0 * s - 3.0).map_or(0.0, |q| q.arc_length);
+                sink += shape.closest_point(&p).s + shape.signed_distance(&p);
+                sink += shape.segment_depth(&p, &Vector2::new(0.0, -0.03));
+                sink += shape.perimeter() + shape.size();
+            }
+        });
+        assert!(sink.is_finite());
+        assert_eq!(n, 0, "{shape:?}");
+    }
+}

@@ -10,14 +10,16 @@
 //! | module | what lives there | paper |
 //! |---|---|---|
 //! | [`se2`] | planar frames, A_t, A_r, B, W | Yamada eq (1) |
+//! | [`shape`] | object outlines: circle, ellipse, stadium, rounded rectangle and polygon, spline | |
 //! | [`model`] | object, fingers, joints, tips, contacts | Section 2 |
+//! | [`placement`] | finger placement: joint positions that put a fingertip on a target point, normals opposed | eq (3), (12) |
 //! | [`analysis`] | G, H, finger conditions, verdict | eqs (14)-(41), App. A-D |
 //! | [`batch`] | many variants of a grasp at once, on all cores (feature `parallel`) | |
 //! | `boundary` (feature `toml`) | where the verdict changes as one file parameter varies | Section 4 |
 //! | [`analysis::sensitivity`] | ∂H/∂κ, H_rolling − H_sliding, ∂H/∂m | eqs (28), (36), (37), App. E, F |
 //! | [`forces`] | balancing contact forces (grip + weight) | Svinin eqs (12), (13) |
 //! | [`constant_force`] | constant-force rotational stability | Svinin et al. |
-//! | `report` (feature `serde`) | the JSON report of `graspstab eval` | grasp-format.md |
+//! | `report` (feature `serde`) | the JSON report of `graspstab eval` | eq (40), docs/grasp-files.md |
 //! | [`examples`] | the paper's Examples 1-6 | Section 4, Table 2 |
 //! | [`export`] | the grasp as a MuJoCo model (MJCF) | eqs (2), (4)-(7), (41) |
 //! | [`verify`] | exact-energy verifier: G, H by differentiating the exact energy numerically | eqs (2)-(12), (38)-(40) |
@@ -49,9 +51,11 @@ pub mod file;
 pub mod forces;
 mod linalg;
 pub mod model;
+pub mod placement;
 #[cfg(feature = "serde")]
 pub mod report;
 pub mod se2;
+pub mod shape;
 pub mod verify;
 
 pub use analysis::{analyse, Evaluator, GraspAnalysis, Options, Terms};

@@ -9,7 +9,7 @@ use serde_spanned::Spanned;
 
 use super::error::{unknown_key_reason, FileError, LineIndex, Position};
 use super::node::{span_of, Node};
-use super::ForcesMode;
+use super::{ForcesMode, MAX_FINGERS, MAX_JOINTS};
 use crate::error::Shown;
 use crate::model::{Contact, ContactModel, Finger, Fingertip, Grasp, Joint, JointKind, Object};
 use crate::se2::Pose;
@@ -19,7 +19,9 @@ type Res<T> = Result<T, FileError>;
 /// A string value and where it is in the file.
 type StrAt<'n> = (&'n str, Option<Range<usize>>);
 
-pub(crate) const TOP_KEYS: &[&str] = &["format", "name", "gravity", "object", "finger", "forces"];
+pub(crate) const TOP_KEYS: &[&str] = &[
+    "format", "name", "gravity", "length", "object", "finger", "forces",
+];
 const OBJECT_KEYS: &[&str] = &["mass", "com", "pose", "inertia"];
 const FORCES_KEYS: &[&str] = &["mode", "grip"];
 const FINGER_KEYS: &[&str] = &["name", "base", "stiffness", "joint", "tip", "contact"];
@@ -231,8 +233,15 @@ impl Reader<'_> {
         }
     }
 
-    /// An array of tables (`[[finger]]`), each with its 1-based key path.
-    fn tables<'n>(&mut self, t: &Table<'n>, key: &str) -> Res<Vec<Table<'n>>> {
+    /// An array of tables (`[[finger]]`), each with its 1-based key path; more than `max`
+    /// tables (`limit` names the limit) is an error at the first one too many.
+    fn tables<'n>(
+        &mut self,
+        t: &Table<'n>,
+        key: &str,
+        max: usize,
+        limit: &str,
+    ) -> Res<Vec<Table<'n>>> {
         let Some(v) = t.get(key) else {
             return Ok(Vec::new());
         };
@@ -240,6 +249,16 @@ impl Reader<'_> {
         let Node::Array(items) = v.get_ref() else {
             return Err(self.wrong_type(&path, v, &format!("an array of tables `[[{path}]]`")));
         };
+        if items.len() > max {
+            return Err(self.error(
+                &format!("{path}[{}]", max + 1),
+                span_of(&items[max]),
+                format!(
+                    "{} `[[{path}]]` tables; at most {max} are allowed ({limit})",
+                    items.len()
+                ),
+            ));
+        }
         let mut out = Vec::with_capacity(items.len());
         for (i, item) in items.iter().enumerate() {
             let p = format!("{path}[{}]", i + 1);
@@ -329,6 +348,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
             " (gravity acceleration [g_x, g_y] in m/s², e.g. [0.0, -9.8])",
         )
     })?;
+    let length = r.number(&top, "length")?;
     let forces = read_forces(&mut r, &top)?;
 
     let object_table = r.table(&top, "object")?.ok_or_else(|| {
@@ -346,7 +366,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
     let pose = r.pose(&object_table, "pose")?;
     let object_inertia = r.inertia(&object_table, "inertia")?;
 
-    let finger_tables = r.tables(&top, "finger")?;
+    let finger_tables = r.tables(&top, "finger", MAX_FINGERS, "MAX_FINGERS")?;
     if finger_tables.is_empty() {
         return Err(r.missing(&top, "finger", " (at least one `[[finger]]` table)"));
     }
@@ -374,6 +394,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
     object.com = com;
     let mut grasp = Grasp::new([gravity.x, gravity.y], object, fingers);
     grasp.name = name.unwrap_or_default();
+    grasp.length = length;
     Ok(Parsed {
         grasp,
         forces,
@@ -472,7 +493,7 @@ fn read_finger(r: &mut Reader, ft: &Table, k: usize, forces: &ForcesMode) -> Res
         None => None,
         Some(v) => Some(read_matrix(r, &ft.child("stiffness"), v)?),
     };
-    let joint_tables = r.tables(ft, "joint")?;
+    let joint_tables = r.tables(ft, "joint", MAX_JOINTS, "MAX_JOINTS")?;
     let n = joint_tables.len();
     let mut joints = Vec::with_capacity(n);
     let mut diagonal = Vec::with_capacity(n);
