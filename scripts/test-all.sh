@@ -22,6 +22,13 @@ RUSTDOCFLAGS="-D warnings" cargo doc --quiet --no-deps --all-features -p graspst
 echo "== cargo test"
 cargo test --workspace --all-features
 
+# A mid-size run of the seeded verifier campaigns (3x the default: 600 random grasps and
+# 300 sliding-heavy ones; 69 s on 2 cores shared at load 19, well under that on CI's; the
+# same flags as above, so nothing is rebuilt).
+# The long campaigns are run by hand: docs/verification.md.
+echo "== random-grasp campaign, 600 + 300 cases"
+GRASPSTAB_RANDOM_CASES=600 cargo test --workspace --all-features --test random_grasps
+
 if [ -f crates/graspstab-py/pyproject.toml ]; then
   echo "== python wheel + pytest"
   VENV="${GRASPSTAB_VENV:-target/venv-test}"
@@ -32,8 +39,11 @@ if [ -f crates/graspstab-py/pyproject.toml ]; then
   "$VENV/bin/python" -m pip install --quiet -r crates/graspstab-py/requirements-test.txt
   "$VENV/bin/python" -m maturin build --release -m crates/graspstab-py/Cargo.toml -o "$WHEELS" --quiet
   "$VENV/bin/python" -m pip install --quiet --force-reinstall --no-deps "$WHEELS"/graspstab-*.whl
-  # The suite reads the vectors in tests/vectors (or $GRASPSTAB_VECTORS) and uses the CLI
-  # built by `cargo test` above (or $GRASPSTAB_CLI) for the JSON-equality test.
+  # The suite reads the vectors in tests/vectors (or $GRASPSTAB_VECTORS) and compares
+  # with the CLI that `cargo test` above just built (never an older release build).
+  TARGET="${CARGO_TARGET_DIR:-target}"
+  case "$TARGET" in /*) ;; *) TARGET="$(pwd)/$TARGET" ;; esac
+  export GRASPSTAB_CLI="${GRASPSTAB_CLI:-$TARGET/debug/graspstab}"
   (cd crates/graspstab-py && "$VENV/bin/python" -m pytest -q tests)
   rm -rf "$WHEELS"
 fi
