@@ -262,7 +262,7 @@ class TestErrors:
             gs.Grasp([yamada_finger(1.0, "r")], gravity=(0, -9.8), object=object(), grip=1.0)  # type: ignore[arg-type]
         with pytest.raises(TypeError, match="dtype"):
             balanced.joint_positions = np.zeros((2, 3), dtype=complex)
-        with pytest.raises(TypeError):
+        with pytest.raises(TypeError, match=r"forces: expected a float64 array of shape \(2, 2\)"):
             balanced.forces = "no"
 
     def test_error_pickles(self) -> None:

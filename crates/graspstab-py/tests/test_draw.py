@@ -29,7 +29,7 @@ def test_grasp_picture(balanced: gs.Grasp) -> None:
 
 
 def test_draw_errors(balanced: gs.Grasp) -> None:
-    with pytest.raises(gs.GraspError):
+    with pytest.raises(gs.GraspError, match="leave no room for a .* legend"):
         balanced.draw(width=10, height=10)  # too small for its legend
     g = balanced.copy()
     g.joint_positions = [[np.pi / 4] * 3, [1e-9, 0.0, 0.0]]
