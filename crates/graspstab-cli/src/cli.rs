@@ -71,9 +71,12 @@ impl From<TermsArg> for Terms {
 }
 
 const EVAL_AFTER_HELP: &str = "\
-Output (docs/grasp-files.md): `wrench` G and `stiffness` H in the object frame (eq 40),
-`eigenvalues` ascending with `eigenvectors[i]` belonging to `eigenvalues[i]`, `stable`
-and `reasons`, the object's own terms, and per finger `force`, `joint_torques` (eq 41),
+Output (docs/grasp-files.md): `report_format`, `wrench` G and `stiffness` H in the
+object frame (eq 40), `eigenvalues` ascending with `eigenvectors[i]` belonging to
+`eigenvalues[i]`, `length` L and `scaled_eigenvalues` (of D H D, D = diag(1, 1, 1/L), all
+in N/m: the verdict's positivity test is on these), `stable` and `reasons`, `why` (the
+smallest scaled eigenvalue split by finger and by term: joint springs, link gravity,
+contact force, contact curvature, object gravity), `units`, the object's own terms, and per finger `force`, `joint_torques` (eq 41),
 `stability_condition` (1x1 rolling, 2x2 sliding), `wrench`, `stiffness` and more.
 One JSON object for one file, a JSON array of objects (in argument order) for several.
 If any file is invalid, nothing is printed on stdout, every error goes to stderr and the
@@ -84,6 +87,7 @@ Examples:
   graspstab eval examples/*.toml > all.json
   graspstab eval --sensitivity grasp.toml
   graspstab eval --terms structural grasp.toml
+  graspstab eval --length 0.05 grasp.toml     # the margin for a 5 cm lever arm
   cat grasp.toml | graspstab eval -";
 
 /// Arguments of `graspstab eval`.
@@ -107,11 +111,17 @@ pub struct EvalArgs {
     /// Indent the JSON.
     #[arg(long)]
     pub pretty: bool,
+    /// The length L (m, > 0) of the unit-free margin: the scaled eigenvalues are those of
+    /// D H D, D = diag(1, 1, 1/L). Overrides the file's `length`; default: the largest
+    /// distance from the object-frame origin to a contact point.
+    #[arg(long, value_name = "METRES", value_parser = parse_length)]
+    pub length: Option<f64>,
 }
 
 const BOUNDARY_AFTER_HELP: &str = "\
 KEY is any key `graspstab sweep` takes (`object.mass`, `forces.grip`,
-`finger[*].joint[2].position`, ...). The interval FROM..TO is first sampled at SAMPLES
+`finger[*].joint[2].position`, ...). --length L sets the margin's length as for `eval`.
+The interval FROM..TO is first sampled at SAMPLES
 evenly spaced values (both ends included, SAMPLES >= 2); every change of the verdict
 between neighbouring samples is then narrowed by bisection to a bracket of --tolerance
 times the interval's width. The verdict has three states: stable, unstable, and invalid
@@ -121,8 +131,8 @@ closer together than the sample spacing can be missed: raise SAMPLES.
 Output (JSON): `key`, `lower`, `upper`, the states `at_lower` and `at_upper`, and
 `boundaries` in increasing value, each with `value` (the middle of its bracket), and
 `below` and `above`: the value, state, eigenvalues of H and reasons (codes and messages)
-just below and just above it. At a boundary caused by H the smallest eigenvalue crosses
-the verdict's threshold (1e-12 times the largest; see `eval`). In balance mode the
+just below and just above it. At a boundary caused by H the smallest scaled eigenvalue
+crosses the verdict's threshold (1e-12 times the largest; see `eval`). In balance mode the
 forces are solved again at every value. An interval with no change gives `boundaries: []`
 and exits 0.
 
@@ -155,6 +165,11 @@ pub struct BoundaryArgs {
     /// Indent the JSON.
     #[arg(long)]
     pub pretty: bool,
+    /// The length L (m, > 0) of the unit-free margin: the scaled eigenvalues are those of
+    /// D H D, D = diag(1, 1, 1/L). Overrides the file's `length`; default: the largest
+    /// distance from the object-frame origin to a contact point.
+    #[arg(long, value_name = "METRES", value_parser = parse_length)]
+    pub length: Option<f64>,
 }
 
 const CHECK_AFTER_HELP: &str = "\
@@ -162,12 +177,15 @@ Prints the object pose used (and whether it was defaulted to the contact centroi
 contact point in the base and in the object frame, the contact forces (solved by
 forces.mode = \"balance\" or given), the equilibrium residual, the verdict, and warnings:
 a finger near a kinematic singularity, a friction cone violated (when contact.friction
-is given), a finger that pulls. Warnings do not change the exit code; an invalid file
+is given), a finger that does not press. After the verdict, why: the margin (smallest
+scaled eigenvalue, N/m) split into each finger's joint springs, link gravity, contact
+force and contact curvature terms and the object's gravity. Warnings do not change the exit code; an invalid file
 exits 1 with file:line:column: key: reason.
 
 Examples:
   graspstab check examples/yamada-example-1.toml
-  graspstab check --singularity-threshold 0.05 grasp.toml";
+  graspstab check --singularity-threshold 0.05 grasp.toml
+  graspstab check --length 0.05 grasp.toml";
 
 /// Arguments of `graspstab check`.
 #[derive(Debug, Args)]
@@ -184,6 +202,11 @@ pub struct CheckArgs {
     /// (translational rows divided by the finger's length), is below this.
     #[arg(long, value_name = "RATIO", default_value_t = 0.02)]
     pub singularity_threshold: f64,
+    /// The length L (m, > 0) of the unit-free margin: the scaled eigenvalues are those of
+    /// D H D, D = diag(1, 1, 1/L). Overrides the file's `length`; default: the largest
+    /// distance from the object-frame origin to a contact point.
+    #[arg(long, value_name = "METRES", value_parser = parse_length)]
+    pub length: Option<f64>,
 }
 
 /// Output format of `graspstab sweep`.
@@ -207,6 +230,9 @@ the last one varies fastest. In balance mode the forces are solved again at ever
 Each row: the parameter values, `stable`, `equilibrium`, `reasons` (codes, `;`-separated
 in CSV), the eigenvalues of H ascending, and per finger the contact force, the joint
 torques, the eigenvalues of the stability condition and whether the finger is stable.
+After `error`, appended: `length`, `scaled_eigenvalue_1..3` (N/m) and per finger
+`presses` and, for a contact with a friction coefficient, `friction_ratio` |f_y|/(-f_x)
+and `inside_friction_cone`.
 A grid point where the grasp is invalid (e.g. a singular finger) gives a row with the
 `error` column set; the exit code is 1 only when no point at all could be evaluated.
 The grid points are evaluated on all cores (RAYON_NUM_THREADS=N limits them); the rows
@@ -248,6 +274,11 @@ pub struct SweepArgs {
     /// forces, joint torques, finger conditions and each eigenvalue, as Figs 3c-h.
     #[arg(long, value_name = "OUT.svg")]
     pub plot: Option<PathBuf>,
+    /// The length L (m, > 0) of the unit-free margin: the scaled eigenvalues are those of
+    /// D H D, D = diag(1, 1, 1/L). Overrides the file's `length`; default: the largest
+    /// distance from the object-frame origin to a contact point.
+    #[arg(long, value_name = "METRES", value_parser = parse_length)]
+    pub length: Option<f64>,
 }
 
 /// Output format of `graspstab verify`.
@@ -380,5 +411,16 @@ fn positive_number(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(x) if x > 0.0 && x.is_finite() => Ok(x),
         _ => Err(format!("'{s}' is not a positive number")),
+    }
+}
+
+/// A `--length` value: a finite number > 0 (metres).
+fn parse_length(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(l) if l > 0.0 && l.is_finite() => Ok(l),
+        Ok(l) => Err(format!(
+            "the length must be a finite number > 0 (metres), got {l}"
+        )),
+        Err(e) => Err(format!("not a number: {e}")),
     }
 }

@@ -67,7 +67,21 @@ pub fn analyse_file(file: &GraspFile, terms: Terms) -> Result<GraspAnalysis, Fil
         terms,
         ..Options::default()
     };
-    analyse(&file.grasp, &options).map_err(|e| file.locate(&e))
+    analyse_file_with(file, &options)
+}
+
+/// [`analyse_file`] with all of the analysis options (e.g. `--length`).
+pub fn analyse_file_with(file: &GraspFile, options: &Options) -> Result<GraspAnalysis, FileError> {
+    analyse(&file.grasp, options).map_err(|e| file.locate(&e))
+}
+
+/// The why-breakdown of an analysis of `file` made with `options`.
+pub fn why_of(
+    file: &GraspFile,
+    analysis: &GraspAnalysis,
+    options: &Options,
+) -> Result<graspstab_core::analysis::why::Why, FileError> {
+    graspstab_core::analysis::why::why(&file.grasp, analysis, options).map_err(|e| file.locate(&e))
 }
 
 /// The sensitivities of an analysis made with [`Terms::Full`].

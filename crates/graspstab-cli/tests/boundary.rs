@@ -33,7 +33,14 @@ fn example_3_turns_unstable_near_0_93_kg() {
     assert_eq!(below["state"], "stable");
     assert_eq!(below["reasons"].as_array().unwrap().len(), 0);
     assert_eq!(above["state"], "unstable");
-    assert_eq!(above["reasons"][0]["code"], "non_positive_eigenvalue");
+    // Bisected to the threshold: the unstable side's margin is at most tau * max (positive
+    // but below it, or <= 0).
+    let code = above["reasons"][0]["code"].as_str().unwrap();
+    assert!(
+        ["non_positive_eigenvalue", "eigenvalue_below_tolerance"].contains(&code),
+        "{code}"
+    );
+    assert_eq!(below["scaled_eigenvalues"].as_array().unwrap().len(), 3);
     let width = above["value"].as_f64().unwrap() - below["value"].as_f64().unwrap();
     assert!(width > 0.0 && width <= 2.0 * 1.01e-12, "{width}");
     assert_eq!(below["eigenvalues"].as_array().unwrap().len(), 3);

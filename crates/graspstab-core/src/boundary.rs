@@ -5,8 +5,11 @@
 //! [`stability_boundaries`] samples the interval evenly, then locates every change of the
 //! verdict between two neighbouring samples by bisection, to a bracket of relative width
 //! [`BoundaryOptions::tolerance`]. The verdict is that of [`crate::analysis`]: at a
-//! boundary where the grasp stops being stable because of H, its smallest eigenvalue
-//! crosses the verdict's threshold ([`Options::eigen_tolerance`] times the largest).
+//! boundary where the grasp stops being stable because of H, its smallest *scaled*
+//! eigenvalue (the margin, [`crate::analysis::margin`]) crosses the verdict's threshold
+//! ([`Options::eigen_tolerance`] times the largest). The value is bisected, not
+//! interpolated (a sweep plot's dashed line is a linear interpolation between its grid
+//! points, and says so).
 //! Two changes closer together than the sample spacing can be missed: raise
 //! [`BoundaryOptions::samples`] to resolve them.
 
@@ -79,6 +82,10 @@ pub struct Side {
     pub state: State,
     /// The eigenvalues of H there, ascending (`None` when invalid).
     pub eigenvalues: Option<[f64; 3]>,
+    /// The scaled eigenvalues there (N/m, [`crate::analysis::margin`]; `None` when
+    /// invalid): the first is the margin, whose sign change is the boundary when H causes
+    /// it.
+    pub scaled_eigenvalues: Option<[f64; 3]>,
     /// Why it is not stable: the reasons of an unstable grasp, or for an invalid one its
     /// error with the code `invalid`; empty when stable.
     pub reasons: Vec<ReasonReport>,
@@ -271,6 +278,7 @@ impl Probe<'_> {
                 message: e.to_string(),
             }],
             eigenvalues: None,
+            scaled_eigenvalues: None,
         };
         if let Err(e) = self.file.set(self.key, value) {
             return invalid(e);
@@ -286,6 +294,7 @@ impl Probe<'_> {
                 },
                 reasons: ReasonReport::all(&self.file.grasp, &a),
                 eigenvalues: Some(a.eigenvalues.into()),
+                scaled_eigenvalues: Some(a.scaled_eigenvalues.into()),
             },
         }
     }

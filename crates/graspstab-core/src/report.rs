@@ -17,6 +17,7 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use serde::Serialize;
 
 use crate::analysis::sensitivity::{FingerSensitivity, Sensitivity};
+use crate::analysis::why::Why;
 use crate::analysis::{FingerAnalysis, GraspAnalysis, Reason, StabilityCondition};
 use crate::constant_force::ConstantForceSummary;
 use crate::model::{ContactModel, Grasp};
@@ -98,10 +99,35 @@ pub struct ObjectReport {
 pub struct FrictionReport {
     /// The Coulomb coefficient μ of the file.
     pub coefficient: f64,
-    /// |f_y| / |f_x|.
+    /// |f_y| / (−f_x) (`f64::MAX` when the finger does not press and f_y ≠ 0).
     pub ratio: f64,
-    /// |f_y| ≤ μ |f_x|.
+    /// The verdict's test: |f_y| ≤ μ·(−f_x) + τ_f·F (no `outside_friction_cone` reason
+    /// for this finger).
     pub inside_cone: bool,
+}
+
+impl FrictionReport {
+    /// The friction-cone check of finger `k` of `analysis` (of `grasp`), `None` when its
+    /// contact gives no friction coefficient.
+    pub fn of(grasp: &Grasp, analysis: &GraspAnalysis, k: usize) -> Option<FrictionReport> {
+        let mu = grasp.fingers.get(k)?.contact.friction?;
+        let f = analysis.fingers.get(k)?.force;
+        let ratio = if f.y == 0.0 {
+            0.0
+        } else if f.x < 0.0 {
+            f.y.abs() / -f.x
+        } else {
+            f64::MAX
+        };
+        Some(FrictionReport {
+            coefficient: mu,
+            ratio,
+            inside_cone: !analysis
+                .reasons
+                .iter()
+                .any(|r| matches!(r, Reason::OutsideFrictionCone { finger, .. } if *finger == k)),
+        })
+    }
 }
 
 /// Fingertip and object curvature at the contact.
@@ -165,7 +191,7 @@ pub struct FingerReport {
 }
 
 impl FingerReport {
-    fn new(grasp: &Grasp, k: usize, f: &FingerAnalysis) -> Self {
+    fn new(grasp: &Grasp, analysis: &GraspAnalysis, k: usize, f: &FingerAnalysis) -> Self {
         let finger = &grasp.fingers[k];
         let q_cols = match f.model {
             ContactModel::Rolling => 1,
@@ -200,22 +226,7 @@ impl FingerReport {
                 kappa_o: f.object_curvature,
                 kappa_f: f.finger_curvature,
             },
-            friction: finger.contact.friction.map(|mu| {
-                let ratio = if f.force.x == 0.0 {
-                    if f.force.y == 0.0 {
-                        0.0
-                    } else {
-                        f64::MAX
-                    }
-                } else {
-                    f.force.y.abs() / f.force.x.abs()
-                };
-                FrictionReport {
-                    coefficient: mu,
-                    ratio,
-                    inside_cone: f.force.y.abs() <= mu * f.force.x.abs(),
-                }
-            }),
+            friction: FrictionReport::of(grasp, analysis, k),
         }
     }
 }
@@ -401,8 +412,74 @@ pub struct GraspReport {
     /// coincident contact points).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub constant_force: Option<ConstantForceSummary>,
+    /// The why-breakdown of the margin (`graspstab eval`, `check`; absent unless asked
+    /// for with [`GraspReport::with_why`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub why: Option<WhyReport>,
     /// The units of the numbers, by key.
     pub units: &'static Units,
+}
+
+/// One finger's parts of the margin ([`crate::analysis::why::FingerParts`]), N/m.
+#[derive(Clone, Debug, Serialize)]
+pub struct FingerWhyReport {
+    /// Finger name.
+    pub name: String,
+    /// q_dᵀ S_k q_d.
+    pub joint_springs: f64,
+    /// q_dᵀ S_gk q_d.
+    pub link_gravity: f64,
+    /// q_dᵀ S_Lfk q_d.
+    pub contact_force: f64,
+    /// The S_κk term (curvatures, rolling or sliding, object turn).
+    pub contact_curvature: f64,
+    /// The finger's sum.
+    pub total: f64,
+}
+
+/// The why-breakdown of the margin ([`Why`]): along the direction of the smallest
+/// scaled eigenvalue, each finger's and each kind of term's part of it (N/m).
+#[derive(Clone, Debug, Serialize)]
+pub struct WhyReport {
+    /// The smallest scaled eigenvalue (N/m).
+    pub margin: f64,
+    /// Its unit eigenvector in (x, y, L·ζ).
+    pub direction: [f64; 3],
+    /// The object displacement ε = (x, y, ζ) the parts are taken along (m, m, rad).
+    pub displacement: [f64; 3],
+    /// εᵀ H_go ε: the object's weight (eq 39).
+    pub object_gravity: f64,
+    /// Per finger.
+    pub fingers: Vec<FingerWhyReport>,
+    /// The sum of every part (equal to `margin` up to round-off).
+    pub total: f64,
+}
+
+impl WhyReport {
+    /// The report of `why` for `grasp` (its finger names).
+    pub fn new(grasp: &Grasp, why: &Why) -> Self {
+        WhyReport {
+            margin: why.margin,
+            direction: vec3(&why.direction),
+            displacement: vec3(&why.parts.displacement),
+            object_gravity: why.parts.object_gravity,
+            fingers: why
+                .parts
+                .fingers
+                .iter()
+                .zip(&grasp.fingers)
+                .map(|(p, f)| FingerWhyReport {
+                    name: f.name.clone(),
+                    joint_springs: p.joint_springs,
+                    link_gravity: p.link_gravity,
+                    contact_force: p.contact_force,
+                    contact_curvature: p.contact_curvature,
+                    total: p.total(),
+                })
+                .collect(),
+            total: why.total(),
+        }
+    }
 }
 
 impl GraspReport {
@@ -432,11 +509,18 @@ impl GraspReport {
                 .fingers
                 .iter()
                 .enumerate()
-                .map(|(k, f)| FingerReport::new(grasp, k, f))
+                .map(|(k, f)| FingerReport::new(grasp, analysis, k, f))
                 .collect(),
             sensitivity: sensitivity.map(SensitivityReport::from),
             constant_force: ConstantForceSummary::of_grasp(grasp, analysis).ok(),
+            why: None,
             units: &UNITS,
         }
+    }
+
+    /// The report with its `why` key: the breakdown `why` of this analysis's margin.
+    pub fn with_why(mut self, grasp: &Grasp, why: &Why) -> Self {
+        self.why = Some(WhyReport::new(grasp, why));
+        self
     }
 }

@@ -21,15 +21,16 @@ fn search(file: &GraspFile, key: &str, from: f64, to: f64) -> Boundaries {
     stability_boundaries(file, key, from, to, &BoundaryOptions::default()).unwrap()
 }
 
-/// At a stable/unstable boundary the smallest eigenvalue of H crosses the verdict's
-/// threshold (an eigenvalue counts as positive above `eigen_tolerance · max|λ|`): above it
-/// on the stable side, not above it on the other, and equal to it within the bracket.
+/// At a stable/unstable boundary the smallest *scaled* eigenvalue crosses the verdict's
+/// threshold (a scaled eigenvalue counts as positive above `eigen_tolerance · max|λ̃|`):
+/// above it on the stable side, not above it on the other, and equal to it within the
+/// bracket.
 fn assert_eigenvalue_crosses_the_threshold(b: &Boundaries) {
     let tol = Options::default().eigen_tolerance;
     for edge in &b.boundaries {
         let (lo, hi) = (
-            edge.below.eigenvalues.unwrap(),
-            edge.above.eigenvalues.unwrap(),
+            edge.below.scaled_eigenvalues.unwrap(),
+            edge.above.scaled_eigenvalues.unwrap(),
         );
         let margin = |l: [f64; 3]| l[0] - tol * l[2].abs();
         assert!((margin(lo) > 0.0) != (margin(hi) > 0.0), "{lo:?} {hi:?}");
@@ -56,7 +57,13 @@ fn example_1_holds_objects_up_to_about_2_2_grams() {
     assert_eq!(edge.below.state, State::Stable);
     assert!(edge.below.reasons.is_empty());
     assert_eq!(edge.above.state, State::Unstable);
-    assert_eq!(edge.above.reasons[0].code, "non_positive_eigenvalue");
+    // Within the bracket the margin is at the threshold: positive but below it, or <= 0.
+    assert!(
+        ["non_positive_eigenvalue", "eigenvalue_below_tolerance"]
+            .contains(&edge.above.reasons[0].code),
+        "{:?}",
+        edge.above.reasons
+    );
     assert_eigenvalue_crosses_the_threshold(&b);
 }
 

@@ -3,7 +3,8 @@
 //! report of `graspstab eval` ([`GraspReport`]).
 
 use graspstab_core::analysis::sensitivity::Sensitivity;
-use graspstab_core::analysis::{FingerAnalysis, GraspAnalysis, Terms};
+use graspstab_core::analysis::why::why;
+use graspstab_core::analysis::{FingerAnalysis, GraspAnalysis, Options, Terms};
 use graspstab_core::file::{grasp_to_toml, ForcesMode};
 use graspstab_core::model::Grasp;
 use graspstab_core::report::GraspReport;
@@ -118,7 +119,16 @@ impl PyAnalysis {
     fn report(&self) -> GraspReport {
         let mut r = GraspReport::new(&self.grasp, &self.analysis, self.sensitivity.as_ref());
         r.terms = self.terms.as_str();
-        r
+        let options = Options {
+            terms: self.terms,
+            ..Options::default()
+        };
+        // As `graspstab eval`: the why-breakdown of the margin (it fails only where the
+        // analysis itself would have).
+        match why(&self.grasp, &self.analysis, &options) {
+            Ok(w) => r.with_why(&self.grasp, &w),
+            Err(_) => r,
+        }
     }
 
     fn report_value(&self) -> PyResult<Value> {
@@ -183,6 +193,35 @@ impl PyAnalysis {
         mat3(py, &self.analysis.eigenvectors)
     }
 
+    /// The length L (m) of the scaled eigenvalues: the grasp's `length`, else the largest
+    /// distance from the object-frame origin to a contact point.
+    #[getter]
+    fn length(&self) -> f64 {
+        self.analysis.length
+    }
+
+    /// Eigenvalues of D H D, D = diag(1, 1, 1/L), ascending, (3,), all in N/m: the
+    /// verdict's positivity test (1e-12 of the largest in magnitude) is on these.
+    #[getter]
+    fn scaled_eigenvalues<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        vec3(py, &self.analysis.scaled_eigenvalues)
+    }
+
+    /// The unit-free stability margin: the smallest scaled eigenvalue (N/m).
+    #[getter]
+    fn margin(&self) -> f64 {
+        self.analysis.margin()
+    }
+
+    /// Why the margin is what it is, as the `why` object of the JSON: along the
+    /// direction of the smallest scaled eigenvalue, `object_gravity` and per finger
+    /// `joint_springs`, `link_gravity`, `contact_force`, `contact_curvature` and `total`
+    /// (N/m); the parts add up to `margin`.
+    #[getter]
+    fn why<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, &self.report_value()?["why"], false)
+    }
+
     /// G_go: the object's weight as a wrench in Σ_bo (eq 39), (3,).
     #[getter]
     fn object_wrench<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
@@ -201,16 +240,18 @@ impl PyAnalysis {
         self.analysis.equilibrium
     }
 
-    /// In equilibrium, every eigenvalue of H > 0, every finger condition positive definite
-    /// and every finger pressing.
+    /// In equilibrium, every scaled eigenvalue above 1e-12 of the largest, every finger
+    /// condition positive definite, every finger pressing (−f_x > 1e-9 of the force
+    /// scale) and inside its friction cone where a coefficient is given.
     #[getter]
     fn stable(&self) -> bool {
         self.analysis.stable()
     }
 
     /// Why the grasp is not stable: a list of `{"code": ..., "message": ...}` (empty when
-    /// stable). Codes: `not_in_equilibrium`, `non_positive_eigenvalue`,
-    /// `finger_condition_fails`, `finger_pulls`.
+    /// stable). Codes: those of `graspstab.REASONS` (`not_in_equilibrium`,
+    /// `non_positive_eigenvalue`, `eigenvalue_below_tolerance`, `finger_condition_fails`,
+    /// `finger_pulls`, `no_normal_force`, `outside_friction_cone`).
     #[getter]
     fn reasons<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let names: Vec<&str> = self.grasp.fingers.iter().map(|f| f.name.as_str()).collect();
@@ -539,5 +580,5 @@ pub(crate) fn _analysis_from_toml(
     sensitivity: bool,
     terms: &str,
 ) -> PyResult<PyAnalysis> {
-    crate::grasp::loads(py, text, "<pickled analysis>")?.evaluate(py, sensitivity, terms)
+    crate::grasp::loads(py, text, "<pickled analysis>")?.evaluate(py, sensitivity, terms, None)
 }

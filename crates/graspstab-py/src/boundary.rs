@@ -18,7 +18,7 @@ use crate::grasp::PyGrasp;
 /// interval's width. Returns the dict of `graspstab boundary`'s JSON (without `file`):
 /// `key`, `lower`, `upper`, `at_lower`, `at_upper` ("stable", "unstable" or "invalid"),
 /// `boundaries` (each with `value`, and `below` / `above`: `value`, `state`,
-/// `eigenvalues`, `reasons`) and `evaluations`. Changes closer together than the sample
+/// `eigenvalues`, `scaled_eigenvalues`, `reasons`) and `evaluations`. Changes closer together than the sample
 /// spacing can be missed: raise `samples`. The GIL is released while it runs.
 // The keyword arguments are the Python API.
 #[allow(clippy::too_many_arguments)]

@@ -7,7 +7,7 @@ use graspstab_core::analysis::sensitivity::sensitivity;
 use graspstab_core::analysis::{analyse, Options, Terms};
 use graspstab_core::draw::DrawOptions;
 use graspstab_core::file::{self, FileError, ForcesMode, GraspFile};
-use graspstab_core::model::{Finger, Fingertip};
+use graspstab_core::model::{Finger, Fingertip, Grasp};
 use graspstab_core::GraspError;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -285,17 +285,35 @@ impl PyGrasp {
     /// terms: `"full"` (the complete model) or `"structural"` (joint springs and kinematics
     ///     only, no force- or gravity-dependent terms).
     ///
+    /// length: the length L (m, > 0) of the scaled eigenvalues (`--length`), overriding
+    ///     the grasp's own `length`; default: the largest contact distance.
+    ///
     /// Raises `GraspError` naming the finger's key when the grasp cannot be analysed (a
     /// singular finger Jacobian, ...). An unstable grasp is a result, not an error.
-    #[pyo3(signature = (sensitivity = false, terms = "full"))]
+    #[pyo3(signature = (sensitivity = false, terms = "full", length = None))]
     pub(crate) fn evaluate(
         &self,
         py: Python<'_>,
         sensitivity: bool,
         terms: &str,
+        length: Option<f64>,
     ) -> PyResult<PyAnalysis> {
         let options = Self::options(terms)?;
-        let grasp = &self.file.grasp;
+        let with_length;
+        let mut grasp = &self.file.grasp;
+        if let Some(l) = length {
+            if !(l > 0.0 && l.is_finite()) {
+                return Err(PyValueError::new_err(format!(
+                    "length must be a finite number > 0 (metres), got {l}"
+                )));
+            }
+            // Kept in the grasp the analysis stores, so a pickled copy has it too.
+            with_length = Grasp {
+                length: Some(l),
+                ..grasp.clone()
+            };
+            grasp = &with_length;
+        }
         let analysis = analyse(grasp, &options).map_err(|e| self.core_error(py, &e))?;
         let sens = if sensitivity {
             Some(self::sensitivity(grasp, &analysis).map_err(|e| self.core_error(py, &e))?)

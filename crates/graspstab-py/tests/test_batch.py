@@ -213,13 +213,29 @@ def test_batch_results_pickle(balanced: gs.Grasp) -> None:
 def test_batch_says_why_each_row_is_unstable(balanced: gs.Grasp, example1_file: Path) -> None:
     # Rows: stable (no object weight); the fingers pulling (a negative grip); tipping over.
     r = gs.evaluate_batch(balanced, grip=[10.0, -10.0, 10.0], object_mass=[0.0, 0.0, 0.5])
-    assert gs.REASONS == ("not_in_equilibrium", "non_positive_eigenvalue", "finger_condition_fails", "finger_pulls")
+    assert gs.REASONS == (
+        "not_in_equilibrium",
+        "non_positive_eigenvalue",
+        "finger_condition_fails",
+        "finger_pulls",
+        "eigenvalue_below_tolerance",
+        "no_normal_force",
+        "outside_friction_cone",
+    )
     assert r.reason_flags.dtype == np.uint8 and r.equilibrium.dtype == np.bool_
     assert r.stable.tolist() == [True, False, False] and r.equilibrium.all()
     assert r.reason_flags.tolist() == [0, 8, 2]
     assert r.reason("finger_pulls").tolist() == [False, True, False]
     assert r.reason("non_positive_eigenvalue").tolist() == [False, False, True]
-    assert r.reason_counts() == {"not_in_equilibrium": 0, "non_positive_eigenvalue": 1, "finger_condition_fails": 0, "finger_pulls": 1}
+    assert r.reason_counts() == {
+        "not_in_equilibrium": 0,
+        "non_positive_eigenvalue": 1,
+        "finger_condition_fails": 0,
+        "finger_pulls": 1,
+        "eigenvalue_below_tolerance": 0,
+        "no_normal_force": 0,
+        "outside_friction_cone": 0,
+    }
     with pytest.raises(ValueError, match="code must be one of"):
         r.reason("unstable")
     d = r.to_dict()

@@ -19,7 +19,9 @@ def test_example_1_holds_objects_up_to_about_2_2_grams() -> None:
     [edge] = b["boundaries"]
     assert abs(edge["value"] - 0.00217) < 1e-5
     assert edge["below"]["state"] == "stable" and edge["below"]["reasons"] == []
-    assert edge["above"]["reasons"][0]["code"] == "non_positive_eigenvalue"
+    # Bisected to the threshold: the unstable side's margin is positive but below it, or <= 0.
+    assert edge["above"]["reasons"][0]["code"] in ("non_positive_eigenvalue", "eigenvalue_below_tolerance")
+    assert edge["below"]["scaled_eigenvalues"][0] > 0.0
     assert 0.0 < edge["above"]["value"] - edge["below"]["value"] <= 0.01 * 1.01e-12
     # Just below the boundary the grasp is stable, just above it is not.
     g = gs.load(EXAMPLE_1)

@@ -20,6 +20,7 @@ pub fn run(args: &BoundaryArgs) -> Result<(), CliError> {
         tolerance: args.tolerance,
         analysis: Options {
             terms: args.terms.into(),
+            length: args.length,
             ..Options::default()
         },
     };

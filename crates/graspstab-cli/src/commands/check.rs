@@ -5,11 +5,11 @@ use std::io::Write as _;
 
 use graspstab_core::file::{ForcesMode, GraspFile};
 use graspstab_core::report::{FingerReport, GraspReport};
-use graspstab_core::{GraspAnalysis, Terms};
+use graspstab_core::{GraspAnalysis, Options};
 
 use crate::cli::CheckArgs;
 use crate::error::{file_error, CliError};
-use crate::input::{analyse_file, read_grasp_file};
+use crate::input::{analyse_file_with, read_grasp_file, why_of};
 use crate::output::stdout;
 use crate::singularity::jacobian_singular_ratio;
 use crate::text::{list, num};
@@ -23,8 +23,13 @@ pub fn run(args: &CheckArgs) -> Result<(), CliError> {
         )));
     }
     let file = read_grasp_file(&args.file)?;
-    let analysis = analyse_file(&file, Terms::Full)?;
-    let report = GraspReport::new(&file.grasp, &analysis, None);
+    let options = Options {
+        length: args.length,
+        ..Options::default()
+    };
+    let analysis = analyse_file_with(&file, &options)?;
+    let why = why_of(&file, &analysis, &options)?;
+    let report = GraspReport::new(&file.grasp, &analysis, None).with_why(&file.grasp, &why);
     if let Some(bad) = crate::output::non_finite_paths(&report).first() {
         return Err(CliError::Input(vec![file_error(
             &file.origin,
@@ -226,7 +231,7 @@ fn finger_warnings(
     }
     if !f.presses {
         warnings.push(format!(
-            "{who} pulls on the object (f_x = {} N >= 0)",
+            "{who} does not press on the object (f_x = {} N; pressing needs -f_x above 1e-9 of the force scale)",
             num(f.force[0])
         ));
     }
@@ -261,6 +266,12 @@ fn equilibrium_section(s: &mut String, report: &GraspReport) {
             num(cf.added_by_finger_model)
         );
     }
+    let _ = writeln!(
+        s,
+        "scaled eigenvalues (D H D, D = diag(1, 1, 1/L), L = {} m): {} N/m (ascending)",
+        num(report.length),
+        list(&report.scaled_eigenvalues)
+    );
     if report.stable {
         let _ = writeln!(s, "verdict: stable");
     } else {
@@ -269,4 +280,31 @@ fn equilibrium_section(s: &mut String, report: &GraspReport) {
             let _ = writeln!(s, "  - {}", r.message);
         }
     }
+    if let Some(why) = &report.why {
+        why_section(s, why);
+    }
+}
+
+/// The margin split by finger and by term.
+fn why_section(s: &mut String, why: &graspstab_core::report::WhyReport) {
+    let _ = writeln!(
+        s,
+        "why: margin (smallest scaled eigenvalue) {} N/m along (x, y, L*zeta) = {}; its parts (N/m):",
+        num(why.margin),
+        list(&why.direction)
+    );
+    let _ = writeln!(s, "  object gravity        {}", num(why.object_gravity));
+    for f in &why.fingers {
+        let _ = writeln!(
+            s,
+            "  finger '{}': joint springs {}, link gravity {}, contact force {}, contact curvature {}; total {}",
+            f.name,
+            num(f.joint_springs),
+            num(f.link_gravity),
+            num(f.contact_force),
+            num(f.contact_curvature),
+            num(f.total)
+        );
+    }
+    let _ = writeln!(s, "  sum                   {}", num(why.total));
 }

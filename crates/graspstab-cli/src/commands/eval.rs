@@ -4,11 +4,11 @@ use std::path::Path;
 
 use graspstab_core::file::FileError;
 use graspstab_core::report::GraspReport;
-use graspstab_core::Terms;
+use graspstab_core::{Options, Terms};
 
 use crate::cli::EvalArgs;
 use crate::error::{file_error, CliError};
-use crate::input::{analyse_file, check_stdin_once, read_grasp_file, sensitivity_of};
+use crate::input::{analyse_file_with, check_stdin_once, read_grasp_file, sensitivity_of, why_of};
 use crate::output::{non_finite_paths, write_json};
 
 /// Runs `graspstab eval`: every file is analysed; if all succeed their reports are printed
@@ -21,10 +21,15 @@ pub fn run(args: &EvalArgs) -> Result<(), CliError> {
             "--sensitivity is defined for the full model only; drop --terms structural".into(),
         ));
     }
+    let options = Options {
+        terms,
+        length: args.length,
+        ..Options::default()
+    };
     let mut reports = Vec::with_capacity(args.files.len());
     let mut errors = Vec::new();
     for path in &args.files {
-        match report_of(path, terms, args.sensitivity) {
+        match report_of(path, &options, args.sensitivity) {
             Ok(report) => reports.push(report),
             Err(e) => errors.push(e),
         }
@@ -40,16 +45,22 @@ pub fn run(args: &EvalArgs) -> Result<(), CliError> {
 }
 
 /// The report of one file, refused when it would contain a NaN or an infinity.
-fn report_of(path: &Path, terms: Terms, with_sensitivity: bool) -> Result<GraspReport, FileError> {
+fn report_of(
+    path: &Path,
+    options: &Options,
+    with_sensitivity: bool,
+) -> Result<GraspReport, FileError> {
     let file = read_grasp_file(path)?;
-    let analysis = analyse_file(&file, terms)?;
+    let analysis = analyse_file_with(&file, options)?;
+    let why = why_of(&file, &analysis, options)?;
     let sensitivity = if with_sensitivity {
         Some(sensitivity_of(&file, &analysis)?)
     } else {
         None
     };
-    let mut report = GraspReport::new(&file.grasp, &analysis, sensitivity.as_ref());
-    report.terms = terms.as_str();
+    let mut report =
+        GraspReport::new(&file.grasp, &analysis, sensitivity.as_ref()).with_why(&file.grasp, &why);
+    report.terms = options.terms.as_str();
     let bad = non_finite_paths(&report);
     if let Some(first) = bad.first() {
         return Err(file_error(

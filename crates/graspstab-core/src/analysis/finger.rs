@@ -199,7 +199,8 @@ pub struct FingerAnalysis {
     pub stiffness: Matrix3<f64>,
     /// The finger stability condition (eqs 21, 30).
     pub condition: StabilityCondition,
-    /// True when the finger pushes (f_x < 0).
+    /// True when the finger presses: −f_x > τ_f·F ([`super::Options::normal_force_tolerance`];
+    /// the grasp analysis sets it, knowing the force scale F).
     pub presses: bool,
     pub(crate) chain_inverse: Matrix3<f64>,
     /// The forward kinematics of a three-joint finger, kept for the sensitivities (which

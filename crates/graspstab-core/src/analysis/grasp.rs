@@ -50,12 +50,33 @@ pub enum Reason {
         /// The smallest eigenvalue of the condition.
         min_eigenvalue: f64,
     },
-    /// A finger pulls on the object (f_x ≥ 0) instead of pressing.
+    /// A finger pulls on the object (f_x > τ_f·F, [`Options::normal_force_tolerance`](super::Options::normal_force_tolerance)) instead of pressing.
     FingerPulls {
         /// Finger index.
         finger: usize,
         /// Its normal force f_x.
         normal_force: f64,
+    },
+    /// A finger's normal force is zero within the tolerance of the forces:
+    /// |f_x| ≤ τ_f·F ([`Options::normal_force_tolerance`](super::Options::normal_force_tolerance)).
+    /// Nothing presses the contact, so whatever it carries sideways round-off decides.
+    NoNormalForce {
+        /// Finger index.
+        finger: usize,
+        /// Its normal force f_x (N).
+        normal_force: f64,
+        /// τ_f·F (N).
+        threshold: f64,
+    },
+    /// A contact with a friction coefficient μ is outside its cone:
+    /// |f_y| > μ·(−f_x) + τ_f·F. It slips, so the rolling (or sliding) model does not hold.
+    OutsideFrictionCone {
+        /// Finger index.
+        finger: usize,
+        /// |f_y| / (−f_x) (+∞ when the finger does not press).
+        ratio: f64,
+        /// μ.
+        friction: f64,
     },
 }
 
@@ -106,9 +127,33 @@ impl Reason {
                 finger,
                 normal_force,
             } => format!(
-                "finger '{}' pulls on the object (f_x = {} N >= 0)",
+                "finger '{}' pulls on the object (f_x = {} N > 0)",
                 name(finger),
                 normal_force
+            ),
+            Reason::NoNormalForce {
+                finger,
+                normal_force,
+                threshold,
+            } => format!(
+                "finger '{}' does not press on the object: its normal force f_x = {:.3e} N is zero within the tolerance {:.3e} N of the forces (tau_f times the force scale F)",
+                name(finger),
+                normal_force,
+                threshold
+            ),
+            Reason::OutsideFrictionCone {
+                finger,
+                ratio,
+                friction,
+            } => format!(
+                "finger '{}' is outside its friction cone: |f_y|/(-f_x) = {} > mu = {} (it slips)",
+                name(finger),
+                if ratio.is_finite() {
+                    format!("{ratio:.6e}")
+                } else {
+                    "inf (no normal force)".to_string()
+                },
+                friction
             ),
         }
     }
@@ -121,6 +166,8 @@ impl Reason {
             Reason::EigenvalueBelowTolerance { .. } => "eigenvalue_below_tolerance",
             Reason::FingerConditionFails { .. } => "finger_condition_fails",
             Reason::FingerPulls { .. } => "finger_pulls",
+            Reason::NoNormalForce { .. } => "no_normal_force",
+            Reason::OutsideFrictionCone { .. } => "outside_friction_cone",
         }
     }
 
@@ -132,6 +179,8 @@ impl Reason {
             Reason::EigenvalueBelowTolerance { .. } => ReasonCodes::EIGENVALUE_BELOW_TOLERANCE,
             Reason::FingerConditionFails { .. } => ReasonCodes::FINGER_CONDITION_FAILS,
             Reason::FingerPulls { .. } => ReasonCodes::FINGER_PULLS,
+            Reason::NoNormalForce { .. } => ReasonCodes::NO_NORMAL_FORCE,
+            Reason::OutsideFrictionCone { .. } => ReasonCodes::OUTSIDE_FRICTION_CONE,
         }
     }
 }
@@ -161,17 +210,23 @@ bitflags::bitflags! {
         const FINGER_PULLS = 1 << 3;
         /// [`Reason::EigenvalueBelowTolerance`].
         const EIGENVALUE_BELOW_TOLERANCE = 1 << 4;
+        /// [`Reason::NoNormalForce`].
+        const NO_NORMAL_FORCE = 1 << 5;
+        /// [`Reason::OutsideFrictionCone`].
+        const OUTSIDE_FRICTION_CONE = 1 << 6;
     }
 }
 
 impl ReasonCodes {
     /// The [`Reason::code`] of each bit, from bit 0 up.
-    pub const CODES: [&'static str; 5] = [
+    pub const CODES: [&'static str; 7] = [
         "not_in_equilibrium",
         "non_positive_eigenvalue",
         "finger_condition_fails",
         "finger_pulls",
         "eigenvalue_below_tolerance",
+        "no_normal_force",
+        "outside_friction_cone",
     ];
 
     /// The flag of a [`Reason::code`], `None` for an unknown code.
@@ -426,8 +481,13 @@ fn analyse_validated(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) 
             return Err(e);
         }
     }
-    out.equilibrium = in_equilibrium(grasp, out, options.equilibrium_tolerance);
-    judge(out, options.eigen_tolerance);
+    let force_scale = force_scale(grasp, out);
+    out.equilibrium = in_equilibrium(grasp, out, force_scale, options.equilibrium_tolerance);
+    let normal_threshold = options.normal_force_tolerance * force_scale;
+    for fa in out.fingers.iter_mut() {
+        fa.presses = -fa.force.x > normal_threshold;
+    }
+    judge(grasp, out, options.eigen_tolerance, normal_threshold);
     Ok(())
 }
 
@@ -471,12 +531,16 @@ fn overflow(grasp: &Grasp, a: &GraspAnalysis) -> Option<GraspError> {
     Some(super::validate::overflow_error(grasp, quantity))
 }
 
-fn in_equilibrium(grasp: &Grasp, a: &GraspAnalysis, tol: f64) -> bool {
+/// The force scale F = m_o |g| + Σ |f_k| (N) of the tolerances on forces.
+#[inline(always)]
+fn force_scale(grasp: &Grasp, a: &GraspAnalysis) -> f64 {
     let weight = grasp.object.mass * grasp.gravity.norm();
-    let mut force = weight;
+    a.fingers.iter().fold(weight, |sum, f| sum + f.force.norm())
+}
+
+fn in_equilibrium(grasp: &Grasp, a: &GraspAnalysis, force: f64, tol: f64) -> bool {
     let mut length = grasp.object.com.norm();
     for f in &a.fingers {
-        force += f.force.norm();
         length = length.max(f.object_contact_frame.translation().norm());
     }
     let force = force.max(1e-300);
@@ -488,10 +552,10 @@ fn in_equilibrium(grasp: &Grasp, a: &GraspAnalysis, tol: f64) -> bool {
 /// Always inlined, like its caller [`analyse_validated`]: left out of line once that had
 /// two callers, it cost [`Evaluator::evaluate`] 23 instructions.
 #[inline(always)]
-fn judge(a: &mut GraspAnalysis, eigen_tol: f64) {
+fn judge(grasp: &Grasp, a: &mut GraspAnalysis, eigen_tol: f64, normal_threshold: f64) {
     a.reasons.clear();
     // Room for every reason at once, so a changing verdict never allocates again.
-    a.reasons.reserve(1 + 3 + 2 * a.fingers.len());
+    a.reasons.reserve(1 + 3 + 3 * a.fingers.len());
     if !a.equilibrium {
         a.reasons
             .push(Reason::NotInEquilibrium { residual: a.wrench });
@@ -517,12 +581,34 @@ fn judge(a: &mut GraspAnalysis, eigen_tol: f64) {
             });
         }
     }
-    for (k, f) in a.fingers.iter().enumerate() {
+    for (k, (f, finger)) in a.fingers.iter().zip(&grasp.fingers).enumerate() {
         if !f.presses {
-            a.reasons.push(Reason::FingerPulls {
-                finger: k,
-                normal_force: f.force.x,
+            a.reasons.push(if f.force.x > normal_threshold {
+                Reason::FingerPulls {
+                    finger: k,
+                    normal_force: f.force.x,
+                }
+            } else {
+                Reason::NoNormalForce {
+                    finger: k,
+                    normal_force: f.force.x,
+                    threshold: normal_threshold,
+                }
             });
+        }
+        if let Some(mu) = finger.contact.friction {
+            let (tangential, normal) = (f.force.y.abs(), -f.force.x);
+            if tangential > mu * normal + normal_threshold {
+                a.reasons.push(Reason::OutsideFrictionCone {
+                    finger: k,
+                    ratio: if normal > 0.0 {
+                        tangential / normal
+                    } else {
+                        f64::INFINITY
+                    },
+                    friction: mu,
+                });
+            }
         }
         if !f.condition.holds() {
             a.reasons.push(Reason::FingerConditionFails {
@@ -561,6 +647,16 @@ mod tests {
                 value: 1e-20,
                 threshold: 1e-9,
                 direction: Vector3::z(),
+            },
+            Reason::NoNormalForce {
+                finger: 0,
+                normal_force: 1e-16,
+                threshold: 1e-9,
+            },
+            Reason::OutsideFrictionCone {
+                finger: 0,
+                ratio: 2.0,
+                friction: 0.5,
             },
         ];
         for (bit, r) in reasons.iter().enumerate() {

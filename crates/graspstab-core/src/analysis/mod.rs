@@ -17,6 +17,7 @@ mod grasp;
 pub mod margin;
 pub mod sensitivity;
 mod validate;
+pub mod why;
 
 pub use finger::{EnergyDerivatives, FingerAnalysis, StabilityCondition, SINGULAR_RCOND};
 pub use grasp::{analyse, object_gravity_terms, Evaluator, GraspAnalysis, Reason, ReasonCodes};
@@ -60,6 +61,11 @@ pub struct Options {
     /// |G_moment| ≤ tol · F · L, with F the sum of force magnitudes (contact forces and
     /// the object's weight) and L the largest object-to-contact distance.
     pub equilibrium_tolerance: f64,
+    /// τ_f: a finger presses only when −f_x > `normal_force_tolerance · F`, F = m_o|g| +
+    /// Σ|f_k| the force scale of the equilibrium test; |f_x| ≤ τ_f·F is "no normal
+    /// force". 1e-9 by default, like the equilibrium test: the round-off of solved forces
+    /// (~1e-16·F) never passes it.
+    pub normal_force_tolerance: f64,
     /// τ: a *scaled* eigenvalue (of D H D, [`margin`]) counts as positive only above
     /// `eigen_tolerance · max|λ̃|`, all of them in N/m.
     pub eigen_tolerance: f64,
@@ -74,6 +80,7 @@ impl Default for Options {
         Options {
             terms: Terms::Full,
             equilibrium_tolerance: 1e-9,
+            normal_force_tolerance: 1e-9,
             eigen_tolerance: 1e-12,
             length: None,
         }

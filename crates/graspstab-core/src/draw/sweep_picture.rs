@@ -146,7 +146,7 @@ fn subtitle(plot: &SweepPlot, boundaries: &[f64]) -> String {
         .map(|b| format!("{} = {}{unit}", plot.parameter, fmt_num(*b)))
         .collect();
     format!(
-        "shaded: unstable; dashed red: stability boundary at {}",
+        "shaded: unstable; dashed red: stability boundary at ≈ {} (interpolated between grid points; `graspstab boundary` bisects it)",
         at.join(", ")
     )
 }

@@ -213,6 +213,18 @@ class Analysis:
     def eigenvectors(self) -> FloatArray:
         """Unit eigenvectors as COLUMNS, shape (3, 3) (the JSON lists rows)."""
     @property
+    def length(self) -> float:
+        """The length L (m) of the scaled eigenvalues."""
+    @property
+    def scaled_eigenvalues(self) -> FloatArray:
+        """Eigenvalues of D H D, D = diag(1, 1, 1/L), ascending, shape (3,), N/m."""
+    @property
+    def margin(self) -> float:
+        """The smallest scaled eigenvalue (N/m): the unit-free stability margin."""
+    @property
+    def why(self) -> Dict[str, Any]:
+        """The margin split by finger and by term (the `why` object of the JSON)."""
+    @property
     def object_wrench(self) -> FloatArray: ...
     @property
     def object_stiffness(self) -> FloatArray: ...
@@ -342,7 +354,9 @@ class Grasp:
     def get(self, key: str) -> FloatArray: ...
     def set(self, key: str, value: float) -> int: ...
     def keys(self) -> List[str]: ...
-    def evaluate(self, sensitivity: bool = ..., terms: Terms = ...) -> Analysis: ...
+    def evaluate(
+        self, sensitivity: bool = ..., terms: Terms = ..., length: Optional[float] = ...
+    ) -> Analysis: ...
     def draw(
         self,
         *,

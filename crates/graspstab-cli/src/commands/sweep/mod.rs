@@ -51,7 +51,11 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             args.vary.len()
         )));
     }
-    let file = read_grasp_file(&args.file)?;
+    let mut file = read_grasp_file(&args.file)?;
+    if args.length.is_some() {
+        // --length overrides the file's `length` (the analysis options have none here).
+        file.grasp.length = args.length;
+    }
     for key in &keys {
         // Unknown keys fail here, with a "did you mean" suggestion.
         file.get(key)?;

@@ -1,6 +1,8 @@
 //! The results of one grid point, in the form both output formats write.
 
 use graspstab_core::file::{FileError, GraspFile};
+use graspstab_core::model::Grasp;
+use graspstab_core::report::FrictionReport;
 use graspstab_core::GraspAnalysis;
 
 use crate::error::file_error;
@@ -14,8 +16,11 @@ pub struct FingerRow {
     pub joint_torques: Vec<f64>,
     /// Eigenvalues of the finger stability condition, ascending.
     pub condition: Vec<f64>,
-    /// f_x < 0.
+    /// −f_x > τ_f·F (the verdict's test).
     pub presses: bool,
+    /// |f_y|/(−f_x) and whether the contact is inside its friction cone, for a contact
+    /// with a friction coefficient.
+    pub friction: Option<(f64, bool)>,
     /// Presses and the condition holds.
     pub stable: bool,
 }
@@ -44,6 +49,10 @@ pub struct RowData {
     pub eigenvalues: [f64; 3],
     /// `eigenvectors[i]` belongs to `eigenvalues[i]`.
     pub eigenvectors: [[f64; 3]; 3],
+    /// The length L (m) of the scaled eigenvalues.
+    pub length: f64,
+    /// Eigenvalues of D H D (N/m), ascending.
+    pub scaled_eigenvalues: [f64; 3],
     /// Per finger.
     pub fingers: Vec<FingerRow>,
 }
@@ -58,8 +67,9 @@ pub enum RowOutcome {
 }
 
 impl RowData {
-    /// The row of `analysis`; `names` are the finger names (for the reason messages).
-    pub fn new(analysis: &GraspAnalysis, names: &[&str]) -> Self {
+    /// The row of `analysis` of `grasp`; `names` are the finger names (for the reason
+    /// messages).
+    pub fn new(grasp: &Grasp, analysis: &GraspAnalysis, names: &[&str]) -> Self {
         let e = &analysis.eigenvectors;
         RowData {
             stable: analysis.stable(),
@@ -75,14 +85,19 @@ impl RowData {
             wrench: analysis.wrench.into(),
             eigenvalues: analysis.eigenvalues.into(),
             eigenvectors: std::array::from_fn(|i| std::array::from_fn(|j| e[(j, i)])),
+            length: analysis.length,
+            scaled_eigenvalues: analysis.scaled_eigenvalues.into(),
             fingers: analysis
                 .fingers
                 .iter()
-                .map(|f| FingerRow {
+                .enumerate()
+                .map(|(k, f)| FingerRow {
                     force: f.force.into(),
                     joint_torques: f.joint_torques.iter().copied().collect(),
                     condition: f.condition.eigenvalues(),
                     presses: f.presses,
+                    friction: FrictionReport::of(grasp, analysis, k)
+                        .map(|r| (r.ratio, r.inside_cone)),
                     stable: f.is_stable(),
                 })
                 .collect(),
@@ -97,6 +112,9 @@ impl RowData {
         }
         if bad(&self.eigenvalues) {
             return Some("eigenvalues".into());
+        }
+        if bad(&self.scaled_eigenvalues) {
+            return Some("scaled_eigenvalues".into());
         }
         if self.eigenvectors.iter().any(|v| bad(v)) {
             return Some("eigenvectors".into());
@@ -126,7 +144,7 @@ impl RowOutcome {
     ) -> Self {
         match result {
             Ok(analysis) => {
-                let data = RowData::new(analysis, names);
+                let data = RowData::new(&file.grasp, analysis, names);
                 match data.first_non_finite() {
                     None => RowOutcome::Analysed(data),
                     Some(what) => RowOutcome::Failed(file_error(

@@ -23,6 +23,8 @@ pub struct Layout {
     pub keys: Vec<String>,
     /// Per finger: name, number of joints, size of the stability condition.
     pub fingers: Vec<(String, usize, usize)>,
+    /// Per finger: whether its contact gives a friction coefficient (friction columns).
+    pub friction: Vec<bool>,
 }
 
 impl Layout {
@@ -43,7 +45,17 @@ impl Layout {
                 (f.name.clone(), n, (n + freedom).saturating_sub(3))
             })
             .collect();
-        Layout { keys, fingers }
+        let friction = file
+            .grasp
+            .fingers
+            .iter()
+            .map(|f| f.contact.friction.is_some())
+            .collect();
+        Layout {
+            keys,
+            fingers,
+            friction,
+        }
     }
 }
 
@@ -109,6 +121,17 @@ impl<W: Write> CsvSink<W> {
             h.push(format!("{f}.stable"));
         }
         h.push("error".into());
+        // Appended after `error`, so the columns before it keep their places.
+        h.push("length".into());
+        h.extend((1..=3).map(|i| format!("scaled_eigenvalue_{i}")));
+        for (k, friction) in layout.friction.iter().enumerate() {
+            let f = format!("finger[{}]", k + 1);
+            h.push(format!("{f}.presses"));
+            if *friction {
+                h.push(format!("{f}.friction_ratio"));
+                h.push(format!("{f}.inside_friction_cone"));
+            }
+        }
         h
     }
 }
@@ -201,6 +224,17 @@ impl RowFormat for CsvFormat {
                     Self::push_finger(r, d.fingers.get(k), joints, condition);
                 }
                 r.push(String::new());
+                r.push(number(d.length));
+                r.extend(d.scaled_eigenvalues.iter().map(|&x| number(x)));
+                for (k, friction) in self.layout.friction.iter().enumerate() {
+                    let f = d.fingers.get(k);
+                    r.push(f.map(|f| f.presses.to_string()).unwrap_or_default());
+                    if *friction {
+                        let cone = f.and_then(|f| f.friction);
+                        r.push(cone.map(|c| number(c.0)).unwrap_or_default());
+                        r.push(cone.map(|c| c.1.to_string()).unwrap_or_default());
+                    }
+                }
             }
             RowOutcome::Failed(message) => {
                 r.extend(std::iter::repeat_n(String::new(), 6));
@@ -208,6 +242,13 @@ impl RowFormat for CsvFormat {
                     Self::push_finger(r, None, joints, condition);
                 }
                 r.push(message.to_string());
+                let appended: usize = 4 + self
+                    .layout
+                    .friction
+                    .iter()
+                    .map(|f| if *f { 3 } else { 1 })
+                    .sum::<usize>();
+                r.extend(std::iter::repeat_n(String::new(), appended));
             }
         }
         write_csv_record(&self.record, out)
@@ -249,6 +290,14 @@ struct JsonFinger<'a> {
     stability_condition_eigenvalues: &'a [f64],
     presses: bool,
     stable: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    friction: Option<JsonFriction>,
+}
+
+#[derive(Serialize)]
+struct JsonFriction {
+    ratio: f64,
+    inside_cone: bool,
 }
 
 #[derive(Serialize)]
@@ -266,6 +315,10 @@ struct JsonRow<'a> {
     eigenvalues: Option<[f64; 3]>,
     #[serde(skip_serializing_if = "Option::is_none")]
     eigenvectors: Option<[[f64; 3]; 3]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    length: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    scaled_eigenvalues: Option<[f64; 3]>,
     #[serde(skip_serializing_if = "Option::is_none")]
     fingers: Option<Vec<JsonFinger<'a>>>,
     error: Option<String>,
@@ -289,6 +342,8 @@ impl<'a> JsonRow<'a> {
             wrench: Some(d.wrench),
             eigenvalues: Some(d.eigenvalues),
             eigenvectors: Some(d.eigenvectors),
+            length: Some(d.length),
+            scaled_eigenvalues: Some(d.scaled_eigenvalues),
             fingers: Some(
                 d.fingers
                     .iter()
@@ -300,6 +355,9 @@ impl<'a> JsonRow<'a> {
                         stability_condition_eigenvalues: &f.condition,
                         presses: f.presses,
                         stable: f.stable,
+                        friction: f
+                            .friction
+                            .map(|(ratio, inside_cone)| JsonFriction { ratio, inside_cone }),
                     })
                     .collect(),
             ),
@@ -316,6 +374,8 @@ impl<'a> JsonRow<'a> {
             wrench: None,
             eigenvalues: None,
             eigenvectors: None,
+            length: None,
+            scaled_eigenvalues: None,
             fingers: None,
             error: Some(message),
         }
