@@ -4,6 +4,8 @@ pub mod boundary;
 pub mod check;
 pub mod draw;
 pub mod eval;
+pub mod export;
 pub mod forces;
+pub mod optimize;
 pub mod sweep;
 pub mod verify;
