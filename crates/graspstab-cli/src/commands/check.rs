@@ -6,12 +6,12 @@ use std::io::Write as _;
 use graspstab_core::file::{parse_str_partial, ForcesMode, GraspFile};
 use graspstab_core::report::{FingerReport, GraspReport};
 use graspstab_core::se2::Pose;
-use graspstab_core::{GraspAnalysis, Terms};
+use graspstab_core::{GraspAnalysis, Options};
 use nalgebra::Vector2;
 
 use crate::cli::CheckArgs;
 use crate::error::{file_error, CliError};
-use crate::input::{analyse_file, read_text};
+use crate::input::{analyse_file_with, read_text, why_of};
 use crate::output::stdout;
 use crate::singularity::jacobian_singular_ratio;
 use crate::text::{list, num};
@@ -30,9 +30,13 @@ pub fn run(args: &CheckArgs) -> Result<(), CliError> {
     let (text, origin) = read_text(&args.file)?;
     let partial = parse_str_partial(&text, &origin)?;
     let file = &partial.file;
+    let options = Options {
+        length: args.length,
+        ..Options::default()
+    };
     let failure = match partial.error {
         Some(e) => Err(e),
-        None => analyse_file(file, Terms::Full),
+        None => analyse_file_with(file, &options),
     };
     let analysis = match failure {
         Ok(analysis) => analysis,
@@ -41,7 +45,8 @@ pub fn run(args: &CheckArgs) -> Result<(), CliError> {
             return Err(e.into());
         }
     };
-    let report = GraspReport::new(&file.grasp, &analysis, None);
+    let why = why_of(file, &analysis, &options)?;
+    let report = GraspReport::new(&file.grasp, &analysis, None).with_why(&file.grasp, &why);
     if let Some(bad) = crate::output::non_finite_paths(&report).first() {
         return Err(CliError::Input(vec![file_error(
             &file.origin,
@@ -298,7 +303,7 @@ fn finger_warnings(
     }
     if !f.presses {
         warnings.push(format!(
-            "{who} pulls on the object (f_x = {} N >= 0)",
+            "{who} does not press on the object (f_x = {} N; pressing needs -f_x above 1e-9 of the force scale)",
             num(f.force[0])
         ));
     }
@@ -333,6 +338,12 @@ fn equilibrium_section(s: &mut String, report: &GraspReport) {
             num(cf.added_by_finger_model)
         );
     }
+    let _ = writeln!(
+        s,
+        "scaled eigenvalues (D H D, D = diag(1, 1, 1/L), L = {} m): {} N/m (ascending)",
+        num(report.length),
+        list(&report.scaled_eigenvalues)
+    );
     if report.stable {
         let _ = writeln!(s, "verdict: stable");
     } else {
@@ -341,4 +352,31 @@ fn equilibrium_section(s: &mut String, report: &GraspReport) {
             let _ = writeln!(s, "  - {}", r.message);
         }
     }
+    if let Some(why) = &report.why {
+        why_section(s, why);
+    }
+}
+
+/// The margin split by finger and by term.
+fn why_section(s: &mut String, why: &graspstab_core::report::WhyReport) {
+    let _ = writeln!(
+        s,
+        "why: margin (smallest scaled eigenvalue) {} N/m along (x, y, L*zeta) = {}; its parts (N/m):",
+        num(why.margin),
+        list(&why.direction)
+    );
+    let _ = writeln!(s, "  object gravity        {}", num(why.object_gravity));
+    for f in &why.fingers {
+        let _ = writeln!(
+            s,
+            "  finger '{}': joint springs {}, link gravity {}, contact force {}, contact curvature {}; total {}",
+            f.name,
+            num(f.joint_springs),
+            num(f.link_gravity),
+            num(f.contact_force),
+            num(f.contact_curvature),
+            num(f.total)
+        );
+    }
+    let _ = writeln!(s, "  sum                   {}", num(why.total));
 }

@@ -11,13 +11,13 @@ use std::path::Path;
 use graspstab_core::constant_force::{is_constant_force_text, ConstantForceReport};
 use graspstab_core::file::{parse_str, FileError, GraspFile};
 use graspstab_core::report::GraspReport;
-use graspstab_core::Terms;
+use graspstab_core::{Options, Terms};
 use serde::Serialize;
 
 use crate::cli::EvalArgs;
 use crate::commands::forces;
 use crate::error::{file_error, CliError};
-use crate::input::{analyse_file, check_stdin_once, read_text, sensitivity_of};
+use crate::input::{analyse_file_with, check_stdin_once, read_text, sensitivity_of, why_of};
 use crate::output::{non_finite_paths, warn, write_json};
 
 /// What `eval` prints for one file.
@@ -71,8 +71,13 @@ pub fn run(args: &EvalArgs) -> Result<(), CliError> {
             "--sensitivity is defined for the full model only; drop --terms structural".into(),
         ));
     }
+    let options = Options {
+        terms,
+        length: args.length,
+        ..Options::default()
+    };
     if let [path] = args.files.as_slice() {
-        let outcome = match outcome_of(path, terms, args.sensitivity)? {
+        let outcome = match outcome_of(path, &options, args.sensitivity)? {
             Outcome::Grasp { report, .. } => Outcome::Grasp { file: None, report },
             other => other,
         };
@@ -81,7 +86,7 @@ pub fn run(args: &EvalArgs) -> Result<(), CliError> {
     let mut outcomes = Vec::with_capacity(args.files.len());
     let mut failed = 0;
     for path in &args.files {
-        outcomes.push(match outcome_of(path, terms, args.sensitivity) {
+        outcomes.push(match outcome_of(path, &options, args.sensitivity) {
             Ok(outcome) => outcome,
             Err(e) => {
                 warn(&e.to_string());
@@ -104,7 +109,11 @@ pub fn run(args: &EvalArgs) -> Result<(), CliError> {
 }
 
 /// The report of one file (a grasp file or a constant-force file).
-fn outcome_of(path: &Path, terms: Terms, with_sensitivity: bool) -> Result<Outcome, FileError> {
+fn outcome_of(
+    path: &Path,
+    options: &Options,
+    with_sensitivity: bool,
+) -> Result<Outcome, FileError> {
     let (text, origin) = read_text(path)?;
     let file = match parse_str(&text, &origin) {
         Ok(file) => file,
@@ -117,24 +126,26 @@ fn outcome_of(path: &Path, terms: Terms, with_sensitivity: bool) -> Result<Outco
     };
     Ok(Outcome::Grasp {
         file: Some(origin),
-        report: Box::new(report_of(&file, terms, with_sensitivity)?),
+        report: Box::new(report_of(&file, options, with_sensitivity)?),
     })
 }
 
 /// The report of one grasp file, refused when it would contain a NaN or an infinity.
 fn report_of(
     file: &GraspFile,
-    terms: Terms,
+    options: &Options,
     with_sensitivity: bool,
 ) -> Result<GraspReport, FileError> {
-    let analysis = analyse_file(file, terms)?;
+    let analysis = analyse_file_with(file, options)?;
+    let why = why_of(file, &analysis, options)?;
     let sensitivity = if with_sensitivity {
         Some(sensitivity_of(file, &analysis)?)
     } else {
         None
     };
-    let mut report = GraspReport::new(&file.grasp, &analysis, sensitivity.as_ref());
-    report.terms = terms.as_str();
+    let mut report =
+        GraspReport::new(&file.grasp, &analysis, sensitivity.as_ref()).with_why(&file.grasp, &why);
+    report.terms = options.terms.as_str();
     let bad = non_finite_paths(&report);
     if let Some(first) = bad.first() {
         return Err(file_error(
