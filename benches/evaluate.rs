@@ -267,10 +267,33 @@ fn batch(c: &mut Criterion) {
     group.finish();
 }
 
+/// The force optimiser (issue "graspstab optimize"; goal ≤ 1 ms per solve): the affine
+/// pieces, the semidefinite program by clarabel and the polish, for Example 1 and the
+/// three-finger example.
+fn optimize(c: &mut Criterion<ThreadCpuTime>) {
+    use graspstab::optimize::{optimize, OptimizeOptions};
+    let ex1 = yamada_example(1, 0.5).unwrap();
+    let three = parse_str(
+        include_str!("../examples/three-finger-prismatic.toml"),
+        "three-finger-prismatic.toml",
+    )
+    .unwrap()
+    .grasp;
+    let options = OptimizeOptions::default();
+    let mut group = c.benchmark_group("optimize");
+    group.bench_function("example1_max_margin", |b| {
+        b.iter(|| optimize(black_box(&ex1), &options).unwrap())
+    });
+    group.bench_function("three_finger_max_margin", |b| {
+        b.iter(|| optimize(black_box(&three), &options).unwrap())
+    });
+    group.finish();
+}
+
 criterion_group! {
     name = single_thread;
     config = Criterion::default().with_measurement(ThreadCpuTime);
-    targets = finger, grasp, sensitivities, file
+    targets = finger, grasp, sensitivities, file, optimize
 }
 criterion_group!(all_threads, batch);
 criterion_main!(single_thread, all_threads);

@@ -8,6 +8,23 @@ cd "$(dirname "$0")/.."
 echo "== toolchain components"
 rustup component add rustfmt clippy >/dev/null 2>&1 || true
 
+echo "== system libraries"
+# The force optimiser's conic solver (clarabel) needs LAPACK for its PSD cones: the
+# system's OpenBLAS, which links libgfortran. Installed here when missing (CI runs as root
+# on a fresh Debian machine).
+need_blas() {
+  ! ldconfig -p 2>/dev/null | grep -q 'libopenblas\.so ' ||
+    [ "$(gcc -print-file-name=libgfortran.so)" = "libgfortran.so" ]
+}
+if need_blas; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libopenblas-dev gfortran >/dev/null
+  else
+    echo "OpenBLAS and libgfortran are required: sudo apt-get install libopenblas-dev gfortran" >&2
+    exit 1
+  fi
+fi
+
 echo "== cargo fmt --check"
 cargo fmt --all -- --check
 

@@ -310,6 +310,34 @@ impl PyGrasp {
         ))
     }
 
+    /// The contact forces that make this grasp most stable, its configuration fixed.
+    ///
+    /// Maximises the stability margin (the smallest eigenvalue of D H D, D = diag(1, 1,
+    /// 1/length), N/m) subject to object equilibrium under gravity, no tangential force at
+    /// sliding contacts, f_min <= -f_x <= f_max at every finger, the friction cones where
+    /// `contact.friction` is given, |joint torque| <= `torque_limit` where given, and the
+    /// finger stability conditions (a semidefinite program). With `min_grip` = MARGIN it
+    /// instead minimises the total normal force with a margin >= MARGIN.
+    ///
+    /// f_min, f_max: the normal-force bounds (N; defaults 1 and 100).
+    /// length: the margin's length L (m; default the file's `length`, else the largest
+    ///     distance from the object frame to a contact).
+    ///
+    /// Returns a `ForceOptimum`. Raises `GraspError` naming the binding constraint when no
+    /// forces are feasible (e.g. "torque limit of finger-2 joint 1"), `ValueError` for bad
+    /// options.
+    #[pyo3(signature = (*, f_min = graspstab_core::optimize::DEFAULT_F_MIN, f_max = graspstab_core::optimize::DEFAULT_F_MAX, min_grip = None, length = None))]
+    fn optimize(
+        &self,
+        py: Python<'_>,
+        f_min: f64,
+        f_max: f64,
+        min_grip: Option<f64>,
+        length: Option<f64>,
+    ) -> PyResult<crate::optimize::PyForceOptimum> {
+        crate::optimize::optimize_grasp(py, self, f_min, f_max, min_grip, length)
+    }
+
     /// The grasp as an SVG picture (text): palm, links, joints (revolute as circles,
     /// prismatic as sliders), fingertips, the object surface at each contact, contact
     /// frames, contact-force arrows with a scale legend, the centre of mass and gravity, in

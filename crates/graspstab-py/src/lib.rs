@@ -18,6 +18,7 @@ mod constant_force;
 mod draw;
 mod errors;
 mod grasp;
+mod optimize;
 
 use pyo3::prelude::*;
 
@@ -26,6 +27,7 @@ use pyo3::prelude::*;
 fn _graspstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grasp::PyGrasp>()?;
     m.add_class::<analysis::PyAnalysis>()?;
+    m.add_class::<optimize::PyForceOptimum>()?;
     m.add_class::<analysis::PyFingerResult>()?;
     m.add_class::<batch::PyBatchResult>()?;
     m.add_class::<constant_force::PyConstantForce>()?;

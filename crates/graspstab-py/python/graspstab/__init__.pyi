@@ -326,6 +326,32 @@ class ConstantForceAnalysis:
         """The JSON of `graspstab forces`."""
 
 @final
+class ForceOptimum:
+    """The optimal contact forces of `Grasp.optimize` and what they give."""
+
+    @property
+    def forces(self) -> FloatArray: ...
+    @property
+    def margin(self) -> float: ...
+    @property
+    def solver_margin(self) -> Optional[float]: ...
+    @property
+    def length(self) -> float: ...
+    @property
+    def total_normal_force(self) -> float: ...
+    @property
+    def file_margin(self) -> Optional[float]: ...
+    @property
+    def least_squeeze(self) -> bool: ...
+    @property
+    def active(self) -> List[Dict[str, Any]]: ...
+    @property
+    def solver(self) -> Dict[str, Any]: ...
+    @property
+    def grasp(self) -> Grasp: ...
+    @property
+    def analysis(self) -> Analysis: ...
+
 class Grasp:
     """A planar grasp (a grasp file in memory), SI units, poses in the base frame."""
 
@@ -343,6 +369,15 @@ class Grasp:
     def set(self, key: str, value: float) -> int: ...
     def keys(self) -> List[str]: ...
     def evaluate(self, sensitivity: bool = ..., terms: Terms = ...) -> Analysis: ...
+    def optimize(
+        self,
+        *,
+        f_min: float = ...,
+        f_max: float = ...,
+        min_grip: Optional[float] = ...,
+        length: Optional[float] = ...,
+    ) -> ForceOptimum:
+        """The contact forces that make the grasp most stable (or the least squeeze)."""
     def draw(
         self,
         *,

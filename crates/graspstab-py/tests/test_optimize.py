@@ -1,0 +1,55 @@
+"""Grasp.optimize: the optimal forces, their margin by the analysis, the min-grip modes and
+the errors naming the binding constraint."""
+
+import numpy as np
+import pytest
+
+import graspstab as gs
+
+from conftest import REPO
+
+
+def example_path(name: str) -> str:
+    return str(REPO / "examples" / name)
+
+
+def test_example_1_is_most_stable_at_the_least_squeeze() -> None:
+    g = gs.load(example_path("yamada-example-1.toml"))
+    best = g.optimize()
+    assert isinstance(best, gs.ForceOptimum)
+    assert best.forces.shape == (2, 2)
+    np.testing.assert_allclose(best.forces, [[-1.0, 2.45], [-1.0, -2.45]], atol=1e-9)
+    assert best.solver["status"] == "solved"
+    assert best.margin > 0 > best.file_margin
+    assert [a["code"] for a in best.active] == ["min_force", "min_force"]
+    # The returned grasp holds the optimal forces: its analysis gives the same margin.
+    a = best.grasp.evaluate()
+    assert a.equilibrium and a.stable
+    assert best.grasp.forces_mode == "explicit"
+    assert best.analysis.stable
+
+
+def test_min_grip_and_bounds() -> None:
+    g = gs.load(example_path("three-finger-prismatic.toml"))
+    best = g.optimize(f_min=0.5, f_max=20.0)
+    least = g.optimize(f_min=0.5, f_max=20.0, min_grip=-1e9)
+    assert least.least_squeeze and least.solver_margin is None
+    assert best.margin > least.margin
+    want = 0.5 * (best.margin + least.margin)
+    mid = g.optimize(f_min=0.5, f_max=20.0, min_grip=want)
+    assert not mid.least_squeeze
+    assert "margin" in [a["code"] for a in mid.active]
+    assert mid.margin == pytest.approx(want, rel=1e-4)
+    assert least.total_normal_force < mid.total_normal_force
+    assert np.all(-best.forces[:, 0] >= 0.5 - 1e-9)
+
+
+def test_errors() -> None:
+    g = gs.load(example_path("yamada-example-1.toml"))
+    with pytest.raises(ValueError, match="f_min"):
+        g.optimize(f_min=0.0)
+    text = open(example_path("yamada-example-1.toml")).read()
+    text = text.replace("position_deg = 135.0", "position_deg = 135.0\n  torque_limit = 0.001", 1)
+    limited = gs.loads(text)
+    with pytest.raises(gs.GraspError, match="torque limit of finger-2 joint 1"):
+        limited.optimize()
