@@ -3,8 +3,7 @@
 
 use graspstab_core::file::ForcesMode;
 use graspstab_core::optimize::{
-    margin_at_own_forces, optimize, Active, ForceOptimum, Objective, OptimizeError,
-    OptimizeOptions,
+    margin_at_own_forces, optimize, ForceOptimum, Objective, OptimizeError, OptimizeOptions,
 };
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -31,7 +30,12 @@ impl PyForceOptimum {
     /// The optimal contact forces, one row `[f_x, f_y]` per finger (N).
     #[getter]
     fn forces<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let flat: Vec<f64> = self.optimum.forces.iter().flat_map(|f| [f.x, f.y]).collect();
+        let flat: Vec<f64> = self
+            .optimum
+            .forces
+            .iter()
+            .flat_map(|f| [f.x, f.y])
+            .collect();
         array(py, flat, &[self.optimum.forces.len(), 2])
     }
 
@@ -87,13 +91,8 @@ impl PyForceOptimum {
                 let d = PyDict::new(py);
                 d.set_item("code", a.code())?;
                 d.set_item("finger", a.finger().map(|k| g.fingers[k].name.clone()))?;
-                let (joint, side) = match *a {
-                    Active::TorqueLimit { joint, side, .. } => (Some(joint + 1), Some(side)),
-                    Active::FrictionCone { side, .. } => (None, Some(side)),
-                    _ => (None, None),
-                };
-                d.set_item("joint", joint)?;
-                d.set_item("side", side)?;
+                d.set_item("joint", a.joint_number())?;
+                d.set_item("side", a.side())?;
                 d.set_item("message", a.describe(g))?;
                 Ok(d)
             })
@@ -131,7 +130,11 @@ impl PyForceOptimum {
             "ForceOptimum(margin={:.6e} N/m, total_normal_force={:.6} N, active={:?})",
             self.optimum.margin,
             self.optimum.total_normal_force,
-            self.optimum.active.iter().map(|a| a.code()).collect::<Vec<_>>()
+            self.optimum
+                .active
+                .iter()
+                .map(|a| a.code())
+                .collect::<Vec<_>>()
         )
     }
 }

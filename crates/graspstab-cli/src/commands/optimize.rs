@@ -74,18 +74,11 @@ fn report_of(
         .active
         .iter()
         .map(|a| {
-            let (joint, side) = match *a {
-                graspstab_core::optimize::Active::TorqueLimit { joint, side, .. } => {
-                    (Some(joint + 1), Some(side))
-                }
-                graspstab_core::optimize::Active::FrictionCone { side, .. } => (None, Some(side)),
-                _ => (None, None),
-            };
             json!({
                 "code": a.code(),
                 "finger": a.finger().map(|k| file.grasp.fingers[k].name.clone()),
-                "joint": joint,
-                "side": side,
+                "joint": a.joint_number(),
+                "side": a.side(),
                 "message": a.describe(&file.grasp),
             })
         })

@@ -160,6 +160,22 @@ impl Active {
         }
     }
 
+    /// The joint (1-based from the base) of a torque limit.
+    pub fn joint_number(&self) -> Option<usize> {
+        match *self {
+            Active::TorqueLimit { joint, .. } => Some(joint + 1),
+            _ => None,
+        }
+    }
+
+    /// The side (±1) of a friction cone or a torque limit.
+    pub fn side(&self) -> Option<i8> {
+        match *self {
+            Active::TorqueLimit { side, .. } | Active::FrictionCone { side, .. } => Some(side),
+            _ => None,
+        }
+    }
+
     /// In words, with the fingers' names.
     pub fn describe(&self, grasp: &Grasp) -> String {
         let name = |k: usize| grasp.fingers[k].name.as_str();
