@@ -267,3 +267,45 @@ fn outline_queries_do_not_allocate() {
         assert_eq!(n, 0, "{shape:?}");
     }
 }
+
+#[test]
+fn re_placing_the_fingers_of_a_grasp_does_not_allocate() {
+    use graspstab::placement::grasp::{FingerPlace, PlacementRecord};
+    use graspstab::placement::outline::OutlineAt;
+    use graspstab::placement::{PlaceOptions, Placer};
+    use graspstab::shape::Shape;
+    let template = yamada_example(1, 0.5).unwrap();
+    let stadium = Shape::stadium(0.02, 0.01).unwrap();
+    let places = |angle: f64| {
+        [
+            Some(FingerPlace {
+                at: OutlineAt::Angle(angle),
+                tip_angle: None,
+            }),
+            Some(FingerPlace {
+                at: OutlineAt::Angle(std::f64::consts::PI),
+                tip_angle: Some(-0.785),
+            }),
+        ]
+    };
+    let mut grasp = template.clone();
+    let mut records: Vec<Option<PlacementRecord>> = Vec::new();
+    let mut placer = Placer::new(PlaceOptions::default());
+    placer
+        .place_grasp(&template, &stadium, &places(0.0), &mut grasp, &mut records)
+        .unwrap();
+    let n = allocations_in(|| {
+        for i in 0..20 {
+            let angle = -0.3 + 0.03 * f64::from(i);
+            let placed = placer.place_grasp(
+                &template,
+                &stadium,
+                &places(angle),
+                &mut grasp,
+                &mut records,
+            );
+            assert!(placed.is_ok());
+        }
+    });
+    assert_eq!(n, 0, "{n} heap allocations in 20 re-placements of a grasp");
+}

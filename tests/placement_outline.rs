@@ -299,3 +299,124 @@ fn a_ray_crossing_twice_or_a_sharp_corner_is_an_error_naming_the_finger() {
         }
     }
 }
+
+#[test]
+fn sweeping_one_contact_along_the_outline_keeps_the_rest_and_equals_placing_each_value_alone() {
+    use graspstab::placement::grasp::{FingerPlace, PlacementRecord};
+    // Example 1 with guesses near Table 2: finger-1's contact moves along the right
+    // semicircle (θ_1 solved), finger-2 stays at the left end with θ_2 = −45°.
+    let mut template = yamada_example(1, 0.5).unwrap();
+    let d = 1f64.to_radians();
+    for (finger, guesses) in template.fingers.iter_mut().zip([
+        [30.0 * d, 60.0 * d, 40.0 * d],
+        [150.0 * d, -60.0 * d, -40.0 * d],
+    ]) {
+        for (joint, g) in finger.joints.iter_mut().zip(guesses) {
+            joint.position = g;
+        }
+    }
+    let stadium = Shape::stadium(0.02, 0.01).unwrap();
+    let places = |angle: f64| {
+        [
+            Some(FingerPlace {
+                at: OutlineAt::Angle(angle),
+                tip_angle: None,
+            }),
+            Some(FingerPlace {
+                at: OutlineAt::Angle(PI),
+                tip_angle: Some(-FRAC_PI_4),
+            }),
+        ]
+    };
+    let mut placer = Placer::new(PlaceOptions::default());
+    let mut swept = template.clone();
+    let mut records: Vec<Option<PlacementRecord>> = Vec::new();
+    let mut finger_2: Option<Vec<f64>> = None;
+    let mut contacts = Vec::new();
+    for i in 0..9 {
+        let angle = -0.6 + 0.15 * f64::from(i);
+        placer
+            .place_grasp(
+                &template,
+                &stadium,
+                &places(angle),
+                &mut swept,
+                &mut records,
+            )
+            .unwrap();
+        // The same value placed alone, from a fresh copy of the template.
+        let mut alone = template.clone();
+        let mut alone_records = Vec::new();
+        placer
+            .place_grasp(
+                &template,
+                &stadium,
+                &places(angle),
+                &mut alone,
+                &mut alone_records,
+            )
+            .unwrap();
+        assert_eq!(
+            swept, alone,
+            "angle {angle}: the sweep differs from placing the value alone"
+        );
+        assert_eq!(records, alone_records);
+        assert_eq!(swept.object.pose, template.object.pose);
+        let q2: Vec<f64> = swept.fingers[1].joints.iter().map(|j| j.position).collect();
+        match &finger_2 {
+            None => finger_2 = Some(q2),
+            Some(first) => assert_eq!(
+                first, &q2,
+                "finger-2 moved while finger-1's contact was swept"
+            ),
+        }
+        let record = records[0].as_ref().unwrap();
+        let on_outline = stadium.at_angle(angle).unwrap();
+        assert_eq!(record.contact_point, on_outline.point);
+        assert_eq!(record.object_curvature, on_outline.curvature);
+        assert_eq!(record.s, on_outline.s);
+        assert!(record.residual <= 1e-12);
+        let q1: Vec<f64> = swept.fingers[0].joints.iter().map(|j| j.position).collect();
+        assert_eq!(record.joint_positions, q1);
+        // The contact frame of the placed finger is on the outline point, in the base frame.
+        let p = swept.fingers[0].contact_frame().translation();
+        let expected = swept.object.pose.transform_point(&on_outline.point);
+        assert!(
+            (p - expected).norm() <= 1e-12,
+            "angle {angle}: contact {p} vs {expected}"
+        );
+        contacts.push(p);
+        analyse(&swept, &Options::default()).unwrap();
+    }
+    // The contact really moved along the semicircle (0.15 rad steps: 1.5 mm apart).
+    for pair in contacts.windows(2) {
+        assert!((pair[1] - pair[0]).norm() > 1e-3);
+    }
+}
+
+#[test]
+fn a_tip_angle_for_a_frame_tip_is_an_error_naming_the_finger() {
+    use graspstab::model::Fingertip;
+    use graspstab::placement::grasp::FingerPlace;
+    let mut template = yamada_example(1, 0.0).unwrap();
+    template.fingers[0].tip = Fingertip::Frame {
+        frame: Pose::new(0.035, 0.0, 0.0),
+        curvature: 0.0,
+    };
+    let stadium = Shape::stadium(0.02, 0.01).unwrap();
+    let places = [
+        Some(FingerPlace {
+            at: OutlineAt::Angle(0.0),
+            tip_angle: Some(0.3),
+        }),
+        None,
+    ];
+    let mut grasp = template.clone();
+    let err = Placer::new(PlaceOptions::default())
+        .place_grasp(&template, &stadium, &places, &mut grasp, &mut Vec::new())
+        .unwrap_err();
+    assert!(
+        matches!(&err, PlacementError::NoTipAngle { finger } if finger == "finger-1"),
+        "{err}"
+    );
+}

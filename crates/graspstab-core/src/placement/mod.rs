@@ -22,6 +22,10 @@
 //! [`PlaceOptions::tolerance`]·R (and never asked below 64 ulps of the lengths the forward
 //! kinematics adds up); otherwise the error says how far the closest posture found is.
 //!
+//! [`outline`] places on a point of the object's outline ([`crate::shape::Shape`]), with
+//! κ_o from the outline; [`grasp`] places every placed finger of a grasp from a template's
+//! guesses (what a sweep over a contact position re-runs at each value).
+//!
 //! A [`Placer`] keeps every buffer: after the first solve of a finger of a given joint
 //! count, placing again allocates nothing (errors aside).
 //!
@@ -51,6 +55,7 @@
 
 mod dense;
 mod error;
+pub mod grasp;
 mod kinematics;
 mod local;
 pub mod outline;
