@@ -420,3 +420,18 @@ fn a_tip_angle_for_a_frame_tip_is_an_error_naming_the_finger() {
         "{err}"
     );
 }
+
+#[test]
+fn placements_that_do_not_match_the_grasp_are_an_error() {
+    let template = yamada_example(1, 0.0).unwrap();
+    let stadium = Shape::stadium(0.02, 0.01).unwrap();
+    let mut grasp = template.clone();
+    let err = Placer::new(PlaceOptions::default())
+        .place_grasp(&template, &stadium, &[None], &mut grasp, &mut Vec::new())
+        .unwrap_err();
+    assert!(matches!(err, PlacementError::Mismatch { .. }), "{err}");
+    assert!(
+        err.to_string().contains("1 placements") && err.to_string().contains("grasp of 2"),
+        "{err}"
+    );
+}

@@ -44,6 +44,12 @@ pub enum PlacementError {
         /// Why the outline has no such point.
         source: crate::shape::ShapeError,
     },
+    /// The placements given do not match the grasp (counts or joints).
+    #[error("the placements do not match the grasp: {what}")]
+    Mismatch {
+        /// What differs.
+        what: String,
+    },
     /// θ_k was asked to be solved for a tip that has none.
     #[error("finger '{finger}': only a round tip has a tip angle θ_k to solve; a frame + curvature tip is placed with its frame as given")]
     NoTipAngle {

@@ -69,7 +69,7 @@ impl Placer {
     /// # Errors
     /// The first finger that cannot be placed ([`Placer::place_on_outline`]), or
     /// [`PlacementError::NoTipAngle`] for a `tip_angle` given to a frame + curvature tip;
-    /// [`PlacementError::OutOfRange`] when the grasps or `places` do not match.
+    /// [`PlacementError::Mismatch`] when the grasps or `places` do not match.
     pub fn place_grasp(
         &mut self,
         template: &Grasp,
@@ -80,8 +80,7 @@ impl Placer {
     ) -> Result<(), PlacementError> {
         let count = grasp.fingers.len();
         if template.fingers.len() != count || places.len() != count {
-            return Err(PlacementError::OutOfRange {
-                finger: String::new(),
+            return Err(PlacementError::Mismatch {
                 what: format!(
                     "{} placements and a template of {} fingers for a grasp of {count}",
                     places.len(),
@@ -98,9 +97,13 @@ impl Placer {
             };
             let guess = &template.fingers[k];
             if guess.joints.len() != grasp.fingers[k].joints.len() {
-                return Err(PlacementError::OutOfRange {
-                    finger: guess.name.clone(),
-                    what: "the template and the grasp have different joints".into(),
+                return Err(PlacementError::Mismatch {
+                    what: format!(
+                        "finger '{}' has {} joints in the template and {} in the grasp",
+                        guess.name,
+                        guess.joints.len(),
+                        grasp.fingers[k].joints.len()
+                    ),
                 });
             }
             // The finger to place: the template's guesses in the grasp's own geometry.
