@@ -1,5 +1,5 @@
 //! Criterion benchmarks of finger placement (`graspstab::placement`), wall time of one
-//! `Placer::place` with the default 24 starts, on a reused workspace.
+//! `Placer::place` with the default 32 starts, on a reused workspace.
 //!
 //! ```text
 //! cargo bench --bench placement -- --warm-up-time 1 --measurement-time 3
@@ -13,7 +13,7 @@
 //! | placement/example1_finger_3_joints | 254 µs |
 //! | placement/rprr_tip_angle_solved_5_unknowns | 1.21 ms |
 //!
-//! Each placement is 24 local solves (`PlaceOptions::starts`); the time is about
+//! Each placement is `PlaceOptions::starts` local solves (24 when measured, 32 now); the time is about
 //! proportional to that count.
 use std::hint::black_box;
 

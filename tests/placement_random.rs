@@ -8,7 +8,8 @@
 //! solved in the others. Every placed posture must put the contact on the target with
 //! the normals opposed (residual ≤ 1e-12 m), be the nearest posture by the metric
 //! Σ((x − x⁰)/w)² (no posture found by the independent search is nearer), and unreachable
-//! targets must give the error, never a posture.
+//! targets must give the error, never a posture. `GRASPSTAB_RANDOM_CASES=N` runs N
+//! reachable cases instead of 520.
 
 #[path = "support/placement.rs"]
 mod support;
@@ -25,7 +26,13 @@ fn random_placements_touch_the_target_and_are_the_nearest_posture() {
     let mut placer = Placer::new(PlaceOptions::default());
     let (mut cases, mut redundant, mut short, mut solved_tip, mut prismatic) = (0, 0, 0, 0, 0);
     let (mut independent_found, mut worst_residual) = (0, 0.0_f64);
-    while cases < 520 {
+    // Postures nearer than the placement: the built one, or one of the independent search.
+    let mut misses: Vec<String> = Vec::new();
+    let wanted = std::env::var("GRASPSTAB_RANDOM_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(520);
+    while cases < wanted {
         let (spec, truth, guess) = random_case(&mut rng, false);
         let n = spec.joints.len();
         let target = target_of(&spec, &truth);
@@ -45,19 +52,18 @@ fn random_placements_touch_the_target_and_are_the_nearest_posture() {
         let ours = spec.metric(&x, &guess);
         // The posture the case was built from touches too: it cannot be nearer.
         let m = spec.unknowns();
-        assert!(
-            spec.metric(&truth[..m], &guess) >= ours - 1e-9 * (1.0 + ours),
-            "case {cases}: the built posture {truth:?} is nearer than {x:?}"
-        );
+        let built = spec.metric(&truth[..m], &guess);
+        if built < ours - 1e-9 * (1.0 + ours) {
+            misses.push(format!("case {cases}: {spec:?} from {guess:?}: the built posture {truth:?} (metric {built}) is nearer than {x:?} ({ours})"));
+        }
         let starts = if m > 3 { 12 } else { 40 };
         if let Some((theirs, y)) =
             independent_nearest(&spec, &guess, theta, &target, &mut rng, starts)
         {
             independent_found += 1;
-            assert!(
-                theirs >= ours - 1e-8 * (1.0 + ours),
-                "case {cases}: {spec:?} from {guess:?}: independent posture {y:?} (metric {theirs}) is nearer than {x:?} ({ours})"
-            );
+            if theirs < ours - 1e-8 * (1.0 + ours) {
+                misses.push(format!("case {cases}: {spec:?} from {guess:?}: independent posture {y:?} (metric {theirs}) is nearer than {x:?} ({ours})"));
+            }
         }
         cases += 1;
         redundant += usize::from(m > 3);
@@ -69,6 +75,12 @@ fn random_placements_touch_the_target_and_are_the_nearest_posture() {
         "{cases} cases: {redundant} redundant, {short} with fewer than 3 unknowns, {solved_tip} with θ_k solved, \
          {prismatic} with a prismatic joint; independent search found a posture in {independent_found}; \
          worst residual {worst_residual:e} m"
+    );
+    assert!(
+        misses.is_empty(),
+        "{} of {cases} placements are not the nearest posture; the first: {}",
+        misses.len(),
+        misses[0]
     );
     assert!(redundant > 100 && short > 20 && solved_tip > 100 && prismatic > 100);
     assert!(independent_found > 400);

@@ -17,6 +17,12 @@
 //! the closure to the nearest posture (Newton on the KKT conditions); candidates nearer
 //! by less than 1e-9 (relative) than an earlier one do not replace it.
 //!
+//! A multi-start search cannot prove that no posture is nearer. Of 4000 seeded random
+//! fingers (2-5 joints, guesses near a solution or anywhere), one, a five-joint finger
+//! whose guesses were about 2 rad from every posture, had a nearer posture that the 32
+//! starts missed (with 24 starts, the first miss came within 1456 cases); raise
+//! [`PlaceOptions::starts`] where that matters more than time.
+//!
 //! The residual of a placement is `max(|p − p*|, R·|ψ − ψ*|)` in metres (p the contact
 //! point, ψ the angle of Σ_Lfk). A target is reached when the residual is at most
 //! [`PlaceOptions::tolerance`]·R (and never asked below 64 ulps of the lengths the forward
@@ -105,10 +111,10 @@ pub struct PlaceOptions {
 }
 
 impl Default for PlaceOptions {
-    /// 24 starts, tolerance 1e-11 (1e-13 m on a 1 cm object), 100 iterations.
+    /// 32 starts, tolerance 1e-11 (1e-13 m on a 1 cm object), 100 iterations.
     fn default() -> Self {
         PlaceOptions {
-            starts: 24,
+            starts: 32,
             tolerance: 1e-11,
             iterations: 100,
         }
