@@ -44,6 +44,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Forces(args) => commands::forces::run(&args),
         Command::Draw(args) => commands::draw::run(&args),
         Command::Export(args) => commands::export::run(&args),
+        Command::Optimize(args) => commands::optimize::run(&args),
     }
 }
 

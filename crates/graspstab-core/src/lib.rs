@@ -51,6 +51,8 @@ pub mod file;
 pub mod forces;
 mod linalg;
 pub mod model;
+#[cfg(feature = "optimize")]
+pub mod optimize;
 pub mod placement;
 #[cfg(feature = "serde")]
 pub mod report;

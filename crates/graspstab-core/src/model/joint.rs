@@ -86,6 +86,9 @@ pub struct Joint {
     /// `finger[k].joint[l].inertia`. Not used by the statics; the MuJoCo export
     /// ([`crate::export`]) takes a default when `None`.
     pub inertia: Option<f64>,
+    /// Optional limit τ_max > 0 of the spring torque |τ_s| (N·m revolute, N prismatic):
+    /// a constraint of the force optimiser, not part of the stability analysis.
+    pub torque_limit: Option<f64>,
 }
 
 impl Joint {
@@ -98,6 +101,7 @@ impl Joint {
             mass: 0.0,
             com: Vector2::zeros(),
             inertia: None,
+            torque_limit: None,
         }
     }
 
