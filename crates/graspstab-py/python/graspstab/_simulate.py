@@ -229,7 +229,10 @@ def measure_stiffness(
             data.qpos[:] = base_q
             mujoco.mj_forward(model, data)
             mass = np.zeros((model.nv, model.nv))
-            mujoco.mj_fullM(model, data, mass)
+            try:  # mujoco >= 4: (model, data, dst); before: (model, dst, qM)
+                mujoco.mj_fullM(model, data, mass)
+            except TypeError:
+                mujoco.mj_fullM(model, mass, data.qM)
     ks = np.asarray(contact_stiffness, dtype=float)
     hs = np.asarray(measured)
     if len(ks) >= 2:
