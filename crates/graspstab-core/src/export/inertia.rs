@@ -17,12 +17,14 @@ use nalgebra::Vector2;
 
 use crate::model::{Finger, Fingertip, Grasp};
 
-/// The body mass used for a massless body: 1e-3 of the grasp's largest mass (object or
-/// link), or 1e-3 kg when everything is massless.
+/// The body mass used for a massless body: 0.1 of the grasp's largest mass (object or
+/// link), or 0.01 kg when everything is massless. Not smaller: MuJoCo's contact stiffness
+/// grows with the masses at the contact (see [`super::MjcfOptions::contact_stiffness`]), and
+/// a light placeholder at a fingertip makes the contact soft against the finger.
 ///
 /// ```
 /// let g = graspstab_core::examples::yamada_example(1, 0.5).unwrap();
-/// assert!((graspstab_core::export::inertia::placeholder_mass(&g) - 5e-4).abs() < 1e-15);
+/// assert!((graspstab_core::export::inertia::placeholder_mass(&g) - 0.05).abs() < 1e-15);
 /// ```
 pub fn placeholder_mass(grasp: &Grasp) -> f64 {
     let largest = grasp
@@ -31,9 +33,9 @@ pub fn placeholder_mass(grasp: &Grasp) -> f64 {
         .flat_map(|f| f.joints.iter().map(|j| j.mass))
         .fold(grasp.object.mass, f64::max);
     if largest > 0.0 {
-        1e-3 * largest
+        0.1 * largest
     } else {
-        1e-3
+        0.01
     }
 }
 

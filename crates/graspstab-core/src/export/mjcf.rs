@@ -264,18 +264,28 @@ impl<'a> Writer<'a> {
             num(mass),
             i = num(inertia)
         );
-        let _ = writeln!(
-            o,
-            r#"      <joint name="object_x" type="slide" pos="0 0 0" axis="1 0 0"/>"#
-        );
-        let _ = writeln!(
-            o,
-            r#"      <joint name="object_y" type="slide" pos="0 0 0" axis="0 0 1"/>"#
-        );
-        let _ = writeln!(
-            o,
-            r#"      <joint name="object_zeta" type="hinge" pos="0 0 0" axis="0 -1 0"/>"#
-        );
+        // ζ times the critical damping of the analysis's |H_ii| with the object's own mass
+        // (its inertia about the object origin for the rotation)
+        let h = &self.analysis.stiffness;
+        let com = g.object.com.norm_squared();
+        let masses = [mass, mass, inertia + mass * com];
+        let damping: Vec<String> = (0..3)
+            .map(|i| num(self.options.damping_ratio * 2.0 * (h[(i, i)].abs() * masses[i]).sqrt()))
+            .collect();
+        for (i, (name, kind, axis)) in [
+            ("object_x", "slide", "1 0 0"),
+            ("object_y", "slide", "0 0 1"),
+            ("object_zeta", "hinge", "0 -1 0"),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let _ = writeln!(
+                o,
+                r#"      <joint name="{name}" type="{kind}" pos="0 0 0" axis="{axis}" damping="{}"/>"#,
+                damping[i]
+            );
+        }
         let _ = writeln!(
             o,
             r#"      <site name="object/origin" pos="0 0 0" size="{}"/>"#,
@@ -509,5 +519,54 @@ impl<'a> Writer<'a> {
             self.out.push_str(&body);
             self.out.push_str("  </tendon>\n");
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rotates v by the unit quaternion (w, x, y, z).
+    fn rotate(q: [f64; 4], v: [f64; 3]) -> [f64; 3] {
+        let [w, x, y, z] = q;
+        let u = [x, y, z];
+        let cross = |a: [f64; 3], b: [f64; 3]| {
+            [
+                a[1] * b[2] - a[2] * b[1],
+                a[2] * b[0] - a[0] * b[2],
+                a[0] * b[1] - a[1] * b[0],
+            ]
+        };
+        let t = cross(u, v).map(|c| 2.0 * c);
+        let ut = cross(u, t);
+        [0, 1, 2].map(|i| v[i] + w * t[i] + ut[i])
+    }
+
+    #[test]
+    fn quaternions_turn_the_plane_counter_clockwise_as_the_file() {
+        for angle in [0.3, -1.2, 2.9] {
+            let q: Vec<f64> = quat(angle).split(' ').map(|s| s.parse().unwrap()).collect();
+            let x = rotate([q[0], q[1], q[2], q[3]], [1.0, 0.0, 0.0]);
+            let z = rotate([q[0], q[1], q[2], q[3]], [0.0, 0.0, 1.0]);
+            // planar u1 = (cos, sin) and u2 = (-sin, cos), in MuJoCo (x, 0, y)
+            let (s, c) = angle.sin_cos();
+            for (got, want) in [(x, [c, 0.0, s]), (z, [-s, 0.0, c])] {
+                for i in 0..3 {
+                    assert!(
+                        (got[i] - want[i]).abs() < 1e-15,
+                        "{angle}: {got:?} vs {want:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn numbers_read_back_to_the_same_f64() {
+        for x in [0.1, 1.0 / 3.0, -2.5e-17, 6.02e23, 0.0, -0.0] {
+            assert_eq!(num(x).parse::<f64>().unwrap(), x);
+        }
+        assert_eq!(num(-0.0), "0.0");
+        assert_eq!(esc(r#"a<b&"c'"#), "a&lt;b&amp;&quot;c&apos;");
     }
 }

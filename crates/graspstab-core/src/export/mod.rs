@@ -57,10 +57,11 @@ pub use mjcf::to_mjcf;
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MjcfOptions {
-    /// ζ: each joint's damping is ζ times the critical damping 2 √(S_ll I_l) of its own
-    /// spring, I_l the inertia (or mass, for a slide) of everything beyond the joint about
-    /// its axis with the finger alone at the file's configuration. Default 0.5. The object's
-    /// joints are not damped: the fingers damp it through the contacts.
+    /// ζ: each finger joint's damping is ζ times the critical damping 2 √(S_ll I_l) of its
+    /// own spring, I_l the inertia (or mass, for a slide) of everything beyond the joint
+    /// about its axis with the finger alone at the file's configuration; each object joint's
+    /// is ζ times 2 √(|H_ii| m_i), H the analysis's stiffness and m_i the object's mass (its
+    /// inertia about the object origin for ζ_o). Default 0.5.
     pub damping_ratio: f64,
     /// K of the contacts' `solref` = (−K, −B) (MuJoCo's direct stiffness, per unit effective
     /// mass of the contact, 1/s²). MuJoCo's contact force for a penetration r is then about
@@ -68,9 +69,8 @@ pub struct MjcfOptions {
     /// estimate of the contact's inverse mass, so the physical stiffness grows with the
     /// masses at the contact. Default 1e7: Example 1 then settles with 1.4e-7 m of
     /// penetration under its 10 N (about 7e7 N/m), the massless sliding variant with
-    /// 1.1e-5 m (about 9e5 N/m, the placeholder masses being light); the measured
-    /// stiffness then differs from H by 1e-5 to 3e-3 relative, falling like 1/K
-    /// (extrapolate from two values for the rigid limit).
+    /// 1.1e-6 m (about 9e6 N/m); the measured stiffness then differs from H by 1e-5 to
+    /// 6e-4 relative, falling like 1/K (extrapolate from two values for the rigid limit).
     pub contact_stiffness: f64,
     /// B = 2 ζ_c √K of the contacts' `solref` from this damping ratio ζ_c. Default 1.
     pub contact_damping_ratio: f64,

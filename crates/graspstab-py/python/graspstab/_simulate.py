@@ -199,6 +199,7 @@ def measure_stiffness(
         lam, vec = np.linalg.eigh(scaled)
         xml = xml.replace("</mujoco>", _damping_tendons(lam, vec, scale, total_mass, damping) + "</mujoco>")
         _, model, data, dofs = _load(xml)
+        model.dof_damping[dofs] = 0.0  # the tendons above damp the object instead
         zero = np.zeros(3)
         seconds += _settle(mujoco, model, data, dofs, zero, max_seconds, 1e-3, zero, scale)
         base_q = data.qpos.copy()
