@@ -134,6 +134,59 @@ pub enum GraspError {
         /// Its value.
         largest_value: f64,
     },
+    /// The object has an outline and a finger's contact point is not on it (a finger
+    /// without placement must already touch the outline).
+    #[error("finger '{finger}': the contact point is {distance:.3e} m {side} the object's outline (tolerance {tolerance:.1e} m = 1e-9 R); move the finger onto the outline or place it")]
+    OffOutline {
+        /// Finger name.
+        finger: String,
+        /// Distance from the contact point to the outline (m).
+        distance: f64,
+        /// "outside" or "inside".
+        side: &'static str,
+        /// The tolerance used (m).
+        tolerance: f64,
+    },
+    /// The finger's contact normal is not opposed to the outline's outward normal.
+    #[error("finger '{finger}': the contact frame's x axis is {angle:.3e} rad away from minus the outline's outward normal at the contact (tolerance 1e-9 rad); the fingertip must press along the outline's normal")]
+    NormalsNotOpposed {
+        /// Finger name.
+        finger: String,
+        /// Angle between the x axis of Σ_Lfk and minus the outward normal (rad).
+        angle: f64,
+    },
+    /// The contact is on a sharp corner of the outline, where κ_o is undefined.
+    #[error("finger '{finger}': the contact is on a sharp corner of the object's outline (at s = {s:.9}), where the normal and curvature are undefined; round the corners (corner_radius) or move the contact")]
+    ContactOnCorner {
+        /// Finger name.
+        finger: String,
+        /// Outline parameter of the corner.
+        s: f64,
+    },
+    /// A given κ_o differs from the outline's curvature at the contact.
+    #[error("finger '{finger}': object_curvature = {given} differs from the outline's curvature {outline} at the contact (s = {s:.9}); leave object_curvature out to take it from the shape")]
+    CurvatureDiffers {
+        /// Finger name.
+        finger: String,
+        /// The given κ_o.
+        given: f64,
+        /// The outline's curvature there.
+        outline: f64,
+        /// Outline parameter of the contact.
+        s: f64,
+    },
+    /// A link or a fingertip disc enters the object's interior.
+    #[error("finger '{finger}': {part} enters the object {depth:.3e} m deep (tolerance {tolerance:.1e} m = 1e-9 R)")]
+    Penetration {
+        /// Finger name.
+        finger: String,
+        /// Which part: "link 2 (joint 1 to joint 2)", "the fingertip disc", ...
+        part: String,
+        /// How deep (m).
+        depth: f64,
+        /// The tolerance used (m).
+        tolerance: f64,
+    },
     /// Any other invalid input to a computation (shapes, counts).
     #[error("{0}")]
     Invalid(String),

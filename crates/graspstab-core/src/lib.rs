@@ -12,6 +12,7 @@
 //! | [`se2`] | planar frames, A_t, A_r, B, W | Yamada eq (1) |
 //! | [`shape`] | object outlines: circle, ellipse, stadium, rounded rectangle and polygon, spline | |
 //! | [`model`] | object, fingers, joints, tips, contacts | Section 2 |
+//! | [`placement`] | fingers on an object outline: the geometry checks | |
 //! | [`analysis`] | G, H, finger conditions, verdict | eqs (14)-(41), App. A-D |
 //! | [`batch`] | many variants of a grasp at once, on all cores (feature `parallel`) | |
 //! | `boundary` (feature `toml`) | where the verdict changes as one file parameter varies | Section 4 |
@@ -48,6 +49,7 @@ pub mod file;
 pub mod forces;
 mod linalg;
 pub mod model;
+pub mod placement;
 #[cfg(feature = "serde")]
 pub mod report;
 pub mod se2;

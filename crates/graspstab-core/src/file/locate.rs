@@ -27,7 +27,15 @@ fn key_and_reason(err: &GraspError, grasp: &Grasp) -> (String, String) {
             (format!("{}.joint", finger(f)), err.to_string())
         }
         GraspError::SingularJacobian { finger: f, .. }
-        | GraspError::DegenerateContact { finger: f, .. } => (finger(f), err.to_string()),
+        | GraspError::DegenerateContact { finger: f, .. }
+        | GraspError::OffOutline { finger: f, .. }
+        | GraspError::NormalsNotOpposed { finger: f, .. }
+        | GraspError::ContactOnCorner { finger: f, .. }
+        | GraspError::Penetration { finger: f, .. } => (finger(f), err.to_string()),
+        GraspError::CurvatureDiffers { finger: f, .. } => (
+            format!("{}.contact.object_curvature", finger(f)),
+            err.to_string(),
+        ),
         GraspError::CurvatureSum { finger: f, .. } => (
             format!("{}.contact.object_curvature", finger(f)),
             err.to_string(),

@@ -91,6 +91,7 @@ use crate::analysis::{analyse, validate, GraspAnalysis, Options};
 use crate::error::GraspError;
 use crate::forces::balance;
 use crate::model::Grasp;
+use crate::placement::geometry::{check_geometry, outline_contact};
 
 /// How the contact forces of a grasp file are given (`[forces]`).
 ///
@@ -133,6 +134,8 @@ pub struct GraspFile {
     /// True when the file gave no `object.pose` and the default (centroid of the contact
     /// points, axes parallel to the base) was used.
     pub pose_defaulted: bool,
+    /// Per finger: its κ_o comes from the object's outline (`object_curvature` not given).
+    curvature_from_shape: Vec<bool>,
     positions: HashMap<String, Position>,
     warnings: Vec<FileError>,
 }
@@ -152,6 +155,7 @@ pub fn parse_str(text: &str, origin: &str) -> Result<GraspFile, FileError> {
         forces: parsed.forces,
         origin: origin.to_owned(),
         pose_defaulted: parsed.pose_defaulted,
+        curvature_from_shape: parsed.curvature_from_shape,
         positions: parsed.positions,
         warnings: parsed.warnings,
     };
@@ -246,13 +250,41 @@ impl GraspFile {
         locate::position_of(&self.positions, key)
     }
 
-    /// Solves the forces in balance mode, then validates the grasp (any joint count).
+    /// With an object outline, takes κ_o from it where the file does not give it; solves
+    /// the forces in balance mode, validates the grasp (any joint count) and, with an
+    /// outline, runs the geometry checks ([`crate::placement::geometry::check_geometry`]).
     fn solve_and_validate(&mut self) -> Result<(), FileError> {
+        self.curvatures_from_shape().map_err(|e| self.locate(&e))?;
         validate(&self.grasp, None).map_err(|e| self.locate(&e))?;
         if let ForcesMode::Balance { grip } = self.forces {
             balance(&mut self.grasp, grip).map_err(|e| self.locate(&e))?;
             validate(&self.grasp, None).map_err(|e| self.locate(&e))?;
         }
+        check_geometry(&self.grasp).map_err(|e| self.locate(&e))
+    }
+
+    /// κ_o of every finger that does not give `object_curvature`: the outline's curvature
+    /// at its contact (which must touch the outline).
+    fn curvatures_from_shape(&mut self) -> Result<(), GraspError> {
+        let Some(shape) = &self.grasp.object.shape else {
+            return Ok(());
+        };
+        let pose = self.grasp.object.pose;
+        for (finger, derived) in self
+            .grasp
+            .fingers
+            .iter_mut()
+            .zip(&self.curvature_from_shape)
+        {
+            if *derived {
+                finger.contact.object_curvature = outline_contact(shape, &pose, finger)?.curvature;
+            }
+        }
         Ok(())
+    }
+
+    /// Whether finger `k`'s (0-based) κ_o is taken from the object's outline.
+    pub(crate) fn curvature_from_shape(&self, k: usize) -> bool {
+        self.curvature_from_shape.get(k).copied().unwrap_or(false)
     }
 }

@@ -684,6 +684,10 @@ impl GraspFile {
         if pairs.is_empty() {
             return Ok(0);
         }
+        if let Some(err) = self.curvature_set_on_outline(&before.0, pairs) {
+            (self.grasp, self.forces) = before;
+            return Err(err);
+        }
         if let Err(mut err) = self.solve_and_validate() {
             (self.grasp, self.forces) = before;
             // The error is about the new values, not the file's text: it names the key
@@ -831,6 +835,33 @@ fn addresses_finger_of(set: &str, failed: &str) -> bool {
                 && (s.indices == f.indices || s.indices == [Index::All])
         }
         _ => false,
+    }
+}
+
+impl GraspFile {
+    /// An error if a set changed the κ_o of a finger that takes it from the object's
+    /// outline (it would be replaced by the outline's).
+    fn curvature_set_on_outline(&self, before: &Grasp, pairs: &[(&str, f64)]) -> Option<FileError> {
+        let k = (0..self.grasp.fingers.len()).find(|&k| {
+            self.curvature_from_shape(k)
+                && self.grasp.fingers[k].contact.object_curvature.to_bits()
+                    != before.fingers[k].contact.object_curvature.to_bits()
+        })?;
+        let key = pairs
+            .iter()
+            .map(|(key, _)| *key)
+            .find(|key| key.contains("object_curvature"))
+            .unwrap_or(pairs[pairs.len() - 1].0);
+        Some(FileError {
+            file: self.origin.clone(),
+            line: None,
+            column: None,
+            key: key.to_owned(),
+            reason: format!(
+                "finger[{}]'s object curvature comes from the object's shape (the file does not give it); vary the shape or the contact's position instead",
+                k + 1
+            ),
+        })
     }
 }
 

@@ -10,6 +10,9 @@ use serde_spanned::Spanned;
 use super::error::{unknown_key_reason, FileError, LineIndex, Position};
 use super::node::{span_of, Node};
 use super::ForcesMode;
+
+#[path = "shape.rs"]
+pub(crate) mod shape;
 use crate::error::Shown;
 use crate::model::{Contact, ContactModel, Finger, Fingertip, Grasp, Joint, JointKind, Object};
 use crate::se2::Pose;
@@ -20,7 +23,7 @@ type Res<T> = Result<T, FileError>;
 type StrAt<'n> = (&'n str, Option<Range<usize>>);
 
 pub(crate) const TOP_KEYS: &[&str] = &["format", "name", "gravity", "object", "finger", "forces"];
-const OBJECT_KEYS: &[&str] = &["mass", "com", "pose"];
+const OBJECT_KEYS: &[&str] = &["mass", "com", "pose", "shape"];
 const FORCES_KEYS: &[&str] = &["mode", "grip"];
 const FINGER_KEYS: &[&str] = &["name", "base", "stiffness", "joint", "tip", "contact"];
 const JOINT_KEYS: &[&str] = &[
@@ -48,6 +51,8 @@ pub(crate) struct Parsed {
     pub grasp: Grasp,
     pub forces: ForcesMode,
     pub pose_defaulted: bool,
+    /// Per finger: its κ_o is to be taken from the object's outline (not given).
+    pub curvature_from_shape: Vec<bool>,
     pub positions: HashMap<String, Position>,
     pub warnings: Vec<FileError>,
 }
@@ -85,6 +90,8 @@ struct Reader<'a> {
     lines: LineIndex<'a>,
     positions: HashMap<String, Position>,
     warnings: Vec<FileError>,
+    /// The object has `[object.shape]`: `contact.object_curvature` is optional.
+    has_shape: bool,
 }
 
 impl Reader<'_> {
@@ -276,6 +283,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         lines: LineIndex::new(text),
         positions: HashMap::new(),
         warnings: Vec::new(),
+        has_shape: false,
     };
     let root: Node = toml::from_str(text).map_err(|e| {
         let pos = e.span().map(|s| r.lines.position(s.start));
@@ -327,6 +335,15 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         .vector2(&object_table, "com")?
         .unwrap_or_else(Vector2::zeros);
     let pose = r.pose(&object_table, "pose")?;
+    let outline = shape::read_shape(&mut r, &object_table)?;
+    if outline.is_some() && pose.is_none() {
+        return Err(r.missing(
+            &object_table,
+            "pose",
+            " (required when the object has a shape: the outline is given in the object frame, so the frame must be placed)",
+        ));
+    }
+    r.has_shape = outline.is_some();
 
     let finger_tables = r.tables(&top, "finger")?;
     if finger_tables.is_empty() {
@@ -353,12 +370,19 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
     let pose = pose.unwrap_or_else(|| default_object_pose(&fingers));
     let mut object = Object::new(mass, pose);
     object.com = com;
+    object.shape = outline;
+    // With a shape, a missing object_curvature was read as NaN: it comes from the outline.
+    let curvature_from_shape = fingers
+        .iter()
+        .map(|f| f.contact.object_curvature.is_nan())
+        .collect();
     let mut grasp = Grasp::new([gravity.x, gravity.y], object, fingers);
     grasp.name = name.unwrap_or_default();
     Ok(Parsed {
         grasp,
         forces,
         pose_defaulted,
+        curvature_from_shape,
         positions: r.positions,
         warnings: r.warnings,
     })
@@ -647,11 +671,18 @@ fn read_contact(r: &mut Reader, t: &Table, forces: &ForcesMode) -> Res<Contact> 
         }
         None => return Err(r.missing(t, "model", " (\"rolling\" or \"sliding\")")),
     };
-    let object_curvature = r.required_number(
-        t,
-        "object_curvature",
-        " (κ_o of the object surface at the contact, 1/m)",
-    )?;
+    let object_curvature = match r.number(t, "object_curvature")? {
+        Some(k) => k,
+        // Taken from the outline after parsing (see parse_document).
+        None if r.has_shape => f64::NAN,
+        None => {
+            return Err(r.missing(
+                t,
+                "object_curvature",
+                " (κ_o of the object surface at the contact, 1/m)",
+            ))
+        }
+    };
     let force = r.vector2(t, "force")?;
     let force = match (forces, force) {
         (ForcesMode::Explicit, Some(f)) => f,

@@ -117,6 +117,9 @@ pub fn grasp_to_toml(g: &Grasp, forces: ForcesMode) -> String {
     let _ = writeln!(out, "mass = {}", num(g.object.mass));
     let _ = writeln!(out, "com = {}", vec2(g.object.com.x, g.object.com.y));
     let _ = writeln!(out, "pose = {}", pose(&g.object.pose));
+    if let Some(shape) = &g.object.shape {
+        super::parse::shape::write_shape(&mut out, shape);
+    }
     let _ = writeln!(out, "\n[forces]");
     match forces {
         ForcesMode::Explicit => {

@@ -2,9 +2,10 @@ use nalgebra::Vector2;
 
 use super::Finger;
 use crate::se2::Pose;
+use crate::shape::Shape;
 
 /// The grasped object.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Object {
     /// m_o (kg), ≥ 0.
     pub mass: f64,
@@ -12,6 +13,10 @@ pub struct Object {
     pub com: Vector2<f64>,
     /// The initial object frame Σ_bo in the base frame: results are expressed in it.
     pub pose: Pose,
+    /// The outline in the object frame, if the object has one: then the contacts must lie
+    /// on it, κ_o can come from it, and the fingers are checked to stay outside it
+    /// ([`crate::placement::geometry`]). `None`: only the local contact data matter.
+    pub shape: Option<Shape>,
 }
 
 impl Object {
@@ -21,7 +26,20 @@ impl Object {
             mass,
             com: Vector2::zeros(),
             pose,
+            shape: None,
         }
+    }
+
+    /// The same object with the outline `shape` (in the object frame).
+    ///
+    /// ```
+    /// use graspstab_core::{model::Object, se2::Pose, shape::Shape};
+    /// let o = Object::new(0.5, Pose::new(0.0, 0.0724, 0.0)).with_shape(Shape::stadium(0.02, 0.01).unwrap());
+    /// assert!(o.shape.is_some());
+    /// ```
+    pub fn with_shape(mut self, shape: Shape) -> Self {
+        self.shape = Some(shape);
+        self
     }
 }
 
