@@ -488,3 +488,41 @@ fn sweeps_of_n_joint_fingers_show_every_torque_and_tangent_eigenvalue() {
     let doc = parse(&svg);
     assert_eq!(count(&doc, "panel-title"), plot.panels.len());
 }
+
+#[test]
+fn an_object_with_a_shape_is_drawn_by_its_outline() {
+    use graspstab_core::shape::Shape;
+    let mut grasp = yamada_example(1, 0.5).unwrap();
+    let bean = [
+        [0.02, 0.0],
+        [0.022, 0.012],
+        [0.015, 0.02],
+        [0.0, 0.022],
+        [-0.015, 0.018],
+        [-0.02, 0.0],
+        [-0.015, -0.018],
+        [0.0, -0.022],
+        [0.015, -0.02],
+        [0.022, -0.012],
+    ];
+    let shape = Shape::spline(&bean).unwrap();
+    grasp.object.shape = Some(shape.clone());
+    let scene = Scene::new(&grasp);
+    assert!(scene.outline.len() >= 700);
+    let back = grasp.object.pose.inverse();
+    for p in &scene.outline {
+        let d = shape.signed_distance(&back.transform_point(p));
+        assert!(d.abs() < 1e-15, "outline point {d:e} off the shape");
+    }
+    let b = scene.bounds();
+    assert!(b.max.y >= grasp.object.pose.translation().y + 0.022 - 1e-6);
+    let analysis = analyse(&grasp, &Options::default()).unwrap();
+    let svg = draw::grasp_svg(&grasp, Some(&analysis), &DrawOptions::default()).unwrap();
+    let doc = parse(&svg);
+    assert_eq!(count_tag(&doc, "object-outline", "polyline"), 1);
+    assert_eq!(count_tag(&doc, "object-fill", "polygon"), 1);
+    let pixmap = render(&svg);
+    if let Ok(path) = std::env::var("GRASPSTAB_DRAW_PNG") {
+        pixmap.save_png(path).unwrap();
+    }
+}

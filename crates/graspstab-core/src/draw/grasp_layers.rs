@@ -23,8 +23,14 @@ pub(super) fn draw_grasp(
     options: &DrawOptions,
 ) -> Result<()> {
     let fs = options.font_size;
-    // The object: a light fill over the hull of the surfaces near the contacts.
-    if scene.fingers.len() >= 2 {
+    // The object: its outline when it has a shape, else a light fill over the hull of
+    // the surfaces near the contacts.
+    if scene.outline.len() >= 3 {
+        let mut px = m.all(&scene.outline);
+        c.polygon("object-fill", &px, OBJECT_FILL, 1.0)?;
+        px.push(px[0]);
+        c.polyline("object-outline", &px, OBJECT, 2)?;
+    } else if scene.fingers.len() >= 2 {
         let pts: Vec<Point> = scene
             .fingers
             .iter()

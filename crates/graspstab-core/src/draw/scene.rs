@@ -64,6 +64,9 @@ pub struct Scene {
     pub com: Point,
     /// The object frame Σ_bo (the stiffness ellipse is drawn at its origin).
     pub object_pose: Pose,
+    /// The object's outline in the base frame (a closed polyline without repeating its
+    /// first point) when the object has a shape, else empty.
+    pub outline: Vec<Point>,
     /// A length that sets the size of frames, arcs and arrows: the largest distance
     /// from a contact to the object origin, or a link length when that is zero.
     pub size: f64,
@@ -182,6 +185,13 @@ impl Scene {
             .zip(&palm_normals)
             .flat_map(|(l, n)| hatch(l, n, size))
             .collect();
+        let outline = grasp.object.shape.as_ref().map_or_else(Vec::new, |shape| {
+            shape
+                .polyline(720)
+                .iter()
+                .map(|p| object_pose.transform_point(p))
+                .collect()
+        });
         Scene {
             fingers,
             palm,
@@ -189,18 +199,20 @@ impl Scene {
             palm_hatch,
             com,
             object_pose,
+            outline,
             size,
         }
     }
 
     /// The box around the mechanism (palm, links, joints, fingertips), the object
-    /// surfaces near the contacts and the centre of mass.
+    /// surfaces near the contacts, the object's outline and the centre of mass.
     pub fn bounds(&self) -> Bounds {
         let mut b = self.mechanism_bounds();
         b.add(&self.com);
         for f in &self.fingers {
             b.add_all(&f.object_surface);
         }
+        b.add_all(&self.outline);
         b
     }
 

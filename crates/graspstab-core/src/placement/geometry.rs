@@ -152,7 +152,7 @@ pub fn check_geometry(grasp: &Grasp) -> Result<(), GraspError> {
 /// let grasp = graspstab_core::examples::yamada_example(1, 0.5).unwrap();
 /// let big = Shape::circle(0.05).unwrap(); // swallows the fingertips and the last links
 /// let e = check_finger_outside(&big, &grasp.object.pose, &grasp.fingers[0]).unwrap_err();
-/// assert!(e.to_string().contains("link 2"), "{e}");
+/// assert!(e.to_string().contains("link 3 (joint 3 to the fingertip centre)"), "{e}");
 /// ```
 pub fn check_finger_outside(
     shape: &Shape,

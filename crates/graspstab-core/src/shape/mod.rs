@@ -813,6 +813,24 @@ impl Shape {
         }
     }
 
+    /// About `n` points along the outline from the start point, counter-clockwise (not
+    /// repeating the start; sharp corners included exactly): for drawing.
+    ///
+    /// ```
+    /// let square = graspstab_core::shape::Shape::rectangle(1.0, 1.0, 0.0).unwrap();
+    /// let pts = square.polyline(100);
+    /// assert!(pts.iter().any(|p| p.x == 0.5 && p.y == 0.5)); // the corner itself
+    /// ```
+    pub fn polyline(&self, n: usize) -> Vec<Vector2<f64>> {
+        let n = n.max(8);
+        match self {
+            Shape::Ellipse(_) | Shape::Spline(_) => (0..n)
+                .filter_map(|k| self.at_s(k as f64 / n as f64).ok().map(|p| p.point))
+                .collect(),
+            _ => self.piecewise().map_or_else(Vec::new, |o| o.polyline(n)),
+        }
+    }
+
     /// The signed distance from `p` to the outline: < 0 inside, > 0 outside (m).
     ///
     /// ```

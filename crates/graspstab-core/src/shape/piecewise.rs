@@ -300,6 +300,24 @@ impl Piecewise {
         ))
     }
 
+    /// Points along the outline, every piece's start included (so sharp corners are
+    /// exact), about `n` in all, arcs sampled by angle.
+    pub(crate) fn polyline(&self, n: usize) -> Vec<Vector2<f64>> {
+        let mut out = Vec::with_capacity(n + 2 * self.pieces.len());
+        for piece in &self.pieces {
+            let len = piece.length();
+            let k = match piece {
+                Piece::Line { .. } => 1,
+                Piece::Arc { sweep, .. } => ((n as f64 * len / self.perimeter).ceil() as usize)
+                    .max((sweep.abs() / 0.1).ceil() as usize),
+            };
+            for i in 0..k {
+                out.push(piece.eval(len * i as f64 / k as f64).0);
+            }
+        }
+        out
+    }
+
     /// Crossings of the ray from the origin at unit `direction`: (count of distinct
     /// crossings, capped at 2; arc length of the first).
     pub(crate) fn ray(&self, direction: &Vector2<f64>) -> (usize, f64) {
