@@ -273,3 +273,17 @@ fn set_keeps_the_contacts_on_the_outline() {
     file.set("object.mass", 0.1).unwrap();
     assert_eq!(file.grasp.fingers[0].contact.object_curvature, 0.0);
 }
+
+#[test]
+fn the_margin_length_of_a_shaped_object_is_its_size() {
+    let file = load(&example("shape-concave-spline.toml")).unwrap();
+    let a = file.analyse(&Options::default()).unwrap();
+    let r = file.grasp.object.shape.as_ref().unwrap().size();
+    assert_eq!(a.length, r);
+    // R: the farthest outline point from the origin, by dense sampling.
+    let shape = file.grasp.object.shape.as_ref().unwrap();
+    let sampled = (0..100_000)
+        .map(|k| shape.at_s(f64::from(k) / 100_000.0).unwrap().point.norm())
+        .fold(0.0, f64::max);
+    assert!(r >= sampled && r - sampled < 1e-9 * r, "{r} vs {sampled}");
+}

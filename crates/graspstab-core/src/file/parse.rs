@@ -9,7 +9,7 @@ use serde_spanned::Spanned;
 
 use super::error::{unknown_key_reason, FileError, LineIndex, Position};
 use super::node::{span_of, Node};
-use super::ForcesMode;
+use super::{ForcesMode, MAX_FINGERS, MAX_JOINTS};
 
 #[path = "shape.rs"]
 pub(crate) mod shape;
@@ -22,8 +22,10 @@ type Res<T> = Result<T, FileError>;
 /// A string value and where it is in the file.
 type StrAt<'n> = (&'n str, Option<Range<usize>>);
 
-pub(crate) const TOP_KEYS: &[&str] = &["format", "name", "gravity", "object", "finger", "forces"];
-const OBJECT_KEYS: &[&str] = &["mass", "com", "pose", "shape"];
+pub(crate) const TOP_KEYS: &[&str] = &[
+    "format", "name", "gravity", "length", "object", "finger", "forces",
+];
+const OBJECT_KEYS: &[&str] = &["mass", "com", "pose", "inertia", "shape"];
 const FORCES_KEYS: &[&str] = &["mode", "grip"];
 const FINGER_KEYS: &[&str] = &["name", "base", "stiffness", "joint", "tip", "contact"];
 const JOINT_KEYS: &[&str] = &[
@@ -34,6 +36,8 @@ const JOINT_KEYS: &[&str] = &[
     "stiffness",
     "mass",
     "com",
+    "inertia",
+    "torque_limit",
 ];
 const TIP_KEYS: &[&str] = &[
     "offset",
@@ -161,6 +165,22 @@ impl Reader<'_> {
         t.get(key).map(|v| self.number_value(&path, v)).transpose()
     }
 
+    /// An optional moment of inertia (kg·m² about the centre of mass), > 0.
+    fn inertia(&mut self, t: &Table, key: &str) -> Res<Option<f64>> {
+        let value = self.number(t, key)?;
+        match value {
+            Some(i) if !(i > 0.0) => Err(self.error(
+                &t.child(key),
+                t.get(key).and_then(span_of),
+                format!(
+                    "a moment of inertia must be > 0 kg m^2 (got {}); leave the key out for the default",
+                    Shown(i)
+                ),
+            )),
+            _ => Ok(value),
+        }
+    }
+
     fn required_number(&mut self, t: &Table, key: &str, why: &str) -> Res<f64> {
         self.number(t, key)?
             .ok_or_else(|| self.missing(t, key, why))
@@ -221,8 +241,15 @@ impl Reader<'_> {
         }
     }
 
-    /// An array of tables (`[[finger]]`), each with its 1-based key path.
-    fn tables<'n>(&mut self, t: &Table<'n>, key: &str) -> Res<Vec<Table<'n>>> {
+    /// An array of tables (`[[finger]]`), each with its 1-based key path; more than `max`
+    /// tables (`limit` names the limit) is an error at the first one too many.
+    fn tables<'n>(
+        &mut self,
+        t: &Table<'n>,
+        key: &str,
+        max: usize,
+        limit: &str,
+    ) -> Res<Vec<Table<'n>>> {
         let Some(v) = t.get(key) else {
             return Ok(Vec::new());
         };
@@ -230,6 +257,16 @@ impl Reader<'_> {
         let Node::Array(items) = v.get_ref() else {
             return Err(self.wrong_type(&path, v, &format!("an array of tables `[[{path}]]`")));
         };
+        if items.len() > max {
+            return Err(self.error(
+                &format!("{path}[{}]", max + 1),
+                span_of(&items[max]),
+                format!(
+                    "{} `[[{path}]]` tables; at most {max} are allowed ({limit})",
+                    items.len()
+                ),
+            ));
+        }
         let mut out = Vec::with_capacity(items.len());
         for (i, item) in items.iter().enumerate() {
             let p = format!("{path}[{}]", i + 1);
@@ -320,6 +357,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
             " (gravity acceleration [g_x, g_y] in m/s², e.g. [0.0, -9.8])",
         )
     })?;
+    let length = r.number(&top, "length")?;
     let forces = read_forces(&mut r, &top)?;
 
     let object_table = r.table(&top, "object")?.ok_or_else(|| {
@@ -335,6 +373,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         .vector2(&object_table, "com")?
         .unwrap_or_else(Vector2::zeros);
     let pose = r.pose(&object_table, "pose")?;
+    let object_inertia = r.inertia(&object_table, "inertia")?;
     let outline = shape::read_shape(&mut r, &object_table)?;
     if outline.is_some() && pose.is_none() {
         return Err(r.missing(
@@ -345,7 +384,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
     }
     r.has_shape = outline.is_some();
 
-    let finger_tables = r.tables(&top, "finger")?;
+    let finger_tables = r.tables(&top, "finger", MAX_FINGERS, "MAX_FINGERS")?;
     if finger_tables.is_empty() {
         return Err(r.missing(&top, "finger", " (at least one `[[finger]]` table)"));
     }
@@ -369,6 +408,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
     let pose_defaulted = pose.is_none();
     let pose = pose.unwrap_or_else(|| default_object_pose(&fingers));
     let mut object = Object::new(mass, pose);
+    object.inertia = object_inertia;
     object.com = com;
     object.shape = outline;
     // With a shape, a missing object_curvature was read as NaN: it comes from the outline.
@@ -378,6 +418,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         .collect();
     let mut grasp = Grasp::new([gravity.x, gravity.y], object, fingers);
     grasp.name = name.unwrap_or_default();
+    grasp.length = length;
     Ok(Parsed {
         grasp,
         forces,
@@ -477,7 +518,7 @@ fn read_finger(r: &mut Reader, ft: &Table, k: usize, forces: &ForcesMode) -> Res
         None => None,
         Some(v) => Some(read_matrix(r, &ft.child("stiffness"), v)?),
     };
-    let joint_tables = r.tables(ft, "joint")?;
+    let joint_tables = r.tables(ft, "joint", MAX_JOINTS, "MAX_JOINTS")?;
     let n = joint_tables.len();
     let mut joints = Vec::with_capacity(n);
     let mut diagonal = Vec::with_capacity(n);
@@ -610,9 +651,24 @@ fn read_joint(r: &mut Reader, jt: &Table, has_full: bool) -> Res<(Joint, Option<
     }
     let mass = r.number(jt, "mass")?.unwrap_or(0.0);
     let com = r.vector2(jt, "com")?.unwrap_or_else(Vector2::zeros);
+    let torque_limit = r.number(jt, "torque_limit")?;
+    if let Some(l) = torque_limit {
+        if !(l > 0.0) {
+            return Err(r.error(
+                &jt.child("torque_limit"),
+                jt.get("torque_limit").and_then(span_of),
+                format!(
+                    "a torque limit must be > 0 (N m revolute, N prismatic; got {})",
+                    Shown(l)
+                ),
+            ));
+        }
+    }
     let mut joint = Joint::new(kind, offset, position);
     joint.mass = mass;
     joint.com = com;
+    joint.inertia = r.inertia(jt, "inertia")?;
+    joint.torque_limit = torque_limit;
     Ok((joint, stiffness))
 }
 

@@ -17,6 +17,10 @@ pub struct Object {
     /// on it, κ_o can come from it, and the fingers are checked to stay outside it
     /// ([`crate::placement::geometry`]). `None`: only the local contact data matter.
     pub shape: Option<Shape>,
+    /// Moment of inertia about the centre of mass (kg·m²), file key `object.inertia`.
+    /// Not used by the statics; the MuJoCo export ([`crate::export`]) takes a default
+    /// when `None`.
+    pub inertia: Option<f64>,
 }
 
 impl Object {
@@ -27,6 +31,7 @@ impl Object {
             com: Vector2::zeros(),
             pose,
             shape: None,
+            inertia: None,
         }
     }
 
@@ -61,6 +66,10 @@ pub struct Grasp {
     pub object: Object,
     /// The fingers.
     pub fingers: Vec<Finger>,
+    /// The characteristic length L (m, > 0) of the unit-free stability margin (the file
+    /// key `length`); `None`: the largest distance from the object-frame origin to a
+    /// contact point ([`crate::analysis::margin`]).
+    pub length: Option<f64>,
 }
 
 impl Grasp {
@@ -71,6 +80,7 @@ impl Grasp {
             gravity: Vector2::new(gravity[0], gravity[1]),
             object,
             fingers,
+            length: None,
         }
     }
 

@@ -203,6 +203,8 @@ pub struct Spline {
     data: CurveData,
     /// Shortest chord between consecutive points.
     shortest_chord: f64,
+    /// R: the largest distance from the origin to the curve.
+    size: f64,
 }
 
 impl Circle {
@@ -676,11 +678,13 @@ impl Shape {
         let shortest_chord = (0..n)
             .map(|i| (pts[(i + 1) % n] - pts[i]).norm())
             .fold(f64::INFINITY, f64::min);
+        let size = data.farthest(&curve);
         Ok(Shape::Spline(Spline {
             points: pts,
             curve,
             data,
             shortest_chord,
+            size,
         }))
     }
 
@@ -707,7 +711,7 @@ impl Shape {
     pub fn size(&self) -> f64 {
         match self {
             Shape::Ellipse(e) => e.curve.a.max(e.curve.b),
-            Shape::Spline(s) => s.data.farthest(&s.curve),
+            Shape::Spline(s) => s.size,
             _ => self.piecewise().map_or(0.0, Piecewise::size),
         }
     }
