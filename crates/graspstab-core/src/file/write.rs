@@ -117,6 +117,9 @@ pub fn grasp_to_toml(g: &Grasp, forces: ForcesMode) -> String {
     if let Some(i) = g.object.inertia {
         let _ = writeln!(out, "inertia = {}", num(i));
     }
+    if let Some(shape) = &g.object.shape {
+        super::parse::shape::write_shape(&mut out, shape);
+    }
     let _ = writeln!(out, "\n[forces]");
     match forces {
         ForcesMode::Explicit => {

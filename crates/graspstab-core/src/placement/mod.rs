@@ -31,6 +31,8 @@
 //! [`outline`] places on a point of the object's outline ([`crate::shape::Shape`]), with
 //! κ_o from the outline; [`grasp`] places every placed finger of a grasp from a template's
 //! guesses (what a sweep over a contact position re-runs at each value).
+//! The geometry checks of a grasp whose object has an outline (contacts on it, links and
+//! fingertip discs outside it) are in [`geometry`].
 //!
 //! A [`Placer`] keeps every buffer: after the first solve of a finger of a given joint
 //! count, placing again allocates nothing (errors aside).
@@ -62,6 +64,7 @@
 mod dense;
 mod error;
 pub mod grasp;
+pub mod geometry;
 mod kinematics;
 mod local;
 pub mod outline;

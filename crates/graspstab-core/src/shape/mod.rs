@@ -203,6 +203,8 @@ pub struct Spline {
     data: CurveData,
     /// Shortest chord between consecutive points.
     shortest_chord: f64,
+    /// R: the largest distance from the origin to the curve.
+    size: f64,
 }
 
 impl Circle {
@@ -676,11 +678,13 @@ impl Shape {
         let shortest_chord = (0..n)
             .map(|i| (pts[(i + 1) % n] - pts[i]).norm())
             .fold(f64::INFINITY, f64::min);
+        let size = data.farthest(&curve);
         Ok(Shape::Spline(Spline {
             points: pts,
             curve,
             data,
             shortest_chord,
+            size,
         }))
     }
 
@@ -707,7 +711,7 @@ impl Shape {
     pub fn size(&self) -> f64 {
         match self {
             Shape::Ellipse(e) => e.curve.a.max(e.curve.b),
-            Shape::Spline(s) => s.data.farthest(&s.curve),
+            Shape::Spline(s) => s.size,
             _ => self.piecewise().map_or(0.0, Piecewise::size),
         }
     }
@@ -810,6 +814,24 @@ impl Shape {
             Shape::Ellipse(e) => e.data.point(&e.curve, e.data.closest(&e.curve, p)),
             Shape::Spline(s) => s.data.point(&s.curve, s.data.closest(&s.curve, p)),
             _ => self.piecewise().expect("piecewise shape").closest(p),
+        }
+    }
+
+    /// About `n` points along the outline from the start point, counter-clockwise (not
+    /// repeating the start; sharp corners included exactly): for drawing.
+    ///
+    /// ```
+    /// let square = graspstab_core::shape::Shape::rectangle(1.0, 1.0, 0.0).unwrap();
+    /// let pts = square.polyline(100);
+    /// assert!(pts.iter().any(|p| p.x == 0.5 && p.y == 0.5)); // the corner itself
+    /// ```
+    pub fn polyline(&self, n: usize) -> Vec<Vector2<f64>> {
+        let n = n.max(8);
+        match self {
+            Shape::Ellipse(_) | Shape::Spline(_) => (0..n)
+                .filter_map(|k| self.at_s(k as f64 / n as f64).ok().map(|p| p.point))
+                .collect(),
+            _ => self.piecewise().map_or_else(Vec::new, |o| o.polyline(n)),
         }
     }
 
