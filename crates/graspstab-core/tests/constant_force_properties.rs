@@ -608,24 +608,16 @@ fn bad_contact_sets_are_errors_that_say_why() {
         matches!(e, GraspError::OutOfRange { ref key, ref reason } if key == "contact[3].point" && reason.contains("contact[1]")),
         "{e}"
     );
-    // Too few contacts: planar 1, spatial 2 (gravity in their plane) and 0.
+    // Too few contacts: planar 1, spatial 0 (two spatial contacts balanced about their
+    // line are analysed: two_spatial_contacts_balanced_about_their_line_are_analysed).
     let e = analyse_planar(&[p], &[Vector2::new(0.0, 0.98)], 0.1, g2).unwrap_err();
     assert!(
         matches!(e, GraspError::OutOfRange { ref key, .. } if key == "contacts"),
         "{e}"
     );
     assert!(e.to_string().contains("at least 2"), "{e}");
-    let two = [Vector3::new(0.02, 0.0, 0.0), Vector3::new(-0.02, 0.0, 0.0)];
-    let e = analyse_spatial(
-        &two,
-        &[Vector3::new(0.0, 0.0, 0.49); 2],
-        0.1,
-        Vector3::new(0.0, 0.0, -9.8),
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("at least 3"), "{e}");
     let e = analyse_spatial(&[], &[], 0.0, Vector3::zeros()).unwrap_err();
-    assert!(e.to_string().contains("at least 3"), "{e}");
+    assert!(e.to_string().contains("at least 2"), "{e}");
     // Gravity that two contacts cannot balance: its moment about their line is not zero.
     let off = [
         Vector3::new(0.02, 0.01, 0.0),
@@ -746,4 +738,95 @@ fn the_grasp_report_carries_the_constant_force_summary() {
     let h_zz = h.stiffness[(2, 2)];
     assert!((cf["added_by_finger_model"].as_f64().unwrap() - (h_zz + 0.4)).abs() < 1e-12);
     assert_eq!(cf["stable"], false);
+}
+
+/// Two spatial contacts: the body can turn freely about their line unless gravity has a
+/// moment about it, so the set is analysed exactly when that moment is zero (gravity in
+/// the plane of the centre of mass and the two contacts). K is then eq (5) as for any n
+/// (Π(θ) of eq 4 needs no more contacts), J_c = s (I − u uᵀ) is singular and f_G is the
+/// minimum-norm balance B_o⁺ Φ_o.
+#[test]
+fn two_spatial_contacts_balanced_about_their_line_are_analysed() {
+    let mut rng = Rng::new(20261218);
+    let mut worst = 0.0_f64;
+    for case in 0..24 {
+        let p1 = rng.vector3(0.05);
+        let p2 = rng.vector3(0.05);
+        let u = (p1 - p2).normalize();
+        // Gravity in the plane of the centre of mass (the origin) and the contact line.
+        let g = (rng.range(-1.0, 1.0) * p1 + rng.range(-1.0, 1.0) * p2).normalize() * 9.8;
+        let mass = rng.range(0.05, 1.0);
+        // Forces along the rays from the centre of mass carry the weight with no moment,
+        // λ1 p1 + λ2 p2 = −m g; a squeeze s along the line adds no force and no moment.
+        let a = DMatrix::from_columns(&[
+            DVector::from_column_slice(p1.as_slice()),
+            DVector::from_column_slice(p2.as_slice()),
+        ]);
+        let rhs = DVector::from_column_slice((-mass * g).as_slice());
+        let lambda = a.clone().svd(true, true).solve(&rhs, 1e-14).unwrap();
+        assert!((&a * &lambda - &rhs).amax() < 1e-9 * rhs.amax());
+        let s = rng.range(-20.0, 20.0);
+        let forces = [lambda[0] * p1 + s * u, lambda[1] * p2 - s * u];
+        let points = [p1, p2];
+        let an = analyse_spatial(&points, &forces, mass, g)
+            .unwrap_or_else(|e| panic!("case {case}: {e}"));
+        assert!(an.verdict.equilibrium, "case {case}");
+        assert_eq!((an.dim, an.n), (3, 2));
+        // K against the finite-difference Hessian of the potential.
+        let fd = fd_hessian(&points, &forces, 3);
+        let e = (&fd - &an.stiffness).amax() / an.stiffness.amax();
+        assert!(e < 1e-8, "case {case}: K off the FD Hessian by {e:.3e}");
+        worst = worst.max(e);
+        // f_G is the minimum-norm balance: it solves B f = Φ_o (the test's own grasp
+        // matrix) and is orthogonal to B's null space, which for two contacts is the
+        // squeeze (u, −u) alone (rank B = 5). (nalgebra's SVD pseudo-inverse of this
+        // rank-deficient B is off by up to 1e-6 here, so it is no reference.)
+        let b = explicit_grasp_matrix(3, &points);
+        let phi = wrench(3, mass, g);
+        let f_g = DVector::from_iterator(6, (0..6).map(|k| an.f_gravity[(k / 3, k % 3)]));
+        assert!(
+            (&b * &f_g - &phi).amax() < 1e-12 * phi.amax(),
+            "case {case}"
+        );
+        let squeeze = DVector::from_iterator(6, u.iter().copied().chain(u.iter().map(|x| -x)));
+        assert!(f_g.dot(&squeeze).abs() < 1e-12 * f_g.norm(), "case {case}");
+        let fi1 = Vector3::new(
+            an.f_internal[(0, 0)],
+            an.f_internal[(0, 1)],
+            an.f_internal[(0, 2)],
+        );
+        let fi2 = Vector3::new(
+            an.f_internal[(1, 0)],
+            an.f_internal[(1, 1)],
+            an.f_internal[(1, 2)],
+        );
+        let size = forces[0].norm() + forces[1].norm();
+        assert!((fi1 + fi2).norm() < 1e-10 * size && fi1.cross(&u).norm() < 1e-10 * size);
+        assert!(an.f_unbalanced.is_none());
+    }
+    eprintln!("two spatial contacts: K vs FD Hessian, worst relative error {worst:.3e}");
+
+    // Gravity with a moment about the line: not analysed, and the error says why.
+    let points = [
+        Vector3::new(0.02, 0.0, 0.01),
+        Vector3::new(-0.02, 0.0, 0.01),
+    ];
+    let forces = [
+        Vector3::new(-10.0, 0.0, 0.49),
+        Vector3::new(10.0, 0.0, 0.49),
+    ];
+    let e = analyse_spatial(&points, &forces, 0.1, Vector3::new(0.0, 3.0, -9.8)).unwrap_err();
+    assert!(matches!(e, GraspError::InfeasibleBalance { .. }), "{e}");
+    assert!(
+        e.to_string()
+            .contains("moment of -3.000000e-3 N·m about that line"),
+        "{e}"
+    );
+    // Hanging 1 cm below the line: K_xx = m g d = 0.1 · 9.8 · 0.01 about the line.
+    let a = analyse_spatial(&points, &forces, 0.1, Vector3::new(0.0, 0.0, -9.8)).unwrap();
+    assert!(
+        (a.stiffness[(0, 0)] - 0.0098).abs() < 1e-15,
+        "{}",
+        a.stiffness
+    );
 }

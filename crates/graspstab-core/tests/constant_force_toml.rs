@@ -274,6 +274,10 @@ fn physical_errors_point_at_their_key() {
         [[contact]]\npoint = [0.02, 0.01, 0.0]\nforce = [0.0, 0.0, 0.49]\n\
         [[contact]]\npoint = [-0.02, 0.01, 0.0]\nforce = [0.0, 0.0, 0.49]\n";
     expect(two, "gravity", "cannot hold the weight", Some(3));
+    // On the line through the centre of mass the weight has no moment about it: the two
+    // contacts are analysed (K = 0: the forces pass through the centre of mass).
     let two = two.replace("0.01, 0.0]", "0.0, 0.0]");
-    expect(&two, "contacts", "at least 3", Some(4));
+    let report = analyse_toml(&two, "case.toml").unwrap();
+    assert_eq!((report.analysis.dim, report.analysis.n), (3, 2));
+    assert!(report.analysis.stiffness.amax() == 0.0 && !report.analysis.verdict.stable);
 }

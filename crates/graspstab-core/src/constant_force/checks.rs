@@ -68,18 +68,13 @@ pub(crate) fn check_points(pts: &[Vector3<f64>], dim: usize, mg: Vector3<f64>) -
     if dim == 3 && pts.len() >= 2 {
         check_collinear_balance(pts, mg)?;
     }
-    let needed = if dim == 2 { 2 } else { 3 };
-    if pts.len() < needed {
+    // Two spatial contacts whose line gravity has no moment about (checked above) have a
+    // well-defined K (eq 5); J_c is singular and its pseudo-inverse decomposes the forces.
+    if pts.len() < 2 {
         return Err(contacts_error(format!(
-            "a {} constant-force analysis needs at least {needed} contacts, got {}{}",
+            "a {} constant-force analysis needs at least 2 contacts, got {}",
             if dim == 2 { "planar" } else { "spatial" },
             pts.len(),
-            if dim == 3 && pts.len() == 2 {
-                " (two contacts leave the rotation about their common line undetermined: \
-                 J_c of eq 10 is singular)"
-            } else {
-                ""
-            }
         )));
     }
     Ok(())

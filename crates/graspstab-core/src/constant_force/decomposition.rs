@@ -132,7 +132,9 @@ pub fn planar_internal_part(
 }
 
 /// ρ_c (eq 8), J_c = Σ Ωᵀ(r_i) Ω(r_i) = Σ (|r_i|² I − r_i r_iᵀ) (eq 10) and J_c⁻¹ of a
-/// spatial point set. J_c is positive definite unless the points are collinear.
+/// spatial point set. J_c is positive definite unless the points are collinear; for two
+/// contacts (always collinear) the pseudo-inverse J_c⁺ is returned instead, three or more
+/// collinear contacts are an error.
 pub(crate) fn spatial_centre(
     points: &[Vector3<f64>],
 ) -> Result<(Vector3<f64>, Matrix3<f64>, Matrix3<f64>)> {
@@ -172,6 +174,17 @@ pub(crate) fn spatial_centre(
     }
     let inverse = if lo > 1e-10 * hi {
         j_c.try_inverse()
+    } else if n == 2 {
+        // Two contacts on the line u: J_c = s (I − u uᵀ), s = Σ |r_i|², whose
+        // pseudo-inverse (I − u uᵀ)/s gives the minimum-norm decomposition (eqs 12, 13
+        // with B_o⁺): B_o B_oᵀ = diag(n I, J_c) about ρ_c, so B_o⁺ = B_oᵀ diag(I/n, J_c⁺).
+        // Moments about u cannot be balanced; callers check that there are none.
+        let u = (points[0] - points[1]).normalize();
+        let s = points
+            .iter()
+            .map(|p| (p - rho_c).norm_squared())
+            .sum::<f64>();
+        Some((Matrix3::identity() - u * u.transpose()) / s)
     } else {
         None
     };
@@ -231,10 +244,10 @@ pub(crate) fn check_collinear_balance(points: &[Vector3<f64>], mg: Vector3<f64>)
 /// Like [`planar_gravity_part`] in space: f_G = B_o⁺ Φ_o (eq 12),
 /// `f_Gi = (Ωᵀ(r_i) J_c⁻¹ Ω(ρ_c) − I/n) m g = −m g/n + (J_c⁻¹ (ρ_c × m g)) × r_i`.
 ///
-/// Needs at least 3 non-collinear points: two contacts (always collinear) can hold a body
-/// only if gravity lies in the plane of the centre of mass and both contacts, and even
-/// then J_c is singular; both cases are reported as errors (the first as
-/// [`GraspError::InfeasibleBalance`]).
+/// Needs 2 contacts or at least 3 non-collinear ones. Two contacts can hold a body only if
+/// gravity has no moment about their line (it lies in the plane of the centre of mass and
+/// both contacts; else [`GraspError::InfeasibleBalance`]); J_c is then singular and its
+/// pseudo-inverse gives the minimum-norm f_G.
 ///
 /// ```
 /// use graspstab_core::constant_force::spatial_gravity_part;

@@ -51,7 +51,8 @@ pub struct VirtualSprings {
     pub a_o_pinv: DMatrix<f64>,
     /// rank A_o.
     pub rank: usize,
-    /// Dimension of the internal forces, 2n − 3 (planar) or 3n − 6 (spatial).
+    /// Dimension of the internal forces, 2n − 3 (planar) or 3n − 6 (spatial; 1 for two
+    /// spatial contacts, the squeeze along their line).
     pub internal_dimension: usize,
     /// Whether A_o A_oᵀ is invertible, i.e. the paper's explicit form (18) applies.
     pub gram_invertible: bool,
@@ -122,6 +123,9 @@ impl VirtualSprings {
         let (a_o_pinv, rank) = pseudo_inverse(&a_o, RANK_TOLERANCE);
         let internal_dimension = if dim == 2 {
             2 * n - 3
+        } else if n == 2 {
+            // Two contacts: only the squeeze along their line is internal (3n − 5).
+            1
         } else {
             (3 * n).saturating_sub(6)
         };
