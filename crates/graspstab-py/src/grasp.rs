@@ -180,7 +180,9 @@ impl PyGrasp {
 /// Reads a grasp file (TOML, format 1) from `path`.
 ///
 /// Raises `GraspError` (a `ValueError`) naming the file, line, column, key and reason when
-/// the file is invalid, and when it cannot be read.
+/// the file is invalid, and when it cannot be read. At most 16 MiB are read (the read
+/// itself stops there, so `/dev/zero` is refused at once); a grasp has at most 64
+/// fingers of at most 64 joints.
 #[pyfunction]
 pub(crate) fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyGrasp> {
     let file = file::load(&path).map_err(|e| file_error(py, &e))?;
@@ -191,6 +193,7 @@ pub(crate) fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyGrasp> {
 }
 
 /// Reads a grasp file from its text; `origin` names it in errors (default `"<string>"`).
+/// A text longer than 16 MiB is refused (`GraspError`) before it is parsed.
 #[pyfunction]
 #[pyo3(signature = (text, origin = "<string>"))]
 pub(crate) fn loads(py: Python<'_>, text: &str, origin: &str) -> PyResult<PyGrasp> {
