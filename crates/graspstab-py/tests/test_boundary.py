@@ -32,7 +32,7 @@ def test_example_1_holds_objects_up_to_about_2_2_grams() -> None:
 def test_the_least_grip_and_an_invalid_range() -> None:
     g = gs.load(EXAMPLE_1)
     g.object_mass = 0.0
-    # theory-notes: at m_o = 0 Example 1 is stable below a grip of about 10.01 N.
+    # docs/theory.md: at m_o = 0 Example 1 is stable below a grip of about 10.01 N.
     [edge] = gs.boundaries(g, "forces.grip", 5.0, 15.0, samples=11)["boundaries"]
     assert abs(edge["value"] - 10.01) < 0.005
     b = gs.boundaries(gs.load(EXAMPLE_1), "object.mass", -0.001, 0.001, tolerance=1e-6)
@@ -46,10 +46,14 @@ def test_bad_arguments_raise_grasp_errors_naming_the_key() -> None:
     with pytest.raises(gs.GraspError) as e:
         gs.boundaries(g, "object.mas", 0.0, 1.0)
     assert e.value.key == "object.mas" and "did you mean `mass`" in e.value.reason
-    for kwargs in ({"samples": 1}, {"tolerance": 0.0}):
-        with pytest.raises(gs.GraspError):
+    for kwargs, reason in (
+        ({"samples": 1}, "the samples must be from 2 to"),
+        ({"tolerance": 0.0}, "the tolerance must be in (0, 1), got 0"),
+    ):
+        with pytest.raises(gs.GraspError) as e:
             gs.boundaries(g, "object.mass", 0.0, 1.0, **kwargs)  # type: ignore[arg-type]
-    with pytest.raises(gs.GraspError):
+        assert reason in str(e.value), e.value
+    with pytest.raises(gs.GraspError, match="two different finite ends"):
         gs.boundaries(g, "object.mass", 1.0, 1.0)
 
 

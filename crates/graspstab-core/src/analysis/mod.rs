@@ -14,6 +14,7 @@ mod chain;
 mod finger;
 pub mod general;
 mod grasp;
+pub mod margin;
 pub mod sensitivity;
 mod validate;
 
@@ -22,6 +23,7 @@ pub use grasp::{analyse, object_gravity_terms, Evaluator, GraspAnalysis, Reason,
 pub use validate::validate;
 
 pub(crate) use chain::Chain3;
+pub(crate) use finger::analyse_finger3;
 pub(crate) use finger::{
     b_transpose_times, contact_matrix_transpose_times, curvature_block, times_b,
     times_contact_matrix,
@@ -59,8 +61,13 @@ pub struct Options {
     /// |G_moment| ≤ tol · F · L, with F the sum of force magnitudes (contact forces and
     /// the object's weight) and L the largest object-to-contact distance.
     pub equilibrium_tolerance: f64,
-    /// An eigenvalue of H counts as positive only above `eigen_tolerance · max|λ|`.
+    /// τ: a *scaled* eigenvalue (of D H D, [`margin`]) counts as positive only above
+    /// `eigen_tolerance · max|λ̃|`, all of them in N/m.
     pub eigen_tolerance: f64,
+    /// The length L (m, > 0) of the scaled eigenvalues, overriding the grasp's
+    /// [`Grasp::length`](crate::model::Grasp::length) (the command line's `--length`);
+    /// `None`: see [`margin::resolve_length`].
+    pub length: Option<f64>,
 }
 
 impl Default for Options {
@@ -69,6 +76,7 @@ impl Default for Options {
             terms: Terms::Full,
             equilibrium_tolerance: 1e-9,
             eigen_tolerance: 1e-12,
+            length: None,
         }
     }
 }

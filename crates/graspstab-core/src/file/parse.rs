@@ -19,8 +19,10 @@ type Res<T> = Result<T, FileError>;
 /// A string value and where it is in the file.
 type StrAt<'n> = (&'n str, Option<Range<usize>>);
 
-pub(crate) const TOP_KEYS: &[&str] = &["format", "name", "gravity", "object", "finger", "forces"];
-const OBJECT_KEYS: &[&str] = &["mass", "com", "pose"];
+pub(crate) const TOP_KEYS: &[&str] = &[
+    "format", "name", "gravity", "length", "object", "finger", "forces",
+];
+const OBJECT_KEYS: &[&str] = &["mass", "com", "pose", "inertia"];
 const FORCES_KEYS: &[&str] = &["mode", "grip"];
 const FINGER_KEYS: &[&str] = &["name", "base", "stiffness", "joint", "tip", "contact"];
 const JOINT_KEYS: &[&str] = &[
@@ -31,6 +33,8 @@ const JOINT_KEYS: &[&str] = &[
     "stiffness",
     "mass",
     "com",
+    "inertia",
+    "torque_limit",
 ];
 const TIP_KEYS: &[&str] = &[
     "offset",
@@ -152,6 +156,22 @@ impl Reader<'_> {
     fn number(&mut self, t: &Table, key: &str) -> Res<Option<f64>> {
         let path = t.child(key);
         t.get(key).map(|v| self.number_value(&path, v)).transpose()
+    }
+
+    /// An optional moment of inertia (kg·m² about the centre of mass), > 0.
+    fn inertia(&mut self, t: &Table, key: &str) -> Res<Option<f64>> {
+        let value = self.number(t, key)?;
+        match value {
+            Some(i) if !(i > 0.0) => Err(self.error(
+                &t.child(key),
+                t.get(key).and_then(span_of),
+                format!(
+                    "a moment of inertia must be > 0 kg m^2 (got {}); leave the key out for the default",
+                    Shown(i)
+                ),
+            )),
+            _ => Ok(value),
+        }
     }
 
     fn required_number(&mut self, t: &Table, key: &str, why: &str) -> Res<f64> {
@@ -329,6 +349,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
             " (gravity acceleration [g_x, g_y] in m/s², e.g. [0.0, -9.8])",
         )
     })?;
+    let length = r.number(&top, "length")?;
     let forces = read_forces(&mut r, &top)?;
 
     let object_table = r.table(&top, "object")?.ok_or_else(|| {
@@ -344,6 +365,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         .vector2(&object_table, "com")?
         .unwrap_or_else(Vector2::zeros);
     let pose = r.pose(&object_table, "pose")?;
+    let object_inertia = r.inertia(&object_table, "inertia")?;
 
     let finger_tables = r.tables(&top, "finger", MAX_FINGERS, "MAX_FINGERS")?;
     if finger_tables.is_empty() {
@@ -369,9 +391,11 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
     let pose_defaulted = pose.is_none();
     let pose = pose.unwrap_or_else(|| default_object_pose(&fingers));
     let mut object = Object::new(mass, pose);
+    object.inertia = object_inertia;
     object.com = com;
     let mut grasp = Grasp::new([gravity.x, gravity.y], object, fingers);
     grasp.name = name.unwrap_or_default();
+    grasp.length = length;
     Ok(Parsed {
         grasp,
         forces,
@@ -603,9 +627,24 @@ fn read_joint(r: &mut Reader, jt: &Table, has_full: bool) -> Res<(Joint, Option<
     }
     let mass = r.number(jt, "mass")?.unwrap_or(0.0);
     let com = r.vector2(jt, "com")?.unwrap_or_else(Vector2::zeros);
+    let torque_limit = r.number(jt, "torque_limit")?;
+    if let Some(l) = torque_limit {
+        if !(l > 0.0) {
+            return Err(r.error(
+                &jt.child("torque_limit"),
+                jt.get("torque_limit").and_then(span_of),
+                format!(
+                    "a torque limit must be > 0 (N m revolute, N prismatic; got {})",
+                    Shown(l)
+                ),
+            ));
+        }
+    }
     let mut joint = Joint::new(kind, offset, position);
     joint.mass = mass;
     joint.com = com;
+    joint.inertia = r.inertia(jt, "inertia")?;
+    joint.torque_limit = torque_limit;
     Ok((joint, stiffness))
 }
 

@@ -15,7 +15,7 @@ Read a grasp file, or build a grasp from Python objects, and analyse it::
 
 Units are SI (m, kg, N, rad). Results are in the object frame Σ_bo, for the displacement
 ε_o = (x_o, y_o, ζ_o); grasp inputs are in the base frame Σ_b, as in the grasp file
-(docs/grasp-format.md). The analysis itself is the Rust crate ``graspstab-core``.
+(docs/grasp-files.md of the repository). The analysis itself is the Rust crate ``graspstab-core``.
 """
 
 from __future__ import annotations
@@ -26,6 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ._errors import GraspError
+from ._simulate import Simulation, StiffnessMeasurement, measure_stiffness, simulate
 from ._graspstab import (
     Analysis,
     BatchResult,
@@ -54,6 +55,10 @@ Terms = Literal["full", "structural"]
 OnError = Literal["raise", "mask"]
 
 __all__ = [
+    "Simulation",
+    "StiffnessMeasurement",
+    "measure_stiffness",
+    "simulate",
     "Analysis",
     "ArrayLike",
     "BatchResult",
