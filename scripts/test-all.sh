@@ -47,7 +47,8 @@ if [ -f crates/graspstab-py/pyproject.toml ]; then
   WHEELS="$(mktemp -d)"
   "$VENV/bin/python" -m pip install --quiet --upgrade pip
   "$VENV/bin/python" -m pip install --quiet -r crates/graspstab-py/requirements-test.txt
-  "$VENV/bin/python" -m maturin build --release -m crates/graspstab-py/Cargo.toml -o "$WHEELS" --quiet
+  # The venv's bin on PATH: maturin runs its patchelf to bundle OpenBLAS into the wheel.
+  PATH="$VENV/bin:$PATH" "$VENV/bin/python" -m maturin build --release -m crates/graspstab-py/Cargo.toml -o "$WHEELS" --quiet
   "$VENV/bin/python" -m pip install --quiet --force-reinstall --no-deps "$WHEELS"/graspstab-*.whl
   # The suite reads the vectors in tests/vectors (or $GRASPSTAB_VECTORS) and uses the CLI
   # built by `cargo test` above (or $GRASPSTAB_CLI) for the JSON-equality test.

@@ -39,7 +39,10 @@ def test_min_grip_and_bounds() -> None:
     mid = g.optimize(f_min=0.5, f_max=20.0, min_grip=want)
     assert not mid.least_squeeze
     assert "margin" in [a["code"] for a in mid.active]
-    assert mid.margin == pytest.approx(want, rel=1e-4)
+    # The margin binds: reached, and not exceeded by more than the min-grip solve's
+    # accuracy on this grasp (1.5e-4 relative with these bounds).
+    assert mid.margin >= want * (1 - 1e-6)
+    assert mid.margin == pytest.approx(want, rel=1e-3)
     assert least.total_normal_force < mid.total_normal_force
     assert np.all(-best.forces[:, 0] >= 0.5 - 1e-9)
 

@@ -16,6 +16,7 @@ __all__ = [
     "Finger",
     "FingerResult",
     "FloatArray",
+    "ForceOptimum",
     "Grasp",
     "GraspError",
     "Joint",
@@ -352,6 +353,7 @@ class ForceOptimum:
     @property
     def analysis(self) -> Analysis: ...
 
+@final
 class Grasp:
     """A planar grasp (a grasp file in memory), SI units, poses in the base frame."""
 
