@@ -21,6 +21,7 @@ Examples:
   graspstab verify examples/three-finger-prismatic.toml
   graspstab forces examples/constant-force-planar-squeeze.toml
   graspstab draw examples/yamada-example-1.toml -o grasp.svg --stiffness
+  graspstab export mjcf examples/yamada-example-2.toml -o grasp.xml
   graspstab optimize examples/yamada-example-1.toml --pretty";
 
 /// Static stability of planar grasps held by spring-loaded fingers (Yamada et al. 2015).
@@ -49,6 +50,8 @@ pub enum Command {
     Forces(ForcesArgs),
     /// Draw a grasp file as an SVG picture.
     Draw(DrawArgs),
+    /// Export a grasp file for a simulator (MuJoCo MJCF).
+    Export(ExportArgs),
     /// The contact forces that make a grasp most stable (or the least squeeze with a margin).
     Optimize(OptimizeArgs),
 }
@@ -132,19 +135,28 @@ impl From<TermsArg> for Terms {
 }
 
 const EVAL_AFTER_HELP: &str = "\
-Output (docs/grasp-files.md): `wrench` G and `stiffness` H in the object frame (eq 40),
-`eigenvalues` ascending with `eigenvectors[i]` belonging to `eigenvalues[i]`, `stable`
-and `reasons`, the object's own terms, and per finger `force`, `joint_torques` (eq 41),
+Output (docs/grasp-files.md): `report_format`, `wrench` G and `stiffness` H in the
+object frame (eq 40), `eigenvalues` ascending with `eigenvectors[i]` belonging to
+`eigenvalues[i]`, `length` L and `scaled_eigenvalues` (of D H D, D = diag(1, 1, 1/L), all
+in N/m: the verdict's positivity test is on these), `stable` and `reasons`, `why` (the
+smallest scaled eigenvalue split by finger and by term: joint springs, link gravity,
+contact force, contact curvature, object gravity), `units`, the object's own terms, and per finger `force`, `joint_torques` (eq 41),
 `stability_condition` (1x1 rolling, 2x2 sliding), `wrench`, `stiffness` and more.
-One JSON object for one file, a JSON array of objects (in argument order) for several.
-If any file is invalid, nothing is printed on stdout, every error goes to stderr and the
-exit code is 1. An unstable grasp exits 0: `stable` is false and `reasons` says why.
+One file: its JSON object; if it is invalid, nothing on stdout, the error on stderr,
+exit code 1. Several files: one JSON array in argument order with an element per file:
+its report with a `file` key added, or, for a file that cannot be read or analysed,
+{\"file\": ..., \"error\": {\"line\", \"column\", \"key\", \"reason\", \"message\"}} in its place;
+each error is also printed on stderr and the exit code is 1 when any file failed.
+A constant-force file (docs/constant-force.md) gives what `graspstab forces` prints.
+An unstable grasp exits 0: `stable` is false and `reasons` says why. Files larger than
+16 MiB, or with more than 64 fingers or 64 joints in a finger, are refused.
 
 Examples:
   graspstab eval examples/yamada-example-1.toml --pretty
   graspstab eval examples/*.toml > all.json
   graspstab eval --sensitivity grasp.toml
   graspstab eval --terms structural grasp.toml
+  graspstab eval --length 0.05 grasp.toml     # the margin for a 5 cm lever arm
   cat grasp.toml | graspstab eval -";
 
 /// Arguments of `graspstab eval`.
@@ -168,11 +180,17 @@ pub struct EvalArgs {
     /// Indent the JSON.
     #[arg(long)]
     pub pretty: bool,
+    /// The length L (m, > 0) of the unit-free margin: the scaled eigenvalues are those of
+    /// D H D, D = diag(1, 1, 1/L). Overrides the file's `length`; default: the largest
+    /// distance from the object-frame origin to a contact point.
+    #[arg(long, value_name = "METRES", value_parser = parse_length)]
+    pub length: Option<f64>,
 }
 
 const BOUNDARY_AFTER_HELP: &str = "\
 KEY is any key `graspstab sweep` takes (`object.mass`, `forces.grip`,
-`finger[*].joint[2].position`, ...). The interval FROM..TO is first sampled at SAMPLES
+`finger[*].joint[2].position`, ...). --length L sets the margin's length as for `eval`.
+The interval FROM..TO is first sampled at SAMPLES
 evenly spaced values (both ends included, SAMPLES >= 2); every change of the verdict
 between neighbouring samples is then narrowed by bisection to a bracket of --tolerance
 times the interval's width. The verdict has three states: stable, unstable, and invalid
@@ -182,8 +200,8 @@ closer together than the sample spacing can be missed: raise SAMPLES.
 Output (JSON): `key`, `lower`, `upper`, the states `at_lower` and `at_upper`, and
 `boundaries` in increasing value, each with `value` (the middle of its bracket), and
 `below` and `above`: the value, state, eigenvalues of H and reasons (codes and messages)
-just below and just above it. At a boundary caused by H the smallest eigenvalue crosses
-the verdict's threshold (1e-12 times the largest; see `eval`). In balance mode the
+just below and just above it. At a boundary caused by H the smallest scaled eigenvalue
+crosses the verdict's threshold (1e-12 times the largest; see `eval`). In balance mode the
 forces are solved again at every value. An interval with no change gives `boundaries: []`
 and exits 0.
 
@@ -205,7 +223,7 @@ pub struct BoundaryArgs {
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
     /// The parameter, its interval and the number of first samples: KEY=FROM:TO:SAMPLES.
-    #[arg(long = "vary", value_name = "KEY=FROM:TO:SAMPLES")]
+    #[arg(long = "vary", value_name = "KEY=FROM:TO:SAMPLES", value_parser = VarySpec::parse_interval)]
     pub vary: VarySpec,
     /// Width of the final bracket of each boundary, relative to TO - FROM.
     #[arg(long, value_name = "REL", default_value = "1e-12")]
@@ -216,6 +234,11 @@ pub struct BoundaryArgs {
     /// Indent the JSON.
     #[arg(long)]
     pub pretty: bool,
+    /// The length L (m, > 0) of the unit-free margin: the scaled eigenvalues are those of
+    /// D H D, D = diag(1, 1, 1/L). Overrides the file's `length`; default: the largest
+    /// distance from the object-frame origin to a contact point.
+    #[arg(long, value_name = "METRES", value_parser = parse_length)]
+    pub length: Option<f64>,
 }
 
 const CHECK_AFTER_HELP: &str = "\
@@ -223,12 +246,18 @@ Prints the object pose used (and whether it was defaulted to the contact centroi
 contact point in the base and in the object frame, the contact forces (solved by
 forces.mode = \"balance\" or given), the equilibrium residual, the verdict, and warnings:
 a finger near a kinematic singularity, a friction cone violated (when contact.friction
-is given), a finger that pulls. Warnings do not change the exit code; an invalid file
-exits 1 with file:line:column: key: reason.
+is given), a finger that does not press. After the verdict, why: the margin (smallest
+scaled eigenvalue, N/m) split into each finger's joint springs, link gravity, contact
+force and contact curvature terms and the object's gravity. Warnings do not change the
+exit code; an invalid file exits 1 with file:line:column: key: reason. A file that reads
+but whose grasp cannot be analysed (e.g. a singular finger, or forces that cannot be
+solved) still prints what it describes (contact points, normals, the forces when they
+were solved), then the error.
 
 Examples:
   graspstab check examples/yamada-example-1.toml
-  graspstab check --singularity-threshold 0.05 grasp.toml";
+  graspstab check --singularity-threshold 0.05 grasp.toml
+  graspstab check --length 0.05 grasp.toml";
 
 /// Arguments of `graspstab check`.
 #[derive(Debug, Args)]
@@ -245,6 +274,11 @@ pub struct CheckArgs {
     /// (translational rows divided by the finger's length), is below this.
     #[arg(long, value_name = "RATIO", default_value_t = 0.02)]
     pub singularity_threshold: f64,
+    /// The length L (m, > 0) of the unit-free margin: the scaled eigenvalues are those of
+    /// D H D, D = diag(1, 1, 1/L). Overrides the file's `length`; default: the largest
+    /// distance from the object-frame origin to a contact point.
+    #[arg(long, value_name = "METRES", value_parser = parse_length)]
+    pub length: Option<f64>,
 }
 
 /// Output format of `graspstab sweep`.
@@ -268,6 +302,9 @@ the last one varies fastest. In balance mode the forces are solved again at ever
 Each row: the parameter values, `stable`, `equilibrium`, `reasons` (codes, `;`-separated
 in CSV), the eigenvalues of H ascending, and per finger the contact force, the joint
 torques, the eigenvalues of the stability condition and whether the finger is stable.
+After `error`, appended: `length`, `scaled_eigenvalue_1..3` (N/m) and per finger
+`presses` and, for a contact with a friction coefficient, `friction_ratio` |f_y|/(-f_x)
+and `inside_friction_cone`.
 A grid point where the grasp is invalid (e.g. a singular finger) gives a row with the
 `error` column set; the exit code is 1 only when no point at all could be evaluated.
 The grid points are evaluated on all cores (RAYON_NUM_THREADS=N limits them); the rows
@@ -309,6 +346,11 @@ pub struct SweepArgs {
     /// forces, joint torques, finger conditions and each eigenvalue, as Figs 3c-h.
     #[arg(long, value_name = "OUT.svg")]
     pub plot: Option<PathBuf>,
+    /// The length L (m, > 0) of the unit-free margin: the scaled eigenvalues are those of
+    /// D H D, D = diag(1, 1, 1/L). Overrides the file's `length`; default: the largest
+    /// distance from the object-frame origin to a contact point.
+    #[arg(long, value_name = "METRES", value_parser = parse_length)]
+    pub length: Option<f64>,
 }
 
 /// Output format of `graspstab verify`.
@@ -437,9 +479,85 @@ pub struct DrawArgs {
 }
 
 /// A finite number > 0.
+const EXPORT_AFTER_HELP: &str = "\
+The MuJoCo model (docs/mujoco.md) is planar in MuJoCo's x-z plane (grasp y = MuJoCo z,
+gravity along -z), hinges turn about (0, -1, 0) so positive angles are counter-clockwise
+as in the file, and qpos = 0 is the file's configuration, in equilibrium: the joint
+springs give the analysis's joint torques (eq 41). The object is the body `object` with
+the joints object_x, object_y, object_zeta, whose qpos is the displacement (x_o, y_o,
+zeta_o) of the analysis, so the model's static stiffness is H. Rolling contacts stick
+(friction with noslip iterations), sliding contacts are frictionless (condim 1); the
+contacts' solref is a direct stiffness and damping (negative values).
+Masses and inertias: the file's `object.inertia` and `joint.inertia` (kg m^2 about the
+centre of mass), else a uniform disc for the object and a uniform rod per link.
+A concave object patch or fingertip cannot be exported without the object's outline,
+and a grasp out of equilibrium would not start at rest: both are errors (exit 1).
+
+Watch it: python -m mujoco.viewer --mjcf=grasp.xml (double-click the object, then
+Ctrl + right-drag to push it).
+
+Examples:
+  graspstab export mjcf examples/yamada-example-2.toml -o grasp.xml
+  graspstab export mjcf examples/yamada-example-1.toml -o - --damping 1.0
+  graspstab export mjcf grasp.toml -o grasp.xml --contact-stiffness 4e7";
+
+/// Arguments of `graspstab export`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Export a grasp file as a simulator model: `graspstab export mjcf FILE -o \
+OUT.xml` writes a MuJoCo model that starts in the file's equilibrium.",
+    after_help = EXPORT_AFTER_HELP
+)]
+pub struct ExportArgs {
+    /// The format to write (only `mjcf`, MuJoCo's XML, for now).
+    #[arg(value_enum, value_name = "FORMAT")]
+    pub format: ExportFormat,
+    /// The grasp file (TOML); `-` reads it from standard input.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The model file to write; `-` writes to standard output.
+    #[arg(short, long, value_name = "OUT.xml")]
+    pub output: PathBuf,
+    /// Joint damping as a fraction of each joint spring's critical damping (default 0.5).
+    #[arg(long, value_name = "RATIO", value_parser = non_negative_number)]
+    pub damping: Option<f64>,
+    /// The contacts' direct stiffness K of solref = (-K, -B), per unit effective mass in
+    /// 1/s^2 (default 1e7).
+    #[arg(long, value_name = "K", value_parser = positive_number)]
+    pub contact_stiffness: Option<f64>,
+    /// Simulation time step in seconds (default 0.05/sqrt(K)).
+    #[arg(long, value_name = "SECONDS", value_parser = positive_number)]
+    pub timestep: Option<f64>,
+}
+
+/// The export formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ExportFormat {
+    /// MuJoCo's MJCF XML.
+    Mjcf,
+}
+
+fn non_negative_number(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x >= 0.0 && x.is_finite() => Ok(x),
+        _ => Err(format!("'{s}' is not a non-negative number")),
+    }
+}
+
 fn positive_number(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(x) if x > 0.0 && x.is_finite() => Ok(x),
         _ => Err(format!("'{s}' is not a positive number")),
+    }
+}
+
+/// A `--length` value: a finite number > 0 (metres).
+fn parse_length(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(l) if l > 0.0 && l.is_finite() => Ok(l),
+        Ok(l) => Err(format!(
+            "the length must be a finite number > 0 (metres), got {l}"
+        )),
+        Err(e) => Err(format!("not a number: {e}")),
     }
 }

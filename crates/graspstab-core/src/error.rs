@@ -105,6 +105,18 @@ pub enum GraspError {
         /// Its determinant (sliding) or value (rolling).
         value: f64,
     },
+    /// The contact-parameter Hessian U_αα overflows: the curvatures times the contact
+    /// force (eqs 20, 30) are too large for double precision (e.g. a tip radius of
+    /// 1e-300 m makes κ_f = 1e300 1/m). Not a stability boundary.
+    #[error("finger '{finger}': the contact-parameter Hessian U_αα is not a finite number: the curvatures κ_o = {object_curvature:e} 1/m and κ_f = {finger_curvature:e} 1/m (κ_f = 1/tip radius) times the contact force overflow double precision; use a curvature (or tip radius) within range, or other units")]
+    ContactOverflow {
+        /// Finger name.
+        finger: String,
+        /// κ_o.
+        object_curvature: f64,
+        /// κ_f.
+        finger_curvature: f64,
+    },
     /// No contact forces hold the object against gravity.
     #[error("no contact forces balance the object: {reason}")]
     InfeasibleBalance {
@@ -133,6 +145,68 @@ pub enum GraspError {
         largest_key: String,
         /// Its value.
         largest_value: f64,
+    },
+    /// The object has an outline and a finger's contact point is not on it (a finger
+    /// without placement must already touch the outline).
+    #[error("finger '{finger}': the contact point is {distance:.3e} m {side} the object's outline (tolerance {tolerance:.1e} m = 1e-9 R); move the finger onto the outline or place it")]
+    OffOutline {
+        /// Finger name.
+        finger: String,
+        /// Distance from the contact point to the outline (m).
+        distance: f64,
+        /// "outside" or "inside".
+        side: &'static str,
+        /// The tolerance used (m).
+        tolerance: f64,
+    },
+    /// The finger's contact normal is not opposed to the outline's outward normal.
+    #[error("finger '{finger}': the contact frame's x axis is {angle:.3e} rad away from minus the outline's outward normal at the contact (tolerance 1e-9 rad); the fingertip must press along the outline's normal")]
+    NormalsNotOpposed {
+        /// Finger name.
+        finger: String,
+        /// Angle between the x axis of Σ_Lfk and minus the outward normal (rad).
+        angle: f64,
+    },
+    /// The contact is on a sharp corner of the outline, where κ_o is undefined.
+    #[error("finger '{finger}': the contact is on a sharp corner of the object's outline (at s = {s:.9}), where the normal and curvature are undefined; round the corners (corner_radius) or move the contact")]
+    ContactOnCorner {
+        /// Finger name.
+        finger: String,
+        /// Outline parameter of the corner.
+        s: f64,
+    },
+    /// A given κ_o differs from the outline's curvature at the contact.
+    #[error("finger '{finger}': object_curvature = {given} differs from the outline's curvature {outline} at the contact (s = {s:.9}); leave object_curvature out to take it from the shape")]
+    CurvatureDiffers {
+        /// Finger name.
+        finger: String,
+        /// The given κ_o.
+        given: f64,
+        /// The outline's curvature there.
+        outline: f64,
+        /// Outline parameter of the contact.
+        s: f64,
+    },
+    /// A link or a fingertip disc enters the object's interior.
+    #[error("finger '{finger}': {part} enters the object {depth:.3e} m deep (tolerance {tolerance:.1e} m = 1e-9 R)")]
+    Penetration {
+        /// Finger name.
+        finger: String,
+        /// Which part: "link 2 (joint 1 to joint 2)", "the fingertip disc", ...
+        part: String,
+        /// How deep (m).
+        depth: f64,
+        /// The tolerance used (m).
+        tolerance: f64,
+    },
+    /// A grasp the MuJoCo export cannot write (a concave patch without an object shape,
+    /// a grasp out of equilibrium, ...).
+    #[error("cannot export to MuJoCo: {what}: {reason}")]
+    NotExportable {
+        /// What it is about: `finger 'name'`, `the grasp`, an option.
+        what: String,
+        /// Why, and what to do instead.
+        reason: String,
     },
     /// Any other invalid input to a computation (shapes, counts).
     #[error("{0}")]

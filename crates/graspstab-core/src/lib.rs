@@ -10,7 +10,9 @@
 //! | module | what lives there | paper |
 //! |---|---|---|
 //! | [`se2`] | planar frames, A_t, A_r, B, W | Yamada eq (1) |
+//! | [`shape`] | object outlines: circle, ellipse, stadium, rounded rectangle and polygon, spline | |
 //! | [`model`] | object, fingers, joints, tips, contacts | Section 2 |
+//! | [`placement`] | finger placement: joint positions that put a fingertip on a target point, normals opposed; the geometry checks of a grasp with an object outline | eq (3), (12) |
 //! | [`analysis`] | G, H, finger conditions, verdict | eqs (14)-(41), App. A-D |
 //! | [`batch`] | many variants of a grasp at once, on all cores (feature `parallel`) | |
 //! | `boundary` (feature `toml`) | where the verdict changes as one file parameter varies | Section 4 |
@@ -19,6 +21,7 @@
 //! | [`constant_force`] | constant-force rotational stability | Svinin et al. |
 //! | `report` (feature `serde`) | the JSON report of `graspstab eval` | eq (40), docs/grasp-files.md |
 //! | [`examples`] | the paper's Examples 1-6 | Section 4, Table 2 |
+//! | [`export`] | the grasp as a MuJoCo model (MJCF) | eqs (2), (4)-(7), (41) |
 //! | [`verify`] | exact-energy verifier: G, H by differentiating the exact energy numerically | eqs (2)-(12), (38)-(40) |
 //! | `draw` (feature `draw`) | SVG grasp pictures and sweep plots | Figs 3-7 |
 //!
@@ -42,6 +45,7 @@ pub mod constant_force;
 pub mod draw;
 pub mod error;
 pub mod examples;
+pub mod export;
 #[cfg(feature = "toml")]
 pub mod file;
 pub mod forces;
@@ -49,9 +53,11 @@ mod linalg;
 pub mod model;
 #[cfg(feature = "optimize")]
 pub mod optimize;
+pub mod placement;
 #[cfg(feature = "serde")]
 pub mod report;
 pub mod se2;
+pub mod shape;
 pub mod verify;
 
 pub use analysis::{analyse, Evaluator, GraspAnalysis, Options, Terms};

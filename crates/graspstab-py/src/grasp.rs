@@ -6,8 +6,9 @@ use std::path::PathBuf;
 use graspstab_core::analysis::sensitivity::sensitivity;
 use graspstab_core::analysis::{analyse, Options, Terms};
 use graspstab_core::draw::DrawOptions;
+use graspstab_core::export::{to_mjcf, MjcfOptions};
 use graspstab_core::file::{self, FileError, ForcesMode, GraspFile};
-use graspstab_core::model::{Finger, Fingertip};
+use graspstab_core::model::{Finger, Fingertip, Grasp};
 use graspstab_core::GraspError;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -285,17 +286,35 @@ impl PyGrasp {
     /// terms: `"full"` (the complete model) or `"structural"` (joint springs and kinematics
     ///     only, no force- or gravity-dependent terms).
     ///
+    /// length: the length L (m, > 0) of the scaled eigenvalues (`--length`), overriding
+    ///     the grasp's own `length`; default: the largest contact distance.
+    ///
     /// Raises `GraspError` naming the finger's key when the grasp cannot be analysed (a
     /// singular finger Jacobian, ...). An unstable grasp is a result, not an error.
-    #[pyo3(signature = (sensitivity = false, terms = "full"))]
+    #[pyo3(signature = (sensitivity = false, terms = "full", length = None))]
     pub(crate) fn evaluate(
         &self,
         py: Python<'_>,
         sensitivity: bool,
         terms: &str,
+        length: Option<f64>,
     ) -> PyResult<PyAnalysis> {
         let options = Self::options(terms)?;
-        let grasp = &self.file.grasp;
+        let with_length;
+        let mut grasp = &self.file.grasp;
+        if let Some(l) = length {
+            if !(l > 0.0 && l.is_finite()) {
+                return Err(PyValueError::new_err(format!(
+                    "length must be a finite number > 0 (metres), got {l}"
+                )));
+            }
+            // Kept in the grasp the analysis stores, so a pickled copy has it too.
+            with_length = Grasp {
+                length: Some(l),
+                ..grasp.clone()
+            };
+            grasp = &with_length;
+        }
         let analysis = analyse(grasp, &options).map_err(|e| self.core_error(py, &e))?;
         let sens = if sensitivity {
             Some(self::sensitivity(grasp, &analysis).map_err(|e| self.core_error(py, &e))?)
@@ -372,6 +391,39 @@ impl PyGrasp {
             ..DrawOptions::default()
         };
         grasp_picture(py, self, &options)
+    }
+
+    /// The grasp as a MuJoCo model (MJCF XML text) that starts in this grasp's equilibrium:
+    /// planar in MuJoCo's x-z plane, `qpos` = 0 at the file's configuration, the object a
+    /// body `object` with the joints `object_x`, `object_y`, `object_zeta` (its `qpos` is
+    /// the displacement (x_o, y_o, zeta_o), so the model's static stiffness is H), joint
+    /// springs holding the analysis's joint torques, rolling contacts sticking and sliding
+    /// contacts frictionless (docs/mujoco.md).
+    ///
+    /// damping: joint damping as a fraction of each joint spring's critical damping
+    ///     (default 0.5). contact_stiffness: K of the contacts' solref = (-K, -B), MuJoCo's
+    ///     direct stiffness per unit effective mass in 1/s^2 (default 1e7). timestep:
+    ///     seconds (default 0.05/sqrt(K)).
+    /// Raises `GraspError` for what cannot be exported (a concave object patch or
+    /// fingertip, a grasp out of equilibrium) or analysed.
+    ///
+    /// Example: `mujoco.MjModel.from_xml_string(gs.load("grasp.toml").to_mjcf())`.
+    #[pyo3(signature = (*, damping = None, contact_stiffness = None, timestep = None))]
+    fn to_mjcf(
+        &self,
+        py: Python<'_>,
+        damping: Option<f64>,
+        contact_stiffness: Option<f64>,
+        timestep: Option<f64>,
+    ) -> PyResult<String> {
+        let defaults = MjcfOptions::default();
+        let options = MjcfOptions {
+            damping_ratio: damping.unwrap_or(defaults.damping_ratio),
+            contact_stiffness: contact_stiffness.unwrap_or(defaults.contact_stiffness),
+            timestep: timestep.or(defaults.timestep),
+            ..defaults
+        };
+        to_mjcf(&self.file.grasp, &options).map_err(|e| self.core_error(py, &e))
     }
 
     /// The picture of `draw()` for Jupyter; None when the grasp cannot be drawn.

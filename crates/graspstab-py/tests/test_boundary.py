@@ -19,7 +19,9 @@ def test_example_1_holds_objects_up_to_about_2_2_grams() -> None:
     [edge] = b["boundaries"]
     assert abs(edge["value"] - 0.00217) < 1e-5
     assert edge["below"]["state"] == "stable" and edge["below"]["reasons"] == []
-    assert edge["above"]["reasons"][0]["code"] == "non_positive_eigenvalue"
+    # Bisected to the threshold: the unstable side's margin is positive but below it, or <= 0.
+    assert edge["above"]["reasons"][0]["code"] in ("non_positive_eigenvalue", "eigenvalue_below_tolerance")
+    assert edge["below"]["scaled_eigenvalues"][0] > 0.0
     assert 0.0 < edge["above"]["value"] - edge["below"]["value"] <= 0.01 * 1.01e-12
     # Just below the boundary the grasp is stable, just above it is not.
     g = gs.load(EXAMPLE_1)
@@ -46,10 +48,14 @@ def test_bad_arguments_raise_grasp_errors_naming_the_key() -> None:
     with pytest.raises(gs.GraspError) as e:
         gs.boundaries(g, "object.mas", 0.0, 1.0)
     assert e.value.key == "object.mas" and "did you mean `mass`" in e.value.reason
-    for kwargs in ({"samples": 1}, {"tolerance": 0.0}):
-        with pytest.raises(gs.GraspError):
+    for kwargs, reason in (
+        ({"samples": 1}, "the samples must be from 2 to"),
+        ({"tolerance": 0.0}, "the tolerance must be in (0, 1), got 0"),
+    ):
+        with pytest.raises(gs.GraspError) as e:
             gs.boundaries(g, "object.mass", 0.0, 1.0, **kwargs)  # type: ignore[arg-type]
-    with pytest.raises(gs.GraspError):
+        assert reason in str(e.value), e.value
+    with pytest.raises(gs.GraspError, match="two different finite ends"):
         gs.boundaries(g, "object.mass", 1.0, 1.0)
 
 

@@ -11,8 +11,10 @@
 //!
 //! L is, in this order ([`resolve_length`]): [`super::Options::length`] (the command
 //! line's `--length`); the grasp's own [`crate::model::Grasp::length`] (the file key
-//! `length`); else [`contact_length`], the largest distance from the object-frame origin
-//! to a contact point (1 m when every contact is at the origin).
+//! `length`); the size R of the object's shape when it has one ([`crate::shape::Shape::size`],
+//! the largest distance from the object-frame origin to the outline); else
+//! [`contact_length`], the largest distance from the object-frame origin to a contact
+//! point (1 m when every contact is at the origin).
 //!
 //! ```
 //! use graspstab_core::analysis::margin::{contact_length, scaled_eigenvalues};
@@ -115,7 +117,10 @@ pub(crate) fn resolve_length_with(
     if let Some(l) = grasp.length {
         return l;
     }
-    // (The size R of an object shape goes here, before the contact length.)
+    if let Some(shape) = &grasp.object.shape {
+        // R, the largest distance from the object origin to the outline (stored).
+        return shape.size();
+    }
     let l = contact();
     if l > 0.0 && l.is_finite() {
         l

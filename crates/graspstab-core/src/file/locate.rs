@@ -27,7 +27,15 @@ fn key_and_reason(err: &GraspError, grasp: &Grasp) -> (String, String) {
             (format!("{}.joint", finger(f)), err.to_string())
         }
         GraspError::SingularJacobian { finger: f, .. }
-        | GraspError::DegenerateContact { finger: f, .. } => (finger(f), err.to_string()),
+        | GraspError::DegenerateContact { finger: f, .. }
+        | GraspError::OffOutline { finger: f, .. }
+        | GraspError::NormalsNotOpposed { finger: f, .. }
+        | GraspError::ContactOnCorner { finger: f, .. }
+        | GraspError::Penetration { finger: f, .. } => (finger(f), err.to_string()),
+        GraspError::CurvatureDiffers { finger: f, .. } => (
+            format!("{}.contact.object_curvature", finger(f)),
+            err.to_string(),
+        ),
         GraspError::CurvatureSum { finger: f, .. } => (
             format!("{}.contact.object_curvature", finger(f)),
             err.to_string(),
@@ -39,8 +47,29 @@ fn key_and_reason(err: &GraspError, grasp: &Grasp) -> (String, String) {
         GraspError::SlidingTangentialForce { finger: f, .. } => {
             (format!("{}.contact.force[1]", finger(f)), err.to_string())
         }
+        GraspError::ContactOverflow {
+            finger: f,
+            object_curvature,
+            finger_curvature,
+        } => {
+            // The larger curvature overflowed: blame the key that gave it.
+            let key = match grasp.fingers.iter().find(|g| &g.name == f).map(|g| &g.tip) {
+                _ if object_curvature.abs() >= finger_curvature.abs() => "contact.object_curvature",
+                Some(crate::model::Fingertip::Round { .. }) => "tip.radius",
+                _ => "tip.curvature",
+            };
+            (format!("{}.{key}", finger(f)), err.to_string())
+        }
         GraspError::InfeasibleBalance { .. } => ("forces.mode".into(), err.to_string()),
         GraspError::Overflow { largest_key, .. } => (largest_key.clone(), err.to_string()),
+        GraspError::NotExportable { what, .. } => {
+            let named = grasp
+                .fingers
+                .iter()
+                .find(|f| *what == format!("finger '{}'", f.name));
+            let key = named.map_or_else(String::new, |f| finger(&f.name));
+            (key, err.to_string())
+        }
         _ => (String::new(), err.to_string()),
     }
 }

@@ -9,7 +9,10 @@ use serde_spanned::Spanned;
 
 use super::error::{unknown_key_reason, FileError, LineIndex, Position};
 use super::node::{span_of, Node};
-use super::ForcesMode;
+use super::{ForcesMode, MAX_FINGERS, MAX_JOINTS};
+
+#[path = "shape.rs"]
+pub(crate) mod shape;
 use crate::error::Shown;
 use crate::model::{Contact, ContactModel, Finger, Fingertip, Grasp, Joint, JointKind, Object};
 use crate::se2::Pose;
@@ -22,7 +25,7 @@ type StrAt<'n> = (&'n str, Option<Range<usize>>);
 pub(crate) const TOP_KEYS: &[&str] = &[
     "format", "name", "gravity", "length", "object", "finger", "forces",
 ];
-const OBJECT_KEYS: &[&str] = &["mass", "com", "pose"];
+const OBJECT_KEYS: &[&str] = &["mass", "com", "pose", "inertia", "shape"];
 const FORCES_KEYS: &[&str] = &["mode", "grip"];
 const FINGER_KEYS: &[&str] = &["name", "base", "stiffness", "joint", "tip", "contact"];
 const JOINT_KEYS: &[&str] = &[
@@ -33,6 +36,7 @@ const JOINT_KEYS: &[&str] = &[
     "stiffness",
     "mass",
     "com",
+    "inertia",
     "torque_limit",
 ];
 const TIP_KEYS: &[&str] = &[
@@ -51,6 +55,8 @@ pub(crate) struct Parsed {
     pub grasp: Grasp,
     pub forces: ForcesMode,
     pub pose_defaulted: bool,
+    /// Per finger: its κ_o is to be taken from the object's outline (not given).
+    pub curvature_from_shape: Vec<bool>,
     pub positions: HashMap<String, Position>,
     pub warnings: Vec<FileError>,
 }
@@ -88,6 +94,8 @@ struct Reader<'a> {
     lines: LineIndex<'a>,
     positions: HashMap<String, Position>,
     warnings: Vec<FileError>,
+    /// The object has `[object.shape]`: `contact.object_curvature` is optional.
+    has_shape: bool,
 }
 
 impl Reader<'_> {
@@ -157,6 +165,22 @@ impl Reader<'_> {
         t.get(key).map(|v| self.number_value(&path, v)).transpose()
     }
 
+    /// An optional moment of inertia (kg·m² about the centre of mass), > 0.
+    fn inertia(&mut self, t: &Table, key: &str) -> Res<Option<f64>> {
+        let value = self.number(t, key)?;
+        match value {
+            Some(i) if !(i > 0.0) => Err(self.error(
+                &t.child(key),
+                t.get(key).and_then(span_of),
+                format!(
+                    "a moment of inertia must be > 0 kg m^2 (got {}); leave the key out for the default",
+                    Shown(i)
+                ),
+            )),
+            _ => Ok(value),
+        }
+    }
+
     fn required_number(&mut self, t: &Table, key: &str, why: &str) -> Res<f64> {
         self.number(t, key)?
             .ok_or_else(|| self.missing(t, key, why))
@@ -217,8 +241,15 @@ impl Reader<'_> {
         }
     }
 
-    /// An array of tables (`[[finger]]`), each with its 1-based key path.
-    fn tables<'n>(&mut self, t: &Table<'n>, key: &str) -> Res<Vec<Table<'n>>> {
+    /// An array of tables (`[[finger]]`), each with its 1-based key path; more than `max`
+    /// tables (`limit` names the limit) is an error at the first one too many.
+    fn tables<'n>(
+        &mut self,
+        t: &Table<'n>,
+        key: &str,
+        max: usize,
+        limit: &str,
+    ) -> Res<Vec<Table<'n>>> {
         let Some(v) = t.get(key) else {
             return Ok(Vec::new());
         };
@@ -226,6 +257,16 @@ impl Reader<'_> {
         let Node::Array(items) = v.get_ref() else {
             return Err(self.wrong_type(&path, v, &format!("an array of tables `[[{path}]]`")));
         };
+        if items.len() > max {
+            return Err(self.error(
+                &format!("{path}[{}]", max + 1),
+                span_of(&items[max]),
+                format!(
+                    "{} `[[{path}]]` tables; at most {max} are allowed ({limit})",
+                    items.len()
+                ),
+            ));
+        }
         let mut out = Vec::with_capacity(items.len());
         for (i, item) in items.iter().enumerate() {
             let p = format!("{path}[{}]", i + 1);
@@ -279,6 +320,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         lines: LineIndex::new(text),
         positions: HashMap::new(),
         warnings: Vec::new(),
+        has_shape: false,
     };
     let root: Node = toml::from_str(text).map_err(|e| {
         let pos = e.span().map(|s| r.lines.position(s.start));
@@ -331,8 +373,18 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         .vector2(&object_table, "com")?
         .unwrap_or_else(Vector2::zeros);
     let pose = r.pose(&object_table, "pose")?;
+    let object_inertia = r.inertia(&object_table, "inertia")?;
+    let outline = shape::read_shape(&mut r, &object_table)?;
+    if outline.is_some() && pose.is_none() {
+        return Err(r.missing(
+            &object_table,
+            "pose",
+            " (required when the object has a shape: the outline is given in the object frame, so the frame must be placed)",
+        ));
+    }
+    r.has_shape = outline.is_some();
 
-    let finger_tables = r.tables(&top, "finger")?;
+    let finger_tables = r.tables(&top, "finger", MAX_FINGERS, "MAX_FINGERS")?;
     if finger_tables.is_empty() {
         return Err(r.missing(&top, "finger", " (at least one `[[finger]]` table)"));
     }
@@ -356,7 +408,14 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
     let pose_defaulted = pose.is_none();
     let pose = pose.unwrap_or_else(|| default_object_pose(&fingers));
     let mut object = Object::new(mass, pose);
+    object.inertia = object_inertia;
     object.com = com;
+    object.shape = outline;
+    // With a shape, a missing object_curvature was read as NaN: it comes from the outline.
+    let curvature_from_shape = fingers
+        .iter()
+        .map(|f| f.contact.object_curvature.is_nan())
+        .collect();
     let mut grasp = Grasp::new([gravity.x, gravity.y], object, fingers);
     grasp.name = name.unwrap_or_default();
     grasp.length = length;
@@ -364,6 +423,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         grasp,
         forces,
         pose_defaulted,
+        curvature_from_shape,
         positions: r.positions,
         warnings: r.warnings,
     })
@@ -458,7 +518,7 @@ fn read_finger(r: &mut Reader, ft: &Table, k: usize, forces: &ForcesMode) -> Res
         None => None,
         Some(v) => Some(read_matrix(r, &ft.child("stiffness"), v)?),
     };
-    let joint_tables = r.tables(ft, "joint")?;
+    let joint_tables = r.tables(ft, "joint", MAX_JOINTS, "MAX_JOINTS")?;
     let n = joint_tables.len();
     let mut joints = Vec::with_capacity(n);
     let mut diagonal = Vec::with_capacity(n);
@@ -607,6 +667,7 @@ fn read_joint(r: &mut Reader, jt: &Table, has_full: bool) -> Res<(Joint, Option<
     let mut joint = Joint::new(kind, offset, position);
     joint.mass = mass;
     joint.com = com;
+    joint.inertia = r.inertia(jt, "inertia")?;
     joint.torque_limit = torque_limit;
     Ok((joint, stiffness))
 }
@@ -666,11 +727,18 @@ fn read_contact(r: &mut Reader, t: &Table, forces: &ForcesMode) -> Res<Contact> 
         }
         None => return Err(r.missing(t, "model", " (\"rolling\" or \"sliding\")")),
     };
-    let object_curvature = r.required_number(
-        t,
-        "object_curvature",
-        " (κ_o of the object surface at the contact, 1/m)",
-    )?;
+    let object_curvature = match r.number(t, "object_curvature")? {
+        Some(k) => k,
+        // Taken from the outline after parsing (see parse_document).
+        None if r.has_shape => f64::NAN,
+        None => {
+            return Err(r.missing(
+                t,
+                "object_curvature",
+                " (κ_o of the object surface at the contact, 1/m)",
+            ))
+        }
+    };
     let force = r.vector2(t, "force")?;
     let force = match (forces, force) {
         (ForcesMode::Explicit, Some(f)) => f,
