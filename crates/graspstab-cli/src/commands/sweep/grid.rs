@@ -20,14 +20,16 @@ pub struct VarySpec {
 }
 
 impl VarySpec {
-    /// The `i`-th value (0-based); the last one is exactly `to`.
+    /// The `i`-th value (0-based); the last one is exactly `to`, and none lies outside
+    /// [`from`, `to`] (the interpolation can round one ulp past `to`: it is clamped).
     pub fn value(&self, i: usize) -> f64 {
         if self.steps <= 1 || i == 0 {
             self.from
         } else if i + 1 == self.steps {
             self.to
         } else {
-            self.from + (self.to - self.from) * (i as f64 / (self.steps - 1) as f64)
+            let v = self.from + (self.to - self.from) * (i as f64 / (self.steps - 1) as f64);
+            v.clamp(self.from.min(self.to), self.from.max(self.to))
         }
     }
 }
@@ -178,6 +180,19 @@ mod tests {
         assert_eq!(v.value(8), 0.08);
         let neg: VarySpec = "gravity[1]=-9.8:-1e-3:3".parse().unwrap();
         assert_eq!((neg.from, neg.to), (-9.8, -1e-3));
+    }
+
+    #[test]
+    fn values_stay_inside_the_interval() {
+        // Found by the fuzzer (tests/data/fuzz/cli_specs/value-past-to): unclamped, the
+        // value n - 2 of 0.5 -> 0.1 was 0.09999999999999998, below TO.
+        let v = VarySpec::parse_interval("3=.5:.1:41424281673182542").unwrap();
+        assert_eq!(v.value(41424281673182540), 0.1);
+        let w: VarySpec = "object.mass=0.5:0.1:11".parse().unwrap();
+        for i in 0..11 {
+            assert!((0.1..=0.5).contains(&w.value(i)), "{}", w.value(i));
+        }
+        assert!((w.value(5) - 0.3).abs() < 1e-15);
     }
 
     #[test]

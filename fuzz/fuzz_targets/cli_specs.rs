@@ -1,0 +1,8 @@
+//! Fuzz target `cli_specs`: see graspstab_fuzz::specs::cli_specs and docs/fuzzing.md.
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    if let Err(finding) = graspstab_fuzz::specs::cli_specs(data) {
+        panic!("{finding}");
+    }
+});

@@ -1,0 +1,8 @@
+//! Fuzz target `grasp_file`: see graspstab_fuzz::oracles::grasp_file and docs/fuzzing.md.
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    if let Err(finding) = graspstab_fuzz::oracles::grasp_file(data) {
+        panic!("{finding}");
+    }
+});
