@@ -3,7 +3,8 @@
 //! translational stiffness ellipse) and `example-N-sweep.svg` (object mass 0..1 kg;
 //! for Example 6 the link mass 0..0.1 kg at m_o = 0.5 kg, as in Fig 8).
 //!
-//! Run: `cargo run --release --example gallery -- [OUT_DIR]` (or `scripts/gallery.sh`).
+//! Run: `cargo run --release --example gallery -- [OUT_DIR]` (or `scripts/gallery.sh`);
+//! with `PNG=1` also a PNG of every picture.
 
 use std::path::PathBuf;
 
@@ -183,9 +184,16 @@ fn reach(
     (a, b)
 }
 
-fn write(dir: &std::path::Path, name: &str, svg: &str) -> std::io::Result<()> {
+/// Writes `svg` as `dir/name`, and with `PNG=1` in the environment a PNG of it beside it
+/// (at display size, for a quick look; not committed).
+fn write(dir: &std::path::Path, name: &str, svg: &str) -> Result<(), Box<dyn std::error::Error>> {
     let path = dir.join(name);
     std::fs::write(&path, svg)?;
     println!("wrote {}", path.display());
+    if std::env::var("PNG").as_deref() == Ok("1") {
+        let png = path.with_extension("png");
+        std::fs::write(&png, draw::svg_to_png(svg, 1.0)?)?;
+        println!("wrote {}", png.display());
+    }
     Ok(())
 }

@@ -212,8 +212,10 @@ A grid point where the grasp is invalid (e.g. a singular finger) gives a row wit
 The grid points are evaluated on all cores (RAYON_NUM_THREADS=N limits them); the rows
 come out in grid order whatever the thread count. A progress bar appears on stderr when
 it is a terminal and the sweep takes long.
---plot OUT.svg (one --vary) draws the panels of Figs 3c-h against the parameter, with the
-zero line and the stability boundary marked; the rows are still printed on stdout.
+--plot OUT.svg (one --vary, at least 2 steps; .png and .pdf too, by the extension) draws
+the panels of Figs 3c-h against the parameter, with the zero line and the stability
+boundary marked, and grid points that could not be evaluated hatched (the legend names
+their reason); the rows are still printed on stdout.
 
 Examples:
   graspstab sweep examples/yamada-example-1.toml --vary object.mass=0:1:101
@@ -244,10 +246,14 @@ pub struct SweepArgs {
     /// Never show a progress bar.
     #[arg(long)]
     pub no_progress: bool,
-    /// Also draw the results against the parameter as SVG (one --vary only): contact
-    /// forces, joint torques, finger conditions and each eigenvalue, as Figs 3c-h.
-    #[arg(long, value_name = "OUT.svg")]
+    /// Also draw the results against the parameter (one --vary only, at least 2 steps):
+    /// contact forces, joint torques, finger conditions and each eigenvalue, as Figs
+    /// 3c-h. OUT.svg, OUT.png or OUT.pdf, by the extension.
+    #[arg(long, value_name = "OUT.svg|png|pdf")]
     pub plot: Option<PathBuf>,
+    /// Font size of the plot's labels in pixels (with --plot).
+    #[arg(long, default_value_t = 15, value_parser = clap::value_parser!(u32).range(6..=72))]
+    pub font_size: u32,
 }
 
 /// Output format of `graspstab verify`.
@@ -335,9 +341,12 @@ to scale, with a legend), the centre of mass and gravity. With --stiffness: the
 translational stiffness ellipse of H and its eigen-directions, unstable directions in red.
 A file whose grasp cannot be analysed (e.g. a singular finger) is still drawn, without
 the verdict, and the error is printed on stderr; --stiffness then fails (exit 1).
+The extension of -o chooses the format: .svg, .png (twice the pixel size, for print) or
+.pdf (vector, one point per pixel); `-o -` writes SVG to standard output.
 
 Examples:
   graspstab draw examples/yamada-example-1.toml -o grasp.svg
+  graspstab draw examples/yamada-example-1.toml -o grasp.pdf --stiffness --font-size 20
   graspstab draw examples/three-finger-prismatic.toml -o - --stiffness > grasp.svg";
 
 /// Arguments of `graspstab draw`.
@@ -351,8 +360,9 @@ pub struct DrawArgs {
     /// The grasp file (TOML); `-` reads it from standard input.
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
-    /// The SVG file to write; `-` writes to standard output.
-    #[arg(short, long, value_name = "OUT.svg")]
+    /// The picture to write: OUT.svg, OUT.png or OUT.pdf (by the extension); `-` writes
+    /// SVG to standard output.
+    #[arg(short, long, value_name = "OUT.svg|png|pdf")]
     pub output: PathBuf,
     /// Draw the translational stiffness ellipse and the eigen-directions of H.
     #[arg(long)]
@@ -373,6 +383,9 @@ pub struct DrawArgs {
     /// No text labels in the picture (the legend stays).
     #[arg(long)]
     pub no_labels: bool,
+    /// Font size of labels and legend in pixels (the title is 1.3 times larger).
+    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(6..=72))]
+    pub font_size: u32,
 }
 
 /// A finite number > 0.

@@ -3,6 +3,7 @@
 use std::io::{BufWriter, StdoutLock, Write};
 use std::path::Path;
 
+use graspstab_core::draw::{encode_picture, PictureFormat};
 use serde::Serialize;
 
 use crate::error::{file_error, CliError};
@@ -31,15 +32,34 @@ pub fn warn(message: &str) {
     let _ = writeln!(std::io::stderr().lock(), "{message}");
 }
 
-/// Writes `text` to the file `path`, or to stdout when `path` is `-`.
-pub fn write_text_to(path: &Path, text: &str) -> Result<(), CliError> {
+/// The picture format of an output path (`.svg`, `.png`, `.pdf`; `-` is SVG), or the
+/// usage error naming the option; checked before any work is done.
+pub fn picture_format(option: &str, path: &Path) -> Result<PictureFormat, CliError> {
+    PictureFormat::from_path(path).map_err(|e| CliError::Usage(format!("{option}: {e}")))
+}
+
+/// Writes the picture `svg` to `path` in the format of its extension (SVG to stdout for
+/// `-`).
+pub fn write_picture_to(path: &Path, svg: &str, format: PictureFormat) -> Result<(), CliError> {
+    let bytes = encode_picture(svg, format).map_err(|e| {
+        CliError::Input(vec![file_error(
+            &path.display().to_string(),
+            "",
+            e.to_string(),
+        )])
+    })?;
+    write_bytes_to(path, &bytes)
+}
+
+/// Writes `bytes` to the file `path`, or to stdout when `path` is `-`.
+fn write_bytes_to(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     if path.as_os_str() == crate::input::STDIN_ARG {
         let mut out = stdout();
-        out.write_all(text.as_bytes())?;
+        out.write_all(bytes)?;
         out.flush()?;
         return Ok(());
     }
-    std::fs::write(path, text).map_err(|e| {
+    std::fs::write(path, bytes).map_err(|e| {
         let name = path.display().to_string();
         CliError::Input(vec![file_error(
             &name,

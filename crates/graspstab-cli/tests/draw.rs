@@ -138,3 +138,105 @@ fn sweep_plot_draws_the_panels_of_figure_3() {
         .code(2)
         .stderr(predicate::str::contains("exactly one --vary"));
 }
+
+#[test]
+fn draw_writes_png_and_pdf_by_the_extension() {
+    let png = temp_svg("grasp.png");
+    let pdf = temp_svg("grasp.pdf");
+    for out in [&png, &pdf] {
+        graspstab()
+            .args(["draw", &ex1(), "--stiffness", "-o", out.to_str().unwrap()])
+            .assert()
+            .success();
+    }
+    let png = std::fs::read(&png).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    // IHDR: twice the 1000 × 680 picture, for print.
+    let be = |b: &[u8]| u32::from_be_bytes([b[0], b[1], b[2], b[3]]);
+    assert_eq!((be(&png[16..20]), be(&png[20..24])), (2000, 1360));
+    let pdf = std::fs::read(&pdf).unwrap();
+    assert!(pdf.starts_with(b"%PDF-"), "{:?}", &pdf[..8]);
+    // The labels are text in an embedded font, not outlines only.
+    assert!(
+        pdf.windows(9).any(|w| w == b"/FontFile"),
+        "no embedded font"
+    );
+    graspstab()
+        .args(["draw", &ex1(), "-o", "grasp.jpg"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(".svg, .png or .pdf"));
+}
+
+#[test]
+fn draw_font_size_sets_the_label_size() {
+    let svg = |size: &str| stdout_of(&["draw", &ex1(), "-o", "-", "--font-size", size]);
+    let (small, large) = (svg("12"), svg("24"));
+    // Labels are 2 px smaller than --font-size, drawn at twice the display size (the
+    // picture is supersampled) and written by plotters as size / 1.24.
+    assert!(small.contains("font-size=\"16.129"), "labels of 12 - 2 px");
+    assert!(large.contains("font-size=\"35.48"), "labels of 24 - 2 px");
+    assert!(!small.contains("font-size=\"35.48"));
+    graspstab()
+        .args(["draw", &ex1(), "-o", "-", "--font-size", "3"])
+        .assert()
+        .code(2);
+}
+
+#[test]
+fn sweep_plot_needs_two_points_and_writes_png() {
+    graspstab()
+        .args([
+            "sweep",
+            &ex1(),
+            "--vary",
+            "object.mass=0.5:0.5:1",
+            "--plot",
+            "one.svg",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("at least 2 steps"));
+    let out = temp_svg("curvature.png");
+    graspstab()
+        .args([
+            "sweep",
+            &ex1(),
+            "--vary",
+            "finger[1].contact.object_curvature=-300:100:9",
+            "--plot",
+            out.to_str().unwrap(),
+        ])
+        .assert()
+        .success();
+    assert!(std::fs::read(&out).unwrap().starts_with(b"\x89PNG"));
+}
+
+#[test]
+fn sweep_plot_hatches_the_points_that_could_not_be_evaluated_and_says_why() {
+    // kappa_o + kappa_f > 0 fails for kappa_o <= -200 (the fingertip's kappa_f = 200).
+    let out = temp_svg("invalid.svg");
+    graspstab()
+        .args([
+            "sweep",
+            &ex1(),
+            "--vary",
+            "finger[1].contact.object_curvature=-300:100:9",
+            "--plot",
+            out.to_str().unwrap(),
+        ])
+        .assert()
+        .success();
+    let svg = std::fs::read_to_string(&out).unwrap();
+    // -300, -250, -200 fail: one hatched range in each of the 9 panels.
+    assert_eq!(count(&svg, "invalid-range"), 9);
+    assert!(count(&svg, "invalid-hatch") > 9);
+    assert!(
+        svg.contains("not evaluated at 3 of 9 points"),
+        "the legend counts them"
+    );
+    assert!(
+        svg.contains("must be &gt; 0"),
+        "the legend gives the reason"
+    );
+}

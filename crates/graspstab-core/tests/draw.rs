@@ -488,3 +488,349 @@ fn sweeps_of_n_joint_fingers_show_every_torque_and_tangent_eigenvalue() {
     let doc = parse(&svg);
     assert_eq!(count(&doc, "panel-title"), plot.panels.len());
 }
+
+fn text_of<'a>(doc: &'a roxmltree::Document, class: &str) -> Vec<&'a str> {
+    doc.descendants()
+        .filter(|n| n.attribute("class") == Some(class))
+        .filter_map(|n| n.text())
+        .collect()
+}
+
+#[test]
+fn samples_that_were_not_evaluated_are_hatched_and_the_legend_says_why() {
+    let values = vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+    let mut plot = SweepPlot::new("gaps", "f", "N", values).with_failures(vec![
+        None,
+        Some("finger 'left': the finger Jacobian (eq 14) is singular".into()),
+        Some("finger 'left': the finger Jacobian (eq 14) is singular".into()),
+        None,
+        None,
+        None,
+    ]);
+    plot.panels.push(SweepPanel {
+        title: "λ".into(),
+        unit: "N/m".into(),
+        series: vec![SweepSeries {
+            name: "λ".into(),
+            values: vec![1.0, f64::NAN, f64::NAN, 3.0, 2.0, -1.0],
+        }],
+        stability: true,
+    });
+    plot.stable = vec![Some(true), None, None, Some(true), Some(true), Some(false)];
+    let svg = draw::sweep_svg(&plot).unwrap();
+    let doc = parse(&svg);
+    // One grey band from half-way 0..1 to half-way 2..3, hatched.
+    assert_eq!(count(&doc, "invalid-range"), 1);
+    let band: Vec<f64> = doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("invalid-range"))
+        .flat_map(|n| [n.attribute("x"), n.attribute("width")])
+        .map(|v| v.unwrap().parse::<f64>().unwrap())
+        .collect();
+    let hatch = count(&doc, "invalid-hatch");
+    assert!(hatch >= 5, "{hatch} hatch lines");
+    // The unstable shading starts at the boundary between 4 and 5 (λ: 2 → −1), right of
+    // the band, and does not cover it.
+    let unstable_x: Vec<f64> = doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("unstable-range"))
+        .map(|n| n.attribute("x").unwrap().parse::<f64>().unwrap())
+        .collect();
+    assert_eq!(unstable_x.len(), 1);
+    assert!(unstable_x[0] > band[0] + band[1], "{unstable_x:?} {band:?}");
+    let legend = text_of(&doc, "invalid-legend").join(" ");
+    assert!(
+        legend.contains("not evaluated at 2 of 6 points"),
+        "{legend}"
+    );
+    assert!(legend.contains("f = 1"), "{legend}");
+    assert!(legend.contains("Jacobian (eq 14) is singular"), "{legend}");
+    // Rendered, the band is grey where the old picture was white.
+    let pixmap = render(&svg);
+    let grey = pixmap
+        .pixels()
+        .iter()
+        .filter(|p| p.red() == p.blue() && (200..240).contains(&p.red()))
+        .count();
+    assert!(grey > 5_000, "{grey} grey pixels");
+}
+
+#[test]
+fn a_stable_sweep_with_gaps_is_stable_only_where_evaluated() {
+    let mut plot = SweepPlot::new("gaps", "f", "N", vec![0.0, 1.0, 2.0]);
+    plot.panels.push(SweepPanel {
+        title: "λ".into(),
+        unit: "N/m".into(),
+        series: vec![SweepSeries {
+            name: "λ".into(),
+            values: vec![1.0, f64::NAN, 3.0],
+        }],
+        stability: true,
+    });
+    plot.stable = vec![Some(true), None, Some(true)];
+    let doc_svg = draw::sweep_svg(&plot).unwrap();
+    let doc = parse(&doc_svg);
+    let subtitle = text_of(&doc, "subtitle").join(" ").trim().to_string();
+    assert_eq!(subtitle, "stable wherever evaluated");
+    assert_eq!(count(&doc, "invalid-range"), 1);
+    // The two isolated samples are dots: a line needs two points.
+    assert_eq!(count(&doc, "series-marker"), 2);
+}
+
+#[test]
+fn a_one_sample_plot_shows_its_values_as_markers() {
+    let plot = draw::sweep(
+        "one",
+        "m_o",
+        "kg",
+        vec![0.5],
+        |m| yamada_example(1, m),
+        &Options::default(),
+    )
+    .unwrap();
+    let svg = draw::sweep_svg(&plot).unwrap();
+    let doc = parse(&svg);
+    // Per finger f_x, f_y, three torques, one condition; three eigenvalues.
+    assert_eq!(count(&doc, "series-marker"), 2 * (2 + 3 + 1) + 3);
+}
+
+#[test]
+fn a_sweep_keeps_why_a_sample_failed() {
+    let plot = draw::sweep(
+        "curvature",
+        "κ_o",
+        "1/m",
+        vec![-300.0, 100.0],
+        |c| {
+            let mut g = yamada_example(1, 0.5)?;
+            g.fingers[0].contact.object_curvature = c;
+            Ok(g)
+        },
+        &Options::default(),
+    )
+    .unwrap();
+    assert_eq!(plot.stable, vec![None, Some(false)]);
+    let reason = plot.failures[0].as_deref().unwrap();
+    assert!(reason.contains("curvature"), "{reason}");
+    assert!(plot.failures[1].is_none());
+}
+
+/// An axis-aligned box: left, top, right, bottom (SVG user units).
+type Box2 = [f64; 4];
+
+fn attr(n: &roxmltree::Node, name: &str) -> f64 {
+    n.attribute(name)
+        .unwrap_or_else(|| panic!("{} has no {name}", n.tag_name().name()))
+        .parse()
+        .unwrap()
+}
+
+fn points_of(n: &roxmltree::Node) -> Vec<(f64, f64)> {
+    n.attribute("points")
+        .unwrap_or("")
+        .split_whitespace()
+        .filter_map(|p| p.split_once(','))
+        .map(|(x, y)| (x.parse().unwrap(), y.parse().unwrap()))
+        .collect()
+}
+
+/// The box a text element covers: DejaVu-like sans-serif glyphs are at most about 0.62 em
+/// wide on average and 1.05 em tall with ascenders and descenders; `dy="0.5ex"` centres
+/// it vertically on `y`. (Independent of the library's own estimate.)
+fn text_extent(n: &roxmltree::Node) -> Box2 {
+    let size = attr(n, "font-size");
+    let chars = n.text().unwrap_or("").trim().chars().count() as f64;
+    let w = 0.62 * size * chars;
+    let (x, y) = (attr(n, "x"), attr(n, "y"));
+    let left = match n.attribute("text-anchor") {
+        Some("middle") => x - 0.5 * w,
+        Some("end") => x - w,
+        _ => x,
+    };
+    [left, y - 0.5 * size, left + w, y + 0.5 * size]
+}
+
+fn boxes_overlap(a: &Box2, b: &Box2) -> bool {
+    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
+}
+
+/// Whether segment p–q crosses the box (sampled every 0.5 units: independent of the
+/// library's clipping).
+fn segment_hits(p: (f64, f64), q: (f64, f64), b: &Box2) -> bool {
+    let len = ((q.0 - p.0).powi(2) + (q.1 - p.1).powi(2)).sqrt();
+    let n = (len / 0.5).ceil().max(1.0) as usize;
+    (0..=n).any(|i| {
+        let t = i as f64 / n as f64;
+        let (x, y) = (p.0 + t * (q.0 - p.0), p.1 + t * (q.1 - p.1));
+        x > b[0] && x < b[2] && y > b[1] && y < b[3]
+    })
+}
+
+/// What the picture draws that a label must not cover, with its class.
+fn drawn_shapes<'a>(doc: &'a roxmltree::Document) -> Vec<(String, roxmltree::Node<'a, 'a>)> {
+    const SOLID: [&str; 18] = [
+        "link",
+        "joint",
+        "joint-fill",
+        "tip",
+        "tip-fill",
+        "tip-radius",
+        "force-arrow",
+        "gravity-arrow",
+        "contact-frame",
+        "com",
+        "object-surface",
+        "palm",
+        "base",
+        "stiffness-ellipse",
+        "eigen-direction",
+        "unstable-direction",
+        "unstable-rotation",
+        "stiffness-inset",
+    ];
+    doc.descendants()
+        .filter_map(|n| {
+            let class = n.attribute("class")?;
+            SOLID.contains(&class).then(|| (class.to_string(), n))
+        })
+        .collect()
+}
+
+fn shape_hits(n: &roxmltree::Node, b: &Box2) -> bool {
+    match n.tag_name().name() {
+        "circle" => {
+            let (cx, cy, r) = (attr(n, "cx"), attr(n, "cy"), attr(n, "r"));
+            let x = cx.clamp(b[0], b[2]);
+            let y = cy.clamp(b[1], b[3]);
+            (x - cx).powi(2) + (y - cy).powi(2) < r * r
+        }
+        "polyline" | "polygon" => {
+            let mut pts = points_of(n);
+            if n.tag_name().name() == "polygon" {
+                if let Some(first) = pts.first().copied() {
+                    pts.push(first);
+                }
+            }
+            pts.windows(2).any(|w| segment_hits(w[0], w[1], b))
+        }
+        "line" => segment_hits(
+            (attr(n, "x1"), attr(n, "y1")),
+            (attr(n, "x2"), attr(n, "y2")),
+            b,
+        ),
+        _ => false,
+    }
+}
+
+/// Every pair of overlapping labels and every label on a drawn element, as messages.
+fn label_collisions(svg: &str) -> Vec<String> {
+    let doc = parse(svg);
+    let labels: Vec<(String, Box2)> = doc
+        .descendants()
+        .filter(|n| {
+            n.tag_name().name() == "text"
+                && matches!(n.attribute("class"), Some("label") | Some("inset-caption"))
+        })
+        .map(|n| (n.text().unwrap_or("").trim().to_string(), text_extent(&n)))
+        .collect();
+    assert!(!labels.is_empty());
+    let mut out = Vec::new();
+    for (i, (a, ba)) in labels.iter().enumerate() {
+        for (b, bb) in &labels[i + 1..] {
+            if boxes_overlap(ba, bb) {
+                out.push(format!("label '{a}' overlaps label '{b}'"));
+            }
+        }
+        for (class, n) in drawn_shapes(&doc) {
+            if shape_hits(&n, ba) {
+                out.push(format!("label '{a}' covers a {class}"));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn no_label_overlaps_another_label_or_a_drawn_element() {
+    let mut cases: Vec<(String, Grasp)> = (1..=6)
+        .map(|n| (format!("example {n}"), yamada_example(n, 0.4).unwrap()))
+        .collect();
+    cases.push(("mixed".into(), mixed_grasp()));
+    for (name, grasp) in cases {
+        let analysis = analyse(&grasp, &Options::default()).ok();
+        for (stiffness, font_size) in [(false, 16), (true, 16), (true, 22)] {
+            let options = DrawOptions {
+                stiffness: stiffness && analysis.is_some(),
+                font_size,
+                ..Default::default()
+            };
+            let svg = draw::grasp_svg(&grasp, analysis.as_ref(), &options).unwrap();
+            let found = label_collisions(&svg);
+            assert!(
+                found.is_empty(),
+                "{name} (stiffness {stiffness}, {font_size} px):\n{}",
+                found.join("\n")
+            );
+        }
+    }
+}
+
+#[test]
+fn every_round_tip_has_its_radius_labelled() {
+    for n in 1..=6 {
+        let grasp = yamada_example(n, 0.4).unwrap();
+        let svg = draw::grasp_svg(&grasp, None, &DrawOptions::default()).unwrap();
+        let doc = parse(&svg);
+        let radii = doc
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("label"))
+            .filter(|n| n.text().is_some_and(|t| t.trim().starts_with("r = ")))
+            .count();
+        assert_eq!(radii, grasp.fingers.len(), "example {n}");
+    }
+}
+
+#[test]
+fn the_stiffness_ellipse_covers_neither_the_centre_of_mass_nor_gravity() {
+    for n in 1..=6 {
+        let grasp = yamada_example(n, 0.4).unwrap();
+        let analysis = analyse(&grasp, &Options::default()).unwrap();
+        let options = DrawOptions {
+            stiffness: true,
+            ..Default::default()
+        };
+        let svg = draw::grasp_svg(&grasp, Some(&analysis), &options).unwrap();
+        let doc = parse(&svg);
+        let bbox = |class: &str| -> Box2 {
+            let pts: Vec<(f64, f64)> = doc
+                .descendants()
+                .filter(|n| n.attribute("class") == Some(class))
+                .flat_map(|n| match n.tag_name().name() {
+                    "circle" => {
+                        let (cx, cy, r) = (attr(&n, "cx"), attr(&n, "cy"), attr(&n, "r"));
+                        vec![(cx - r, cy - r), (cx + r, cy + r)]
+                    }
+                    _ => points_of(&n),
+                })
+                .collect();
+            assert!(!pts.is_empty(), "no {class}");
+            pts.iter().fold(
+                [
+                    f64::INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::NEG_INFINITY,
+                ],
+                |b, p| [b[0].min(p.0), b[1].min(p.1), b[2].max(p.0), b[3].max(p.1)],
+            )
+        };
+        let ellipse = bbox("stiffness-ellipse");
+        for other in ["com", "gravity-arrow"] {
+            assert!(
+                !boxes_overlap(&ellipse, &bbox(other)),
+                "example {n}: the ellipse {ellipse:?} is on the {other} {:?}",
+                bbox(other)
+            );
+        }
+    }
+}

@@ -50,3 +50,21 @@ def test_sweep_plot(balanced: gs.Grasp) -> None:
     with pytest.raises(gs.GraspError) as e:
         gs.sweep_plot(balanced, "object.mass", [0.1, -1.0])
     assert e.value.key == "object.mass"
+
+
+def test_sweep_plot_takes_numpy_values_and_infers_unit_and_title(balanced: gs.Grasp) -> None:
+    svg = gs.sweep_plot(balanced, "object.mass", np.linspace(0.0, 1.0, 5))
+    assert "object.mass (kg)" in svg  # the axis unit, as `graspstab sweep --plot` gives it
+    assert ": object.mass varied" in svg
+    torque = gs.sweep_plot(balanced, "finger[1].joint[1].position", np.array([0.7, 0.8]))
+    assert "finger[1].joint[1].position (rad)" in torque
+    assert "(N)" in gs.sweep_plot(balanced, "forces.grip", (5.0, 10.0), title="grip")
+    with pytest.raises(TypeError):
+        gs.sweep_plot(balanced, "object.mass", np.array(["a", "b"]))
+
+
+def test_sweep_plot_hatches_samples_that_fail(balanced: gs.Grasp) -> None:
+    # kappa_o + kappa_f > 0 fails below -200 1/m: those samples are hatched, with the reason.
+    svg = gs.sweep_plot(balanced, "finger[1].contact.object_curvature", np.linspace(-300.0, 100.0, 9))
+    assert 'class="invalid-range"' in svg
+    assert "not evaluated at 3 of 9 points" in svg

@@ -53,6 +53,7 @@ def run() -> Dict[str, float]:
     cf: gs.ConstantForceAnalysis = gs.constant_force([[0.02, 0.0], [-0.02, 0.0]], [[-10.0, 0.0], [10.0, 0.0]])
     k: npt.NDArray[np.float64] = cf.stiffness
     svg: str = grasp.draw(stiffness=True) + gs.sweep_plot(grasp, "object.mass", [0.0, 0.5], unit="kg")
+    svg += gs.sweep_plot(grasp, "object.mass", np.linspace(0.0, 0.5, 3), font_size=18)
     try:
         grasp.set("object.mas", 1.0)
         key = ""

@@ -1,4 +1,4 @@
-//! `graspstab draw FILE -o out.svg`: an SVG picture of the grasp (`graspstab_core::draw`).
+//! `graspstab draw FILE -o out.svg|png|pdf`: a picture of the grasp (`graspstab_core::draw`).
 
 use graspstab_core::draw::{grasp_svg, DrawOptions};
 use graspstab_core::Terms;
@@ -6,10 +6,11 @@ use graspstab_core::Terms;
 use crate::cli::DrawArgs;
 use crate::error::CliError;
 use crate::input::{analyse_file, read_grasp_file};
-use crate::output::{warn, write_text_to};
+use crate::output::{picture_format, warn, write_picture_to};
 
 /// Runs `graspstab draw`.
 pub fn run(args: &DrawArgs) -> Result<(), CliError> {
+    let format = picture_format("--output", &args.output)?;
     let file = read_grasp_file(&args.file)?;
     // The picture of a grasp that cannot be analysed (e.g. a singular finger) still helps
     // to see why; only the stiffness ellipse needs the analysis.
@@ -28,8 +29,9 @@ pub fn run(args: &DrawArgs) -> Result<(), CliError> {
         force_scale: args.force_scale,
         title: args.title.clone(),
         labels: !args.no_labels,
+        font_size: args.font_size,
         ..DrawOptions::default()
     };
     let svg = grasp_svg(&file.grasp, analysis.as_ref(), &options).map_err(|e| file.locate(&e))?;
-    write_text_to(&args.output, &svg)
+    write_picture_to(&args.output, &svg, format)
 }

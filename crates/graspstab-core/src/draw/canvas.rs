@@ -5,6 +5,8 @@
 //! scale `k` (the drawing is made `k` times larger and shown at display size through the
 //! SVG viewBox) and rounded only when handed to plotters, which works in whole pixels.
 
+use std::cell::RefCell;
+
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -24,6 +26,25 @@ pub(crate) struct Canvas<'a, 'b> {
     pub(crate) font: &'static str,
     /// Backend pixels per display pixel.
     pub(crate) k: f64,
+    /// Everything drawn so far (display pixels) with its class, except backgrounds
+    /// ([`BACKGROUNDS`]): what labels must keep clear of.
+    pub(crate) drawn: RefCell<Vec<(&'static str, Drawn)>>,
+}
+
+/// Classes drawn under everything else, which labels may cover.
+const BACKGROUNDS: [&str; 2] = ["object-fill", "stiffness-inset-fill"];
+
+/// The footprint of a drawn element, in display pixels.
+#[derive(Clone, Debug)]
+pub(crate) enum Drawn {
+    /// A polyline and its stroke width.
+    Path(Vec<Px>, f64),
+    /// A filled polygon.
+    Area(Vec<Px>),
+    /// A circle (filled or not) of a radius.
+    Disc(Px, f64),
+    /// A text's box: left, top, right, bottom.
+    Box([f64; 4]),
 }
 
 /// Where a text is anchored.
@@ -33,11 +54,15 @@ pub(crate) enum Anchor {
     Left,
     /// Centre.
     Centre,
-    /// Right end, vertically centred.
-    Right,
 }
 
 impl Canvas<'_, '_> {
+    fn record(&self, tag: &'static str, d: Drawn) {
+        if !BACKGROUNDS.contains(&tag) {
+            self.drawn.borrow_mut().push((tag, d));
+        }
+    }
+
     fn px(&self, p: Px) -> (i32, i32) {
         ((p.0 * self.k).round() as i32, (p.1 * self.k).round() as i32)
     }
@@ -55,6 +80,7 @@ impl Canvas<'_, '_> {
         width: u32,
     ) -> Result<()> {
         self.tagger.set(Some(tag));
+        self.record(tag, Drawn::Path(points.to_vec(), width as f64));
         let pts: Vec<(i32, i32)> = points.iter().map(|p| self.px(*p)).collect();
         self.area
             .draw(&PathElement::new(
@@ -75,6 +101,7 @@ impl Canvas<'_, '_> {
         gap: u32,
     ) -> Result<()> {
         self.tagger.set(Some(tag));
+        self.record(tag, Drawn::Path(points.to_vec(), width as f64));
         let pts: Vec<(i32, i32)> = points.iter().map(|p| self.px(*p)).collect();
         self.area
             .draw(&DashedPathElement::new(
@@ -95,6 +122,7 @@ impl Canvas<'_, '_> {
         opacity: f64,
     ) -> Result<()> {
         self.tagger.set(Some(tag));
+        self.record(tag, Drawn::Area(points.to_vec()));
         let pts: Vec<(i32, i32)> = points.iter().map(|p| self.px(*p)).collect();
         self.area
             .draw(&Polygon::new(pts, colour.mix(opacity).filled()))
@@ -112,6 +140,12 @@ impl Canvas<'_, '_> {
         width: u32,
     ) -> Result<()> {
         self.tagger.set(Some(tag));
+        let reach = if fill {
+            radius
+        } else {
+            radius + 0.5 * width as f64
+        };
+        self.record(tag, Drawn::Disc(centre, reach));
         let style = if fill {
             colour.filled()
         } else {
@@ -133,10 +167,16 @@ impl Canvas<'_, '_> {
         anchor: Anchor,
     ) -> Result<()> {
         self.tagger.set(Some(tag));
+        let b = super::labels::text_box(text, size, at);
+        let (w, shift) = (b[2] - b[0], 0.5 * (b[2] - b[0]));
+        let left = match anchor {
+            Anchor::Left => at.0,
+            Anchor::Centre => at.0 - shift,
+        };
+        self.record(tag, Drawn::Box([left, b[1], left + w, b[3]]));
         let h = match anchor {
             Anchor::Left => HPos::Left,
             Anchor::Centre => HPos::Center,
-            Anchor::Right => HPos::Right,
         };
         let style = (self.font, self.size(size as f64))
             .into_font()

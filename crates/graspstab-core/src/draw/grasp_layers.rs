@@ -4,8 +4,9 @@
 use nalgebra::Vector2;
 use plotters::style::{BLACK, WHITE};
 
-use super::canvas::{Anchor, Canvas, Px};
+use super::canvas::{Canvas, Px};
 use super::grasp_picture::{Annotations, MetricMap};
+use super::labels::{place_labels, Label};
 use super::palette::*;
 use super::scene::{JointShape, Point, Scene};
 use super::stiffness::draw_stiffness;
@@ -21,8 +22,19 @@ pub(super) fn draw_grasp(
     scene: &Scene,
     notes: &Annotations,
     options: &DrawOptions,
+    area: [f64; 4],
 ) -> Result<()> {
     let fs = options.font_size;
+    // Labels are placed last, clear of everything drawn (see `labels`).
+    let mut labels: Vec<Label> = Vec::new();
+    let label = |text: String, size: u32, colour, anchor: Px, towards: Px, gap: f64| Label {
+        text,
+        size,
+        colour,
+        anchor,
+        towards,
+        gap,
+    };
     // The object: a light fill over the hull of the surfaces near the contacts.
     if scene.fingers.len() >= 2 {
         let pts: Vec<Point> = scene
@@ -90,33 +102,29 @@ pub(super) fn draw_grasp(
     for f in &scene.fingers {
         c.polyline("object-surface", &m.all(&f.object_surface), OBJECT, 3)?;
     }
-    // Radii of round tips.
-    for (k, (finger, f)) in grasp.fingers.iter().zip(&scene.fingers).enumerate() {
+    // Radii of round tips, each labelled beyond its tip, away from the contact.
+    for (finger, f) in grasp.fingers.iter().zip(&scene.fingers) {
         if let Fingertip::Round { radius, .. } = finger.tip {
             let centre = f.links.last().and_then(|l| l.last()).copied();
             if let Some(centre) = centre {
                 let a = m.px(&centre);
                 let b = m.px(&f.contact_frame.translation());
                 c.polyline("tip-radius", &[a, b], MECHANISM, 1)?;
-                if options.labels && k == 0 {
-                    let away = unit_px(a, b, -1.0);
-                    let off = radius * m.scale + 0.6 * fs as f64;
-                    c.text(
-                        "label",
-                        &format!("r = {} mm", fmt_num(radius * 1e3)),
-                        (a.0 + away.0 * off, a.1 + away.1 * off - 0.9 * fs as f64),
+                if options.labels {
+                    labels.push(label(
+                        format!("r = {} mm", fmt_num(radius * 1e3)),
                         fs - 2,
                         MECHANISM,
-                        anchor_for(away.0),
-                    )?;
+                        a,
+                        unit_px(a, b, -1.0),
+                        radius * m.scale + 0.3 * fs as f64,
+                    ));
                 }
             }
         }
     }
     // Contact frames Σ_Lfk: x (into the object) and y.
     let frame_len = 0.3 * scene.size * m.scale;
-    // Axis labels go on top of the force arrows, so they are drawn last.
-    let mut axis_labels: Vec<(&'static str, Px)> = Vec::new();
     for f in &scene.fingers {
         let o = m.px(&f.contact_frame.translation());
         for axis in [Vector2::x(), Vector2::y()] {
@@ -125,12 +133,9 @@ pub(super) fn draw_grasp(
             c.arrow("contact-frame", o, end, FRAME, 1.6, 8.0)?;
             // Only y is labelled: x is the inward normal, under the force arrow.
             if options.labels && axis.y > 0.0 {
-                axis_labels.push(("y", (end.0 + d.x * 8.0, end.1 - d.y * 8.0)));
+                labels.push(label("y".into(), fs - 3, FRAME, end, (d.x, -d.y), 3.0));
             }
         }
-    }
-    if let Some(s) = &notes.stiffness {
-        draw_stiffness(c, m, s, scene, fs, options.labels)?;
     }
     // Contact forces on the object, labelled beside their middle, on the side away from
     // the contact frame's y axis (which has its own label).
@@ -147,18 +152,15 @@ pub(super) fn draw_grasp(
                 n = (-n.0, -n.1);
             }
             let mid = (0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1));
-            c.text(
-                "label",
-                &format!("{} N", fmt_num(force.norm())),
-                (mid.0 + n.0 * 1.1 * fs as f64, mid.1 + n.1 * 1.1 * fs as f64),
+            labels.push(label(
+                format!("{} N", fmt_num(force.norm())),
                 fs - 2,
                 FORCE,
-                Anchor::Centre,
-            )?;
+                mid,
+                n,
+                4.0,
+            ));
         }
-    }
-    for (name, at) in axis_labels {
-        c.text("label", name, at, fs - 3, FRAME, Anchor::Centre)?;
     }
     // Centre of mass and gravity.
     let com = m.px(&scene.com);
@@ -174,17 +176,13 @@ pub(super) fn draw_grasp(
             } else {
                 "g".to_string()
             };
-            c.text(
-                "label",
-                &text,
-                (b.0 + 8.0, b.1),
-                fs - 2,
-                GRAVITY,
-                Anchor::Left,
-            )?;
+            labels.push(label(text, fs - 2, GRAVITY, b, (1.0, 0.0), 6.0));
         }
     }
     c.com_symbol("com", com, (0.5 * fs as f64).max(5.0))?;
+    if let Some(s) = &notes.stiffness {
+        draw_stiffness(c, m, s, scene, fs, area, options.labels)?;
+    }
     if options.labels {
         // Finger names beyond the palm hatching.
         let off = 0.2 * scene.size * m.scale + 0.9 * fs as f64;
@@ -204,11 +202,17 @@ pub(super) fn draw_grasp(
                 .unwrap_or(-Vector2::y());
             let away = (normal.x, -normal.y);
             let b = m.px(&base);
-            let at = (b.0 + away.0 * off, b.1 + away.1 * off);
-            c.text("label", &f.name, at, fs - 2, MECHANISM, Anchor::Centre)?;
+            labels.push(label(
+                f.name.clone(),
+                fs - 2,
+                MECHANISM,
+                b,
+                away,
+                off - fs as f64,
+            ));
         }
     }
-    Ok(())
+    place_labels(c, area, &labels)
 }
 
 /// The unit pixel direction from `a` to `b`, times `sign` (zero when they coincide).
@@ -219,15 +223,6 @@ pub(super) fn unit_px(a: Px, b: Px, sign: f64) -> Px {
         (sign * dx / n, sign * dy / n)
     } else {
         (0.0, 0.0)
-    }
-}
-
-/// Texts right of a point that lies right of its arrow, left otherwise.
-pub(super) fn anchor_for(dx: f64) -> Anchor {
-    if dx >= 0.0 {
-        Anchor::Left
-    } else {
-        Anchor::Right
     }
 }
 

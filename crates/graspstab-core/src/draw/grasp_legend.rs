@@ -4,6 +4,7 @@ use super::grasp_picture::{Annotations, MetricMap};
 use super::legend::{LegendEntry, Swatch};
 use super::palette::*;
 use super::scene::Scene;
+use super::stiffness::inset_scale;
 use super::{fmt_num, nice_floor};
 use crate::analysis::GraspAnalysis;
 use crate::model::{Grasp, JointKind};
@@ -15,6 +16,7 @@ pub(super) fn legend_entries(
     scene: &Scene,
     notes: &Annotations,
     m: &MetricMap,
+    area: [f64; 4],
 ) -> Vec<LegendEntry> {
     let mut e = vec![
         LegendEntry::new(Swatch::Line(MECHANISM, 4), "link"),
@@ -74,8 +76,8 @@ pub(super) fn legend_entries(
         if largest > 0.0 {
             let unit = nice_floor(largest);
             e.push(LegendEntry::new(
-                Swatch::ScaledLine(STIFFNESS, 2, unit * s.scale * m.scale),
-                &format!("translational stiffness: {} N/m", fmt_num(unit)),
+                Swatch::ScaledLine(STIFFNESS, 2, unit * s.scale * inset_scale(s, scene, area)),
+                &format!("stiffness (inset at +): {} N/m", fmt_num(unit)),
             ));
         }
         e.push(LegendEntry::new(
@@ -89,7 +91,6 @@ pub(super) fn legend_entries(
         fmt_num(grasp.object.mass),
         fmt_num(grasp.gravity.norm())
     )));
-    let _ = scene;
     if let Some(a) = analysis {
         e.push(LegendEntry::text(&format!(
             "verdict: {}",

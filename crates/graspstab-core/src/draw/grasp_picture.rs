@@ -58,9 +58,16 @@ pub(super) struct Annotations {
 ///
 /// With `analysis` the title shows the verdict; with `options.stiffness` (needs
 /// `analysis`) the translational 2×2 block of H is drawn as the ellipse
-/// `{K u : |u| = 1}` at the object origin (semi-axes |eigenvalue|, N/m), its axes in teal
-/// when positive and red (dashed) when not, and every non-positive eigenvalue of the full
-/// H as a red arrow along its translational part and a red arc for its rotational part.
+/// `{K u : |u| = 1}` about the object origin (semi-axes |eigenvalue|, N/m), its axes in
+/// teal when positive and red (dashed) when not, and every non-positive eigenvalue of the
+/// full H as a red arrow along its translational part and a red arc for its rotational
+/// part — all in an inset (class `stiffness-inset`) where it covers the fewest drawn elements,
+/// at its own scale (the legend's scale bar), so that it covers neither the centre of
+/// mass nor the gravity arrow.
+///
+/// Labels (class `label`: force magnitudes, every tip radius, the contact frames' y
+/// axes, gravity, finger names, unstable eigenvalues) are placed after all the geometry,
+/// each where its box meets no other label and no drawn element.
 ///
 /// The SVG is `options.width` × `options.height` pixels; the root element's
 /// `data-plot-area` gives the plot area in those pixels (left top right bottom) and
@@ -72,7 +79,7 @@ pub(super) struct Annotations {
 /// `tip-fill`, `tip-radius`, `object-fill`, `object-surface` (one per contact),
 /// `contact-frame` (two arrows per contact), `force-arrow` (one per contact), `com`,
 /// `gravity-arrow`, `stiffness-ellipse`, `eigen-direction`, `unstable-direction`,
-/// `unstable-rotation`, `label`, `title`, `legend`, `axis`.
+/// `unstable-rotation`, `stiffness-inset`, `stiffness-inset-fill`, `inset-origin`, `label`, `title`, `legend`, `axis`.
 ///
 /// Errors: a non-finite position ([`GraspError::NonFinite`]), a picture too small for
 /// its legend, or `stiffness` without an analysis ([`GraspError::Invalid`]).
@@ -101,9 +108,7 @@ pub fn grasp_svg(
     if let Some(g) = &notes.gravity {
         bounds.add_all(g);
     }
-    if let Some(s) = &notes.stiffness {
-        bounds.add_all(&s.ellipse);
-    }
+    // The stiffness ellipse is drawn in an inset, at its own scale: not in the bounds.
     render(grasp, analysis, options, &scene, &notes, &bounds)
 }
 
@@ -251,6 +256,7 @@ fn render(
             tagger: tagger.clone(),
             font,
             k: kf,
+            drawn: Default::default(),
         };
         let title = options
             .title
@@ -317,8 +323,8 @@ fn render(
         };
         plot_area = area;
         extent = [x0, x1, y0, y1];
-        draw_grasp(&canvas, &map, grasp, scene, notes, options)?;
-        let entries = legend_entries(grasp, analysis, scene, notes, &map);
+        draw_grasp(&canvas, &map, grasp, scene, notes, options, area)?;
+        let entries = legend_entries(grasp, analysis, scene, notes, &map, area);
         let legend_x = (options.width - options.legend_width) as f64;
         draw_legend(
             &canvas,

@@ -1,5 +1,6 @@
 //! SVG pictures of grasps and of parameter sweeps (feature `draw`), drawn with
-//! [plotters](https://docs.rs/plotters)' SVG backend into a `String`.
+//! [plotters](https://docs.rs/plotters)' SVG backend into a `String`; PNG and PDF of them
+//! with feature `render` ([`encode_picture`]).
 //!
 //! * [`grasp_svg`]: the mechanism (palm, links, joints, fingertips), the object surface
 //!   near each contact, the contact frames Σ_Lfk, the contact forces on the object, the
@@ -28,8 +29,11 @@ mod canvas;
 mod grasp_layers;
 mod grasp_legend;
 mod grasp_picture;
+mod labels;
 mod legend;
 mod palette;
+#[cfg(feature = "render")]
+mod render;
 mod scene;
 mod stiffness;
 mod sweep;
@@ -37,6 +41,8 @@ mod sweep_picture;
 mod tagged;
 
 pub use grasp_picture::grasp_svg;
+#[cfg(feature = "render")]
+pub use render::{encode_picture, svg_to_pdf, svg_to_png, PictureFormat, PNG_SCALE};
 pub use scene::{Bounds, FingerShape, JointShape, Point, Scene};
 pub use sweep::{sweep, SweepPanel, SweepPlot, SweepSeries};
 pub use sweep_picture::{sweep_svg, sweep_svg_with};

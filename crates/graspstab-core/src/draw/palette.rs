@@ -39,3 +39,9 @@ pub(crate) const SERIES: [RGBColor; 7] = [
     RGBColor(230, 159, 0),
     RGBColor(0, 0, 0),
 ];
+/// Samples of a sweep that were not evaluated: a grey band ...
+pub(crate) const INVALID_FILL: RGBColor = RGBColor(232, 232, 232);
+/// ... hatched in a darker grey.
+pub(crate) const INVALID_HATCH: RGBColor = RGBColor(140, 140, 140);
+/// The frame of an inset.
+pub(crate) const GRID_FRAME: RGBColor = RGBColor(150, 150, 150);

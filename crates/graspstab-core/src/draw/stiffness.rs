@@ -2,10 +2,12 @@
 
 use nalgebra::{SymmetricEigen, Vector2};
 
-use super::canvas::{Canvas, Px};
-use super::grasp_layers::anchor_for;
+use plotters::style::{BLACK, WHITE};
+
+use super::canvas::{Canvas, Drawn, Px};
 use super::grasp_picture::MetricMap;
-use super::palette::{STIFFNESS, WARNING};
+use super::labels::{place_labels, Label};
+use super::palette::{GRID_FRAME, STIFFNESS, WARNING};
 use super::scene::{translational_block_in_base, Point, Scene};
 use super::{fmt_num, DrawOptions};
 use crate::analysis::GraspAnalysis;
@@ -88,35 +90,118 @@ pub(super) fn stiffness_shape(
     })
 }
 
+/// The side of the square stiffness inset, in pixels, for a plot area
+/// (left, top, right, bottom).
+fn inset_side(area: [f64; 4]) -> f64 {
+    0.34 * (area[2] - area[0]).min(area[3] - area[1])
+}
+
+/// Metres (of the stiffness shape) to inset pixels: the ellipse, the unstable arrows and
+/// the rotation arc fill 0.36 of the inset's side from its centre. The legend's scale bar
+/// uses the same scale.
+pub(super) fn inset_scale(s: &StiffnessShape, scene: &Scene, area: [f64; 4]) -> f64 {
+    let semi = s
+        .axes
+        .iter()
+        .map(|(v, _)| v.abs() * s.scale)
+        .fold(0.0, f64::max);
+    let reach = semi.max(if s.unstable.is_empty() {
+        0.0
+    } else {
+        0.45 * scene.size
+    });
+    if reach > 0.0 {
+        0.36 * inset_side(area) / reach
+    } else {
+        1.0
+    }
+}
+
+/// Draws the stiffness layer in an inset (a framed square in the plot area), so that it covers neither the centre of mass nor the
+/// gravity arrow (a place on a 9 × 9 grid covering the fewest drawn elements): the translational ellipse about the object origin (a cross; the legend
+/// says so), its axes,
+/// the unstable directions and rotation, and (with `labels`) their λ values.
 pub(super) fn draw_stiffness(
     c: &Canvas,
-    m: &MetricMap,
+    _m: &MetricMap,
     s: &StiffnessShape,
     scene: &Scene,
     fs: u32,
+    area: [f64; 4],
     labels: bool,
 ) -> Result<()> {
-    c.polyline("stiffness-ellipse", &m.all(&s.ellipse), STIFFNESS, 2)?;
+    let side = inset_side(area);
+    let margin = 6.0;
+    // Positions on a 9 × 9 grid over the plot area: the one that covers the fewest drawn
+    // elements, nearest to a corner among equals.
+    let (x_lo, x_hi) = (area[0] + margin, area[2] - margin - side);
+    let (y_lo, y_hi) = (area[1] + margin, area[3] - margin - side);
+    let grid = (0..9).flat_map(|i| (0..9).map(move |j| (i, j)));
+    let crowding = |(x, y): (f64, f64)| {
+        let b = [x, y, x + side, y + side];
+        c.drawn.borrow().iter().filter(|(_, d)| d.meets(&b)).count()
+    };
+    let (x, y) = grid
+        .map(|(i, j)| {
+            let p = (
+                x_lo + (x_hi - x_lo) * i as f64 / 8.0,
+                y_lo + (y_hi - y_lo) * j as f64 / 8.0,
+            );
+            let to_corner = (i.min(8 - i) + j.min(8 - j)) as usize;
+            (crowding(p), to_corner, p)
+        })
+        .min_by_key(|(n, d, _)| (*n, *d))
+        .map(|(_, _, p)| p)
+        .unwrap_or((x_lo, y_lo));
+    let frame = [(x, y), (x + side, y), (x + side, y + side), (x, y + side)];
+    c.polygon("stiffness-inset-fill", &frame, WHITE, 0.92)?;
+    let mut closed = frame.to_vec();
+    closed.push(frame[0]);
+    c.polyline("stiffness-inset", &closed, GRID_FRAME, 1)?;
+    let centre = (x + 0.5 * side, y + 0.5 * side);
+    let im = MetricMap {
+        x0: s.centre.x,
+        y0: s.centre.y,
+        scale: inset_scale(s, scene, area),
+        left: centre.0,
+        bottom: centre.1,
+    };
+    let arm = 0.35 * fs as f64;
+    c.polyline(
+        "inset-origin",
+        &[(centre.0 - arm, centre.1), (centre.0 + arm, centre.1)],
+        BLACK,
+        1,
+    )?;
+    c.polyline(
+        "inset-origin",
+        &[(centre.0, centre.1 - arm), (centre.0, centre.1 + arm)],
+        BLACK,
+        1,
+    )?;
+    c.polyline("stiffness-ellipse", &im.all(&s.ellipse), STIFFNESS, 2)?;
     for (value, ends) in &s.axes {
-        let pts = m.all(ends);
+        let pts = im.all(ends);
         if *value > 0.0 {
             c.polyline("eigen-direction", &pts, STIFFNESS, 1)?;
         } else {
             c.dashed("unstable-direction", &pts, WARNING, 3, 8, 5)?;
         }
     }
-    let centre = m.px(&s.centre);
-    let len = 0.45 * scene.size * m.scale;
+    let len = 0.45 * scene.size * im.scale;
+    let mut texts = Vec::new();
     for (i, value, t, rot) in &s.unstable {
         let mut label_at = centre;
+        let mut towards = (1.0, -1.0);
         if t.norm() > 0.0 {
             let end = (centre.0 + t.x * len, centre.1 - t.y * len);
             c.arrow("unstable-direction", centre, end, WARNING, 3.0, 12.0)?;
             label_at = end;
+            towards = (t.x, -t.y);
         }
         if rot.abs() > 0.2 {
             // An arc of 100° about the object origin, arrow head in the rotation sense.
-            let r = 0.3 * scene.size * m.scale;
+            let r = 0.3 * scene.size * im.scale;
             let sign = rot.signum();
             let arc: Vec<Px> = (0..=24)
                 .map(|j| {
@@ -134,19 +219,24 @@ pub(super) fn draw_stiffness(
                 12.0,
             )?;
             label_at = arc[if sign > 0.0 { arc.len() - 1 } else { 0 }];
+            towards = (label_at.0 - centre.0, label_at.1 - centre.1);
         }
-        if labels {
-            let dx = label_at.0 - centre.0;
-            let shift = if dx >= 0.0 { 8.0 } else { -8.0 };
-            c.text(
-                "label",
-                &format!("λ{} = {}", i + 1, fmt_num(*value)),
-                (label_at.0 + shift, label_at.1 - 0.6 * fs as f64),
-                fs - 2,
-                WARNING,
-                anchor_for(dx),
-            )?;
-        }
+        texts.push(Label {
+            text: format!("λ{} = {}", i + 1, fmt_num(*value)),
+            size: fs - 2,
+            colour: WARNING,
+            anchor: label_at,
+            towards,
+            gap: 4.0,
+        });
     }
+    // The eigenvalue labels go inside the inset now; then the whole inset is kept clear
+    // of the other labels.
+    if labels {
+        place_labels(c, [x, y, x + side, y + side], &texts)?;
+    }
+    c.drawn
+        .borrow_mut()
+        .push(("stiffness-inset", Drawn::Box([x, y, x + side, y + side])));
     Ok(())
 }

@@ -58,8 +58,12 @@ pub struct SweepPlot {
     /// The panels, drawn row by row.
     pub panels: Vec<SweepPanel>,
     /// The verdict at each sample (`None`: not evaluated); may be empty (no stability
-    /// shading). The unstable ranges are shaded and their boundaries marked.
+    /// shading). The unstable ranges are shaded and their boundaries marked; samples
+    /// that were not evaluated are hatched.
     pub stable: Vec<Option<bool>>,
+    /// Why a sample could not be evaluated (`None` where it was), for the legend of the
+    /// hatched samples; may be empty (the legend then gives no reason).
+    pub failures: Vec<Option<String>>,
 }
 
 impl SweepPlot {
@@ -77,7 +81,22 @@ impl SweepPlot {
             values,
             panels: Vec::new(),
             stable: Vec::new(),
+            failures: Vec::new(),
         }
+    }
+
+    /// The plot with `failures[i]`, why sample i could not be evaluated (`None` where it
+    /// was), named in the legend of the hatched samples.
+    ///
+    /// ```
+    /// use graspstab_core::draw::SweepPlot;
+    /// let plot = SweepPlot::new("t", "m_o", "kg", vec![0.0, 1.0])
+    ///     .with_failures(vec![None, Some("finger 'left': the finger Jacobian is singular".into())]);
+    /// assert_eq!(plot.failures.len(), 2);
+    /// ```
+    pub fn with_failures(mut self, failures: Vec<Option<String>>) -> Self {
+        self.failures = failures;
+        self
     }
 
     /// The panels of Yamada 2015, Figs 3c-h, from one analysis per sample (`None` for a
@@ -292,6 +311,13 @@ impl SweepPlot {
                 }
             }
         }
+        if !(self.failures.is_empty() || self.failures.len() == self.values.len()) {
+            return Err(GraspError::Invalid(format!(
+                "sweep plot: {} failure reasons for {} samples",
+                self.failures.len(),
+                self.values.len()
+            )));
+        }
         if !(self.stable.is_empty() || self.stable.len() == self.values.len()) {
             return Err(GraspError::Invalid(format!(
                 "sweep plot: {} verdicts for {} samples",
@@ -315,7 +341,8 @@ fn torque_unit(kinds: &[JointKind]) -> &'static str {
 
 /// Evaluates the grasps `build(v)` for every `v` in `values` and collects the panels of
 /// [`SweepPlot::from_analyses`]. A sample whose analysis fails is left out of the
-/// curves (a gap); an error of `build` ends the sweep.
+/// curves (a gap, hatched in the plot, its error kept in [`SweepPlot::failures`]); an
+/// error of `build` ends the sweep.
 ///
 /// ```
 /// use graspstab_core::{draw, examples::yamada_example};
@@ -332,10 +359,20 @@ pub fn sweep(
     options: &Options,
 ) -> Result<SweepPlot> {
     let mut analyses = Vec::with_capacity(values.len());
+    let mut failures = Vec::with_capacity(values.len());
     let mut last = None;
     for &v in &values {
         let grasp = build(v)?;
-        analyses.push(analyse(&grasp, options).ok());
+        match analyse(&grasp, options) {
+            Ok(a) => {
+                analyses.push(Some(a));
+                failures.push(None);
+            }
+            Err(e) => {
+                analyses.push(None);
+                failures.push(Some(e.to_string()));
+            }
+        }
         last = Some(grasp);
     }
     let grasp =
@@ -343,6 +380,7 @@ pub fn sweep(
     let names: Vec<String> = grasp.fingers.iter().map(|f| f.name.clone()).collect();
     Ok(
         SweepPlot::from_analyses(title, parameter, unit, values, &names, &analyses)?
-            .with_joint_units(&grasp),
+            .with_joint_units(&grasp)
+            .with_failures(failures),
     )
 }

@@ -1,11 +1,12 @@
 //! Sweep plots: one panel per quantity against the varied parameter (Yamada 2015,
-//! Figs 3c-h), with a zero line and the unstable range shaded.
+//! Figs 3c-h), with a zero line, the unstable range shaded and the samples that were not
+//! evaluated hatched.
 
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::palette::{GRID_BOLD, GRID_LIGHT, SERIES, WARNING};
+use super::palette::{GRID_BOLD, GRID_LIGHT, INVALID_FILL, INVALID_HATCH, SERIES, WARNING};
 use super::sweep::{SweepPanel, SweepPlot};
 use super::tagged::{apply_tags, TaggedSvg, Tagger};
 use super::{
@@ -31,7 +32,12 @@ pub fn sweep_svg(plot: &SweepPlot) -> Result<String> {
 /// line (class `zero-line`), the samples where the grasp is unstable shaded (class
 /// `unstable-range`) and each stability boundary as a vertical dashed line (class
 /// `stability-boundary`, at the zero crossing of the quantity that changes sign there,
-/// interpolated linearly). Curves have class `series`, panel titles `panel-title`.
+/// interpolated linearly). Curves have class `series`, panel titles `panel-title`; a sample
+/// whose neighbours have no value is a dot (class `series-marker`), so a one-sample plot
+/// shows its values. Samples that were not evaluated (no verdict, or a reason in
+/// [`SweepPlot::failures`]) are grey and hatched (classes `invalid-range`,
+/// `invalid-hatch`), and a line under the subtitle (class `invalid-legend`) says how many
+/// and why the first failed.
 ///
 /// Errors when the plot is inconsistent ([`SweepPlot::check`]) or has no panels.
 pub fn sweep_svg_with(plot: &SweepPlot, options: &PlotOptions) -> Result<String> {
@@ -60,11 +66,25 @@ pub fn sweep_svg_with(plot: &SweepPlot, options: &PlotOptions) -> Result<String>
         .unwrap_or(if n <= 4 { 2 } else { 3 })
         .clamp(1, n);
     let rows = n.div_ceil(cols);
-    let title_h = 3 * options.font_size + 8 * SUPERSAMPLE;
+    let invalid_note = invalid_legend(plot);
+    let note_h = if invalid_note.is_some() {
+        (1.4 * options.font_size as f64) as u32
+    } else {
+        0
+    };
+    let title_h = 3 * options.font_size + 8 * SUPERSAMPLE + note_h;
     let width = options.panel_width * cols as u32;
     let height = options.panel_height * rows as u32 + title_h;
     let boundaries = boundaries(plot);
-    let unstable = unstable_ranges(plot, &boundaries);
+    let shading = Shading {
+        unstable: if plot.stable.is_empty() {
+            Vec::new()
+        } else {
+            unstable_ranges(plot)
+        },
+        invalid: invalid_ranges(plot),
+    };
+
     let tagger = Tagger::default();
     let mut buf = String::new();
     {
@@ -95,9 +115,40 @@ pub fn sweep_svg_with(plot: &SweepPlot, options: &PlotOptions) -> Result<String>
             centre(0.95 * fs),
         ))
         .map_err(draw_error)?;
+        if let Some(note) = &invalid_note {
+            let y = (3.4 * fs) as i32;
+            let (sw, sh) = ((2.2 * fs) as i32, (0.9 * fs) as i32);
+            let (text_w, _) = top
+                .estimate_text_size(note, &TextStyle::from(("sans-serif", 0.9 * fs).into_font()))
+                .map_err(draw_error)?;
+            let x = (tw as i32 - sw - (0.5 * fs) as i32 - text_w as i32) / 2;
+            tagger.set(Some("invalid-legend"));
+            top.draw(&Rectangle::new(
+                [(x, y - sh / 2), (x + sw, y + sh / 2)],
+                INVALID_FILL.filled(),
+            ))
+            .map_err(draw_error)?;
+            for j in 0..4 {
+                let x0 = x + j * sw / 4;
+                top.draw(&PathElement::new(
+                    vec![(x0, y + sh / 2), (x0 + sw / 4, y - sh / 2)],
+                    INVALID_HATCH.stroke_width(SUPERSAMPLE),
+                ))
+                .map_err(draw_error)?;
+            }
+            top.draw(&Text::new(
+                note.clone(),
+                (x + sw + (0.5 * fs) as i32, y),
+                ("sans-serif", 0.9 * fs)
+                    .into_font()
+                    .color(&BLACK)
+                    .pos(Pos::new(HPos::Left, VPos::Center)),
+            ))
+            .map_err(draw_error)?;
+        }
         let areas = body.split_evenly((rows, cols));
         for (panel, area) in plot.panels.iter().zip(&areas) {
-            draw_panel(area, &tagger, plot, panel, &unstable, &boundaries, options)?;
+            draw_panel(area, &tagger, plot, panel, &shading, &boundaries, options)?;
         }
         root.present().map_err(draw_error)?;
     }
@@ -134,10 +185,15 @@ fn subtitle(plot: &SweepPlot, boundaries: &[f64]) -> String {
         return String::new();
     }
     let evaluated: Vec<bool> = plot.stable.iter().flatten().copied().collect();
+    let everywhere = if evaluated.len() == plot.stable.len() {
+        "over the whole range"
+    } else {
+        "wherever evaluated"
+    };
     if boundaries.is_empty() {
         return match (evaluated.iter().all(|s| *s), evaluated.iter().all(|s| !*s)) {
-            (true, _) => "stable over the whole range".into(),
-            (_, true) => "unstable over the whole range (shaded)".into(),
+            (true, _) => format!("stable {everywhere}"),
+            (_, true) => format!("unstable {everywhere} (shaded)"),
             _ => String::new(),
         };
     }
@@ -154,8 +210,14 @@ fn subtitle(plot: &SweepPlot, boundaries: &[f64]) -> String {
 /// Parameter values where the verdict changes: at the interpolated zero crossing of a
 /// stability quantity between the two samples, else half-way.
 fn boundaries(plot: &SweepPlot) -> Vec<f64> {
-    let mut out = Vec::new();
-    for i in 1..plot.stable.len() {
+    pair_boundaries(plot).into_iter().flatten().collect()
+}
+
+/// For each i ≥ 1, the boundary between samples i − 1 and i when both were evaluated and
+/// their verdicts differ (index 0 is always `None`).
+fn pair_boundaries(plot: &SweepPlot) -> Vec<Option<f64>> {
+    let mut out = vec![None; plot.stable.len()];
+    for (i, slot) in out.iter_mut().enumerate().skip(1) {
         let (Some(a), Some(b)) = (plot.stable[i - 1], plot.stable[i]) else {
             continue;
         };
@@ -175,40 +237,101 @@ fn boundaries(plot: &SweepPlot) -> Vec<f64> {
                     .then(|| x0 + (x1 - x0) * y0 / (y0 - y1))
             })
             .next();
-        out.push(crossing.unwrap_or(0.5 * (x0 + x1)));
+        *slot = Some(crossing.unwrap_or(0.5 * (x0 + x1)));
     }
     out
 }
 
-/// The parameter ranges where the grasp is unstable, bounded by `boundaries` or by the
-/// ends of the sweep.
-fn unstable_ranges(plot: &SweepPlot, boundaries: &[f64]) -> Vec<(f64, f64)> {
-    let mut out = Vec::new();
-    let mut b = boundaries.iter();
-    let mut start: Option<f64> = None;
-    let mut previous: Option<bool> = None;
-    for (i, s) in plot.stable.iter().enumerate() {
-        let Some(stable) = *s else { continue };
-        match previous {
-            None if !stable => start = Some(plot.values[i]),
-            Some(p) if p != stable => {
-                let x = b.next().copied().unwrap_or(plot.values[i]);
-                if stable {
-                    if let Some(s0) = start.take() {
-                        out.push((s0, x));
-                    }
-                } else {
-                    start = Some(x);
-                }
-            }
+/// The samples that were not evaluated: no verdict, or a failure reason.
+fn invalid_samples(plot: &SweepPlot) -> Vec<bool> {
+    (0..plot.values.len())
+        .map(|i| {
+            matches!(plot.stable.get(i), Some(None))
+                || matches!(plot.failures.get(i), Some(Some(_)))
+        })
+        .collect()
+}
+
+/// The parameter range each sample stands for: from the boundary (or the midpoint) with
+/// the previous sample to the one with the next, the ends of the sweep at the ends.
+fn sample_bands(plot: &SweepPlot) -> Vec<(f64, f64)> {
+    let v = &plot.values;
+    let n = v.len();
+    let pairs = pair_boundaries(plot);
+    let edge = |i: usize| {
+        pairs
+            .get(i)
+            .copied()
+            .flatten()
+            .unwrap_or(0.5 * (v[i - 1] + v[i]))
+    };
+    (0..n)
+        .map(|i| {
+            let lo = if i == 0 { v[0] } else { edge(i) };
+            let hi = if i + 1 == n { v[n - 1] } else { edge(i + 1) };
+            (lo, hi)
+        })
+        .collect()
+}
+
+/// The union of the bands of the samples where `pick` holds, as ordered ranges.
+fn ranges_where(bands: &[(f64, f64)], pick: impl Fn(usize) -> bool) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut previous = false;
+    for (i, &(lo, hi)) in bands.iter().enumerate() {
+        let picked = pick(i);
+        match out.last_mut() {
+            Some(last) if picked && previous => last.1 = hi,
+            _ if picked => out.push((lo, hi)),
             _ => {}
         }
-        previous = Some(stable);
-    }
-    if let (Some(s0), Some(last)) = (start, plot.values.last()) {
-        out.push((s0, *last));
+        previous = picked;
     }
     out
+}
+
+/// The parameter ranges where the grasp is unstable, bounded by the stability boundaries,
+/// by the samples that were not evaluated, or by the ends of the sweep.
+fn unstable_ranges(plot: &SweepPlot) -> Vec<(f64, f64)> {
+    ranges_where(&sample_bands(plot), |i| plot.stable[i] == Some(false))
+}
+
+/// The parameter ranges of the samples that were not evaluated (hatched).
+fn invalid_ranges(plot: &SweepPlot) -> Vec<(f64, f64)> {
+    let invalid = invalid_samples(plot);
+    ranges_where(&sample_bands(plot), |i| invalid[i])
+}
+
+/// The legend line of the hatched samples: how many, and why the first one failed.
+fn invalid_legend(plot: &SweepPlot) -> Option<String> {
+    let invalid = invalid_samples(plot);
+    let count = invalid.iter().filter(|b| **b).count();
+    if count == 0 {
+        return None;
+    }
+    let first = invalid.iter().position(|b| *b)?;
+    let at = format!("{} = {}", plot.parameter, fmt_num(plot.values[first]));
+    let reason = plot
+        .failures
+        .get(first)
+        .cloned()
+        .flatten()
+        .map(|r| format!(": {}", shorten(&r, 110)))
+        .unwrap_or_default();
+    Some(format!(
+        "hatched: not evaluated at {count} of {} points (first at {at}{reason})",
+        plot.values.len()
+    ))
+}
+
+/// `text` cut to at most `max` characters, with an ellipsis when cut.
+fn shorten(text: &str, max: usize) -> String {
+    if text.chars().count() <= max {
+        text.to_string()
+    } else {
+        let cut: String = text.chars().take(max.saturating_sub(1)).collect();
+        format!("{cut}…")
+    }
 }
 
 /// The vertical range of a panel: its finite values padded by 8 %, including zero when
@@ -244,7 +367,7 @@ fn draw_panel<DB>(
     tagger: &Tagger,
     plot: &SweepPlot,
     panel: &SweepPanel,
-    unstable: &[(f64, f64)],
+    shading: &Shading,
     boundaries: &[f64],
     options: &PlotOptions,
 ) -> Result<()>
@@ -306,12 +429,30 @@ where
         .draw()
         .map_err(draw_error)?;
     tagger.set(Some("unstable-range"));
-    for &(a, b) in unstable {
+    for &(a, b) in &shading.unstable {
         chart
             .draw_series(std::iter::once(Rectangle::new(
                 [(a, y_lo), (b, y_hi)],
                 WARNING.mix(0.10).filled(),
             )))
+            .map_err(draw_error)?;
+    }
+    for &(a, b) in &shading.invalid {
+        tagger.set(Some("invalid-range"));
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(a, y_lo), (b, y_hi)],
+                INVALID_FILL.filled(),
+            )))
+            .map_err(draw_error)?;
+        tagger.set(Some("invalid-hatch"));
+        let hatch = hatch_lines((a, b), (x_lo, x_hi), (y_lo, y_hi));
+        chart
+            .draw_series(
+                hatch
+                    .into_iter()
+                    .map(|l| PathElement::new(l.to_vec(), INVALID_HATCH.stroke_width(k))),
+            )
             .map_err(draw_error)?;
     }
     if y_lo < 0.0 && y_hi > 0.0 {
@@ -338,6 +479,17 @@ where
     for (i, s) in panel.series.iter().enumerate() {
         let colour = SERIES[i % SERIES.len()];
         let segments = finite_runs(&plot.values, &s.values);
+        // A sample with no finite neighbour is a marker: a line needs two points.
+        tagger.set(Some("series-marker"));
+        for seg in segments.iter().filter(|seg| seg.len() == 1) {
+            chart
+                .draw_series(std::iter::once(Circle::new(
+                    seg[0],
+                    (0.3 * fs as f64).max(3.0) as u32,
+                    colour.filled(),
+                )))
+                .map_err(draw_error)?;
+        }
         tagger.set(Some("series"));
         for (j, seg) in segments.into_iter().enumerate() {
             let anno = chart
@@ -419,6 +571,39 @@ fn finite_runs(x: &[f64], y: &[f64]) -> Vec<Vec<(f64, f64)>> {
     }
     if !current.is_empty() {
         out.push(current);
+    }
+    out
+}
+
+/// The shaded parameter ranges of every panel.
+struct Shading {
+    /// Unstable samples (light red).
+    unstable: Vec<(f64, f64)>,
+    /// Samples that were not evaluated (grey, hatched).
+    invalid: Vec<(f64, f64)>,
+}
+
+/// Slanted hatch lines over the band `x` (data units) of a panel spanning `xs` × `ys`:
+/// 40 lines across the panel's width, each rising over the full height while moving
+/// 0.6 of the width (about 45° in a panel of the default aspect).
+fn hatch_lines(x: (f64, f64), xs: (f64, f64), ys: (f64, f64)) -> Vec<[(f64, f64); 2]> {
+    let step = (xs.1 - xs.0) / 40.0;
+    if !(step > 0.0) || !(x.1 > x.0) {
+        return Vec::new();
+    }
+    let slant = 0.6 * (xs.1 - xs.0);
+    let mut out = Vec::new();
+    // Lines start at x0 on the bottom and end at x0 + slant on the top, clipped to x.
+    let first = ((x.0 - slant - xs.0) / step).floor() as i64;
+    let last = ((x.1 - xs.0) / step).ceil() as i64;
+    for j in first..=last {
+        let x0 = xs.0 + j as f64 * step;
+        let t0 = ((x.0 - x0) / slant).max(0.0);
+        let t1 = ((x.1 - x0) / slant).min(1.0);
+        if t1 > t0 {
+            let at = |t: f64| (x0 + t * slant, ys.0 + t * (ys.1 - ys.0));
+            out.push([at(t0), at(t1)]);
+        }
     }
     out
 }

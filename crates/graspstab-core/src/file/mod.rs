@@ -78,6 +78,7 @@ mod locate;
 mod node;
 mod params;
 pub(crate) mod parse;
+mod units;
 mod write;
 
 use std::collections::HashMap;
@@ -85,6 +86,7 @@ use std::path::Path;
 
 pub use error::FileError;
 use error::Position;
+pub use units::{sweep_title, unit_of};
 pub use write::grasp_to_toml;
 
 use crate::analysis::{analyse, validate, GraspAnalysis, Options};

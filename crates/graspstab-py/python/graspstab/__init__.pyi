@@ -452,9 +452,10 @@ def constant_force_load(path: Union[str, PathLike[str]]) -> ConstantForceAnalysi
 def sweep_plot(
     grasp: Grasp,
     key: str,
-    values: Sequence[float],
+    values: Union[Sequence[float], FloatArray],
     *,
-    unit: str = ...,
+    unit: Optional[str] = ...,
     title: Optional[str] = ...,
     terms: Terms = ...,
+    font_size: int = ...,
 ) -> str: ...

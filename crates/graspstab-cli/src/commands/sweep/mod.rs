@@ -16,10 +16,9 @@ mod grid;
 mod progress;
 mod row;
 mod sink;
-mod units;
 
 use graspstab_core::batch::map_rows_into;
-use graspstab_core::draw::{sweep_svg, SweepPlot};
+use graspstab_core::draw::{sweep_svg_with, PlotOptions, SweepPlot};
 use graspstab_core::file::{FileError, GraspFile};
 use graspstab_core::{Evaluator, GraspAnalysis, Options, Terms};
 
@@ -32,7 +31,7 @@ use sink::{CsvSink, JsonSink, Layout, RowFormat, RowSink};
 use crate::cli::{SweepArgs, SweepFormat};
 use crate::error::{file_error, CliError};
 use crate::input::read_grasp_file;
-use crate::output::{stdout, warn, write_text_to};
+use crate::output::{picture_format, stdout, warn, write_picture_to};
 
 /// Runs `graspstab sweep`.
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
@@ -51,6 +50,16 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
             args.vary.len()
         )));
     }
+    if args.plot.is_some() && args.vary[0].steps < 2 {
+        return Err(CliError::Usage(format!(
+            "--plot draws curves against {}: give at least 2 steps (got {}); for one value use `graspstab eval` or `graspstab draw`",
+            args.vary[0].key, args.vary[0].steps
+        )));
+    }
+    let plot_format = match &args.plot {
+        Some(path) => Some(picture_format("--plot", path)?),
+        None => None,
+    };
     let file = read_grasp_file(&args.file)?;
     for key in &keys {
         // Unknown keys fail here, with a "did you mean" suggestion.
@@ -74,9 +83,9 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         }
     };
     summary.into_result(grid.rows())?;
-    if let (Some(path), Some(analyses)) = (&args.plot, analyses) {
-        let svg = plot(&file, &args.vary[0], analyses)?;
-        write_text_to(path, &svg)?;
+    if let (Some(path), Some(format), Some(analyses)) = (&args.plot, plot_format, analyses) {
+        let svg = plot(&file, &args.vary[0], analyses, args.font_size)?;
+        write_picture_to(path, &svg, format)?;
     }
     Ok(())
 }
@@ -86,19 +95,23 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
 fn plot(
     file: &GraspFile,
     spec: &VarySpec,
-    analyses: Vec<Option<GraspAnalysis>>,
+    analyses: Vec<(Option<GraspAnalysis>, Option<String>)>,
+    font_size: u32,
 ) -> Result<String, CliError> {
+    let (analyses, failures): (Vec<_>, Vec<_>) = analyses.into_iter().unzip();
     let values: Vec<f64> = (0..spec.steps).map(|i| spec.value(i)).collect();
     let names: Vec<&str> = file.grasp.fingers.iter().map(|f| f.name.as_str()).collect();
-    let name = if file.grasp.name.is_empty() {
-        &file.origin
-    } else {
-        &file.grasp.name
-    };
-    let title = format!("{name}: {} varied", spec.key);
-    let unit = units::unit_of(file, &spec.key);
+    let title = graspstab_core::file::sweep_title(file, &spec.key);
+    let unit = graspstab_core::file::unit_of(file, &spec.key);
     SweepPlot::from_analyses(title, spec.key.as_str(), unit, values, &names, &analyses)
-        .and_then(|p| sweep_svg(&p.with_joint_units(&file.grasp)))
+        .and_then(|p| {
+            let options = PlotOptions {
+                font_size,
+                ..PlotOptions::default()
+            };
+            let p = p.with_joint_units(&file.grasp).with_failures(failures);
+            sweep_svg_with(&p, &options)
+        })
         .map_err(|e| {
             CliError::Input(vec![file_error(
                 &file.origin,
@@ -106,6 +119,15 @@ fn plot(
                 format!("cannot draw the sweep plot: {e}"),
             )])
         })
+}
+
+/// Why a grid point failed, as the sweep plot's legend names it (which already gives the
+/// parameter value): the reason without its "after setting KEY = VALUE: " prefix.
+fn plot_reason(e: &FileError) -> String {
+    match e.reason.strip_prefix("after setting ") {
+        Some(rest) => rest.split_once(": ").map_or(rest, |(_, r)| r).to_string(),
+        None => e.reason.clone(),
+    }
 }
 
 /// What a sweep gave: how many points failed and the first failure.
@@ -143,8 +165,9 @@ struct Run<'a> {
     grid: &'a Grid<'a>,
     terms: Terms,
     no_progress: bool,
-    /// When given, receives the analysis of every grid point (`None` where it failed).
-    analyses: Option<&'a mut Vec<Option<GraspAnalysis>>>,
+    /// When given, receives the analysis of every grid point (`None` where it failed)
+    /// and why it failed.
+    analyses: Option<&'a mut Vec<(Option<GraspAnalysis>, Option<String>)>>,
 }
 
 /// What one chunk of grid points works on.
@@ -201,7 +224,8 @@ impl Run<'_> {
             for point in block.drain(..) {
                 let point = point?;
                 if let Some(analyses) = self.analyses.as_deref_mut() {
-                    analyses.push(point.analysis);
+                    let reason = point.failure.as_ref().map(plot_reason);
+                    analyses.push((point.analysis, reason));
                 }
                 if let Some(error) = point.failure {
                     summary.failed += 1;

@@ -1,10 +1,19 @@
-//! The unit of a grasp-file key, for the axis of a sweep plot.
+//! The unit of a grasp-file key and the title of a sweep of it, for sweep plots (the
+//! CLI's `sweep --plot` and Python's `sweep_plot` label their plots with them).
 
-use graspstab_core::file::GraspFile;
-use graspstab_core::JointKind;
+use super::GraspFile;
+use crate::model::JointKind;
 
 /// The SI unit of the numbers `key` addresses in `file` (`kg` for `object.mass`, `rad` or
 /// `m` for a joint position depending on the joint kind, `""` for a pure number).
+///
+/// ```
+/// use graspstab_core::file::{load, unit_of};
+/// let file = load(std::path::Path::new("../../examples/three-finger-prismatic.toml")).unwrap();
+/// assert_eq!(unit_of(&file, "object.mass"), "kg");
+/// assert_eq!(unit_of(&file, "finger[*].joint[*].position"), "rad | m");
+/// assert_eq!(unit_of(&file, "forces.grip"), "N");
+/// ```
 pub fn unit_of(file: &GraspFile, key: &str) -> String {
     let segments: Vec<&str> = key.split('.').collect();
     let last = segments
@@ -31,6 +40,23 @@ pub fn unit_of(file: &GraspFile, key: &str) -> String {
         "x" | "y" | "radius" | "com" => "m".into(),
         _ => String::new(),
     }
+}
+
+/// The title of a sweep plot of `key`: "NAME: KEY varied", NAME the grasp's name, else
+/// the file's origin.
+///
+/// ```
+/// use graspstab_core::file::{load, sweep_title};
+/// let file = load(std::path::Path::new("../../examples/yamada-example-1.toml")).unwrap();
+/// assert_eq!(sweep_title(&file, "object.mass"), "yamada2015-example-1: object.mass varied");
+/// ```
+pub fn sweep_title(file: &GraspFile, key: &str) -> String {
+    let name = if file.grasp.name.is_empty() {
+        &file.origin
+    } else {
+        &file.grasp.name
+    };
+    format!("{name}: {key} varied")
 }
 
 /// The kinds of the joints a key like `finger[1].joint[*].position` (or
@@ -80,7 +106,7 @@ mod tests {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../../examples")
             .join(name);
-        graspstab_core::file::load(&path).unwrap()
+        crate::file::load(&path).unwrap()
     }
 
     #[test]
