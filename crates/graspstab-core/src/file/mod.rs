@@ -79,6 +79,7 @@ mod locate;
 mod node;
 mod params;
 pub(crate) mod parse;
+mod units;
 mod write;
 
 use std::collections::HashMap;
@@ -87,6 +88,7 @@ use std::path::Path;
 pub use error::FileError;
 use error::Position;
 pub use limits::{read_file_capped, read_text_capped, MAX_FILE_BYTES, MAX_FINGERS, MAX_JOINTS};
+pub use units::{sweep_title, unit_of};
 pub use write::grasp_to_toml;
 
 use crate::analysis::{analyse, validate, GraspAnalysis, Options};

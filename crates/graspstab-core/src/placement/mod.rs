@@ -63,8 +63,8 @@
 
 mod dense;
 mod error;
-pub mod grasp;
 pub mod geometry;
+pub mod grasp;
 mod kinematics;
 mod local;
 pub mod outline;
