@@ -51,6 +51,11 @@ pub fn write_picture_to(path: &Path, svg: &str, format: PictureFormat) -> Result
     write_bytes_to(path, &bytes)
 }
 
+/// Writes `text` to the file `path`, or to stdout when `path` is `-`.
+pub fn write_text_to(path: &Path, text: &str) -> Result<(), CliError> {
+    write_bytes_to(path, text.as_bytes())
+}
+
 /// Writes `bytes` to the file `path`, or to stdout when `path` is `-`.
 fn write_bytes_to(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     if path.as_os_str() == crate::input::STDIN_ARG {
