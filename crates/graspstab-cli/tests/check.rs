@@ -123,3 +123,30 @@ fn the_files_own_warnings_are_printed() {
     );
     assert!(!out.contains("warnings: none"), "{out}");
 }
+
+#[test]
+fn a_joint_torque_above_its_torque_limit_is_a_warning() {
+    // Example 1's finger-1 joint 1 carries |tau_s| = 0.7286 N m (README); a limit of 0.5
+    // is exceeded, a limit of 1 is not (joint 2, |tau_s| = 0.4438 N m).
+    let text = std::fs::read_to_string(example("yamada-example-1.toml")).unwrap();
+    let marker = "[[finger.joint]]";
+    let first = text.find(marker).unwrap();
+    let second = first + marker.len() + text[first + marker.len()..].find(marker).unwrap();
+    let mut limited = String::new();
+    limited.push_str(&text[..first + marker.len()]);
+    limited.push_str("\n  torque_limit = 0.5");
+    limited.push_str(&text[first + marker.len()..second + marker.len()]);
+    limited.push_str("\n  torque_limit = 1.0");
+    limited.push_str(&text[second + marker.len()..]);
+    let dir = std::env::temp_dir().join(format!("graspstab-torque-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("limited.toml");
+    std::fs::write(&path, limited).unwrap();
+    let out = check_output(&[path.to_str().unwrap()]);
+    assert!(
+        out.contains("joint[1]: |tau_s| = 0.728645 exceeds its torque_limit 0.5 (N m)"),
+        "{out}"
+    );
+    assert!(!out.contains("joint[2]: |tau_s|"), "{out}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -101,6 +101,7 @@ fn summary(
         let ratio = jacobian_singular_ratio(&file.grasp.fingers[k], &analysis.fingers[k].jacobian);
         finger_section(&mut s, k, finger, file, ratio);
         finger_warnings(&mut warnings, k, finger, ratio, threshold);
+        torque_limit_warnings(&mut warnings, k, finger, &file.grasp.fingers[k]);
     }
     equilibrium_section(&mut s, report);
     let _ = writeln!(s);
@@ -306,6 +307,34 @@ fn finger_warnings(
             "{who} does not press on the object (f_x = {} N; pressing needs -f_x above 1e-9 of the force scale)",
             num(f.force[0])
         ));
+    }
+}
+
+/// A joint whose spring torque |τ_s| (eq 41) exceeds its `torque_limit` (the force
+/// optimiser's constraint; the analysis itself does not use it).
+fn torque_limit_warnings(
+    warnings: &mut Vec<String>,
+    k: usize,
+    f: &FingerReport,
+    finger: &graspstab_core::Finger,
+) {
+    for (l, (joint, tau)) in finger.joints.iter().zip(&f.joint_torques).enumerate() {
+        if let Some(limit) = joint.torque_limit {
+            if !(tau.abs() <= limit) {
+                warnings.push(format!(
+                    "finger[{}] '{}' joint[{}]: |tau_s| = {} exceeds its torque_limit {} ({})",
+                    k + 1,
+                    f.name,
+                    l + 1,
+                    num(tau.abs()),
+                    num(limit),
+                    match joint.kind {
+                        graspstab_core::JointKind::Revolute => "N m",
+                        graspstab_core::JointKind::Prismatic => "N",
+                    }
+                ));
+            }
+        }
     }
 }
 

@@ -77,7 +77,7 @@ pub enum ShapeError {
     /// A length parameter is not a finite positive number.
     #[error("{what} must be a finite number > 0, got {value}")]
     NotPositive {
-        /// Which parameter (e.g. "radius", "semi_axes[1]").
+        /// Which parameter (e.g. `radius`, `semi_axes[1]`).
         what: &'static str,
         /// Its value.
         value: f64,
@@ -113,7 +113,7 @@ pub enum ShapeError {
     /// The outline crosses or touches itself.
     #[error("the outline is self-intersecting: {what}")]
     SelfIntersecting {
-        /// Which pieces meet (e.g. "edge 0 (points[0] to points[1]) and edge 2 (points[2] to points[3])").
+        /// Which pieces meet (e.g. `edge 0 (points[0] to points[1]) and edge 2 (points[2] to points[3])`).
         what: String,
     },
     /// The points run clockwise (the enclosed signed area is ≤ 0).
