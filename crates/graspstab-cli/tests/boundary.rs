@@ -108,8 +108,8 @@ fn bad_arguments_exit_2_and_bad_keys_exit_1_naming_the_key() {
     let file = example("yamada-example-1.toml");
     let path = file.to_str().unwrap();
     for (vary, reason) in [
-        ("object.mass=0:1:1", "one step cannot span 0..1"),
-        ("object.mass=1:1:5", "must have two different finite ends"),
+        ("object.mass=0:1:1", "SAMPLES must be at least 2"),
+        ("object.mass=1:1:5", "FROM and TO must differ"),
         ("object.mass=0:1", "'0:1' is not FROM:TO:STEPS"),
         (
             "object.mass=0:1:1000001",
@@ -117,7 +117,7 @@ fn bad_arguments_exit_2_and_bad_keys_exit_1_naming_the_key() {
         ),
         (
             "object.mass=-1e308:1e308:5",
-            "its width is not a finite number",
+            "[-1e308, 1e308] is too wide: its width is not a finite number",
         ),
     ] {
         graspstab()

@@ -234,12 +234,14 @@ pub fn stability_boundaries(
 /// assert!(check_arguments(1.0, 1.0, &BoundaryOptions::default()).is_err());
 /// ```
 pub fn check_arguments(from: f64, to: f64, options: &BoundaryOptions) -> Result<(), String> {
-    if !(from.is_finite() && to.is_finite()) || from == to {
+    use crate::error::Shown;
+    let (from, to) = (Shown(from), Shown(to));
+    if !(from.0.is_finite() && to.0.is_finite()) || from.0 == to.0 {
         return Err(format!(
             "the interval [{from}, {to}] must have two different finite ends"
         ));
     }
-    if !(to - from).is_finite() {
+    if !(to.0 - from.0).is_finite() {
         return Err(format!(
             "the interval [{from}, {to}] is too wide: its width is not a finite number"
         ));
@@ -253,7 +255,7 @@ pub fn check_arguments(from: f64, to: f64, options: &BoundaryOptions) -> Result<
     if !(options.tolerance > 0.0 && options.tolerance < 1.0) {
         return Err(format!(
             "the tolerance must be in (0, 1), got {}",
-            options.tolerance
+            Shown(options.tolerance)
         ));
     }
     Ok(())

@@ -29,7 +29,7 @@ pub fn run(args: &BoundaryArgs) -> Result<(), CliError> {
     check_arguments(vary.from, vary.to, &options).map_err(|reason| {
         CliError::Usage(format!(
             "--vary {vary} --tolerance {}: {reason}",
-            args.tolerance
+            super::sweep::short(args.tolerance)
         ))
     })?;
     let file = read_grasp_file(&args.file)?;

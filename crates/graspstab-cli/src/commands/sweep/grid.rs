@@ -36,7 +36,25 @@ impl VarySpec {
 
 impl fmt::Display for VarySpec {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}={}:{}:{}", self.key, self.from, self.to, self.steps)
+        write!(
+            f,
+            "{}={}:{}:{}",
+            self.key,
+            short(self.from),
+            short(self.to),
+            self.steps
+        )
+    }
+}
+
+/// A number as typed on a command line: as written for ordinary magnitudes, in exponent
+/// form when very large or small (`1e308`, not its 309 digits).
+pub fn short(x: f64) -> String {
+    let a = x.abs();
+    if a != 0.0 && a.is_finite() && !(1e-5..1e16).contains(&a) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }
 

@@ -23,7 +23,7 @@ use graspstab_core::file::{FileError, GraspFile};
 use graspstab_core::{Evaluator, GraspAnalysis, Options, Terms};
 
 use grid::Grid;
-pub use grid::VarySpec;
+pub use grid::{short, VarySpec};
 use progress::Progress;
 use row::RowOutcome;
 use sink::{CsvSink, JsonSink, Layout, RowFormat, RowSink};
