@@ -89,7 +89,7 @@ fn draw_usage_and_output_errors() {
         .args(["draw", &ex1()])
         .assert()
         .code(2)
-        .stderr(predicate::str::contains("--output <OUT.svg>")); // no -o
+        .stderr(predicate::str::contains("--output <OUT.svg|png|pdf>")); // no -o
     graspstab()
         .args(["draw", &ex1(), "-o", "-", "--width", "100"])
         .assert()

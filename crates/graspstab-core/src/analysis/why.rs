@@ -32,8 +32,8 @@
 //! let w = why(&g, &a, &options).unwrap();
 //! assert!((w.total() - a.margin()).abs() < 1e-9 * a.scaled_eigenvalues.amax());
 //! // Example 1 tips over because the contact forces make the rotation soft:
-//! let force: f64 = w.fingers.iter().map(|f| f.contact_force + f.contact_curvature).sum();
-//! assert!(force < 0.0 && w.fingers.iter().all(|f| f.joint_springs > 0.0));
+//! let force: f64 = w.parts.fingers.iter().map(|f| f.contact_force + f.contact_curvature).sum();
+//! assert!(force < 0.0 && w.parts.fingers.iter().all(|f| f.joint_springs > 0.0));
 //! ```
 
 use nalgebra::{DVector, Matrix3, Vector2, Vector3};

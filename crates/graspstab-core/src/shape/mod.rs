@@ -92,6 +92,14 @@ pub enum ShapeError {
         /// Its value.
         value: f64,
     },
+    /// The outline is so large that its size R or its perimeter overflows.
+    #[error("the outline is too large: its size R ({size:e} m) or perimeter ({perimeter:e} m) is not a finite number")]
+    TooLarge {
+        /// R, the largest distance from the origin to the outline.
+        size: f64,
+        /// The perimeter.
+        perimeter: f64,
+    },
     /// Too few points for a polygon (3) or a spline (4).
     #[error("a {kind} needs at least {needed} points, got {got}")]
     TooFewPoints {
