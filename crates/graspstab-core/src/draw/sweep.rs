@@ -341,8 +341,8 @@ fn torque_unit(kinds: &[JointKind]) -> &'static str {
 
 /// Evaluates the grasps `build(v)` for every `v` in `values` and collects the panels of
 /// [`SweepPlot::from_analyses`]. A sample whose analysis fails is left out of the
-/// curves (a gap, hatched in the plot, its error kept in [`SweepPlot::failures`]); an
-/// error of `build` ends the sweep.
+/// curves (a gap, hatched in the plot, its error kept in [`SweepPlot::failures`]), and so
+/// is a value `build` rejects; the sweep fails only when no value could be built.
 ///
 /// ```
 /// use graspstab_core::{draw, examples::yamada_example};
@@ -362,7 +362,16 @@ pub fn sweep(
     let mut failures = Vec::with_capacity(values.len());
     let mut last = None;
     for &v in &values {
-        let grasp = build(v)?;
+        // A value the grasp cannot take (e.g. κ_o + κ_f <= 0) is a failed sample, drawn
+        // hatched with its reason, like one whose analysis fails.
+        let grasp = match build(v) {
+            Ok(grasp) => grasp,
+            Err(e) => {
+                analyses.push(None);
+                failures.push(Some(e.to_string()));
+                continue;
+            }
+        };
         match analyse(&grasp, options) {
             Ok(a) => {
                 analyses.push(Some(a));
@@ -375,8 +384,10 @@ pub fn sweep(
         }
         last = Some(grasp);
     }
-    let grasp =
-        last.ok_or_else(|| GraspError::Invalid("sweep plot: no parameter values".into()))?;
+    let grasp = last.ok_or_else(|| match failures.iter().flatten().next() {
+        Some(reason) => GraspError::Invalid(format!("sweep plot: no value could be set: {reason}")),
+        None => GraspError::Invalid("sweep plot: no parameter values".into()),
+    })?;
     let names: Vec<String> = grasp.fingers.iter().map(|f| f.name.clone()).collect();
     Ok(
         SweepPlot::from_analyses(title, parameter, unit, values, &names, &analyses)?
