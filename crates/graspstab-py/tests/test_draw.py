@@ -47,9 +47,13 @@ def test_sweep_plot(balanced: gs.Grasp) -> None:
     assert classes(svg, "stability-boundary") >= 1  # Example 1 turns unstable with mass
     with pytest.raises(gs.GraspError, match="did you mean"):
         gs.sweep_plot(balanced, "object.mas", [0.0, 1.0])
-    with pytest.raises(gs.GraspError) as e:
-        gs.sweep_plot(balanced, "object.mass", [0.1, -1.0])
-    assert e.value.key == "object.mass"
+    # A value the grasp cannot take is a hatched sample with its reason; only a plot of
+    # such values alone is an error.
+    gaps = gs.sweep_plot(balanced, "object.mass", [0.1, -1.0, 0.2])
+    assert classes(gaps, "invalid-range") >= 1  # one band per panel
+    assert "object.mass" in gaps and "-1" in gaps
+    with pytest.raises(gs.GraspError, match="no value could be set.*object.mass"):
+        gs.sweep_plot(balanced, "object.mass", [-1.0, -2.0])
 
 
 def test_sweep_plot_takes_numpy_values_and_infers_unit_and_title(balanced: gs.Grasp) -> None:
