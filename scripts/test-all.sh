@@ -57,7 +57,7 @@ if [ -f crates/graspstab-py/pyproject.toml ]; then
   # The venv's bin on PATH: maturin runs its patchelf to bundle OpenBLAS into the wheel.
   # That repair rewrites the cached library in place (its OpenBLAS dependency renamed), so
   # a second build that does not relink cannot find it: remove it and let cargo relink.
-  rm -f "${CARGO_TARGET_DIR:-target}"/maturin/lib_graspstab*.so
+  rm -f "${CARGO_TARGET_DIR:-target}"/{maturin,release,release/deps}/lib_graspstab*.so
   PATH="$VENV/bin:$PATH" "$VENV/bin/python" -m maturin build --release -m crates/graspstab-py/Cargo.toml -o "$WHEELS" --quiet
   "$VENV/bin/python" -m pip install --quiet --force-reinstall --no-deps "$WHEELS"/graspstab-*.whl
   # The suite reads the vectors in tests/vectors (or $GRASPSTAB_VECTORS) and compares
