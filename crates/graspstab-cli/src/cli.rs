@@ -444,12 +444,17 @@ to scale, with a legend), the centre of mass and gravity. With --stiffness: the
 translational stiffness ellipse of H and its eigen-directions, unstable directions in red.
 A file whose grasp cannot be analysed (e.g. a singular finger) is still drawn, without
 the verdict, and the error is printed on stderr; --stiffness then fails (exit 1).
+When the object is small in the picture, a zoom inset shows it magnified (the object, the
+contacts with their frames, forces and labels, the centre of mass and gravity, with a scale
+bar): --zoom auto draws it when it magnifies at least 2 times, --zoom on always, --zoom off
+never.
 The extension of -o chooses the format: .svg, .png (twice the pixel size, for print) or
 .pdf (vector, one point per pixel); `-o -` writes SVG to standard output.
 
 Examples:
   graspstab draw examples/yamada-example-1.toml -o grasp.svg
   graspstab draw examples/yamada-example-1.toml -o grasp.pdf --stiffness --font-size 20
+  graspstab draw examples/yamada-example-1.toml -o grasp.png --zoom on
   graspstab draw examples/three-finger-prismatic.toml -o - --stiffness > grasp.svg";
 
 /// Arguments of `graspstab draw`.
@@ -489,6 +494,14 @@ pub struct DrawArgs {
     /// Font size of labels and legend in pixels (the title is 1.3 times larger).
     #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(6..=72))]
     pub font_size: u32,
+    /// The zoom inset around the object: auto (drawn when it magnifies the object region
+    /// at least 2 times), on or off.
+    #[arg(long, value_name = "auto|on|off", default_value = "auto", value_parser = parse_zoom)]
+    pub zoom: graspstab_core::draw::Zoom,
+}
+
+fn parse_zoom(s: &str) -> Result<graspstab_core::draw::Zoom, String> {
+    s.parse()
 }
 
 /// A finite number > 0.

@@ -872,3 +872,283 @@ fn an_object_with_a_shape_is_drawn_by_its_outline() {
         pixmap.save_png(path).unwrap();
     }
 }
+
+/// Example 1 with a 8 mm object and 1 mm fingertips (bases at ±5 mm): the fingers reach
+/// ten times further than the object is wide.
+fn small_object_grasp() -> Grasp {
+    let mut grasp = yamada_example(1, 0.5).unwrap();
+    for f in &mut grasp.fingers {
+        let x = f.base.translation().x.signum() * 0.005;
+        f.base = Pose::new(x, 0.0, f.base.angle());
+        if let Fingertip::Round { radius, .. } = &mut f.tip {
+            *radius = 0.001;
+        }
+        f.contact.object_curvature = 250.0;
+    }
+    grasp.name = "small object".into();
+    grasp
+}
+
+/// The box of an element's points (polyline, polygon) or circle.
+fn element_box(n: &roxmltree::Node) -> Box2 {
+    let pts: Vec<(f64, f64)> = match n.tag_name().name() {
+        "circle" => {
+            let (cx, cy, r) = (attr(n, "cx"), attr(n, "cy"), attr(n, "r"));
+            vec![(cx - r, cy - r), (cx + r, cy + r)]
+        }
+        "text" => {
+            let b = text_extent(n);
+            vec![(b[0], b[1]), (b[2], b[3])]
+        }
+        _ => points_of(n),
+    };
+    pts.iter().fold(
+        [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ],
+        |b, p| [b[0].min(p.0), b[1].min(p.1), b[2].max(p.0), b[3].max(p.1)],
+    )
+}
+
+fn inside_box(inner: &Box2, outer: &Box2) -> bool {
+    inner[0] >= outer[0] - 0.5
+        && inner[1] >= outer[1] - 0.5
+        && inner[2] <= outer[2] + 0.5
+        && inner[3] <= outer[3] + 0.5
+}
+
+#[test]
+fn a_small_object_gets_a_zoom_inset_that_holds_its_contacts_and_labels() {
+    let grasp = small_object_grasp();
+    let analysis = analyse(&grasp, &Options::default()).unwrap();
+    // Drawn by default at 16 px; at 22 px the labels' room leaves less than 2 times.
+    for (stiffness, font_size, zoom) in [
+        (false, 16, draw::Zoom::Auto),
+        (true, 16, draw::Zoom::Auto),
+        (false, 22, draw::Zoom::On),
+    ] {
+        let options = DrawOptions {
+            stiffness,
+            font_size,
+            zoom,
+            ..Default::default()
+        };
+        let svg = draw::grasp_svg(&grasp, Some(&analysis), &options).unwrap();
+        let doc = parse(&svg);
+        let case = format!("stiffness {stiffness}, {font_size} px");
+        // One inset, one marked region in the overview, the clip rectangle at the inset.
+        let frames: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("zoom-inset"))
+            .collect();
+        assert_eq!(frames.len(), 1, "{case}");
+        assert!(count(&doc, "zoom-region") >= 4, "{case}"); // dashes of the marked box
+        let inset = element_box(&frames[0]);
+        let clip = doc
+            .descendants()
+            .find(|n| {
+                n.tag_name().name() == "rect"
+                    && n.parent().and_then(|p| p.attribute("id")) == Some("zoom-clip")
+            })
+            .expect("the zoom clip rectangle");
+        let clip_box = [
+            attr(&clip, "x"),
+            attr(&clip, "y"),
+            attr(&clip, "x") + attr(&clip, "width"),
+            attr(&clip, "y") + attr(&clip, "height"),
+        ];
+        for i in 0..4 {
+            assert!(
+                (clip_box[i] - inset[i]).abs() < 1.0,
+                "{case}: clip {clip_box:?} vs inset {inset:?}"
+            );
+        }
+        // Every zoomed element is clipped to the inset; the contacts, frames, forces,
+        // object surfaces, centre of mass and gravity lie inside it without the clip.
+        let fingers = grasp.fingers.len();
+        let zoomed: Vec<_> = doc
+            .descendants()
+            .filter(|n| {
+                n.attribute("class").is_some_and(|c| {
+                    c.starts_with("zoom-")
+                        && !matches!(
+                            c,
+                            "zoom-inset"
+                                | "zoom-inset-fill"
+                                | "zoom-region"
+                                | "zoom-caption"
+                                | "zoom-scale-bar"
+                        )
+                })
+            })
+            .collect();
+        assert!(zoomed.len() > 20, "{case}");
+        for n in &zoomed {
+            assert_eq!(n.attribute("clip-path"), Some("url(#zoom-clip)"), "{case}");
+        }
+        assert_eq!(count(&doc, "zoom-force-arrow"), fingers);
+        assert_eq!(count(&doc, "zoom-contact-frame"), 2 * fingers);
+        assert_eq!(count(&doc, "zoom-object-surface"), fingers);
+        for n in zoomed.iter().filter(|n| {
+            matches!(
+                n.attribute("class"),
+                Some(
+                    "zoom-force-arrow"
+                        | "zoom-contact-frame"
+                        | "zoom-object-surface"
+                        | "zoom-com"
+                        | "zoom-gravity-arrow"
+                )
+            )
+        }) {
+            let b = element_box(n);
+            assert!(
+                inside_box(&b, &inset),
+                "{case}: {:?} {b:?} outside the inset {inset:?}",
+                n.attribute("class")
+            );
+        }
+        // The labels of the contacts are in the inset, once each; finger names stay out.
+        let labels: Vec<(String, Box2)> = doc
+            .descendants()
+            .filter(|n| {
+                n.tag_name().name() == "text"
+                    && matches!(n.attribute("class"), Some("label" | "zoom-caption"))
+            })
+            .map(|n| (n.text().unwrap_or("").trim().to_string(), text_extent(&n)))
+            .collect();
+        let in_inset: Vec<&(String, Box2)> = labels
+            .iter()
+            .filter(|(_, b)| boxes_overlap(b, &inset))
+            .collect();
+        for (text, b) in &in_inset {
+            assert!(
+                inside_box(b, &inset),
+                "{case}: label '{text}' {b:?} leaves the inset {inset:?}"
+            );
+        }
+        let count_text = |t: &str| in_inset.iter().filter(|(s, _)| s == t).count();
+        assert_eq!(count_text("10.3 N"), fingers, "{case}: {in_inset:?}");
+        assert_eq!(count_text("r = 1 mm"), fingers, "{case}");
+        assert_eq!(
+            labels.iter().filter(|(s, _)| s == "10.3 N").count(),
+            fingers,
+            "{case}"
+        );
+        for f in &grasp.fingers {
+            assert!(
+                labels
+                    .iter()
+                    .any(|(s, b)| s == &f.name && !boxes_overlap(b, &inset)),
+                "{case}"
+            );
+        }
+        // No label in the inset overlaps another or covers a zoomed element.
+        let zoom_solid: Vec<_> = zoomed
+            .iter()
+            .filter(|n| {
+                let class = n.attribute("class").unwrap();
+                !matches!(class, "zoom-object-fill" | "zoom-palm-hatch")
+            })
+            .collect();
+        let scale_bar: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.attribute("class") == Some("zoom-scale-bar"))
+            .collect();
+        for (i, (a, ba)) in in_inset.iter().enumerate() {
+            for (b, bb) in &in_inset[i + 1..] {
+                assert!(
+                    !boxes_overlap(ba, bb),
+                    "{case}: label '{a}' overlaps label '{b}'"
+                );
+            }
+            for n in zoom_solid.iter().copied().chain(scale_bar.iter()) {
+                assert!(
+                    !shape_hits(n, ba),
+                    "{case}: label '{a}' covers a {:?}",
+                    n.attribute("class")
+                );
+            }
+        }
+        // The scale bar and the caption give the magnification: at least the automatic 2.
+        let bar = element_box(&scale_bar[0]);
+        let bar_text = labels
+            .iter()
+            .find(|(s, _)| s.ends_with(" mm") && !s.starts_with("r = "))
+            .expect("scale bar text");
+        let metres: f64 = bar_text.0.trim_end_matches(" mm").parse::<f64>().unwrap() * 1e-3;
+        let zoom_scale = (bar[2] - bar[0]) / metres;
+        let area = numbers(&doc, "data-plot-area");
+        let ext = numbers(&doc, "data-extent");
+        // data-plot-area is in display pixels, the elements in the viewBox's units.
+        let root = doc.root_element();
+        let view_w: f64 = root
+            .attribute("viewBox")
+            .unwrap()
+            .split_whitespace()
+            .nth(2)
+            .unwrap()
+            .parse()
+            .unwrap();
+        let k = view_w / attr(&root, "width");
+        let overview_scale = k * (area[2] - area[0]) / (ext[1] - ext[0]);
+        let magnification = zoom_scale / overview_scale;
+        assert!(
+            magnification >= if zoom == draw::Zoom::Auto { 2.0 } else { 1.2 },
+            "{case}: {magnification}"
+        );
+        let caption = labels
+            .iter()
+            .find(|(s, _)| s.starts_with("zoom ×"))
+            .expect("caption");
+        let said: f64 = caption.0.trim_start_matches("zoom ×").parse().unwrap();
+        assert!(
+            (said - magnification).abs() < 0.06,
+            "{case}: caption {said} vs {magnification}"
+        );
+        if stiffness {
+            let s = doc
+                .descendants()
+                .find(|n| n.attribute("class") == Some("stiffness-inset"))
+                .unwrap();
+            assert!(
+                !boxes_overlap(&element_box(&s), &inset),
+                "{case}: the stiffness inset is on the zoom"
+            );
+        }
+        // resvg renders the clipped picture.
+        assert!(render(&svg).pixels().iter().any(|p| p.red() < 250));
+    }
+}
+
+#[test]
+fn the_zoom_option_turns_the_inset_on_and_off() {
+    let small = small_object_grasp();
+    let off = DrawOptions {
+        zoom: draw::Zoom::Off,
+        ..Default::default()
+    };
+    let svg = draw::grasp_svg(&small, None, &off).unwrap();
+    assert_eq!(count(&parse(&svg), "zoom-inset"), 0);
+    assert!(!svg.contains("zoom-clip"));
+    // Example 1's object spans 40 % of the picture: the inset would not magnify it 2 times.
+    let example1 = yamada_example(1, 0.5).unwrap();
+    let auto = draw::grasp_svg(&example1, None, &DrawOptions::default()).unwrap();
+    assert_eq!(count(&parse(&auto), "zoom-inset"), 0);
+    let on = DrawOptions {
+        zoom: draw::Zoom::On,
+        ..Default::default()
+    };
+    let svg = draw::grasp_svg(&example1, None, &on).unwrap();
+    let doc = parse(&svg);
+    assert_eq!(count(&doc, "zoom-inset"), 1);
+    assert_eq!(count(&doc, "zoom-force-arrow"), 2);
+    assert_eq!("on".parse::<draw::Zoom>(), Ok(draw::Zoom::On));
+    assert!("big"
+        .parse::<draw::Zoom>()
+        .unwrap_err()
+        .contains("auto, on or off"));
+}

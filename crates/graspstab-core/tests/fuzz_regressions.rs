@@ -80,7 +80,8 @@ fn structured_inputs_pass_the_oracles() {
         }
     };
     let (findings, _) = replay("structured", pipeline);
-    assert!(findings >= 1);
+    // invalid-grasp-written, svg-label-inf-N.
+    assert!(findings >= 2);
 }
 
 #[test]

@@ -30,6 +30,7 @@ pub fn run(args: &DrawArgs) -> Result<(), CliError> {
         title: args.title.clone(),
         labels: !args.no_labels,
         font_size: args.font_size,
+        zoom: args.zoom,
         ..DrawOptions::default()
     };
     let svg = grasp_svg(&file.grasp, analysis.as_ref(), &options).map_err(|e| file.locate(&e))?;

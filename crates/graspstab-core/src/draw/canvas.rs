@@ -32,7 +32,7 @@ pub(crate) struct Canvas<'a, 'b> {
 }
 
 /// Classes drawn under everything else, which labels may cover.
-const BACKGROUNDS: [&str; 2] = ["object-fill", "stiffness-inset-fill"];
+const BACKGROUNDS: [&str; 3] = ["object-fill", "stiffness-inset-fill", "zoom-inset-fill"];
 
 /// The footprint of a drawn element, in display pixels.
 #[derive(Clone, Debug)]

@@ -10,11 +10,15 @@ use super::labels::{place_labels, Label};
 use super::palette::*;
 use super::scene::{JointShape, Point, Scene};
 use super::stiffness::draw_stiffness;
-use super::{fmt_num, DrawOptions};
+use super::zoom::{draw_zoom, ZoomPlan};
+use super::{fmt_num, magnitude, DrawOptions};
 use crate::error::Result;
 use crate::model::{Fingertip, Grasp};
 
-/// Draws everything of the grasp inside the plot area.
+/// Draws everything of the grasp inside the plot area: the layers, the zoom inset around
+/// the object when `zoom` plans one (it then carries the labels of the contacts), the
+/// stiffness inset, and the labels. Returns the zoom inset's box (pixels), if drawn.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn draw_grasp(
     c: &Canvas,
     m: &MetricMap,
@@ -23,9 +27,36 @@ pub(super) fn draw_grasp(
     notes: &Annotations,
     options: &DrawOptions,
     area: [f64; 4],
-) -> Result<()> {
+    zoom: Option<&ZoomPlan>,
+) -> Result<Option<[f64; 4]>> {
     let fs = options.font_size;
-    // Labels are placed last, clear of everything drawn (see `labels`).
+    let (contact_labels, mut labels) = draw_layers(c, m, grasp, scene, notes, options)?;
+    let inset = match zoom {
+        Some(plan) => Some(draw_zoom(c, m, plan, grasp, scene, notes, options, area)?),
+        None => {
+            // Labels are placed last, clear of everything drawn (see `labels`).
+            labels.splice(0..0, contact_labels);
+            None
+        }
+    };
+    if let Some(s) = &notes.stiffness {
+        draw_stiffness(c, m, s, scene, fs, area, options.labels, inset)?;
+    }
+    place_labels(c, area, &labels)?;
+    Ok(inset)
+}
+
+/// Draws the layers of the grasp through `m` and returns the labels to place: those of
+/// the contacts (tip radii, contact frames, forces, gravity) and the finger names.
+pub(super) fn draw_layers(
+    c: &Canvas,
+    m: &MetricMap,
+    grasp: &Grasp,
+    scene: &Scene,
+    notes: &Annotations,
+    options: &DrawOptions,
+) -> Result<(Vec<Label>, Vec<Label>)> {
+    let fs = options.font_size;
     let mut labels: Vec<Label> = Vec::new();
     let label = |text: String, size: u32, colour, anchor: Px, towards: Px, gap: f64| Label {
         text,
@@ -159,7 +190,7 @@ pub(super) fn draw_grasp(
             }
             let mid = (0.5 * (a.0 + b.0), 0.5 * (a.1 + b.1));
             labels.push(label(
-                format!("{} N", fmt_num(force.norm())),
+                format!("{} N", fmt_num(magnitude(force))),
                 fs - 2,
                 FORCE,
                 mid,
@@ -177,7 +208,7 @@ pub(super) fn draw_grasp(
             let text = if grasp.object.mass > 0.0 {
                 format!(
                     "m_o g = {} N",
-                    fmt_num(grasp.object.mass * grasp.gravity.norm())
+                    fmt_num(grasp.object.mass * magnitude(&grasp.gravity))
                 )
             } else {
                 "g".to_string()
@@ -186,9 +217,7 @@ pub(super) fn draw_grasp(
         }
     }
     c.com_symbol("com", com, (0.5 * fs as f64).max(5.0))?;
-    if let Some(s) = &notes.stiffness {
-        draw_stiffness(c, m, s, scene, fs, area, options.labels)?;
-    }
+    let contact_labels = std::mem::take(&mut labels);
     if options.labels {
         // Finger names beyond the palm hatching.
         let off = 0.2 * scene.size * m.scale + 0.9 * fs as f64;
@@ -218,7 +247,7 @@ pub(super) fn draw_grasp(
             ));
         }
     }
-    place_labels(c, area, &labels)
+    Ok((contact_labels, labels))
 }
 
 /// The unit pixel direction from `a` to `b`, times `sign` (zero when they coincide).

@@ -5,7 +5,7 @@ use super::legend::{LegendEntry, Swatch};
 use super::palette::*;
 use super::scene::Scene;
 use super::stiffness::inset_scale;
-use super::{fmt_num, nice_floor};
+use super::{fmt_num, magnitude, nice_floor};
 use crate::analysis::GraspAnalysis;
 use crate::model::{Grasp, JointKind};
 
@@ -51,7 +51,7 @@ pub(super) fn legend_entries(
     let max_force = notes
         .forces
         .iter()
-        .map(|(_, f)| f.norm())
+        .map(|(_, f)| magnitude(f).min(f64::MAX))
         .fold(0.0, f64::max);
     if max_force > 0.0 {
         let unit = nice_floor(max_force);
@@ -89,7 +89,7 @@ pub(super) fn legend_entries(
     e.push(LegendEntry::text(&format!(
         "object mass m_o = {} kg, |g| = {} m/s²",
         fmt_num(grasp.object.mass),
-        fmt_num(grasp.gravity.norm())
+        fmt_num(magnitude(&grasp.gravity))
     )));
     if let Some(a) = analysis {
         e.push(LegendEntry::text(&format!(

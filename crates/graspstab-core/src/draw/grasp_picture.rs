@@ -13,7 +13,8 @@ use super::scene::{Bounds, Point, Scene};
 use super::stiffness::{stiffness_shape, StiffnessShape};
 use super::tagged::{apply_tags, TaggedSvg, Tagger};
 use super::{
-    draw_error, fmt_num, set_display_size, tick_label, xml_escape, DrawOptions, SUPERSAMPLE,
+    draw_error, fmt_num, magnitude, set_display_size, tick_label, xml_escape, DrawOptions,
+    SUPERSAMPLE,
 };
 use crate::analysis::GraspAnalysis;
 use crate::error::{GraspError, Result};
@@ -80,6 +81,13 @@ pub(super) struct Annotations {
 /// `contact-frame` (two arrows per contact), `force-arrow` (one per contact), `com`,
 /// `gravity-arrow`, `stiffness-ellipse`, `eigen-direction`, `unstable-direction`,
 /// `unstable-rotation`, `stiffness-inset`, `stiffness-inset-fill`, `inset-origin`, `label`, `title`, `legend`, `axis`.
+///
+/// With the zoom inset ([`DrawOptions::zoom`], [`super::Zoom`]): `zoom-inset`,
+/// `zoom-inset-fill`, `zoom-region` (the dashed box it magnifies), `zoom-caption` (its
+/// magnification and scale-bar texts), `zoom-scale-bar`, and the grasp's layers again
+/// as `zoom-link`, `zoom-force-arrow`, `zoom-contact-frame`, … (`zoom-` and the class
+/// above), clipped to the inset by `clip-path="url(#zoom-clip)"`; the contacts' labels are
+/// then in the inset.
 ///
 /// Errors: a non-finite position ([`GraspError::NonFinite`]), a picture too small for
 /// its legend, or `stiffness` without an analysis ([`GraspError::Invalid`]).
@@ -186,7 +194,13 @@ fn annotations(
             (s.contact_frame.translation(), on_object)
         })
         .collect();
-    let max_force = forces.iter().map(|(_, f)| f.norm()).fold(0.0, f64::max);
+    // |f| by hypot (finite while the components are below about 1.3e308), and at most
+    // the largest finite number, so that an overflowing force gives a finite scale and
+    // the other arrows stay drawn to it.
+    let max_force = forces
+        .iter()
+        .map(|(_, f)| magnitude(f).min(f64::MAX))
+        .fold(0.0, f64::max);
     let force_scale = options.force_scale.unwrap_or(if max_force > 0.0 {
         0.5 * scene.size / max_force
     } else {
@@ -241,7 +255,7 @@ fn render(
     // Display pixels are multiplied by k for the backend (see `SUPERSAMPLE`).
     let k = SUPERSAMPLE;
     let kf = k as f64;
-    let (plot_area, extent);
+    let (plot_area, extent, inset);
     {
         let size = (k * options.width, k * options.height);
         let backend = TaggedSvg::new(&mut buf, size, tagger.clone());
@@ -323,7 +337,17 @@ fn render(
         };
         plot_area = area;
         extent = [x0, x1, y0, y1];
-        draw_grasp(&canvas, &map, grasp, scene, notes, options, area)?;
+        let zoom = super::zoom::plan(options, scene, notes, scale, area);
+        inset = draw_grasp(
+            &canvas,
+            &map,
+            grasp,
+            scene,
+            notes,
+            options,
+            area,
+            zoom.as_ref(),
+        )?;
         let entries = legend_entries(grasp, analysis, scene, notes, &map, area);
         let legend_x = (options.width - options.legend_width) as f64;
         draw_legend(
@@ -347,7 +371,8 @@ fn render(
         extent[3],
         xml_escape(&grasp.name)
     );
-    let svg = apply_tags(&buf, &tagger.take(), &attrs)?;
+    let clip = inset.map(|r: [f64; 4]| r.map(|v| v * kf));
+    let svg = apply_tags(&buf, &tagger.take(), &attrs, clip)?;
     Ok(set_display_size(&svg, (options.width, options.height)))
 }
 

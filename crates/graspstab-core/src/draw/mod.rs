@@ -39,6 +39,7 @@ mod stiffness;
 mod sweep;
 mod sweep_picture;
 mod tagged;
+mod zoom;
 
 pub use grasp_picture::grasp_svg;
 #[cfg(feature = "render")]
@@ -81,6 +82,53 @@ pub struct DrawOptions {
     pub font_size: u32,
     /// Write labels (finger names, force magnitudes, frame axes) into the picture.
     pub labels: bool,
+    /// When to draw the zoom inset around the object (see [`Zoom`]).
+    pub zoom: Zoom,
+}
+
+/// When [`grasp_svg`] draws the zoom inset: a framed box in the plot area showing the
+/// object region (the object, the contacts with their frames and fingertips, the force
+/// arrows, the centre of mass and gravity) magnified, with a scale bar and its
+/// magnification, and a dashed box in the overview marking what it magnifies. The labels
+/// of the contacts (tip radii, frame axes, forces, gravity) are then written in the
+/// inset. The inset takes at most half the plot area's width and height.
+///
+/// ```
+/// use graspstab_core::{draw, examples::yamada_example};
+/// let mut grasp = yamada_example(1, 0.5).unwrap();
+/// // Example 1's object spans about 40 % of the picture: no inset by default…
+/// let svg = draw::grasp_svg(&grasp, None, &draw::DrawOptions::default()).unwrap();
+/// assert!(!svg.contains("class=\"zoom-inset\""));
+/// // …one when asked for.
+/// let on = draw::DrawOptions { zoom: draw::Zoom::On, ..Default::default() };
+/// let svg = draw::grasp_svg(&grasp, None, &on).unwrap();
+/// assert_eq!(svg.matches("class=\"zoom-inset\"").count(), 1);
+/// assert_eq!(svg.matches("class=\"zoom-force-arrow\"").count(), 2);
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Zoom {
+    /// Draw the inset when it magnifies the object region at least 2 times (the region
+    /// then spans at most a quarter of the plot area's width or height).
+    #[default]
+    Auto,
+    /// Always draw the inset.
+    On,
+    /// Never draw the inset.
+    Off,
+}
+
+impl std::str::FromStr for Zoom {
+    type Err = String;
+
+    /// `"auto"`, `"on"` or `"off"`.
+    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
+        match s {
+            "auto" => Ok(Zoom::Auto),
+            "on" => Ok(Zoom::On),
+            "off" => Ok(Zoom::Off),
+            other => Err(format!("zoom must be auto, on or off (got {other:?})")),
+        }
+    }
 }
 
 impl Default for DrawOptions {
@@ -95,6 +143,7 @@ impl Default for DrawOptions {
             title: None,
             font_size: 16,
             labels: true,
+            zoom: Zoom::Auto,
         }
     }
 }
@@ -200,14 +249,28 @@ fn nice_floor(x: f64) -> f64 {
     nice * p
 }
 
+/// The length of `v` by `hypot`: finite unless it exceeds the largest f64 (the sum of
+/// squares overflows from 1.3e154 on).
+fn magnitude(v: &nalgebra::Vector2<f64>) -> f64 {
+    v.x.hypot(v.y)
+}
+
 /// Formats a number with 4 significant digits, trailing zeros removed, without exponent
-/// in [1e-3, 1e5).
+/// in [1e-3, 1e5). A value that overflowed is said in words ("over 1.798e308"), never
+/// drawn as `inf`; NaN is "undefined".
 fn fmt_num(v: f64) -> String {
     let a = v.abs();
     if v == 0.0 {
         "0".into()
-    } else if !v.is_finite() {
-        format!("{v}")
+    } else if v.is_nan() {
+        "undefined".into()
+    } else if v.is_infinite() {
+        let max = fmt_num(f64::MAX);
+        if v > 0.0 {
+            format!("over {max}")
+        } else {
+            format!("below -{max}")
+        }
     } else if !(1e-3..1e5).contains(&a) {
         let s = format!("{v:.3e}");
         match s.split_once('e') {
@@ -264,5 +327,11 @@ mod tests {
         assert_eq!(tick_label(5.0, 2.5), "5");
         assert_eq!(tick_label(8e5, 2e5), "8e5");
         assert_eq!(tick_label(1.5e-4, 5e-5), "1.5e-4");
+        assert_eq!(fmt_num(f64::INFINITY), "over 1.798e308");
+        assert_eq!(fmt_num(f64::NEG_INFINITY), "below -1.798e308");
+        assert_eq!(fmt_num(f64::NAN), "undefined");
+        let big = nalgebra::Vector2::new(1e308, -1e308);
+        assert_eq!(fmt_num(magnitude(&big)), "1.414e308");
+        assert!(big.norm().is_infinite()); // what the label said before
     }
 }

@@ -117,10 +117,53 @@ pub(super) fn inset_scale(s: &StiffnessShape, scene: &Scene, area: [f64; 4]) -> 
     }
 }
 
+/// The top-left corner of a `size` (w, h) pixel box in `area`: of the positions on a
+/// 9 × 9 grid over the area (6 px from its edges), the one that covers the fewest drawn
+/// elements (never within 12 px of `avoid` when another position can), nearest to a corner among equals.
+pub(super) fn least_crowded(
+    c: &Canvas,
+    area: [f64; 4],
+    (w, h): (f64, f64),
+    avoid: Option<[f64; 4]>,
+) -> Px {
+    let margin = 6.0;
+    let (x_lo, x_hi) = (
+        area[0] + margin,
+        (area[2] - margin - w).max(area[0] + margin),
+    );
+    let (y_lo, y_hi) = (
+        area[1] + margin,
+        (area[3] - margin - h).max(area[1] + margin),
+    );
+    let grid = (0..9).flat_map(|i| (0..9).map(move |j| (i, j)));
+    let crowding = |(x, y): (f64, f64)| {
+        let b = [x, y, x + w, y + h];
+        // At least 12 px from `avoid`.
+        let hidden = avoid.is_some_and(|a| {
+            super::labels::rects_meet(&[a[0] - 12.0, a[1] - 12.0, a[2] + 12.0, a[3] + 12.0], &b)
+        });
+        let covered = c.drawn.borrow().iter().filter(|(_, d)| d.meets(&b)).count();
+        (hidden, covered)
+    };
+    grid.map(|(i, j)| {
+        let p = (
+            x_lo + (x_hi - x_lo) * i as f64 / 8.0,
+            y_lo + (y_hi - y_lo) * j as f64 / 8.0,
+        );
+        let to_corner = (i.min(8 - i) + j.min(8 - j)) as usize;
+        (crowding(p), to_corner, p)
+    })
+    .min_by_key(|(n, d, _)| (*n, *d))
+    .map(|(_, _, p)| p)
+    .unwrap_or((x_lo, y_lo))
+}
+
 /// Draws the stiffness layer in an inset (a framed square in the plot area), so that it covers neither the centre of mass nor the
-/// gravity arrow (a place on a 9 × 9 grid covering the fewest drawn elements): the translational ellipse about the object origin (a cross; the legend
+/// gravity arrow (a place on a 9 × 9 grid covering the fewest drawn elements, and not
+/// `avoid`, the zoom inset): the translational ellipse about the object origin (a cross; the legend
 /// says so), its axes,
 /// the unstable directions and rotation, and (with `labels`) their λ values.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn draw_stiffness(
     c: &Canvas,
     _m: &MetricMap,
@@ -129,30 +172,10 @@ pub(super) fn draw_stiffness(
     fs: u32,
     area: [f64; 4],
     labels: bool,
+    avoid: Option<[f64; 4]>,
 ) -> Result<()> {
     let side = inset_side(area);
-    let margin = 6.0;
-    // Positions on a 9 × 9 grid over the plot area: the one that covers the fewest drawn
-    // elements, nearest to a corner among equals.
-    let (x_lo, x_hi) = (area[0] + margin, area[2] - margin - side);
-    let (y_lo, y_hi) = (area[1] + margin, area[3] - margin - side);
-    let grid = (0..9).flat_map(|i| (0..9).map(move |j| (i, j)));
-    let crowding = |(x, y): (f64, f64)| {
-        let b = [x, y, x + side, y + side];
-        c.drawn.borrow().iter().filter(|(_, d)| d.meets(&b)).count()
-    };
-    let (x, y) = grid
-        .map(|(i, j)| {
-            let p = (
-                x_lo + (x_hi - x_lo) * i as f64 / 8.0,
-                y_lo + (y_hi - y_lo) * j as f64 / 8.0,
-            );
-            let to_corner = (i.min(8 - i) + j.min(8 - j)) as usize;
-            (crowding(p), to_corner, p)
-        })
-        .min_by_key(|(n, d, _)| (*n, *d))
-        .map(|(_, _, p)| p)
-        .unwrap_or((x_lo, y_lo));
+    let (x, y) = least_crowded(c, area, (side, side), avoid);
     let frame = [(x, y), (x + side, y), (x + side, y + side), (x, y + side)];
     c.polygon("stiffness-inset-fill", &frame, WHITE, 0.92)?;
     let mut closed = frame.to_vec();

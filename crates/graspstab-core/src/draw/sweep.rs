@@ -358,8 +358,7 @@ pub fn sweep(
     mut build: impl FnMut(f64) -> Result<Grasp>,
     options: &Options,
 ) -> Result<SweepPlot> {
-    let mut analyses = Vec::with_capacity(values.len());
-    let mut failures = Vec::with_capacity(values.len());
+    let mut samples = Vec::with_capacity(values.len());
     let mut last = None;
     for &v in &values {
         // A value the grasp cannot take (e.g. κ_o + κ_f <= 0) is a failed sample, drawn
@@ -367,31 +366,58 @@ pub fn sweep(
         let grasp = match build(v) {
             Ok(grasp) => grasp,
             Err(e) => {
-                analyses.push(None);
-                failures.push(Some(e.to_string()));
+                samples.push(Err(e.to_string()));
                 continue;
             }
         };
-        match analyse(&grasp, options) {
-            Ok(a) => {
-                analyses.push(Some(a));
-                failures.push(None);
-            }
-            Err(e) => {
-                analyses.push(None);
-                failures.push(Some(e.to_string()));
-            }
-        }
+        samples.push(analyse(&grasp, options).map_err(|e| e.to_string()));
         last = Some(grasp);
     }
-    let grasp = last.ok_or_else(|| match failures.iter().flatten().next() {
+    let grasp = last.ok_or_else(|| match samples.iter().find_map(|s| s.as_ref().err()) {
         Some(reason) => GraspError::Invalid(format!("sweep plot: no value could be set: {reason}")),
         None => GraspError::Invalid("sweep plot: no parameter values".into()),
     })?;
-    let names: Vec<String> = grasp.fingers.iter().map(|f| f.name.clone()).collect();
-    Ok(
-        SweepPlot::from_analyses(title, parameter, unit, values, &names, &analyses)?
-            .with_joint_units(&grasp)
-            .with_failures(failures),
-    )
+    SweepPlot::from_samples(title, parameter, unit, values, &grasp, samples)
+}
+
+impl SweepPlot {
+    /// The plot of samples evaluated elsewhere (as `graspstab sweep --plot` does on its
+    /// grid): per value of `values` its analysis, or why it could not be evaluated
+    /// (hatched, the reason in the legend). The finger names and joint units come from
+    /// `grasp` (the grasp of the sweep); the panels are those of
+    /// [`SweepPlot::from_analyses`]. [`sweep`] evaluates its samples and calls this.
+    ///
+    /// ```
+    /// use graspstab_core::{analyse, draw::SweepPlot, examples::yamada_example};
+    /// let grasp = yamada_example(2, 0.5).unwrap();
+    /// let samples = vec![
+    ///     analyse(&grasp, &Default::default()).map_err(|e| e.to_string()),
+    ///     Err("finger 'finger-1': the finger Jacobian is singular".to_string()),
+    /// ];
+    /// let plot = SweepPlot::from_samples("t", "m_o", "kg", vec![0.5, 0.6], &grasp, samples).unwrap();
+    /// assert_eq!(plot.stable, vec![Some(true), None]);
+    /// assert!(plot.failures[1].as_deref().unwrap().contains("singular"));
+    /// ```
+    pub fn from_samples(
+        title: impl Into<String>,
+        parameter: impl Into<String>,
+        unit: impl Into<String>,
+        values: Vec<f64>,
+        grasp: &Grasp,
+        samples: Vec<std::result::Result<GraspAnalysis, String>>,
+    ) -> Result<SweepPlot> {
+        let (analyses, failures): (Vec<_>, Vec<_>) = samples
+            .into_iter()
+            .map(|s| match s {
+                Ok(a) => (Some(a), None),
+                Err(reason) => (None, Some(reason)),
+            })
+            .unzip();
+        let names: Vec<&str> = grasp.fingers.iter().map(|f| f.name.as_str()).collect();
+        Ok(
+            SweepPlot::from_analyses(title, parameter, unit, values, &names, &analyses)?
+                .with_joint_units(grasp)
+                .with_failures(failures),
+        )
+    }
 }

@@ -153,7 +153,7 @@ pub fn sweep_svg_with(plot: &SweepPlot, options: &PlotOptions) -> Result<String>
         root.present().map_err(draw_error)?;
     }
     let attrs = root_attributes(plot, n, &boundaries);
-    let svg = apply_tags(&buf, &tagger.take(), &attrs)?;
+    let svg = apply_tags(&buf, &tagger.take(), &attrs, None)?;
     let shown = (
         nominal.0 * cols as u32,
         (nominal.1 * rows as u32) + title_h / SUPERSAMPLE,

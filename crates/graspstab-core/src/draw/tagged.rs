@@ -4,7 +4,9 @@
 //! attribute. [`TaggedSvg`] wraps it, records the current tag for every primitive the SVG
 //! backend will actually write (it skips fully transparent ones), and [`apply_tags`]
 //! inserts the tags as `class="…"` afterwards. A count mismatch is an error, never a
-//! silently mislabelled picture.
+//! silently mislabelled picture. Elements drawn while the tagger is in zoom mode
+//! ([`Tagger::set_zoom`]) get the class `zoom-{tag}` and are clipped to the zoom inset
+//! (`clip-path="url(#zoom-clip)"`, the clip rectangle given to [`apply_tags`]).
 
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
@@ -20,8 +22,12 @@ use crate::error::{GraspError, Result};
 #[derive(Clone, Default)]
 pub(crate) struct Tagger {
     current: Rc<Cell<Option<&'static str>>>,
-    log: Rc<RefCell<Vec<Option<&'static str>>>>,
+    zoom: Rc<Cell<bool>>,
+    log: Rc<RefCell<Vec<Tag>>>,
 }
+
+/// The tag of one element: its class and whether it belongs to the zoom inset.
+pub(crate) type Tag = (Option<&'static str>, bool);
 
 impl Tagger {
     /// Elements drawn from now on get `class="{tag}"` (`None`: no class).
@@ -29,15 +35,22 @@ impl Tagger {
         self.current.set(tag);
     }
 
+    /// Elements drawn from now on belong to the zoom inset (`zoom-{tag}`, clipped) or not.
+    pub(crate) fn set_zoom(&self, zoom: bool) {
+        self.zoom.set(zoom);
+    }
+
     fn record(&self, color: BackendColor) {
         // SVGBackend writes nothing for a fully transparent primitive.
         if color.alpha != 0.0 {
-            self.log.borrow_mut().push(self.current.get());
+            self.log
+                .borrow_mut()
+                .push((self.current.get(), self.zoom.get()));
         }
     }
 
     /// The tags in drawing order.
-    pub(crate) fn take(&self) -> Vec<Option<&'static str>> {
+    pub(crate) fn take(&self) -> Vec<Tag> {
         std::mem::take(&mut *self.log.borrow_mut())
     }
 }
@@ -162,11 +175,14 @@ const PRIMITIVES: [&str; 7] = [
 ];
 
 /// Inserts `class="…"` into the primitives of `svg` in drawing order, and `root_attrs`
-/// (already escaped `key="value"` pairs) into the root `<svg>` element.
+/// (already escaped `key="value"` pairs) into the root `<svg>` element. With `clip`
+/// (left, top, right, bottom in the SVG's own units), the elements tagged as zoomed are
+/// clipped to that rectangle (a `<clipPath id="zoom-clip">` after the root element).
 pub(crate) fn apply_tags(
     svg: &str,
-    tags: &[Option<&'static str>],
+    tags: &[Tag],
     root_attrs: &str,
+    clip: Option<[f64; 4]>,
 ) -> Result<String> {
     let mut out = String::with_capacity(svg.len() + 24 * tags.len() + root_attrs.len());
     let mut next = tags.iter();
@@ -179,6 +195,13 @@ pub(crate) fn apply_tags(
                 out.push_str(root_attrs);
             }
             out.push_str(&line[4..]);
+            if let Some([l, t, r, b]) = clip {
+                out.push_str(&format!(
+                    "<defs><clipPath id=\"zoom-clip\"><rect x=\"{l}\" y=\"{t}\" width=\"{}\" height=\"{}\"/></clipPath></defs>\n",
+                    r - l,
+                    b - t
+                ));
+            }
             root_done = true;
             continue;
         }
@@ -188,10 +211,18 @@ pub(crate) fn apply_tags(
                     GraspError::Invalid("drawing: more SVG elements than drawn primitives".into())
                 })?;
                 out.push_str(name);
-                if let Some(class) = tag {
-                    out.push_str(" class=\"");
+                let (class, zoomed) = *tag;
+                if let Some(class) = class {
+                    out.push_str(if zoomed {
+                        " class=\"zoom-"
+                    } else {
+                        " class=\""
+                    });
                     out.push_str(class);
                     out.push('"');
+                }
+                if zoomed && clip.is_some() {
+                    out.push_str(" clip-path=\"url(#zoom-clip)\"");
                 }
                 out.push_str(&line[name.len()..]);
             }

@@ -99,21 +99,20 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
 fn plot(
     file: &GraspFile,
     spec: &VarySpec,
-    analyses: Vec<(Option<GraspAnalysis>, Option<String>)>,
+    samples: Vec<Result<GraspAnalysis, String>>,
     font_size: u32,
 ) -> Result<String, CliError> {
-    let (analyses, failures): (Vec<_>, Vec<_>) = analyses.into_iter().unzip();
     let values: Vec<f64> = (0..spec.steps).map(|i| spec.value(i)).collect();
-    let names: Vec<&str> = file.grasp.fingers.iter().map(|f| f.name.as_str()).collect();
     let title = graspstab_core::file::sweep_title(file, &spec.key);
     let unit = graspstab_core::file::unit_of(file, &spec.key);
-    SweepPlot::from_analyses(title, spec.key.as_str(), unit, values, &names, &analyses)
+    // The samples were evaluated on the grid (rows and plot alike); the plot is made from
+    // them as `draw::sweep` makes it.
+    SweepPlot::from_samples(title, spec.key.as_str(), unit, values, &file.grasp, samples)
         .and_then(|p| {
             let options = PlotOptions {
                 font_size,
                 ..PlotOptions::default()
             };
-            let p = p.with_joint_units(&file.grasp).with_failures(failures);
             sweep_svg_with(&p, &options)
         })
         .map_err(|e| {
@@ -169,9 +168,8 @@ struct Run<'a> {
     grid: &'a Grid<'a>,
     terms: Terms,
     no_progress: bool,
-    /// When given, receives the analysis of every grid point (`None` where it failed)
-    /// and why it failed.
-    analyses: Option<&'a mut Vec<(Option<GraspAnalysis>, Option<String>)>>,
+    /// When given, receives the analysis of every grid point, or why it failed.
+    analyses: Option<&'a mut Vec<Result<GraspAnalysis, String>>>,
 }
 
 /// What one chunk of grid points works on.
@@ -229,7 +227,7 @@ impl Run<'_> {
                 let point = point?;
                 if let Some(analyses) = self.analyses.as_deref_mut() {
                     let reason = point.failure.as_ref().map(plot_reason);
-                    analyses.push((point.analysis, reason));
+                    analyses.push(point.analysis.ok_or_else(|| reason.unwrap_or_default()));
                 }
                 if let Some(error) = point.failure {
                     summary.failed += 1;
