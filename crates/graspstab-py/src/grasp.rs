@@ -372,7 +372,13 @@ impl PyGrasp {
     /// title: default the grasp's name and its verdict.
     /// force_scale: metres of arrow per newton (default: the largest force is drawn 0.6
     ///     times the largest contact-to-object distance).
-    #[pyo3(signature = (*, stiffness = false, width = 1000, height = 680, labels = true, title = None, force_scale = None))]
+    /// font_size: of the labels and legend, in pixels (the title is 1.3 times larger).
+    /// zoom: the inset that shows the object region magnified (the object, the contacts
+    ///     with their frames, forces and labels, the centre of mass and gravity, with a
+    ///     scale bar), as `graspstab draw --zoom`: `"auto"` draws it when it magnifies at
+    ///     least 2 times, `"on"` always, `"off"` never. Raises `ValueError` for another
+    ///     value.
+    #[pyo3(signature = (*, stiffness = false, width = 1000, height = 680, labels = true, title = None, force_scale = None, font_size = 16, zoom = "auto"))]
     #[allow(clippy::too_many_arguments)]
     fn draw(
         &self,
@@ -383,7 +389,12 @@ impl PyGrasp {
         labels: bool,
         title: Option<String>,
         force_scale: Option<f64>,
+        font_size: u32,
+        zoom: &str,
     ) -> PyResult<String> {
+        let zoom = zoom
+            .parse()
+            .map_err(|_| bad_option("zoom", zoom, &["auto", "on", "off"]))?;
         let options = DrawOptions {
             stiffness,
             width,
@@ -391,6 +402,8 @@ impl PyGrasp {
             labels,
             title,
             force_scale,
+            font_size,
+            zoom,
             ..DrawOptions::default()
         };
         grasp_picture(py, self, &options)

@@ -72,3 +72,17 @@ def test_sweep_plot_hatches_samples_that_fail(balanced: gs.Grasp) -> None:
     svg = gs.sweep_plot(balanced, "finger[1].contact.object_curvature", np.linspace(-300.0, 100.0, 9))
     assert 'class="invalid-range"' in svg
     assert "not evaluated at 3 of 9 points" in svg
+
+
+def test_draw_zoom_and_font_size(balanced: gs.Grasp) -> None:
+    # Example 1's object spans 40 % of the picture: no inset by default, one when asked.
+    assert classes(balanced.draw(), "zoom-inset") == 0
+    on = balanced.draw(zoom="on", font_size=20)
+    ET.fromstring(on)
+    assert classes(on, "zoom-inset") == 1
+    assert classes(on, "zoom-force-arrow") == 2  # the contacts, magnified
+    assert 'clip-path="url(#zoom-clip)"' in on
+    assert 'font-size="' in on and on != balanced.draw(zoom="on")  # the font size is used
+    assert classes(balanced.draw(zoom="off"), "zoom-inset") == 0
+    with pytest.raises(ValueError, match="zoom must be one of"):
+        balanced.draw(zoom="big")

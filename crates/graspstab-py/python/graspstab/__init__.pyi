@@ -408,6 +408,8 @@ class Grasp:
         labels: bool = ...,
         title: Optional[str] = ...,
         force_scale: Optional[float] = ...,
+        font_size: int = ...,
+        zoom: Literal["auto", "on", "off"] = ...,
     ) -> str:
         """The grasp as SVG text (metres, base frame)."""
     def to_mjcf(
