@@ -22,6 +22,7 @@ Examples:
   graspstab forces examples/constant-force-planar-squeeze.toml
   graspstab draw examples/yamada-example-1.toml -o grasp.svg --stiffness
   graspstab export mjcf examples/yamada-example-2.toml -o grasp.xml
+  graspstab place examples/yamada-example-1-stadium.toml -o explicit.toml
   graspstab optimize examples/yamada-example-1.toml --pretty";
 
 /// Static stability of planar grasps held by spring-loaded fingers (Yamada et al. 2015).
@@ -54,6 +55,42 @@ pub enum Command {
     Export(ExportArgs),
     /// The contact forces that make a grasp most stable (or the least squeeze with a margin).
     Optimize(OptimizeArgs),
+    /// Solve the placed fingers of a grasp file and write the explicit file.
+    Place(PlaceArgs),
+}
+
+const PLACE_AFTER_HELP: &str = "\
+A finger with a `[finger.place]` table is placed on the object's outline (`[object.shape]`)
+when the file is read: its joint positions (and its tip angle theta_k unless
+`place.tip_angle` is given) are solved so that the fingertip touches the outline at
+`place.at` with the normals opposed, from the file's joint positions as initial guesses
+(the nearest posture). `place` writes the explicit file of that grasp: every placed
+finger with its solved joint positions, theta_k as `contact_angle` and the outline's
+curvature as `object_curvature`, without `[finger.place]`; the object pose and shape
+kept, and `length` = the shape's size R when the file gives none. Numbers are written so
+that they read back to the same values: OUT evaluates exactly like FILE, and so it does
+with its `[object.shape]` table removed. A placement that cannot be solved is an error
+naming the finger and the distance left (exit 1).
+
+Examples:
+  graspstab place examples/yamada-example-1-stadium.toml -o explicit.toml
+  graspstab place examples/three-finger-ellipse.toml -o -";
+
+/// Arguments of `graspstab place`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Solve the placed fingers of a grasp file (`[finger.place]`) and write the \
+explicit file: `graspstab place FILE -o OUT.toml` writes joint positions, tip angles and \
+object curvatures instead of placements.",
+    after_help = PLACE_AFTER_HELP
+)]
+pub struct PlaceArgs {
+    /// The grasp file (TOML); `-` reads it from standard input.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The explicit grasp file to write; `-` writes to standard output.
+    #[arg(short, long, value_name = "OUT.toml")]
+    pub output: PathBuf,
 }
 
 const OPTIMIZE_AFTER_HELP: &str = "\

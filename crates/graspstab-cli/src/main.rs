@@ -45,6 +45,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Draw(args) => commands::draw::run(&args),
         Command::Export(args) => commands::export::run(&args),
         Command::Optimize(args) => commands::optimize::run(&args),
+        Command::Place(args) => commands::place::run(&args),
     }
 }
 

@@ -157,8 +157,10 @@ pub fn stability_boundaries(
         key: key.to_owned(),
         reason,
     })?;
-    // The key itself must exist and take numbers (an invalid value is a state, not this).
+    // The key itself must exist and take numbers (an invalid value is a state, not this),
+    // and be an input (not a placed finger's joint position).
     file.get(key)?;
+    file.settable(key)?;
     let (lower, upper) = if from < to { (from, to) } else { (to, from) };
     let mut probe = Probe {
         file: file.clone(),

@@ -21,6 +21,7 @@ use crate::analysis::why::Why;
 use crate::analysis::{FingerAnalysis, GraspAnalysis, Reason, StabilityCondition};
 use crate::constant_force::ConstantForceSummary;
 use crate::model::{ContactModel, Grasp};
+use crate::placement::grasp::PlacementRecord;
 use crate::se2::Pose;
 
 /// Rows of a 3×3 matrix.
@@ -188,6 +189,40 @@ pub struct FingerReport {
     /// Present when the file gives a friction coefficient.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub friction: Option<FrictionReport>,
+    /// Present for a placed finger (`[finger.place]`; [`GraspReport::with_placements`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub placement: Option<PlacementReport>,
+}
+
+/// The outputs of a finger's placement on the object's outline
+/// ([`PlacementRecord`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlacementReport {
+    /// The solved joint positions from the base outwards (rad or m).
+    pub joint_positions: Vec<f64>,
+    /// θ_k of a round tip (given or solved; rad); `null` for a frame + curvature tip.
+    pub tip_angle: Option<f64>,
+    /// The contact point on the outline, in the object frame (m).
+    pub contact_point: [f64; 2],
+    /// Its perimeter fraction s in [0, 1) from the outline's start point.
+    pub s: f64,
+    /// κ_o of the outline there (1/m).
+    pub object_curvature: f64,
+    /// `max(|p − p*|, R·|normal angle error|)` (m).
+    pub residual: f64,
+}
+
+impl From<&PlacementRecord> for PlacementReport {
+    fn from(r: &PlacementRecord) -> Self {
+        PlacementReport {
+            joint_positions: r.joint_positions.clone(),
+            tip_angle: r.tip_angle,
+            contact_point: [r.contact_point.x, r.contact_point.y],
+            s: r.s,
+            object_curvature: r.object_curvature,
+            residual: r.residual,
+        }
+    }
 }
 
 impl FingerReport {
@@ -227,6 +262,7 @@ impl FingerReport {
                 kappa_f: f.finger_curvature,
             },
             friction: FrictionReport::of(grasp, analysis, k),
+            placement: None,
         }
     }
 }
@@ -516,6 +552,25 @@ impl GraspReport {
             why: None,
             units: &UNITS,
         }
+    }
+
+    /// The report with each placed finger's `placement` key: `records[k]` of finger k
+    /// (what [`crate::file::GraspFile::placements`] gives; `None` for a finger not placed).
+    ///
+    /// ```
+    /// use graspstab_core::{report::GraspReport, Options};
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1-stadium.toml");
+    /// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+    /// let a = file.analyse(&Options::default()).unwrap();
+    /// let report = GraspReport::new(&file.grasp, &a, None).with_placements(file.placements());
+    /// let json = serde_json::to_value(&report).unwrap();
+    /// assert_eq!(json["fingers"][1]["placement"]["contact_point"][0], -0.02);
+    /// ```
+    pub fn with_placements(mut self, records: &[Option<PlacementRecord>]) -> Self {
+        for (finger, record) in self.fingers.iter_mut().zip(records) {
+            finger.placement = record.as_ref().map(PlacementReport::from);
+        }
+        self
     }
 
     /// The report with its `why` key: the breakdown `why` of this analysis's margin.

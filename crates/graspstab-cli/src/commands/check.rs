@@ -4,6 +4,8 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 
 use graspstab_core::file::{parse_str_partial, ForcesMode, GraspFile};
+use graspstab_core::placement::geometry::outline_contact;
+use graspstab_core::placement::outline::OutlineAt;
 use graspstab_core::report::{FingerReport, GraspReport};
 use graspstab_core::se2::Pose;
 use graspstab_core::{GraspAnalysis, Options};
@@ -253,6 +255,7 @@ fn finger_geometry(
         list(&[ox, oy]),
         num(oa)
     );
+    outline_lines(s, k, file);
     let Some((force, presses)) = force else {
         let _ = writeln!(s, "  contact force Lf f    not solved (see the error)");
         return;
@@ -266,6 +269,53 @@ fn finger_geometry(
         s,
         "  contact force Lf f    {} N ({source}; {presses})",
         list(&[force.x, force.y])
+    );
+}
+
+/// With an object outline: where finger `k` touches it (s, the ray angle from the object
+/// origin, the point in the object frame, κ_o) and, for a placed finger, its placement.
+fn outline_lines(s: &mut String, k: usize, file: &GraspFile) {
+    let Some(shape) = &file.grasp.object.shape else {
+        return;
+    };
+    let finger = &file.grasp.fingers[k];
+    let record = file.placements().get(k).and_then(Option::as_ref);
+    let touch = match record {
+        Some(r) => Some((r.s, r.contact_point, r.object_curvature)),
+        None => outline_contact(shape, &file.grasp.object.pose, finger)
+            .ok()
+            .map(|q| (q.s, q.point, q.curvature)),
+    };
+    let Some((at_s, point, curvature)) = touch else {
+        let _ = writeln!(s, "  on the outline        NO (see the error)");
+        return;
+    };
+    let size = shape.size();
+    let angle = tidy(point.y.atan2(point.x).to_degrees(), 360.0);
+    let _ = writeln!(
+        s,
+        "  on the outline        s = {}, angle {} deg, point {} m (object frame), kappa_o = {} 1/m",
+        num(tidy(at_s, 1.0)),
+        num(angle),
+        list(&[tidy(point.x, size), tidy(point.y, size)]),
+        num(curvature)
+    );
+    let (Some(r), Some(Some(place))) = (record, file.places().get(k)) else {
+        return;
+    };
+    let at = match place.at {
+        OutlineAt::Angle(a) => format!("at angle {} deg", num(tidy(a.to_degrees(), 360.0))),
+        OutlineAt::S(v) => format!("at s = {}", num(v)),
+    };
+    let tip = match (r.tip_angle, place.tip_angle) {
+        (Some(theta), Some(_)) => format!(", tip angle {} deg (given)", num(theta.to_degrees())),
+        (Some(theta), None) => format!(", tip angle {} deg (solved)", num(theta.to_degrees())),
+        (None, _) => String::new(),
+    };
+    let _ = writeln!(
+        s,
+        "  placed                {at}{tip}: joint positions solved, residual {} m",
+        num(r.residual)
     );
 }
 

@@ -143,8 +143,9 @@ fn report_of(
     } else {
         None
     };
-    let mut report =
-        GraspReport::new(&file.grasp, &analysis, sensitivity.as_ref()).with_why(&file.grasp, &why);
+    let mut report = GraspReport::new(&file.grasp, &analysis, sensitivity.as_ref())
+        .with_why(&file.grasp, &why)
+        .with_placements(file.placements());
     report.terms = options.terms.as_str();
     let bad = non_finite_paths(&report);
     if let Some(first) = bad.first() {

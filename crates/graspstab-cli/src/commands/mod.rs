@@ -7,5 +7,6 @@ pub mod eval;
 pub mod export;
 pub mod forces;
 pub mod optimize;
+pub mod place;
 pub mod sweep;
 pub mod verify;

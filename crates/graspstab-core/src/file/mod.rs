@@ -79,6 +79,7 @@ mod locate;
 mod node;
 mod params;
 pub(crate) mod parse;
+mod place;
 mod units;
 mod write;
 
@@ -96,6 +97,7 @@ use crate::error::GraspError;
 use crate::forces::balance;
 use crate::model::Grasp;
 use crate::placement::geometry::{check_geometry, outline_contact};
+use crate::placement::grasp::{FingerPlace, PlacementRecord};
 
 /// How the contact forces of a grasp file are given (`[forces]`).
 ///
@@ -140,6 +142,13 @@ pub struct GraspFile {
     pub pose_defaulted: bool,
     /// Per finger: its κ_o comes from the object's outline (`object_curvature` not given).
     curvature_from_shape: Vec<bool>,
+    /// Per finger: its `[finger.place]`, if any.
+    places: Vec<Option<FingerPlace>>,
+    /// The grasp as the file gives it, before placing: the initial guesses of every
+    /// placement (`None` when no finger is placed).
+    template: Option<Box<Grasp>>,
+    /// Per finger: the outputs of its placement (`None`: not placed, or not yet).
+    records: Vec<Option<PlacementRecord>>,
     positions: HashMap<String, Position>,
     warnings: Vec<FileError>,
 }
@@ -192,12 +201,21 @@ pub struct PartialFile {
 pub fn parse_str_partial(text: &str, origin: &str) -> Result<PartialFile, FileError> {
     limits::check_text_size(text, origin)?;
     let parsed = parse::parse_document(text, origin)?;
+    let count = parsed.grasp.fingers.len();
+    let template = parsed
+        .places
+        .iter()
+        .any(Option::is_some)
+        .then(|| Box::new(parsed.grasp.clone()));
     let mut file = GraspFile {
         grasp: parsed.grasp,
         forces: parsed.forces,
         origin: origin.to_owned(),
         pose_defaulted: parsed.pose_defaulted,
         curvature_from_shape: parsed.curvature_from_shape,
+        places: parsed.places,
+        template,
+        records: vec![None; count],
         positions: parsed.positions,
         warnings: parsed.warnings,
     };
@@ -292,11 +310,13 @@ impl GraspFile {
         locate::position_of(&self.positions, key)
     }
 
-    /// With an object outline, takes κ_o from it where the file does not give it; validates
+    /// Places the placed fingers (`[finger.place]`, from the file's guesses); with an
+    /// object outline, takes κ_o from it where the file does not give it; validates
     /// the grasp (any joint count) and solves its forces in balance mode (`solved` is set
     /// once they are); with an outline, runs the geometry checks
     /// ([`crate::placement::geometry::check_geometry`]).
     fn solve_and_validate(&mut self, solved: &mut bool) -> Result<(), FileError> {
+        self.place_fingers()?;
         self.curvatures_from_shape().map_err(|e| self.locate(&e))?;
         validate(&self.grasp, None).map_err(|e| self.locate(&e))?;
         if let ForcesMode::Balance { grip } = self.forces {
@@ -307,20 +327,22 @@ impl GraspFile {
         check_geometry(&self.grasp).map_err(|e| self.locate(&e))
     }
 
-    /// κ_o of every finger that does not give `object_curvature`: the outline's curvature
-    /// at its contact (which must touch the outline).
+    /// κ_o of every finger that does not give `object_curvature` and is not placed (a
+    /// placement sets it): the outline's curvature at its contact (which must touch the
+    /// outline).
     fn curvatures_from_shape(&mut self) -> Result<(), GraspError> {
         let Some(shape) = &self.grasp.object.shape else {
             return Ok(());
         };
         let pose = self.grasp.object.pose;
-        for (finger, derived) in self
+        for ((finger, derived), place) in self
             .grasp
             .fingers
             .iter_mut()
             .zip(&self.curvature_from_shape)
+            .zip(&self.places)
         {
-            if *derived {
+            if *derived && place.is_none() {
                 finger.contact.object_curvature = outline_contact(shape, &pose, finger)?.curvature;
             }
         }

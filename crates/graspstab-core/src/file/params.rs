@@ -4,6 +4,8 @@ use super::error::{closest, unknown_key_reason, FileError};
 use super::{ForcesMode, GraspFile};
 use crate::error::Shown;
 use crate::model::{Fingertip, Grasp, JointKind};
+use crate::placement::grasp::{FingerPlace, PlacementRecord};
+use crate::placement::outline::OutlineAt;
 use crate::se2::Pose;
 
 type Res<T> = Result<T, FileError>;
@@ -80,12 +82,20 @@ enum Target {
     ObjectCurvature(usize),
     Force(usize, usize),
     Friction(usize),
+    /// `finger[k].place.at.angle` (or `_deg` when true).
+    PlaceAngle(usize, bool),
+    /// `finger[k].place.at.s`.
+    PlaceS(usize),
+    /// `finger[k].place.tip_angle` (or `_deg` when true).
+    PlaceTipAngle(usize, bool),
 }
 
 const TOP: &[&str] = &["gravity", "object", "forces", "finger"];
 const OBJECT: &[&str] = &["mass", "com", "pose"];
 const FORCES: &[&str] = &["grip"];
-const FINGER: &[&str] = &["base", "stiffness", "joint", "tip", "contact"];
+const FINGER: &[&str] = &["base", "stiffness", "joint", "tip", "place", "contact"];
+const PLACE: &[&str] = &["at", "tip_angle", "tip_angle_deg"];
+const AT: &[&str] = &["angle", "angle_deg", "s"];
 const JOINT: &[&str] = &[
     "position",
     "position_deg",
@@ -252,7 +262,16 @@ impl Resolver<'_> {
             }
             "finger" => {
                 self.indices_count(head, 1)?;
-                let ks = self.expand(head, 0, self.grasp().fingers.len(), 1)?;
+                let mut ks = self.expand(head, 0, self.grasp().fingers.len(), 1)?;
+                if head.indices == [Index::All] && rest.first().is_some_and(|s| s.name == "place") {
+                    // `finger[*].place.…`: the placed fingers.
+                    ks.retain(|&k| self.file.is_placed(k));
+                    if ks.is_empty() {
+                        return Err(self.error(
+                            "no finger of this grasp is placed (none has `[finger.place]`)",
+                        ));
+                    }
+                }
                 let mut out = Vec::new();
                 for k in ks {
                     out.extend(self.finger(k, rest)?);
@@ -308,6 +327,10 @@ impl Resolver<'_> {
             "tip" => {
                 self.no_index(seg)?;
                 self.tip(k, tail)
+            }
+            "place" => {
+                self.no_index(seg)?;
+                self.place(k, tail)
             }
             "contact" => {
                 self.no_index(seg)?;
@@ -381,6 +404,37 @@ impl Resolver<'_> {
                     .collect())
             }
             other => Err(self.unknown(other, JOINT)),
+        }
+    }
+
+    fn place(&self, k: usize, rest: &[Segment]) -> Res<Vec<Target>> {
+        if !self.file.is_placed(k) {
+            return Err(self.error(format!(
+                "finger[{}] is not placed (it has no `[finger.place]`)",
+                k + 1
+            )));
+        }
+        let seg = rest
+            .first()
+            .ok_or_else(|| self.error(format!("add one of {}", PLACE.join(", "))))?;
+        self.no_index(seg)?;
+        let tail = &rest[1..];
+        match seg.name {
+            "at" => {
+                let leaf = self.leaf(tail, AT)?;
+                self.no_index(leaf)?;
+                Ok(vec![match leaf.name {
+                    "angle" => Target::PlaceAngle(k, false),
+                    "angle_deg" => Target::PlaceAngle(k, true),
+                    "s" => Target::PlaceS(k),
+                    other => return Err(self.unknown(other, AT)),
+                }])
+            }
+            "tip_angle" | "tip_angle_deg" => {
+                self.no_rest(tail)?;
+                Ok(vec![Target::PlaceTipAngle(k, seg.name == "tip_angle_deg")])
+            }
+            other => Err(self.unknown(other, PLACE)),
         }
     }
 
@@ -532,6 +586,34 @@ impl GraspFile {
             Target::ObjectCurvature(k) => Some(f(k)?.contact.object_curvature),
             Target::Force(k, i) => f(k)?.contact.force.get(i).copied(),
             Target::Friction(k) => f(k)?.contact.friction,
+            Target::PlaceAngle(..) | Target::PlaceS(_) | Target::PlaceTipAngle(..) => {
+                self.place_value(t)
+            }
+        }
+    }
+
+    /// A `place` key's value: as given, else the placement's (the ray angle of the
+    /// contact point when `at` is an `s`, its `s` when it is an angle, the solved θ_k).
+    fn place_value(&self, t: Target) -> Option<f64> {
+        let (k, deg) = match t {
+            Target::PlaceAngle(k, deg) | Target::PlaceTipAngle(k, deg) => (k, deg),
+            Target::PlaceS(k) => (k, false),
+            _ => return None,
+        };
+        let place = self.places.get(k).copied().flatten()?;
+        let record = self.records.get(k).and_then(Option::as_ref);
+        let angle = |a: f64| if deg { a.to_degrees() } else { a };
+        match (t, place.at) {
+            (Target::PlaceAngle(..), OutlineAt::Angle(a)) => Some(angle(a)),
+            (Target::PlaceAngle(..), OutlineAt::S(_)) => {
+                record.map(|r| angle(r.contact_point.y.atan2(r.contact_point.x)))
+            }
+            (Target::PlaceS(_), OutlineAt::S(s)) => Some(s),
+            (Target::PlaceS(_), OutlineAt::Angle(_)) => record.map(|r| r.s),
+            _ => place
+                .tip_angle
+                .or_else(|| record.and_then(|r| r.tip_angle))
+                .map(angle),
         }
     }
 
@@ -540,6 +622,26 @@ impl GraspFile {
         if let Target::Pose(of, field) = t {
             pose_set(self.pose_mut(of)?, field, v);
             return Some(());
+        }
+        match t {
+            Target::PlaceAngle(k, deg) => {
+                let place = self.places.get_mut(k)?.as_mut()?;
+                place.at = OutlineAt::Angle(if deg { v.to_radians() } else { v });
+                return Some(());
+            }
+            Target::PlaceS(k) => {
+                self.places.get_mut(k)?.as_mut()?.at = OutlineAt::S(v);
+                return Some(());
+            }
+            Target::PlaceTipAngle(k, deg) => {
+                if !matches!(self.grasp.fingers.get(k)?.tip, Fingertip::Round { .. }) {
+                    return None;
+                }
+                self.places.get_mut(k)?.as_mut()?.tip_angle =
+                    Some(if deg { v.to_radians() } else { v });
+                return Some(());
+            }
+            _ => {}
         }
         if let Target::Grip = t {
             return match &mut self.forces {
@@ -590,7 +692,11 @@ impl GraspFile {
                 g.fingers.get_mut(k)?.contact.friction = Some(v);
                 return Some(());
             }
-            Target::Pose(..) | Target::Grip => return None,
+            Target::Pose(..)
+            | Target::Grip
+            | Target::PlaceAngle(..)
+            | Target::PlaceS(_)
+            | Target::PlaceTipAngle(..) => return None,
         };
         *slot = v;
         Some(())
@@ -600,6 +706,10 @@ impl GraspFile {
         let reason = match t {
             Target::Grip => "`forces.grip` exists only with forces.mode = \"balance\"".to_owned(),
             Target::Friction(k) => format!("finger[{}] gives no contact.friction", k + 1),
+            Target::PlaceTipAngle(k, _) => format!(
+                "finger[{}] has a frame + curvature tip: it is placed with its frame as given and has no tip angle",
+                k + 1
+            ),
             _ => "this key does not exist in this grasp".to_owned(),
         };
         FileError {
@@ -669,14 +779,23 @@ impl GraspFile {
     /// assert_eq!(file.get("object.mass").unwrap(), vec![0.2]);
     /// ```
     pub fn set_many(&mut self, pairs: &[(&str, f64)]) -> Result<usize, FileError> {
-        // Only the grasp and the forces change; keep them to undo a failed set.
-        let before = (self.grasp.clone(), self.forces);
+        // Only the grasp, the forces and the placements change; keep them to undo a
+        // failed set.
+        let before = (
+            self.grasp.clone(),
+            self.forces,
+            self.places.clone(),
+            self.records.clone(),
+        );
+        let restore = |file: &mut GraspFile, before: Saved| {
+            (file.grasp, file.forces, file.places, file.records) = before;
+        };
         let mut count = 0;
         for &(key, value) in pairs {
             match self.write_key(key, value) {
                 Ok(n) => count += n,
                 Err(err) => {
-                    (self.grasp, self.forces) = before;
+                    restore(self, before);
                     return Err(err);
                 }
             }
@@ -685,11 +804,11 @@ impl GraspFile {
             return Ok(0);
         }
         if let Some(err) = self.curvature_set_on_outline(&before.0, pairs) {
-            (self.grasp, self.forces) = before;
+            restore(self, before);
             return Err(err);
         }
         if let Err(mut err) = self.solve_and_validate(&mut false) {
-            (self.grasp, self.forces) = before;
+            restore(self, before);
             // The error is about the new values, not the file's text: it names the key
             // that was set and is to blame (the one the check failed on, else one of the
             // same finger, else the last), and lists what was set.
@@ -726,6 +845,15 @@ impl GraspFile {
                 reason: "contact forces are solved with forces.mode = \"balance\"; change `forces.grip` or the grasp instead".into(),
             });
         }
+        if let Some(reason) = targets.iter().find_map(|&t| self.placement_output(t)) {
+            return Err(FileError {
+                file: self.origin.clone(),
+                line: None,
+                column: None,
+                key: key.to_owned(),
+                reason,
+            });
+        }
         if !value.is_finite() {
             return Err(FileError {
                 file: self.origin.clone(),
@@ -741,6 +869,41 @@ impl GraspFile {
             }
         }
         Ok(targets.len())
+    }
+
+    /// Why `t` cannot be set: it is a result of a finger's placement (the joint positions
+    /// and θ_k of a placed finger).
+    fn placement_output(&self, t: Target) -> Option<String> {
+        let (k, what) = match t {
+            Target::Position(k, _) | Target::PositionDeg(k, _) => (k, "its joint positions are"),
+            Target::ContactAngle(k, _) => (k, "its tip angle θ_k is"),
+            _ => return None,
+        };
+        if !self.is_placed(k) {
+            return None;
+        }
+        let f = format!("finger[{}]", k + 1);
+        Some(format!(
+            "{f} is placed on the object's outline (`[finger.place]`): {what} results of the placement, not inputs; vary `{f}.place.at.angle` (or `.angle_deg`, `.s`), `{f}.place.tip_angle` or `object.pose.*` instead"
+        ))
+    }
+
+    /// Whether `key` can be given to [`GraspFile::set`]: how many numbers it addresses,
+    /// or the error `set` gives for the key itself, whatever the value (an unknown key,
+    /// the joint position of a placed finger, a contact force in balance mode...).
+    /// Whether a given value makes a valid grasp is not checked. Front ends call it
+    /// before a sweep or a boundary search.
+    ///
+    /// ```
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1-stadium.toml");
+    /// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+    /// assert_eq!(file.settable("finger[1].place.at.angle_deg").unwrap(), 1);
+    /// let e = file.settable("finger[1].joint[2].position").unwrap_err();
+    /// assert!(e.reason.contains("vary `finger[1].place.at.angle`"), "{}", e.reason);
+    /// ```
+    pub fn settable(&self, key: &str) -> Result<usize, FileError> {
+        let mut probe = self.clone();
+        probe.write_key(key, 0.0)
     }
 
     /// Every concrete numeric key of this grasp, in file order (for listing parameters).
@@ -770,25 +933,39 @@ impl GraspFile {
                     out.push(format!("{fk}.stiffness[{i}][{j}]"));
                 }
             }
+            let placed = self.is_placed(k);
             for l in 0..n {
                 let jk = format!("{fk}.joint[{}]", l + 1);
                 out.extend(["x", "y", "angle"].map(|p| format!("{jk}.offset.{p}")));
-                out.extend(
-                    ["position", "stiffness", "mass", "com[0]", "com[1]"]
-                        .map(|p| format!("{jk}.{p}")),
-                );
+                if !placed {
+                    out.push(format!("{jk}.position"));
+                }
+                out.extend(["stiffness", "mass", "com[0]", "com[1]"].map(|p| format!("{jk}.{p}")));
             }
             match f.tip {
                 Fingertip::Round { .. } => {
                     out.extend(["x", "y", "angle"].map(|p| format!("{fk}.tip.offset.{p}")));
-                    out.extend(["contact_angle", "radius"].map(|p| format!("{fk}.tip.{p}")));
+                    if !placed {
+                        out.push(format!("{fk}.tip.contact_angle"));
+                    }
+                    out.push(format!("{fk}.tip.radius"));
                 }
                 Fingertip::Frame { .. } => {
                     out.extend(["x", "y", "angle"].map(|p| format!("{fk}.tip.frame.{p}")));
                     out.push(format!("{fk}.tip.curvature"));
                 }
             }
-            out.push(format!("{fk}.contact.object_curvature"));
+            if let Some(place) = self.places.get(k).copied().flatten() {
+                out.push(match place.at {
+                    OutlineAt::Angle(_) => format!("{fk}.place.at.angle"),
+                    OutlineAt::S(_) => format!("{fk}.place.at.s"),
+                });
+                if matches!(f.tip, Fingertip::Round { .. }) {
+                    out.push(format!("{fk}.place.tip_angle"));
+                }
+            } else {
+                out.push(format!("{fk}.contact.object_curvature"));
+            }
             if self.forces == ForcesMode::Explicit {
                 out.extend(["force[0]", "force[1]"].map(|p| format!("{fk}.contact.{p}")));
             }
@@ -813,6 +990,14 @@ impl GraspFile {
         closest(key, &refs).map(str::to_owned)
     }
 }
+
+/// What [`GraspFile::set_many`] keeps to undo a failed set.
+type Saved = (
+    Grasp,
+    ForcesMode,
+    Vec<Option<FingerPlace>>,
+    Vec<Option<PlacementRecord>>,
+);
 
 /// The key of `pairs` to blame for a check that failed on `failed`: the same key, else a
 /// key addressing the same finger (`finger[2].…` or `finger[*].…`), else the last key set.

@@ -15,6 +15,8 @@ use super::{ForcesMode, MAX_FINGERS, MAX_JOINTS};
 pub(crate) mod shape;
 use crate::error::Shown;
 use crate::model::{Contact, ContactModel, Finger, Fingertip, Grasp, Joint, JointKind, Object};
+use crate::placement::grasp::FingerPlace;
+use crate::placement::outline::OutlineAt;
 use crate::se2::Pose;
 
 type Entries = [(Spanned<String>, Spanned<Node>)];
@@ -27,7 +29,17 @@ pub(crate) const TOP_KEYS: &[&str] = &[
 ];
 const OBJECT_KEYS: &[&str] = &["mass", "com", "pose", "inertia", "shape"];
 const FORCES_KEYS: &[&str] = &["mode", "grip"];
-const FINGER_KEYS: &[&str] = &["name", "base", "stiffness", "joint", "tip", "contact"];
+const FINGER_KEYS: &[&str] = &[
+    "name",
+    "base",
+    "stiffness",
+    "joint",
+    "tip",
+    "place",
+    "contact",
+];
+const PLACE_KEYS: &[&str] = &["at", "tip_angle", "tip_angle_deg"];
+const AT_KEYS: &[&str] = &["angle", "angle_deg", "s"];
 const JOINT_KEYS: &[&str] = &[
     "type",
     "offset",
@@ -57,6 +69,8 @@ pub(crate) struct Parsed {
     pub pose_defaulted: bool,
     /// Per finger: its κ_o is to be taken from the object's outline (not given).
     pub curvature_from_shape: Vec<bool>,
+    /// Per finger: its `[finger.place]`, if any.
+    pub places: Vec<Option<FingerPlace>>,
     pub positions: HashMap<String, Position>,
     pub warnings: Vec<FileError>,
 }
@@ -389,8 +403,10 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         return Err(r.missing(&top, "finger", " (at least one `[[finger]]` table)"));
     }
     let mut fingers = Vec::with_capacity(finger_tables.len());
+    let mut places = Vec::with_capacity(finger_tables.len());
     for (k, ft) in finger_tables.iter().enumerate() {
-        let finger = read_finger(&mut r, ft, k, &forces)?;
+        let (finger, place) = read_finger(&mut r, ft, k, &forces)?;
+        places.push(place);
         if let Some(other) = fingers.iter().position(|f: &Finger| f.name == finger.name) {
             return Err(r.error(
                 &ft.child("name"),
@@ -424,6 +440,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         forces,
         pose_defaulted,
         curvature_from_shape,
+        places,
         positions: r.positions,
         warnings: r.warnings,
     })
@@ -502,8 +519,18 @@ fn read_forces(r: &mut Reader, top: &Table) -> Res<ForcesMode> {
     }
 }
 
-fn read_finger(r: &mut Reader, ft: &Table, k: usize, forces: &ForcesMode) -> Res<Finger> {
+fn read_finger(
+    r: &mut Reader,
+    ft: &Table,
+    k: usize,
+    forces: &ForcesMode,
+) -> Res<(Finger, Option<FingerPlace>)> {
     r.check_keys(ft, FINGER_KEYS)?;
+    let place_table = r.table(ft, "place")?;
+    let place = match &place_table {
+        Some(pt) => Some(read_place(r, pt)?),
+        None => None,
+    };
     let name = r
         .string(ft, "name")?
         .map_or_else(|| format!("finger-{}", k + 1), |(s, _)| s.to_owned());
@@ -523,7 +550,7 @@ fn read_finger(r: &mut Reader, ft: &Table, k: usize, forces: &ForcesMode) -> Res
     let mut joints = Vec::with_capacity(n);
     let mut diagonal = Vec::with_capacity(n);
     for jt in &joint_tables {
-        let (joint, s) = read_joint(r, jt, full.is_some())?;
+        let (joint, s) = read_joint(r, jt, full.is_some(), place.is_some())?;
         joints.push(joint);
         diagonal.push(s);
     }
@@ -571,19 +598,85 @@ fn read_finger(r: &mut Reader, ft: &Table, k: usize, forces: &ForcesMode) -> Res
     let tip_table = r
         .table(ft, "tip")?
         .ok_or_else(|| r.missing(ft, "tip", " (the `[finger.tip]` table)"))?;
-    let tip = read_tip(r, &tip_table)?;
+    let tip = read_tip(r, &tip_table, place.as_ref())?;
+    if let (Some(pt), Fingertip::Frame { .. }) = (&place_table, tip) {
+        if let Some(key) = ["tip_angle", "tip_angle_deg"]
+            .into_iter()
+            .find(|k| pt.has(k))
+        {
+            return Err(r.error(
+                &pt.child(key),
+                pt.get(key).and_then(span_of),
+                "only a round tip has a tip angle θ_k; a frame + curvature tip is placed with its `frame` as given (remove this key)",
+            ));
+        }
+    }
     let contact_table = r
         .table(ft, "contact")?
         .ok_or_else(|| r.missing(ft, "contact", " (the `[finger.contact]` table)"))?;
-    let contact = read_contact(r, &contact_table, forces)?;
-    Ok(Finger {
+    let contact = read_contact(r, &contact_table, forces, place.is_some())?;
+    let finger = Finger {
         name,
         base,
         joints,
         stiffness,
         tip,
         contact,
-    })
+    };
+    Ok((finger, place))
+}
+
+/// `[finger.place]`: where on the outline the finger touches, and θ_k if given. Needs the
+/// object's outline.
+fn read_place(r: &mut Reader, pt: &Table) -> Res<FingerPlace> {
+    if !r.has_shape {
+        return Err(r.error(
+            &pt.path,
+            pt.span.clone(),
+            "a finger can only be placed on the object's outline: add `[object.shape]` (and `object.pose`), or give the joint positions and `contact.object_curvature` instead of `[finger.place]`",
+        ));
+    }
+    r.check_keys(pt, PLACE_KEYS)?;
+    let Some(at) = r.table(pt, "at")? else {
+        return Err(r.missing(
+            pt,
+            "at",
+            " (where on the outline the fingertip touches: `at = { angle_deg = φ }`, `{ angle = φ }` (rad) or `{ s = σ }`)",
+        ));
+    };
+    r.check_keys(&at, AT_KEYS)?;
+    let angle = r.angle(&at, "angle")?;
+    let s = r.number(&at, "s")?;
+    let at = match (angle, s) {
+        (Some(_), Some(_)) => {
+            return Err(r.error(
+                &at.child("s"),
+                at.get("s").and_then(span_of),
+                "give the position on the outline either as a ray angle (`angle` or `angle_deg`) or as `s`, not both",
+            ))
+        }
+        (Some(phi), None) => OutlineAt::Angle(phi),
+        (None, Some(s)) if (0.0..1.0).contains(&s) => OutlineAt::S(s),
+        (None, Some(s)) => {
+            return Err(r.error(
+                &at.child("s"),
+                at.get("s").and_then(span_of),
+                format!(
+                    "s is the fraction of the perimeter counter-clockwise from the outline's start point and must be in [0, 1), got {}",
+                    Shown(s)
+                ),
+            ))
+        }
+        (None, None) => {
+            return Err(r.error(
+                &at.path,
+                at.span.clone(),
+                "give the position on the outline: `angle` (rad), `angle_deg` or `s` (fraction of the perimeter, in [0, 1))",
+            ))
+        }
+    };
+    let tip_angle = r.angle(pt, "tip_angle")?;
+    Ok(FingerPlace { at, tip_angle })
 }
 
 fn read_matrix(r: &mut Reader, key: &str, v: &Spanned<Node>) -> Res<Vec<Vec<f64>>> {
@@ -597,7 +690,13 @@ fn read_matrix(r: &mut Reader, key: &str, v: &Spanned<Node>) -> Res<Vec<Vec<f64>
 }
 
 /// One joint, and its per-joint stiffness (required unless the finger has a full matrix).
-fn read_joint(r: &mut Reader, jt: &Table, has_full: bool) -> Res<(Joint, Option<f64>)> {
+/// A placed finger's positions are initial guesses, default 0.
+fn read_joint(
+    r: &mut Reader,
+    jt: &Table,
+    has_full: bool,
+    placed: bool,
+) -> Res<(Joint, Option<f64>)> {
     r.check_keys(jt, JOINT_KEYS)?;
     let kind = match r.string(jt, "type")? {
         Some(("revolute", _)) => JointKind::Revolute,
@@ -613,13 +712,17 @@ fn read_joint(r: &mut Reader, jt: &Table, has_full: bool) -> Res<(Joint, Option<
     };
     let offset = r.pose(jt, "offset")?.unwrap_or_else(Pose::identity);
     let position = match kind {
-        JointKind::Revolute => r.angle(jt, "position")?.ok_or_else(|| {
-            r.missing(
-                jt,
-                "position",
-                " (joint angle q in rad, or `position_deg` in degrees)",
-            )
-        })?,
+        JointKind::Revolute => match r.angle(jt, "position")? {
+            Some(q) => q,
+            None if placed => 0.0,
+            None => {
+                return Err(r.missing(
+                    jt,
+                    "position",
+                    " (joint angle q in rad, or `position_deg` in degrees)",
+                ))
+            }
+        },
         JointKind::Prismatic => {
             if let Some(v) = jt.get("position_deg") {
                 return Err(r.error(
@@ -628,7 +731,11 @@ fn read_joint(r: &mut Reader, jt: &Table, has_full: bool) -> Res<(Joint, Option<
                     "a prismatic joint's position is a length in m: give `position`, not `position_deg`",
                 ));
             }
-            r.required_number(jt, "position", " (joint displacement q in m)")?
+            match r.number(jt, "position")? {
+                Some(q) => q,
+                None if placed => 0.0,
+                None => return Err(r.missing(jt, "position", " (joint displacement q in m)")),
+            }
         }
     };
     let stiffness = r.number(jt, "stiffness")?;
@@ -672,7 +779,9 @@ fn read_joint(r: &mut Reader, jt: &Table, has_full: bool) -> Res<(Joint, Option<
     Ok((joint, stiffness))
 }
 
-fn read_tip(r: &mut Reader, t: &Table) -> Res<Fingertip> {
+/// The tip; of a placed finger (`place`), a round tip's `contact_angle` is the initial
+/// guess of θ_k (default 0), or θ_k is `place.tip_angle` (then `contact_angle` is an error).
+fn read_tip(r: &mut Reader, t: &Table, place: Option<&FingerPlace>) -> Res<Fingertip> {
     r.check_keys(t, TIP_KEYS)?;
     let round_key = ["offset", "contact_angle", "contact_angle_deg", "radius"]
         .into_iter()
@@ -695,9 +804,29 @@ fn read_tip(r: &mut Reader, t: &Table) -> Res<Fingertip> {
         }
         (Some(_), None) => {
             let offset = r.pose(t, "offset")?.unwrap_or_else(Pose::identity);
-            let contact_angle = r.angle(t, "contact_angle")?.ok_or_else(|| {
-                r.missing(t, "contact_angle", " (θ_k, or `contact_angle_deg` in degrees)")
-            })?;
+            let given = r.angle(t, "contact_angle")?;
+            let contact_angle = match (given, place) {
+                (Some(_), Some(FingerPlace { tip_angle: Some(_), .. })) => {
+                    let key = ["contact_angle", "contact_angle_deg"]
+                        .into_iter()
+                        .find(|k| t.has(k))
+                        .unwrap_or("contact_angle");
+                    return Err(r.error(
+                        &t.child(key),
+                        t.get(key).and_then(span_of),
+                        "θ_k of this placed finger is given by `place.tip_angle`: remove the tip's contact angle (or `place.tip_angle` to have θ_k solved from it)",
+                    ));
+                }
+                (Some(theta), _) => theta,
+                (None, Some(p)) => p.tip_angle.unwrap_or(0.0),
+                (None, None) => {
+                    return Err(r.missing(
+                        t,
+                        "contact_angle",
+                        " (θ_k, or `contact_angle_deg` in degrees)",
+                    ))
+                }
+            };
             let radius = r.required_number(t, "radius", " (fingertip radius = 1/κ_f in m)")?;
             Ok(Fingertip::Round {
                 offset,
@@ -713,8 +842,16 @@ fn read_tip(r: &mut Reader, t: &Table) -> Res<Fingertip> {
     }
 }
 
-fn read_contact(r: &mut Reader, t: &Table, forces: &ForcesMode) -> Res<Contact> {
+/// The contact; a placed finger's κ_o comes from the outline (giving it is an error).
+fn read_contact(r: &mut Reader, t: &Table, forces: &ForcesMode, placed: bool) -> Res<Contact> {
     r.check_keys(t, CONTACT_KEYS)?;
+    if placed && t.has("object_curvature") {
+        return Err(r.error(
+            &t.child("object_curvature"),
+            t.get("object_curvature").and_then(span_of),
+            "this finger is placed (`[finger.place]`): κ_o comes from the outline at its placement; remove `object_curvature`",
+        ));
+    }
     let model = match r.string(t, "model")? {
         Some(("rolling", _)) => ContactModel::Rolling,
         Some(("sliding", _)) => ContactModel::Sliding,

@@ -4,6 +4,8 @@ use std::fmt::Write;
 
 use super::{ForcesMode, GraspFile};
 use crate::model::{Finger, Fingertip, Grasp};
+use crate::placement::grasp::FingerPlace;
+use crate::placement::outline::OutlineAt;
 use crate::se2::Pose;
 
 /// An f64 as TOML: Rust's shortest round-trip form (`0.1`, `1e-7`, `-0.0`) is valid TOML.
@@ -71,7 +73,9 @@ impl GraspFile {
     /// `{ x, y, angle }` with an angle whose cosine and sine are the stored rotation.
     /// A diagonal joint stiffness is written per joint, any other as the full matrix. In balance mode the forces are left out (they are
     /// solved again on reading); the object pose is always written, so a defaulted pose
-    /// stays where it was.
+    /// stays where it was. A placed finger is written with its `[finger.place]` and the
+    /// file's initial guesses (so it is placed again, to the same posture, on reading);
+    /// [`GraspFile::to_explicit_toml`] writes the solved postures instead.
     ///
     /// ```
     /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-2.toml");
@@ -81,9 +85,45 @@ impl GraspFile {
     /// assert_eq!(again.grasp.fingers[1].joints, file.grasp.fingers[1].joints);
     /// ```
     pub fn to_toml(&self) -> String {
-        grasp_to_toml(&self.grasp, self.forces)
+        let placed: Vec<Option<Placed>> = (0..self.grasp.fingers.len())
+            .map(|k| {
+                let place = self.places.get(k).copied().flatten()?;
+                let guess = self.template.as_ref()?.fingers.get(k)?;
+                Some((place, guess))
+            })
+            .collect();
+        write_grasp(&self.grasp, self.forces, &placed)
+    }
+
+    /// The explicit file of this grasp (what `graspstab place` writes): every placed
+    /// finger written with its solved joint positions, θ_k as `contact_angle` and κ_o as
+    /// `object_curvature`, without `[finger.place]`; the object pose and shape kept.
+    /// It evaluates exactly like this file, and so does it with `[object.shape]` removed:
+    /// when the file gives no `length`, the shape's size R (the length of the scaled
+    /// eigenvalues with a shape) is written as `length`.
+    ///
+    /// ```
+    /// use graspstab_core::Options;
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1-stadium.toml");
+    /// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+    /// let explicit = graspstab_core::file::parse_str(&file.to_explicit_toml(), "out.toml").unwrap();
+    /// assert!(explicit.placements().iter().all(Option::is_none));
+    /// let (a, b) = (file.analyse(&Options::default()).unwrap(), explicit.analyse(&Options::default()).unwrap());
+    /// assert_eq!(a.stiffness, b.stiffness);
+    /// assert_eq!(a.scaled_eigenvalues, b.scaled_eigenvalues);
+    /// ```
+    pub fn to_explicit_toml(&self) -> String {
+        let mut grasp = self.grasp.clone();
+        if grasp.length.is_none() {
+            grasp.length = grasp.object.shape.as_ref().map(|s| s.size());
+        }
+        grasp_to_toml(&grasp, self.forces)
     }
 }
+
+/// A placed finger to write: its placement and its initial guesses (the template's
+/// finger).
+type Placed<'a> = (FingerPlace, &'a Finger);
 
 /// A complete grasp file for `grasp` with forces given as `forces` says, like
 /// [`GraspFile::to_toml`]: for a grasp built or changed in code rather than read from a
@@ -98,6 +138,11 @@ impl GraspFile {
 /// assert_eq!(file.grasp.object, grasp.object);
 /// ```
 pub fn grasp_to_toml(g: &Grasp, forces: ForcesMode) -> String {
+    write_grasp(g, forces, &[])
+}
+
+/// The file of `g`; `placed[k]`, when given, writes finger k as placed.
+fn write_grasp(g: &Grasp, forces: ForcesMode, placed: &[Option<Placed>]) -> String {
     let mut out = String::new();
     // Writing to a String cannot fail: the results of writeln! are ignored below.
     let _ = writeln!(
@@ -129,13 +174,15 @@ pub fn grasp_to_toml(g: &Grasp, forces: ForcesMode) -> String {
             let _ = writeln!(out, "mode = \"balance\"\ngrip = {}", num(grip));
         }
     }
-    for f in &g.fingers {
-        write_finger(&mut out, f, forces);
+    for (k, f) in g.fingers.iter().enumerate() {
+        write_finger(&mut out, f, forces, placed.get(k).copied().flatten());
     }
     out
 }
 
-fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode) {
+/// Finger `f`; when `placed`, with its `[finger.place]`, the guesses' joint positions and
+/// contact angle and no `object_curvature`.
+fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode, placed: Option<Placed>) {
     let _ = writeln!(out, "\n[[finger]]");
     let _ = writeln!(out, "name = {}", string(&f.name));
     let _ = writeln!(out, "base = {}", pose(&f.base));
@@ -152,10 +199,13 @@ fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode) {
         let _ = writeln!(out, "stiffness = [{}]", rows.join(", "));
     }
     for (l, j) in f.joints.iter().enumerate() {
+        let position = placed
+            .and_then(|(_, guess)| guess.joints.get(l))
+            .map_or(j.position, |g| g.position);
         let _ = writeln!(out, "\n  [[finger.joint]]");
         let _ = writeln!(out, "  type = \"{}\"", j.kind.as_str());
         let _ = writeln!(out, "  offset = {}", pose(&j.offset));
-        let _ = writeln!(out, "  position = {}", num(j.position));
+        let _ = writeln!(out, "  position = {}", num(position));
         if diagonal {
             if let Some(s) = f.stiffness.get((l, l)) {
                 let _ = writeln!(out, "  stiffness = {}", num(*s));
@@ -178,7 +228,24 @@ fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode) {
             radius,
         } => {
             let _ = writeln!(out, "  offset = {}", pose(&offset));
-            let _ = writeln!(out, "  contact_angle = {}", num(contact_angle));
+            match placed {
+                // θ_k is place.tip_angle.
+                Some((
+                    FingerPlace {
+                        tip_angle: Some(_), ..
+                    },
+                    _,
+                )) => {}
+                // The guess of the solved θ_k.
+                Some((_, guess)) => {
+                    if let Fingertip::Round { contact_angle, .. } = guess.tip {
+                        let _ = writeln!(out, "  contact_angle = {}", num(contact_angle));
+                    }
+                }
+                None => {
+                    let _ = writeln!(out, "  contact_angle = {}", num(contact_angle));
+                }
+            }
             let _ = writeln!(out, "  radius = {}", num(radius));
         }
         Fingertip::Frame { frame, curvature } => {
@@ -186,10 +253,22 @@ fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode) {
             let _ = writeln!(out, "  curvature = {}", num(curvature));
         }
     }
+    if let Some((place, _)) = placed {
+        let _ = writeln!(out, "\n  [finger.place]");
+        let _ = match place.at {
+            OutlineAt::Angle(a) => writeln!(out, "  at = {{ angle = {} }}", num(a)),
+            OutlineAt::S(s) => writeln!(out, "  at = {{ s = {} }}", num(s)),
+        };
+        if let Some(theta) = place.tip_angle {
+            let _ = writeln!(out, "  tip_angle = {}", num(theta));
+        }
+    }
     let c = &f.contact;
     let _ = writeln!(out, "\n  [finger.contact]");
     let _ = writeln!(out, "  model = \"{}\"", c.model.as_str());
-    let _ = writeln!(out, "  object_curvature = {}", num(c.object_curvature));
+    if placed.is_none() {
+        let _ = writeln!(out, "  object_curvature = {}", num(c.object_curvature));
+    }
     if forces == ForcesMode::Explicit {
         let _ = writeln!(out, "  force = {}", vec2(c.force.x, c.force.y));
     }

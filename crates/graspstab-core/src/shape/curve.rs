@@ -107,13 +107,7 @@ impl CurveData {
             if dk > best + self.chord || dk > d(k + n - 1) || dk > d(k + 1) {
                 continue;
             }
-            let lo = self.sample_u[(k + n - 1) % n];
-            let lo = if k == 0 { lo - period } else { lo };
-            let hi = if k + 1 == n {
-                period
-            } else {
-                self.sample_u[k + 1]
-            };
+            let (lo, hi) = self.bracket(k, period);
             let u = refine_closest(curve, p, lo, hi);
             let du = (curve.eval(wrap(u, period)).0 - p).norm();
             if du < result.0 {
@@ -121,6 +115,20 @@ impl CurveData {
             }
         }
         wrap(result.1, period)
+    }
+
+    /// The parameters of the samples before and after sample `k` (continued across the
+    /// period's ends): the bracket of a local extremum found at sample `k`.
+    fn bracket(&self, k: usize, period: f64) -> (f64, f64) {
+        let n = self.sample_u.len();
+        let lo = self.sample_u[(k + n - 1) % n];
+        let lo = if k == 0 { lo - period } else { lo };
+        let hi = if k + 1 == n {
+            period
+        } else {
+            self.sample_u[k + 1]
+        };
+        (lo, hi)
     }
 
     /// Largest distance from the origin to the curve (samples refined by golden section).
@@ -131,13 +139,7 @@ impl CurveData {
         let mut best: f64 = 0.0;
         for k in 0..n {
             if r(k) >= r(k + n - 1) && r(k) >= r(k + 1) {
-                let lo = self.sample_u[(k + n - 1) % n];
-                let lo = if k == 0 { lo - period } else { lo };
-                let hi = if k + 1 == n {
-                    period
-                } else {
-                    self.sample_u[k + 1]
-                };
+                let (lo, hi) = self.bracket(k, period);
                 let (_, v) = golden_max(&|u: f64| curve.eval(wrap(u, period)).0.norm(), lo, hi);
                 best = best.max(v).max(r(k));
             }

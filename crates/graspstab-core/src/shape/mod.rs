@@ -49,7 +49,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use curve::{golden_max, CurveData};
 use ellipse::EllipseCurve;
-use piecewise::{Piece, Piecewise};
+use piecewise::{Arc, Piece, Piecewise};
 use spline::SplineCurve;
 
 /// A point of an outline with its local geometry.
@@ -397,12 +397,12 @@ impl Shape {
         let radius = positive("radius", radius)?;
         let outline = Piecewise::new(
             vec![(
-                Piece::Arc {
+                Piece::Arc(Arc {
                     centre: Vector2::zeros(),
                     radius,
                     start: 0.0,
                     sweep: 2.0 * PI,
-                },
+                }),
                 false,
             )],
             true,
@@ -437,11 +437,13 @@ impl Shape {
         let h = 0.5 * length;
         let right = Vector2::new(h, 0.0);
         let left = Vector2::new(-h, 0.0);
-        let arc = |centre, start, sweep| Piece::Arc {
-            centre,
-            radius,
-            start,
-            sweep,
+        let arc = |centre, start, sweep| {
+            Piece::Arc(Arc {
+                centre,
+                radius,
+                start,
+                sweep,
+            })
         };
         let line = |start: Vector2<f64>, dx: f64| Piece::Line {
             start,
@@ -492,11 +494,13 @@ impl Shape {
             direction: Vector2::new(dx, dy),
             length,
         };
-        let arc = |cx: f64, cy: f64, start: f64| Piece::Arc {
-            centre: Vector2::new(cx, cy),
-            radius: r,
-            start,
-            sweep: FRAC_PI_2,
+        let arc = |cx: f64, cy: f64, start: f64| {
+            Piece::Arc(Arc {
+                centre: Vector2::new(cx, cy),
+                radius: r,
+                start,
+                sweep: FRAC_PI_2,
+            })
         };
         let (ix, iy) = (x - r, y - r);
         let outline = Piecewise::new(
@@ -588,36 +592,18 @@ impl Shape {
             let left = Vector2::new(-incoming.y, incoming.x);
             let sign = turn[i].signum();
             let centre = tangent_in + left * (r * sign);
-            Piece::Arc {
+            Piece::Arc(Arc {
                 centre,
                 radius: r,
                 start: angle_of(&(tangent_in - centre)),
                 sweep: turn[i],
-            }
+            })
         };
         let split = |p: Piece, first: bool| -> Piece {
             match p {
-                Piece::Arc {
-                    centre,
-                    radius,
-                    start,
-                    sweep,
-                } => {
-                    if first {
-                        Piece::Arc {
-                            centre,
-                            radius,
-                            start,
-                            sweep: 0.5 * sweep,
-                        }
-                    } else {
-                        Piece::Arc {
-                            centre,
-                            radius,
-                            start: start + 0.5 * sweep,
-                            sweep: 0.5 * sweep,
-                        }
-                    }
+                Piece::Arc(a) => {
+                    let (one, two) = a.halves();
+                    Piece::Arc(if first { one } else { two })
                 }
                 line => line,
             }

@@ -20,25 +20,68 @@ pub(crate) enum Piece {
         /// Length.
         length: f64,
     },
-    /// A circular arc: centre `centre`, radius `radius`, starting at polar angle `start`
-    /// and turning by `sweep` (> 0 counter-clockwise: convex; < 0: concave fillet).
-    Arc {
-        /// Centre.
-        centre: Vector2<f64>,
-        /// Radius.
-        radius: f64,
-        /// Polar angle of the first point about the centre.
-        start: f64,
-        /// Signed turn (rad).
-        sweep: f64,
-    },
+    /// A circular arc.
+    Arc(Arc),
+}
+
+/// A circular arc: centre `centre`, radius `radius`, starting at polar angle `start` and
+/// turning by `sweep` (> 0 counter-clockwise: convex; < 0: concave fillet).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Arc {
+    /// Centre.
+    pub(crate) centre: Vector2<f64>,
+    /// Radius.
+    pub(crate) radius: f64,
+    /// Polar angle of the first point about the centre.
+    pub(crate) start: f64,
+    /// Signed turn (rad).
+    pub(crate) sweep: f64,
+}
+
+impl Arc {
+    /// Point, outward normal and signed curvature at arc length `l` from the start.
+    #[inline]
+    fn eval(&self, l: f64) -> (Vector2<f64>, Vector2<f64>, f64) {
+        let sign = self.sweep.signum();
+        let (s, c) = (self.start + sign * l / self.radius).sin_cos();
+        let radial = Vector2::new(c, s);
+        (
+            self.centre + radial * self.radius,
+            radial * sign,
+            sign / self.radius,
+        )
+    }
+
+    /// The angle of `p − centre` from the start in the direction of travel, in [0, 2π)
+    /// (`None` at the centre).
+    #[inline]
+    fn offset_of(&self, p: &Vector2<f64>) -> Option<f64> {
+        let d = p - self.centre;
+        (d.x != 0.0 || d.y != 0.0).then(|| angular_offset(d.y.atan2(d.x), self.start, self.sweep))
+    }
+
+    /// The two halves of the arc, in order.
+    pub(crate) fn halves(&self) -> (Arc, Arc) {
+        let half = 0.5 * self.sweep;
+        (
+            Arc {
+                sweep: half,
+                ..*self
+            },
+            Arc {
+                start: self.start + half,
+                sweep: half,
+                ..*self
+            },
+        )
+    }
 }
 
 impl Piece {
     pub(crate) fn length(&self) -> f64 {
         match *self {
             Piece::Line { length, .. } => length,
-            Piece::Arc { radius, sweep, .. } => radius * sweep.abs(),
+            Piece::Arc(a) => a.radius * a.sweep.abs(),
         }
     }
 
@@ -53,17 +96,7 @@ impl Piece {
                 Vector2::new(direction.y, -direction.x),
                 0.0,
             ),
-            Piece::Arc {
-                centre,
-                radius,
-                start,
-                sweep,
-            } => {
-                let sign = sweep.signum();
-                let (s, c) = (start + sign * l / radius).sin_cos();
-                let radial = Vector2::new(c, s);
-                (centre + radial * radius, radial * sign, sign / radius)
-            }
+            Piece::Arc(a) => a.eval(l),
         }
     }
 
@@ -76,22 +109,15 @@ impl Piece {
                 direction,
                 length,
             } => (p - start).dot(&direction).clamp(0.0, length),
-            Piece::Arc {
-                centre,
-                radius,
-                start,
-                sweep,
-            } => {
-                let d = p - centre;
-                if d.x == 0.0 && d.y == 0.0 {
+            Piece::Arc(a) => {
+                let Some(lambda) = a.offset_of(p) else {
                     return 0.0;
-                }
-                let lambda = angular_offset(d.y.atan2(d.x), start, sweep);
-                let width = sweep.abs();
+                };
+                let width = a.sweep.abs();
                 if lambda <= width {
-                    lambda * radius
+                    lambda * a.radius
                 } else if lambda - width < TAU - lambda {
-                    width * radius
+                    width * a.radius
                 } else {
                     0.0
                 }
@@ -122,26 +148,21 @@ impl Piece {
                     0
                 }
             }
-            Piece::Arc {
-                centre,
-                radius,
-                start,
-                sweep,
-            } => {
+            Piece::Arc(a) => {
                 // |τ d − c|² = r²: τ² − 2 τ d·c + |c|² − r² = 0.
-                let b = direction.dot(&centre);
-                let disc = b * b - (centre.norm_squared() - radius * radius);
+                let b = direction.dot(&a.centre);
+                let disc = b * b - (a.centre.norm_squared() - a.radius * a.radius);
                 if disc < 0.0 {
                     return 0;
                 }
                 let root = disc.sqrt();
+                let width = a.sweep.abs();
                 let mut n = 0;
                 for tau in [b - root, b + root] {
                     if tau > 0.0 && (n == 0 || tau != out[0].0) {
-                        let d = direction * tau - centre;
-                        let lambda = angular_offset(d.y.atan2(d.x), start, sweep);
-                        if lambda <= sweep.abs() * (1.0 + 1e-15) {
-                            out[n] = (tau, lambda.min(sweep.abs()) * radius);
+                        let lambda = a.offset_of(&(direction * tau)).unwrap_or(0.0);
+                        if lambda <= width * (1.0 + 1e-15) {
+                            out[n] = (tau, lambda.min(width) * a.radius);
                             n += 1;
                         }
                     }
@@ -157,20 +178,15 @@ impl Piece {
         let ends = self.eval(0.0).0.norm().max(self.eval(len).0.norm());
         match *self {
             Piece::Line { .. } => ends,
-            Piece::Arc {
-                centre,
-                radius,
-                start,
-                sweep,
-            } => {
-                let n = centre.norm();
+            Piece::Arc(a) => {
+                let n = a.centre.norm();
                 if n == 0.0 {
-                    return radius;
+                    return a.radius;
                 }
                 // The farthest point of the full circle is along +centre.
-                let lambda = angular_offset(centre.y.atan2(centre.x), start, sweep);
-                if lambda <= sweep.abs() {
-                    ends.max(n + radius)
+                let lambda = angular_offset(a.centre.y.atan2(a.centre.x), a.start, a.sweep);
+                if lambda <= a.sweep.abs() {
+                    ends.max(n + a.radius)
                 } else {
                     ends
                 }
@@ -308,8 +324,8 @@ impl Piecewise {
             let len = piece.length();
             let k = match piece {
                 Piece::Line { .. } => 1,
-                Piece::Arc { sweep, .. } => ((n as f64 * len / self.perimeter).ceil() as usize)
-                    .max((sweep.abs() / 0.1).ceil() as usize),
+                Piece::Arc(a) => ((n as f64 * len / self.perimeter).ceil() as usize)
+                    .max((a.sweep.abs() / 0.1).ceil() as usize),
             };
             for i in 0..k {
                 out.push(piece.eval(len * i as f64 / k as f64).0);

@@ -66,8 +66,10 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         file.grasp.length = args.length;
     }
     for key in &keys {
-        // Unknown keys fail here, with a "did you mean" suggestion.
+        // Unknown keys fail here, with a "did you mean" suggestion, and so do keys that
+        // cannot be set (a placed finger's joint positions).
         file.get(key)?;
+        file.settable(key)?;
     }
     let layout = Layout::new(&file, keys);
     let terms = Terms::from(args.terms);
