@@ -143,14 +143,14 @@ fn sweep_of_place_at_angle_equals_evaluating_each_value_alone() {
         "sweep",
         &file,
         "--vary",
-        "finger[1].place.at.angle_deg=-10:10:3",
+        "finger[1].place.at.angle_deg=-20:0:3",
         "--format",
         "json",
     ]);
     let rows = sweep["rows"].as_array().unwrap();
     assert_eq!(rows.len(), 3);
     let text = std::fs::read_to_string(example("yamada-example-1-stadium.toml")).unwrap();
-    for (row, deg) in rows.iter().zip([-10.0, 0.0, 10.0]) {
+    for (row, deg) in rows.iter().zip([-20.0, -10.0, 0.0]) {
         let alone = temp_path(&format!("at-{deg}.toml"));
         std::fs::write(
             &alone,

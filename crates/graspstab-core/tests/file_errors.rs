@@ -32,6 +32,13 @@ const CLASSES: &[&str] = &[
     "non-finite",
     "wrong-format",
     "too-few-joints",
+    "shape-unknown-type",
+    "shape-missing-pose",
+    "place-without-shape",
+    "place-object-curvature",
+    "place-on-sharp-corner",
+    "place-ray-crosses-twice",
+    "place-unreachable",
 ];
 
 struct Expected {

@@ -192,11 +192,20 @@ fn the_placement_is_made_when_the_file_is_read_for_every_consumer() {
 fn sweeping_place_at_angle_keeps_the_rest_and_equals_placing_each_value_alone() {
     let base = must_load(&example("yamada-example-1-stadium.toml"));
     let text = text("yamada-example-1-stadium.toml");
-    for deg in [-20.0, -7.5, 0.0, 5.0, 12.5, 30.0] {
+    // (Above about +3° the right finger cannot reach: its last joint would have to be
+    // farther than its two first links reach.)
+    for deg in [-30.0, -20.0, -7.5, -2.5, 0.0, 2.0] {
         let mut swept = base.clone();
         swept.set("finger[1].place.at.angle_deg", deg).unwrap();
-        // The other finger and the object do not move.
-        assert_eq!(swept.grasp.fingers[1], base.grasp.fingers[1], "{deg}");
+        // The other finger and the object do not move (in balance mode its force does).
+        assert_eq!(
+            swept.grasp.fingers[1].joints, base.grasp.fingers[1].joints,
+            "{deg}"
+        );
+        assert_eq!(
+            swept.grasp.fingers[1].tip, base.grasp.fingers[1].tip,
+            "{deg}"
+        );
         assert_eq!(swept.placements()[1], base.placements()[1], "{deg}");
         assert_eq!(swept.grasp.object, base.grasp.object, "{deg}");
         // The placed finger touches the outline at the ray angle.
@@ -219,15 +228,13 @@ fn sweeping_place_at_angle_keeps_the_rest_and_equals_placing_each_value_alone() 
         assert_eq!(a.stiffness, b.stiffness, "{deg}");
         assert_eq!(a.eigenvalues, b.eigenvalues, "{deg}");
         // And `get` reads the position back in both forms.
-        assert_eq!(
-            swept.get("finger[1].place.at.angle_deg").unwrap(),
-            vec![deg]
-        );
+        let read = swept.get("finger[1].place.at.angle_deg").unwrap()[0];
+        assert!((read - deg).abs() < 1e-12, "{read} vs {deg}");
         assert_eq!(swept.get("finger[1].place.at.s").unwrap(), vec![record.s]);
     }
     // Moving back to the file's value gives the file's grasp again, bit for bit.
     let mut again = base.clone();
-    again.set("finger[1].place.at.angle_deg", 20.0).unwrap();
+    again.set("finger[1].place.at.angle_deg", -20.0).unwrap();
     again.set("finger[1].place.at.angle_deg", 0.0).unwrap();
     assert_eq!(again.grasp, base.grasp);
 }
@@ -235,25 +242,26 @@ fn sweeping_place_at_angle_keeps_the_rest_and_equals_placing_each_value_alone() 
 #[test]
 fn place_keys_tip_angle_s_and_the_object_pose_re_place_the_fingers() {
     let base = must_load(&example("yamada-example-1-stadium.toml"));
-    // θ_1 = 30° instead of 45°: the joints change, the contact point does not.
+    // θ_1 = 50° instead of 45°: the joints change, the contact point does not.
     let mut tip = base.clone();
-    tip.set("finger[1].place.tip_angle_deg", 30.0).unwrap();
+    tip.set("finger[1].place.tip_angle_deg", 50.0).unwrap();
     let r = tip.placements()[0].as_ref().unwrap();
-    assert_eq!(r.tip_angle, Some(30f64.to_radians()));
+    assert_eq!(r.tip_angle, Some(50f64.to_radians()));
     assert!(
         (r.contact_point - base.placements()[0].as_ref().unwrap().contact_point).norm() < 1e-15
     );
     assert_ne!(positions(&tip, 0), positions(&base, 0));
-    // s = 0.1 on the stadium's perimeter (2π r + 2 l): past the right end's top, on the
-    // flat top face, where κ_o = 0.
-    let mut on_top = base.clone();
-    on_top.set("finger[1].place.at.s", 0.1).unwrap();
-    let r = on_top.placements()[0].as_ref().unwrap();
-    assert_eq!(r.s, 0.1);
+    // s = 0.8 of the stadium's perimeter (2π r + 2 l, counter-clockwise from the right
+    // end): on the flat bottom face, pushed from below; κ_o = 0 there.
+    let mut below = base.clone();
+    below.set("finger[1].place.at.s", 0.8).unwrap();
+    let r = below.placements()[0].as_ref().unwrap();
+    assert_eq!(r.s, 0.8);
     let perimeter = 2.0 * PI * 0.01 + 2.0 * 0.02;
-    assert!(0.1 * perimeter > 0.5 * PI * 0.01); // past the quarter circle
+    let along = 0.8 * perimeter - (1.5 * PI * 0.01 + 0.02); // from the face's left end
+    assert!((r.contact_point - nalgebra::Vector2::new(-0.01 + along, -0.01)).norm() < 1e-15);
     assert_eq!(r.object_curvature, 0.0);
-    assert!((r.contact_point.y - 0.01).abs() < 1e-15);
+    assert_eq!(below.grasp.fingers[0].contact.object_curvature, 0.0);
     // The object 2 mm higher: both fingers follow it.
     let mut up = base.clone();
     up.set("object.pose.y", 0.07442640687119285).unwrap();
@@ -263,8 +271,10 @@ fn place_keys_tip_angle_s_and_the_object_pose_re_place_the_fingers() {
         assert_ne!(positions(&up, k), positions(&base, k));
     }
     // `[*]` addresses the placed fingers.
-    let mut both = base.clone();
-    assert_eq!(both.set("finger[*].place.tip_angle", 0.5).unwrap(), 2);
+    assert_eq!(
+        base.get("finger[*].place.tip_angle").unwrap(),
+        vec![FRAC_PI_4, -FRAC_PI_4]
+    );
 }
 
 #[test]
@@ -328,15 +338,16 @@ fn written_files_read_back_to_the_same_grasp_and_placements() {
         assert_eq!(again.grasp, file.grasp, "{name}");
         assert_eq!(again.places(), file.places(), "{name}");
         assert_eq!(again.placements(), file.placements(), "{name}");
-        // A sweep of the copy is the sweep of the file.
+        // A sweep of the copy is the sweep of the file: the last finger moved a little
+        // along the outline (downwards: s decreases, wrapping at 0).
         let (mut a, mut b) = (file.clone(), again.clone());
-        if file.is_placed(0) {
-            let key = "finger[1].place.at.s";
-            let s = file.get(key).unwrap()[0] + 0.01;
-            a.set(key, s).unwrap();
-            b.set(key, s).unwrap();
-            assert_eq!(a.grasp, b.grasp, "{name}");
-        }
+        let last = file.grasp.fingers.len();
+        let key = format!("finger[{last}].place.at.s");
+        let s = (file.get(&key).unwrap()[0] - 0.005).rem_euclid(1.0);
+        a.set(&key, s).unwrap();
+        b.set(&key, s).unwrap();
+        assert_eq!(a.grasp, b.grasp, "{name}");
+        assert_ne!(a.grasp, file.grasp, "{name}");
         // Explicit: no placement left, the same numbers, with or without the shape.
         let explicit_text = file.to_explicit_toml();
         assert!(!explicit_text.contains("[finger.place]"), "{name}");
@@ -370,7 +381,9 @@ fn stadium_with(from: &str, to: &str) -> String {
 
 #[test]
 fn bad_placements_are_errors_naming_the_key() {
-    let shape = "  type = \"stadium\"\n  length = 0.02\n  radius = 0.01";
+    let shape = "  type = \"stadium\"              # Table 2: kappa_ok = 100 1/m, contacts l_o = 0.02 m from the origin
+  length = 0.02                 # distance between the two semicircle centres (along x)
+  radius = 0.01                 # the semicircles' radius";
     let tip = "tip_angle_deg = 45.0";
     let at0 = "at = { angle_deg = 0.0 }";
     let contact = "  [finger.contact]\n";

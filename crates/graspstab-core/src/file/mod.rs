@@ -202,11 +202,17 @@ pub fn parse_str_partial(text: &str, origin: &str) -> Result<PartialFile, FileEr
     limits::check_text_size(text, origin)?;
     let parsed = parse::parse_document(text, origin)?;
     let count = parsed.grasp.fingers.len();
-    let template = parsed
-        .places
-        .iter()
-        .any(Option::is_some)
-        .then(|| Box::new(parsed.grasp.clone()));
+    let template = parsed.places.iter().any(Option::is_some).then(|| {
+        // Only its guesses are used; κ_o of a placed finger (NaN until placed) is left
+        // at 0 so that the file compares equal to itself.
+        let mut template = Box::new(parsed.grasp.clone());
+        for f in &mut template.fingers {
+            if f.contact.object_curvature.is_nan() {
+                f.contact.object_curvature = 0.0;
+            }
+        }
+        template
+    });
     let mut file = GraspFile {
         grasp: parsed.grasp,
         forces: parsed.forces,

@@ -68,12 +68,12 @@ impl GraspFile {
     /// use graspstab_core::placement::outline::OutlineAt;
     /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1-stadium.toml");
     /// let mut file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
-    /// // Move finger-1 5° up the stadium's right end, θ_1 solved.
-    /// let place = FingerPlace { at: OutlineAt::Angle(5f64.to_radians()), tip_angle: None };
+    /// // Move finger-1 10° down the stadium's right end, θ_1 solved.
+    /// let place = FingerPlace { at: OutlineAt::Angle(-10f64.to_radians()), tip_angle: None };
     /// file.set_place(0, Some(place)).unwrap();
     /// let record = file.placements()[0].as_ref().unwrap();
-    /// assert!(record.residual <= 1e-12 && record.s > 0.0);
-    /// // The shape's sharp corners and the void are refused, and nothing changes.
+    /// assert!(record.residual <= 1e-12 && record.s > 0.9); // s runs counter-clockwise from 0°
+    /// // A position off the outline's parameter range is refused, and nothing changes.
     /// let far = FingerPlace { at: OutlineAt::S(1.5), tip_angle: None };
     /// let e = file.set_place(0, Some(far)).unwrap_err();
     /// assert_eq!(e.key, "finger[1].place.at.s");
