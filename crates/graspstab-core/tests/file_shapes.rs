@@ -14,6 +14,36 @@ fn text(name: &str) -> String {
     std::fs::read_to_string(example(name)).unwrap()
 }
 
+/// The example `name` with its fingers not placed: each `[finger.place]` table (whose
+/// guesses are Table 2's posture, which touches) replaced by its tip angle as the tip's
+/// `contact_angle_deg`. For the checks of fingers that must touch the outline by
+/// themselves.
+fn unplaced(name: &str) -> String {
+    let mut out = String::new();
+    let mut tip_angle = None;
+    let mut lines = text(name).lines().map(str::to_owned).collect::<Vec<_>>().into_iter();
+    while let Some(line) = lines.next() {
+        if line.trim_start().starts_with("[finger.place]") {
+            for inner in lines.by_ref() {
+                if inner.trim().is_empty() {
+                    break;
+                }
+                if let Some(v) = inner.trim_start().strip_prefix("tip_angle_deg = ") {
+                    tip_angle = v.split_whitespace().next().map(str::to_owned);
+                }
+            }
+            let theta = tip_angle.take().expect("a tip angle");
+            // Into the tip table, written just before.
+            out.push_str(&format!("  contact_angle_deg = {theta}\n\n"));
+            continue;
+        }
+        out.push_str(&line.replace("at the placement", "at the contact"));
+        out.push('\n');
+    }
+    assert!(!out.lines().any(|l| l.trim_start().starts_with("[finger.place]")));
+    out
+}
+
 /// The largest |entry| difference of two H, relative to the largest entry.
 fn relative_difference(a: &nalgebra::Matrix3<f64>, b: &nalgebra::Matrix3<f64>) -> f64 {
     (a - b).abs().max() / a.abs().max()
@@ -91,7 +121,7 @@ fn shape_files_write_back_to_themselves() {
 
 /// Example 1's fingers (Table 2) with the object replaced by `shape_table`.
 fn with_shape(shape_table: &str) -> String {
-    let t = text("shape-rounded-polygon.toml");
+    let t = unplaced("shape-rounded-polygon.toml");
     let start = t.find("  [object.shape]").unwrap();
     let end = t.find("[forces]").unwrap();
     format!("{}{shape_table}\n\n{}", &t[..start], &t[end..])
@@ -223,7 +253,7 @@ fn bad_shapes_are_errors_naming_the_key() {
 
 #[test]
 fn contacts_off_the_outline_and_missing_pose_are_errors() {
-    let t = text("shape-rounded-polygon.toml");
+    let t = unplaced("shape-rounded-polygon.toml");
     // Missing pose.
     let no_pose = t.replace("pose = { x = 0.0, y = 0.07242640687119285 }", "");
     let e = error_of(&no_pose);
@@ -260,7 +290,7 @@ fn contacts_off_the_outline_and_missing_pose_are_errors() {
 
 #[test]
 fn set_keeps_the_contacts_on_the_outline() {
-    let mut file = load(&example("shape-rounded-polygon.toml")).unwrap();
+    let mut file = parse_str(&unplaced("shape-rounded-polygon.toml"), "unplaced.toml").unwrap();
     // κ_o comes from the shape: setting it is an error.
     let e = file
         .set("finger[1].contact.object_curvature", 5.0)
