@@ -802,27 +802,20 @@ fn the_stiffness_ellipse_covers_neither_the_centre_of_mass_nor_gravity() {
         let svg = draw::grasp_svg(&grasp, Some(&analysis), &options).unwrap();
         let doc = parse(&svg);
         let bbox = |class: &str| -> Box2 {
-            let pts: Vec<(f64, f64)> = doc
+            let boxes: Vec<Box2> = doc
                 .descendants()
                 .filter(|n| n.attribute("class") == Some(class))
-                .flat_map(|n| match n.tag_name().name() {
-                    "circle" => {
-                        let (cx, cy, r) = (attr(&n, "cx"), attr(&n, "cy"), attr(&n, "r"));
-                        vec![(cx - r, cy - r), (cx + r, cy + r)]
-                    }
-                    _ => points_of(&n),
-                })
+                .map(|n| element_box(&n))
                 .collect();
-            assert!(!pts.is_empty(), "no {class}");
-            pts.iter().fold(
+            assert!(!boxes.is_empty(), "no {class}");
+            boxes.iter().fold(boxes[0], |b, e| {
                 [
-                    f64::INFINITY,
-                    f64::INFINITY,
-                    f64::NEG_INFINITY,
-                    f64::NEG_INFINITY,
-                ],
-                |b, p| [b[0].min(p.0), b[1].min(p.1), b[2].max(p.0), b[3].max(p.1)],
-            )
+                    b[0].min(e[0]),
+                    b[1].min(e[1]),
+                    b[2].max(e[2]),
+                    b[3].max(e[3]),
+                ]
+            })
         };
         let ellipse = bbox("stiffness-ellipse");
         for other in ["com", "gravity-arrow"] {

@@ -442,6 +442,68 @@ impl PyGrasp {
         to_mjcf(&self.file.grasp, &options).map_err(|e| self.core_error(py, &e))
     }
 
+    // ---- Finger placement (issue 13) ----
+    /// A copy with finger `finger` (1-based, as `finger[k]` in keys) placed on the object's
+    /// outline (`[object.shape]` needed): at the polar angle `angle` (rad) or `angle_deg`
+    /// of the ray from the object-frame origin, or at the perimeter fraction `s` in
+    /// [0, 1) (exactly one of them), with the round tip's angle θ_k = `tip_angle` (rad) or
+    /// solved when None. The joint positions are solved from this grasp's (the posture
+    /// nearest them), as a file's `[finger.place]` is; `placements` gives the records.
+    ///
+    /// Raises `GraspError` naming the key (`finger[k].place.at.s`, ...) when the finger
+    /// cannot be placed there (no shape, a ray crossing twice, unreachable), `ValueError`
+    /// for a bad finger number or not exactly one position.
+    #[pyo3(signature = (finger, *, angle = None, angle_deg = None, s = None, tip_angle = None))]
+    fn place(
+        &self,
+        py: Python<'_>,
+        finger: usize,
+        angle: Option<f64>,
+        angle_deg: Option<f64>,
+        s: Option<f64>,
+        tip_angle: Option<f64>,
+    ) -> PyResult<Self> {
+        use graspstab_core::placement::grasp::FingerPlace;
+        use graspstab_core::placement::outline::OutlineAt;
+        let n = self.file.grasp.fingers.len();
+        if finger == 0 || finger > n {
+            return Err(PyValueError::new_err(format!(
+                "finger must be 1..={n} (the grasp has {n} fingers), got {finger}"
+            )));
+        }
+        let at = match (angle, angle_deg, s) {
+            (Some(a), None, None) => OutlineAt::Angle(a),
+            (None, Some(d), None) => OutlineAt::Angle(d.to_radians()),
+            (None, None, Some(s)) => OutlineAt::S(s),
+            _ => {
+                return Err(PyValueError::new_err(
+                    "give exactly one of angle, angle_deg and s",
+                ))
+            }
+        };
+        let mut next = self.clone();
+        next.file
+            .set_place(finger - 1, Some(FingerPlace { at, tip_angle }))
+            .map_err(|e| self.error(py, e))?;
+        Ok(next)
+    }
+
+    /// Per finger (file order): its placement record (a dict with `joint_positions`,
+    /// `tip_angle`, `contact_point`, `s`, `object_curvature`, `residual`, as the
+    /// `placement` of `graspstab eval`), or None for a finger that is not placed.
+    #[getter]
+    fn placements(&self, py: Python<'_>) -> PyResult<Vec<Option<PyObject>>> {
+        self.file
+            .placements()
+            .iter()
+            .map(|r| {
+                r.as_ref()
+                    .map(|r| placement_dict(py, r).map(|d| d.into_any().unbind()))
+                    .transpose()
+            })
+            .collect()
+    }
+
     /// The picture of `draw()` for Jupyter; None when the grasp cannot be drawn.
     fn _repr_svg_(&self, py: Python<'_>) -> Option<String> {
         grasp_picture(py, self, &DrawOptions::default()).ok()
@@ -713,4 +775,29 @@ impl PyGrasp {
         }
         self.set_all(py, &pairs)
     }
+}
+
+// ---- Finger placement (issue 13): `Grasp.place`, `Grasp.placements` ----
+
+/// A placement record as a dict: `joint_positions` (array), `tip_angle` (rad or None),
+/// `contact_point` ((2,) array, object frame), `s`, `object_curvature`, `residual`.
+fn placement_dict<'py>(
+    py: Python<'py>,
+    r: &graspstab_core::placement::grasp::PlacementRecord,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let n = r.joint_positions.len();
+    d.set_item(
+        "joint_positions",
+        array(py, r.joint_positions.clone(), &[n])?,
+    )?;
+    d.set_item("tip_angle", r.tip_angle)?;
+    d.set_item(
+        "contact_point",
+        array(py, vec![r.contact_point.x, r.contact_point.y], &[2])?,
+    )?;
+    d.set_item("s", r.s)?;
+    d.set_item("object_curvature", r.object_curvature)?;
+    d.set_item("residual", r.residual)?;
+    Ok(d)
 }

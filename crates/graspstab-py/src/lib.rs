@@ -19,6 +19,7 @@ mod draw;
 mod errors;
 mod grasp;
 mod optimize;
+mod shape;
 
 use pyo3::prelude::*;
 
@@ -31,6 +32,7 @@ fn _graspstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<analysis::PyFingerResult>()?;
     m.add_class::<batch::PyBatchResult>()?;
     m.add_class::<constant_force::PyConstantForce>()?;
+    m.add_class::<shape::PyShape>()?;
     m.add_function(wrap_pyfunction!(grasp::load, m)?)?;
     m.add_function(wrap_pyfunction!(grasp::loads, m)?)?;
     m.add_function(wrap_pyfunction!(grasp::from_dict, m)?)?;

@@ -25,6 +25,7 @@ __all__ = [
     "OnError",
     "Pose",
     "REASONS",
+    "Shape",
     "Simulation",
     "StiffnessMeasurement",
     "Terms",
@@ -371,6 +372,42 @@ class ForceOptimum:
     def analysis(self) -> Analysis: ...
 
 @final
+class Shape:
+    """An object outline in the object frame (metres), counter-clockwise around its interior."""
+    @staticmethod
+    def circle(radius: float) -> Shape:
+        """A circle of `radius` centred on the origin."""
+    @staticmethod
+    def ellipse(a: float, b: float) -> Shape:
+        """An ellipse with semi-axes `a` (x) and `b` (y), centred on the origin."""
+    @staticmethod
+    def stadium(length: float, radius: float) -> Shape:
+        """Semicircles of `radius` at (+-length/2, 0) joined by flat faces."""
+    @staticmethod
+    def rectangle(w: float, h: float, corner_radius: float = ...) -> Shape:
+        """A `w` x `h` rectangle centred on the origin with rounded corners."""
+    @staticmethod
+    def polygon(points: ArrayLike, corner_radius: float = ...) -> Shape:
+        """A simple counter-clockwise polygon with filleted vertices."""
+    @staticmethod
+    def spline(points: ArrayLike) -> Shape:
+        """The closed periodic C2 cubic spline through `points`."""
+    def at_s(self, s: float) -> Dict[str, Any]:
+        """The outline point at parameter `s` in [0, 1)."""
+    def at_angle(self, phi: float) -> Dict[str, Any]:
+        """Where the ray from the origin at angle `phi` crosses the outline."""
+    @property
+    def perimeter(self) -> float:
+        """The perimeter (m)."""
+    @property
+    def size(self) -> float:
+        """The largest distance from the origin to the outline (m)."""
+    def signed_distance(self, x: float, y: float) -> float:
+        """The signed distance from (x, y) to the outline (m), < 0 inside."""
+    def polyline(self, n: int = ...) -> FloatArray:
+        """About `n` points along the outline as an (N, 2) array."""
+
+@final
 class Grasp:
     """A planar grasp (a grasp file in memory), SI units, poses in the base frame."""
 
@@ -412,6 +449,19 @@ class Grasp:
         zoom: Literal["auto", "on", "off"] = ...,
     ) -> str:
         """The grasp as SVG text (metres, base frame)."""
+    def place(
+        self,
+        finger: int,
+        *,
+        angle: Optional[float] = ...,
+        angle_deg: Optional[float] = ...,
+        s: Optional[float] = ...,
+        tip_angle: Optional[float] = ...,
+    ) -> Grasp:
+        """A copy with finger `finger` (1-based) placed on the object's outline."""
+    @property
+    def placements(self) -> List[Optional[Dict[str, Any]]]:
+        """Per finger its placement record, or None when not placed."""
     def to_mjcf(
         self,
         *,
