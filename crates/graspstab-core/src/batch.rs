@@ -35,6 +35,8 @@
 //! assert!(r.eigenvalues[6].is_nan()); // row 2 has no numbers
 //! ```
 
+use crate::analysis::lanes::kernel::{self, Row, Sample, Template, MAX_FINGERS};
+use crate::analysis::lanes::{F64x4, Real};
 use crate::analysis::{
     sample_values_pass, validate, Evaluator, GraspAnalysis, Options, ReasonCodes,
 };
@@ -437,6 +439,33 @@ impl<'a> Rows<'a> {
         self.errors[i] = None;
     }
 
+    /// Row `i` (local) from lane `lane` of the lanes' `row`.
+    #[inline(always)]
+    fn write_lane<T: Real>(&mut self, i: usize, row: &Row<T>, lane: usize) {
+        for r in 0..3 {
+            for c in 0..3 {
+                self.stiffness[9 * i + 3 * r + c] = row.stiffness[r][c].lane(lane);
+                self.eigenvectors[9 * i + 3 * r + c] = row.eigenvectors[r][c].lane(lane);
+            }
+            self.wrench[3 * i + r] = row.wrench[r].lane(lane);
+            self.eigenvalues[3 * i + r] = row.eigenvalues[r].lane(lane);
+        }
+        let reasons = row.reason_codes(lane);
+        self.stable[i] = reasons.is_empty();
+        self.equilibrium[i] = T::mask_lane(row.equilibrium, lane);
+        self.reasons[i] = reasons;
+        for k in 0..self.fingers {
+            for l in 0..3 {
+                self.joint_torques[self.joints * i + 3 * k + l] =
+                    row.joint_torques[k][l].lane(lane);
+            }
+            self.finger_condition_min[self.fingers * i + k] = row.condition[k].lane(lane);
+            self.forces[2 * self.fingers * i + 2 * k] = row.forces[k][0].lane(lane);
+            self.forces[2 * self.fingers * i + 2 * k + 1] = row.forces[k][1].lane(lane);
+        }
+        self.errors[i] = None;
+    }
+
     /// Row `i` (local) of a sample that failed.
     fn write_error(&mut self, i: usize, error: GraspError) {
         self.stiffness[9 * i..9 * i + 9].fill(f64::NAN);
@@ -453,7 +482,28 @@ impl<'a> Rows<'a> {
     }
 }
 
-/// The samples of one chunk, on one copy of the grasp with one evaluator.
+/// The samples of one chunk: by the SIMD lanes ([`crate::analysis::lanes`]) when the
+/// template's structure allows it, each sample the lanes defer and every sample of any
+/// other template by the scalar path ([`ScalarSamples`]).
+fn evaluate_chunk(grasp: &Grasp, inputs: &BatchInputs, options: &Options, mut rows: Rows) {
+    let mut scalar = ScalarSamples::new(grasp, options);
+    match Template::new(grasp, options, inputs.grip.is_some()) {
+        Some(template) => {
+            let mut deferred = Vec::new();
+            lane_rows(&template, grasp, inputs, &mut rows, &mut deferred);
+            for i in deferred {
+                scalar.evaluate(inputs, &mut rows, i);
+            }
+        }
+        None => {
+            for i in 0..rows.len {
+                scalar.evaluate(inputs, &mut rows, i);
+            }
+        }
+    }
+}
+
+/// The scalar path of a chunk, on one copy of the grasp with one evaluator.
 ///
 /// A sample changes only its object mass, joint positions, link masses and (with a grip)
 /// contact forces, so the template's other inputs are validated once per chunk: when the
@@ -461,28 +511,135 @@ impl<'a> Rows<'a> {
 /// [`sample_values_pass`] (the same checks on just those values), the sample's grasp
 /// passes [`validate`] too and is analysed without validating it again. Otherwise
 /// the sample goes through [`Evaluator::evaluate`], whose error it then gets.
-fn evaluate_chunk(grasp: &Grasp, inputs: &BatchInputs, options: &Options, mut rows: Rows) {
-    let mut work = grasp.clone();
-    let mut evaluator = Evaluator::new(*options);
-    let template_valid = validate(grasp, None).is_ok();
-    for i in 0..rows.len {
+struct ScalarSamples {
+    work: Grasp,
+    evaluator: Evaluator,
+    template_valid: bool,
+}
+
+impl ScalarSamples {
+    fn new(grasp: &Grasp, options: &Options) -> Self {
+        ScalarSamples {
+            work: grasp.clone(),
+            evaluator: Evaluator::new(*options),
+            template_valid: validate(grasp, None).is_ok(),
+        }
+    }
+
+    /// Row `i` (local) of `rows`.
+    fn evaluate(&mut self, inputs: &BatchInputs, rows: &mut Rows, i: usize) {
         let sample = rows.first + i;
-        apply_sample(&mut work, inputs, sample, rows.joints);
+        let work = &mut self.work;
+        apply_sample(work, inputs, sample, rows.joints);
         let result = match inputs.grip {
-            Some(grip) => forces::balance(&mut work, grip[sample]),
+            Some(grip) => forces::balance(work, grip[sample]),
             None => Ok(()),
         }
         .and_then(|()| {
-            if template_valid && sample_values_pass(&work) {
-                evaluator.evaluate_prevalidated(&work)
+            if self.template_valid && sample_values_pass(work) {
+                self.evaluator.evaluate_prevalidated(work)
             } else {
-                evaluator.evaluate(&work)
+                self.evaluator.evaluate(work)
             }
         });
         match result {
             Ok(analysis) => rows.write(i, analysis),
             Err(e) => rows.write_error(i, e),
         }
+    }
+}
+
+/// Every row of `rows` by the lanes, four samples at a time, with 256-bit AVX2
+/// instructions where the CPU has them (checked at run time: the shipped binaries and
+/// wheels target any x86-64) and SSE2 otherwise. The rows the lanes defer are pushed to
+/// `deferred` (unwritten).
+fn lane_rows(
+    template: &Template,
+    grasp: &Grasp,
+    inputs: &BatchInputs,
+    rows: &mut Rows,
+    deferred: &mut Vec<usize>,
+) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2, checked just now.
+            unsafe { lane_rows_avx2(template, grasp, inputs, rows, deferred) };
+            return;
+        }
+    }
+    lane_rows_with::<F64x4>(template, grasp, inputs, rows, deferred);
+}
+
+/// [`lane_rows_with`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn lane_rows_avx2(
+    template: &Template,
+    grasp: &Grasp,
+    inputs: &BatchInputs,
+    rows: &mut Rows,
+    deferred: &mut Vec<usize>,
+) {
+    lane_rows_with::<F64x4>(template, grasp, inputs, rows, deferred);
+}
+
+/// The rows of `rows` in groups of `T::LANES` samples (the last group padded with its
+/// last sample, whose copies are not written).
+#[inline(always)]
+fn lane_rows_with<T: Real>(
+    template: &Template,
+    grasp: &Grasp,
+    inputs: &BatchInputs,
+    rows: &mut Rows,
+    deferred: &mut Vec<usize>,
+) {
+    let joints = 3 * template.fingers();
+    let template_joints = || grasp.fingers.iter().flat_map(|f| f.joints.iter());
+    let mut default_q = [0.0; 3 * MAX_FINGERS];
+    let mut default_m = [0.0; 3 * MAX_FINGERS];
+    for (l, j) in template_joints().enumerate() {
+        default_q[l] = j.position;
+        default_m[l] = j.mass;
+    }
+    let mut q = [T::splat(0.0); 3 * MAX_FINGERS];
+    let mut m = [T::splat(0.0); 3 * MAX_FINGERS];
+    let (first, len) = (rows.first, rows.len);
+    let mut start = 0;
+    while start < len {
+        let lanes = (len - start).min(T::LANES);
+        let sample = |lane: usize| first + start + lane.min(lanes - 1);
+        let per_joint = |values: Option<&[f64]>, default: &[f64], out: &mut [T]| {
+            for l in 0..joints {
+                out[l] = match values {
+                    Some(v) => T::from_fn(|lane| v[joints * sample(lane) + l]),
+                    None => T::splat(default[l]),
+                };
+            }
+        };
+        per_joint(inputs.joint_positions, &default_q, &mut q);
+        per_joint(inputs.link_masses, &default_m, &mut m);
+        let per_sample = |values: Option<&[f64]>, default: f64| match values {
+            Some(v) => T::from_fn(|lane| v[sample(lane)]),
+            None => T::splat(default),
+        };
+        let row = kernel::evaluate(
+            template,
+            &Sample {
+                positions: &q[..joints],
+                link_masses: &m[..joints],
+                object_mass: per_sample(inputs.object_mass, grasp.object.mass),
+                grip: per_sample(inputs.grip, 0.0),
+            },
+        );
+        for lane in 0..lanes {
+            if T::mask_lane(row.fallback, lane) {
+                deferred.push(start + lane);
+            } else {
+                rows.write_lane(start + lane, &row, lane);
+            }
+        }
+        start += T::LANES;
     }
 }
 
@@ -510,6 +667,7 @@ fn apply_sample(work: &mut Grasp, inputs: &BatchInputs, sample: usize, joints: u
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::analysis::analyse;
     use crate::examples::yamada_example;
 
     fn example1_positions(n: usize) -> Vec<f64> {
@@ -545,41 +703,7 @@ mod tests {
         };
         let r = evaluate_batch(&grasp, &inputs, &Options::default()).unwrap();
         assert_eq!(r.error_count(), 0);
-        let mut ev = Evaluator::new(Options::default());
-        for i in [0, 1, 17, 150, n - 1] {
-            let mut g = grasp.clone();
-            apply_sample(&mut g, &inputs, i, 6);
-            forces::balance(&mut g, grip[i]).unwrap();
-            let a = ev.evaluate(&g).unwrap();
-            assert_eq!(
-                &r.stiffness[9 * i..9 * i + 9],
-                a.stiffness.transpose().as_slice()
-            );
-            assert_eq!(&r.eigenvalues[3 * i..3 * i + 3], a.eigenvalues.as_slice());
-            let v = &r.eigenvectors[9 * i..9 * i + 9];
-            assert_eq!(
-                [v[0], v[3], v[6]],
-                [
-                    a.eigenvectors[(0, 0)],
-                    a.eigenvectors[(1, 0)],
-                    a.eigenvectors[(2, 0)]
-                ]
-            );
-            assert_eq!(&r.wrench[3 * i..3 * i + 3], a.wrench.as_slice());
-            assert_eq!(r.stable[i], a.stable());
-            assert_eq!(r.joint_torques[6 * i + 4], a.fingers[1].joint_torques[1]);
-            assert_eq!(
-                r.finger_condition_min[2 * i + 1],
-                a.fingers[1].condition.min_eigenvalue()
-            );
-            for k in 0..2 {
-                // The re-balanced forces of this sample.
-                assert_eq!(
-                    &r.forces[4 * i + 2 * k..4 * i + 2 * k + 2],
-                    a.fingers[k].force.as_slice()
-                );
-            }
-        }
+        assert_rows_equal_fresh_evaluations(&grasp, &inputs, "example 1");
     }
 
     #[test]
@@ -631,15 +755,31 @@ mod tests {
         assert!(r.eigenvalues[3 * 21..3 * 22].iter().all(|v| v.is_finite()));
     }
 
+    /// `got` equals `want` within 1e-13 of the largest magnitude in `want` (both NaN
+    /// where `want` is).
+    fn assert_close(got: &[f64], want: &[f64], what: &str) {
+        let scale = want.iter().fold(0.0_f64, |m, v| m.max(v.abs())).max(1e-300);
+        for (g, w) in got.iter().zip(want) {
+            assert!(
+                (g - w).abs() <= 1e-13 * scale || (g.is_nan() && w.is_nan()),
+                "{what}: {got:?} vs {want:?}"
+            );
+        }
+        assert_eq!(got.len(), want.len(), "{what}");
+    }
+
     /// Asserts that every row of the batch equals a fresh [`Evaluator::evaluate`] of the
     /// sample's grasp, built as `apply_sample` does (and balanced with the sample's grip):
-    /// the numbers bit for bit, the errors exactly (as their `Debug` text).
+    /// the numbers within 1e-13 of the largest entry of each quantity (the lanes compute
+    /// them in another order, and their sin/cos is not libm's), the eigenvectors within
+    /// round-off over the eigenvalue gap, the verdict, reasons and errors exactly (the
+    /// errors as their `Debug` text).
     fn assert_rows_equal_fresh_evaluations(grasp: &Grasp, inputs: &BatchInputs, what: &str) {
         let r = evaluate_batch(grasp, inputs, &Options::default()).unwrap();
         let joints = r.joints;
-        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         let mut ev = Evaluator::new(Options::default());
         for i in 0..r.len {
+            let what = format!("{what}, sample {i}");
             let mut g = grasp.clone();
             apply_sample(&mut g, inputs, i, joints);
             let fresh = match inputs.grip {
@@ -649,34 +789,45 @@ mod tests {
             .and_then(|()| ev.evaluate(&g));
             match fresh {
                 Ok(a) => {
-                    assert_eq!(r.errors[i], None, "{what}, sample {i}");
-                    let mut row = GraspAnalysis::default();
-                    row.stiffness
-                        .copy_from_slice(&r.stiffness[9 * i..9 * i + 9]);
-                    assert_eq!(
-                        bits(row.stiffness.transpose().as_slice()),
-                        bits(a.stiffness.as_slice()),
-                        "{what}, sample {i}"
+                    assert_eq!(r.errors[i], None, "{what}");
+                    assert_close(
+                        &r.stiffness[9 * i..9 * i + 9],
+                        a.stiffness.transpose().as_slice(),
+                        &format!("{what}: H"),
                     );
-                    assert_eq!(
-                        bits(&r.eigenvalues[3 * i..3 * i + 3]),
-                        bits(a.eigenvalues.as_slice()),
-                        "{what}, sample {i}"
+                    assert_close(
+                        &r.eigenvalues[3 * i..3 * i + 3],
+                        a.eigenvalues.as_slice(),
+                        &format!("{what}: eigenvalues"),
                     );
-                    assert_eq!(
-                        bits(&r.wrench[3 * i..3 * i + 3]),
-                        bits(a.wrench.as_slice()),
-                        "{what}, sample {i}"
+                    let e = a.eigenvalues;
+                    for c in 0..3 {
+                        let gap = (0..3)
+                            .filter(|&j| j != c)
+                            .map(|j| (e[j] - e[c]).abs())
+                            .fold(f64::INFINITY, f64::min);
+                        for row in 0..3 {
+                            let d = r.eigenvectors[9 * i + 3 * row + c] - a.eigenvectors[(row, c)];
+                            assert!(
+                                d.abs() <= 1e-14 * e.amax() / gap + 1e-15,
+                                "{what}: eigenvector {c} differs by {d:e}"
+                            );
+                        }
+                    }
+                    assert_close(
+                        &r.wrench[3 * i..3 * i + 3],
+                        a.wrench.as_slice(),
+                        &format!("{what}: G"),
                     );
                     let torques: Vec<f64> = a
                         .fingers
                         .iter()
                         .flat_map(|f| f.joint_torques.iter().copied())
                         .collect();
-                    assert_eq!(
-                        bits(&r.joint_torques[joints * i..joints * (i + 1)]),
-                        bits(&torques),
-                        "{what}, sample {i}"
+                    assert_close(
+                        &r.joint_torques[joints * i..joints * (i + 1)],
+                        &torques,
+                        &format!("{what}: torques"),
                     );
                     let forces: Vec<f64> = a
                         .fingers
@@ -684,21 +835,28 @@ mod tests {
                         .flat_map(|f| [f.force.x, f.force.y])
                         .collect();
                     let fingers = r.fingers;
-                    assert_eq!(
-                        bits(&r.forces[2 * fingers * i..2 * fingers * (i + 1)]),
-                        bits(&forces),
-                        "{what}, sample {i}"
+                    assert_close(
+                        &r.forces[2 * fingers * i..2 * fingers * (i + 1)],
+                        &forces,
+                        &format!("{what}: forces"),
                     );
-                    assert_eq!(r.stable[i], a.stable(), "{what}, sample {i}");
-                    assert_eq!(r.equilibrium[i], a.equilibrium, "{what}, sample {i}");
-                    assert_eq!(r.reasons[i], a.reason_codes(), "{what}, sample {i}");
+                    for (k, f) in a.fingers.iter().enumerate() {
+                        assert_close(
+                            &[r.finger_condition_min[fingers * i + k]],
+                            &[f.condition.min_eigenvalue()],
+                            &format!("{what}: condition {k}"),
+                        );
+                    }
+                    assert_eq!(r.stable[i], a.stable(), "{what}");
+                    assert_eq!(r.equilibrium[i], a.equilibrium, "{what}");
+                    assert_eq!(r.reasons[i], a.reason_codes(), "{what}");
                 }
                 Err(e) => {
                     // As text: an error holding a NaN value is not `==` to itself.
                     assert_eq!(
                         r.errors[i].as_ref().map(|e| format!("{e:?}")),
                         Some(format!("{e:?}")),
-                        "{what}, sample {i}"
+                        "{what}"
                     );
                     assert!(r.stiffness[9 * i..9 * i + 9].iter().all(|v| v.is_nan()));
                     assert!(!r.stable[i] && !r.equilibrium[i] && r.reasons[i].is_empty());
@@ -786,6 +944,210 @@ mod tests {
             r.errors[10],
             Some(GraspError::SingularJacobian { .. })
         ));
+    }
+
+    /// Random Example-1-like samples (positions within ±`spread` rad of the paper's,
+    /// masses as in `benches/support/samples.rs`).
+    fn random_samples(grasp: &Grasp, n: usize, seed: u64, spread: f64) -> [Vec<f64>; 4] {
+        let base: Vec<f64> = grasp
+            .fingers
+            .iter()
+            .flat_map(|f| f.joints.iter().map(|j| j.position))
+            .collect();
+        let mut state = seed | 1;
+        let mut uniform = move || {
+            state ^= state >> 12;
+            state ^= state << 25;
+            state ^= state >> 27;
+            (state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut q = Vec::new();
+        let mut links = Vec::new();
+        let mut mass = Vec::new();
+        let mut grip = Vec::new();
+        for _ in 0..n {
+            q.extend(base.iter().map(|q| q + 2.0 * spread * (uniform() - 0.5)));
+            links.extend(base.iter().map(|_| 0.02 + 0.04 * uniform()));
+            mass.push(uniform());
+            grip.push(2.0 + 18.0 * uniform());
+        }
+        [q, links, mass, grip]
+    }
+
+    /// The rows the lanes defer to the scalar path, on one chunk of every row.
+    fn deferred_rows(grasp: &Grasp, inputs: &BatchInputs) -> Option<Vec<usize>> {
+        let template = Template::new(grasp, &Options::default(), inputs.grip.is_some())?;
+        let joints = grasp.fingers.iter().map(|f| f.joints.len()).sum();
+        let mut out = BatchResults::default();
+        out.resize(
+            sample_count(inputs, joints).unwrap(),
+            grasp.fingers.len(),
+            joints,
+        );
+        let mut deferred = Vec::new();
+        lane_rows(
+            &template,
+            grasp,
+            inputs,
+            &mut Rows::whole(&mut out),
+            &mut deferred,
+        );
+        Some(deferred)
+    }
+
+    /// The structures the lanes cover: Examples 1-6 (every finger three revolute joints,
+    /// rolling), a prismatic joint, three fingers, friction, a template length, the
+    /// structural terms are all evaluated by the lanes for almost every sample, and every
+    /// row equals the scalar path's.
+    #[test]
+    fn lanes_agree_with_the_scalar_path_on_random_batches() {
+        let mut prismatic = yamada_example(1, 0.5).unwrap();
+        prismatic.fingers[0].joints[2].kind = crate::model::JointKind::Prismatic;
+        prismatic.fingers[0].joints[2].position = 0.01;
+        let mut three = yamada_example(3, 0.2).unwrap();
+        let mut extra = three.fingers[1].clone();
+        extra.name = "finger-3".into();
+        extra.base = crate::se2::Pose::new(0.0, -0.1, 1.2) * extra.base;
+        three.fingers.push(extra);
+        let mut friction = yamada_example(1, 0.5).unwrap();
+        friction.fingers[0].contact.friction = Some(0.3);
+        friction.fingers[1].contact.friction = Some(0.05);
+        friction.length = Some(0.05);
+        let mut templates: Vec<(String, Grasp)> = (1..=6)
+            .map(|e| (format!("example {e}"), yamada_example(e, 0.5).unwrap()))
+            .collect();
+        templates.push(("prismatic".into(), prismatic));
+        templates.push(("friction and length".into(), friction));
+        let mut total = (0, 0);
+        for (name, grasp) in &templates {
+            for (seed, spread) in [(1u64, 0.05), (2, 0.3)] {
+                let [q, links, mass, grip] = random_samples(grasp, 203, seed, spread);
+                let all = BatchInputs {
+                    joint_positions: Some(&q),
+                    object_mass: Some(&mass),
+                    link_masses: Some(&links),
+                    grip: Some(&grip),
+                };
+                let fixed = BatchInputs { grip: None, ..all };
+                for (kind, inputs) in [("balanced", &all), ("fixed forces", &fixed)] {
+                    let what = format!("{name}, {kind}, spread {spread}");
+                    assert_rows_equal_fresh_evaluations(grasp, inputs, &what);
+                    let deferred = deferred_rows(grasp, inputs).expect("the lanes cover it");
+                    total = (total.0 + deferred.len(), total.1 + 203);
+                }
+            }
+        }
+        // Three fingers cannot be balanced by Example 3's pair alone: fixed forces only.
+        let [q, links, mass, _] = random_samples(&three, 101, 3, 0.05);
+        let inputs = BatchInputs {
+            joint_positions: Some(&q),
+            object_mass: Some(&mass),
+            link_masses: Some(&links),
+            grip: None,
+        };
+        assert_rows_equal_fresh_evaluations(&three, &inputs, "three fingers");
+        assert!(deferred_rows(&three, &inputs).is_some());
+        let structural = Options {
+            terms: crate::analysis::Terms::Structural,
+            ..Options::default()
+        };
+        assert!(Template::new(&templates[0].1, &structural, true).is_some());
+        // The lanes evaluate nearly every sample themselves.
+        eprintln!("lanes deferred {} of {} random samples", total.0, total.1);
+        assert!(total.0 * 50 < total.1, "{total:?}");
+    }
+
+    /// Samples within 1e-14 relative of the mass at which Example 1's rotational scaled
+    /// eigenvalue crosses zero (Section 4.1): the lanes defer them, so the verdicts are
+    /// the scalar path's, and those beyond the band are the lanes' own.
+    #[test]
+    fn samples_near_a_verdict_threshold_get_the_scalar_verdict() {
+        let grasp = yamada_example(1, 0.0).unwrap();
+        let margin = |m: f64| {
+            let mut g = grasp.clone();
+            g.object.mass = m;
+            forces::balance(&mut g, 10.0).unwrap();
+            analyse(&g, &Options::default()).unwrap().scaled_eigenvalues[0]
+        };
+        let (mut lo, mut hi) = (0.0, 1.0);
+        assert!(margin(lo) > 0.0 && margin(hi) < 0.0);
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            if margin(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let mass: Vec<f64> = (-40..40)
+            .map(|k| lo * (1.0 + k as f64 * 2.5e-15))
+            .chain([0.5 * lo, 1.5 * lo])
+            .collect();
+        let grip = vec![10.0; mass.len()];
+        let inputs = BatchInputs {
+            object_mass: Some(&mass),
+            grip: Some(&grip),
+            ..Default::default()
+        };
+        assert_rows_equal_fresh_evaluations(&grasp, &inputs, "near the tipping mass");
+        let deferred = deferred_rows(&grasp, &inputs).unwrap();
+        eprintln!(
+            "near the tipping mass: {} of {} deferred",
+            deferred.len(),
+            mass.len()
+        );
+        assert!(deferred.len() >= 40, "{deferred:?}");
+        assert!(!deferred.contains(&80) && !deferred.contains(&81));
+        let r = evaluate_batch(&grasp, &inputs, &Options::default()).unwrap();
+        assert!(r.stable[80] && !r.stable[81]);
+    }
+
+    /// The kernel's `f64` instance (one grasp, libm's sin/cos) and its four-lane instance
+    /// give the same rows within round-off.
+    #[test]
+    fn the_one_lane_and_four_lane_kernels_agree() {
+        let grasp = yamada_example(2, 0.3).unwrap();
+        let [q, links, mass, grip] = random_samples(&grasp, 37, 9, 0.2);
+        let inputs = BatchInputs {
+            joint_positions: Some(&q),
+            object_mass: Some(&mass),
+            link_masses: Some(&links),
+            grip: Some(&grip),
+        };
+        let template = Template::new(&grasp, &Options::default(), true).unwrap();
+        let run = |four: bool| {
+            let mut out = BatchResults::default();
+            out.resize(37, 2, 6);
+            let mut deferred = Vec::new();
+            let mut rows = Rows::whole(&mut out);
+            if four {
+                lane_rows_with::<F64x4>(&template, &grasp, &inputs, &mut rows, &mut deferred);
+            } else {
+                lane_rows_with::<f64>(&template, &grasp, &inputs, &mut rows, &mut deferred);
+            }
+            (out, deferred)
+        };
+        let (one, d1) = run(false);
+        let (four, d4) = run(true);
+        assert_eq!(d1, d4);
+        for i in (0..37).filter(|i| !d1.contains(i)) {
+            assert_close(
+                &four.stiffness[9 * i..9 * i + 9],
+                &one.stiffness[9 * i..9 * i + 9],
+                "H",
+            );
+            assert_close(
+                &four.eigenvalues[3 * i..3 * i + 3],
+                &one.eigenvalues[3 * i..3 * i + 3],
+                "λ",
+            );
+            assert_close(
+                &four.forces[4 * i..4 * i + 4],
+                &one.forces[4 * i..4 * i + 4],
+                "f",
+            );
+            assert_eq!(four.reasons[i], one.reasons[i]);
+        }
     }
 
     #[test]

@@ -14,6 +14,7 @@ mod chain;
 mod finger;
 pub mod general;
 mod grasp;
+pub(crate) mod lanes;
 pub mod margin;
 pub mod sensitivity;
 mod validate;
