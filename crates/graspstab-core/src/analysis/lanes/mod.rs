@@ -18,6 +18,9 @@
 //! the `libm` ones of the scalar path: `tests::lane_sin_cos_is_within_two_ulp_of_libm`
 //! bounds the difference.
 
+// Index loops over rows and columns mirror the matrix formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 pub(crate) mod eigen;
 pub(crate) mod kernel;
 
@@ -299,8 +302,8 @@ impl Real for F64x4 {
     }
     #[inline(always)]
     fn is_finite(self) -> M64x4 {
-        // x − x is 0 for a finite x and NaN for ±∞ and NaN.
-        let zero = self - self;
+        // x · 0 is 0 for a finite x and NaN for ±∞ and NaN.
+        let zero = self * F64x4::splat(0.0);
         compare!(zero, zero, ==)
     }
     #[inline(always)]
