@@ -46,17 +46,24 @@ def test_batch_equals_loop(balanced: gs.Grasp) -> None:
     assert r.forces.shape == (n, 2, 2)
     assert r.stable.dtype == np.bool_
     assert r.ok.all() and r.errors == []
+    # The batch evaluates four grasps per SIMD instruction (another order of the same
+    # operations, another sin/cos): equal within 1e-13 of the largest entry of each
+    # quantity, G within round-off of the forces that cancel in it.
+    def close(x, y, atol=None):
+        y = np.asarray(y)
+        np.testing.assert_allclose(x, y, rtol=0, atol=atol if atol is not None else 1e-13 * np.abs(y).max())
+
     for i, a in enumerate(loop_reference(balanced, q, m, grip, ml)):
-        np.testing.assert_array_equal(r.stiffness[i], a.stiffness)
-        np.testing.assert_array_equal(r.wrench[i], a.wrench)
-        np.testing.assert_array_equal(r.eigenvalues[i], a.eigenvalues)
-        np.testing.assert_array_equal(r.eigenvectors[i], a.eigenvectors)
+        close(r.stiffness[i], a.stiffness)
+        close(r.wrench[i], a.wrench, atol=1e-12)
+        close(r.eigenvalues[i], a.eigenvalues)
+        close(r.eigenvectors[i], a.eigenvectors, atol=1e-9)
         assert r.stable[i] == a.stable
         assert r.equilibrium[i] == a.equilibrium and r.reason_flags[i] == flags_of(a)
         for k, f in enumerate(a.fingers):
-            np.testing.assert_array_equal(r.joint_torques[i, k], f.joint_torques)
-            assert r.condition_min_eigenvalue[i, k] == f.stability_condition_eigenvalues.min()
-            np.testing.assert_array_equal(r.forces[i, k], f.force)  # re-balanced per row
+            close(r.joint_torques[i, k], f.joint_torques)
+            assert r.condition_min_eigenvalue[i, k] == pytest.approx(f.stability_condition_eigenvalues.min(), rel=1e-11)
+            close(r.forces[i, k], f.force)  # re-balanced per row
 
 
 def test_batch_one_mass_for_all_links_and_explicit_forces(example1_file: Path) -> None:
@@ -81,7 +88,8 @@ def test_batch_in_structural_terms(balanced: gs.Grasp) -> None:
     r = gs.evaluate_batch(balanced, object_mass=[0.1, 0.2], terms="structural")
     h = balanced.copy()
     h.object_mass = 0.2
-    np.testing.assert_array_equal(r.stiffness[1], h.evaluate(terms="structural").stiffness)
+    want = h.evaluate(terms="structural").stiffness
+    np.testing.assert_allclose(r.stiffness[1], want, rtol=0, atol=1e-13 * np.abs(want).max())
 
 
 def test_batch_row_errors(balanced: gs.Grasp) -> None:
