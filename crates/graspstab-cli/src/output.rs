@@ -75,37 +75,12 @@ fn write_bytes_to(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
 }
 
 /// The paths (`fingers[0].stiffness[1][2]`, 0-based) of every NaN or infinite number in
-/// `value`. serde_json would silently print them as `null`; the commands refuse instead.
+/// `value` ([`graspstab_core::report::non_finite`]). serde_json would silently print them
+/// as `null`; the commands refuse instead.
 pub fn non_finite_paths<T: Serialize>(value: &T) -> Vec<String> {
-    // TOML keeps NaN and infinities as numbers (serde_json does not), so the serialised
-    // tree can be searched for them.
-    let mut found = Vec::new();
-    match toml::Value::try_from(value) {
-        Ok(tree) => collect_non_finite(&tree, String::new(), &mut found),
-        Err(e) => found.push(format!("(the output cannot be checked: {e})")),
-    }
-    found
-}
-
-fn collect_non_finite(value: &toml::Value, path: String, found: &mut Vec<String>) {
-    match value {
-        toml::Value::Float(x) if !x.is_finite() => found.push(path),
-        toml::Value::Array(items) => {
-            for (i, item) in items.iter().enumerate() {
-                collect_non_finite(item, format!("{path}[{i}]"), found);
-            }
-        }
-        toml::Value::Table(table) => {
-            for (key, item) in table {
-                let child = if path.is_empty() {
-                    key.clone()
-                } else {
-                    format!("{path}.{key}")
-                };
-                collect_non_finite(item, child, found);
-            }
-        }
-        _ => {}
+    match graspstab_core::report::non_finite(value, "") {
+        Ok(found) => found.into_iter().map(|n| n.path).collect(),
+        Err(e) => vec![format!("(the output cannot be checked: {e})")],
     }
 }
 

@@ -524,3 +524,142 @@ impl GraspReport {
         self
     }
 }
+
+/// A NaN or an infinity found by [`non_finite`]: where it is, and which it is.
+#[cfg(feature = "toml")]
+#[derive(Clone, Debug)]
+pub struct NonFinite {
+    /// Its path in the serialised value: keys joined by `.`, sequence elements as `[i]`
+    /// (0-based), after the `root` given to [`non_finite`] (`report.fingers[0].force[1]`).
+    pub path: String,
+    /// The number itself: NaN, `inf` or `-inf`.
+    pub value: f64,
+}
+
+#[cfg(feature = "toml")]
+impl std::fmt::Display for NonFinite {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} = {}", self.path, self.value)
+    }
+}
+
+/// Every NaN or infinity in `value` once serialised, with its path (sequences from
+/// element 0, a table's keys in the order of TOML's map type). JSON cannot hold them
+/// (serde_json writes `null` in their place, silently), so output that must be finite
+/// is checked with this before it is written. Paths start with `root` (`""` for none).
+///
+/// The value is serialised to a TOML value tree, which keeps non-finite floats as
+/// numbers; `Err` says why it could not be serialised (TOML has no `null`: a `None`
+/// inside a sequence, say).
+///
+/// ```
+/// use graspstab_core::{analyse, examples::yamada_example, report::{non_finite, GraspReport}, Options};
+/// let g = yamada_example(1, 0.0).unwrap();
+/// let a = analyse(&g, &Options::default()).unwrap();
+/// assert!(non_finite(&GraspReport::new(&g, &a, None), "report").unwrap().is_empty());
+///
+/// #[derive(serde::Serialize)]
+/// struct Out { gain: Vec<f64>, name: &'static str }
+/// let found = non_finite(&Out { gain: vec![1.0, f64::NAN], name: "x" }, "").unwrap();
+/// assert_eq!(found[0].path, "gain[1]");
+/// assert_eq!(found[0].to_string(), "gain[1] = NaN");
+/// ```
+#[cfg(feature = "toml")]
+pub fn non_finite<T: Serialize + ?Sized>(value: &T, root: &str) -> Result<Vec<NonFinite>, String> {
+    let tree = toml::Value::try_from(value).map_err(|e| e.to_string())?;
+    let mut found = Vec::new();
+    collect_non_finite(&tree, root.to_string(), &mut found);
+    Ok(found)
+}
+
+#[cfg(feature = "toml")]
+fn collect_non_finite(value: &toml::Value, path: String, found: &mut Vec<NonFinite>) {
+    match value {
+        toml::Value::Float(x) if !x.is_finite() => found.push(NonFinite { path, value: *x }),
+        toml::Value::Array(items) => {
+            for (i, item) in items.iter().enumerate() {
+                collect_non_finite(item, format!("{path}[{i}]"), found);
+            }
+        }
+        toml::Value::Table(table) => {
+            for (key, item) in table {
+                let child = if path.is_empty() {
+                    key.clone()
+                } else {
+                    format!("{path}.{key}")
+                };
+                collect_non_finite(item, child, found);
+            }
+        }
+        _ => {}
+    }
+}
+
+#[cfg(all(test, feature = "toml"))]
+mod tests {
+    use super::*;
+
+    #[derive(Serialize)]
+    struct Inner {
+        values: Vec<f64>,
+        missing: Option<f64>,
+    }
+
+    #[derive(Serialize)]
+    struct Outer {
+        name: String,
+        fingers: Vec<Inner>,
+        matrix: [[f64; 2]; 2],
+    }
+
+    fn paths(found: &[NonFinite]) -> Vec<String> {
+        found.iter().map(|n| n.to_string()).collect()
+    }
+
+    #[test]
+    fn non_finite_names_every_nan_and_infinity_by_path() {
+        let v = Outer {
+            name: "x".into(),
+            fingers: vec![
+                Inner {
+                    values: vec![1.0, f64::NAN],
+                    missing: None,
+                },
+                Inner {
+                    values: vec![],
+                    missing: Some(f64::INFINITY),
+                },
+            ],
+            matrix: [[0.0, 1.0], [f64::NEG_INFINITY, 2.0]],
+        };
+        assert_eq!(
+            paths(&non_finite(&v, "").unwrap()),
+            [
+                "fingers[0].values[1] = NaN",
+                "fingers[1].missing = inf",
+                "matrix[1][0] = -inf"
+            ]
+        );
+        // A root prefixes every path; a bare sequence or number is found at the root.
+        assert_eq!(
+            paths(&non_finite(&v, "out").unwrap())[0],
+            "out.fingers[0].values[1] = NaN"
+        );
+        assert_eq!(
+            paths(&non_finite(&[1.0, f64::NAN], "r").unwrap()),
+            ["r[1] = NaN"]
+        );
+        assert_eq!(paths(&non_finite(&f64::NAN, "x").unwrap()), ["x = NaN"]);
+    }
+
+    #[test]
+    fn non_finite_passes_finite_values_and_reports_unserialisable_ones() {
+        let v = Inner {
+            values: vec![1.0, -2.5e300, f64::MIN_POSITIVE / 2.0],
+            missing: None,
+        };
+        assert!(non_finite(&v, "").unwrap().is_empty());
+        // TOML has no null: a None inside a sequence cannot be checked.
+        assert!(non_finite(&[Some(1.0), None], "").is_err());
+    }
+}

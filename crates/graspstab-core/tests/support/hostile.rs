@@ -55,33 +55,14 @@ impl Findings {
     }
 }
 
-/// `Err` naming every NaN or infinity in `report` (serialised to a TOML value, which keeps
-/// non-finite floats as they are).
+/// `Err` naming every NaN or infinity in `report` (`graspstab_core::report::non_finite`).
 pub fn finite_report(report: &impl serde::Serialize) -> Result<(), String> {
-    let value = toml::Value::try_from(report).map_err(|e| format!("report: {e}"))?;
-    let mut found = Vec::new();
-    non_finite(&value, "report", &mut found);
+    let found =
+        graspstab_core::report::non_finite(report, "report").map_err(|e| format!("report: {e}"))?;
     if found.is_empty() {
         Ok(())
     } else {
+        let found: Vec<String> = found.iter().map(ToString::to_string).collect();
         Err(format!("Ok with non-finite numbers: {}", found.join(", ")))
-    }
-}
-
-/// The names of the non-finite numbers of `value`.
-fn non_finite(value: &toml::Value, path: &str, found: &mut Vec<String>) {
-    match value {
-        toml::Value::Float(x) if !x.is_finite() => found.push(format!("{path} = {x}")),
-        toml::Value::Array(items) => {
-            for (i, v) in items.iter().enumerate() {
-                non_finite(v, &format!("{path}[{i}]"), found);
-            }
-        }
-        toml::Value::Table(t) => {
-            for (k, v) in t {
-                non_finite(v, &format!("{path}.{k}"), found);
-            }
-        }
-        _ => {}
     }
 }
