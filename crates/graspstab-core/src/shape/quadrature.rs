@@ -31,6 +31,11 @@ pub(crate) const PANEL_TOLERANCE: f64 = 1e-15;
 /// Bisection depth at which a panel is accepted whatever the estimate (a guard for speeds
 /// that are not smooth; never reached by the shapes here).
 const MAX_DEPTH: u32 = 40;
+/// Panels at which the table stops refining (every panel still open is accepted as it is):
+/// a guard for speeds the rule cannot resolve anywhere, e.g. an outline so small that the
+/// squares in |x'| are subnormal, which would otherwise bisect to [`MAX_DEPTH`] on every
+/// panel (2^40 of them). Well-scaled shapes take far fewer (`shape::tests`).
+pub(crate) const MAX_PANELS: usize = 1 << 14;
 
 /// ∫_a^b f by the 8-point Gauss–Legendre rule (exact for polynomials of degree ≤ 15).
 #[inline]
@@ -149,7 +154,10 @@ fn refine<F: Fn(f64) -> f64>(
     let whole = gauss_legendre(speed, a, b);
     let halves = gauss_legendre(speed, a, mid) + gauss_legendre(speed, mid, b);
     let allowed = PANEL_TOLERANCE * mean_speed * (b - a);
-    if (whole - halves).abs() <= allowed || depth >= MAX_DEPTH {
+    // A non-finite estimate (an outline so large that |x'| overflows) never settles: the
+    // panel is taken, the length is not finite, and the shape is refused as too large.
+    let settled = !(whole - halves).is_finite() || (whole - halves).abs() <= allowed;
+    if settled || depth >= MAX_DEPTH || knots.len() >= MAX_PANELS {
         let c = cumulative[cumulative.len() - 1];
         knots.push(b);
         cumulative.push(c + whole);
@@ -173,6 +181,34 @@ mod tests {
         let exact16 = 2.0 / 17.0;
         let got16 = gauss_legendre(&|x: f64| x.powi(16), -1.0, 1.0);
         assert!((got16 - exact16).abs() > 1e-6);
+    }
+
+    #[test]
+    fn speeds_the_rule_cannot_resolve_end_in_bounded_tables() {
+        // Overflowing: every estimate is NaN (inf - inf); a few panels, total not finite.
+        let t = ArcTable::build(&[0.0, 1.0, 2.0], &|u: f64| {
+            if u > 0.5 {
+                f64::INFINITY
+            } else {
+                1.0
+            }
+        });
+        assert!(t.knots.len() < 100, "{} knots", t.knots.len());
+        assert!(!t.total().is_finite());
+        let t = ArcTable::build(&[0.0, 1.0], &|_: f64| f64::NAN);
+        assert_eq!(t.knots.len(), 2);
+        // Noisy (no panel ever agrees with its halves): stops at MAX_PANELS (+ the
+        // panels still open, at most one per level), not at 2^MAX_DEPTH.
+        let noisy = |u: f64| 1.0 + 1e-3 * (1e9 * u).sin();
+        let t = ArcTable::build(&[0.0, 1.0, 2.0], &noisy);
+        assert!(t.knots.len() >= MAX_PANELS, "{} knots", t.knots.len());
+        assert!(
+            t.knots.len() <= MAX_PANELS + 2 * MAX_DEPTH as usize,
+            "{} knots",
+            t.knots.len()
+        );
+        assert!((t.total() - 2.0).abs() < 1e-2);
+        assert!(t.knots.windows(2).all(|w| w[0] < w[1]) && t.knots[t.knots.len() - 1] == 2.0);
     }
 
     #[test]
