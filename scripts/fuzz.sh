@@ -8,6 +8,12 @@
 #   scripts/fuzz.sh 60                 # every target 60 s
 #   scripts/fuzz.sh 600 structured     # one target
 #   FUZZ_SANITIZER=address scripts/fuzz.sh 60   # with AddressSanitizer (slower)
+#   FUZZ_TIMEOUT=10 nice -n 19 scripts/fuzz.sh 3600  # on a loaded machine (see below)
+#
+# The timeout is wall-clock time: on a machine busy with other work a niced fuzzer can be
+# descheduled for over a second, which libFuzzer reports as a timeout. FUZZ_TIMEOUT raises
+# it; an input slower than 1 s is still reported ("Slowest unit" in the log, the input in
+# fuzz/artifacts/<target>/slow-unit-*), to replay unloaded.
 #
 # New inputs go to fuzz/target/corpus/<target>/ (not committed); `cargo +nightly fuzz cmin`
 # folds them into the committed corpus (docs/fuzzing.md).
@@ -23,6 +29,11 @@ fi
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 cd "$ROOT/fuzz"
 SANITIZER=${FUZZ_SANITIZER:-none}
+TIMEOUT=${FUZZ_TIMEOUT:-1}
+if ! [[ "$TIMEOUT" =~ ^[0-9]+$ ]] || [ "$TIMEOUT" -lt 1 ]; then
+    echo "FUZZ_TIMEOUT must be a whole number of seconds >= 1, got '$TIMEOUT'" >&2
+    exit 2
+fi
 
 # What it needs: the nightly toolchain and cargo-fuzz.
 if ! rustup toolchain list | grep -q '^nightly'; then
@@ -45,10 +56,12 @@ for t in "${TARGETS[@]}"; do
     log="target/logs/$t.log"
     echo "== $t: ${SECS}s (log $log)"
     if cargo +nightly fuzz run -s "$SANITIZER" -a "$t" "target/corpus/$t" "corpus/$t" -- \
-        -max_total_time="$SECS" -timeout=1 -rss_limit_mb=2048 -print_final_stats=1 \
+        -max_total_time="$SECS" -timeout="$TIMEOUT" -report_slow_units=1 \
+        -rss_limit_mb=2048 -print_final_stats=1 \
         > "$log" 2>&1; then
         grep -E '^#[0-9]+.*(DONE|pulse)' "$log" | tail -1 || true
         grep -E 'stat::number_of_executed_units|stat::peak_rss_mb' "$log" || true
+        grep -E '^Slowest unit' "$log" | tail -3 || true
     else
         echo "!! $t: a finding (see $log and fuzz/artifacts/$t/)" >&2
         grep -E 'panicked|ERROR|Test unit written' "$log" | head -5 >&2 || true

@@ -2,7 +2,5 @@
 #![no_main]
 
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
-    if let Err(finding) = graspstab_fuzz::oracles::constant_force_file(data) {
-        panic!("{finding}");
-    }
+    graspstab_fuzz::oracles::verdict(graspstab_fuzz::oracles::constant_force_file(data));
 });

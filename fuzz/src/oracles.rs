@@ -9,21 +9,63 @@
 //! parses prints back to itself and its values stay inside its interval.
 
 use std::cell::RefCell;
+use std::collections::HashSet;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use graspstab_core::analysis::sensitivity::sensitivity;
 use graspstab_core::constant_force::{analyse_toml, is_constant_force_text};
 use graspstab_core::draw::{grasp_svg, DrawOptions};
 use graspstab_core::file::parse_str;
-use graspstab_core::report::GraspReport;
+use graspstab_core::report::{non_finite, GraspReport};
 use graspstab_core::{analyse, Evaluator, Grasp, GraspAnalysis, Options};
 
 /// Every finding is a message naming the oracle that failed.
 pub type Finding = Result<(), String>;
 
+/// Known findings whose fix is under way elsewhere: (name, a text of the finding's
+/// message that identifies it). Their inputs are under `tests/data/fuzz/open/<target>/`
+/// (named after them), which the regression tests check still fail this way; a fuzz run
+/// does not stop at them (it would find nothing else) but counts them (`fuzz_targets/`).
+/// Once fixed, the input moves to `tests/data/fuzz/<target>/` and its entry goes.
+pub const OPEN: &[(&str, &str)] = &[
+    // A drawing of a grasp whose analysis is Ok labels a force "inf N".
+    ("svg-label-inf-N", "inf N\n</text>"),
+    // Its legend says "|g| = inf m/s²" (finite components whose norm overflows).
+    ("svg-legend-inf-g", "|g| = inf m/s²"),
+];
+
+/// The name of the open finding (see [`OPEN`]) that `finding` is, if any.
+pub fn open_finding(finding: &str) -> Option<&'static str> {
+    OPEN.iter()
+        .find(|(_, text)| finding.contains(text))
+        .map(|(name, _)| *name)
+}
+
+/// What a fuzz target does with its pipeline's result: panics on a finding (libFuzzer
+/// then keeps the input in `fuzz/artifacts/`), except on an open one ([`OPEN`]), which
+/// is counted on stderr (at the 1st, 2nd, 4th, 8th, ... input) and let pass.
+pub fn verdict(result: Finding) {
+    static OPEN_SEEN: AtomicUsize = AtomicUsize::new(0);
+    if let Err(finding) = result {
+        match open_finding(&finding) {
+            Some(name) => {
+                let n = OPEN_SEEN.fetch_add(1, Ordering::Relaxed) + 1;
+                if n.is_power_of_two() {
+                    eprintln!("open finding {name}: {n} inputs so far (not stopping)");
+                }
+            }
+            None => panic!("{finding}"),
+        }
+    }
+}
+
 thread_local! {
     /// One evaluator for the whole run, so its buffers sized for one input meet the next
     /// (what a planner calling it in a loop does).
     static EVALUATOR: RefCell<Evaluator> = RefCell::new(Evaluator::new(Options::default()));
+    /// The grasps whose drawing passed ([`report_and_draw`]), as their `Debug` text (every
+    /// number in round-trip form: equal text, equal grasp).
+    static DRAWN: RefCell<HashSet<String>> = RefCell::new(HashSet::new());
 }
 
 /// Every result of `analysis` (the report's numbers, printed in shortest round-trip form,
@@ -56,33 +98,15 @@ pub fn analyse_both(grasp: &Grasp) -> Result<Option<GraspAnalysis>, String> {
     })
 }
 
-/// `Err` naming every NaN or infinity of `value` once serialised (through TOML's value
-/// type, which keeps non-finite floats, unlike JSON's, which turns them into `null`).
+/// `Err` naming every NaN or infinity of `value` once serialised
+/// (`graspstab_core::report::non_finite`), its paths starting with `what`.
 pub fn finite(value: &impl serde::Serialize, what: &str) -> Finding {
-    let value = toml::Value::try_from(value).map_err(|e| format!("{what}: {e}"))?;
-    let mut found = Vec::new();
-    non_finite(&value, what, &mut found);
+    let found = non_finite(value, what).map_err(|e| format!("{what}: {e}"))?;
     if found.is_empty() {
         Ok(())
     } else {
+        let found: Vec<String> = found.iter().map(ToString::to_string).collect();
         Err(format!("Ok with non-finite numbers: {}", found.join(", ")))
-    }
-}
-
-fn non_finite(value: &toml::Value, path: &str, found: &mut Vec<String>) {
-    match value {
-        toml::Value::Float(x) if !x.is_finite() => found.push(format!("{path} = {x}")),
-        toml::Value::Array(items) => {
-            for (i, v) in items.iter().enumerate() {
-                non_finite(v, &format!("{path}[{i}]"), found);
-            }
-        }
-        toml::Value::Table(t) => {
-            for (k, v) in t {
-                non_finite(v, &format!("{path}.{k}"), found);
-            }
-        }
-        _ => {}
     }
 }
 
@@ -93,6 +117,29 @@ pub fn report_and_draw(grasp: &Grasp, analysis: &GraspAnalysis) -> Finding {
     let report = GraspReport::new(grasp, analysis, sens.as_ref());
     finite(&report, "report")?;
     serde_json::to_string(&report).map_err(|e| format!("report JSON: {e}"))?;
+    // The drawing is the slowest step and a function of the grasp alone (its analysis is
+    // too): a grasp that passed once passes again. Many inputs repeat a grasp (a
+    // mutation of a comment, of an edit that does not apply, of the boundary spec).
+    let key = format!("{grasp:?}");
+    if DRAWN.with(|d| d.borrow().contains(&key)) {
+        return Ok(());
+    }
+    draw(grasp, analysis)?;
+    DRAWN.with(|d| {
+        let mut drawn = d.borrow_mut();
+        if drawn.len() >= DRAWN_MAX {
+            drawn.clear();
+        }
+        drawn.insert(key);
+    });
+    Ok(())
+}
+
+/// How many drawn grasps [`DRAWN`] remembers (then it starts again).
+const DRAWN_MAX: usize = 4096;
+
+/// The drawing, when it succeeds, holds no NaN or infinity.
+fn draw(grasp: &Grasp, analysis: &GraspAnalysis) -> Finding {
     if let Ok(svg) = grasp_svg(grasp, Some(analysis), &DrawOptions::default()) {
         // `NaN` or `inf` as a word of its own (labels may say "infinite").
         let word = |at: usize, len: usize| {
@@ -115,6 +162,42 @@ pub fn report_and_draw(grasp: &Grasp, analysis: &GraspAnalysis) -> Finding {
     Ok(())
 }
 
+/// `a` and `b` are equal but for the rotations of their poses, which differ by at most
+/// 4e-16 in each component of the unit complex number: the writer's documented limit (it
+/// writes the angle whose (cos, sin) is the stored rotation exactly, which exists nearly
+/// always; a rotation set from an angle far outside (−π, π] may have none, and then the
+/// angle written is `atan2`'s, one or two ulps off).
+pub fn same_but_rotations(a: &Grasp, b: &Grasp) -> bool {
+    let (a, b) = (format!("{a:?}"), format!("{b:?}"));
+    let (ra, rest_a) = rotations(&a);
+    let (rb, rest_b) = rotations(&b);
+    rest_a == rest_b
+        && ra.len() == rb.len()
+        && ra.iter().zip(&rb).all(|(x, y)| (x - y).abs() <= 4e-16)
+}
+
+/// The numbers of every `Complex { re: .., im: .. }` of a `Debug` text, and the text
+/// without them.
+fn rotations(debug: &str) -> (Vec<f64>, String) {
+    let mut numbers = Vec::new();
+    let mut rest = String::new();
+    let mut text = debug;
+    while let Some(at) = text.find("Complex { ") {
+        rest.push_str(&text[..at]);
+        let Some(end) = text[at..].find('}') else {
+            break;
+        };
+        for part in text[at + 10..at + end].split(',') {
+            if let Some((_, v)) = part.split_once(':') {
+                numbers.push(v.trim().parse().unwrap_or(f64::NAN));
+            }
+        }
+        text = &text[at + end + 1..];
+    }
+    rest.push_str(text);
+    (numbers, rest)
+}
+
 /// Target `grasp_file`: bytes → parse → write back → analyse (twice) → sensitivities →
 /// report JSON → drawing.
 pub fn grasp_file(data: &[u8]) -> Finding {
@@ -127,7 +210,8 @@ pub fn grasp_file(data: &[u8]) -> Finding {
     let written = file.to_toml();
     let again = parse_str(&written, "copy.toml")
         .map_err(|e| format!("the written file does not parse: {e}\n{written}"))?;
-    if again.grasp != file.grasp || again.forces != file.forces {
+    let same = again.grasp == file.grasp || same_but_rotations(&file.grasp, &again.grasp);
+    if !same || again.forces != file.forces {
         return Err(format!(
             "the written file parses to another grasp:\n{:?}\n{:?}\n{written}",
             file.grasp, again.grasp

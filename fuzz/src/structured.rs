@@ -18,7 +18,7 @@ use graspstab_core::shape::Shape;
 use graspstab_core::{ContactModel, Grasp, Joint, JointKind, Options, Pose};
 use nalgebra::{DMatrix, Vector2};
 
-use crate::oracles::{analyse_both, report_and_draw, Finding};
+use crate::oracles::{analyse_both, report_and_draw, same_but_rotations, Finding};
 
 /// A number: mostly a small change of the value already there (so analyses succeed and
 /// reach deep code), sometimes any f64 at all (NaN, infinities, subnormals, 1e300).
@@ -414,7 +414,7 @@ pub fn run(input: &Input) -> Finding {
     let Ok(file) = parse_str(&text, "structured.toml") else {
         return Ok(());
     };
-    if file.grasp != g {
+    if file.grasp != g && !same_but_rotations(&g, &file.grasp) {
         return Err(format!(
             "written and read back, another grasp:\n{g:?}\n{:?}\n{text}",
             file.grasp

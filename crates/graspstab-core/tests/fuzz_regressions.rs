@@ -3,6 +3,8 @@
 //! pipeline and oracles of that fuzz target (`fuzz/src/oracles.rs`, `specs.rs` and
 //! `structured.rs`, included here by path), and must pass them now. The committed corpora
 //! `fuzz/corpus/<target>/` are replayed too: they cover every branch the fuzzer reached.
+//! The open findings (`tests/data/fuzz/open/<target>/<name>`, fixed elsewhere) must still
+//! fail as `oracles::OPEN` says: once fixed, the test says to move them to the replayed ones.
 #![cfg(all(feature = "toml", feature = "draw"))]
 
 #[path = "../../../fuzz/src/oracles.rs"]
@@ -51,7 +53,8 @@ fn replay(target: &str, pipeline: Pipeline) -> (usize, usize) {
 
 #[test]
 fn grasp_file_inputs_pass_the_oracles() {
-    let (_, corpus) = replay("grasp_file", oracles::grasp_file);
+    let (findings, corpus) = replay("grasp_file", oracles::grasp_file);
+    assert!(findings >= 1);
     assert!(corpus >= 20, "the grasp_file corpus has {corpus} inputs");
 }
 
@@ -70,17 +73,57 @@ fn cli_spec_inputs_pass_the_oracles() {
     assert!(corpus >= 5, "the cli_specs corpus has {corpus} inputs");
 }
 
+/// The `structured` target's pipeline on raw bytes (as libFuzzer hands them over).
+fn structured_bytes(data: &[u8]) -> oracles::Finding {
+    let u = arbitrary::Unstructured::new(data);
+    match <structured::Input as arbitrary::Arbitrary>::arbitrary_take_rest(u) {
+        Ok(input) => structured::run(&input),
+        Err(_) => Ok(()),
+    }
+}
+
 #[test]
 fn structured_inputs_pass_the_oracles() {
-    let pipeline: Pipeline = |data| {
-        let u = arbitrary::Unstructured::new(data);
-        match <structured::Input as arbitrary::Arbitrary>::arbitrary_take_rest(u) {
-            Ok(input) => structured::run(&input),
-            Err(_) => Ok(()),
+    let (findings, corpus) = replay("structured", structured_bytes);
+    assert!(findings >= 2);
+    assert!(corpus >= 4, "the structured corpus has {corpus} inputs");
+}
+
+#[test]
+fn open_findings_still_fail_as_recorded() {
+    let mut named = Vec::new();
+    for (target, pipeline) in [
+        ("grasp_file", oracles::grasp_file as Pipeline),
+        ("constant_force_file", oracles::constant_force_file),
+        ("cli_specs", specs::cli_specs),
+        ("structured", structured_bytes),
+    ] {
+        for path in inputs(&root().join("tests/data/fuzz/open").join(target)) {
+            let name = path.file_name().unwrap().to_string_lossy().into_owned();
+            let data = std::fs::read(&path).unwrap();
+            match pipeline(&data) {
+                Err(e) => assert_eq!(
+                    oracles::open_finding(&e),
+                    Some(name.as_str()),
+                    "{}: fails otherwise: {e}",
+                    path.display()
+                ),
+                Ok(()) => panic!(
+                    "{} passes now: move it to tests/data/fuzz/{target}/ (replayed) and drop \
+                     its entry from fuzz/src/oracles.rs OPEN",
+                    path.display()
+                ),
+            }
+            named.push(name);
         }
-    };
-    let (findings, _) = replay("structured", pipeline);
-    assert!(findings >= 1);
+    }
+    // Every OPEN entry has its input.
+    for (name, _) in oracles::OPEN {
+        assert!(
+            named.iter().any(|n| n == name),
+            "no input for open finding {name}"
+        );
+    }
 }
 
 #[test]
@@ -91,6 +134,31 @@ fn the_oracles_catch_what_they_are_for() {
     assert!(oracles::finite(&[1.0, 2.0], "report").is_ok());
     // An unreadable spec is no finding; a readable one passes its round trip.
     assert!(specs::cli_specs(b"object.mass=0:1:11\nnot a spec").is_ok());
+    // The written grasp may differ from the original in pose rotations by ulps only.
+    let g = graspstab_core::examples::yamada_example(1, 0.1).unwrap();
+    let t = g.object.pose.translation();
+    let turned = |by: f64| {
+        let mut h = g.clone();
+        h.object.pose = graspstab_core::Pose::new(t.x, t.y, g.object.pose.angle() + 0.7 + by);
+        h
+    };
+    let ulps = f64::EPSILON;
+    assert!(oracles::same_but_rotations(
+        &turned(0.0),
+        &turned(2.0 * ulps)
+    ));
+    assert_ne!(turned(0.0), turned(2.0 * ulps));
+    assert!(!oracles::same_but_rotations(&turned(0.0), &turned(1e-12)));
+    let mut heavier = turned(0.0);
+    heavier.object.mass *= 1.0 + ulps;
+    assert!(!oracles::same_but_rotations(&turned(0.0), &heavier));
+    // An open finding is recognised by its text, nothing else is.
+    let svg = "SVG holds inf: ...>\ninf N\n</text>...";
+    assert_eq!(oracles::open_finding(svg), Some("svg-label-inf-N"));
+    assert_eq!(
+        oracles::open_finding("SVG holds NaN: ...>\nNaN N\n</text>..."),
+        None
+    );
     // The grasp_file pipeline runs to the end on an example (it analyses, reports, draws).
     let text = std::fs::read(root().join("examples/yamada-example-2.toml")).unwrap();
     assert!(oracles::grasp_file(&text).is_ok());
