@@ -88,47 +88,19 @@ pub fn non_finite_paths<T: Serialize>(value: &T) -> Vec<String> {
 mod tests {
     use super::*;
 
-    #[derive(Serialize)]
-    struct Inner {
-        values: Vec<f64>,
-        missing: Option<f64>,
-    }
-
-    #[derive(Serialize)]
-    struct Outer {
-        name: String,
-        fingers: Vec<Inner>,
-        matrix: [[f64; 2]; 2],
-    }
-
     #[test]
-    fn finds_nan_and_infinity_by_path() {
-        let v = Outer {
-            name: "x".into(),
-            fingers: vec![
-                Inner {
-                    values: vec![1.0, f64::NAN],
-                    missing: None,
-                },
-                Inner {
-                    values: vec![],
-                    missing: Some(f64::INFINITY),
-                },
-            ],
-            matrix: [[0.0, 1.0], [f64::NEG_INFINITY, 2.0]],
-        };
-        assert_eq!(
-            non_finite_paths(&v),
-            vec!["fingers[0].values[1]", "fingers[1].missing", "matrix[1][0]"]
+    fn non_finite_paths_are_bare_paths_and_say_what_cannot_be_checked() {
+        // The walker itself is tested in graspstab_core::report; here its use: paths
+        // without a root or the value, and an output TOML cannot hold named as such.
+        let rows = vec![vec![1.0, f64::NAN], vec![f64::NEG_INFINITY, 2.5e300]];
+        assert_eq!(non_finite_paths(&rows), ["[0][1]", "[1][0]"]);
+        assert!(non_finite_paths(&[[0.5, -1.0]]).is_empty());
+        let holes = [Some(1.0), None];
+        let found = non_finite_paths(&holes);
+        assert_eq!(found.len(), 1);
+        assert!(
+            found[0].starts_with("(the output cannot be checked: "),
+            "{found:?}"
         );
-    }
-
-    #[test]
-    fn finite_output_passes() {
-        let v = Inner {
-            values: vec![1.0, -2.5e300],
-            missing: None,
-        };
-        assert!(non_finite_paths(&v).is_empty());
     }
 }
