@@ -41,9 +41,18 @@ fn replay(target: &str, pipeline: Pipeline) -> (usize, usize) {
     let findings = inputs(&root().join("tests/data/fuzz").join(target));
     let corpus = inputs(&root().join("fuzz/corpus").join(target));
     let mut failures = Vec::new();
-    for path in findings.iter().chain(&corpus) {
+    for (path, in_corpus) in findings
+        .iter()
+        .map(|p| (p, false))
+        .chain(corpus.iter().map(|p| (p, true)))
+    {
         let data = std::fs::read(path).unwrap();
         if let Err(e) = pipeline(&data) {
+            // The fuzzer keeps inputs that meet an open finding (it counts them and goes
+            // on), so the corpus may hold some; the open findings have their own test.
+            if in_corpus && oracles::open_finding(&e).is_some() {
+                continue;
+            }
             failures.push(format!("{}: {e}", path.display()));
         }
     }
