@@ -555,16 +555,25 @@ impl GraspReport {
     }
 
     /// The report with each placed finger's `placement` key: `records[k]` of finger k
-    /// (what [`crate::file::GraspFile::placements`] gives; `None` for a finger not placed).
+    /// (what `file::GraspFile::placements` gives; `None` for a finger not placed).
     ///
     /// ```
-    /// use graspstab_core::{report::GraspReport, Options};
-    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1-stadium.toml");
-    /// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
-    /// let a = file.analyse(&Options::default()).unwrap();
-    /// let report = GraspReport::new(&file.grasp, &a, None).with_placements(file.placements());
+    /// use graspstab_core::placement::grasp::PlacementRecord;
+    /// use graspstab_core::{analyse, examples::yamada_example, report::GraspReport, Options};
+    /// let g = yamada_example(1, 0.0).unwrap();
+    /// let a = analyse(&g, &Options::default()).unwrap();
+    /// let record = PlacementRecord {
+    ///     joint_positions: vec![std::f64::consts::FRAC_PI_4; 3],
+    ///     tip_angle: Some(std::f64::consts::FRAC_PI_4),
+    ///     contact_point: nalgebra::Vector2::new(0.02, 0.0),
+    ///     s: 0.0,
+    ///     object_curvature: 100.0,
+    ///     residual: 4e-16,
+    /// };
+    /// let report = GraspReport::new(&g, &a, None).with_placements(&[Some(record), None]);
     /// let json = serde_json::to_value(&report).unwrap();
-    /// assert_eq!(json["fingers"][1]["placement"]["contact_point"][0], -0.02);
+    /// assert_eq!(json["fingers"][0]["placement"]["contact_point"][0], 0.02);
+    /// assert!(json["fingers"][1].get("placement").is_none());
     /// ```
     pub fn with_placements(mut self, records: &[Option<PlacementRecord>]) -> Self {
         for (finger, record) in self.fingers.iter_mut().zip(records) {
