@@ -53,6 +53,12 @@ impl GraspFile {
 
     /// Whether finger `k` (0-based) is placed: its joint positions (and θ_k unless
     /// `place.tip_angle` is given) are results of the placement, not inputs.
+    ///
+    /// ```
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1.toml");
+    /// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+    /// assert!(!file.is_placed(0)); // no [finger.place]: its joint positions are inputs
+    /// ```
     pub fn is_placed(&self, k: usize) -> bool {
         matches!(self.places.get(k), Some(Some(_)))
     }
