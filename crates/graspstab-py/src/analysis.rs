@@ -7,6 +7,7 @@ use graspstab_core::analysis::why::why;
 use graspstab_core::analysis::{FingerAnalysis, GraspAnalysis, Options, Terms};
 use graspstab_core::file::{grasp_to_toml, ForcesMode};
 use graspstab_core::model::Grasp;
+use graspstab_core::placement::grasp::PlacementRecord;
 use graspstab_core::report::GraspReport;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
@@ -99,6 +100,8 @@ pub struct PyAnalysis {
     analysis: GraspAnalysis,
     sensitivity: Option<Sensitivity>,
     terms: Terms,
+    /// Per finger, the placement record of a placed finger (`[finger.place]`).
+    placements: Vec<Option<PlacementRecord>>,
 }
 
 impl PyAnalysis {
@@ -113,11 +116,19 @@ impl PyAnalysis {
             analysis,
             sensitivity,
             terms,
+            placements: Vec::new(),
         }
     }
 
+    /// The same analysis with the placement records of the grasp's placed fingers.
+    pub(crate) fn with_placements(mut self, placements: &[Option<PlacementRecord>]) -> Self {
+        self.placements = placements.to_vec();
+        self
+    }
+
     fn report(&self) -> GraspReport {
-        let mut r = GraspReport::new(&self.grasp, &self.analysis, self.sensitivity.as_ref());
+        let mut r = GraspReport::new(&self.grasp, &self.analysis, self.sensitivity.as_ref())
+            .with_placements(&self.placements);
         r.terms = self.terms.as_str();
         let options = Options {
             terms: self.terms,
@@ -168,6 +179,25 @@ fn html_escape(s: &str) -> String {
 
 #[pymethods]
 impl PyAnalysis {
+    /// Per finger (file order): the placement record of a finger placed on the object's
+    /// outline (`[finger.place]` or `Grasp.place`): a dict with `joint_positions`,
+    /// `tip_angle`, `contact_point` (object frame, m), `s`, `object_curvature` and
+    /// `residual` (m), as the `placement` of `graspstab eval`; None for a finger that is
+    /// not placed (an empty list for an analysis of no grasp file, e.g. a force optimum's).
+    #[getter]
+    fn placement(&self, py: Python<'_>) -> PyResult<Vec<Option<PyObject>>> {
+        self.placements
+            .iter()
+            .map(|r| {
+                r.as_ref()
+                    .map(|r| {
+                        crate::grasp::placement_dict(py, r).map(|d| d.into_any().unbind())
+                    })
+                    .transpose()
+            })
+            .collect()
+    }
+
     /// G = G_go + Σ G_k (eq 40), (3,) in Σ_bo: N, N, N·m.
     #[getter]
     fn wrench<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {

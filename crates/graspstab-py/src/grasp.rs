@@ -324,12 +324,8 @@ impl PyGrasp {
         } else {
             None
         };
-        Ok(PyAnalysis::new(
-            grasp.clone(),
-            analysis,
-            sens,
-            options.terms,
-        ))
+        Ok(PyAnalysis::new(grasp.clone(), analysis, sens, options.terms)
+            .with_placements(self.file.placements()))
     }
 
     /// The contact forces that make this grasp most stable, its configuration fixed.
@@ -781,7 +777,7 @@ impl PyGrasp {
 
 /// A placement record as a dict: `joint_positions` (array), `tip_angle` (rad or None),
 /// `contact_point` ((2,) array, object frame), `s`, `object_curvature`, `residual`.
-fn placement_dict<'py>(
+pub(crate) fn placement_dict<'py>(
     py: Python<'py>,
     r: &graspstab_core::placement::grasp::PlacementRecord,
 ) -> PyResult<Bound<'py, PyDict>> {

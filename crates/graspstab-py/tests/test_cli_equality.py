@@ -44,3 +44,31 @@ def test_constant_force_equals_cli_forces(path: Path) -> None:
         pytest.skip("the graspstab CLI is not built")
     out = subprocess.run([str(exe), "forces", str(path)], capture_output=True, text=True, check=True)
     assert gs.constant_force_load(path).to_dict() == json.loads(out.stdout)
+
+
+PLACED = ["yamada-example-1-stadium", "three-finger-ellipse", "shape-rounded-polygon", "shape-concave-spline"]
+
+
+@pytest.mark.parametrize("name", PLACED)
+def test_placed_fingers_analysis_equals_cli_json(name: str) -> None:
+    """A file with `[finger.place]`: to_dict() (its per-finger `placement` included) and
+    Analysis.placement equal what `graspstab eval` prints."""
+    exe = cli_binary()
+    if exe is None:
+        pytest.skip("the graspstab CLI is not built")
+    path = REPO / "examples" / f"{name}.toml"
+    cli = json.loads(subprocess.run([str(exe), "eval", str(path)], capture_output=True, text=True, check=True).stdout)
+    analysis = gs.load(path).evaluate()
+    assert analysis.to_dict() == cli
+    placed = [f.get("placement") for f in cli["fingers"]]
+    assert any(p is not None for p in placed)
+    for record, expected in zip(analysis.placement, placed):
+        if expected is None:
+            assert record is None
+            continue
+        assert record is not None
+        assert list(record["joint_positions"]) == expected["joint_positions"]
+        assert list(record["contact_point"]) == expected["contact_point"]
+        for key in ("tip_angle", "s", "object_curvature", "residual"):
+            assert record[key] == expected[key], key
+    assert gs.load(REPO / "examples" / "yamada-example-1.toml").evaluate().placement == [None, None]

@@ -208,6 +208,9 @@ class Analysis:
     """The analysis of a grasp, in the object frame Σ_bo (eigenvectors as columns)."""
 
     @property
+    def placement(self) -> List[Optional[Dict[str, Any]]]:
+        """Per finger the placement record of a placed finger (as `graspstab eval`), else None."""
+    @property
     def wrench(self) -> FloatArray:
         """G (eq 40), shape (3,): N, N, N·m."""
     @property
