@@ -309,3 +309,49 @@ fn re_placing_the_fingers_of_a_grasp_does_not_allocate() {
     });
     assert_eq!(n, 0, "{n} heap allocations in 20 re-placements of a grasp");
 }
+
+#[test]
+fn judging_plan_candidates_again_does_not_allocate() {
+    use graspstab::plan::{FingerSearch, PlanOptions, Planner, PositionSpan, SearchSpace, Span};
+    use graspstab::shape::Shape;
+    let mut template = yamada_example(1, 0.0).unwrap();
+    template.object.shape = Some(Shape::stadium(0.02, 0.01).unwrap());
+    let searched = |lo: f64, hi: f64| {
+        Some(FingerSearch {
+            at: PositionSpan::Angle(Span::Range { lo, hi }),
+            tip_angle: None,
+        })
+    };
+    let space = SearchSpace {
+        fingers: vec![searched(-0.3, 0.3), searched(2.9, 3.4)],
+        grip: Span::Range { lo: 5.0, hi: 15.0 },
+    };
+    let planner = Planner::new(&template, &space, PlanOptions::default()).unwrap();
+    let mut ws = planner.workspace();
+    // The stable candidates among the first 200 (a rejection's error names its finger,
+    // which allocates), their values computed beforehand.
+    let mut candidates = Vec::new();
+    for i in 0..200 {
+        let mut values = Vec::new();
+        planner.candidate_values(i, &mut values);
+        if ws.judge(&planner, &values).is_ok() {
+            candidates.push(values);
+        }
+    }
+    assert!(
+        candidates.len() > 10,
+        "{} stable candidates",
+        candidates.len()
+    );
+    let n = allocations_in(|| {
+        for values in &candidates {
+            assert!(ws.judge(&planner, values).is_ok());
+        }
+    });
+    assert_eq!(
+        n,
+        0,
+        "{n} heap allocations judging {} candidates",
+        candidates.len()
+    );
+}

@@ -14,6 +14,7 @@
 //! | [`model`] | object, fingers, joints, tips, contacts | Section 2 |
 //! | [`placement`] | finger placement: joint positions that put a fingertip on a target point, normals opposed; the geometry checks of a grasp with an object outline | eq (3), (12) |
 //! | [`analysis`] | G, H, finger conditions, verdict | eqs (14)-(41), App. A-D |
+//! | `plan` (feature `plan`) | the grasp planner: sampled placements ranked by the stability margin, Ferrari-Canny ε, σ_min of the grasp matrix | eqs (21), (30), (40) |
 //! | [`batch`] | many variants of a grasp at once, on all cores (feature `parallel`) | |
 //! | `boundary` (feature `toml`) | where the verdict changes as one file parameter varies | Section 4 |
 //! | [`analysis::sensitivity`] | ∂H/∂κ, H_rolling − H_sliding, ∂H/∂m | eqs (28), (36), (37), App. E, F |
@@ -54,6 +55,8 @@ pub mod model;
 #[cfg(feature = "optimize")]
 pub mod optimize;
 pub mod placement;
+#[cfg(feature = "plan")]
+pub mod plan;
 #[cfg(feature = "serde")]
 pub mod report;
 pub mod se2;

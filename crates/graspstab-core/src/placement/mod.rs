@@ -365,7 +365,7 @@ fn wrap(angle: f64) -> f64 {
 
 /// The steps α_i = φ_m^−(i+1) of the m-dimensional Kronecker sequence of the generalised
 /// golden ratio φ_m (the root > 1 of x^(m+1) = x + 1), whose points spread evenly.
-fn kronecker_steps(steps: &mut [f64]) {
+pub(crate) fn kronecker_steps(steps: &mut [f64]) {
     let m = steps.len();
     let mut phi = 2.0_f64;
     for _ in 0..60 {

@@ -1,0 +1,254 @@
+//! One candidate of a plan: place, check, balance, analyse, measure.
+
+use nalgebra::Vector2;
+
+use super::collision::{first_collision, FingerOutline};
+use super::quality::{ferrari_canny, grasp_singular_values, ContactWrench};
+use super::space::ParamKind;
+use super::Planner;
+use crate::analysis::{Evaluator, GraspAnalysis, Reason};
+use crate::forces;
+use crate::model::{ContactModel, Grasp};
+use crate::placement::geometry::check_finger_outside;
+use crate::placement::grasp::{FingerPlace, PlacementRecord};
+use crate::placement::outline::OutlineAt;
+use crate::placement::Placer;
+
+/// Why a candidate is not a stable grasp, in the order the checks run: the first that
+/// fails is the candidate's reason.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Rejection {
+    /// A finger cannot be placed: no posture touches the point, or the position is not a
+    /// point where a finger can touch (a ray crossing the outline twice, a sharp corner).
+    Unreachable,
+    /// A link or fingertip disc enters the object.
+    Penetration,
+    /// Two fingers overlap ([`super::collision`]).
+    FingerCollision,
+    /// The balance mode finds no forces with this grip ([`crate::forces::balance`]), or a
+    /// finger of the balancing forces does not press (reasons `finger_pulls`,
+    /// `no_normal_force`).
+    NoBalancingForces,
+    /// The analysis cannot be made: a finger at a kinematic singularity, κ_o + κ_f ≤ 0
+    /// (a concave stretch under too large a fingertip), a degenerate contact.
+    NotAnalysable,
+    /// A contact with `friction` is outside its cone.
+    OutsideFrictionCone,
+    /// Balanced but not stable: a scaled eigenvalue of H or a finger's stability
+    /// condition is not positive.
+    Unstable,
+}
+
+impl Rejection {
+    /// Every reason, in check order.
+    pub const ALL: [Rejection; 7] = [
+        Rejection::Unreachable,
+        Rejection::Penetration,
+        Rejection::FingerCollision,
+        Rejection::NoBalancingForces,
+        Rejection::NotAnalysable,
+        Rejection::OutsideFrictionCone,
+        Rejection::Unstable,
+    ];
+
+    /// Its machine-readable code: `unreachable`, `penetration`, `finger_collision`,
+    /// `no_balancing_forces`, `not_analysable`, `outside_friction_cone`, `unstable`.
+    pub fn code(&self) -> &'static str {
+        match self {
+            Rejection::Unreachable => "unreachable",
+            Rejection::Penetration => "penetration",
+            Rejection::FingerCollision => "finger_collision",
+            Rejection::NoBalancingForces => "no_balancing_forces",
+            Rejection::NotAnalysable => "not_analysable",
+            Rejection::OutsideFrictionCone => "outside_friction_cone",
+            Rejection::Unstable => "unstable",
+        }
+    }
+
+    /// Its position in [`Rejection::ALL`] (the `reasons` arrays of the Python API hold it
+    /// plus one, 0 meaning accepted).
+    pub fn index(&self) -> usize {
+        *self as usize
+    }
+}
+
+/// The metrics of a stable candidate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Metrics {
+    /// The stability margin: the smallest eigenvalue of D H D (N/m, eq 40 scaled by
+    /// D = diag(1, 1, 1/L)).
+    pub margin: f64,
+    /// The smallest of the fingers' stability-condition margins (the smallest eigenvalue
+    /// of each finger's condition, eqs 21, 30).
+    pub finger_margin: f64,
+    /// The Ferrari-Canny ε of the contact wrenches (N, [`super::quality`]).
+    pub epsilon: f64,
+    /// The smallest singular value of the grasp matrix (N, [`super::quality`]).
+    pub sigma_min: f64,
+}
+
+impl Metrics {
+    /// All NaN: the metrics of a rejected candidate.
+    pub const NAN: Metrics = Metrics {
+        margin: f64::NAN,
+        finger_margin: f64::NAN,
+        epsilon: f64::NAN,
+        sigma_min: f64::NAN,
+    };
+}
+
+/// The reusable state of candidate evaluations: a placer, an evaluator, a copy of the
+/// template grasp and every buffer. After the first candidate, [`Workspace::judge`]
+/// allocates nothing unless it rejects (a rejection's error names a finger), apart from
+/// the balance of sliding contacts; [`Workspace::metrics`] allocates the convex hull of ε.
+#[derive(Clone, Debug)]
+pub struct Workspace {
+    placer: Placer,
+    evaluator: Evaluator,
+    grasp: Grasp,
+    records: Vec<Option<PlacementRecord>>,
+    places: Vec<Option<FingerPlace>>,
+    outlines: Vec<FingerOutline>,
+    contacts: Vec<ContactWrench>,
+}
+
+impl Workspace {
+    /// A workspace for candidates of `planner`.
+    pub fn new(planner: &Planner) -> Self {
+        let mut options = planner.options.analysis;
+        options.length = Some(planner.length);
+        Workspace {
+            placer: Placer::new(planner.options.place),
+            evaluator: Evaluator::new(options),
+            grasp: planner.template.clone(),
+            records: Vec::with_capacity(planner.template.fingers.len()),
+            places: planner.places.clone(),
+            outlines: vec![FingerOutline::default(); planner.template.fingers.len()],
+            contacts: Vec::with_capacity(planner.template.fingers.len()),
+        }
+    }
+
+    /// Places, checks, balances and analyses the candidate with parameter `values` (one
+    /// per [`Planner::params`], fixed ones included); `Ok` with its stability margin
+    /// when it is a stable grasp. The grasp, its placements and its analysis stay in
+    /// the workspace ([`Workspace::grasp`], [`Workspace::placements`],
+    /// [`Workspace::analysis`]) until the next call.
+    pub fn judge(&mut self, planner: &Planner, values: &[f64]) -> Result<f64, Rejection> {
+        let mut grip = 0.0;
+        for (param, &v) in planner.params.iter().zip(values) {
+            match param.kind {
+                ParamKind::Angle(k) => set_at(&mut self.places[k], OutlineAt::Angle(v)),
+                ParamKind::S(k) => set_at(&mut self.places[k], OutlineAt::S(v)),
+                ParamKind::TipAngle(k) => {
+                    if let Some(place) = &mut self.places[k] {
+                        place.tip_angle = Some(v);
+                    }
+                }
+                ParamKind::Grip => grip = v,
+            }
+        }
+        self.placer
+            .place_grasp(
+                &planner.template,
+                &planner.shape,
+                &self.places,
+                &mut self.grasp,
+                &mut self.records,
+            )
+            .map_err(|_| Rejection::Unreachable)?;
+        let pose = self.grasp.object.pose;
+        for finger in &self.grasp.fingers {
+            check_finger_outside(&planner.shape, &pose, finger)
+                .map_err(|_| Rejection::Penetration)?;
+        }
+        for (outline, finger) in self.outlines.iter_mut().zip(&self.grasp.fingers) {
+            outline.update(finger);
+        }
+        if first_collision(&self.outlines, planner.shape.size()).is_some() {
+            return Err(Rejection::FingerCollision);
+        }
+        forces::balance(&mut self.grasp, grip).map_err(|_| Rejection::NoBalancingForces)?;
+        let analysis = self
+            .evaluator
+            .evaluate(&self.grasp)
+            .map_err(|_| Rejection::NotAnalysable)?;
+        verdict(analysis)?;
+        Ok(analysis.margin())
+    }
+
+    /// The metrics of the candidate [`Workspace::judge`] last accepted.
+    pub fn metrics(&mut self, planner: &Planner) -> Metrics {
+        let analysis = self.evaluator.last();
+        self.contacts.clear();
+        for (finger, fa) in self.grasp.fingers.iter().zip(&analysis.fingers) {
+            // Σ_Lok = Σ_Lfk A_r(π) in Σ_bo (eq 12): its x axis is the outward normal.
+            let frame = fa.object_contact_frame;
+            let outward = frame.transform_vector(&Vector2::x());
+            let sliding = finger.contact.model == ContactModel::Sliding;
+            let friction = if sliding {
+                0.0
+            } else {
+                finger.contact.friction.unwrap_or(planner.options.mu)
+            };
+            self.contacts.push(ContactWrench {
+                point: frame.translation(),
+                normal: -outward,
+                friction,
+                tangential: !sliding,
+            });
+        }
+        let finger_margin = analysis
+            .fingers
+            .iter()
+            .map(|f| f.condition.min_eigenvalue())
+            .fold(f64::INFINITY, f64::min);
+        Metrics {
+            margin: analysis.margin(),
+            finger_margin,
+            epsilon: ferrari_canny(&self.contacts, planner.length),
+            sigma_min: grasp_singular_values(&self.contacts, planner.length)[2],
+        }
+    }
+
+    /// [`Workspace::judge`], then [`Workspace::metrics`] of an accepted candidate.
+    pub fn evaluate(&mut self, planner: &Planner, values: &[f64]) -> Result<Metrics, Rejection> {
+        self.judge(planner, values)?;
+        Ok(self.metrics(planner))
+    }
+
+    /// The grasp of the last candidate: placed, and balanced once it got that far.
+    pub fn grasp(&self) -> &Grasp {
+        &self.grasp
+    }
+
+    /// The placement records of the last candidate (`None` for fingers not placed).
+    pub fn placements(&self) -> &[Option<PlacementRecord>] {
+        &self.records
+    }
+
+    /// The analysis of the last candidate that got that far.
+    pub fn analysis(&self) -> &GraspAnalysis {
+        self.evaluator.last()
+    }
+}
+
+fn set_at(place: &mut Option<FingerPlace>, at: OutlineAt) {
+    if let Some(place) = place {
+        place.at = at;
+    }
+}
+
+/// The rejection of an analysed grasp's verdict, if any.
+fn verdict(analysis: &GraspAnalysis) -> Result<(), Rejection> {
+    if analysis.stable() {
+        return Ok(());
+    }
+    let has = |f: fn(&Reason) -> bool| analysis.reasons.iter().any(f);
+    if has(|r| matches!(r, Reason::FingerPulls { .. } | Reason::NoNormalForce { .. })) {
+        Err(Rejection::NoBalancingForces)
+    } else if has(|r| matches!(r, Reason::OutsideFrictionCone { .. })) {
+        Err(Rejection::OutsideFrictionCone)
+    } else {
+        Err(Rejection::Unstable)
+    }
+}

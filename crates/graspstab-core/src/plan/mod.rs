@@ -1,0 +1,656 @@
+//! The grasp planner: where should the fingers go? Samples the placements of a hand on
+//! an object outline, keeps the candidates that are stable grasps, ranks them and refines
+//! the best.
+//!
+//! A [`Planner`] takes a *template* grasp (an object with a [`crate::shape::Shape`], the
+//! fingers whose joint positions are the initial guesses of every placement, as in
+//! [`crate::placement::grasp`]) and a [`SearchSpace`]: for each placed finger a range (or a
+//! fixed value) of its outline position and of its tip angle, and a range of the grip.
+//! Every candidate ([`space`] says how they are drawn: a grid or a seeded Kronecker
+//! low-discrepancy sequence) goes through, in this order, the first failure being its [`Rejection`]:
+//!
+//! 1. placement of every placed finger from the template's guesses
+//!    ([`crate::placement::Placer::place_grasp`]): `unreachable`;
+//! 2. links and fingertip discs outside the object
+//!    ([`crate::placement::geometry::check_finger_outside`]): `penetration`;
+//! 3. no two fingers overlapping ([`collision`]): `finger_collision`;
+//! 4. the balance mode's forces with the candidate's grip ([`crate::forces::balance`],
+//!    Svinin eqs 12-13), every finger pressing: `no_balancing_forces`;
+//! 5. the analysis (G, H, eq 40): `not_analysable` when it cannot be made;
+//! 6. the friction cones of contacts with `friction`: `outside_friction_cone`;
+//! 7. the verdict: `unstable`.
+//!
+//! A stable candidate gets its [`Metrics`]: the stability margin (the smallest eigenvalue
+//! of D H D, D = diag(1, 1, 1/L), [`crate::analysis::margin`]), the smallest finger
+//! stability-condition margin (eqs 21, 30), the Ferrari-Canny ε and σ_min of the grasp
+//! matrix ([`quality`]), all with one length L for the whole plan
+//! ([`PlanOptions::length`], else the template's `length`, else R of the shape). The
+//! candidates are ranked by [`PlanOptions::rank`] (the margin by default), ties broken by
+//! the candidate index, and the best are refined ([`PlanOptions::refine_evaluations`]): a
+//! compass search (Kolda, Lewis & Torczon, *Optimization by direct search*, SIAM Review
+//! 45, 2003, §3), a bounded derivative-free local search over the searched parameters in
+//! the unit cube: poll ±step along each axis, move to the best improvement, halve the step
+//! when none improves, stop below 1e-7 or at the evaluation budget; rejected points count
+//! as −∞. Refined candidates that end within 1e-4 (unit coordinates) of a better one are
+//! listed once, and the next best sample is refined instead.
+//!
+//! The candidates run in chunks, on rayon's pool with the `parallel` feature (threads from
+//! `RAYON_NUM_THREADS`); each candidate's result depends only on its index, so the result
+//! is the same whatever the thread count.
+//!
+//! ```
+//! use graspstab_core::examples::yamada_example;
+//! use graspstab_core::plan::{FingerSearch, PlanOptions, Planner, PositionSpan, SearchSpace, Span};
+//! use graspstab_core::shape::Shape;
+//! use std::f64::consts::PI;
+//! // Example 1: the stadium, finger-1 at its right end and finger-2 at its left end, the
+//! // tip angles θ_1 ∈ [20°, 70°] and θ_2 ∈ [−70°, −20°] searched on a 9 × 9 grid.
+//! let mut template = yamada_example(1, 0.0).unwrap();
+//! template.object.shape = Some(Shape::stadium(0.02, 0.01).unwrap());
+//! let deg = PI / 180.0;
+//! let finger = |at: f64, lo: f64, hi: f64| Some(FingerSearch {
+//!     at: PositionSpan::Angle(Span::Fixed(at)),
+//!     tip_angle: Some(Span::Range { lo: lo * deg, hi: hi * deg }),
+//! });
+//! let space = SearchSpace {
+//!     fingers: vec![finger(0.0, 20.0, 70.0), finger(PI, -70.0, -20.0)],
+//!     grip: Span::Fixed(10.0),
+//! };
+//! let options = PlanOptions { samples: 81, top: 1, refine_evaluations: 0, ..PlanOptions::default() };
+//! let planner = Planner::new(&template, &space, options).unwrap();
+//! let result = planner.run();
+//! assert_eq!(result.candidates, 81);
+//! assert_eq!(result.counts.iter().sum::<usize>() + result.accepted(), 81);
+//! let best = &result.top[0];
+//! assert!(best.metrics.margin > 0.0 && best.analysis.stable());
+//! ```
+
+mod candidate;
+pub mod collision;
+pub mod quality;
+mod refine;
+pub mod space;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+pub use candidate::{Metrics, Rejection, Workspace};
+pub use space::{
+    FingerSearch, Param, ParamKind, PositionSpan, Sampling, SamplingKind, SearchSpace, Span,
+};
+
+use crate::analysis::{margin::resolve_length, GraspAnalysis, Options};
+use crate::error::GraspError;
+use crate::model::{Fingertip, Grasp};
+use crate::placement::geometry::{check_curvature, check_finger_outside, outline_contact};
+use crate::placement::grasp::{FingerPlace, PlacementRecord};
+use crate::placement::outline::OutlineAt;
+use crate::placement::PlaceOptions;
+use crate::shape::Shape;
+
+/// Candidates per chunk of work.
+const CHUNK: usize = 64;
+
+/// Which metric ranks the candidates (largest first).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Rank {
+    /// The stability margin.
+    #[default]
+    Margin,
+    /// The smallest finger stability-condition margin.
+    FingerMargin,
+    /// The Ferrari-Canny ε.
+    Epsilon,
+    /// σ_min of the grasp matrix.
+    SigmaMin,
+}
+
+impl Rank {
+    /// Every choice.
+    pub const ALL: [Rank; 4] = [
+        Rank::Margin,
+        Rank::FingerMargin,
+        Rank::Epsilon,
+        Rank::SigmaMin,
+    ];
+
+    /// `margin`, `finger_margin`, `epsilon` or `sigma_min`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Rank::Margin => "margin",
+            Rank::FingerMargin => "finger_margin",
+            Rank::Epsilon => "epsilon",
+            Rank::SigmaMin => "sigma_min",
+        }
+    }
+
+    /// The rank of a name of [`Rank::as_str`].
+    pub fn from_name(name: &str) -> Option<Rank> {
+        Rank::ALL.into_iter().find(|r| r.as_str() == name)
+    }
+
+    /// The metric this rank sorts by.
+    pub fn value(&self, m: &Metrics) -> f64 {
+        match self {
+            Rank::Margin => m.margin,
+            Rank::FingerMargin => m.finger_margin,
+            Rank::Epsilon => m.epsilon,
+            Rank::SigmaMin => m.sigma_min,
+        }
+    }
+}
+
+/// How a plan searches.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanOptions {
+    /// The most candidates to sample (≥ 1): a grid takes the largest nᵈ not above it.
+    pub samples: usize,
+    /// How many of the best grasps to return.
+    pub top: usize,
+    /// The seed of the Kronecker sequence's offset.
+    pub seed: u64,
+    /// Grid, Kronecker or chosen by the dimension.
+    pub sampling: Sampling,
+    /// The length L (m) of the margins, ε and σ_min; `None`: the template's `length`,
+    /// else R of the shape ([`crate::analysis::margin::resolve_length`]).
+    pub length: Option<f64>,
+    /// μ of the linearised friction cones of ε at rolling contacts without `friction`
+    /// (default 0.5; sliding contacts are frictionless, μ = 0).
+    pub mu: f64,
+    /// The metric that ranks the candidates.
+    pub rank: Rank,
+    /// The evaluation budget of each refinement (0: no refinement).
+    pub refine_evaluations: usize,
+    /// The placement solver's options (the default is that of a grasp file's placements,
+    /// so a candidate is placed as `eval` places the same file).
+    pub place: PlaceOptions,
+    /// The analysis options (its `length` is replaced by the plan's L).
+    pub analysis: Options,
+}
+
+impl Default for PlanOptions {
+    /// 4096 samples, top 5, seed 0, automatic sampling, μ = 0.5, ranked by the margin,
+    /// 200 evaluations per refinement, default placement and analysis options.
+    fn default() -> Self {
+        PlanOptions {
+            samples: 4096,
+            top: 5,
+            seed: 0,
+            sampling: Sampling::Auto,
+            length: None,
+            mu: 0.5,
+            rank: Rank::Margin,
+            refine_evaluations: 200,
+            place: PlaceOptions::default(),
+            analysis: Options::default(),
+        }
+    }
+}
+
+/// Why a plan cannot be made: each names the key or finger it is about.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlanError {
+    /// A bad search space or option.
+    #[error("{key}: {reason}")]
+    Invalid {
+        /// The key (`finger[2].place.at.angle`, `forces.grip`, `samples`, ...).
+        key: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The template grasp is not valid (a finger that is not placed must touch the
+    /// outline, with no link inside the object).
+    #[error(transparent)]
+    Grasp(#[from] GraspError),
+}
+
+fn invalid(key: impl Into<String>, reason: impl Into<String>) -> PlanError {
+    PlanError::Invalid {
+        key: key.into(),
+        reason: reason.into(),
+    }
+}
+
+/// A validated plan: the template, its shape, the parameters and the sampling.
+#[derive(Clone, Debug)]
+pub struct Planner {
+    template: Grasp,
+    shape: Shape,
+    params: Vec<Param>,
+    searched: Vec<usize>,
+    loops: Vec<bool>,
+    steps: Vec<(u64, u64)>,
+    places: Vec<Option<FingerPlace>>,
+    options: PlanOptions,
+    length: f64,
+    sampling: SamplingKind,
+    candidates: usize,
+}
+
+/// One of the best grasps of a plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannedGrasp {
+    /// The index of the candidate it was refined from.
+    pub sample: usize,
+    /// Its parameter values, one per [`Planner::params`] (after refinement).
+    pub values: Vec<f64>,
+    /// Its metrics (after refinement).
+    pub metrics: Metrics,
+    /// The metrics of the sampled candidate, before refinement.
+    pub sampled: Metrics,
+    /// The candidate evaluations the refinement made (0 without refinement).
+    pub evaluations: usize,
+    /// The grasp: fingers placed, forces balanced, `length` = the plan's L.
+    pub grasp: Grasp,
+    /// The placement of each finger (`None` for a finger not placed).
+    pub placements: Vec<Option<PlacementRecord>>,
+    /// Its analysis.
+    pub analysis: GraspAnalysis,
+}
+
+/// The outcome of a plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanResult {
+    /// The number of candidates sampled.
+    pub candidates: usize,
+    /// How they were drawn.
+    pub sampling: SamplingKind,
+    /// The length L (m) of every margin, ε and σ_min.
+    pub length: f64,
+    /// The searched parameters, one per column of `values`.
+    pub dims: Vec<Param>,
+    /// The searched parameters' values of every candidate, candidates × dims row-major.
+    pub values: Vec<f64>,
+    /// Each candidate's rejection (`None`: a stable grasp).
+    pub rejections: Vec<Option<Rejection>>,
+    /// Each candidate's metrics ([`Metrics::NAN`] for a rejected one).
+    pub metrics: Vec<Metrics>,
+    /// The number of candidates rejected for each reason, indexed like [`Rejection::ALL`].
+    pub counts: [usize; 7],
+    /// The best grasps, best first.
+    pub top: Vec<PlannedGrasp>,
+}
+
+impl PlanResult {
+    /// The number of stable candidates.
+    pub fn accepted(&self) -> usize {
+        self.rejections.iter().filter(|r| r.is_none()).count()
+    }
+
+    /// How many were rejected for `reason`.
+    pub fn count(&self, reason: Rejection) -> usize {
+        self.counts[reason.index()]
+    }
+}
+
+impl Planner {
+    /// Checks the template, the search space and the options.
+    ///
+    /// # Errors
+    /// [`PlanError::Invalid`] naming the key: no shape, a finger count that differs from
+    /// the template's, fewer than two fingers (the balance mode needs two), a range whose
+    /// ends are not finite or reversed, an angle range longer than 2π, an s outside
+    /// [0, 1] or a range longer than 1, a tip angle for a frame + curvature tip, a grip
+    /// that is not > 0, `samples` = 0, a negative `mu` or a bad `length`;
+    /// [`PlanError::Grasp`] for a finger that is not placed and does not touch the
+    /// outline or enters the object.
+    pub fn new(
+        template: &Grasp,
+        space: &SearchSpace,
+        options: PlanOptions,
+    ) -> Result<Planner, PlanError> {
+        let Some(shape) = template.object.shape.clone() else {
+            return Err(invalid(
+                "object.shape",
+                "a plan places fingers on the object's outline, so the object needs a shape",
+            ));
+        };
+        let n = template.fingers.len();
+        if space.fingers.len() != n {
+            return Err(invalid(
+                "finger",
+                format!(
+                    "the search space has {} fingers and the grasp {n}",
+                    space.fingers.len()
+                ),
+            ));
+        }
+        if n < 2 {
+            return Err(invalid(
+                "finger",
+                "the balance mode needs at least 2 fingers",
+            ));
+        }
+        if options.samples == 0 {
+            return Err(invalid("samples", "at least 1 sample is needed"));
+        }
+        if !(options.mu >= 0.0 && options.mu.is_finite()) {
+            return Err(invalid(
+                "mu",
+                format!("must be a finite number >= 0, not {}", options.mu),
+            ));
+        }
+        if let Some(l) = options.length {
+            if !(l > 0.0 && l.is_finite()) {
+                return Err(invalid(
+                    "length",
+                    format!("must be a finite number > 0, not {l}"),
+                ));
+            }
+        }
+        let mut params = Vec::new();
+        let mut places = vec![None; n];
+        for (k, (search, finger)) in space.fingers.iter().zip(&template.fingers).enumerate() {
+            let Some(search) = search else {
+                // Not placed: it must already touch, and stay outside.
+                let q = outline_contact(&shape, &template.object.pose, finger)?;
+                check_curvature(
+                    &finger.name,
+                    finger.contact.object_curvature,
+                    &q,
+                    shape.size(),
+                )?;
+                check_finger_outside(&shape, &template.object.pose, finger)?;
+                continue;
+            };
+            let (kind, span) = match search.at {
+                PositionSpan::Angle(span) => (ParamKind::Angle(k), span),
+                PositionSpan::S(span) => (ParamKind::S(k), span),
+            };
+            check_span(kind, span)?;
+            params.push(Param { kind, span });
+            let first = span.bounds().0;
+            let at = match kind {
+                ParamKind::S(_) => OutlineAt::S(first),
+                _ => OutlineAt::Angle(first),
+            };
+            let mut tip_angle = None;
+            if let Some(span) = search.tip_angle {
+                let kind = ParamKind::TipAngle(k);
+                if matches!(finger.tip, Fingertip::Frame { .. }) {
+                    return Err(invalid(
+                        kind.key(),
+                        format!(
+                            "finger '{}' has a frame + curvature tip, which has no tip angle",
+                            finger.name
+                        ),
+                    ));
+                }
+                check_span(kind, span)?;
+                params.push(Param { kind, span });
+                tip_angle = Some(span.bounds().0);
+            }
+            places[k] = Some(FingerPlace { at, tip_angle });
+        }
+        check_span(ParamKind::Grip, space.grip)?;
+        params.push(Param {
+            kind: ParamKind::Grip,
+            span: space.grip,
+        });
+        let searched: Vec<usize> = (0..params.len())
+            .filter(|&i| params[i].span.is_searched())
+            .collect();
+        let loops = searched.iter().map(|&i| params[i].is_loop()).collect();
+        let length = options
+            .length
+            .unwrap_or_else(|| resolve_length(template, &Options::default()));
+        let (sampling, candidates) = SamplingKind::choose(
+            options.sampling,
+            searched.len(),
+            options.samples,
+            options.seed,
+        );
+        let searched_count = searched.len();
+        let mut template = template.clone();
+        template.length = Some(length);
+        Ok(Planner {
+            template,
+            shape,
+            params,
+            searched,
+            loops,
+            steps: space::kronecker(searched_count, options.seed),
+            places,
+            options,
+            length,
+            sampling,
+            candidates,
+        })
+    }
+
+    /// Every parameter (fixed ones included), in order: per placed finger its position
+    /// and tip angle, then the grip.
+    pub fn params(&self) -> &[Param] {
+        &self.params
+    }
+
+    /// The searched parameters (the dimensions), in order.
+    pub fn dims(&self) -> impl Iterator<Item = &Param> + '_ {
+        self.searched.iter().map(|&i| &self.params[i])
+    }
+
+    /// The number of candidates.
+    pub fn candidates(&self) -> usize {
+        self.candidates
+    }
+
+    /// How the candidates are drawn.
+    pub fn sampling(&self) -> SamplingKind {
+        self.sampling
+    }
+
+    /// The plan's length L (m).
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// The options.
+    pub fn options(&self) -> &PlanOptions {
+        &self.options
+    }
+
+    /// The template grasp (with `length` set to L).
+    pub fn template(&self) -> &Grasp {
+        &self.template
+    }
+
+    /// A new workspace for [`Workspace::evaluate`].
+    pub fn workspace(&self) -> Workspace {
+        Workspace::new(self)
+    }
+
+    /// The parameter values (one per [`Planner::params`]) of candidate `index` into
+    /// `values`.
+    pub fn candidate_values(&self, index: usize, values: &mut Vec<f64>) {
+        let mut u = vec![0.0; self.searched.len()];
+        self.sampling
+            .unit_point(index, &self.loops, &self.steps, &mut u);
+        self.values_at(&u, values);
+    }
+
+    /// The parameter values at unit coordinates `u` (one per dimension).
+    fn values_at(&self, u: &[f64], values: &mut Vec<f64>) {
+        values.clear();
+        values.extend(self.params.iter().map(|p| p.value_at(0.0)));
+        for (&i, &x) in self.searched.iter().zip(u) {
+            values[i] = self.params[i].value_at(x);
+        }
+    }
+
+    /// Runs the plan.
+    pub fn run(&self) -> PlanResult {
+        self.run_with_progress(&|_| {})
+    }
+
+    /// Runs the plan, calling `progress(done)` with the number of candidates evaluated so
+    /// far after each chunk (from any thread).
+    pub fn run_with_progress(&self, progress: &(dyn Fn(usize) + Sync)) -> PlanResult {
+        let (n, d) = (self.candidates, self.searched.len());
+        let mut values = vec![0.0; n * d];
+        let mut rejections = vec![None; n];
+        let mut metrics = vec![Metrics::NAN; n];
+        let done = AtomicUsize::new(0);
+        {
+            type Chunk<'a> = (
+                usize,
+                &'a mut [f64],
+                &'a mut [Option<Rejection>],
+                &'a mut [Metrics],
+            );
+            let chunks: Vec<Chunk> = values
+                .chunks_mut((CHUNK * d).max(1))
+                .chain(std::iter::repeat_with(|| &mut [][..]))
+                .zip(rejections.chunks_mut(CHUNK))
+                .zip(metrics.chunks_mut(CHUNK))
+                .enumerate()
+                .map(|(c, ((v, r), m))| (c * CHUNK, v, r, m))
+                .collect();
+            let run = |ws: &mut Workspace, (first, v, r, m): Chunk| {
+                let mut u = vec![0.0; d];
+                let mut all = Vec::with_capacity(self.params.len());
+                for i in 0..r.len() {
+                    self.sampling
+                        .unit_point(first + i, &self.loops, &self.steps, &mut u);
+                    self.values_at(&u, &mut all);
+                    for (j, &p) in self.searched.iter().enumerate() {
+                        v[i * d + j] = all[p];
+                    }
+                    match ws.evaluate(self, &all) {
+                        Ok(x) => m[i] = x,
+                        Err(why) => r[i] = Some(why),
+                    }
+                }
+                progress(done.fetch_add(r.len(), Ordering::Relaxed) + r.len());
+            };
+            #[cfg(feature = "parallel")]
+            {
+                use rayon::prelude::*;
+                chunks
+                    .into_par_iter()
+                    .for_each_init(|| self.workspace(), run);
+            }
+            #[cfg(not(feature = "parallel"))]
+            {
+                let mut ws = self.workspace();
+                chunks.into_iter().for_each(|c| run(&mut ws, c));
+            }
+        }
+        let mut counts = [0; 7];
+        for r in rejections.iter().flatten() {
+            counts[r.index()] += 1;
+        }
+        let top = self.best(&rejections, &metrics);
+        PlanResult {
+            candidates: n,
+            sampling: self.sampling,
+            length: self.length,
+            dims: self.dims().copied().collect(),
+            values,
+            rejections,
+            metrics,
+            counts,
+            top,
+        }
+    }
+
+    /// The top grasps: the best samples, refined, duplicates dropped.
+    fn best(&self, rejections: &[Option<Rejection>], metrics: &[Metrics]) -> Vec<PlannedGrasp> {
+        let rank = self.options.rank;
+        let mut order: Vec<usize> = (0..rejections.len())
+            .filter(|&i| rejections[i].is_none())
+            .collect();
+        order.sort_by(|&a, &b| {
+            rank.value(&metrics[b])
+                .total_cmp(&rank.value(&metrics[a]))
+                .then(a.cmp(&b))
+        });
+        let mut ws = self.workspace();
+        let mut kept: Vec<(PlannedGrasp, Vec<f64>)> = Vec::new();
+        let attempts = 4 * self.options.top.max(1);
+        for &index in order.iter().take(attempts) {
+            if kept.len() >= self.options.top {
+                break;
+            }
+            let mut u = vec![0.0; self.searched.len()];
+            self.sampling
+                .unit_point(index, &self.loops, &self.steps, &mut u);
+            let refined = refine::compass(self, &mut ws, &mut u, rank.value(&metrics[index]));
+            if kept.iter().any(|(_, v)| refine::near(&u, v, &self.loops)) {
+                continue;
+            }
+            let mut values = Vec::new();
+            self.values_at(&u, &mut values);
+            let Ok(m) = ws.evaluate(self, &values) else {
+                continue; // cannot happen: the refined point was accepted
+            };
+            let mut grasp = ws.grasp().clone();
+            grasp.length = Some(self.length);
+            kept.push((
+                PlannedGrasp {
+                    sample: index,
+                    values,
+                    metrics: m,
+                    sampled: metrics[index],
+                    evaluations: refined,
+                    grasp,
+                    placements: ws.placements().to_vec(),
+                    analysis: ws.analysis().clone(),
+                },
+                u,
+            ));
+        }
+        let mut top: Vec<PlannedGrasp> = kept.into_iter().map(|(g, _)| g).collect();
+        top.sort_by(|a, b| {
+            rank.value(&b.metrics)
+                .total_cmp(&rank.value(&a.metrics))
+                .then(a.sample.cmp(&b.sample))
+        });
+        top
+    }
+}
+
+/// Checks one span of a parameter.
+fn check_span(kind: ParamKind, span: Span) -> Result<(), PlanError> {
+    let (lo, hi) = span.bounds();
+    let key = kind.key();
+    if !(lo.is_finite() && hi.is_finite()) {
+        return Err(invalid(key, format!("[{lo}, {hi}] must be finite")));
+    }
+    if hi < lo {
+        return Err(invalid(
+            key,
+            format!("the range [{lo}, {hi}] is reversed: give [low, high]"),
+        ));
+    }
+    match kind {
+        ParamKind::Angle(_) | ParamKind::TipAngle(_) => {
+            let tau = std::f64::consts::TAU;
+            if hi - lo > tau * (1.0 + 1e-12) {
+                return Err(invalid(
+                    key,
+                    format!("the range [{lo}, {hi}] is longer than one turn (2π rad, 360°)"),
+                ));
+            }
+        }
+        ParamKind::S(_) => {
+            if !(0.0..=1.0).contains(&lo) {
+                return Err(invalid(key, format!("s must be in [0, 1), not {lo}")));
+            }
+            if !span.is_searched() && lo >= 1.0 {
+                return Err(invalid(key, format!("s must be in [0, 1), not {lo}")));
+            }
+            if hi - lo > 1.0 {
+                return Err(invalid(
+                    key,
+                    format!("the range [{lo}, {hi}] is longer than the perimeter (1)"),
+                ));
+            }
+        }
+        ParamKind::Grip => {
+            if !(lo > 0.0) {
+                return Err(invalid(key, format!("the grip must be > 0, not {lo}")));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,700 @@
+//! The grasp planner (`graspstab_core::plan`).
+//!
+//! - Ferrari-Canny ε against hand-computed values: three frictionless fingers on a circle
+//!   (ε = 0), three fingers with friction μ on the faces of an equilateral triangle and two
+//!   antipodal fingers with friction μ (closed forms derived in the tests), and against a
+//!   brute-force facet enumeration on random wrench sets; σ of the grasp matrix against
+//!   nalgebra's SVD of the explicit matrix.
+//! - On a small grid the plan's best is the best of evaluating every candidate one by one
+//!   by an independent route (placement, full geometry check, balance, `analyse`).
+//! - The rejection counts add up to the candidates, and each reason comes from a
+//!   constructed case.
+//! - Example 1's stadium with the tip angles searched finds a margin at least Table 2's
+//!   θ = ±45°; refinement never loses.
+//! - One and two threads give identical results.
+#![cfg(all(feature = "plan", feature = "parallel"))]
+
+use std::f64::consts::{FRAC_PI_4, PI};
+
+use graspstab_core::analysis::{analyse, Options};
+use graspstab_core::examples::yamada_example;
+use graspstab_core::forces;
+use graspstab_core::model::{ContactModel, Fingertip, Grasp};
+use graspstab_core::placement::geometry::check_geometry;
+use graspstab_core::placement::grasp::FingerPlace;
+use graspstab_core::placement::outline::OutlineAt;
+use graspstab_core::placement::{PlaceOptions, Placer};
+use graspstab_core::plan::collision::{first_collision, segment_distance, FingerOutline};
+use graspstab_core::plan::quality::{ferrari_canny, grasp_singular_values, ContactWrench};
+use graspstab_core::plan::{
+    FingerSearch, ParamKind, PlanOptions, PlanResult, Planner, PositionSpan, Rank, Rejection,
+    SamplingKind, SearchSpace, Span,
+};
+use graspstab_core::shape::Shape;
+use graspstab_core::Pose;
+use nalgebra::{DMatrix, Vector2, Vector3};
+
+const DEG: f64 = PI / 180.0;
+
+/// A small deterministic generator (SplitMix64), for random test data.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+fn contact(point: [f64; 2], normal_angle: f64, friction: f64) -> ContactWrench {
+    ContactWrench {
+        point: Vector2::new(point[0], point[1]),
+        normal: Vector2::new(normal_angle.cos(), normal_angle.sin()),
+        friction,
+        tangential: true,
+    }
+}
+
+/// ε by brute force: every plane through three wrenches that has all wrenches on one
+/// side is a supporting plane; ε is the smallest distance of the origin to one, 0 when the
+/// origin is outside one (or the set is flat).
+fn brute_force_epsilon(contacts: &[ContactWrench], length: f64) -> f64 {
+    let mut w = Vec::new();
+    for c in contacts {
+        let t = Vector2::new(-c.normal.y, c.normal.x);
+        let sides: &[f64] = if c.friction > 0.0 {
+            &[1.0, -1.0]
+        } else {
+            &[0.0]
+        };
+        for &s in sides {
+            let f = c.normal + s * c.friction * t;
+            w.push(Vector3::new(
+                f.x,
+                f.y,
+                (c.point.x * f.y - c.point.y * f.x) / length,
+            ));
+        }
+    }
+    let scale = w.iter().map(|v| v.amax()).fold(0.0, f64::max);
+    if w.len() < 4 {
+        return 0.0; // no volume
+    }
+    let mut best = f64::INFINITY;
+    let mut facets = 0;
+    for i in 0..w.len() {
+        for j in i + 1..w.len() {
+            for k in j + 1..w.len() {
+                let n = (w[j] - w[i]).cross(&(w[k] - w[i]));
+                if n.norm() < 1e-12 * scale * scale {
+                    continue;
+                }
+                let n = n / n.norm();
+                let d: Vec<f64> = w.iter().map(|p| n.dot(&(p - w[i]))).collect();
+                let tol = 1e-12 * scale;
+                if d.iter().all(|x| x.abs() <= tol) {
+                    return 0.0; // every wrench on one plane: no volume
+                }
+                // The hull is on one side: the outward normal points away from it, and
+                // the origin's distance inside the facet is outward · w_i (< 0 outside).
+                let outward = if d.iter().all(|&x| x <= tol) {
+                    n
+                } else if d.iter().all(|&x| x >= -tol) {
+                    -n
+                } else {
+                    continue;
+                };
+                facets += 1;
+                best = best.min(outward.dot(&w[i]));
+            }
+        }
+    }
+    if facets == 0 || best <= 1e-12 * scale || best.is_nan() {
+        0.0
+    } else {
+        best
+    }
+}
+
+#[test]
+fn epsilon_of_three_frictionless_fingers_on_a_circle_is_zero() {
+    let r = 0.02;
+    let contacts: Vec<ContactWrench> = [90.0, 210.0, 330.0]
+        .iter()
+        .map(|&a: &f64| {
+            let a = a * DEG;
+            ContactWrench {
+                point: Vector2::new(r * a.cos(), r * a.sin()),
+                normal: -Vector2::new(a.cos(), a.sin()),
+                friction: 0.0,
+                tangential: false,
+            }
+        })
+        .collect();
+    // Every normal passes through the centre: no torque at all, a flat wrench set.
+    assert_eq!(ferrari_canny(&contacts, r), 0.0);
+    // With friction the same fingers do resist torques.
+    let with_friction: Vec<_> = contacts
+        .iter()
+        .map(|c| ContactWrench {
+            friction: 0.3,
+            ..*c
+        })
+        .collect();
+    assert!(ferrari_canny(&with_friction, r) > 0.0);
+}
+
+#[test]
+fn epsilon_of_two_antipodal_fingers_with_friction_is_the_closed_form() {
+    // Contacts (±r, 0) pushing inwards; wrenches (∓1, ∓μ, ∓c) and (±1, ±μ, ∓c)... with
+    // c = μ r / L form a tetrahedron centred on the origin; each facet is at
+    // μ c / √(μ² c² + c² + μ²) (derived in the module's doc example for L = r).
+    for (mu, r, l) in [
+        (0.5, 0.01, 0.01),
+        (0.2, 0.03, 0.05),
+        (1.0, 0.02, 0.01),
+        (0.05, 1.0, 2.0),
+    ] {
+        let contacts = [contact([r, 0.0], PI, mu), contact([-r, 0.0], 0.0, mu)];
+        let c = mu * r / l;
+        let expected = mu * c / (mu * mu * c * c + c * c + mu * mu).sqrt();
+        let eps = ferrari_canny(&contacts, l);
+        assert!(
+            (eps - expected).abs() <= 1e-12 * expected,
+            "μ {mu}: {eps} vs {expected}"
+        );
+        assert!((brute_force_epsilon(&contacts, l) - expected).abs() <= 1e-12 * expected);
+    }
+    // Frictionless antipodal fingers: two wrenches, no interior.
+    assert_eq!(
+        ferrari_canny(
+            &[
+                contact([0.01, 0.0], PI, 0.0),
+                contact([-0.01, 0.0], 0.0, 0.0)
+            ],
+            0.01
+        ),
+        0.0
+    );
+}
+
+#[test]
+fn epsilon_of_three_fingers_on_the_faces_of_an_equilateral_triangle_is_the_closed_form() {
+    // Contacts at the face midpoints (inradius r, at 90°, 210°, 330°), inward normals, μ.
+    // The wrenches are n_k ± μ t_k with torque ∓μ r / L: two equilateral triangles of
+    // circumradius ρ = √(1 + μ²) at heights ±c, c = μ r / L, turned by ±β = ±atan μ
+    // from the normals. Their hull has two end facets at distance c and six side facets;
+    // in a frame where a side facet's upper edge joins the points at angles ±60°, its
+    // lower vertex is at 2β − 60°, and with κ = cos(2β − 60°) the facet plane
+    // x + b z = d has b = ρ (κ − ½) / (2c), d = ρ (1 + 2κ) / 4, distance d / √(1 + b²).
+    // ε = min(c, that).
+    for (mu, r, l) in [
+        (0.5, 0.01, 0.02),
+        (0.2, 0.01, 0.01),
+        (0.9, 0.02, 0.01),
+        (0.3, 0.01, 0.1),
+    ] {
+        let contacts: Vec<_> = [90.0, 210.0, 330.0]
+            .iter()
+            .map(|&a: &f64| {
+                let a = a * DEG;
+                contact([r * a.cos(), r * a.sin()], a + PI, mu)
+            })
+            .collect();
+        let rho = (1.0 + mu * mu).sqrt();
+        let beta = mu.atan();
+        let c = mu * r / l;
+        let kappa = (2.0 * beta - PI / 3.0).cos();
+        let b = rho * (kappa - 0.5) / (2.0 * c);
+        let d = rho * (1.0 + 2.0 * kappa) / 4.0;
+        let expected = c.min(d / (1.0 + b * b).sqrt());
+        let eps = ferrari_canny(&contacts, l);
+        assert!(
+            (eps - expected).abs() <= 1e-12 * expected,
+            "μ {mu} r/L {}: {eps} vs {expected}",
+            r / l
+        );
+        assert!((brute_force_epsilon(&contacts, l) - expected).abs() <= 1e-12 * expected);
+    }
+}
+
+#[test]
+fn epsilon_agrees_with_a_brute_force_facet_enumeration_on_random_contacts() {
+    let mut rng = Rng(7);
+    let mut inside = 0;
+    for case in 0..300 {
+        let n = 2 + case % 4;
+        let contacts: Vec<_> = (0..n)
+            .map(|_| {
+                let a = rng.range(-PI, PI);
+                let r = rng.range(0.5, 1.5);
+                let mu = if rng.next() < 0.2 {
+                    0.0
+                } else {
+                    rng.range(0.05, 1.0)
+                };
+                contact(
+                    [r * a.cos(), r * a.sin()],
+                    a + PI + rng.range(-0.6, 0.6),
+                    mu,
+                )
+            })
+            .collect();
+        let l = rng.range(0.5, 2.0);
+        let (eps, brute) = (
+            ferrari_canny(&contacts, l),
+            brute_force_epsilon(&contacts, l),
+        );
+        assert!((eps - brute).abs() <= 1e-9, "case {case}: {eps} vs {brute}");
+        if eps > 0.0 {
+            inside += 1;
+        }
+    }
+    assert!(inside > 30, "only {inside} cases had the origin inside");
+}
+
+#[test]
+fn grasp_matrix_singular_values_match_nalgebra_svd() {
+    let mut rng = Rng(11);
+    for case in 0..200 {
+        let n = 1 + case % 5;
+        let contacts: Vec<_> = (0..n)
+            .map(|_| {
+                let a = rng.range(-PI, PI);
+                let mut c = contact([rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)], a, 0.0);
+                c.tangential = rng.next() < 0.7;
+                c
+            })
+            .collect();
+        let l = rng.range(0.2, 3.0);
+        let mut columns = Vec::new();
+        for c in &contacts {
+            let t = Vector2::new(-c.normal.y, c.normal.x);
+            let mut dirs = vec![c.normal];
+            if c.tangential {
+                dirs.push(t);
+            }
+            for f in dirs {
+                columns.push(Vector3::new(
+                    f.x,
+                    f.y,
+                    (c.point.x * f.y - c.point.y * f.x) / l,
+                ));
+            }
+        }
+        let g = DMatrix::from_fn(3, columns.len(), |i, j| columns[j][i]);
+        let mut reference: Vec<f64> = g
+            .svd(false, false)
+            .singular_values
+            .iter()
+            .copied()
+            .collect();
+        reference.sort_by(|a, b| b.total_cmp(a));
+        reference.resize(3, 0.0);
+        let s = grasp_singular_values(&contacts, l);
+        for i in 0..3 {
+            // Below 1e-7 σ_max the documented cut reports 0.
+            let cut = reference[i] < 2e-7 * reference[0] && s[i] == 0.0;
+            assert!(
+                (s[i] - reference[i]).abs() <= 1e-9 * reference[0] || cut,
+                "case {case} σ{i}: {} vs {}",
+                s[i],
+                reference[i]
+            );
+        }
+    }
+}
+
+#[test]
+fn segment_distance_matches_dense_sampling() {
+    let mut rng = Rng(3);
+    for _ in 0..300 {
+        let p: Vec<Vector2<f64>> = (0..4)
+            .map(|_| Vector2::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)))
+            .collect();
+        let d = segment_distance(&p[0], &p[1], &p[2], &p[3]);
+        let mut sampled = f64::INFINITY;
+        let steps = 400;
+        for i in 0..=steps {
+            let a = p[0] + (p[1] - p[0]) * (i as f64 / steps as f64);
+            for j in 0..=steps {
+                let b = p[2] + (p[3] - p[2]) * (j as f64 / steps as f64);
+                sampled = sampled.min((a - b).norm());
+            }
+        }
+        // Sampling overestimates by at most about one step of each segment.
+        assert!(
+            d <= sampled + 1e-12 && sampled - d <= 2.0 * 2.0 * 2f64.sqrt() / steps as f64,
+            "{d} vs {sampled}"
+        );
+    }
+}
+
+#[test]
+fn discs_and_links_of_different_fingers_collide_and_shared_bases_do_not() {
+    let v = Vector2::new;
+    let finger = |points: Vec<Vector2<f64>>, disc: Option<(Vector2<f64>, f64)>| FingerOutline {
+        points,
+        disc,
+    };
+    // Two discs 1.9 apart with radii 1: overlap.
+    let a = finger(vec![v(0.0, -5.0), v(0.0, 0.0)], Some((v(0.0, 0.0), 1.0)));
+    let b = finger(vec![v(1.9, -5.0), v(1.9, 0.0)], Some((v(1.9, 0.0), 1.0)));
+    assert_eq!(first_collision(&[a.clone(), b], 1.0), Some((0, 1)));
+    let c = finger(vec![v(2.1, -5.0), v(2.1, 0.0)], Some((v(2.1, 0.0), 1.0)));
+    assert_eq!(first_collision(&[a.clone(), c], 1.0), None);
+    // A link through the other's disc.
+    let d = finger(vec![v(-3.0, 0.5), v(-1.5, 0.5), v(3.0, 0.5)], None);
+    assert_eq!(first_collision(&[d, a.clone()], 1.0), Some((0, 1)));
+    // Two fingers from one base point, spreading apart: no collision.
+    let e = finger(vec![v(0.0, -5.0), v(-1.0, -4.0), v(-3.0, -3.0)], None);
+    let f = finger(vec![v(0.0, -5.0), v(1.0, -4.0), v(3.0, -3.0)], None);
+    assert_eq!(first_collision(&[e, f], 1.0), None);
+}
+
+// ---- plans on Example 1 ----
+
+fn example_1(mass: f64) -> Grasp {
+    let mut g = yamada_example(1, mass).unwrap();
+    g.object.shape = Some(Shape::stadium(0.02, 0.01).unwrap());
+    g
+}
+
+fn placed(at: PositionSpan, tip: Option<Span>) -> Option<FingerSearch> {
+    Some(FingerSearch { at, tip_angle: tip })
+}
+
+fn fixed_angle(a: f64) -> PositionSpan {
+    PositionSpan::Angle(Span::Fixed(a))
+}
+
+fn range(lo: f64, hi: f64) -> Span {
+    Span::Range { lo, hi }
+}
+
+fn no_refine(samples: usize) -> PlanOptions {
+    PlanOptions {
+        samples,
+        top: 3,
+        refine_evaluations: 0,
+        ..PlanOptions::default()
+    }
+}
+
+/// The plan of `grasp` with one candidate (every value fixed): its rejection.
+fn single(grasp: &Grasp, space: &SearchSpace) -> Option<Rejection> {
+    let planner = Planner::new(grasp, space, no_refine(1)).unwrap();
+    assert_eq!(planner.candidates(), 1);
+    assert_eq!(planner.sampling(), SamplingKind::Single);
+    let r = planner.run();
+    assert_eq!(r.candidates, 1);
+    assert_eq!(r.counts.iter().sum::<usize>() + r.accepted(), 1);
+    r.rejections[0]
+}
+
+fn table_2_space(grip: f64) -> SearchSpace {
+    SearchSpace {
+        fingers: vec![
+            placed(fixed_angle(0.0), Some(Span::Fixed(FRAC_PI_4))),
+            placed(fixed_angle(PI), Some(Span::Fixed(-FRAC_PI_4))),
+        ],
+        grip: Span::Fixed(grip),
+    }
+}
+
+/// Evaluates the candidate with parameter `values` (one per planner param) independently:
+/// placement with a fresh placer, the full geometry check, the collision test, the
+/// balance and `analyse`. `Some(margin)` when stable.
+fn independent(planner: &Planner, template: &Grasp, values: &[f64]) -> Option<f64> {
+    let mut places: Vec<Option<FingerPlace>> = vec![None; template.fingers.len()];
+    let mut grip = f64::NAN;
+    for (p, &v) in planner.params().iter().zip(values) {
+        match p.kind {
+            ParamKind::Angle(k) => {
+                let e = places[k].get_or_insert(FingerPlace {
+                    at: OutlineAt::Angle(v),
+                    tip_angle: None,
+                });
+                e.at = OutlineAt::Angle(v);
+            }
+            ParamKind::S(k) => {
+                let e = places[k].get_or_insert(FingerPlace {
+                    at: OutlineAt::S(v),
+                    tip_angle: None,
+                });
+                e.at = OutlineAt::S(v);
+            }
+            ParamKind::TipAngle(k) => places[k].as_mut().unwrap().tip_angle = Some(v),
+            ParamKind::Grip => grip = v,
+        }
+    }
+    let shape = template.object.shape.clone().unwrap();
+    let mut grasp = template.clone();
+    let mut records = Vec::new();
+    Placer::new(PlaceOptions::default())
+        .place_grasp(template, &shape, &places, &mut grasp, &mut records)
+        .ok()?;
+    check_geometry(&grasp).ok()?;
+    let outlines: Vec<FingerOutline> = grasp
+        .fingers
+        .iter()
+        .map(|f| {
+            let mut o = FingerOutline::default();
+            o.update(f);
+            o
+        })
+        .collect();
+    if first_collision(&outlines, shape.size()).is_some() {
+        return None;
+    }
+    forces::balance(&mut grasp, grip).ok()?;
+    let a = analyse(
+        &grasp,
+        &Options {
+            length: Some(planner.length()),
+            ..Options::default()
+        },
+    )
+    .ok()?;
+    a.stable().then(|| a.margin())
+}
+
+#[test]
+fn the_best_of_a_small_grid_is_the_best_of_every_candidate_evaluated_alone() {
+    let template = example_1(0.0);
+    let space = SearchSpace {
+        fingers: vec![
+            placed(PositionSpan::Angle(range(-40.0 * DEG, 40.0 * DEG)), None),
+            placed(PositionSpan::Angle(range(150.0 * DEG, 210.0 * DEG)), None),
+        ],
+        grip: Span::Fixed(10.0),
+    };
+    let planner = Planner::new(&template, &space, no_refine(49)).unwrap();
+    assert_eq!(planner.sampling(), SamplingKind::Grid { per_axis: 7 });
+    let result = planner.run();
+    assert_eq!(result.candidates, 49);
+    let mut best: Option<(f64, usize)> = None;
+    let mut stable = 0;
+    let mut values = Vec::new();
+    for i in 0..result.candidates {
+        planner.candidate_values(i, &mut values);
+        let alone = independent(&planner, planner.template(), &values);
+        assert_eq!(
+            alone.is_some(),
+            result.rejections[i].is_none(),
+            "candidate {i}: {:?}",
+            result.rejections[i]
+        );
+        if let Some(m) = alone {
+            stable += 1;
+            assert_eq!(m, result.metrics[i].margin, "candidate {i}");
+            if best.is_none_or(|(b, _)| m > b) {
+                best = Some((m, i));
+            }
+        }
+    }
+    assert!(stable > 3, "only {stable} stable candidates");
+    let (margin, index) = best.unwrap();
+    assert_eq!(result.top[0].sample, index);
+    assert_eq!(result.top[0].metrics.margin, margin);
+    assert!(result
+        .top
+        .windows(2)
+        .all(|w| w[0].metrics.margin >= w[1].metrics.margin));
+}
+
+#[test]
+fn each_rejection_reason_comes_from_a_constructed_case() {
+    // Stable: Table 2's Example 1 holds a massless object and tips over with 0.5 kg
+    // (Section 4.1).
+    assert_eq!(single(&example_1(0.0), &table_2_space(10.0)), None);
+    assert_eq!(
+        single(&example_1(0.5), &table_2_space(10.0)),
+        Some(Rejection::Unstable)
+    );
+    // Friction μ = 0.1 on finger-1: |f_y| / (−f_x) = (m g / 2) / grip = 0.245.
+    let mut slippery = example_1(0.5);
+    slippery.fingers[0].contact.friction = Some(0.1);
+    assert_eq!(
+        single(&slippery, &table_2_space(10.0)),
+        Some(Rejection::OutsideFrictionCone)
+    );
+    // Unreachable: the object 30 cm up.
+    let mut far = example_1(0.0);
+    far.object.pose = Pose::new(0.0, 0.3, 0.0);
+    assert_eq!(
+        single(&far, &table_2_space(10.0)),
+        Some(Rejection::Unreachable)
+    );
+    // Frictionless sliding contacts at the ends cannot hold a weight.
+    let mut sliding = example_1(0.3);
+    for f in &mut sliding.fingers {
+        f.contact.model = ContactModel::Sliding;
+    }
+    assert_eq!(
+        single(&sliding, &table_2_space(10.0)),
+        Some(Rejection::NoBalancingForces)
+    );
+    // Penetration: finger-1 reaching over the top of the stadium (s = 0.2, θ_1 solved),
+    // its links through the object.
+    let mut through = table_2_space(10.0);
+    through.fingers[0] = placed(PositionSpan::S(Span::Fixed(0.2)), None);
+    through.fingers[1] = placed(PositionSpan::S(Span::Fixed(0.3)), None);
+    assert_eq!(
+        single(&example_1(0.0), &through),
+        Some(Rejection::Penetration)
+    );
+    // Finger collision: both fingertips under the stadium, side by side.
+    let mut crowded = table_2_space(10.0);
+    crowded.fingers[0] = placed(PositionSpan::S(Span::Fixed(0.75)), None);
+    crowded.fingers[1] = placed(PositionSpan::S(Span::Fixed(0.77)), None);
+    assert_eq!(
+        single(&example_1(0.0), &crowded),
+        Some(Rejection::FingerCollision)
+    );
+    // Not analysable: a flat frame tip pressed into a concave fillet (κ_o + κ_f < 0).
+    let (notched, notch) = notched_grasp();
+    let mut space = table_2_space(10.0);
+    space.fingers[0] = placed(PositionSpan::S(Span::Fixed(notch)), None);
+    assert_eq!(single(&notched, &space), Some(Rejection::NotAnalysable));
+}
+
+/// Example 1 with finger-1's tip flat (a frame tip) and the object a polygon with a
+/// concave rounded corner on its right side; the perimeter fraction of that fillet's
+/// middle.
+fn notched_grasp() -> (Grasp, f64) {
+    let mut g = example_1(0.0);
+    // A stadium-sized polygon whose right side has a notch: ( 0.02, ±0.01) → (0.012, 0).
+    let points = [
+        [-0.02, -0.01],
+        [0.02, -0.01],
+        [0.012, 0.0],
+        [0.02, 0.01],
+        [-0.02, 0.01],
+    ];
+    let shape = Shape::polygon(&points, 0.002).unwrap();
+    // The fillet of vertex 2 (the notch): the outline point nearest to (0.012, 0)... the
+    // fillet's middle is where the ray at angle 0 meets it.
+    let notch = shape.at_angle(0.0).unwrap();
+    assert!(notch.curvature < 0.0, "{notch:?}");
+    g.object.shape = Some(shape);
+    let f = &mut g.fingers[0];
+    f.tip = Fingertip::Frame {
+        frame: Pose::new(0.03, 0.0, FRAC_PI_4),
+        curvature: 0.0,
+    };
+    (g, notch.s)
+}
+
+#[test]
+fn example_1_with_the_tip_angles_searched_is_at_least_table_2() {
+    for grip in [10.0, 4.0] {
+        let template = example_1(0.0);
+        let space = SearchSpace {
+            fingers: vec![
+                placed(fixed_angle(0.0), Some(range(0.0, 90.0 * DEG))),
+                placed(fixed_angle(PI), Some(range(-90.0 * DEG, 0.0))),
+            ],
+            grip: Span::Fixed(grip),
+        };
+        let options = PlanOptions {
+            samples: 400,
+            top: 3,
+            ..PlanOptions::default()
+        };
+        let planner = Planner::new(&template, &space, options).unwrap();
+        let result = planner.run();
+        // Table 2: θ = ±45°, at the same L (R = 0.02 m of the stadium).
+        let table2 = Planner::new(&template, &table_2_space(grip), no_refine(1))
+            .unwrap()
+            .run();
+        let reference = table2.metrics[0].margin;
+        assert!(reference > 0.0);
+        let best = &result.top[0];
+        assert!(
+            best.metrics.margin >= reference,
+            "grip {grip}: {} < {reference}",
+            best.metrics.margin
+        );
+        // Refinement never loses, and the grasp reported is the one analysed.
+        for g in &result.top {
+            assert!(g.metrics.margin >= g.sampled.margin);
+            assert_eq!(g.analysis.margin(), g.metrics.margin);
+            assert_eq!(g.grasp.length, Some(result.length));
+        }
+        let again = analyse(&best.grasp, &Options::default()).unwrap();
+        assert_eq!(again.margin(), best.metrics.margin);
+    }
+}
+
+fn fingerprint(r: &PlanResult) -> String {
+    format!("{r:?}")
+}
+
+#[test]
+fn one_and_two_threads_give_identical_results() {
+    let template = example_1(0.0);
+    let space = SearchSpace {
+        fingers: vec![
+            placed(
+                PositionSpan::Angle(range(-30.0 * DEG, 30.0 * DEG)),
+                Some(range(20.0 * DEG, 70.0 * DEG)),
+            ),
+            placed(PositionSpan::S(range(0.4, 0.6)), None),
+        ],
+        grip: range(5.0, 15.0),
+    };
+    let options = PlanOptions {
+        samples: 300,
+        top: 3,
+        seed: 9,
+        refine_evaluations: 30,
+        rank: Rank::Epsilon,
+        ..PlanOptions::default()
+    };
+    let planner = Planner::new(&template, &space, options).unwrap();
+    assert_eq!(planner.sampling(), SamplingKind::Kronecker { seed: 9 });
+    let run = |threads| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| planner.run())
+    };
+    let (one, two) = (run(1), run(2));
+    assert!(one.accepted() > 0);
+    assert_eq!(fingerprint(&one), fingerprint(&two));
+}
+
+#[test]
+fn bad_search_spaces_are_errors_naming_the_key() {
+    let template = example_1(0.0);
+    let err = |space: &SearchSpace| {
+        Planner::new(&template, space, PlanOptions::default())
+            .unwrap_err()
+            .to_string()
+    };
+    let mut s = table_2_space(10.0);
+    s.fingers[1] = placed(PositionSpan::Angle(range(1.0, 0.0)), None);
+    assert!(
+        err(&s).contains("finger[2].place.at.angle") && err(&s).contains("reversed"),
+        "{}",
+        err(&s)
+    );
+    s.fingers[1] = placed(PositionSpan::S(range(0.2, 1.5)), None);
+    assert!(err(&s).contains("finger[2].place.at.s"), "{}", err(&s));
+    s.fingers[1] = placed(fixed_angle(PI), Some(range(0.0, 7.0)));
+    assert!(err(&s).contains("finger[2].place.tip_angle"), "{}", err(&s));
+    let s = table_2_space(0.0);
+    assert!(err(&s).contains("forces.grip"), "{}", err(&s));
+    let mut no_shape = template.clone();
+    no_shape.object.shape = None;
+    let e = Planner::new(&no_shape, &table_2_space(10.0), PlanOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("object.shape"), "{e}");
+}
