@@ -57,6 +57,8 @@ pub enum Command {
     Optimize(OptimizeArgs),
     /// Solve the placed fingers of a grasp file and write the explicit file.
     Place(PlaceArgs),
+    /// Search the placements of a grasp file's ranges for the most stable grasps.
+    Plan(PlanArgs),
 }
 
 const PLACE_AFTER_HELP: &str = "\
@@ -91,6 +93,87 @@ pub struct PlaceArgs {
     /// The explicit grasp file to write; `-` writes to standard output.
     #[arg(short, long, value_name = "OUT.toml")]
     pub output: PathBuf,
+}
+
+const PLAN_AFTER_HELP: &str = "\
+A placed finger may give ranges instead of values: `at = { angle_deg = [-60.0, 60.0] }`,
+`{ s = [0.0, 1.0] }` (an s range may end at 1.0, the point 0.0 again), `tip_angle_deg =
+[20.0, 70.0]`, and `forces.grip = [2.0, 20.0]` (forces.mode = \"balance\"). The product
+of the ranges (d dimensions) is sampled: a grid of n = floor(N^(1/d)) points per range
+for d <= 2, else N points of a seeded Kronecker (R_d) low-discrepancy sequence
+(N = --samples). Each candidate is placed from the file's guesses, checked (links vs
+object, fingers vs each other), balanced with its grip, analysed; the first failure is its
+rejection reason: unreachable, penetration, finger_collision, no_balancing_forces,
+not_analysable, outside_friction_cone, unstable. Stable candidates are ranked (--rank:
+margin = smallest eigenvalue of D H D, D = diag(1, 1, 1/L); finger_margin; epsilon =
+Ferrari-Canny, cones linearised with contact.friction, 0 for sliding contacts, --mu for
+rolling ones without friction; sigma_min of the grasp matrix; torque rows / L), and the
+best are refined by a bounded compass search (--refine evaluations each, 0: none).
+L = --length, else the file's `length`, else R of the shape.
+
+Output (JSON on stdout, no timings): name, candidates, accepted, sampling {kind,
+per_axis|seed}, length, rank, mu, parameters [{key, low, high}], rejected {reason: count},
+top [{rank, file, sample, values {key: value}, metrics {margin, finger_margin, epsilon,
+sigma_min, finger_margins}, sampled (metrics before refinement), gain, evaluations,
+analysis (the `eval` report)}]. --out DIR writes rank-1.toml ... rank-K.toml: explicit
+files (solved postures, explicit forces, `length` = L) that `graspstab eval` reproduces
+exactly. Threads: RAYON_NUM_THREADS; results do not depend on it.
+
+Examples:
+  graspstab plan examples/yamada-example-1-plan.toml --top 3 --pretty
+  graspstab plan examples/yamada-example-1-plan.toml --samples 10000 --out best/";
+
+/// What ranks the candidates of `graspstab plan`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum RankArg {
+    /// The stability margin (smallest eigenvalue of D H D).
+    Margin,
+    /// The smallest finger stability-condition margin.
+    FingerMargin,
+    /// The Ferrari-Canny epsilon.
+    Epsilon,
+    /// The smallest singular value of the grasp matrix.
+    SigmaMin,
+}
+
+/// Arguments of `graspstab plan`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Sample the ranges of a grasp file's placed fingers (outline positions, tip \
+angles) and grip, keep the stable grasps, rank and refine them, and print the best as JSON.",
+    after_help = PLAN_AFTER_HELP
+)]
+pub struct PlanArgs {
+    /// The grasp file (TOML) with ranges.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The most candidates to sample.
+    #[arg(long, default_value_t = 4096, value_name = "N")]
+    pub samples: usize,
+    /// How many of the best grasps to report.
+    #[arg(long, default_value_t = 5, value_name = "K")]
+    pub top: usize,
+    /// Write the best grasps as explicit files rank-1.toml ... rank-K.toml into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// The seed of the Kronecker sequence's offset.
+    #[arg(long, default_value_t = 0, value_name = "S")]
+    pub seed: u64,
+    /// The length L (m, > 0) of the margins, epsilon and sigma_min.
+    #[arg(long, value_name = "METRES", value_parser = parse_length)]
+    pub length: Option<f64>,
+    /// Friction coefficient of epsilon's cones at rolling contacts without `friction`.
+    #[arg(long, default_value_t = 0.5, value_name = "M")]
+    pub mu: f64,
+    /// What ranks the candidates.
+    #[arg(long, value_enum, default_value_t = RankArg::Margin)]
+    pub rank: RankArg,
+    /// Candidate evaluations of each refinement (0: no refinement).
+    #[arg(long, default_value_t = 200, value_name = "EVALUATIONS")]
+    pub refine: usize,
+    /// Indent the JSON.
+    #[arg(long)]
+    pub pretty: bool,
 }
 
 const OPTIMIZE_AFTER_HELP: &str = "\

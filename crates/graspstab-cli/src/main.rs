@@ -46,6 +46,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Export(args) => commands::export::run(&args),
         Command::Optimize(args) => commands::optimize::run(&args),
         Command::Place(args) => commands::place::run(&args),
+        Command::Plan(args) => commands::plan::run(&args),
     }
 }
 

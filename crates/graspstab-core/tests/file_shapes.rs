@@ -21,7 +21,11 @@ fn text(name: &str) -> String {
 fn unplaced(name: &str) -> String {
     let mut out = String::new();
     let mut tip_angle = None;
-    let mut lines = text(name).lines().map(str::to_owned).collect::<Vec<_>>().into_iter();
+    let mut lines = text(name)
+        .lines()
+        .map(str::to_owned)
+        .collect::<Vec<_>>()
+        .into_iter();
     while let Some(line) = lines.next() {
         if line.trim_start().starts_with("[finger.place]") {
             for inner in lines.by_ref() {
@@ -40,7 +44,9 @@ fn unplaced(name: &str) -> String {
         out.push_str(&line.replace("at the placement", "at the contact"));
         out.push('\n');
     }
-    assert!(!out.lines().any(|l| l.trim_start().starts_with("[finger.place]")));
+    assert!(!out
+        .lines()
+        .any(|l| l.trim_start().starts_with("[finger.place]")));
     out
 }
 

@@ -8,5 +8,6 @@ pub mod export;
 pub mod forces;
 pub mod optimize;
 pub mod place;
+pub mod plan;
 pub mod sweep;
 pub mod verify;

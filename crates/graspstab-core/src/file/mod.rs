@@ -80,6 +80,8 @@ mod node;
 mod params;
 pub(crate) mod parse;
 mod place;
+#[cfg(feature = "plan")]
+mod plan;
 mod units;
 mod write;
 
@@ -89,6 +91,8 @@ use std::path::Path;
 pub use error::FileError;
 use error::Position;
 pub use limits::{read_file_capped, read_text_capped, MAX_FILE_BYTES, MAX_FINGERS, MAX_JOINTS};
+#[cfg(feature = "plan")]
+pub use plan::{load_plan, parse_plan_str, PlanFile};
 pub use units::{sweep_title, unit_of};
 pub use write::grasp_to_toml;
 

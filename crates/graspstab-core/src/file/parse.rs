@@ -488,6 +488,7 @@ fn read_forces(r: &mut Reader, top: &Table) -> Res<ForcesMode> {
     };
     r.check_keys(&t, FORCES_KEYS)?;
     let mode = r.string(&t, "mode")?.map(|(s, span)| (s.to_owned(), span));
+    refuse_range(r, &t, &["grip"])?;
     let grip = r.number(&t, "grip")?;
     match mode.as_ref().map(|(s, _)| s.as_str()) {
         None | Some("explicit") => match grip {
@@ -645,6 +646,7 @@ fn read_place(r: &mut Reader, pt: &Table) -> Res<FingerPlace> {
         ));
     };
     r.check_keys(&at, AT_KEYS)?;
+    refuse_range(r, &at, &["angle", "angle_deg", "s"])?;
     let angle = r.angle(&at, "angle")?;
     let s = r.number(&at, "s")?;
     let at = match (angle, s) {
@@ -675,8 +677,26 @@ fn read_place(r: &mut Reader, pt: &Table) -> Res<FingerPlace> {
             ))
         }
     };
+    refuse_range(r, pt, &["tip_angle", "tip_angle_deg"])?;
     let tip_angle = r.angle(pt, "tip_angle")?;
     Ok(FingerPlace { at, tip_angle })
+}
+
+/// A range `[low, high]` where one number is expected: the search space of
+/// `graspstab plan` (`file::plan`), which every other reader refuses with this error.
+fn refuse_range(r: &Reader, t: &Table, keys: &[&str]) -> Res<()> {
+    for key in keys {
+        if let Some(v) = t.get(key) {
+            if let Node::Array(_) = v.get_ref() {
+                return Err(r.error(
+                    &t.child(key),
+                    span_of(v),
+                    "a range [low, high] is a search space for `graspstab plan`; this command needs one value (run `graspstab plan FILE` to search the range)",
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 fn read_matrix(r: &mut Reader, key: &str, v: &Spanned<Node>) -> Res<Vec<Vec<f64>>> {
