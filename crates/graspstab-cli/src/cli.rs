@@ -120,8 +120,8 @@ files (solved postures, explicit forces, `length` = L) that `graspstab eval` rep
 exactly. Threads: RAYON_NUM_THREADS; results do not depend on it.
 
 Examples:
-  graspstab plan examples/yamada-example-1-plan.toml --top 3 --pretty
-  graspstab plan examples/yamada-example-1-plan.toml --samples 10000 --out best/";
+  graspstab plan examples/plan/yamada-example-1-plan.toml --top 3 --pretty
+  graspstab plan examples/plan/yamada-example-1-plan.toml --samples 10000 --out best/";
 
 /// What ranks the candidates of `graspstab plan`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

@@ -190,9 +190,7 @@ impl PyAnalysis {
             .iter()
             .map(|r| {
                 r.as_ref()
-                    .map(|r| {
-                        crate::grasp::placement_dict(py, r).map(|d| d.into_any().unbind())
-                    })
+                    .map(|r| crate::grasp::placement_dict(py, r).map(|d| d.into_any().unbind()))
                     .transpose()
             })
             .collect()

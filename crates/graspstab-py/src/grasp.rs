@@ -324,8 +324,10 @@ impl PyGrasp {
         } else {
             None
         };
-        Ok(PyAnalysis::new(grasp.clone(), analysis, sens, options.terms)
-            .with_placements(self.file.placements()))
+        Ok(
+            PyAnalysis::new(grasp.clone(), analysis, sens, options.terms)
+                .with_placements(self.file.placements()),
+        )
     }
 
     /// The contact forces that make this grasp most stable, its configuration fixed.

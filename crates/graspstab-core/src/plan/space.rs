@@ -303,7 +303,7 @@ fn per_axis(samples: usize, dims: usize) -> usize {
     while n > 1 && !fits(n) {
         n -= 1;
     }
-    while fits(n + 1) {
+    while n.checked_add(1).is_some_and(fits) {
         n += 1;
     }
     n

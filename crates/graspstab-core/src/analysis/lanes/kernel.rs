@@ -117,6 +117,9 @@ struct FingerC {
     coms: [[f64; 2]; 3],
     tip: PoseC,
     stiffness: [[f64; 3]; 3],
+    /// ‖S_k⁻¹‖_∞: with ‖τ_s‖_∞ it bounds the scalar path's spring preload S_k⁻¹ τ_s, so a
+    /// lane defers where the preload could overflow (a tiny stiffness, a moderate torque).
+    compliance: f64,
     kappa_o: f64,
     kappa_f: f64,
     friction: Option<f64>,
@@ -162,7 +165,13 @@ impl Template {
                 return None;
             }
             let s = nalgebra::Matrix3::from_column_slice(f.stiffness.as_slice());
-            nalgebra::Cholesky::new(s)?;
+            let inverse = nalgebra::Cholesky::new(s)?.inverse();
+            let compliance = (0..3)
+                .map(|r| inverse.row(r).iter().map(|x| x.abs()).sum::<f64>())
+                .fold(0.0, f64::max);
+            if !compliance.is_finite() {
+                return None;
+            }
             let j = &f.joints;
             fingers.push(FingerC {
                 base: PoseC::of(&f.base),
@@ -171,6 +180,7 @@ impl Template {
                 coms: [0, 1, 2].map(|l| [j[l].com.x, j[l].com.y]),
                 tip: PoseC::of(&f.tip.contact_frame()),
                 stiffness: [0, 1, 2].map(|r| [0, 1, 2].map(|c| s[(r, c)])),
+                compliance,
                 kappa_o: f.contact.object_curvature,
                 kappa_f: f.tip.curvature(),
                 friction: f.contact.friction,
@@ -672,7 +682,9 @@ pub(crate) fn evaluate<T: Real>(t: &Template, sample: &Sample<T>) -> Row<T> {
         let (ox, oy) = (ox + object_inv.x, oy + object_inv.y);
         contact_distance[k] = (ox * ox + oy * oy).sqrt();
         let tau_abs = tau_s[0].abs() + tau_s[1].abs() + tau_s[2].abs();
-        fallback = fallback | !tau_abs.le(T::splat(MAX_TORQUE));
+        fallback = fallback
+            | !tau_abs.le(T::splat(MAX_TORQUE))
+            | !(tau_abs * T::splat(f.compliance.max(1.0))).le(T::splat(MAX_TORQUE));
         check += s;
     }
 
