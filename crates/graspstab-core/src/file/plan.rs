@@ -28,7 +28,8 @@ use crate::plan::{FingerSearch, PositionSpan, SearchSpace, Span};
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanFile {
     /// The file with every range at its low end (its placements and forces may have
-    /// failed: see the [module documentation](self)).
+    /// failed there: the low ends need not make a valid grasp; the planner rejects such
+    /// candidates).
     pub file: GraspFile,
     /// The template of the planner: the file's grasp with the placed fingers' initial
     /// guesses (and κ_o of the others from the outline where the file does not give it).
