@@ -47,7 +47,10 @@ def test_design_grid_on_a_local_cluster() -> None:
     g.joint_positions = grasp.joint_positions + dq[1] * np.array([[1.0], [-1.0]])
     g.grip = float(grips[2])
     g.object_mass = float(masses[0])
-    assert result["min_eigenvalue"][1, 2, 0] == g.evaluate().eigenvalues[0]
+    # The batch's SIMD lanes agree with a single evaluation within round-off: 1e-13 of the
+    # largest eigenvalue (the contract of the batch; verdicts are the scalar path's).
+    single = g.evaluate().eigenvalues
+    assert abs(result["min_eigenvalue"][1, 2, 0] - single[0]) <= 1e-13 * np.max(np.abs(single))
     # Heavier objects are held less stiffly in rotation (Fig. 3 of the paper).
     assert np.all(np.diff(result["min_eigenvalue"], axis=2) < 0)
 
