@@ -13,6 +13,7 @@ surfacing as `pyo3_runtime.PanicException`, a `RuntimeError`, an `OverflowError`
 from __future__ import annotations
 
 import math
+import os
 import re
 from pathlib import Path
 from typing import Any, Callable, List, Optional, Sequence
@@ -34,8 +35,12 @@ ERROR_FILES = sorted((REPO / "tests" / "data" / "errors").glob("*.toml"))
 # The documented exceptions of the API (GraspError is a ValueError).
 DOCUMENTED = (ValueError, TypeError)
 
+# Derandomized: the test suite (CI) runs the same examples every time, so a verdict does not
+# depend on the day; GRASPSTAB_HYPOTHESIS_RANDOM=1 explores new ones (run it by hand, with
+# a larger GRASPSTAB_HYPOTHESIS_EXAMPLES, and turn what it finds into a regression test).
 SETTINGS = settings(
-    max_examples=40,
+    max_examples=int(os.environ.get("GRASPSTAB_HYPOTHESIS_EXAMPLES", "40")),
+    derandomize=os.environ.get("GRASPSTAB_HYPOTHESIS_RANDOM") != "1",
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large, HealthCheck.filter_too_much],
     database=None,
@@ -188,7 +193,9 @@ def built_grasps(draw: st.DrawFn) -> Optional[gs.Grasp]:
         gravity=(num(0.0), num(-9.8)),
         object=obj,
         grip=num(10.0),
-        name=draw(st.text(max_size=6)),
+        # The name is the user's own text and the SVG shows it as a title: a name that
+        # spells "NaN" or "inf" is not a non-finite number, so the SVG oracle skips those.
+        name=draw(st.text(max_size=6).filter(lambda s: re.search(r"NaN|inf", s) is None)),
     )
 
 
