@@ -30,7 +30,7 @@ pub(crate) fn boundaries<'py>(
     key: &str,
     lower: f64,
     upper: f64,
-    samples: usize,
+    #[pyo3(from_py_with = "crate::counts::samples")] samples: usize,
     tolerance: f64,
     terms: &str,
 ) -> PyResult<Bound<'py, PyAny>> {

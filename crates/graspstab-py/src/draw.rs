@@ -48,7 +48,7 @@ pub(crate) fn sweep_plot(
     unit: Option<String>,
     title: Option<String>,
     terms: &str,
-    font_size: u32,
+    #[pyo3(from_py_with = "crate::counts::font_size")] font_size: u32,
 ) -> PyResult<String> {
     let options = PyGrasp::options(terms)?;
     let values = float_input(

@@ -382,12 +382,12 @@ impl PyGrasp {
         &self,
         py: Python<'_>,
         stiffness: bool,
-        width: u32,
-        height: u32,
+        #[pyo3(from_py_with = "crate::counts::width")] width: u32,
+        #[pyo3(from_py_with = "crate::counts::height")] height: u32,
         labels: bool,
         title: Option<String>,
         force_scale: Option<f64>,
-        font_size: u32,
+        #[pyo3(from_py_with = "crate::counts::font_size")] font_size: u32,
         zoom: &str,
     ) -> PyResult<String> {
         let zoom = zoom
@@ -455,7 +455,7 @@ impl PyGrasp {
     fn place(
         &self,
         py: Python<'_>,
-        finger: usize,
+        #[pyo3(from_py_with = "crate::counts::finger")] finger: usize,
         angle: Option<f64>,
         angle_deg: Option<f64>,
         s: Option<f64>,

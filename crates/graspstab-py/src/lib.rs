@@ -15,6 +15,7 @@ mod batch;
 mod boundary;
 mod build;
 mod constant_force;
+mod counts;
 mod draw;
 mod errors;
 mod grasp;

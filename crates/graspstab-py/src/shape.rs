@@ -160,7 +160,11 @@ impl PyShape {
     /// About `n` points along the outline from the start point, counter-clockwise, as an
     /// (N, 2) array (for drawing; sharp corners included exactly).
     #[pyo3(signature = (n = 256))]
-    fn polyline<'py>(&self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyAny>> {
+    fn polyline<'py>(
+        &self,
+        py: Python<'py>,
+        #[pyo3(from_py_with = "crate::counts::n")] n: usize,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let pts = self.shape.polyline(n);
         let m = pts.len();
         array(py, pts.iter().flat_map(|p| [p.x, p.y]).collect(), &[m, 2])

@@ -16,7 +16,7 @@ import math
 import os
 import re
 from pathlib import Path
-from typing import Any, Callable, List, Optional, Sequence
+from typing import Any, Callable, List, Optional, Sequence, Tuple
 
 import numpy as np
 import pytest
@@ -434,18 +434,22 @@ def test_boundaries_of_any_interval(examples: List[gs.Grasp], data: st.DataObjec
         finite(r, "boundaries")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=AssertionError,
-    reason="open finding: a negative or > 64-bit count (samples, width, font_size) raises "
-    "OverflowError (pyo3's conversion to an unsigned integer), not ValueError",
-)
 @settings(SETTINGS, max_examples=10)
 @given(data=st.data())
 def test_negative_counts_are_value_errors(examples: List[gs.Grasp], data: st.DataObject) -> None:
-    """Integers out of range for the count arguments (negative, beyond 64 bits)."""
+    """Integers out of range for the count arguments (negative, beyond 64 bits) are a
+    ValueError naming the argument, not pyo3's OverflowError."""
     g = examples[0]
     count = data.draw(st.integers(max_value=-1) | st.integers(min_value=2**64))
-    call(gs.boundaries, g, "object.mass", 0.0, 1.0, samples=count)
-    call(g.draw, width=count)
-    call(gs.sweep_plot, g, "object.mass", [0.0, 1.0], font_size=count)
+    calls: List[Tuple[str, Callable[[], Any]]] = [
+        ("samples", lambda: gs.boundaries(g, "object.mass", 0.0, 1.0, samples=count)),
+        ("width", lambda: g.draw(width=count)),
+        ("height", lambda: g.draw(height=count)),
+        ("font_size", lambda: g.draw(font_size=count)),
+        ("font_size", lambda: gs.sweep_plot(g, "object.mass", [0.0, 1.0], font_size=count)),
+        ("finger", lambda: g.place(count, angle=0.0)),
+        ("n", lambda: gs.Shape.circle(0.05).polyline(count)),
+    ]
+    for name, f in calls:
+        with pytest.raises(ValueError, match=rf"^{name} must be an integer in 0\.\.=\d+ \(got {count}\)$"):
+            f()
