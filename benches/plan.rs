@@ -14,32 +14,12 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use graspstab::examples::yamada_example;
 use graspstab::placement::PlaceOptions;
-use graspstab::plan::{FingerSearch, PlanOptions, Planner, PositionSpan, SearchSpace, Span};
-use graspstab::shape::Shape;
-use graspstab::Grasp;
+use graspstab::plan::{PlanOptions, Planner};
 
-const DEG: f64 = std::f64::consts::PI / 180.0;
-
-fn hand_on_ellipse() -> (Grasp, SearchSpace) {
-    let mut grasp = yamada_example(1, 0.0).unwrap();
-    grasp.object.shape = Some(Shape::ellipse(0.02, 0.012).unwrap());
-    let place = |lo: f64, hi: f64| {
-        Some(FingerSearch {
-            at: PositionSpan::Angle(Span::Range {
-                lo: lo * DEG,
-                hi: hi * DEG,
-            }),
-            tip_angle: None,
-        })
-    };
-    let space = SearchSpace {
-        fingers: vec![place(-40.0, 40.0), place(140.0, 220.0)],
-        grip: Span::Fixed(10.0),
-    };
-    (grasp, space)
-}
+#[path = "support/hand.rs"]
+mod hand;
+use hand::hand_on_ellipse;
 
 fn plan(c: &mut Criterion) {
     let (grasp, space) = hand_on_ellipse();

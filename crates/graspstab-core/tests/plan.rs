@@ -633,6 +633,43 @@ fn example_1_with_the_tip_angles_searched_is_at_least_table_2() {
     }
 }
 
+#[test]
+fn a_grid_plan_equals_every_candidate_judged_by_a_fresh_workspace() {
+    // The planner reuses a finger's placement across the candidates that share its place
+    // (a grid repeats each finger's values): every candidate's rejection and metrics are
+    // exactly those of a fresh workspace (nothing cached), rejections of every kind the
+    // grid meets included.
+    let template = example_1(0.0);
+    let space = SearchSpace {
+        fingers: vec![
+            placed(PositionSpan::Angle(range(-70.0 * DEG, 70.0 * DEG)), None),
+            placed(fixed_angle(PI), Some(range(-80.0 * DEG, 10.0 * DEG))),
+        ],
+        grip: Span::Fixed(10.0),
+    };
+    let planner = Planner::new(&template, &space, no_refine(144)).unwrap();
+    assert_eq!(planner.sampling(), SamplingKind::Grid { per_axis: 12 });
+    let result = planner.run();
+    let mut values = Vec::new();
+    let mut kinds = std::collections::BTreeSet::new();
+    for i in 0..result.candidates {
+        planner.candidate_values(i, &mut values);
+        let fresh = planner.workspace().evaluate(&planner, &values);
+        match fresh {
+            Ok(m) => assert_eq!(
+                format!("{m:?}"),
+                format!("{:?}", result.metrics[i]),
+                "candidate {i}"
+            ),
+            Err(why) => {
+                kinds.insert(why);
+                assert_eq!(Some(why), result.rejections[i], "candidate {i}");
+            }
+        }
+    }
+    assert!(result.accepted() > 0 && !kinds.is_empty(), "{kinds:?}");
+}
+
 fn fingerprint(r: &PlanResult) -> String {
     format!("{r:?}")
 }

@@ -7,7 +7,8 @@
 //! origin Σ_kl and the fingertip centre (a round tip) or the contact point (a frame tip).
 //! The fingertip disc is the round tip, or for a frame tip of curvature κ_f > 0 the disc of
 //! radius 1/κ_f centred at Σ_Lfk·A_t([−1/κ_f, 0]) (a flat or concave tip adds no disc).
-//! Depths: a segment's is [`Shape::segment_depth`]; a disc's is its radius minus the
+//! Depths: a segment's is [`Shape::segment_depth`] (asked through
+//! [`Shape::segment_penetration`], which skips it where the segment cannot enter); a disc's is its radius minus the
 //! signed distance of its centre (how far it overlaps the outline).
 //!
 //! Tolerances, all relative to R = [`Shape::size`] (the largest distance from the object
@@ -167,9 +168,10 @@ pub fn check_finger_outside(
     let mut last_frame = finger.base;
     let contact = finger.for_each_link_frame(|l, frame| {
         let here = to_object.transform_point(&frame.translation());
-        let depth = shape.segment_depth(&previous, &here);
-        if depth > tolerance && worst.is_none() {
-            worst = Some((l, depth));
+        if worst.is_none() {
+            worst = shape
+                .segment_penetration(&previous, &here, tolerance)
+                .map(|depth| (l, depth));
         }
         previous = here;
         last_frame = *frame;
@@ -197,8 +199,7 @@ pub fn check_finger_outside(
             (contact.translation(), disc)
         }
     };
-    let depth = shape.segment_depth(&previous, &end);
-    if depth > tolerance {
+    if let Some(depth) = shape.segment_penetration(&previous, &end, tolerance) {
         return Err(penetration(
             finger,
             link_name(n, n, &finger.tip),

@@ -10,7 +10,8 @@ use nalgebra::Vector2;
 
 use super::outline::OutlineAt;
 use super::{PlacementError, Placer, TipAngle};
-use crate::model::{Fingertip, Grasp};
+use crate::model::{Finger, Fingertip, Grasp};
+use crate::se2::Pose;
 use crate::shape::Shape;
 
 /// How one finger is placed (the file's `[finger.place]`).
@@ -91,59 +92,101 @@ impl Placer {
         records.resize(count, None);
         let pose = grasp.object.pose;
         for (k, place) in places.iter().enumerate() {
-            let Some(place) = place else {
-                records[k] = None;
-                continue;
-            };
-            let guess = &template.fingers[k];
-            if guess.joints.len() != grasp.fingers[k].joints.len() {
-                return Err(PlacementError::Mismatch {
-                    what: format!(
-                        "finger '{}' has {} joints in the template and {} in the grasp",
-                        guess.name,
-                        guess.joints.len(),
-                        grasp.fingers[k].joints.len()
-                    ),
-                });
+            match place {
+                Some(place) => self.place_finger(
+                    &template.fingers[k],
+                    shape,
+                    &pose,
+                    place,
+                    &mut grasp.fingers[k],
+                    &mut records[k],
+                )?,
+                None => records[k] = None,
             }
-            // The finger to place: the template's guesses in the grasp's own geometry.
-            let finger = &mut grasp.fingers[k];
-            for (joint, g) in finger.joints.iter_mut().zip(&guess.joints) {
-                joint.position = g.position;
-            }
-            let theta_guess = match guess.tip {
-                Fingertip::Round { contact_angle, .. } => contact_angle,
-                Fingertip::Frame { .. } => 0.0,
-            };
-            let tip = match (&mut finger.tip, place.tip_angle) {
-                (Fingertip::Round { contact_angle, .. }, given) => {
-                    *contact_angle = given.unwrap_or(theta_guess);
-                    if given.is_some() {
-                        TipAngle::Keep
-                    } else {
-                        TipAngle::Solve
-                    }
-                }
-                (Fingertip::Frame { .. }, None) => TipAngle::Keep,
-                (Fingertip::Frame { .. }, Some(_)) => {
-                    return Err(PlacementError::NoTipAngle {
-                        finger: finger.name.clone(),
-                    })
-                }
-            };
-            let placed = self.place_on_outline(finger, shape, &pose, place.at, tip)?;
-            placed.apply_to(finger);
-            let record = records[k].get_or_insert_with(PlacementRecord::default);
-            record.joint_positions.clear();
-            record
-                .joint_positions
-                .extend_from_slice(placed.placement.joint_positions);
-            record.tip_angle = placed.placement.tip_angle;
-            record.contact_point = placed.outline.point;
-            record.s = placed.outline.s;
-            record.object_curvature = placed.outline.curvature;
-            record.residual = placed.placement.residual;
         }
+        Ok(())
+    }
+
+    /// Places one finger as [`Placer::place_grasp`] does: `finger` (the grasp's) gets the
+    /// guesses of `guess` (the template's), is solved onto `place` of `shape` (the object
+    /// at `object_pose`) and gets the solution; `record` its outputs. The result depends
+    /// on `guess`, `shape`, `object_pose` and `place` only, not on `finger`'s previous
+    /// positions.
+    ///
+    /// ```
+    /// use graspstab_core::examples::yamada_example;
+    /// use graspstab_core::placement::grasp::FingerPlace;
+    /// use graspstab_core::placement::outline::OutlineAt;
+    /// use graspstab_core::placement::{PlaceOptions, Placer};
+    /// use graspstab_core::shape::Shape;
+    /// let template = yamada_example(1, 0.5).unwrap();
+    /// let stadium = Shape::stadium(0.02, 0.01).unwrap();
+    /// let place = FingerPlace { at: OutlineAt::Angle(0.1), tip_angle: None };
+    /// let (mut finger, mut record) = (template.fingers[0].clone(), None);
+    /// let mut placer = Placer::new(PlaceOptions::default());
+    /// let pose = template.object.pose;
+    /// placer.place_finger(&template.fingers[0], &stadium, &pose, &place, &mut finger, &mut record).unwrap();
+    /// assert!(record.unwrap().residual <= 1e-12);
+    /// assert!((finger.contact.object_curvature - 100.0).abs() < 1e-9); // the stadium's end
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Placer::place_grasp`], for this finger.
+    pub fn place_finger(
+        &mut self,
+        guess: &Finger,
+        shape: &Shape,
+        object_pose: &Pose,
+        place: &FingerPlace,
+        finger: &mut Finger,
+        record: &mut Option<PlacementRecord>,
+    ) -> Result<(), PlacementError> {
+        if guess.joints.len() != finger.joints.len() {
+            return Err(PlacementError::Mismatch {
+                what: format!(
+                    "finger '{}' has {} joints in the template and {} in the grasp",
+                    guess.name,
+                    guess.joints.len(),
+                    finger.joints.len()
+                ),
+            });
+        }
+        // The finger to place: the template's guesses in the grasp's own geometry.
+        for (joint, g) in finger.joints.iter_mut().zip(&guess.joints) {
+            joint.position = g.position;
+        }
+        let theta_guess = match guess.tip {
+            Fingertip::Round { contact_angle, .. } => contact_angle,
+            Fingertip::Frame { .. } => 0.0,
+        };
+        let tip = match (&mut finger.tip, place.tip_angle) {
+            (Fingertip::Round { contact_angle, .. }, given) => {
+                *contact_angle = given.unwrap_or(theta_guess);
+                if given.is_some() {
+                    TipAngle::Keep
+                } else {
+                    TipAngle::Solve
+                }
+            }
+            (Fingertip::Frame { .. }, None) => TipAngle::Keep,
+            (Fingertip::Frame { .. }, Some(_)) => {
+                return Err(PlacementError::NoTipAngle {
+                    finger: finger.name.clone(),
+                })
+            }
+        };
+        let placed = self.place_on_outline(finger, shape, object_pose, place.at, tip)?;
+        placed.apply_to(finger);
+        let record = record.get_or_insert_with(PlacementRecord::default);
+        record.joint_positions.clear();
+        record
+            .joint_positions
+            .extend_from_slice(placed.placement.joint_positions);
+        record.tip_angle = placed.placement.tip_angle;
+        record.contact_point = placed.outline.point;
+        record.s = placed.outline.s;
+        record.object_curvature = placed.outline.curvature;
+        record.residual = placed.placement.residual;
         Ok(())
     }
 }

@@ -3,12 +3,13 @@
 use nalgebra::Vector2;
 
 use super::collision::{first_collision, FingerOutline};
+use super::memo::{Entry, GridPlacements};
 use super::quality::{ferrari_canny, grasp_singular_values, ContactWrench};
 use super::space::ParamKind;
 use super::Planner;
 use crate::analysis::{Evaluator, GraspAnalysis, Reason};
 use crate::forces;
-use crate::model::{ContactModel, Grasp};
+use crate::model::{ContactModel, Finger, Grasp};
 use crate::placement::geometry::check_finger_outside;
 use crate::placement::grasp::{FingerPlace, PlacementRecord};
 use crate::placement::outline::OutlineAt;
@@ -101,6 +102,7 @@ impl Metrics {
 /// template grasp and every buffer. After the first candidate, [`Workspace::judge`]
 /// allocates nothing unless it rejects (a rejection's error names a finger), apart from
 /// the balance of sliding contacts; [`Workspace::metrics`] allocates the convex hull of ε.
+/// ([`Planner::run`] on a grid also shares each finger's placements between candidates.)
 #[derive(Clone, Debug)]
 pub struct Workspace {
     placer: Placer,
@@ -110,6 +112,7 @@ pub struct Workspace {
     places: Vec<Option<FingerPlace>>,
     outlines: Vec<FingerOutline>,
     contacts: Vec<ContactWrench>,
+    outside: Vec<Option<bool>>,
 }
 
 impl Workspace {
@@ -125,6 +128,7 @@ impl Workspace {
             places: planner.places.clone(),
             outlines: vec![FingerOutline::default(); planner.template.fingers.len()],
             contacts: Vec::with_capacity(planner.template.fingers.len()),
+            outside: Vec::with_capacity(planner.template.fingers.len()),
         }
     }
 
@@ -134,6 +138,16 @@ impl Workspace {
     /// the workspace ([`Workspace::grasp`], [`Workspace::placements`],
     /// [`Workspace::analysis`]) until the next call.
     pub fn judge(&mut self, planner: &Planner, values: &[f64]) -> Result<f64, Rejection> {
+        self.judge_on(planner, values, None)
+    }
+
+    /// [`Workspace::judge`], the placements from a grid plan's tables where given.
+    pub(crate) fn judge_on(
+        &mut self,
+        planner: &Planner,
+        values: &[f64],
+        grid: Option<(&GridPlacements, &[usize])>,
+    ) -> Result<f64, Rejection> {
         let mut grip = 0.0;
         for (param, &v) in planner.params.iter().zip(values) {
             match param.kind {
@@ -147,20 +161,7 @@ impl Workspace {
                 ParamKind::Grip => grip = v,
             }
         }
-        self.placer
-            .place_grasp(
-                &planner.template,
-                &planner.shape,
-                &self.places,
-                &mut self.grasp,
-                &mut self.records,
-            )
-            .map_err(|_| Rejection::Unreachable)?;
-        let pose = self.grasp.object.pose;
-        for finger in &self.grasp.fingers {
-            check_finger_outside(&planner.shape, &pose, finger)
-                .map_err(|_| Rejection::Penetration)?;
-        }
+        self.place_fingers(planner, grid)?;
         for (outline, finger) in self.outlines.iter_mut().zip(&self.grasp.fingers) {
             outline.update(finger);
         }
@@ -174,6 +175,65 @@ impl Workspace {
             .map_err(|_| Rejection::NotAnalysable)?;
         verdict(analysis)?;
         Ok(analysis.margin())
+    }
+
+    /// Places every placed finger and checks that no finger enters the object:
+    /// [`Placer::place_grasp`], then [`check_finger_outside`] for each finger, with the
+    /// same first failure. With `grid` (a grid plan's tables and the candidate's grid
+    /// indices), a finger's placement and check come from its table entry, solved by the
+    /// first candidate that needs it.
+    fn place_fingers(
+        &mut self,
+        planner: &Planner,
+        grid: Option<(&GridPlacements, &[usize])>,
+    ) -> Result<(), Rejection> {
+        let pose = self.grasp.object.pose;
+        let count = self.grasp.fingers.len();
+        self.records.resize(count, None);
+        self.outside.clear();
+        for k in 0..count {
+            let Some(place) = self.places[k] else {
+                self.records[k] = None;
+                self.outside.push(None);
+                continue;
+            };
+            let guess = &planner.template.fingers[k];
+            let finger = &mut self.grasp.fingers[k];
+            let record = &mut self.records[k];
+            let solve = |placer: &mut Placer, finger: &mut Finger, record: &mut _| {
+                placer
+                    .place_finger(guess, &planner.shape, &pose, &place, finger, record)
+                    .is_ok()
+            };
+            let (placed, outside) = match grid.and_then(|(g, digits)| g.entry(k, digits)) {
+                Some(cell) => {
+                    let entry = match cell.get() {
+                        Some(entry) => entry,
+                        None => cell.get_or_init(|| {
+                            let placed = solve(&mut self.placer, finger, record);
+                            let outside = placed
+                                && check_finger_outside(&planner.shape, &pose, finger).is_ok();
+                            Entry::of(placed, outside, finger, record)
+                        }),
+                    };
+                    entry.restore(finger, record);
+                    (entry.placed, Some(entry.outside))
+                }
+                None => (solve(&mut self.placer, finger, record), None),
+            };
+            if !placed {
+                return Err(Rejection::Unreachable);
+            }
+            self.outside.push(outside);
+        }
+        for (finger, outside) in self.grasp.fingers.iter().zip(&self.outside) {
+            let outside = outside
+                .unwrap_or_else(|| check_finger_outside(&planner.shape, &pose, finger).is_ok());
+            if !outside {
+                return Err(Rejection::Penetration);
+            }
+        }
+        Ok(())
     }
 
     /// The metrics of the candidate [`Workspace::judge`] last accepted.
@@ -212,7 +272,17 @@ impl Workspace {
 
     /// [`Workspace::judge`], then [`Workspace::metrics`] of an accepted candidate.
     pub fn evaluate(&mut self, planner: &Planner, values: &[f64]) -> Result<Metrics, Rejection> {
-        self.judge(planner, values)?;
+        self.evaluate_on(planner, values, None)
+    }
+
+    /// [`Workspace::evaluate`], the placements from a grid plan's tables where given.
+    pub(crate) fn evaluate_on(
+        &mut self,
+        planner: &Planner,
+        values: &[f64],
+        grid: Option<(&GridPlacements, &[usize])>,
+    ) -> Result<Metrics, Rejection> {
+        self.judge_on(planner, values, grid)?;
         Ok(self.metrics(planner))
     }
 

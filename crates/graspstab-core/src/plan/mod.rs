@@ -67,6 +67,8 @@
 
 mod candidate;
 pub mod collision;
+mod memo;
+use memo::GridPlacements;
 pub mod quality;
 mod refine;
 pub mod space;
@@ -490,6 +492,8 @@ impl Planner {
         let mut rejections = vec![None; n];
         let mut metrics = vec![Metrics::NAN; n];
         let done = AtomicUsize::new(0);
+        // A grid's fingers repeat their places: each is placed once ([`memo`]).
+        let grid = GridPlacements::new(self);
         {
             type Chunk<'a> = (
                 usize,
@@ -507,6 +511,7 @@ impl Planner {
                 .collect();
             let run = |ws: &mut Workspace, (first, v, r, m): Chunk| {
                 let mut u = vec![0.0; d];
+                let mut digits = Vec::with_capacity(d);
                 let mut all = Vec::with_capacity(self.params.len());
                 for i in 0..r.len() {
                     self.sampling
@@ -515,7 +520,11 @@ impl Planner {
                     for (j, &p) in self.searched.iter().enumerate() {
                         v[i * d + j] = all[p];
                     }
-                    match ws.evaluate(self, &all) {
+                    if let Some(g) = &grid {
+                        g.digits(first + i, &mut digits);
+                    }
+                    let cached = grid.as_ref().map(|g| (g, &digits[..]));
+                    match ws.evaluate_on(self, &all, cached) {
                         Ok(x) => m[i] = x,
                         Err(why) => r[i] = Some(why),
                     }

@@ -37,6 +37,7 @@
 //! ```
 
 mod curve;
+pub mod distance;
 mod ellipse;
 mod piecewise;
 mod quadrature;
@@ -48,6 +49,7 @@ use nalgebra::Vector2;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use curve::{golden_max, CurveData};
+use distance::{point_segment_distance, segment_distance};
 use ellipse::EllipseCurve;
 use piecewise::{Arc, Piece, Piecewise};
 use spline::SplineCurve;
@@ -899,6 +901,50 @@ impl Shape {
             here = next;
         }
         best
+    }
+
+    /// The segment's depth ([`Shape::segment_depth`]) when it is above `tolerance` (≥ 0),
+    /// else `None`: the geometry checks' question, answered without the depth search where
+    /// a cheap test shows the segment cannot enter the interior. The tests are exact, not
+    /// heuristic: a segment no nearer to the origin than R (the circumscribed circle
+    /// contains the shape), an ellipse's segment whose image under (x/a, y/b) misses the
+    /// unit disc. Circles and stadiums have the depth in closed form (R minus the
+    /// distance to the centre, resp. to the segment joining the semicircle centres).
+    ///
+    /// ```
+    /// use graspstab_core::shape::Shape;
+    /// use nalgebra::Vector2;
+    /// let e = Shape::ellipse(2.0, 1.0).unwrap();
+    /// let (a, b) = (Vector2::new(-3.0, 0.5), Vector2::new(3.0, 0.5));
+    /// let d = e.segment_penetration(&a, &b, 1e-9).unwrap();
+    /// assert!((d - e.segment_depth(&a, &b)).abs() < 1e-15);
+    /// assert!(e.segment_penetration(&Vector2::new(-3.0, 1.5), &Vector2::new(3.0, 1.5), 0.0).is_none());
+    /// ```
+    pub fn segment_penetration(
+        &self,
+        a: &Vector2<f64>,
+        b: &Vector2<f64>,
+        tolerance: f64,
+    ) -> Option<f64> {
+        let origin = Vector2::zeros();
+        let depth = match self {
+            Shape::Circle(c) => c.radius - point_segment_distance(&origin, a, b),
+            Shape::Stadium(st) => {
+                let h = Vector2::new(0.5 * st.length, 0.0);
+                st.radius - segment_distance(a, b, &-h, &h)
+            }
+            _ if point_segment_distance(&origin, a, b) >= self.size() => return None,
+            Shape::Ellipse(e) => {
+                let scale = Vector2::new(1.0 / e.curve.a, 1.0 / e.curve.b);
+                let (sa, sb) = (a.component_mul(&scale), b.component_mul(&scale));
+                if point_segment_distance(&origin, &sa, &sb) >= 1.0 {
+                    return None;
+                }
+                self.segment_depth(a, b)
+            }
+            _ => self.segment_depth(a, b),
+        };
+        (depth > tolerance).then_some(depth)
     }
 }
 

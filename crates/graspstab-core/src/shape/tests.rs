@@ -446,6 +446,34 @@ fn segment_depth_against_brute_force() {
 }
 
 #[test]
+fn segment_penetration_agrees_with_segment_depth() {
+    // Random segments, many near the outline (where the exclusion tests must not exclude):
+    // whenever the depth is above the tolerance, segment_penetration gives it (the closed
+    // forms of circle and stadium to round-off), and None otherwise.
+    let mut rng = Lcg(23);
+    for (name, shape) in shapes() {
+        let r = shape.size();
+        for k in 0..200 {
+            let spread = if k % 2 == 0 { 3.0 } else { 1.2 };
+            let a = Vector2::new(rng.next() - 0.5, rng.next() - 0.5) * (spread * r);
+            let b = Vector2::new(rng.next() - 0.5, rng.next() - 0.5) * (spread * r);
+            let tolerance = if k % 3 == 0 { 0.0 } else { 1e-3 * r };
+            let depth = shape.segment_depth(&a, &b);
+            match shape.segment_penetration(&a, &b, tolerance) {
+                Some(d) => assert!(
+                    (d - depth).abs() <= 1e-12 * r && d > tolerance,
+                    "{name}: penetration {d} vs depth {depth}"
+                ),
+                None => assert!(
+                    depth <= tolerance + 1e-12 * r,
+                    "{name}: excluded a segment {depth} deep (tolerance {tolerance})"
+                ),
+            }
+        }
+    }
+}
+
+#[test]
 fn segment_depth_of_constructed_penetrations() {
     // A segment cutting a sharp corner of a 4 × 2 rectangle at 45°, 0.1 inside the corner
     // along the diagonal: the depth is the distance to the nearer face at the deepest point.
