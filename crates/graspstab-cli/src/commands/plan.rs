@@ -2,83 +2,13 @@
 //! grasp file (`graspstab_core::file::parse_plan_str`), its best grasps as JSON and, with
 //! `--out DIR`, as explicit grasp files.
 
-use std::collections::BTreeMap;
-use std::path::PathBuf;
-
 use graspstab_core::file::{grasp_to_toml, load_plan, FileError, ForcesMode};
-use graspstab_core::plan::{
-    Metrics, PlanError, PlanOptions, Planner, Rank, Rejection, SamplingKind,
-};
-use graspstab_core::report::GraspReport;
-use serde::Serialize;
+use graspstab_core::plan::report::{rank_file_name, PlanReport};
+use graspstab_core::plan::{PlanError, PlanOptions, Planner, Rank};
 
 use crate::cli::{PlanArgs, RankArg};
 use crate::error::CliError;
 use crate::output::{warn, write_json, write_text_to};
-
-#[derive(Serialize)]
-struct Sampling {
-    kind: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    per_axis: Option<usize>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    seed: Option<u64>,
-}
-
-#[derive(Serialize)]
-struct Parameter {
-    key: String,
-    low: f64,
-    high: f64,
-}
-
-#[derive(Serialize)]
-struct MetricsJson {
-    margin: f64,
-    finger_margin: f64,
-    epsilon: f64,
-    sigma_min: f64,
-}
-
-impl From<&Metrics> for MetricsJson {
-    fn from(m: &Metrics) -> Self {
-        MetricsJson {
-            margin: m.margin,
-            finger_margin: m.finger_margin,
-            epsilon: m.epsilon,
-            sigma_min: m.sigma_min,
-        }
-    }
-}
-
-#[derive(Serialize)]
-struct TopJson {
-    rank: usize,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    file: Option<String>,
-    sample: usize,
-    values: BTreeMap<String, f64>,
-    metrics: MetricsJson,
-    finger_margins: Vec<f64>,
-    sampled: MetricsJson,
-    gain: f64,
-    evaluations: usize,
-    analysis: Box<GraspReport>,
-}
-
-#[derive(Serialize)]
-struct PlanJson {
-    name: String,
-    candidates: usize,
-    accepted: usize,
-    sampling: Sampling,
-    length: f64,
-    rank: &'static str,
-    mu: f64,
-    parameters: Vec<Parameter>,
-    rejected: BTreeMap<&'static str, usize>,
-    top: Vec<TopJson>,
-}
 
 /// Runs `graspstab plan`.
 pub fn run(args: &PlanArgs) -> Result<(), CliError> {
@@ -120,76 +50,14 @@ pub fn run(args: &PlanArgs) -> Result<(), CliError> {
         result.candidates,
         started.elapsed().as_secs_f64()
     ));
+    let mut report = PlanReport::new(&plan.file.grasp.name, &planner, &result);
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).map_err(CliError::Output)?;
-    }
-    let params = planner.params();
-    let mut top = Vec::new();
-    for (i, g) in result.top.iter().enumerate() {
-        let file = args.out.as_ref().map(|_| format!("rank-{}.toml", i + 1));
-        if let (Some(dir), Some(name)) = (&args.out, &file) {
-            let path: PathBuf = dir.join(name);
+        for (i, g) in result.top.iter().enumerate() {
+            let path = dir.join(rank_file_name(i + 1));
             write_text_to(&path, &grasp_to_toml(&g.grasp, ForcesMode::Explicit))?;
         }
-        let values = params
-            .iter()
-            .zip(&g.values)
-            .map(|(p, v)| (p.kind.key(), *v))
-            .collect();
-        top.push(TopJson {
-            rank: i + 1,
-            file,
-            sample: g.sample,
-            values,
-            metrics: MetricsJson::from(&g.metrics),
-            finger_margins: g
-                .analysis
-                .fingers
-                .iter()
-                .map(|f| f.condition.min_eigenvalue())
-                .collect(),
-            sampled: MetricsJson::from(&g.sampled),
-            gain: rank.value(&g.metrics) - rank.value(&g.sampled),
-            evaluations: g.evaluations,
-            analysis: Box::new(
-                GraspReport::new(&g.grasp, &g.analysis, None).with_placements(&g.placements),
-            ),
-        });
+        report = report.with_files();
     }
-    let (per_axis, seed) = match result.sampling {
-        SamplingKind::Grid { per_axis } => (Some(per_axis), None),
-        SamplingKind::Kronecker { seed } => (None, Some(seed)),
-        SamplingKind::Single => (None, None),
-    };
-    let json = PlanJson {
-        name: plan.file.grasp.name.clone(),
-        candidates: result.candidates,
-        accepted: result.accepted(),
-        sampling: Sampling {
-            kind: result.sampling.as_str(),
-            per_axis,
-            seed,
-        },
-        length: result.length,
-        rank: rank.as_str(),
-        mu: args.mu,
-        parameters: result
-            .dims
-            .iter()
-            .map(|p| {
-                let (low, high) = p.span.bounds();
-                Parameter {
-                    key: p.kind.key(),
-                    low,
-                    high,
-                }
-            })
-            .collect(),
-        rejected: Rejection::ALL
-            .iter()
-            .map(|r| (r.code(), result.count(*r)))
-            .collect(),
-        top,
-    };
-    write_json(&json, args.pretty)
+    write_json(&report, args.pretty)
 }

@@ -92,7 +92,7 @@ pub use error::FileError;
 use error::Position;
 pub use limits::{read_file_capped, read_text_capped, MAX_FILE_BYTES, MAX_FINGERS, MAX_JOINTS};
 #[cfg(feature = "plan")]
-pub use plan::{load_plan, parse_plan_str, PlanFile};
+pub use plan::{load_plan, parse_plan_str, parse_plan_str_with, PlanFile, PLAN_KEYS};
 pub use units::{sweep_title, unit_of};
 pub use write::grasp_to_toml;
 

@@ -38,12 +38,61 @@ pub struct PlanFile {
     pub space: SearchSpace,
 }
 
-/// One range found in the text.
+/// One range found in the text: its key (`finger[1].place.tip_angle_deg`, ...) and its
+/// ends in the key's unit.
 struct Found {
-    finger: Option<usize>,
-    key: &'static str,
+    key: String,
     lo: f64,
     hi: f64,
+}
+
+/// What a key of the search space sets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Target {
+    /// Finger k's outline position: a ray angle (`false`) or a perimeter fraction s.
+    At(usize, bool),
+    /// Finger k's tip angle θ_k.
+    TipAngle(usize),
+    /// The grip.
+    Grip,
+}
+
+/// The keys a search space reads, for messages.
+pub const PLAN_KEYS: &str = "finger[k].place.at.angle, finger[k].place.at.angle_deg, finger[k].place.at.s, finger[k].place.tip_angle, finger[k].place.tip_angle_deg or forces.grip";
+
+/// The target of a key and the factor from its unit to the planner's (π/180 for `_deg`).
+fn target_of(key: &str) -> Option<(Target, f64)> {
+    let deg = std::f64::consts::PI / 180.0;
+    if key == "forces.grip" {
+        return Some((Target::Grip, 1.0));
+    }
+    let rest = key.strip_prefix("finger[")?;
+    let (k, leaf) = rest.split_once("].place.")?;
+    if k.is_empty() || !k.bytes().all(|b| b.is_ascii_digit()) || k.starts_with('0') {
+        return None;
+    }
+    let k = k.parse::<usize>().ok()?.checked_sub(1)?;
+    Some(match leaf {
+        "at.angle" => (Target::At(k, false), 1.0),
+        "at.angle_deg" => (Target::At(k, false), deg),
+        "at.s" => (Target::At(k, true), 1.0),
+        "tip_angle" => (Target::TipAngle(k), 1.0),
+        "tip_angle_deg" => (Target::TipAngle(k), deg),
+        _ => return None,
+    })
+}
+
+/// Why `[lo, hi]` is not a range (`None`: it is one).
+fn range_problem(lo: f64, hi: f64) -> Option<String> {
+    if !(lo.is_finite() && hi.is_finite()) {
+        Some(format!("the range [{lo}, {hi}] must be finite"))
+    } else if hi < lo {
+        Some(format!(
+            "the range [{lo}, {hi}] is reversed: give [low, high]"
+        ))
+    } else {
+        None
+    }
 }
 
 /// Reads a grasp file whose placed fingers and grip may give ranges.
@@ -67,82 +116,219 @@ struct Found {
 /// [`super::parse_str`] other than those of placing, balancing and checking the
 /// geometry at the low ends; `forces.mode` other than `"balance"`.
 pub fn parse_plan_str(text: &str, origin: &str) -> Result<PlanFile, FileError> {
+    parse_plan_str_with(text, origin, &[])
+}
+
+/// [`parse_plan_str`] with `overrides`: ranges or values by key (as
+/// [`PlanFile::from_file`] takes them) that replace or add to those of the file; an
+/// override of a finger's position replaces the file's position, whichever key each
+/// uses (`at.s` over `at.angle_deg`, say).
+///
+/// ```
+/// use graspstab_core::plan::Span;
+/// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/plan/yamada-example-1-plan.toml");
+/// let text = std::fs::read_to_string(path).unwrap();
+/// let overrides = [("forces.grip".to_owned(), Span::Range { lo: 5.0, hi: 15.0 })];
+/// let plan = graspstab_core::file::parse_plan_str_with(&text, "plan.toml", &overrides).unwrap();
+/// assert_eq!(plan.space.grip, Span::Range { lo: 5.0, hi: 15.0 });
+/// assert!(plan.space.fingers[0].unwrap().tip_angle.unwrap().is_searched()); // the file's range
+/// ```
+///
+/// # Errors
+/// Those of [`parse_plan_str`] and of [`PlanFile::from_file`] for the overrides.
+pub fn parse_plan_str_with(
+    text: &str,
+    origin: &str,
+    overrides: &[(String, Span)],
+) -> Result<PlanFile, FileError> {
     let (flat, found) = match toml::from_str::<Node>(text) {
         Ok(root) => flatten_ranges(text, &root, origin)?,
         // Not TOML: the file reader says where.
         Err(_) => (text.to_owned(), Vec::new()),
     };
     let file = parse_str_partial(&flat, origin)?.file;
-    let ForcesMode::Balance { grip } = file.forces else {
-        let pos = file.position("forces.mode");
-        return Err(FileError {
-            file: origin.to_owned(),
-            line: pos.map(|p| p.0),
-            column: pos.map(|p| p.1),
-            key: "forces.mode".into(),
-            reason: "`graspstab plan` solves the balancing forces of every candidate: set forces.mode = \"balance\" and a grip (or a grip range)".into(),
-        });
-    };
-    let mut template = match file.template.as_deref() {
-        Some(t) => t.clone(),
-        None => file.grasp.clone(),
-    };
-    // κ_o of the fingers that are not placed, from the outline where the file leaves it.
-    if let Some(shape) = &template.object.shape {
-        let pose = template.object.pose;
-        for (k, finger) in template.fingers.iter_mut().enumerate() {
-            if file.curvature_from_shape(k) && !file.is_placed(k) {
-                let q = outline_contact(shape, &pose, finger).map_err(|e| file.locate(&e))?;
-                finger.contact.object_curvature = q.curvature;
+    if !matches!(file.forces, ForcesMode::Balance { .. }) {
+        return Err(not_balance(&file));
+    }
+    let found: Vec<(String, Span)> = found
+        .into_iter()
+        .map(|f| (f.key, Span::Range { lo: f.lo, hi: f.hi }))
+        .collect();
+    PlanFile::build(file, &found, overrides)
+}
+
+fn not_balance(file: &GraspFile) -> FileError {
+    let pos = file.position("forces.mode");
+    FileError {
+        file: file.origin.clone(),
+        line: pos.map(|p| p.0),
+        column: pos.map(|p| p.1),
+        key: "forces.mode".into(),
+        reason: "`graspstab plan` solves the balancing forces of every candidate: set forces.mode = \"balance\" and a grip (or a grip range)".into(),
+    }
+}
+
+impl PlanFile {
+    /// The plan of a grasp file read already (its placed fingers at fixed positions and
+    /// tip angles, its grip fixed), with `ranges` by key: `finger[k].place.at.angle`,
+    /// `at.angle_deg` or `at.s`, `finger[k].place.tip_angle` or `tip_angle_deg` (fingers
+    /// counted from 1; `_deg` keys in degrees), `forces.grip` (N). A [`Span::Range`]
+    /// searches the key, a [`Span::Fixed`] sets it; a position key replaces the finger's
+    /// position, whichever of `angle` and `s` the file used. A grasp with explicit
+    /// forces needs a `forces.grip` here.
+    ///
+    /// ```
+    /// use graspstab_core::plan::{PositionSpan, Span};
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1-stadium.toml");
+    /// let file = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+    /// let ranges = [
+    ///     ("finger[1].place.tip_angle_deg".to_owned(), Span::Range { lo: 20.0, hi: 70.0 }),
+    ///     ("finger[2].place.at.s".to_owned(), Span::Fixed(0.5)),
+    /// ];
+    /// let plan = graspstab_core::file::PlanFile::from_file(file.clone(), &ranges).unwrap();
+    /// let (lo, _) = plan.space.fingers[0].unwrap().tip_angle.unwrap().bounds();
+    /// assert!((lo - 20f64.to_radians()).abs() < 1e-15);
+    /// assert_eq!(plan.space.fingers[1].unwrap().at, PositionSpan::S(Span::Fixed(0.5)));
+    /// let bad = [("finger[3].place.at.s".to_owned(), Span::Fixed(0.5))];
+    /// let e = graspstab_core::file::PlanFile::from_file(file, &bad).unwrap_err();
+    /// assert_eq!(e.key, "finger[3].place.at.s");
+    /// ```
+    ///
+    /// # Errors
+    /// Naming the key: a key that is not one of those above, a finger the grasp does not
+    /// have or that is not placed (`[finger.place]`), two keys for one value (`at.angle`
+    /// and `at.s`), a range that is not finite or reversed, a value that is not finite;
+    /// `forces.mode` without a grip; the template's validation
+    /// ([`crate::analysis::validate`]).
+    pub fn from_file(file: GraspFile, ranges: &[(String, Span)]) -> Result<PlanFile, FileError> {
+        Self::build(file, &[], ranges)
+    }
+
+    /// The plan of `file` with the ranges of its text (`found`), then `overrides`.
+    fn build(
+        file: GraspFile,
+        found: &[(String, Span)],
+        overrides: &[(String, Span)],
+    ) -> Result<PlanFile, FileError> {
+        let error = |key: &str, reason: String| {
+            let pos = file.position(key);
+            FileError {
+                file: file.origin.clone(),
+                line: pos.map(|p| p.0),
+                column: pos.map(|p| p.1),
+                key: key.to_owned(),
+                reason,
+            }
+        };
+        let n = file.grasp.fingers.len();
+        // Each target's span (in the planner's units) and the key that gave it.
+        let mut chosen: Vec<(Target, Span, &str)> = Vec::new();
+        for (list, replaces) in [(found, false), (overrides, true)] {
+            let mut seen: Vec<(Target, &str)> = Vec::new();
+            for (key, span) in list {
+                let Some((target, factor)) = target_of(key) else {
+                    return Err(error(
+                        key,
+                        format!("not a key of the search space: give {PLAN_KEYS}"),
+                    ));
+                };
+                if let Target::At(k, _) | Target::TipAngle(k) = target {
+                    if k >= n {
+                        return Err(error(key, format!("the grasp has {n} fingers")));
+                    }
+                    if !file.is_placed(k) {
+                        return Err(error(
+                            key,
+                            format!(
+                                "finger {} is not placed on the outline: ranges apply to placed fingers ([finger.place], Grasp.place)",
+                                k + 1
+                            ),
+                        ));
+                    }
+                }
+                let same = |t: Target| match (t, target) {
+                    (Target::At(a, _), Target::At(b, _)) => a == b,
+                    (a, b) => a == b,
+                };
+                if let Some((_, other)) = seen.iter().find(|(t, _)| same(*t)) {
+                    return Err(error(
+                        key,
+                        format!("sets the same value as `{other}`: give one of them"),
+                    ));
+                }
+                seen.push((target, key));
+                let span = match *span {
+                    Span::Fixed(v) if !v.is_finite() => {
+                        return Err(error(key, format!("must be a finite number, not {v}")))
+                    }
+                    Span::Fixed(v) => Span::Fixed(v * factor),
+                    Span::Range { lo, hi } => {
+                        if let Some(reason) = range_problem(lo, hi) {
+                            return Err(error(key, reason));
+                        }
+                        Span::Range {
+                            lo: lo * factor,
+                            hi: hi * factor,
+                        }
+                    }
+                };
+                if replaces {
+                    chosen.retain(|(t, _, _)| !same(*t));
+                }
+                chosen.push((target, span, key));
             }
         }
-    }
-    validate(&template, None).map_err(|e| file.locate(&e))?;
-    let range = |finger: Option<usize>, keys: &[&str]| {
-        found
-            .iter()
-            .find(|f| f.finger == finger && keys.contains(&f.key))
-            .map(|f| {
-                let to_rad = if f.key.ends_with("_deg") {
-                    std::f64::consts::PI / 180.0
-                } else {
-                    1.0
-                };
-                Span::Range {
-                    lo: f.lo * to_rad,
-                    hi: f.hi * to_rad,
+        let grip = match (file.forces, chosen.iter().find(|c| c.0 == Target::Grip)) {
+            (_, Some(&(_, span, _))) => span,
+            (ForcesMode::Balance { grip }, None) => Span::Fixed(grip),
+            (ForcesMode::Explicit, None) => return Err(not_balance(&file)),
+        };
+        let mut template = match file.template.as_deref() {
+            Some(t) => t.clone(),
+            None => file.grasp.clone(),
+        };
+        // κ_o of the fingers that are not placed, from the outline where the file leaves it.
+        if let Some(shape) = &template.object.shape {
+            let pose = template.object.pose;
+            for (k, finger) in template.fingers.iter_mut().enumerate() {
+                if file.curvature_from_shape(k) && !file.is_placed(k) {
+                    let q = outline_contact(shape, &pose, finger).map_err(|e| file.locate(&e))?;
+                    finger.contact.object_curvature = q.curvature;
                 }
+            }
+        }
+        validate(&template, None).map_err(|e| file.locate(&e))?;
+        let fingers = file
+            .places()
+            .iter()
+            .enumerate()
+            .map(|(k, place)| {
+                place.map(|p| {
+                    let at = chosen.iter().find_map(|&(t, span, _)| match t {
+                        Target::At(j, true) if j == k => Some(PositionSpan::S(span)),
+                        Target::At(j, false) if j == k => Some(PositionSpan::Angle(span)),
+                        _ => None,
+                    });
+                    let at = at.unwrap_or(match p.at {
+                        OutlineAt::S(s) => PositionSpan::S(Span::Fixed(s)),
+                        OutlineAt::Angle(a) => PositionSpan::Angle(Span::Fixed(a)),
+                    });
+                    let tip_angle = chosen
+                        .iter()
+                        .find(|c| c.0 == Target::TipAngle(k))
+                        .map(|c| c.1)
+                        .or(p.tip_angle.map(Span::Fixed));
+                    FingerSearch { at, tip_angle }
+                })
             })
-    };
-    let fingers = file
-        .places()
-        .iter()
-        .enumerate()
-        .map(|(k, place)| {
-            place.map(|p| {
-                let at = match p.at {
-                    OutlineAt::S(s) => {
-                        PositionSpan::S(range(Some(k), &["s"]).unwrap_or(Span::Fixed(s)))
-                    }
-                    OutlineAt::Angle(a) => PositionSpan::Angle(
-                        range(Some(k), &["angle", "angle_deg"]).unwrap_or(Span::Fixed(a)),
-                    ),
-                };
-                let tip_angle = range(Some(k), &["tip_angle", "tip_angle_deg"])
-                    .or(p.tip_angle.map(Span::Fixed));
-                FingerSearch { at, tip_angle }
-            })
+            .collect();
+        let space = SearchSpace { fingers, grip };
+        Ok(PlanFile {
+            file,
+            template,
+            space,
         })
-        .collect();
-    let space = SearchSpace {
-        fingers,
-        grip: range(None, &["grip"]).unwrap_or(Span::Fixed(grip)),
-    };
-    Ok(PlanFile {
-        file,
-        template,
-        space,
-    })
+    }
 }
 
 /// [`parse_plan_str`] of a file on disk (at most [`super::MAX_FILE_BYTES`]).
@@ -173,8 +359,7 @@ fn flatten_ranges(
     let mut bytes = text.as_bytes().to_vec();
     let mut found = Vec::new();
     let lines = LineIndex::new(text);
-    let mut visit = |finger: Option<usize>,
-                     path: String,
+    let mut visit = |path: String,
                      table: &Node,
                      keys: &[&'static str]|
      -> Result<(), FileError> {
@@ -213,13 +398,8 @@ fn flatten_ranges(
                     )))
                 }
             };
-            if !(lo.is_finite() && hi.is_finite()) {
-                return Err(error(format!("the range [{lo}, {hi}] must be finite")));
-            }
-            if hi < lo {
-                return Err(error(format!(
-                    "the range [{lo}, {hi}] is reversed: give [low, high]"
-                )));
+            if let Some(reason) = range_problem(lo, hi) {
+                return Err(error(reason));
             }
             // Write the low end's own text over the range, blanks after it (line breaks
             // kept), so that the rest of the file keeps its lines and columns.
@@ -235,8 +415,7 @@ fn flatten_ranges(
                 };
             }
             found.push(Found {
-                finger,
-                key,
+                key: format!("{path}.{key}"),
                 lo,
                 hi,
             });
@@ -252,14 +431,12 @@ fn flatten_ranges(
                 let path = format!("finger[{}].place", k + 1);
                 if let Some(at) = entry(place.get_ref(), "at") {
                     visit(
-                        Some(k),
                         format!("{path}.at"),
                         at.get_ref(),
                         &["angle", "angle_deg", "s"],
                     )?;
                 }
                 visit(
-                    Some(k),
                     path,
                     place.get_ref(),
                     &["tip_angle", "tip_angle_deg"],
@@ -268,7 +445,7 @@ fn flatten_ranges(
         }
     }
     if let Some(forces) = entry(root, "forces") {
-        visit(None, "forces".into(), forces.get_ref(), &["grip"])?;
+        visit("forces".into(), forces.get_ref(), &["grip"])?;
     }
     // Only ASCII was written, over whole characters: still UTF-8.
     let text = String::from_utf8(bytes).map_err(|e| FileError {

@@ -36,7 +36,10 @@
 //!
 //! The candidates run in chunks, on rayon's pool with the `parallel` feature (threads from
 //! `RAYON_NUM_THREADS`); each candidate's result depends only on its index, so the result
-//! is the same whatever the thread count.
+//! is the same whatever the thread count. For the same reason a plan can be split over
+//! processes or machines: [`Planner::sample`] evaluates a range of candidate indices and
+//! [`Planner::finish`] puts the parts together, ranks and refines, equal to
+//! [`Planner::run`]. [`report::PlanReport`] is the plan's JSON (`graspstab plan`).
 //!
 //! ```
 //! use graspstab_core::examples::yamada_example;
@@ -69,6 +72,8 @@ mod candidate;
 pub mod collision;
 pub mod quality;
 mod refine;
+#[cfg(feature = "serde")]
+pub mod report;
 pub mod space;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -89,6 +94,25 @@ use crate::shape::Shape;
 
 /// Candidates per chunk of work.
 const CHUNK: usize = 64;
+
+/// The most candidates of one plan ([`PlanOptions::samples`]): 2³² (`usize::MAX` on
+/// 32-bit targets). A finished plan ([`Planner::run`], [`Planner::finish`]) holds every
+/// candidate's values and metrics, at least 40 bytes each, in one process.
+///
+/// ```
+/// use graspstab_core::examples::yamada_example;
+/// use graspstab_core::plan::{PlanError, PlanOptions, Planner, SearchSpace, Span, MAX_SAMPLES};
+/// use graspstab_core::shape::Shape;
+/// let mut template = yamada_example(1, 0.0).unwrap();
+/// template.object.shape = Some(Shape::stadium(0.02, 0.01).unwrap());
+/// let space = SearchSpace { fingers: vec![None, None], grip: Span::Fixed(10.0) };
+/// let options = PlanOptions { samples: MAX_SAMPLES.saturating_add(1), ..PlanOptions::default() };
+/// match Planner::new(&template, &space, options) {
+///     Err(PlanError::Invalid { key, .. }) => assert_eq!(key, "samples"),
+///     other => panic!("{other:?}"),
+/// }
+/// ```
+pub const MAX_SAMPLES: usize = (u32::MAX as usize).saturating_add(1);
 
 /// Which metric ranks the candidates (largest first).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -248,6 +272,20 @@ pub struct PlannedGrasp {
     pub analysis: GraspAnalysis,
 }
 
+/// Candidates `first..first + len` of a plan, evaluated ([`Planner::sample`]): a part of
+/// [`PlanResult`]'s landscape, without ranking or refinement.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanSamples {
+    /// The index of its first candidate.
+    pub first: usize,
+    /// The searched parameters' values of each candidate, candidates × dims row-major.
+    pub values: Vec<f64>,
+    /// Each candidate's rejection (`None`: a stable grasp).
+    pub rejections: Vec<Option<Rejection>>,
+    /// Each candidate's metrics ([`Metrics::NAN`] for a rejected one).
+    pub metrics: Vec<Metrics>,
+}
+
 /// The outcome of a plan.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanResult {
@@ -291,7 +329,8 @@ impl Planner {
     /// the template's, fewer than two fingers (the balance mode needs two), a range whose
     /// ends are not finite or reversed, an angle range longer than 2π, an s outside
     /// [0, 1] or a range longer than 1, a tip angle for a frame + curvature tip, a grip
-    /// that is not > 0, `samples` = 0, a negative `mu` or a bad `length`;
+    /// that is not > 0, `samples` = 0 or above [`MAX_SAMPLES`], a negative `mu` or a bad
+    /// `length`;
     /// [`PlanError::Grasp`] for a finger that is not placed and does not touch the
     /// outline or enters the object.
     pub fn new(
@@ -323,6 +362,15 @@ impl Planner {
         }
         if options.samples == 0 {
             return Err(invalid("samples", "at least 1 sample is needed"));
+        }
+        if options.samples > MAX_SAMPLES {
+            return Err(invalid(
+                "samples",
+                format!(
+                    "at most {MAX_SAMPLES} candidates, not {}: a finished plan holds every candidate's values and metrics in memory",
+                    options.samples
+                ),
+            ));
         }
         if !(options.mu >= 0.0 && options.mu.is_finite()) {
             return Err(invalid(
@@ -485,7 +533,39 @@ impl Planner {
     /// Runs the plan, calling `progress(done)` with the number of candidates evaluated so
     /// far after each chunk (from any thread).
     pub fn run_with_progress(&self, progress: &(dyn Fn(usize) + Sync)) -> PlanResult {
-        let (n, d) = (self.candidates, self.searched.len());
+        let all = self.sample_with_progress(0..self.candidates, progress);
+        self.result_of(all.values, all.rejections, all.metrics)
+    }
+
+    /// Evaluates the candidates `range` (indices of `0..`[`Planner::candidates`], clamped
+    /// to it) without ranking or refining them: one part of a plan split over processes
+    /// or machines. [`Planner::finish`] of parts that tile `0..candidates` is
+    /// [`Planner::run`], whatever the split (each candidate depends only on its index).
+    ///
+    /// ```
+    /// use graspstab_core::file::load_plan;
+    /// use graspstab_core::plan::{PlanOptions, Planner};
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/plan/yamada-example-1-plan.toml");
+    /// let plan = load_plan(std::path::Path::new(path)).unwrap();
+    /// let options = PlanOptions { samples: 64, top: 2, refine_evaluations: 20, ..PlanOptions::default() };
+    /// let planner = Planner::new(&plan.template, &plan.space, options).unwrap();
+    /// let parts = vec![planner.sample(40..64), planner.sample(0..40)];
+    /// assert_eq!(planner.finish(parts).unwrap(), planner.run());
+    /// ```
+    pub fn sample(&self, range: std::ops::Range<usize>) -> PlanSamples {
+        self.sample_with_progress(range, &|_| {})
+    }
+
+    /// [`Planner::sample`] with `progress` as in [`Planner::run_with_progress`] (the
+    /// candidates of this part evaluated so far).
+    pub fn sample_with_progress(
+        &self,
+        range: std::ops::Range<usize>,
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> PlanSamples {
+        let first = range.start.min(self.candidates);
+        let n = range.end.clamp(first, self.candidates) - first;
+        let d = self.searched.len();
         let mut values = vec![0.0; n * d];
         let mut rejections = vec![None; n];
         let mut metrics = vec![Metrics::NAN; n];
@@ -503,7 +583,7 @@ impl Planner {
                 .zip(rejections.chunks_mut(CHUNK))
                 .zip(metrics.chunks_mut(CHUNK))
                 .enumerate()
-                .map(|(c, ((v, r), m))| (c * CHUNK, v, r, m))
+                .map(|(c, ((v, r), m))| (first + c * CHUNK, v, r, m))
                 .collect();
             let run = |ws: &mut Workspace, (first, v, r, m): Chunk| {
                 let mut u = vec![0.0; d];
@@ -535,13 +615,107 @@ impl Planner {
                 chunks.into_iter().for_each(|c| run(&mut ws, c));
             }
         }
+        PlanSamples {
+            first,
+            values,
+            rejections,
+            metrics,
+        }
+    }
+
+    /// The plan of sampled parts ([`Planner::sample`]) that together cover every
+    /// candidate once, in any order: the landscape put together, the best candidates
+    /// ranked and refined as by [`Planner::run`] (equal to it).
+    ///
+    /// # Errors
+    /// [`PlanError::Invalid`] with key `parts` when the parts leave out or repeat a
+    /// candidate, a part's arrays do not have its length (values: length × dimensions),
+    /// or a part's values are not those of this plan's candidates (a part of another
+    /// plan).
+    pub fn finish(&self, mut parts: Vec<PlanSamples>) -> Result<PlanResult, PlanError> {
+        let d = self.searched.len();
+        parts.sort_by_key(|p| p.first);
+        let mut next = 0;
+        for p in &parts {
+            let n = p.rejections.len();
+            if p.metrics.len() != n || p.values.len() != n * d {
+                return Err(invalid(
+                    "parts",
+                    format!(
+                        "the part from candidate {} has {n} rejections, {} metrics and {} values ({d} per candidate)",
+                        p.first,
+                        p.metrics.len(),
+                        p.values.len()
+                    ),
+                ));
+            }
+            if p.first != next {
+                let what = if p.first < next { "repeat" } else { "leave out" };
+                return Err(invalid(
+                    "parts",
+                    format!(
+                        "the parts {what} candidates from {}: they must cover 0..{} once",
+                        p.first.min(next),
+                        self.candidates
+                    ),
+                ));
+            }
+            // The values tell whether the part is one of this plan (the same candidates).
+            let mut all = Vec::with_capacity(self.params.len());
+            for i in 0..n {
+                self.candidate_values(p.first + i, &mut all);
+                for (j, &q) in self.searched.iter().enumerate() {
+                    let got = p.values[i * d + j];
+                    if got != all[q] {
+                        return Err(invalid(
+                            "parts",
+                            format!(
+                                "the part from candidate {} is not of this plan: candidate {} has {} = {got}, this plan's has {}",
+                                p.first,
+                                p.first + i,
+                                self.params[q].kind.key(),
+                                all[q]
+                            ),
+                        ));
+                    }
+                }
+            }
+            next += n;
+        }
+        if next != self.candidates {
+            return Err(invalid(
+                "parts",
+                format!(
+                    "the parts cover candidates 0..{next}, the plan has {}",
+                    self.candidates
+                ),
+            ));
+        }
+        let mut values = Vec::with_capacity(self.candidates * d);
+        let mut rejections = Vec::with_capacity(self.candidates);
+        let mut metrics = Vec::with_capacity(self.candidates);
+        for p in parts {
+            values.extend(p.values);
+            rejections.extend(p.rejections);
+            metrics.extend(p.metrics);
+        }
+        Ok(self.result_of(values, rejections, metrics))
+    }
+
+    /// The result of the whole landscape: counts, the refined best.
+    fn result_of(
+        &self,
+        values: Vec<f64>,
+        rejections: Vec<Option<Rejection>>,
+        metrics: Vec<Metrics>,
+    ) -> PlanResult {
         let mut counts = [0; 7];
         for r in rejections.iter().flatten() {
             counts[r.index()] += 1;
         }
         let top = self.best(&rejections, &metrics);
         PlanResult {
-            candidates: n,
+            candidates: self.candidates,
             sampling: self.sampling,
             length: self.length,
             dims: self.dims().copied().collect(),
