@@ -3,7 +3,8 @@
 //! Thin glue over `graspstab-core`: grasp files are read, written and changed by
 //! [`graspstab_core::file`], analysed by [`graspstab_core::analysis`], reported by
 //! [`graspstab_core::report`]; this crate only converts between Python/NumPy and Rust
-//! values, maps errors to `graspstab.GraspError`, and runs batches without the GIL.
+//! values, maps errors to `graspstab.GraspError`, and runs batches and plans without the
+//! GIL.
 //!
 //! The compiled module is `graspstab._graspstab`; the Python package `graspstab`
 //! (`python/graspstab/__init__.py`) re-exports it with the builder classes and stubs.
@@ -19,6 +20,7 @@ mod draw;
 mod errors;
 mod grasp;
 mod optimize;
+mod plan;
 mod shape;
 
 use pyo3::prelude::*;
@@ -33,6 +35,14 @@ fn _graspstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<batch::PyBatchResult>()?;
     m.add_class::<constant_force::PyConstantForce>()?;
     m.add_class::<shape::PyShape>()?;
+    m.add_class::<plan::PyPlanner>()?;
+    m.add_class::<plan::PyPlanSamples>()?;
+    m.add_class::<plan::PyPlannedGrasp>()?;
+    m.add_class::<plan::PyPlanResult>()?;
+    m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::_planner_from_state, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::_plan_samples_from_state, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::_plan_result_from_state, m)?)?;
     m.add_function(wrap_pyfunction!(grasp::load, m)?)?;
     m.add_function(wrap_pyfunction!(grasp::loads, m)?)?;
     m.add_function(wrap_pyfunction!(grasp::from_dict, m)?)?;
@@ -51,5 +61,12 @@ fn _graspstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
         "REASONS",
         pyo3::types::PyTuple::new(m.py(), graspstab_core::analysis::ReasonCodes::CODES)?,
     )?;
+    // The codes of the planner's rejections: `PlanResult.rejection` holds i + 1 for
+    // `REJECTIONS[i]` (0: a stable grasp).
+    let rejections: Vec<&str> = graspstab_core::plan::Rejection::ALL
+        .iter()
+        .map(|r| r.code())
+        .collect();
+    m.add("REJECTIONS", pyo3::types::PyTuple::new(m.py(), rejections)?)?;
     Ok(())
 }

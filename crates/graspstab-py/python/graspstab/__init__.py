@@ -12,6 +12,8 @@ Read a grasp file, or build a grasp from Python objects, and analyse it::
     gs.boundaries(g, "object.mass", 0.0, 0.01)["boundaries"][0]["value"]  # ~0.00217 kg
     gs.constant_force([[0.02, 0.0], [-0.02, 0.0]], [[-10.0, 0.0], [10.0, 0.0]])  # Svinin et al.
     svg = g.draw(stiffness=True)     # SVG text; notebooks show grasps by themselves
+    p = gs.plan("examples/plan/yamada-example-1-plan.toml", samples=400)  # where to put the fingers
+    p.top[0].grasp.evaluate().margin, p.margin, p.counts  # best grasp, landscape, rejections
 
 Units are SI (m, kg, N, rad). Results are in the object frame Σ_bo, for the displacement
 ε_o = (x_o, y_o, ζ_o); grasp inputs are in the base frame Σ_b, as in the grasp file
@@ -34,7 +36,12 @@ from ._graspstab import (
     FingerResult,
     ForceOptimum,
     Grasp,
+    PlannedGrasp,
+    PlanResult,
+    PlanSamples,
+    Planner,
     REASONS,
+    REJECTIONS,
     Shape,
     __version__,
     boundaries,
@@ -45,6 +52,7 @@ from ._graspstab import (
     from_dict,
     load,
     loads,
+    plan,
     sweep,
     sweep_plot,
 )
@@ -77,8 +85,13 @@ __all__ = [
     "Joint",
     "Object",
     "OnError",
+    "PlanResult",
+    "PlanSamples",
+    "PlannedGrasp",
+    "Planner",
     "Pose",
     "REASONS",
+    "REJECTIONS",
     "Terms",
     "Tip",
     "__version__",
@@ -90,6 +103,7 @@ __all__ = [
     "from_dict",
     "load",
     "loads",
+    "plan",
     "sweep",
     "sweep_plot",
 ]

@@ -23,8 +23,13 @@ __all__ = [
     "Joint",
     "Object",
     "OnError",
+    "PlanResult",
+    "PlanSamples",
+    "PlannedGrasp",
+    "Planner",
     "Pose",
     "REASONS",
+    "REJECTIONS",
     "Shape",
     "Simulation",
     "StiffnessMeasurement",
@@ -40,6 +45,7 @@ __all__ = [
     "load",
     "loads",
     "measure_stiffness",
+    "plan",
     "simulate",
     "sweep",
     "sweep_plot",
@@ -49,6 +55,10 @@ __version__: str
 
 REASONS: Tuple[str, ...]
 """The codes of `Analysis.reasons`, in the bit order of `BatchResult.reason_flags`."""
+
+REJECTIONS: Tuple[str, ...]
+"""The planner's rejection reasons in order: `PlanResult.rejection` holds i + 1 for
+`REJECTIONS[i]` (0: a stable grasp)."""
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -519,6 +529,172 @@ class Grasp:
     def finger_curvatures(self) -> FloatArray: ...
     @finger_curvatures.setter
     def finger_curvatures(self, value: ArrayLike) -> None: ...
+
+@final
+class PlannedGrasp:
+    """One of the best grasps of a plan (`PlanResult.top[i]`), after refinement."""
+
+    @property
+    def rank(self) -> int:
+        """1 for the best."""
+    @property
+    def sample(self) -> int:
+        """The candidate it was refined from (a row of `PlanResult.values`)."""
+    @property
+    def values(self) -> Dict[str, float]:
+        """Every parameter's value by key (fixed ones included; rad, N)."""
+    @property
+    def metrics(self) -> Dict[str, float]:
+        """`margin` (N/m), `finger_margin`, `epsilon` (N), `sigma_min` (N)."""
+    @property
+    def sampled(self) -> Dict[str, float]:
+        """The metrics of the sampled candidate, before refinement."""
+    @property
+    def gain(self) -> float:
+        """Refined minus sampled value of the ranking metric."""
+    @property
+    def evaluations(self) -> int:
+        """The candidate evaluations of the refinement."""
+    @property
+    def grasp(self) -> Grasp:
+        """The explicit grasp (`rank-K.toml` of `graspstab plan --out`); its `evaluate()`
+        reproduces `metrics["margin"]`."""
+    @property
+    def analysis(self) -> Analysis: ...
+    @property
+    def placements(self) -> List[Optional[Dict[str, Any]]]: ...
+
+@final
+class PlanSamples:
+    """Candidates start..stop of a plan, evaluated (`Planner.sample`); pickles."""
+
+    @property
+    def start(self) -> int: ...
+    @property
+    def stop(self) -> int: ...
+    @property
+    def values(self) -> FloatArray:
+        """(n, d) searched parameters' values (rad, N)."""
+    @property
+    def rejection(self) -> npt.NDArray[np.uint8]:
+        """(n,): 0 stable, i + 1 for `REJECTIONS[i]`."""
+    @property
+    def margin(self) -> FloatArray:
+        """(n,) N/m, NaN where rejected."""
+    @property
+    def finger_margin(self) -> FloatArray:
+        """(n,), NaN where rejected."""
+    @property
+    def epsilon(self) -> FloatArray:
+        """(n,) N, NaN where rejected."""
+    @property
+    def sigma_min(self) -> FloatArray:
+        """(n,) N, NaN where rejected."""
+    def __len__(self) -> int: ...
+
+@final
+class PlanResult:
+    """The landscape of a plan (N candidates, d searched parameters) and its best grasps.
+
+    `values` (N, d); `rejection` (N,) uint8 (0 stable, i + 1 for `REJECTIONS[i]`);
+    `margin`, `finger_margin`, `epsilon`, `sigma_min` (N,), NaN exactly where
+    `rejection != 0`. `to_dict()` is the JSON of `graspstab plan`."""
+
+    @property
+    def values(self) -> FloatArray: ...
+    @property
+    def rejection(self) -> npt.NDArray[np.uint8]: ...
+    @property
+    def margin(self) -> FloatArray: ...
+    @property
+    def finger_margin(self) -> FloatArray: ...
+    @property
+    def epsilon(self) -> FloatArray: ...
+    @property
+    def sigma_min(self) -> FloatArray: ...
+    @property
+    def candidates(self) -> int: ...
+    @property
+    def accepted(self) -> int: ...
+    @property
+    def sampling(self) -> Dict[str, Any]:
+        """`{"kind": "single" | "grid" | "kronecker", "per_axis": ..., "seed": ...}`."""
+    @property
+    def length(self) -> float: ...
+    @property
+    def rank(self) -> str: ...
+    @property
+    def mu(self) -> float: ...
+    @property
+    def keys(self) -> List[str]:
+        """The key of each column of `values`."""
+    @property
+    def parameters(self) -> List[Dict[str, Any]]:
+        """`{"key", "low", "high"}` of each searched parameter."""
+    @property
+    def stable(self) -> BoolArray: ...
+    def rejected(self, code: str) -> BoolArray:
+        """(N,): the candidates rejected for `code` (one of `REJECTIONS`)."""
+    @property
+    def counts(self) -> Dict[str, int]:
+        """The candidates rejected for each of `REJECTIONS`."""
+    @property
+    def top(self) -> List[PlannedGrasp]: ...
+    def to_dict(self) -> Dict[str, Any]:
+        """The content of the JSON of `graspstab plan`."""
+    def to_json(self, pretty: bool = ...) -> str: ...
+    def __len__(self) -> int: ...
+
+@final
+class Planner:
+    """`plan` in steps: `sample(start, stop)` parts (on other processes or machines),
+    `finish(parts)` equal to `run()`; pickles."""
+
+    def __new__(
+        cls,
+        grasp: Union[Grasp, str, PathLike[str]],
+        ranges: Optional[Mapping[str, Union[float, Sequence[float]]]] = ...,
+        *,
+        samples: int = ...,
+        top: int = ...,
+        seed: int = ...,
+        length: Optional[float] = ...,
+        mu: float = ...,
+        rank: Literal["margin", "finger_margin", "epsilon", "sigma_min"] = ...,
+        refine: int = ...,
+        sampling: Literal["auto", "grid", "kronecker"] = ...,
+    ) -> Planner: ...
+    @property
+    def candidates(self) -> int: ...
+    @property
+    def keys(self) -> List[str]: ...
+    @property
+    def parameters(self) -> List[Dict[str, Any]]: ...
+    @property
+    def sampling(self) -> Dict[str, Any]: ...
+    @property
+    def length(self) -> float: ...
+    def sample(self, start: int = ..., stop: Optional[int] = ...) -> PlanSamples:
+        """Evaluates candidates start..stop (clamped to 0..candidates)."""
+    def finish(self, parts: Sequence[PlanSamples]) -> PlanResult:
+        """Ranks and refines parts covering every candidate once: equal to `run()`."""
+    def run(self) -> PlanResult: ...
+
+def plan(
+    grasp: Union[Grasp, str, PathLike[str]],
+    ranges: Optional[Mapping[str, Union[float, Sequence[float]]]] = ...,
+    *,
+    samples: int = ...,
+    top: int = ...,
+    seed: int = ...,
+    length: Optional[float] = ...,
+    mu: float = ...,
+    rank: Literal["margin", "finger_margin", "epsilon", "sigma_min"] = ...,
+    refine: int = ...,
+    sampling: Literal["auto", "grid", "kronecker"] = ...,
+) -> PlanResult:
+    """Where to put the fingers: samples the ranges of a plan file or a `Grasp` with placed
+    fingers, keeps the stable grasps, ranks and refines the best (`graspstab plan`)."""
 
 def load(path: Union[str, PathLike[str]]) -> Grasp: ...
 def loads(text: str, origin: str = ...) -> Grasp: ...
