@@ -1,6 +1,7 @@
-"""The scripts of examples/python. The Dask design grid runs on a small LocalCluster of
-worker processes: the grasp pickles to the workers and the partitioned result equals one
-local batch. The throughput script runs at a small size."""
+"""The scripts of examples/python. The Dask design grid and the Dask plan run on a small
+LocalCluster of worker processes: the grasp (the planner) pickles to the workers and the
+partitioned result equals one local batch (plan). The throughput script runs at a small
+size."""
 
 from __future__ import annotations
 
@@ -17,11 +18,14 @@ import graspstab as gs
 EXAMPLE = Path(__file__).resolve().parents[3] / "examples" / "python" / "dask_design_grid.py"
 
 
-def load_example() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("dask_design_grid", EXAMPLE)
+PLAN_EXAMPLE = EXAMPLE.parent / "dask_plan.py"
+
+
+def load_example(path: Path = EXAMPLE) -> ModuleType:
+    spec = importlib.util.spec_from_file_location(path.stem, path)
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
-    sys.modules["dask_design_grid"] = module
+    sys.modules[path.stem] = module
     spec.loader.exec_module(module)
     return module
 
@@ -62,3 +66,30 @@ def test_batch_throughput_script_runs() -> None:
     spec.loader.exec_module(module)
     times = module.measure(1000, 2)
     assert len(times) == 2 and all(t > 0 for t in times)
+
+
+def test_plan_on_a_local_cluster_equals_one_plan() -> None:
+    distributed = pytest.importorskip("dask.distributed")
+    example = load_example(PLAN_EXAMPLE)
+    # Three ranges (the tip angles and the grip): the Kronecker sequence, 45 candidates.
+    planner = example.make_planner(example.PLAN_FILE, 45, 2, 10, 5, (5.0, 15.0))
+    assert planner.candidates == 45 and len(planner.keys) == 3
+    assert example.chunks(45, 10) == [(0, 10), (10, 20), (20, 30), (30, 40), (40, 45)]
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            result, n_chunks = example.run(client, planner, 10)
+    assert n_chunks == 5
+    local = gs.plan(example.PLAN_FILE, {"forces.grip": (5.0, 15.0)}, samples=45, top=2, refine=10, seed=5)
+    assert result.to_json() == local.to_json()
+    np.testing.assert_array_equal(result.margin, local.margin)
+    np.testing.assert_array_equal(result.rejection, local.rejection)
+    assert result.top[0].grasp.evaluate().margin == pytest.approx(result.top[0].metrics["margin"], rel=1e-12)
+
+
+def test_dask_plan_script_prints_the_plan(capsys: pytest.CaptureFixture[str]) -> None:
+    pytest.importorskip("dask.distributed")
+    example = load_example(PLAN_EXAMPLE)
+    example.main(["--samples", "25", "--chunk", "9", "--top", "1", "--refine", "5", "--check"])
+    out = capsys.readouterr().out
+    assert "25 candidates (grid) in 3 chunks" in out
+    assert "#1: margin" in out and "equal to the single-process plan: True" in out
