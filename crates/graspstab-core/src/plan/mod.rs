@@ -550,7 +550,15 @@ impl Planner {
     /// let options = PlanOptions { samples: 64, top: 2, refine_evaluations: 20, ..PlanOptions::default() };
     /// let planner = Planner::new(&plan.template, &plan.space, options).unwrap();
     /// let parts = vec![planner.sample(40..64), planner.sample(0..40)];
-    /// assert_eq!(planner.finish(parts).unwrap(), planner.run());
+    /// let (split, whole) = (planner.finish(parts).unwrap(), planner.run());
+    /// assert_eq!((&split.values, &split.rejections, split.counts), (&whole.values, &whole.rejections, whole.counts));
+    /// // The metrics are NaN where rejected (NaN != NaN): compared as text.
+    /// assert_eq!(format!("{:?}", split.metrics), format!("{:?}", whole.metrics));
+    /// let best = |r: &graspstab_core::plan::PlanResult| -> Vec<_> {
+    ///     r.top.iter().map(|g| (g.sample, g.values.clone(), g.metrics, g.evaluations)).collect()
+    /// };
+    /// assert_eq!(best(&split), best(&whole));
+    /// assert!(planner.finish(vec![planner.sample(0..40)]).is_err()); // candidates left out
     /// ```
     pub fn sample(&self, range: std::ops::Range<usize>) -> PlanSamples {
         self.sample_with_progress(range, &|_| {})
