@@ -491,15 +491,7 @@ impl PyGrasp {
     /// `placement` of `graspstab eval`), or None for a finger that is not placed.
     #[getter]
     fn placements(&self, py: Python<'_>) -> PyResult<Vec<Option<PyObject>>> {
-        self.file
-            .placements()
-            .iter()
-            .map(|r| {
-                r.as_ref()
-                    .map(|r| placement_dict(py, r).map(|d| d.into_any().unbind()))
-                    .transpose()
-            })
-            .collect()
+        placement_dicts(py, self.file.placements())
     }
 
     /// The picture of `draw()` for Jupyter; None when the grasp cannot be drawn.
@@ -776,6 +768,22 @@ impl PyGrasp {
 }
 
 // ---- Finger placement (issue 13): `Grasp.place`, `Grasp.placements` ----
+
+/// Per finger its placement record as a dict ([`placement_dict`]), None for a finger
+/// that is not placed.
+pub(crate) fn placement_dicts(
+    py: Python<'_>,
+    records: &[Option<graspstab_core::placement::grasp::PlacementRecord>],
+) -> PyResult<Vec<Option<PyObject>>> {
+    records
+        .iter()
+        .map(|r| {
+            r.as_ref()
+                .map(|r| placement_dict(py, r).map(|d| d.into_any().unbind()))
+                .transpose()
+        })
+        .collect()
+}
 
 /// A placement record as a dict: `joint_positions` (array), `tip_angle` (rad or None),
 /// `contact_point` ((2,) array, object frame), `s`, `object_curvature`, `residual`.

@@ -32,7 +32,7 @@ use crate::analysis::{json_to_py, PyAnalysis};
 use crate::arrays::{array, float_input, Expected};
 use crate::build::PYTHON_ORIGIN;
 use crate::errors::{bad_option, file_error, key_error};
-use crate::grasp::{placement_dict, PyGrasp};
+use crate::grasp::{placement_dicts, PyGrasp};
 
 /// Where the plan's grasp came from (kept to pickle the plan).
 #[derive(Clone)]
@@ -450,6 +450,11 @@ fn sampling_dict<'py>(py: Python<'py>, planner: &Planner) -> PyResult<Bound<'py,
     Ok(d)
 }
 
+/// The searched parameters' keys, one per column of `values`.
+fn dim_keys(planner: &Planner) -> Vec<String> {
+    planner.dims().map(|p| p.kind.key()).collect()
+}
+
 fn parameters_list<'py>(py: Python<'py>, planner: &Planner) -> PyResult<Bound<'py, PyList>> {
     let list = PyList::empty(py);
     for p in planner.dims() {
@@ -515,7 +520,7 @@ impl PyPlanner {
     /// The searched parameters' keys, one per column of `values` (rad, N).
     #[getter]
     fn keys(&self) -> Vec<String> {
-        self.built.planner.dims().map(|p| p.kind.key()).collect()
+        dim_keys(&self.built.planner)
     }
 
     /// The searched parameters: dicts with `key`, `low` and `high` (rad, N).
@@ -592,7 +597,7 @@ impl PyPlanner {
             self.built.name,
             p.candidates(),
             p.sampling().as_str(),
-            p.dims().map(|d| d.kind.key()).collect::<Vec<_>>()
+            dim_keys(p)
         )
     }
 }
@@ -857,15 +862,7 @@ impl PyPlannedGrasp {
     /// finger that is not placed.
     #[getter]
     fn placements(&self, py: Python<'_>) -> PyResult<Vec<Option<PyObject>>> {
-        self.planned
-            .placements
-            .iter()
-            .map(|r| {
-                r.as_ref()
-                    .map(|r| placement_dict(py, r).map(|d| d.into_any().unbind()))
-                    .transpose()
-            })
-            .collect()
+        placement_dicts(py, &self.planned.placements)
     }
 
     fn __repr__(&self) -> String {
@@ -1010,7 +1007,7 @@ impl PyPlanResult {
     /// The searched parameters' keys, one per column of `values` (rad, N).
     #[getter]
     fn keys(&self) -> Vec<String> {
-        self.result.dims.iter().map(|p| p.kind.key()).collect()
+        dim_keys(&self.built.planner)
     }
 
     /// The searched parameters: dicts with `key`, `low` and `high` (rad, N).

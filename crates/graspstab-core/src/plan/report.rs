@@ -144,12 +144,17 @@ pub struct PlanReport {
 
 /// The name of the grasp file of the grasp of rank `rank` (1 for the best):
 /// `rank-1.toml`, `rank-2.toml`, ...
+///
+/// ```
+/// assert_eq!(graspstab_core::plan::report::rank_file_name(2), "rank-2.toml");
+/// ```
 pub fn rank_file_name(rank: usize) -> String {
     format!("rank-{rank}.toml")
 }
 
 impl PlanReport {
-    /// The report of `result`, a plan of `planner` of the grasp named `name`.
+    /// The report of `result`, a plan of `planner` of the grasp named `name` (example:
+    /// [the module's](self)).
     pub fn new(name: &str, planner: &Planner, result: &PlanResult) -> Self {
         let rank = planner.options().rank;
         let params = planner.params();
@@ -211,6 +216,20 @@ impl PlanReport {
 
     /// The report with each top grasp's `file`: [`rank_file_name`] of its rank (as
     /// `graspstab plan --out DIR` writes them into DIR).
+    ///
+    /// ```
+    /// use graspstab_core::file::load_plan;
+    /// use graspstab_core::plan::report::PlanReport;
+    /// use graspstab_core::plan::{PlanOptions, Planner};
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/plan/yamada-example-1-plan.toml");
+    /// let plan = load_plan(std::path::Path::new(path)).unwrap();
+    /// let options = PlanOptions { samples: 16, top: 2, refine_evaluations: 0, ..PlanOptions::default() };
+    /// let planner = Planner::new(&plan.template, &plan.space, options).unwrap();
+    /// let report = PlanReport::new("plan", &planner, &planner.run());
+    /// assert!(report.top.iter().all(|t| t.file.is_none()));
+    /// let files: Vec<_> = report.with_files().top.into_iter().map(|t| t.file.unwrap()).collect();
+    /// assert_eq!(files, ["rank-1.toml", "rank-2.toml"]);
+    /// ```
     pub fn with_files(mut self) -> Self {
         for t in &mut self.top {
             t.file = Some(rank_file_name(t.rank));
