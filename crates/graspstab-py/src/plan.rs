@@ -40,7 +40,7 @@ enum Source {
     /// A plan file's text and its name.
     File { text: String, origin: String },
     /// A `Grasp` with placed fingers.
-    Grasp(PyGrasp),
+    Grasp(Box<PyGrasp>),
 }
 
 /// The options of a plan as the call gave them.
@@ -114,10 +114,7 @@ fn int_arg(
         .import("operator")?
         .call_method1("index", (obj,))
         .map_err(|_| {
-            PyTypeError::new_err(format!(
-                "{name} must be an integer, got {}",
-                type_name(obj)
-            ))
+            PyTypeError::new_err(format!("{name} must be an integer, got {}", type_name(obj)))
         })?;
     if index.lt(0)? {
         return Err(key_error(
@@ -156,7 +153,10 @@ fn count_arg(
 }
 
 /// The `ranges` mapping as (key, span) pairs, in its order.
-fn parse_ranges(py: Python<'_>, ranges: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<(String, Span)>> {
+fn parse_ranges(
+    py: Python<'_>,
+    ranges: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Vec<(String, Span)>> {
     let Some(ranges) = ranges.filter(|r| !r.is_none()) else {
         return Ok(Vec::new());
     };
@@ -169,12 +169,15 @@ fn parse_ranges(py: Python<'_>, ranges: Option<&Bound<'_, PyAny>>) -> PyResult<V
     let mut out = Vec::new();
     for item in mapping.items()?.iter() {
         let (key, value): (Bound<'_, PyAny>, Bound<'_, PyAny>) = item.extract()?;
-        let key: String = key.downcast::<PyString>().map(|s| s.to_string()).map_err(|_| {
-            PyTypeError::new_err(format!(
-                "ranges: the keys are strings such as 'finger[1].place.tip_angle_deg', got {}",
-                type_name(&key)
-            ))
-        })?;
+        let key: String = key
+            .downcast::<PyString>()
+            .map(|s| s.to_string())
+            .map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "ranges: the keys are strings such as 'finger[1].place.tip_angle_deg', got {}",
+                    type_name(&key)
+                ))
+            })?;
         let span = span_of(py, &key, &value)?;
         out.push((key, span));
     }
@@ -220,13 +223,21 @@ fn span_of(py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<Span
             py,
             PYTHON_ORIGIN,
             key,
-            format!("a range is two numbers (low, high), not {} values", items.len()),
+            format!(
+                "a range is two numbers (low, high), not {} values",
+                items.len()
+            ),
         )),
     }
 }
 
 impl Built {
-    fn new(py: Python<'_>, source: Source, ranges: Vec<(String, Span)>, args: Args) -> PyResult<Self> {
+    fn new(
+        py: Python<'_>,
+        source: Source,
+        ranges: Vec<(String, Span)>,
+        args: Args,
+    ) -> PyResult<Self> {
         let (plan, has_source) = match &source {
             Source::File { text, origin } => (
                 parse_plan_str_with(text, origin, &ranges).map_err(|e| file_error(py, &e))?,
@@ -281,7 +292,7 @@ impl Built {
                 d.set_item("text", text)?;
                 d.set_item("origin", origin)?;
             }
-            Source::Grasp(g) => d.set_item("grasp", Py::new(py, g.clone())?)?,
+            Source::Grasp(g) => d.set_item("grasp", Py::new(py, (**g).clone())?)?,
         }
         let ranges = PyList::empty(py);
         for (key, span) in &self.ranges {
@@ -311,7 +322,7 @@ impl Built {
             })
         };
         let source = match state.get_item("grasp")? {
-            Some(g) => Source::Grasp(g.extract::<PyGrasp>()?),
+            Some(g) => Source::Grasp(Box::new(g.extract::<PyGrasp>()?)),
             None => Source::File {
                 text: get("text")?.extract()?,
                 origin: get("origin")?.extract()?,
@@ -370,7 +381,7 @@ fn build(
     sampling: &str,
 ) -> PyResult<Built> {
     let source = if let Ok(g) = grasp.downcast::<PyGrasp>() {
-        Source::Grasp(g.borrow().clone())
+        Source::Grasp(Box::new(g.borrow().clone()))
     } else if let Ok(path) = grasp.extract::<PathBuf>() {
         let text = read_file_capped(&path).map_err(|e| file_error(py, &e))?;
         Source::File {
@@ -399,7 +410,10 @@ fn build(
 }
 
 /// The names of the metric arrays and how each is read from [`Metrics`].
-const METRICS: [(&str, fn(&Metrics) -> f64); 4] = [
+/// How one metric is read from [`Metrics`].
+type MetricOf = fn(&Metrics) -> f64;
+
+const METRICS: [(&str, MetricOf); 4] = [
     ("margin", |m| m.margin),
     ("finger_margin", |m| m.finger_margin),
     ("epsilon", |m| m.epsilon),
@@ -564,7 +578,11 @@ impl PyPlanner {
     /// The plan of `parts` (`PlanSamples` of this plan covering every candidate once, in
     /// any order): ranked and refined, equal to `run()`. Raises `GraspError` (key
     /// `parts`) when they leave out or repeat candidates.
-    fn finish(&self, py: Python<'_>, parts: Vec<PyRef<'_, PyPlanSamples>>) -> PyResult<PyPlanResult> {
+    fn finish(
+        &self,
+        py: Python<'_>,
+        parts: Vec<PyRef<'_, PyPlanSamples>>,
+    ) -> PyResult<PyPlanResult> {
         let parts: Vec<PlanSamples> = parts.iter().map(|p| p.samples.clone()).collect();
         let built = &self.built;
         let result = py
@@ -585,7 +603,9 @@ impl PyPlanner {
 
     /// Pickling (to send a planner to Dask workers): its inputs, checked again on loading.
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
-        let restore = py.import("graspstab._graspstab")?.getattr("_planner_from_state")?;
+        let restore = py
+            .import("graspstab._graspstab")?
+            .getattr("_planner_from_state")?;
         let args = PyTuple::new(py, [self.built.state(py)?])?;
         PyTuple::new(py, [restore, args.into_any()])
     }
@@ -604,7 +624,10 @@ impl PyPlanner {
 
 /// Loads a pickled [`PyPlanner`] from the dict of its `__reduce__`.
 #[pyfunction]
-pub(crate) fn _planner_from_state(py: Python<'_>, state: &Bound<'_, PyDict>) -> PyResult<PyPlanner> {
+pub(crate) fn _planner_from_state(
+    py: Python<'_>,
+    state: &Bound<'_, PyDict>,
+) -> PyResult<PyPlanner> {
     Ok(PyPlanner {
         built: Arc::new(Built::from_state(py, state)?),
     })
@@ -693,13 +716,20 @@ impl PyPlanSamples {
         for name in landscape_names() {
             d.set_item(name, slf.getattr(name)?)?;
         }
-        let restore = py.import("graspstab._graspstab")?.getattr("_plan_samples_from_state")?;
+        let restore = py
+            .import("graspstab._graspstab")?
+            .getattr("_plan_samples_from_state")?;
         let args = PyTuple::new(py, [d])?;
         PyTuple::new(py, [restore, args.into_any()])
     }
 
     fn __repr__(&self) -> String {
-        let accepted = self.samples.rejections.iter().filter(|r| r.is_none()).count();
+        let accepted = self
+            .samples
+            .rejections
+            .iter()
+            .filter(|r| r.is_none())
+            .count();
         format!(
             "PlanSamples(start={}, stop={}, accepted={accepted})",
             self.start(),
@@ -732,7 +762,10 @@ pub(crate) fn _plan_samples_from_state(
         )
     };
     let values = get("values")?;
-    let d = crate::arrays::shape(py, &values)?.get(1).copied().unwrap_or(0);
+    let d = crate::arrays::shape(py, &values)?
+        .get(1)
+        .copied()
+        .unwrap_or(0);
     let values = float_input(
         py,
         &values,
@@ -741,13 +774,20 @@ pub(crate) fn _plan_samples_from_state(
             dims: vec![("n", Some(n)), ("d", Some(d))],
         },
     )?;
-    let columns = [column("margin")?, column("finger_margin")?, column("epsilon")?, column("sigma_min")?];
+    let columns = [
+        column("margin")?,
+        column("finger_margin")?,
+        column("epsilon")?,
+        column("sigma_min")?,
+    ];
     let mut rejections = Vec::with_capacity(n);
     for c in codes {
         rejections.push(match c {
             0 => None,
             c => Some(*Rejection::ALL.get(usize::from(c) - 1).ok_or_else(|| {
-                pyo3::exceptions::PyValueError::new_err(format!("rejection code {c} is not one of 0..=7"))
+                pyo3::exceptions::PyValueError::new_err(format!(
+                    "rejection code {c} is not one of 0..=7"
+                ))
             })?),
         });
     }
@@ -922,7 +962,12 @@ impl PyPlanResult {
         result.metrics = Vec::new();
         let rejection = read_only(array(py, rejection_codes(&result.rejections), &[n])?)?;
         let rank = built.args.rank;
-        let keys: Vec<String> = built.planner.params().iter().map(|p| p.kind.key()).collect();
+        let keys: Vec<String> = built
+            .planner
+            .params()
+            .iter()
+            .map(|p| p.kind.key())
+            .collect();
         let mut top = Vec::with_capacity(result.top.len());
         for (i, g) in result.top.iter().enumerate() {
             let text = grasp_to_toml(&g.grasp, ForcesMode::Explicit);
@@ -1082,7 +1127,9 @@ impl PyPlanResult {
         for name in landscape_names() {
             samples.set_item(name, slf.getattr(name)?)?;
         }
-        let restore = py.import("graspstab._graspstab")?.getattr("_plan_result_from_state")?;
+        let restore = py
+            .import("graspstab._graspstab")?
+            .getattr("_plan_result_from_state")?;
         let args = PyTuple::new(py, [this.built.state(py)?, samples])?;
         PyTuple::new(py, [restore, args.into_any()])
     }
@@ -1092,7 +1139,13 @@ impl PyPlanResult {
             .result
             .top
             .first()
-            .map(|g| format!(", best {}={:.6e}", self.rank(), self.built.args.rank.value(&g.metrics)))
+            .map(|g| {
+                format!(
+                    ", best {}={:.6e}",
+                    self.rank(),
+                    self.built.args.rank.value(&g.metrics)
+                )
+            })
             .unwrap_or_default();
         format!(
             "PlanResult({:?}, candidates={}, accepted={}, sampling={:?}{best})",

@@ -359,10 +359,7 @@ fn flatten_ranges(
     let mut bytes = text.as_bytes().to_vec();
     let mut found = Vec::new();
     let lines = LineIndex::new(text);
-    let mut visit = |path: String,
-                     table: &Node,
-                     keys: &[&'static str]|
-     -> Result<(), FileError> {
+    let mut visit = |path: String, table: &Node, keys: &[&'static str]| -> Result<(), FileError> {
         for &key in keys {
             let Some(value) = entry(table, key) else {
                 continue;
@@ -436,11 +433,7 @@ fn flatten_ranges(
                         &["angle", "angle_deg", "s"],
                     )?;
                 }
-                visit(
-                    path,
-                    place.get_ref(),
-                    &["tip_angle", "tip_angle_deg"],
-                )?;
+                visit(path, place.get_ref(), &["tip_angle", "tip_angle_deg"])?;
             }
         }
     }

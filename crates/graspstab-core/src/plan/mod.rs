@@ -658,7 +658,11 @@ impl Planner {
                 ));
             }
             if p.first != next {
-                let what = if p.first < next { "repeat" } else { "leave out" };
+                let what = if p.first < next {
+                    "repeat"
+                } else {
+                    "leave out"
+                };
                 return Err(invalid(
                     "parts",
                     format!(

@@ -23,7 +23,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::{Metrics, Planner, PlanResult, Rejection, SamplingKind};
+use super::{Metrics, PlanResult, Planner, Rejection, SamplingKind};
 use crate::report::GraspReport;
 
 /// How the candidates were drawn: `kind` (`single`, `grid`, `kronecker`) with the grid's
