@@ -17,6 +17,7 @@ HERE = Path(__file__).parent
 def test_typed_usage_runs() -> None:
     r = typed_usage.run()
     assert r["batch"] == 5 and r["study"] == 5 and r["key"] == 1.0 and r["same"] == 1.0 and r["n"] == 6
+    assert r["planned"] == 1 + 4 + 4 + 4 + 4  # a stable best; 4 candidates (rejected + accepted)
 
 
 def test_mypy_strict_accepts_the_typed_usage() -> None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import pickle
+from pathlib import Path
 from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
@@ -54,6 +55,17 @@ def run() -> Dict[str, float]:
     k: npt.NDArray[np.float64] = cf.stiffness
     svg: str = grasp.draw(stiffness=True) + gs.sweep_plot(grasp, "object.mass", [0.0, 0.5], unit="kg")
     svg += gs.sweep_plot(grasp, "object.mass", np.linspace(0.0, 0.5, 3), font_size=18)
+    examples = Path(__file__).resolve().parents[3] / "examples"
+    stadium = gs.load(examples / "yamada-example-1-stadium.toml")
+    plan: gs.PlanResult = gs.plan(examples / "plan" / "yamada-example-1-plan.toml", samples=4, top=1, refine=0)
+    planner = gs.Planner(stadium, {"forces.grip": (5.0, 15.0)}, samples=4, top=1, refine=0, rank="epsilon")
+    parts: List[gs.PlanSamples] = [planner.sample(0, 2), planner.sample(2)]
+    finished: gs.PlanResult = planner.finish(parts)
+    best: gs.PlannedGrasp = plan.top[0]
+    margins: npt.NDArray[np.float64] = plan.margin
+    rejection: npt.NDArray[np.uint8] = plan.rejection
+    plan_counts: Dict[str, int] = plan.counts
+    planned = float(best.grasp.evaluate().margin > 0) + len(margins) + len(rejection) + len(finished) + sum(plan_counts.values()) + plan.accepted
     try:
         grasp.set("object.mas", 1.0)
         key = ""
@@ -78,6 +90,7 @@ def run() -> Dict[str, float]:
         "key": float(key == "object.mas"),
         "cf": float(k[0, 0]),
         "svg": float(svg.startswith("<svg")),
+        "planned": planned,
     }
 
 
