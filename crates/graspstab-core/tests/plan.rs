@@ -27,8 +27,8 @@ use graspstab_core::placement::{PlaceOptions, Placer};
 use graspstab_core::plan::collision::{first_collision, segment_distance, FingerOutline};
 use graspstab_core::plan::quality::{ferrari_canny, grasp_singular_values, ContactWrench};
 use graspstab_core::plan::{
-    FingerSearch, ParamKind, PlanOptions, PlanResult, Planner, PositionSpan, Rank, Rejection,
-    SamplingKind, SearchSpace, Span,
+    FingerSearch, ParamKind, PlanError, PlanOptions, PlanResult, PlanSamples, Planner,
+    PositionSpan, Rank, Rejection, SamplingKind, SearchSpace, Span,
 };
 use graspstab_core::shape::Shape;
 use graspstab_core::Pose;
@@ -697,4 +697,72 @@ fn bad_search_spaces_are_errors_naming_the_key() {
     no_shape.object.shape = None;
     let e = Planner::new(&no_shape, &table_2_space(10.0), PlanOptions::default()).unwrap_err();
     assert!(e.to_string().contains("object.shape"), "{e}");
+}
+
+#[test]
+fn a_plan_split_into_parts_in_any_order_is_the_whole_plan_and_bad_parts_are_refused() {
+    let template = example_1(0.0);
+    let space = SearchSpace {
+        fingers: vec![
+            placed(fixed_angle(0.0), Some(range(20.0 * DEG, 90.0 * DEG))),
+            placed(fixed_angle(PI), Some(range(-90.0 * DEG, -20.0 * DEG))),
+        ],
+        grip: range(5.0, 15.0),
+    };
+    let options = PlanOptions {
+        samples: 150,
+        top: 2,
+        seed: 4,
+        refine_evaluations: 15,
+        ..PlanOptions::default()
+    };
+    let planner = Planner::new(&template, &space, options).unwrap();
+    assert_eq!(planner.sampling(), SamplingKind::Kronecker { seed: 4 });
+    let whole = planner.run();
+    assert!(whole.accepted() > 0 && whole.top.len() == 2);
+    // Chunks of 64 (the planner's own) and of other sizes, an empty one, out of order.
+    let parts = vec![
+        planner.sample(97..150),
+        planner.sample(0..1),
+        planner.sample(150..150),
+        planner.sample(64..97),
+        planner.sample(1..64),
+    ];
+    let part = &parts[3];
+    assert_eq!(
+        (part.first, part.rejections.len(), part.values.len()),
+        (64, 33, 99)
+    );
+    assert_eq!(part.values[..], whole.values[64 * 3..97 * 3]);
+    assert_eq!(
+        fingerprint(&planner.finish(parts).unwrap()),
+        fingerprint(&whole)
+    );
+    // The range is clamped to the candidates.
+    assert_eq!(planner.sample(140..usize::MAX).rejections.len(), 10);
+
+    let reason = |parts: Vec<PlanSamples>| match planner.finish(parts) {
+        Err(PlanError::Invalid { key, reason }) => {
+            assert_eq!(key, "parts");
+            reason
+        }
+        other => panic!("{other:?}"),
+    };
+    let r = reason(vec![planner.sample(0..100)]);
+    assert!(
+        r.contains("cover candidates 0..100, the plan has 150"),
+        "{r}"
+    );
+    let r = reason(vec![planner.sample(0..100), planner.sample(90..150)]);
+    assert!(r.contains("repeat candidates from 90"), "{r}");
+    let r = reason(vec![planner.sample(0..100), planner.sample(110..150)]);
+    assert!(r.contains("leave out candidates from 100"), "{r}");
+    let mut short = planner.sample(100..150);
+    short.metrics.pop();
+    let r = reason(vec![planner.sample(0..100), short]);
+    assert!(r.contains("50 rejections, 49 metrics"), "{r}");
+    // A part of another plan (another seed: other candidates) is not this plan's.
+    let other = Planner::new(&template, &space, PlanOptions { seed: 5, ..options }).unwrap();
+    let r = reason(vec![planner.sample(0..100), other.sample(100..150)]);
+    assert!(r.contains("is not of this plan"), "{r}");
 }
