@@ -58,6 +58,10 @@ enum Target {
 }
 
 /// The keys a search space reads, for messages.
+///
+/// ```
+/// assert!(graspstab_core::file::PLAN_KEYS.contains("finger[k].place.tip_angle_deg"));
+/// ```
 pub const PLAN_KEYS: &str = "finger[k].place.at.angle, finger[k].place.at.angle_deg, finger[k].place.at.s, finger[k].place.tip_angle, finger[k].place.tip_angle_deg or forces.grip";
 
 /// The target of a key and the factor from its unit to the planner's (π/180 for `_deg`).

@@ -543,12 +543,22 @@ impl Planner {
     /// [`Planner::run`], whatever the split (each candidate depends only on its index).
     ///
     /// ```
-    /// use graspstab_core::file::load_plan;
-    /// use graspstab_core::plan::{PlanOptions, Planner};
-    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/plan/yamada-example-1-plan.toml");
-    /// let plan = load_plan(std::path::Path::new(path)).unwrap();
+    /// use graspstab_core::examples::yamada_example;
+    /// use graspstab_core::plan::{FingerSearch, PlanOptions, Planner, PositionSpan, SearchSpace, Span};
+    /// use graspstab_core::shape::Shape;
+    /// // Example 1's stadium, the tip angles θ_1 ∈ [0°, 90°] and θ_2 ∈ [−90°, 0°] searched.
+    /// let mut template = yamada_example(1, 0.0).unwrap();
+    /// template.object.shape = Some(Shape::stadium(0.02, 0.01).unwrap());
+    /// let finger = |at: f64, lo: f64, hi: f64| Some(FingerSearch {
+    ///     at: PositionSpan::Angle(Span::Fixed(at)),
+    ///     tip_angle: Some(Span::Range { lo: lo.to_radians(), hi: hi.to_radians() }),
+    /// });
+    /// let space = SearchSpace {
+    ///     fingers: vec![finger(0.0, 0.0, 90.0), finger(std::f64::consts::PI, -90.0, 0.0)],
+    ///     grip: Span::Fixed(10.0),
+    /// };
     /// let options = PlanOptions { samples: 64, top: 2, refine_evaluations: 20, ..PlanOptions::default() };
-    /// let planner = Planner::new(&plan.template, &plan.space, options).unwrap();
+    /// let planner = Planner::new(&template, &space, options).unwrap();
     /// let parts = vec![planner.sample(40..64), planner.sample(0..40)];
     /// let (split, whole) = (planner.finish(parts).unwrap(), planner.run());
     /// assert_eq!((&split.values, &split.rejections, split.counts), (&whole.values, &whole.rejections, whole.counts));
@@ -634,6 +644,30 @@ impl Planner {
     /// The plan of sampled parts ([`Planner::sample`]) that together cover every
     /// candidate once, in any order: the landscape put together, the best candidates
     /// ranked and refined as by [`Planner::run`] (equal to it).
+    ///
+    /// ```
+    /// use graspstab_core::examples::yamada_example;
+    /// use graspstab_core::plan::{FingerSearch, PlanOptions, Planner, PositionSpan, SearchSpace, Span};
+    /// use graspstab_core::shape::Shape;
+    /// // Example 1's stadium, the tip angles θ_1 ∈ [0°, 90°] and θ_2 ∈ [−90°, 0°] searched.
+    /// let mut template = yamada_example(1, 0.0).unwrap();
+    /// template.object.shape = Some(Shape::stadium(0.02, 0.01).unwrap());
+    /// let finger = |at: f64, lo: f64, hi: f64| Some(FingerSearch {
+    ///     at: PositionSpan::Angle(Span::Fixed(at)),
+    ///     tip_angle: Some(Span::Range { lo: lo.to_radians(), hi: hi.to_radians() }),
+    /// });
+    /// let space = SearchSpace {
+    ///     fingers: vec![finger(0.0, 0.0, 90.0), finger(std::f64::consts::PI, -90.0, 0.0)],
+    ///     grip: Span::Fixed(10.0),
+    /// };
+    /// let options = PlanOptions { samples: 36, top: 1, refine_evaluations: 10, ..PlanOptions::default() };
+    /// let planner = Planner::new(&template, &space, options).unwrap();
+    /// // Parts evaluated anywhere (other processes, machines), finished in one place.
+    /// let parts: Vec<_> = [(0, 12), (24, 36), (12, 24)].iter().map(|&(a, b)| planner.sample(a..b)).collect();
+    /// let result = planner.finish(parts).unwrap();
+    /// assert_eq!(result.candidates, 36);
+    /// assert_eq!(result.top[0].metrics, planner.run().top[0].metrics);
+    /// ```
     ///
     /// # Errors
     /// [`PlanError::Invalid`] with key `parts` when the parts leave out or repeat a

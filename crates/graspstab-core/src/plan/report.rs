@@ -3,15 +3,26 @@
 //! or other values of the machine that ran the plan.
 //!
 //! ```
-//! use graspstab_core::file::load_plan;
 //! use graspstab_core::plan::report::PlanReport;
 //! use graspstab_core::plan::{PlanOptions, Planner};
-//! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/plan/yamada-example-1-plan.toml");
-//! let plan = load_plan(std::path::Path::new(path)).unwrap();
+//! use graspstab_core::examples::yamada_example;
+//! use graspstab_core::plan::{FingerSearch, PositionSpan, SearchSpace, Span};
+//! use graspstab_core::shape::Shape;
+//! // Example 1's stadium, the tip angles θ_1 ∈ [0°, 90°] and θ_2 ∈ [−90°, 0°] searched.
+//! let mut template = yamada_example(1, 0.0).unwrap();
+//! template.object.shape = Some(Shape::stadium(0.02, 0.01).unwrap());
+//! let finger = |at: f64, lo: f64, hi: f64| Some(FingerSearch {
+//!     at: PositionSpan::Angle(Span::Fixed(at)),
+//!     tip_angle: Some(Span::Range { lo: lo.to_radians(), hi: hi.to_radians() }),
+//! });
+//! let space = SearchSpace {
+//!     fingers: vec![finger(0.0, 0.0, 90.0), finger(std::f64::consts::PI, -90.0, 0.0)],
+//!     grip: Span::Fixed(10.0),
+//! };
 //! let options = PlanOptions { samples: 25, top: 1, refine_evaluations: 0, ..PlanOptions::default() };
-//! let planner = Planner::new(&plan.template, &plan.space, options).unwrap();
+//! let planner = Planner::new(&template, &space, options).unwrap();
 //! let result = planner.run();
-//! let report = PlanReport::new(&plan.file.grasp.name, &planner, &result).with_files();
+//! let report = PlanReport::new(&template.name, &planner, &result).with_files();
 //! let json = serde_json::to_value(&report).unwrap();
 //! assert_eq!(json["candidates"], 25);
 //! assert_eq!(json["sampling"]["kind"], "grid");
@@ -218,13 +229,24 @@ impl PlanReport {
     /// `graspstab plan --out DIR` writes them into DIR).
     ///
     /// ```
-    /// use graspstab_core::file::load_plan;
     /// use graspstab_core::plan::report::PlanReport;
     /// use graspstab_core::plan::{PlanOptions, Planner};
-    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/plan/yamada-example-1-plan.toml");
-    /// let plan = load_plan(std::path::Path::new(path)).unwrap();
+    /// use graspstab_core::examples::yamada_example;
+    /// use graspstab_core::plan::{FingerSearch, PositionSpan, SearchSpace, Span};
+    /// use graspstab_core::shape::Shape;
+    /// // Example 1's stadium, the tip angles θ_1 ∈ [0°, 90°] and θ_2 ∈ [−90°, 0°] searched.
+    /// let mut template = yamada_example(1, 0.0).unwrap();
+    /// template.object.shape = Some(Shape::stadium(0.02, 0.01).unwrap());
+    /// let finger = |at: f64, lo: f64, hi: f64| Some(FingerSearch {
+    ///     at: PositionSpan::Angle(Span::Fixed(at)),
+    ///     tip_angle: Some(Span::Range { lo: lo.to_radians(), hi: hi.to_radians() }),
+    /// });
+    /// let space = SearchSpace {
+    ///     fingers: vec![finger(0.0, 0.0, 90.0), finger(std::f64::consts::PI, -90.0, 0.0)],
+    ///     grip: Span::Fixed(10.0),
+    /// };
     /// let options = PlanOptions { samples: 16, top: 2, refine_evaluations: 0, ..PlanOptions::default() };
-    /// let planner = Planner::new(&plan.template, &plan.space, options).unwrap();
+    /// let planner = Planner::new(&template, &space, options).unwrap();
     /// let report = PlanReport::new("plan", &planner, &planner.run());
     /// assert!(report.top.iter().all(|t| t.file.is_none()));
     /// let files: Vec<_> = report.with_files().top.into_iter().map(|t| t.file.unwrap()).collect();
