@@ -117,11 +117,24 @@ top [{rank, file, sample, values {key: value}, metrics {margin, finger_margin, e
 sigma_min, finger_margins}, sampled (metrics before refinement), gain, evaluations,
 analysis (the `eval` report)}]. --out DIR writes rank-1.toml ... rank-K.toml: explicit
 files (solved postures, explicit forces, `length` = L) that `graspstab eval` reproduces
-exactly. Threads: RAYON_NUM_THREADS; results do not depend on it.
+exactly. Threads: RAYON_NUM_THREADS; results do not depend on it. A progress bar appears
+on stderr when it is a terminal and the search takes long (--no-progress: never).
+
+--picture OUT.svg|png|pdf (by the extension) draws the plan after the JSON is printed (the
+JSON is the same with or without it): when exactly two of the searched parameters are
+outline positions (or only two parameters are searched), a map of the ranking metric over
+them (axes in degrees, perimeter fraction or N; a grid is drawn cell by cell, a Kronecker
+sampling as a raster of about 4 candidates per cell; each cell shows the best of its
+candidates over the other searched parameters, else the most frequent rejection reason,
+hatched, named in the legend with its count), the top grasps numbered where they are,
+with an arrow from the sampled candidate; otherwise (e.g. three placed fingers) a
+histogram of the metric over the stable candidates with the top grasps marked. Beside
+it, the drawings of the top three grasps (as `graspstab draw`) and the list of the top.
 
 Examples:
   graspstab plan examples/plan/yamada-example-1-plan.toml --top 3 --pretty
-  graspstab plan examples/plan/yamada-example-1-plan.toml --samples 10000 --out best/";
+  graspstab plan examples/plan/yamada-example-1-plan.toml --samples 10000 --out best/
+  graspstab plan examples/plan/yamada-example-1-plan.toml --picture plan.svg > plan.json";
 
 /// What ranks the candidates of `graspstab plan`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -174,6 +187,17 @@ pub struct PlanArgs {
     /// Indent the JSON.
     #[arg(long)]
     pub pretty: bool,
+    /// Also draw the plan: a map (two outline positions) or a histogram of the ranking
+    /// metric, the rejections, the top grasps marked and the top three drawn. OUT.svg,
+    /// OUT.png or OUT.pdf, by the extension; written after the JSON.
+    #[arg(long, value_name = "OUT.svg|png|pdf")]
+    pub picture: Option<PathBuf>,
+    /// Font size of the picture's labels in pixels (with --picture).
+    #[arg(long, default_value_t = 14, value_parser = clap::value_parser!(u32).range(8..=32))]
+    pub font_size: u32,
+    /// Never show a progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
 }
 
 const OPTIMIZE_AFTER_HELP: &str = "\

@@ -1,7 +1,9 @@
 //! `graspstab plan FILE`: the written best grasps are reproduced by `graspstab eval`
 //! (their margin is the smallest scaled eigenvalue of the eval report, exactly), the
 //! rejection counts add up to the candidates, the JSON does not depend on the thread
-//! count, and `eval` refuses a file with ranges, saying to use `plan`.
+//! count, and `eval` refuses a file with ranges, saying to use `plan`. `--picture` writes
+//! SVG, PNG or PDF by the extension and leaves the JSON byte for byte as it is; no
+//! progress bar is drawn when stderr is not a terminal.
 
 mod common;
 
@@ -107,4 +109,85 @@ fn eval_of_a_file_with_ranges_says_to_use_plan() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("graspstab plan"), "{stderr}");
     assert!(stderr.contains("tip_angle"), "{stderr}");
+}
+
+/// `graspstab plan` of the planning example with `extra` arguments (16 candidates).
+fn plan_with(extra: &[&str]) -> std::process::Output {
+    let file = example("plan/yamada-example-1-plan.toml");
+    graspstab()
+        .args(["plan", &file.to_string_lossy()])
+        .args(["--samples", "16", "--top", "2", "--refine", "5"])
+        .args(extra)
+        .output()
+        .expect("graspstab runs")
+}
+
+#[test]
+fn picture_writes_svg_png_and_pdf_by_the_extension_and_leaves_the_json_unchanged() {
+    let dir = temp_dir("picture");
+    let plain = plan_with(&[]);
+    assert!(plain.status.success());
+    let magics: [(&str, &[u8]); 3] = [
+        ("svg", b"<svg"),
+        ("png", b"\x89PNG\r\n\x1a\n"),
+        ("pdf", b"%PDF-"),
+    ];
+    for (ext, magic) in magics {
+        let path = dir.join(format!("plan.{ext}"));
+        let _ = std::fs::remove_file(&path);
+        let out = plan_with(&["--picture", &path.to_string_lossy(), "--font-size", "12"]);
+        assert!(
+            out.status.success(),
+            "{ext}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert_eq!(out.stdout, plain.stdout, "--picture {ext} changed the JSON");
+        let bytes = std::fs::read(&path).unwrap();
+        assert!(bytes.starts_with(magic), "{ext}: {:?}", &bytes[..8.min(bytes.len())]);
+        if ext == "svg" {
+            let svg = String::from_utf8(bytes).unwrap();
+            // Two searched tip angles on a 4 × 4 grid: a map of 16 cells, the two top
+            // grasps marked and drawn.
+            assert!(svg.contains("data-layout=\"map\""));
+            assert_eq!(svg.matches("class=\"map-cell\"").count(), 16);
+            assert_eq!(svg.matches("class=\"top-marker\"").count(), 2);
+            assert_eq!(svg.matches("class=\"top-grasp\"").count(), 2);
+            assert!(!svg.contains("NaN"));
+        }
+    }
+}
+
+#[test]
+fn a_picture_on_stdout_or_of_an_unknown_format_is_a_usage_error_before_any_work() {
+    for (path, says) in [("-", "stdout carries the JSON"), ("plan.gif", "--picture")] {
+        let out = plan_with(&["--picture", path]);
+        assert_eq!(out.status.code(), Some(2), "{path}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(says), "{path}: {stderr}");
+        assert!(out.stdout.is_empty(), "{path}: nothing is planned");
+    }
+}
+
+#[test]
+fn no_progress_bar_when_stderr_is_not_a_terminal() {
+    // A search long enough for the bar (it appears after 0.5 s on a terminal).
+    let file = example("plan/yamada-example-1-plan.toml");
+    let out = graspstab()
+        .args(["plan", &file.to_string_lossy()])
+        .args(["--samples", "40000", "--top", "1", "--refine", "0"])
+        .output()
+        .expect("graspstab runs");
+    assert!(out.status.success());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    // Only the timing line: no bar, no carriage returns or escape sequences.
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "{stderr:?}");
+    assert!(lines[0].starts_with("graspstab plan: 40000 candidates in "), "{stderr:?}");
+    assert!(!stderr.contains('\r') && !stderr.contains('\u{1b}'), "{stderr:?}");
+    let seconds: f64 = lines[0]
+        .trim_start_matches("graspstab plan: 40000 candidates in ")
+        .trim_end_matches(" s")
+        .parse()
+        .unwrap();
+    assert!(seconds > 0.5, "the search took {seconds} s: too short to test the bar");
 }

@@ -11,7 +11,8 @@
 //!   constructed case.
 //! - Example 1's stadium with the tip angles searched finds a margin at least Table 2's
 //!   θ = ±45°; refinement never loses.
-//! - One and two threads give identical results.
+//! - One and two threads give identical results, with and without a progress hook; the
+//!   hook's counts rise to the number of candidates.
 #![cfg(all(feature = "plan", feature = "parallel"))]
 
 use std::f64::consts::{FRAC_PI_4, PI};
@@ -670,6 +671,27 @@ fn one_and_two_threads_give_identical_results() {
     let (one, two) = (run(1), run(2));
     assert!(one.accepted() > 0);
     assert_eq!(fingerprint(&one), fingerprint(&two));
+
+    // The progress hook sees every candidate once, and changes nothing.
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let reports = std::sync::Mutex::new(Vec::new());
+        let hooked = pool.install(|| {
+            planner.run_with_progress(&|done| reports.lock().unwrap().push(done))
+        });
+        assert_eq!(fingerprint(&hooked), fingerprint(&one), "{threads} threads");
+        let mut reports = reports.into_inner().unwrap();
+        // One report per chunk of 64 candidates, each a running total (the threads may
+        // report out of order); the last total is every candidate.
+        assert_eq!(reports.len(), planner.candidates().div_ceil(64), "{threads} threads");
+        reports.sort_unstable();
+        reports.dedup();
+        assert_eq!(reports.len(), planner.candidates().div_ceil(64), "distinct totals");
+        assert_eq!(reports.last(), Some(&planner.candidates()));
+    }
 }
 
 #[test]

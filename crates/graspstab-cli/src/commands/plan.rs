@@ -1,10 +1,12 @@
 //! `graspstab plan FILE`: the grasp planner (`graspstab_core::plan`) over the ranges of a
-//! grasp file (`graspstab_core::file::parse_plan_str`), its best grasps as JSON and, with
-//! `--out DIR`, as explicit grasp files.
+//! grasp file (`graspstab_core::file::parse_plan_str`), its best grasps as JSON, with
+//! `--out DIR` as explicit grasp files, and with `--picture` the plan's picture
+//! (`graspstab_core::draw::PlanPicture`), written after the JSON.
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
+use graspstab_core::draw::{PlanPicture, PlanPictureOptions};
 use graspstab_core::file::{grasp_to_toml, load_plan, FileError, ForcesMode};
 use graspstab_core::plan::{
     Metrics, PlanError, PlanOptions, Planner, Rank, Rejection, SamplingKind,
@@ -13,8 +15,9 @@ use graspstab_core::report::GraspReport;
 use serde::Serialize;
 
 use crate::cli::{PlanArgs, RankArg};
-use crate::error::CliError;
-use crate::output::{warn, write_json, write_text_to};
+use crate::error::{file_error, CliError};
+use crate::output::{picture_format, warn, write_json, write_picture_to, write_text_to};
+use crate::progress::Progress;
 
 #[derive(Serialize)]
 struct Sampling {
@@ -82,6 +85,15 @@ struct PlanJson {
 
 /// Runs `graspstab plan`.
 pub fn run(args: &PlanArgs) -> Result<(), CliError> {
+    let picture = match &args.picture {
+        Some(path) if path.as_os_str() == crate::input::STDIN_ARG => {
+            return Err(CliError::Usage(
+                "--picture -: stdout carries the JSON; give a file name (OUT.svg, OUT.png or OUT.pdf)".into(),
+            ))
+        }
+        Some(path) => Some((path, picture_format("--picture", path)?)),
+        None => None,
+    };
     let plan = load_plan(&args.file).map_err(|e| CliError::Input(vec![e]))?;
     let rank = match args.rank {
         RankArg::Margin => Rank::Margin,
@@ -114,7 +126,9 @@ pub fn run(args: &PlanArgs) -> Result<(), CliError> {
         }])
     })?;
     let started = std::time::Instant::now();
-    let result = planner.run();
+    let progress = Progress::new(planner.candidates(), "candidates", args.no_progress);
+    let result = planner.run_with_progress(&|done| progress.tick(done));
+    progress.finish();
     warn(&format!(
         "graspstab plan: {} candidates in {:.2} s",
         result.candidates,
@@ -191,5 +205,22 @@ pub fn run(args: &PlanArgs) -> Result<(), CliError> {
             .collect(),
         top,
     };
-    write_json(&json, args.pretty)
+    write_json(&json, args.pretty)?;
+    if let Some((path, format)) = picture {
+        let options = PlanPictureOptions {
+            font_size: args.font_size,
+            ..PlanPictureOptions::default()
+        };
+        let svg = PlanPicture::new(&planner, &result, &options)
+            .and_then(|p| p.to_svg())
+            .map_err(|e| {
+                CliError::Input(vec![file_error(
+                    &path.display().to_string(),
+                    "",
+                    e.to_string(),
+                )])
+            })?;
+        write_picture_to(path, &svg, format)?;
+    }
+    Ok(())
 }

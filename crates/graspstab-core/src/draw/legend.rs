@@ -3,6 +3,10 @@
 use plotters::style::{RGBColor, BLACK, WHITE};
 
 use super::canvas::{Anchor, Canvas, Px};
+#[cfg(feature = "plan")]
+use super::hatch::Hatch;
+#[cfg(feature = "plan")]
+use super::palette::REJECTED_HATCH;
 use super::palette::{MECHANISM, SLIDER_FILL, TIP_FILL, WARNING};
 use crate::error::Result;
 
@@ -27,6 +31,15 @@ pub(crate) enum Swatch {
     Tip,
     /// The centre-of-mass symbol.
     Com,
+    #[cfg(feature = "plan")]
+    /// A filled box with a hatch pattern (a region of the plan map).
+    Area(RGBColor, Hatch),
+    #[cfg(feature = "plan")]
+    /// A numbered marker: a white disc with a black ring (a top grasp of a plan).
+    Marker,
+    #[cfg(feature = "plan")]
+    /// A small ring, an arrow and a marker: from a sampled candidate to its refinement.
+    Refinement,
 }
 
 /// One legend row.
@@ -142,5 +155,30 @@ fn draw_swatch(c: &Canvas, s: Swatch, at: Px, w: f64) -> Result<()> {
             c.circle("legend", p, 8.0, MECHANISM, false, 2)
         }
         Swatch::Com => c.com_symbol("legend", (x + 0.5 * w, y), 7.0),
+        #[cfg(feature = "plan")]
+        Swatch::Area(fill, hatch) => {
+            let r = [x + 2.0, y - 8.0, x + w - 2.0, y + 8.0];
+            let corners = [(r[0], r[1]), (r[2], r[1]), (r[2], r[3]), (r[0], r[3])];
+            c.polygon("legend", &corners, fill, 1.0)?;
+            for s in hatch.segments(r, 6.0) {
+                c.polyline("legend", &s, REJECTED_HATCH, 1)?;
+            }
+            let mut closed = corners.to_vec();
+            closed.push(corners[0]);
+            c.polyline("legend", &closed, REJECTED_HATCH, 1)
+        }
+        #[cfg(feature = "plan")]
+        Swatch::Marker => {
+            let p = (x + 0.5 * w, y);
+            c.circle("legend", p, 8.0, WHITE, true, 1)?;
+            c.circle("legend", p, 8.0, BLACK, false, 2)
+        }
+        #[cfg(feature = "plan")]
+        Swatch::Refinement => {
+            c.circle("legend", (x + 3.0, y), 3.0, BLACK, false, 1)?;
+            c.arrow("legend", (x + 7.0, y), (x + w - 9.0, y), BLACK, 1.5, 6.0)?;
+            c.circle("legend", (x + w - 5.0, y), 5.0, WHITE, true, 1)?;
+            c.circle("legend", (x + w - 5.0, y), 5.0, BLACK, false, 2)
+        }
     }
 }

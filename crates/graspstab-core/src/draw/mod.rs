@@ -29,9 +29,15 @@ mod canvas;
 mod grasp_layers;
 mod grasp_legend;
 mod grasp_picture;
+#[cfg(feature = "plan")]
+mod hatch;
 mod labels;
 mod legend;
 mod palette;
+#[cfg(feature = "plan")]
+mod plan_picture;
+#[cfg(feature = "plan")]
+mod plan_render;
 #[cfg(feature = "render")]
 mod render;
 mod scene;
@@ -42,6 +48,10 @@ mod tagged;
 mod zoom;
 
 pub use grasp_picture::grasp_svg;
+#[cfg(feature = "plan")]
+pub use plan_picture::{
+    MapAxis, MapBinning, MapCell, PlanHistogram, PlanLayout, PlanMap, PlanPicture, PlanPictureOptions,
+};
 #[cfg(feature = "render")]
 pub use render::{encode_picture, svg_to_pdf, svg_to_png, PictureFormat, PNG_SCALE};
 pub use scene::{Bounds, FingerShape, JointShape, Point, Scene};

@@ -13,7 +13,6 @@
 //! a row shows.
 
 mod grid;
-mod progress;
 mod row;
 mod sink;
 
@@ -24,7 +23,6 @@ use graspstab_core::{Evaluator, GraspAnalysis, Options, Terms};
 
 use grid::Grid;
 pub use grid::{short, VarySpec};
-use progress::Progress;
 use row::RowOutcome;
 use sink::{CsvSink, JsonSink, Layout, RowFormat, RowSink};
 
@@ -32,6 +30,7 @@ use crate::cli::{SweepArgs, SweepFormat};
 use crate::error::{file_error, CliError};
 use crate::input::read_grasp_file;
 use crate::output::{picture_format, stdout, warn, write_picture_to};
+use crate::progress::Progress;
 
 /// Runs `graspstab sweep`.
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
@@ -212,7 +211,7 @@ impl Run<'_> {
             values: vec![0.0; keys.len()],
             applied: vec![f64::NAN; keys.len()],
         };
-        let mut progress = Progress::new(grid.rows(), self.no_progress);
+        let progress = Progress::new(grid.rows(), "grid points", self.no_progress);
         let mut summary = Summary {
             failed: 0,
             first_error: None,
