@@ -8,10 +8,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT="${1:-docs/gallery}"
 cargo run --quiet --release --example gallery -- "$OUT"
-# The planner's picture: Example 1's two tip angles on the default 64 x 64 grid.
-cargo run --quiet --release -p graspstab-cli -- plan examples/plan/yamada-example-1-plan.toml \
-  --top 3 --no-progress --picture "$OUT/plan-example-1.svg" > /dev/null
-if [ "${PNG:-}" = 1 ]; then
+# The planner's picture: Example 1's two tip angles on a 32 x 32 grid (one SVG element
+# per cell: the default 64 x 64 would make a 460 kB file).
+plan() {
   cargo run --quiet --release -p graspstab-cli -- plan examples/plan/yamada-example-1-plan.toml \
-    --top 3 --no-progress --picture "$OUT/plan-example-1.png" > /dev/null
+    --samples 1024 --top 3 --no-progress --picture "$1" > /dev/null
+}
+plan "$OUT/plan-example-1.svg"
+if [ "${PNG:-}" = 1 ]; then
+  plan "$OUT/plan-example-1.png"
 fi

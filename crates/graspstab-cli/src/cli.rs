@@ -124,12 +124,13 @@ on stderr when it is a terminal and the search takes long (--no-progress: never)
 JSON is the same with or without it): when exactly two of the searched parameters are
 outline positions (or only two parameters are searched), a map of the ranking metric over
 them (axes in degrees, perimeter fraction or N; a grid is drawn cell by cell, a Kronecker
-sampling as a raster of about 4 candidates per cell; each cell shows the best of its
-candidates over the other searched parameters, else the most frequent rejection reason,
-hatched, named in the legend with its count), the top grasps numbered where they are,
-with an arrow from the sampled candidate; otherwise (e.g. three placed fingers) a
-histogram of the metric over the stable candidates with the top grasps marked. Beside
-it, the drawings of the top three grasps (as `graspstab draw`) and the list of the top.
+sampling as a raster of about 4 candidates per cell or more, coarser while over 1 % of its
+cells would be empty; each cell shows the best of its candidates over the other searched
+parameters, else the most frequent rejection reason, hatched, named in the legend with its
+count), the top grasps numbered where they are, with an arrow from the sampled candidate;
+otherwise (e.g. three placed fingers) a histogram of the metric over the stable candidates
+with the top grasps marked. Beside it, the drawings of the top three grasps (as
+`graspstab draw`) and the list of the top.
 
 Examples:
   graspstab plan examples/plan/yamada-example-1-plan.toml --top 3 --pretty

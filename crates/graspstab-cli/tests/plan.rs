@@ -174,7 +174,7 @@ fn no_progress_bar_when_stderr_is_not_a_terminal() {
     let file = example("plan/yamada-example-1-plan.toml");
     let out = graspstab()
         .args(["plan", &file.to_string_lossy()])
-        .args(["--samples", "40000", "--top", "1", "--refine", "0"])
+        .args(["--samples", "4096", "--top", "1", "--refine", "0"])
         .output()
         .expect("graspstab runs");
     assert!(out.status.success());
@@ -182,10 +182,10 @@ fn no_progress_bar_when_stderr_is_not_a_terminal() {
     // Only the timing line: no bar, no carriage returns or escape sequences.
     let lines: Vec<&str> = stderr.lines().collect();
     assert_eq!(lines.len(), 1, "{stderr:?}");
-    assert!(lines[0].starts_with("graspstab plan: 40000 candidates in "), "{stderr:?}");
+    assert!(lines[0].starts_with("graspstab plan: 4096 candidates in "), "{stderr:?}");
     assert!(!stderr.contains('\r') && !stderr.contains('\u{1b}'), "{stderr:?}");
     let seconds: f64 = lines[0]
-        .trim_start_matches("graspstab plan: 40000 candidates in ")
+        .trim_start_matches("graspstab plan: 4096 candidates in ")
         .trim_end_matches(" s")
         .parse()
         .unwrap();

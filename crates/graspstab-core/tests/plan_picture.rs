@@ -368,12 +368,12 @@ fn two_searched_positions_are_mapped_with_the_best_over_the_other_dimensions() {
     // The positions are dims 0 and 2 (finger by finger, position before tip angle).
     assert_eq!((map.x.dim, map.y.dim), (0, 2));
     assert_eq!(map.over, [1, 3]);
-    assert_eq!((map.x.cells(), map.y.cells()), (10, 10)); // ⌊√(400 / 4)⌋
+    let m = assert_raster_is_at_most_one_percent_empty(map, 400);
     assert_cells_are_the_best_of_their_candidates(map, &result);
     let svg = picture.to_svg().unwrap();
     assert_no_non_finite(&svg);
     let doc = parse(&svg);
-    assert_eq!(count(&doc, "map-cell"), 100);
+    assert_eq!(count(&doc, "map-cell"), m * m);
     assert_reason_legend(&doc, &result);
     let subtitle = texts(&doc, "subtitle").join(" ");
     assert!(
@@ -575,20 +575,30 @@ fn a_kronecker_sampling_of_two_parameters_is_a_raster_labelled_as_such() {
         panic!("two dimensions: a map");
     };
     assert_eq!(map.binning, graspstab_core::draw::MapBinning::Raster);
-    assert_eq!((map.x.cells(), map.y.cells()), (6, 6)); // ⌊√(150 / 4)⌋
+    let m = assert_raster_is_at_most_one_percent_empty(map, 150);
     // The raster spans the ranges exactly.
     assert_eq!(map.x.edges[0], 0.0);
-    assert!((map.x.edges[6] - 90.0 * DEG).abs() < 1e-15);
+    assert!((map.x.edges[m] - 90.0 * DEG).abs() < 1e-15);
     assert_cells_are_the_best_of_their_candidates(map, &result);
     let svg = picture.to_svg().unwrap();
     assert_no_non_finite(&svg);
     let doc = parse(&svg);
-    assert_eq!(count(&doc, "map-cell"), 36);
+    assert_eq!(count(&doc, "map-cell"), m * m);
     assert_reason_legend(&doc, &result);
     let subtitle = texts(&doc, "subtitle").join(" ");
     assert!(subtitle.contains("Kronecker sequence, seed 3"), "{subtitle}");
-    assert!(
-        subtitle.contains("scattered samples on a 6 × 6 raster, about 4.167 per cell"),
-        "{subtitle}"
-    );
+    let said = format!("scattered samples on a {m} × {m} raster, about ");
+    assert!(subtitle.contains(&said), "{subtitle}");
+}
+
+/// The raster of `samples` scattered candidates: square, at most ⌊√(N/4)⌋ a side (about
+/// four candidates per cell or more), at most 1 % of its cells empty (a one-cell raster
+/// holds everything). Returns its side.
+fn assert_raster_is_at_most_one_percent_empty(map: &PlanMap, samples: usize) -> usize {
+    let m = map.x.cells();
+    assert_eq!(map.y.cells(), m);
+    assert!(m >= 1 && m * m * 4 <= samples, "{m}");
+    let empty = map.cells.iter().filter(|c| **c == MapCell::Empty).count();
+    assert!(empty * 100 <= m * m, "{empty} of {m} × {m} cells empty");
+    m
 }

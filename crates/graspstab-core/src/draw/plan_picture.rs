@@ -10,9 +10,11 @@
 //!   angles, a position and a tip angle, a position and the grip), over those two. The
 //!   map is a raster of cells over the two parameters. For a grid sampling the cells are
 //!   the grid's own points (blocks of them beyond [`PlanPictureOptions::max_cells`] per
-//!   axis); for a Kronecker sampling a raster of m × m cells, m = ⌊√(N/4)⌋ (about four
-//!   candidates per cell) bounded by `max_cells`, each candidate in the cell its two
-//!   coordinates fall in. When the plan searches more than the two mapped parameters (tip
+//!   axis); for a Kronecker sampling a raster of m × m cells, each candidate in the cell
+//!   its two coordinates fall in: m = ⌊√(N/4)⌋ (about four candidates per cell) bounded
+//!   by `max_cells`, made coarser while more than 1 % of the cells hold no candidate (the
+//!   two-dimensional projections of a Kronecker sequence are lattices, whose rows can
+//!   leave whole rows of a fine raster empty). When the plan searches more than the two mapped parameters (tip
 //!   angles, the grip: [`PlanMap::over`]) each cell shows the **best over the other
 //!   dimensions**: the largest ranking metric among the stable candidates in the cell.
 //!   A cell without a stable candidate shows the rejection most of its candidates had
@@ -362,7 +364,14 @@ enum Binning {
     Raster { cells: usize },
 }
 
-fn binning(result: &PlanResult, dim: usize, max_cells: usize) -> (Binning, Vec<f64>) {
+/// The binning of dimension `dim`: a grid's points in blocks of at most `max_cells` per
+/// axis, or a raster of `raster` cells.
+fn binning(
+    result: &PlanResult,
+    dim: usize,
+    max_cells: usize,
+    raster: usize,
+) -> (Binning, Vec<f64>) {
     let param = &result.dims[dim];
     let (lo, hi) = param.span.bounds();
     let d = result.dims.len();
@@ -396,13 +405,38 @@ fn binning(result: &PlanResult, dim: usize, max_cells: usize) -> (Binning, Vec<f
             (Binning::Grid { stride, n, block }, edges)
         }
         _ => {
-            let cells = (((result.candidates / 4) as f64).sqrt().floor() as usize).clamp(1, max_cells);
-            let edges = (0..=cells)
-                .map(|c| lerp(lo, hi, c as f64 / cells as f64))
+            let edges = (0..=raster)
+                .map(|c| lerp(lo, hi, c as f64 / raster as f64))
                 .collect();
-            (Binning::Raster { cells }, edges)
+            (Binning::Raster { cells: raster }, edges)
         }
     }
+}
+
+/// The side m of the m × m raster of scattered samples over dimensions `x` and `y`:
+/// ⌊√(N/4)⌋ bounded by `max_cells`, reduced while more than 1 % of its cells are empty.
+fn raster_side(result: &PlanResult, x: usize, y: usize, max_cells: usize) -> usize {
+    let d = result.dims.len();
+    let (px, py) = (&result.dims[x], &result.dims[y]);
+    let ((xlo, xhi), (ylo, yhi)) = (px.span.bounds(), py.span.bounds());
+    let mut m = (((result.candidates / 4) as f64).sqrt().floor() as usize).clamp(1, max_cells);
+    let mut hit = Vec::new();
+    while m > 1 {
+        let bin = Binning::Raster { cells: m };
+        hit.clear();
+        hit.resize(m * m, false);
+        for i in 0..result.candidates {
+            let cx = bin.cell(i, unwrapped(px, result.values[i * d + x]), xlo, xhi);
+            let cy = bin.cell(i, unwrapped(py, result.values[i * d + y]), ylo, yhi);
+            hit[cy * m + cx] = true;
+        }
+        let empty = hit.iter().filter(|h| !**h).count();
+        if empty * 100 <= m * m {
+            break;
+        }
+        m -= 1;
+    }
+    m
 }
 
 impl Binning {
@@ -439,8 +473,12 @@ fn plan_map(
     options: &PlanPictureOptions,
 ) -> PlanMap {
     let d = result.dims.len();
-    let (bx, ex) = binning(result, x, options.max_cells);
-    let (by, ey) = binning(result, y, options.max_cells);
+    let raster = match result.sampling {
+        SamplingKind::Grid { .. } => 1,
+        _ => raster_side(result, x, y, options.max_cells),
+    };
+    let (bx, ex) = binning(result, x, options.max_cells, raster);
+    let (by, ey) = binning(result, y, options.max_cells, raster);
     let (nx, ny) = (ex.len() - 1, ey.len() - 1);
     let (px, py) = (&result.dims[x], &result.dims[y]);
     let ((xlo, xhi), (ylo, yhi)) = (px.span.bounds(), py.span.bounds());

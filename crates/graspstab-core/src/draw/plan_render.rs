@@ -653,7 +653,10 @@ fn legend_entries(p: &PlanPicture) -> Vec<LegendEntry> {
     if !r.top.is_empty() {
         e.push(LegendEntry::new(
             Swatch::Marker,
-            &format!("1 … {}: the top grasps, after refinement", r.top.len()),
+            &match r.top.len() {
+                1 => "1: the top grasp, after refinement".to_string(),
+                n => format!("1 … {n}: the top grasps, after refinement"),
+            },
         ));
         if map {
             e.push(LegendEntry::new(
@@ -683,7 +686,10 @@ fn draw_top_list(c: &Canvas, p: &PlanPicture, origin: Px, listed: usize) -> Resu
     let (metric, unit_name) = metric_label(rank);
     c.text(
         "top-list",
-        &format!("the top {} by the {metric} ({unit_name}):", r.top.len()),
+        &match r.top.len() {
+            1 => format!("the top grasp by the {metric} ({unit_name}):"),
+            n => format!("the top {n} by the {metric} ({unit_name}):"),
+        },
         origin,
         size,
         BLACK,
