@@ -143,7 +143,11 @@ fn picture_writes_svg_png_and_pdf_by_the_extension_and_leaves_the_json_unchanged
         );
         assert_eq!(out.stdout, plain.stdout, "--picture {ext} changed the JSON");
         let bytes = std::fs::read(&path).unwrap();
-        assert!(bytes.starts_with(magic), "{ext}: {:?}", &bytes[..8.min(bytes.len())]);
+        assert!(
+            bytes.starts_with(magic),
+            "{ext}: {:?}",
+            &bytes[..8.min(bytes.len())]
+        );
         if ext == "svg" {
             let svg = String::from_utf8(bytes).unwrap();
             // Two searched tip angles on a 4 × 4 grid: a map of 16 cells, the two top
@@ -182,12 +186,21 @@ fn no_progress_bar_when_stderr_is_not_a_terminal() {
     // Only the timing line: no bar, no carriage returns or escape sequences.
     let lines: Vec<&str> = stderr.lines().collect();
     assert_eq!(lines.len(), 1, "{stderr:?}");
-    assert!(lines[0].starts_with("graspstab plan: 4096 candidates in "), "{stderr:?}");
-    assert!(!stderr.contains('\r') && !stderr.contains('\u{1b}'), "{stderr:?}");
+    assert!(
+        lines[0].starts_with("graspstab plan: 4096 candidates in "),
+        "{stderr:?}"
+    );
+    assert!(
+        !stderr.contains('\r') && !stderr.contains('\u{1b}'),
+        "{stderr:?}"
+    );
     let seconds: f64 = lines[0]
         .trim_start_matches("graspstab plan: 4096 candidates in ")
         .trim_end_matches(" s")
         .parse()
         .unwrap();
-    assert!(seconds > 0.5, "the search took {seconds} s: too short to test the bar");
+    assert!(
+        seconds > 0.5,
+        "the search took {seconds} s: too short to test the bar"
+    );
 }

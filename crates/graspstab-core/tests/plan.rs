@@ -679,17 +679,24 @@ fn one_and_two_threads_give_identical_results() {
             .build()
             .unwrap();
         let reports = std::sync::Mutex::new(Vec::new());
-        let hooked = pool.install(|| {
-            planner.run_with_progress(&|done| reports.lock().unwrap().push(done))
-        });
+        let hooked =
+            pool.install(|| planner.run_with_progress(&|done| reports.lock().unwrap().push(done)));
         assert_eq!(fingerprint(&hooked), fingerprint(&one), "{threads} threads");
         let mut reports = reports.into_inner().unwrap();
         // One report per chunk of 64 candidates, each a running total (the threads may
         // report out of order); the last total is every candidate.
-        assert_eq!(reports.len(), planner.candidates().div_ceil(64), "{threads} threads");
+        assert_eq!(
+            reports.len(),
+            planner.candidates().div_ceil(64),
+            "{threads} threads"
+        );
         reports.sort_unstable();
         reports.dedup();
-        assert_eq!(reports.len(), planner.candidates().div_ceil(64), "distinct totals");
+        assert_eq!(
+            reports.len(),
+            planner.candidates().div_ceil(64),
+            "distinct totals"
+        );
         assert_eq!(reports.last(), Some(&planner.candidates()));
     }
 }

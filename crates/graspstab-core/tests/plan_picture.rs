@@ -192,7 +192,10 @@ fn a_two_parameter_grid_is_a_map_of_one_cell_per_candidate_with_the_top_marked()
     assert_eq!(count(&doc, "top-list"), top + 1); // a heading and a row per grasp
     assert!(count(&doc, "colour-bar") > 1);
     let bar = texts(&doc, "colour-bar-label");
-    assert!(bar[0].starts_with("stability margin (N/m), L = 0.02 m"), "{bar:?}");
+    assert!(
+        bar[0].starts_with("stability margin (N/m), L = 0.02 m"),
+        "{bar:?}"
+    );
     // The axes name the keys with their unit.
     let axes = texts(&doc, "axis").join(" | ");
     assert!(axes.contains("finger[1].place.tip_angle (deg)"), "{axes}");
@@ -215,11 +218,25 @@ fn a_two_parameter_grid_is_a_map_of_one_cell_per_candidate_with_the_top_marked()
         let y = extent[2] + (area[3] - m.1) / (area[3] - area[1]) * (extent[3] - extent[2]);
         // g.values: θ_1, θ_2 (the positions are fixed parameters, listed first per finger).
         let params = planner.params();
-        let t1 = params.iter().position(|p| p.kind == ParamKind::TipAngle(0)).unwrap();
-        let t2 = params.iter().position(|p| p.kind == ParamKind::TipAngle(1)).unwrap();
+        let t1 = params
+            .iter()
+            .position(|p| p.kind == ParamKind::TipAngle(0))
+            .unwrap();
+        let t2 = params
+            .iter()
+            .position(|p| p.kind == ParamKind::TipAngle(1))
+            .unwrap();
         let tolerance = 1.0 / px_per_deg; // a pixel
-        assert!((x - g.values[t1] / DEG).abs() <= tolerance, "{x} vs {}", g.values[t1] / DEG);
-        assert!((y - g.values[t2] / DEG).abs() <= tolerance, "{y} vs {}", g.values[t2] / DEG);
+        assert!(
+            (x - g.values[t1] / DEG).abs() <= tolerance,
+            "{x} vs {}",
+            g.values[t1] / DEG
+        );
+        assert!(
+            (y - g.values[t2] / DEG).abs() <= tolerance,
+            "{y} vs {}",
+            g.values[t2] / DEG
+        );
     }
 
     // The top three drawn beside the map, each a complete grasp picture.
@@ -242,7 +259,10 @@ fn a_two_parameter_grid_is_a_map_of_one_cell_per_candidate_with_the_top_marked()
             .map(|n| n.text().unwrap().trim().to_string())
             .collect();
         let margin = result.top[i].metrics.margin;
-        assert!(title[0].starts_with(&format!("{}. stability margin", i + 1)), "{title:?}");
+        assert!(
+            title[0].starts_with(&format!("{}. stability margin", i + 1)),
+            "{title:?}"
+        );
         assert!(margin > 0.0);
     }
 
@@ -273,7 +293,10 @@ fn no_stable_candidate_leaves_the_map_of_rejections_and_nothing_to_draw() {
     assert_eq!(count(&doc, "colour-bar"), 0);
     let subtitle = texts(&doc, "subtitle").join(" ");
     assert!(subtitle.contains("no stable candidate: the map shows the rejections only"));
-    assert_eq!(texts(&doc, "note"), ["no stable candidate: no grasp to draw"]);
+    assert_eq!(
+        texts(&doc, "note"),
+        ["no stable candidate: no grasp to draw"]
+    );
 }
 
 #[test]
@@ -446,7 +469,12 @@ fn three_placed_fingers_give_a_histogram_that_counts_every_stable_candidate() {
     };
     let planner = Planner::new(&three_fingers(), &space, options).unwrap();
     let result = planner.run();
-    assert!(result.accepted() >= 4, "{:?} {}", result.counts, result.accepted());
+    assert!(
+        result.accepted() >= 4,
+        "{:?} {}",
+        result.counts,
+        result.accepted()
+    );
     let picture = PlanPicture::new(&planner, &result, &PlanPictureOptions::default()).unwrap();
     let PlanLayout::Histogram(hist) = picture.layout() else {
         panic!("three positions: a histogram");
@@ -458,8 +486,14 @@ fn three_placed_fingers_give_a_histogram_that_counts_every_stable_candidate() {
     let svg = picture.to_svg().unwrap();
     assert_no_non_finite(&svg);
     let doc = parse(&svg);
-    assert_eq!(doc.root_element().attribute("data-layout"), Some("histogram"));
-    let counts: usize = numbers(&doc, "data-counts").iter().map(|c| *c as usize).sum();
+    assert_eq!(
+        doc.root_element().attribute("data-layout"),
+        Some("histogram")
+    );
+    let counts: usize = numbers(&doc, "data-counts")
+        .iter()
+        .map(|c| *c as usize)
+        .sum();
     assert_eq!(counts, result.accepted());
     assert_eq!(count(&doc, "histogram-bin"), hist.counts.len());
     assert_eq!(count(&doc, "map-cell"), 0);
@@ -515,7 +549,12 @@ fn bad_options_and_a_foreign_result_are_errors() {
 fn nothing_searched_is_one_candidate_in_a_histogram_of_one_bin() {
     // Zero-width ranges are fixed values: Table 2's grasp, the single candidate.
     let at = |a: f64| PositionSpan::Angle(Span::Range { lo: a, hi: a });
-    let tip = |t: f64| Some(Span::Range { lo: t * DEG, hi: t * DEG });
+    let tip = |t: f64| {
+        Some(Span::Range {
+            lo: t * DEG,
+            hi: t * DEG,
+        })
+    };
     let space = SearchSpace {
         fingers: vec![finger(at(0.0), tip(45.0)), finger(at(PI), tip(-45.0))],
         grip: Span::Range { lo: 10.0, hi: 10.0 },
@@ -546,16 +585,28 @@ fn nothing_searched_is_one_candidate_in_a_histogram_of_one_bin() {
     let extent = numbers(&doc, "data-extent");
     assert!(extent[0] < extent[1] && extent[2] < extent[3], "{extent:?}");
     let subtitle = texts(&doc, "subtitle").join(" ");
-    assert!(subtitle.contains("1 candidate (nothing searched), 1 stable"), "{subtitle}");
-    assert!(subtitle.contains("no map: nothing is searched"), "{subtitle}");
+    assert!(
+        subtitle.contains("1 candidate (nothing searched), 1 stable"),
+        "{subtitle}"
+    );
+    assert!(
+        subtitle.contains("no map: nothing is searched"),
+        "{subtitle}"
+    );
 }
 
 #[test]
 fn a_kronecker_sampling_of_two_parameters_is_a_raster_labelled_as_such() {
     let space = SearchSpace {
         fingers: vec![
-            finger(PositionSpan::Angle(Span::Fixed(0.0)), Some(range(0.0, 90.0))),
-            finger(PositionSpan::Angle(Span::Fixed(PI)), Some(range(-90.0, 0.0))),
+            finger(
+                PositionSpan::Angle(Span::Fixed(0.0)),
+                Some(range(0.0, 90.0)),
+            ),
+            finger(
+                PositionSpan::Angle(Span::Fixed(PI)),
+                Some(range(-90.0, 0.0)),
+            ),
         ],
         grip: Span::Fixed(10.0),
     };
@@ -586,7 +637,10 @@ fn a_kronecker_sampling_of_two_parameters_is_a_raster_labelled_as_such() {
     assert_eq!(count(&doc, "map-cell"), m * m);
     assert_reason_legend(&doc, &result);
     let subtitle = texts(&doc, "subtitle").join(" ");
-    assert!(subtitle.contains("Kronecker sequence, seed 3"), "{subtitle}");
+    assert!(
+        subtitle.contains("Kronecker sequence, seed 3"),
+        "{subtitle}"
+    );
     let said = format!("scattered samples on a {m} × {m} raster, about ");
     assert!(subtitle.contains(&said), "{subtitle}");
 }

@@ -86,11 +86,10 @@ struct PlanJson {
 /// Runs `graspstab plan`.
 pub fn run(args: &PlanArgs) -> Result<(), CliError> {
     let picture = match &args.picture {
-        Some(path) if path.as_os_str() == crate::input::STDIN_ARG => {
-            return Err(CliError::Usage(
-                "--picture -: stdout carries the JSON; give a file name (OUT.svg, OUT.png or OUT.pdf)".into(),
-            ))
-        }
+        Some(path) if path.as_os_str() == crate::input::STDIN_ARG => return Err(CliError::Usage(
+            "--picture -: stdout carries the JSON; give a file name (OUT.svg, OUT.png or OUT.pdf)"
+                .into(),
+        )),
         Some(path) => Some((path, picture_format("--picture", path)?)),
         None => None,
     };

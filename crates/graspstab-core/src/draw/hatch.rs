@@ -110,11 +110,16 @@ mod tests {
             let (sa, sb) = (hatch.segments(a, 4.0), hatch.segments(b, 4.0));
             assert!(!sa.is_empty(), "{hatch:?}");
             for s in sa.iter().chain(&sb) {
-                assert!(inside(s[0], [0.0, 0.0, 32.0, 16.0]) && inside(s[1], [0.0, 0.0, 32.0, 16.0]));
+                assert!(
+                    inside(s[0], [0.0, 0.0, 32.0, 16.0]) && inside(s[1], [0.0, 0.0, 32.0, 16.0])
+                );
             }
             // Every segment ending on the shared edge x = 16 is continued by one starting
             // there in the neighbour (the lattice is global).
-            for s in sa.iter().filter(|s| s[1].0 == 16.0 && s[1].1 > 0.0 && s[1].1 < 16.0) {
+            for s in sa
+                .iter()
+                .filter(|s| s[1].0 == 16.0 && s[1].1 > 0.0 && s[1].1 < 16.0)
+            {
                 assert!(
                     sb.iter().any(|t| t[0] == s[1] || t[1] == s[1]),
                     "{hatch:?}: {s:?}"
@@ -123,7 +128,9 @@ mod tests {
         }
         assert!(Hatch::None.segments(a, 4.0).is_empty());
         assert!(Hatch::Forward.segments(a, 0.0).is_empty());
-        assert!(Hatch::Forward.segments([0.0, 0.0, f64::NAN, 1.0], 4.0).is_empty());
+        assert!(Hatch::Forward
+            .segments([0.0, 0.0, f64::NAN, 1.0], 4.0)
+            .is_empty());
         // 16 px square, 4 px apart: the `|` lines at x = 4, 8, 12.
         assert_eq!(Hatch::Vertical.segments(a, 4.0).len(), 3);
     }

@@ -50,7 +50,8 @@ mod zoom;
 pub use grasp_picture::grasp_svg;
 #[cfg(feature = "plan")]
 pub use plan_picture::{
-    MapAxis, MapBinning, MapCell, PlanHistogram, PlanLayout, PlanMap, PlanPicture, PlanPictureOptions,
+    MapAxis, MapBinning, MapCell, PlanHistogram, PlanLayout, PlanMap, PlanPicture,
+    PlanPictureOptions,
 };
 #[cfg(feature = "render")]
 pub use render::{encode_picture, svg_to_pdf, svg_to_png, PictureFormat, PNG_SCALE};

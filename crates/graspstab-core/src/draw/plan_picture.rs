@@ -218,7 +218,9 @@ impl<'a> PlanPicture<'a> {
         check_options(options)?;
         check_result(planner, result)?;
         let layout = match map_axes(&result.dims) {
-            Some((x, y)) => PlanLayout::Map(plan_map(result, planner.options().rank, x, y, options)),
+            Some((x, y)) => {
+                PlanLayout::Map(plan_map(result, planner.options().rank, x, y, options))
+            }
             None => PlanLayout::Histogram(histogram(result, planner.options().rank)),
         };
         Ok(PlanPicture {
@@ -302,7 +304,10 @@ fn check_result(planner: &Planner, result: &PlanResult) -> Result<()> {
         && result.values.len() == n * d
         && result.rejections.len() == n
         && result.metrics.len() == n
-        && result.top.iter().all(|g| g.values.len() == planner.params().len());
+        && result
+            .top
+            .iter()
+            .all(|g| g.values.len() == planner.params().len());
     if consistent {
         Ok(())
     } else {
@@ -333,7 +338,9 @@ pub(super) fn no_map_reason(dims: &[Param]) -> String {
     match dims.len() {
         0 => "nothing is searched".into(),
         1 => "one searched parameter".into(),
-        d => format!("{d} searched parameters, {positions} of them outline positions (a map needs two)"),
+        d => format!(
+            "{d} searched parameters, {positions} of them outline positions (a map needs two)"
+        ),
     }
 }
 
@@ -359,7 +366,11 @@ pub(super) fn unwrapped(param: &Param, v: f64) -> f64 {
 /// How candidates fall into the cells of one axis.
 enum Binning {
     /// Grid points: the digit of this dimension (stride in the candidate index) in blocks.
-    Grid { stride: usize, n: usize, block: usize },
+    Grid {
+        stride: usize,
+        n: usize,
+        block: usize,
+    },
     /// A raster of the unit coordinate.
     Raster { cells: usize },
 }
@@ -506,10 +517,11 @@ fn plan_map(
             Some(v) => MapCell::Value(*v),
             None => {
                 // The most frequent reason, the earlier check on a tie.
-                let (k, count) = r
-                    .iter()
-                    .enumerate()
-                    .fold((0, 0), |(bk, bc), (k, &c)| if c > bc { (k, c) } else { (bk, bc) });
+                let (k, count) =
+                    r.iter().enumerate().fold(
+                        (0, 0),
+                        |(bk, bc), (k, &c)| if c > bc { (k, c) } else { (bk, bc) },
+                    );
                 if count > 0 {
                     MapCell::Rejected(Rejection::ALL[k])
                 } else {
@@ -576,7 +588,9 @@ fn histogram(result: &PlanResult, rank: Rank) -> PlanHistogram {
 pub(super) fn padded_range(values: &[f64]) -> (f64, f64) {
     let (lo, hi) = values
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
     if hi > lo {
         (lo, hi)
     } else {

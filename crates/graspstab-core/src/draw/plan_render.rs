@@ -73,7 +73,11 @@ pub(super) fn render(p: &PlanPicture) -> Result<String> {
     let listed = result.top.len().min(LISTED);
     let list_rows = listed + usize::from(result.top.len() > LISTED);
     let fs = layout.fs;
-    let bar_h = if colour_range(p).is_some() { 5.0 * fs } else { 0.0 };
+    let bar_h = if colour_range(p).is_some() {
+        5.0 * fs
+    } else {
+        0.0
+    };
     let legend_h = 1.65 * fs * legend.len() as f64;
     let list_h = if list_rows > 0 {
         1.45 * fs * (list_rows + 1) as f64
@@ -151,7 +155,10 @@ pub(super) fn render(p: &PlanPicture) -> Result<String> {
             canvas.text(
                 "note",
                 text,
-                (layout.drawings_x() + 0.5 * layout.drawing.0 as f64, layout.title_h + 3.0 * fs),
+                (
+                    layout.drawings_x() + 0.5 * layout.drawing.0 as f64,
+                    layout.title_h + 3.0 * fs,
+                ),
                 p.options.font_size,
                 BLACK,
                 Anchor::Centre,
@@ -191,7 +198,10 @@ fn subtitle(p: &PlanPicture) -> Vec<String> {
     let sampling = match r.sampling {
         SamplingKind::Grid { per_axis } => {
             let d = r.dims.len();
-            format!("a grid of {per_axis} per parameter, {d} parameter{}", plural(d))
+            format!(
+                "a grid of {per_axis} per parameter, {d} parameter{}",
+                plural(d)
+            )
         }
         SamplingKind::Kronecker { seed } => format!("Kronecker sequence, seed {seed}"),
         SamplingKind::Single => "nothing searched".into(),
@@ -380,10 +390,15 @@ fn draw_map(
         let mut ix = 0;
         while ix < nx {
             let cell = map.cells[iy * nx + ix];
-            let run = (ix..nx).take_while(|&j| map.cells[iy * nx + j] == cell).count();
+            let run = (ix..nx)
+                .take_while(|&j| map.cells[iy * nx + j] == cell)
+                .count();
             if let MapCell::Rejected(r) = cell {
                 let (a, b) = (px(ex[ix], ey[iy]), px(ex[ix + run], ey[iy + 1]));
-                for s in rejection_style(r).1.segments([a.0, b.1, b.0, a.1], 0.55 * fs) {
+                for s in rejection_style(r)
+                    .1
+                    .segments([a.0, b.1, b.0, a.1], 0.55 * fs)
+                {
                     c.polyline("map-hatch", &s, REJECTED_HATCH, 1)?;
                 }
             }
@@ -543,7 +558,14 @@ fn draw_histogram(
         }
         let x = px(v, 0.0).0;
         let top = plot[1] + radius + 2.0 + (rank % 3) as f64 * 2.1 * radius;
-        c.dashed("top-line", &[(x, plot[3]), (x, top + radius)], BLACK, 1, 6, 4)?;
+        c.dashed(
+            "top-line",
+            &[(x, plot[3]), (x, top + radius)],
+            BLACK,
+            1,
+            6,
+            4,
+        )?;
         c.circle("top-marker-fill", (x, top), radius, WHITE, true, 1)?;
         c.circle("top-marker", (x, top), radius, BLACK, false, 2)?;
         c.text(
@@ -570,10 +592,7 @@ fn draw_colour_bar(
     let (metric, unit_name) = metric_label(p.metric());
     c.text(
         "colour-bar-label",
-        &format!(
-            "{metric} ({unit_name}), L = {} m",
-            fmt_num(p.result.length)
-        ),
+        &format!("{metric} ({unit_name}), L = {} m", fmt_num(p.result.length)),
         (origin.0, origin.1 + 0.9 * fs),
         (fs - 1.0) as u32,
         BLACK,
@@ -588,7 +607,12 @@ fn draw_colour_bar(
             origin.0 + w * (j + 1) as f64 / steps as f64,
         );
         let t = (j as f64 + 0.5) / steps as f64;
-        c.polygon("colour-bar", &corners([a, top, b + 0.3, bottom]), viridis(t), 1.0)?;
+        c.polygon(
+            "colour-bar",
+            &corners([a, top, b + 0.3, bottom]),
+            viridis(t),
+            1.0,
+        )?;
     }
     let mut frame = corners([origin.0, top, origin.0 + w, bottom]).to_vec();
     frame.push(frame[0]);
@@ -601,7 +625,12 @@ fn draw_colour_bar(
             break;
         }
         let x = lerp(origin.0, origin.0 + w, unit(v, lo, hi));
-        c.polyline("colour-bar", &[(x, bottom), (x, bottom + 0.35 * fs)], BLACK, 1)?;
+        c.polyline(
+            "colour-bar",
+            &[(x, bottom), (x, bottom + 0.35 * fs)],
+            BLACK,
+            1,
+        )?;
         c.text(
             "colour-bar-label",
             &tick_label(v, step),
@@ -717,7 +746,10 @@ fn draw_top_list(c: &Canvas, p: &PlanPicture, origin: Px, listed: usize) -> Resu
     if r.top.len() > listed {
         c.text(
             "top-list",
-            &format!("… and {} more (graspstab plan's JSON lists them all)", r.top.len() - listed),
+            &format!(
+                "… and {} more (graspstab plan's JSON lists them all)",
+                r.top.len() - listed
+            ),
             (origin.0 + fs, origin.1 + 1.45 * fs * (listed + 1) as f64),
             size,
             BLACK,
@@ -786,7 +818,9 @@ fn drawings(p: &PlanPicture, layout: &Layout, k: f64) -> Result<String> {
             ..DrawOptions::default()
         };
         let svg = grasp_svg(&g.grasp, Some(&g.analysis), &options).map_err(|e| {
-            GraspError::Invalid(format!("plan picture: the drawing of top grasp {rank}: {e}"))
+            GraspError::Invalid(format!(
+                "plan picture: the drawing of top grasp {rank}: {e}"
+            ))
         })?;
         let x = layout.drawings_x();
         let y = layout.title_h + i as f64 * (layout.drawing.1 as f64 + 0.5 * layout.fs);
@@ -800,7 +834,9 @@ fn drawings(p: &PlanPicture, layout: &Layout, k: f64) -> Result<String> {
 /// user units), its size in those units, its clip path's id made unique by `rank`.
 fn nest(svg: &str, at: Px, rank: usize) -> String {
     let k = SUPERSAMPLE;
-    let size = root_size(svg).map(|(w, h)| (w * k, h * k)).unwrap_or((0, 0));
+    let size = root_size(svg)
+        .map(|(w, h)| (w * k, h * k))
+        .unwrap_or((0, 0));
     let sized = set_display_size(svg, size)
         .replace("id=\"zoom-clip\"", &format!("id=\"zoom-clip-{rank}\""))
         .replace("url(#zoom-clip)", &format!("url(#zoom-clip-{rank})"));
