@@ -91,7 +91,7 @@ fn count(doc: &roxmltree::Document, class: &str) -> usize {
         .count()
 }
 
-fn texts<'a>(doc: &'a roxmltree::Document, class: &str) -> Vec<String> {
+fn texts(doc: &roxmltree::Document, class: &str) -> Vec<String> {
     doc.descendants()
         .filter(|n| n.attribute("class") == Some(class))
         .map(|n| n.text().unwrap_or("").trim().to_string())

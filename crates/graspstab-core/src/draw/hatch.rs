@@ -55,7 +55,8 @@ impl Hatch {
     pub(crate) fn segments(self, rect: Rect, spacing: f64) -> Vec<[Px; 2]> {
         let [l, t, r, b] = rect;
         let mut out = Vec::new();
-        if !(spacing > 0.0 && r > l && b > t) || !rect.iter().all(|v| v.is_finite()) {
+        let drawable = spacing > 0.0 && r > l && b > t && rect.iter().all(|v| v.is_finite());
+        if !drawable {
             return out;
         }
         for family in self.families() {
@@ -72,11 +73,11 @@ impl Hatch {
                 let segment = match family {
                     Family::Forward => {
                         let (x0, x1) = ((c - b).max(l), (c - t).min(r));
-                        (x0 < x1).then(|| [(x0, c - x0), (x1, c - x1)])
+                        (x0 < x1).then_some([(x0, c - x0), (x1, c - x1)])
                     }
                     Family::Backward => {
                         let (x0, x1) = ((t + c).max(l), (b + c).min(r));
-                        (x0 < x1).then(|| [(x0, x0 - c), (x1, x1 - c)])
+                        (x0 < x1).then_some([(x0, x0 - c), (x1, x1 - c)])
                     }
                     Family::Horizontal => (c > t && c < b).then_some([(l, c), (r, c)]),
                     Family::Vertical => (c > l && c < r).then_some([(c, t), (c, b)]),
