@@ -9,6 +9,9 @@
 //! * [`sweep_svg`]: one panel per quantity against a varied parameter, with the
 //!   stability boundary marked — like Figs 3c-h. Fill a [`SweepPlot`] yourself, from
 //!   analyses with [`SweepPlot::from_analyses`], or by evaluating grasps with [`sweep`].
+//! * `PlanPicture` (with feature `plan`): the landscape of a grasp plan — a map of the
+//!   ranking metric over two searched outline positions, or a histogram — with the
+//!   rejections, the top grasps marked and the best drawn (`graspstab plan --picture`).
 //!
 //! Every drawn primitive of the grasp picture carries a `class` attribute (`link`,
 //! `joint`, `tip`, `force-arrow`, …, listed at [`grasp_svg`]) so that tools and tests can

@@ -1,39 +1,6 @@
 //! The picture of a plan (features `draw` and `plan`): where the stable grasps are in the
 //! search space, why the others were rejected, and drawings of the best.
-//!
-//! [`PlanPicture::new`] decides the layout from the plan's searched parameters (its
-//! dimensions, [`PlanResult::dims`]):
-//!
-//! * **Map** ([`PlanLayout::Map`]) when exactly two of the dimensions are outline
-//!   positions (the ray angles or perimeter fractions of two placed fingers), over those
-//!   two; else, when the plan has exactly two dimensions whatever they are (two tip
-//!   angles, a position and a tip angle, a position and the grip), over those two. The
-//!   map is a raster of cells over the two parameters. For a grid sampling the cells are
-//!   the grid's own points (blocks of them beyond [`PlanPictureOptions::max_cells`] per
-//!   axis); for a Kronecker sampling a raster of m × m cells, each candidate in the cell
-//!   its two coordinates fall in: m = ⌊√(N/4)⌋ (about four candidates per cell) bounded
-//!   by `max_cells`, made coarser while more than 1 % of the cells hold no candidate (the
-//!   two-dimensional projections of a Kronecker sequence are lattices, whose rows can
-//!   leave whole rows of a fine raster empty). When the plan searches more than the two mapped parameters (tip
-//!   angles, the grip: [`PlanMap::over`]) each cell shows the **best over the other
-//!   dimensions**: the largest ranking metric among the stable candidates in the cell.
-//!   A cell without a stable candidate shows the rejection most of its candidates had
-//!   (ties: the earlier check), a cell without any candidate is empty.
-//! * **Histogram** ([`PlanLayout::Histogram`]) otherwise (one, three or more dimensions
-//!   that are not two outline positions, e.g. three placed fingers): the distribution of
-//!   the ranking metric over the stable candidates, ⌈√n⌉ bins (at most 40) of equal
-//!   width.
-//!
-//! The metric is the one the plan ranks by ([`crate::plan::PlanOptions::rank`]): the
-//! stability margin by default (N/m, the smallest eigenvalue of D H D with
-//! D = diag(1, 1, 1/L), eq 40 scaled as in [`crate::analysis::margin`]), or the finger
-//! margin (N/m, eqs 21, 30), the Ferrari-Canny ε (per newton of normal force) or σ_min of
-//! the grasp matrix (dimensionless), all with the plan's one L.
-//!
-//! [`PlanPicture::to_svg`] draws the map or the histogram, a legend (the colour scale of
-//! the metric with its unit, one entry per rejection reason that occurs with its count,
-//! the top markers), the list of the top grasps, and beside them the grasp drawings
-//! ([`super::grasp_svg`]) of the first [`PlanPictureOptions::drawings`] top grasps.
+//! The layout rules are documented at [`PlanPicture`]; the drawing is `plan_render`.
 
 use super::canvas::Px;
 use super::hatch::Hatch;
@@ -163,8 +130,43 @@ pub enum PlanLayout {
 }
 
 /// The picture of a plan: a map or a histogram of the ranking metric, the rejections,
-/// the top grasps marked, and drawings of the best (see the [module
-/// documentation](self) for the layout rules).
+/// the top grasps marked, and drawings of the best.
+///
+/// [`PlanPicture::new`] decides the layout from the plan's searched parameters (its
+/// dimensions, [`PlanResult::dims`]):
+///
+/// * **Map** ([`PlanLayout::Map`]) when exactly two of the dimensions are outline
+///   positions (the ray angles or perimeter fractions of two placed fingers), over those
+///   two; else, when the plan has exactly two dimensions whatever they are (two tip
+///   angles, a position and a tip angle, a position and the grip), over those two. The
+///   map is a raster of cells over the two parameters. For a grid sampling the cells are
+///   the grid's own points (blocks of them beyond [`PlanPictureOptions::max_cells`] per
+///   axis); for a Kronecker sampling a raster of m × m cells, each candidate in the cell
+///   its two coordinates fall in: m = ⌊√(N/4)⌋ (about four candidates per cell) bounded
+///   by `max_cells`, made coarser while more than 1 % of the cells hold no candidate (the
+///   two-dimensional projections of a Kronecker sequence are lattices, whose rows can
+///   leave whole rows of a fine raster empty). When the plan searches more than the two
+///   mapped parameters (tip angles, the grip: [`PlanMap::over`]) each cell shows the
+///   **best over the other dimensions**: the largest ranking metric among the stable
+///   candidates in the cell.
+///   A cell without a stable candidate shows the rejection most of its candidates had
+///   (ties: the earlier check), a cell without any candidate is empty.
+/// * **Histogram** ([`PlanLayout::Histogram`]) otherwise (one, three or more dimensions
+///   that are not two outline positions, e.g. three placed fingers): the distribution of
+///   the ranking metric over the stable candidates, ⌈√n⌉ bins (at most 40) of equal
+///   width.
+///
+/// The metric is the one the plan ranks by ([`crate::plan::PlanOptions::rank`]): the
+/// stability margin by default (N/m, the smallest eigenvalue of D H D with
+/// D = diag(1, 1, 1/L), eq 40 scaled as in [`crate::analysis::margin`]), or the finger
+/// margin (N/m, eqs 21, 30), the Ferrari-Canny ε (per newton of normal force) or σ_min of
+/// the grasp matrix (dimensionless), all with the plan's one L.
+///
+/// [`PlanPicture::to_svg`] draws the map or the histogram, a legend (the colour scale of
+/// the metric with its unit, one entry per rejection reason that occurs with its count,
+/// the top markers), the list of the top grasps, and beside them the grasp drawings
+/// ([`grasp_svg`](super::grasp_svg)) of the first [`PlanPictureOptions::drawings`] top
+/// grasps.
 ///
 /// ```
 /// use graspstab_core::draw::{PlanLayout, PlanPicture, PlanPictureOptions};
@@ -241,7 +243,7 @@ impl<'a> PlanPicture<'a> {
         self.planner.options().rank
     }
 
-    /// The picture as an SVG document ([module documentation](self)).
+    /// The picture as an SVG document (the layout of [`PlanPicture`]).
     ///
     /// The root element carries `data-layout` (`map` or `histogram`), `data-candidates`,
     /// `data-accepted`, `data-rejected` (`code:count` for each reason that occurs),
