@@ -7,7 +7,10 @@ use graspstab_core::examples::yamada_example;
 use graspstab_core::model::*;
 use graspstab_core::se2::Pose;
 use graspstab_core::{analyse, GraspError, Options};
-use resvg::{tiny_skia, usvg};
+
+#[path = "support/raster.rs"]
+mod raster;
+use raster::render;
 
 fn parse(svg: &str) -> roxmltree::Document<'_> {
     roxmltree::Document::parse(svg).expect("the SVG is well-formed XML")
@@ -27,16 +30,6 @@ fn count_tag(doc: &roxmltree::Document, class: &str, tag: &str) -> usize {
     doc.descendants()
         .filter(|n| n.tag_name().name() == tag && n.attribute("class") == Some(class))
         .count()
-}
-
-fn render(svg: &str) -> tiny_skia::Pixmap {
-    let mut opt = usvg::Options::default();
-    opt.fontdb_mut().load_system_fonts();
-    let tree = usvg::Tree::from_str(svg, &opt).expect("usvg reads the SVG");
-    let size = tree.size().to_int_size();
-    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height()).expect("pixmap");
-    resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
-    pixmap
 }
 
 fn numbers(doc: &roxmltree::Document, attr: &str) -> Vec<f64> {
@@ -230,7 +223,7 @@ fn bad_requests_are_errors() {
 }
 
 /// Pixels of the dark neutral colour the mechanism is drawn in.
-fn dark_neutral(p: tiny_skia::PremultipliedColorU8) -> bool {
+fn dark_neutral(p: resvg::tiny_skia::PremultipliedColorU8) -> bool {
     let (r, g, b) = (p.red() as i32, p.green() as i32, p.blue() as i32);
     p.alpha() > 200 && r.max(g).max(b) < 110 && (r - g).abs() < 16 && (g - b).abs() < 16
 }

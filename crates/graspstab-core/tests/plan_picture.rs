@@ -16,7 +16,10 @@ use graspstab_core::plan::{
 };
 use graspstab_core::shape::Shape;
 use graspstab_core::{GraspError, Pose};
-use resvg::{tiny_skia, usvg};
+
+#[path = "support/raster.rs"]
+mod raster;
+use raster::render;
 
 const DEG: f64 = PI / 180.0;
 
@@ -37,9 +40,9 @@ fn finger(at: PositionSpan, tip: Option<Span>) -> Option<FingerSearch> {
     Some(FingerSearch { at, tip_angle: tip })
 }
 
-/// Example 1's stadium with the fingers at its ends and both tip angles searched.
-fn tip_angles(mass: f64, samples: usize, top: usize) -> (Planner, PlanResult) {
-    let space = SearchSpace {
+/// The fingers at the stadium's ends, θ_1 ∈ [0°, 90°] and θ_2 ∈ [−90°, 0°] searched.
+fn tip_angle_space() -> SearchSpace {
+    SearchSpace {
         fingers: vec![
             finger(
                 PositionSpan::Angle(Span::Fixed(0.0)),
@@ -51,7 +54,12 @@ fn tip_angles(mass: f64, samples: usize, top: usize) -> (Planner, PlanResult) {
             ),
         ],
         grip: Span::Fixed(10.0),
-    };
+    }
+}
+
+/// Example 1's stadium with the fingers at its ends and both tip angles searched.
+fn tip_angles(mass: f64, samples: usize, top: usize) -> (Planner, PlanResult) {
+    let space = tip_angle_space();
     let options = PlanOptions {
         samples,
         top,
@@ -132,16 +140,6 @@ fn assert_reason_legend(doc: &roxmltree::Document, result: &PlanResult) {
         doc.root_element().attribute("data-rejected"),
         Some(rejected.join(" ").as_str())
     );
-}
-
-fn render(svg: &str) -> tiny_skia::Pixmap {
-    let mut opt = usvg::Options::default();
-    opt.fontdb_mut().load_system_fonts();
-    let tree = usvg::Tree::from_str(svg, &opt).expect("usvg reads the SVG");
-    let size = tree.size().to_int_size();
-    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height()).expect("pixmap");
-    resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
-    pixmap
 }
 
 #[test]
@@ -597,19 +595,7 @@ fn nothing_searched_is_one_candidate_in_a_histogram_of_one_bin() {
 
 #[test]
 fn a_kronecker_sampling_of_two_parameters_is_a_raster_labelled_as_such() {
-    let space = SearchSpace {
-        fingers: vec![
-            finger(
-                PositionSpan::Angle(Span::Fixed(0.0)),
-                Some(range(0.0, 90.0)),
-            ),
-            finger(
-                PositionSpan::Angle(Span::Fixed(PI)),
-                Some(range(-90.0, 0.0)),
-            ),
-        ],
-        grip: Span::Fixed(10.0),
-    };
+    let space = tip_angle_space();
     let options = PlanOptions {
         samples: 150,
         top: 2,
