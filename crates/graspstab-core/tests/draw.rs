@@ -8,13 +8,9 @@ use graspstab_core::model::*;
 use graspstab_core::se2::Pose;
 use graspstab_core::{analyse, GraspError, Options};
 
-#[path = "support/raster.rs"]
-mod raster;
-use raster::render;
-
-fn parse(svg: &str) -> roxmltree::Document<'_> {
-    roxmltree::Document::parse(svg).expect("the SVG is well-formed XML")
-}
+#[path = "support/svg_doc.rs"]
+mod svg_doc;
+use svg_doc::{numbers, parse, render};
 
 /// Elements whose class list contains `class`.
 fn count(doc: &roxmltree::Document, class: &str) -> usize {
@@ -30,15 +26,6 @@ fn count_tag(doc: &roxmltree::Document, class: &str, tag: &str) -> usize {
     doc.descendants()
         .filter(|n| n.tag_name().name() == tag && n.attribute("class") == Some(class))
         .count()
-}
-
-fn numbers(doc: &roxmltree::Document, attr: &str) -> Vec<f64> {
-    doc.root_element()
-        .attribute(attr)
-        .unwrap_or_else(|| panic!("root has {attr}"))
-        .split_whitespace()
-        .map(|v| v.parse().expect("a number"))
-        .collect()
 }
 
 /// A grasp with a one-joint prismatic finger, a four-joint finger (revolute and

@@ -17,9 +17,9 @@ use graspstab_core::plan::{
 use graspstab_core::shape::Shape;
 use graspstab_core::{GraspError, Pose};
 
-#[path = "support/raster.rs"]
-mod raster;
-use raster::render;
+#[path = "support/svg_doc.rs"]
+mod svg_doc;
+use svg_doc::{numbers, parse, render};
 
 const DEG: f64 = PI / 180.0;
 
@@ -89,10 +89,6 @@ fn assert_no_non_finite(svg: &str) {
     }
 }
 
-fn parse(svg: &str) -> roxmltree::Document<'_> {
-    roxmltree::Document::parse(svg).expect("the SVG is well-formed XML")
-}
-
 fn count(doc: &roxmltree::Document, class: &str) -> usize {
     doc.descendants()
         .filter(|n| n.attribute("class") == Some(class))
@@ -103,15 +99,6 @@ fn texts(doc: &roxmltree::Document, class: &str) -> Vec<String> {
     doc.descendants()
         .filter(|n| n.attribute("class") == Some(class))
         .map(|n| n.text().unwrap_or("").trim().to_string())
-        .collect()
-}
-
-fn numbers(doc: &roxmltree::Document, attr: &str) -> Vec<f64> {
-    doc.root_element()
-        .attribute(attr)
-        .unwrap_or_else(|| panic!("root has {attr}"))
-        .split_whitespace()
-        .map(|v| v.parse().expect("a number"))
         .collect()
 }
 
@@ -389,14 +376,7 @@ fn two_searched_positions_are_mapped_with_the_best_over_the_other_dimensions() {
     // The positions are dims 0 and 2 (finger by finger, position before tip angle).
     assert_eq!((map.x.dim, map.y.dim), (0, 2));
     assert_eq!(map.over, [1, 3]);
-    let m = assert_raster_is_at_most_one_percent_empty(map, 400);
-    assert_cells_are_the_best_of_their_candidates(map, &result);
-    let svg = picture.to_svg().unwrap();
-    assert_no_non_finite(&svg);
-    let doc = parse(&svg);
-    assert_eq!(count(&doc, "map-cell"), m * m);
-    assert_reason_legend(&doc, &result);
-    let subtitle = texts(&doc, "subtitle").join(" ");
+    let (_, subtitle) = assert_raster_picture(&picture, map, &result, 400);
     assert!(
         subtitle.contains(
             "the best stability margin over finger[1].place.tip_angle, finger[2].place.tip_angle"
@@ -612,23 +592,35 @@ fn a_kronecker_sampling_of_two_parameters_is_a_raster_labelled_as_such() {
         panic!("two dimensions: a map");
     };
     assert_eq!(map.binning, graspstab_core::draw::MapBinning::Raster);
-    let m = assert_raster_is_at_most_one_percent_empty(map, 150);
+    let (m, subtitle) = assert_raster_picture(&picture, map, &result, 150);
     // The raster spans the ranges exactly.
     assert_eq!(map.x.edges[0], 0.0);
     assert!((map.x.edges[m] - 90.0 * DEG).abs() < 1e-15);
-    assert_cells_are_the_best_of_their_candidates(map, &result);
-    let svg = picture.to_svg().unwrap();
-    assert_no_non_finite(&svg);
-    let doc = parse(&svg);
-    assert_eq!(count(&doc, "map-cell"), m * m);
-    assert_reason_legend(&doc, &result);
-    let subtitle = texts(&doc, "subtitle").join(" ");
     assert!(
         subtitle.contains("Kronecker sequence, seed 3"),
         "{subtitle}"
     );
     let said = format!("scattered samples on a {m} × {m} raster, about ");
     assert!(subtitle.contains(&said), "{subtitle}");
+}
+
+/// The picture of a raster `map` of `samples` scattered candidates: the raster's side
+/// and cells checked, a `map-cell` per cell, the legend of the reasons; returns the
+/// raster's side and the subtitle.
+fn assert_raster_picture(
+    picture: &PlanPicture,
+    map: &PlanMap,
+    result: &PlanResult,
+    samples: usize,
+) -> (usize, String) {
+    let m = assert_raster_is_at_most_one_percent_empty(map, samples);
+    assert_cells_are_the_best_of_their_candidates(map, result);
+    let svg = picture.to_svg().unwrap();
+    assert_no_non_finite(&svg);
+    let doc = parse(&svg);
+    assert_eq!(count(&doc, "map-cell"), m * m);
+    assert_reason_legend(&doc, result);
+    (m, texts(&doc, "subtitle").join(" "))
 }
 
 /// The raster of `samples` scattered candidates: square, at most ⌊√(N/4)⌋ a side (about
