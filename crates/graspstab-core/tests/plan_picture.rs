@@ -634,3 +634,67 @@ fn assert_raster_is_at_most_one_percent_empty(map: &PlanMap, samples: usize) -> 
     assert!(empty * 100 <= m * m, "{empty} of {m} × {m} cells empty");
     m
 }
+
+#[test]
+fn an_s_range_across_the_start_point_is_one_unwrapped_axis() {
+    // finger-1 around s = 0 (the range runs past 1.0, which is 0.0 again), finger-2 around
+    // the opposite point; the tip angles are solved.
+    let s = |lo: f64, hi: f64| PositionSpan::S(Span::Range { lo, hi });
+    let space = SearchSpace {
+        fingers: vec![finger(s(0.95, 1.05), None), finger(s(0.45, 0.55), None)],
+        grip: Span::Fixed(10.0),
+    };
+    let options = PlanOptions {
+        samples: 81,
+        top: 2,
+        refine_evaluations: 20,
+        ..PlanOptions::default()
+    };
+    let planner = Planner::new(&example_1(0.0), &space, options).unwrap();
+    let result = planner.run();
+    assert_eq!(result.sampling, SamplingKind::Grid { per_axis: 9 });
+    assert!(
+        result.accepted() > 0 && !result.top.is_empty(),
+        "{:?}",
+        result.counts
+    );
+    let picture = PlanPicture::new(&planner, &result, &PlanPictureOptions::default()).unwrap();
+    let PlanLayout::Map(map) = picture.layout() else {
+        panic!("two outline positions: a map");
+    };
+    // The x axis runs from 0.95 through 1.0 to 1.05, half a step beyond each end.
+    let step = 0.1 / 8.0;
+    assert!((map.x.edges[0] - (0.95 - 0.5 * step)).abs() < 1e-12);
+    assert!((map.x.edges[9] - (1.05 + 0.5 * step)).abs() < 1e-12);
+    assert!(map.x.edges.windows(2).all(|w| w[1] > w[0]));
+    // One cell per grid point, whatever side of s = 0 its value is on.
+    for i in 0..81 {
+        let cell = map.cell(i / 9, i % 9).unwrap();
+        match result.rejections[i] {
+            Some(r) => assert_eq!(cell, MapCell::Rejected(r)),
+            None => assert_eq!(cell, MapCell::Value(result.metrics[i].margin)),
+        }
+    }
+    let svg = picture.to_svg().unwrap();
+    assert_no_non_finite(&svg);
+    let doc = parse(&svg);
+    assert_eq!(count(&doc, "map-cell"), 81);
+    assert_reason_legend(&doc, &result);
+    let axes = texts(&doc, "axis").join(" | ");
+    assert!(
+        axes.contains("finger[1].place.at.s (perimeter fraction)"),
+        "{axes}"
+    );
+    // Every top marker inside the plot area.
+    let area = numbers(&doc, "data-plot-area");
+    for n in doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("top-marker"))
+    {
+        let at = |k: &str| n.attribute(k).unwrap().parse::<f64>().unwrap() / 2.0;
+        let (x, y) = (at("cx"), at("cy"));
+        assert!(x >= area[0] - 1.0 && x <= area[2] + 1.0, "{x} in {area:?}");
+        assert!(y >= area[1] - 1.0 && y <= area[3] + 1.0, "{y} in {area:?}");
+    }
+    assert_eq!(count(&doc, "top-marker"), result.top.len());
+}
