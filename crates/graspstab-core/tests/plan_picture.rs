@@ -102,6 +102,30 @@ fn texts(doc: &roxmltree::Document, class: &str) -> Vec<String> {
         .collect()
 }
 
+/// A map of a two-dimensional grid of `n` points per axis: one candidate per cell, its
+/// metric or its reason (the last dimension, y, runs fastest).
+fn assert_one_cell_per_grid_point(map: &PlanMap, result: &PlanResult, n: usize) {
+    assert_eq!((map.x.cells(), map.y.cells()), (n, n));
+    for i in 0..n * n {
+        let cell = map.cell(i / n, i % n).unwrap();
+        match result.rejections[i] {
+            Some(r) => assert_eq!(cell, MapCell::Rejected(r)),
+            None => assert_eq!(cell, MapCell::Value(result.metrics[i].margin)),
+        }
+    }
+}
+
+/// The centres of the top markers in display pixels (the SVG is drawn at twice the size).
+fn marker_centres(doc: &roxmltree::Document) -> Vec<(f64, f64)> {
+    doc.descendants()
+        .filter(|n| n.attribute("class") == Some("top-marker"))
+        .map(|n| {
+            let at = |k: &str| n.attribute(k).unwrap().parse::<f64>().unwrap() / 2.0;
+            (at("cx"), at("cy"))
+        })
+        .collect()
+}
+
 /// Exactly one legend row per rejection reason that occurs, saying its count, and none
 /// for the others.
 fn assert_reason_legend(doc: &roxmltree::Document, result: &PlanResult) {
@@ -148,14 +172,7 @@ fn a_two_parameter_grid_is_a_map_of_one_cell_per_candidate_with_the_top_marked()
     let step = 90.0 * DEG / 7.0;
     assert!((map.x.edges[0] + 0.5 * step).abs() < 1e-12);
     assert!((map.x.edges[8] - 90.0 * DEG - 0.5 * step).abs() < 1e-12);
-    // One candidate per cell: its metric or its reason (the last dimension is y).
-    for i in 0..64 {
-        let cell = map.cell(i / 8, i % 8).unwrap();
-        match result.rejections[i] {
-            Some(r) => assert_eq!(cell, MapCell::Rejected(r)),
-            None => assert_eq!(cell, MapCell::Value(result.metrics[i].margin)),
-        }
-    }
+    assert_one_cell_per_grid_point(map, &result, 8);
 
     let svg = picture.to_svg().unwrap();
     assert_no_non_finite(&svg);
@@ -189,14 +206,7 @@ fn a_two_parameter_grid_is_a_map_of_one_cell_per_candidate_with_the_top_marked()
     // Each marker is where its refined tip angles are (pixels back to degrees).
     let area = numbers(&doc, "data-plot-area");
     let extent = numbers(&doc, "data-extent");
-    let markers: Vec<(f64, f64)> = doc
-        .descendants()
-        .filter(|n| n.attribute("class") == Some("top-marker"))
-        .map(|n| {
-            let a = |k: &str| n.attribute(k).unwrap().parse::<f64>().unwrap() / 2.0; // SUPERSAMPLE
-            (a("cx"), a("cy"))
-        })
-        .collect();
+    let markers = marker_centres(&doc);
     let px_per_deg = (area[2] - area[0]) / (extent[1] - extent[0]);
     for (g, m) in result.top.iter().rev().zip(&markers) {
         let x = extent[0] + (m.0 - area[0]) / (area[2] - area[0]) * (extent[1] - extent[0]);
@@ -668,13 +678,7 @@ fn an_s_range_across_the_start_point_is_one_unwrapped_axis() {
     assert!((map.x.edges[9] - (1.05 + 0.5 * step)).abs() < 1e-12);
     assert!(map.x.edges.windows(2).all(|w| w[1] > w[0]));
     // One cell per grid point, whatever side of s = 0 its value is on.
-    for i in 0..81 {
-        let cell = map.cell(i / 9, i % 9).unwrap();
-        match result.rejections[i] {
-            Some(r) => assert_eq!(cell, MapCell::Rejected(r)),
-            None => assert_eq!(cell, MapCell::Value(result.metrics[i].margin)),
-        }
-    }
+    assert_one_cell_per_grid_point(map, &result, 9);
     let svg = picture.to_svg().unwrap();
     assert_no_non_finite(&svg);
     let doc = parse(&svg);
@@ -687,12 +691,7 @@ fn an_s_range_across_the_start_point_is_one_unwrapped_axis() {
     );
     // Every top marker inside the plot area.
     let area = numbers(&doc, "data-plot-area");
-    for n in doc
-        .descendants()
-        .filter(|n| n.attribute("class") == Some("top-marker"))
-    {
-        let at = |k: &str| n.attribute(k).unwrap().parse::<f64>().unwrap() / 2.0;
-        let (x, y) = (at("cx"), at("cy"));
+    for (x, y) in marker_centres(&doc) {
         assert!(x >= area[0] - 1.0 && x <= area[2] + 1.0, "{x} in {area:?}");
         assert!(y >= area[1] - 1.0 && y <= area[3] + 1.0, "{y} in {area:?}");
     }
