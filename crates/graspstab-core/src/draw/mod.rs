@@ -9,6 +9,9 @@
 //! * [`sweep_svg`]: one panel per quantity against a varied parameter, with the
 //!   stability boundary marked — like Figs 3c-h. Fill a [`SweepPlot`] yourself, from
 //!   analyses with [`SweepPlot::from_analyses`], or by evaluating grasps with [`sweep`].
+//! * `PlanPicture` (with feature `plan`): the landscape of a grasp plan — a map of the
+//!   ranking metric over two searched outline positions, or a histogram — with the
+//!   rejections, the top grasps marked and the best drawn (`graspstab plan --picture`).
 //!
 //! Every drawn primitive of the grasp picture carries a `class` attribute (`link`,
 //! `joint`, `tip`, `force-arrow`, …, listed at [`grasp_svg`]) so that tools and tests can
@@ -29,9 +32,15 @@ mod canvas;
 mod grasp_layers;
 mod grasp_legend;
 mod grasp_picture;
+#[cfg(feature = "plan")]
+mod hatch;
 mod labels;
 mod legend;
 mod palette;
+#[cfg(feature = "plan")]
+mod plan_picture;
+#[cfg(feature = "plan")]
+mod plan_render;
 #[cfg(feature = "render")]
 mod render;
 mod scene;
@@ -42,6 +51,11 @@ mod tagged;
 mod zoom;
 
 pub use grasp_picture::grasp_svg;
+#[cfg(feature = "plan")]
+pub use plan_picture::{
+    MapAxis, MapBinning, MapCell, PlanHistogram, PlanLayout, PlanMap, PlanPicture,
+    PlanPictureOptions,
+};
 #[cfg(feature = "render")]
 pub use render::{encode_picture, svg_to_pdf, svg_to_png, PictureFormat, PNG_SCALE};
 pub use scene::{Bounds, FingerShape, JointShape, Point, Scene};
