@@ -174,9 +174,10 @@ fn a_picture_on_stdout_or_of_an_unknown_format_is_a_usage_error_before_any_work(
 
 #[test]
 fn no_progress_bar_when_stderr_is_not_a_terminal() {
-    // A search long enough for the bar (it appears after 0.5 s on a terminal).
+    // The bar would appear at once (delay 0 ms) on a terminal; stderr is a pipe here.
     let file = example("plan/yamada-example-1-plan.toml");
     let out = graspstab()
+        .env("GRASPSTAB_PROGRESS_AFTER_MS", "0")
         .args(["plan", &file.to_string_lossy()])
         .args(["--samples", "4096", "--top", "1", "--refine", "0"])
         .output()
@@ -194,13 +195,35 @@ fn no_progress_bar_when_stderr_is_not_a_terminal() {
         !stderr.contains('\r') && !stderr.contains('\u{1b}'),
         "{stderr:?}"
     );
-    let seconds: f64 = lines[0]
-        .trim_start_matches("graspstab plan: 4096 candidates in ")
-        .trim_end_matches(" s")
-        .parse()
-        .unwrap();
+}
+
+#[test]
+fn a_progress_bar_on_a_terminal() {
+    // util-linux `script` runs the command on a pseudo-terminal (stdout to /dev/null, so
+    // what the terminal shows is the bar on stderr). Debian and CI have it.
+    if std::process::Command::new("script")
+        .arg("--version")
+        .output()
+        .is_err()
+    {
+        eprintln!("skipped: no `script` (util-linux) to make a pseudo-terminal");
+        return;
+    }
+    let bin = env!("CARGO_BIN_EXE_graspstab");
+    let file = example("plan/yamada-example-1-plan.toml");
+    let command = format!(
+        "GRASPSTAB_PROGRESS_AFTER_MS=0 '{bin}' plan '{}' --samples 4096 --refine 0 > /dev/null",
+        file.display()
+    );
+    let out = std::process::Command::new("script")
+        .args(["-qec", &command, "/dev/null"])
+        .output()
+        .expect("script runs");
+    assert!(out.status.success(), "{out:?}");
+    let shown = String::from_utf8_lossy(&out.stdout);
+    assert!(shown.contains("/4096 candidates"), "{shown:?}");
     assert!(
-        seconds > 0.5,
-        "the search took {seconds} s: too short to test the bar"
+        shown.contains("graspstab plan: 4096 candidates in "),
+        "{shown:?}"
     );
 }
