@@ -177,8 +177,10 @@ impl Drawn {
                     || inside(pts, (0.5 * (r[0] + r[2]), 0.5 * (r[1] + r[3])))
             }
             Drawn::Disc(c, radius) => {
-                let x = c.0.clamp(r[0], r[2]);
-                let y = c.1.clamp(r[1], r[3]);
+                // max/min, not clamp: a non-finite rectangle (an overflowing label
+                // position) must not panic; it meets nothing it should not.
+                let x = c.0.max(r[0]).min(r[2]);
+                let y = c.1.max(r[1]).min(r[3]);
                 (x - c.0).powi(2) + (y - c.1).powi(2) <= radius * radius
             }
             Drawn::Box(b) => rects_meet(b, r),
@@ -202,6 +204,11 @@ mod tests {
         assert!(!inside(&square, (15.0, 25.0)));
         assert!(Drawn::Disc((12.0, 5.0), 2.5).meets(&r));
         assert!(!Drawn::Disc((13.0, 13.0), 3.0).meets(&r));
+        // A label rectangle that overflowed (hypothesis: force_scale = 5.6e306 made a force
+        // label's position inf, its rectangle NaN): no panic.
+        let nan = [f64::NAN, f64::NAN, f64::NAN, f64::NAN];
+        let _ = Drawn::Disc((1.0, 1.0), 1.0).meets(&nan);
+        let _ = Drawn::Disc((1.0, 1.0), 1.0).meets(&[f64::INFINITY, 0.0, f64::NEG_INFINITY, 1.0]);
         assert!(rects_meet(&r, &[9.0, 9.0, 12.0, 12.0]));
         assert!(!rects_meet(&r, &[10.5, 0.0, 12.0, 12.0]));
     }
