@@ -7,7 +7,7 @@
 //! every value of the other parameters (the N² candidates of two fingers on an N × N grid
 //! hold 2N placements; a finger whose place is not searched has one), so a grid plan
 //! keeps, per finger, a table indexed by the grid indices of that finger's own
-//! parameters. An entry is filled by the first candidate that needs it (any thread; the
+//! parameters (none for a finger whose places do not repeat). An entry is filled by the first candidate that needs it (any thread; the
 //! others wait for it) and restores exactly what solving again gives: the joint
 //! positions, θ_k, κ_o, the placement record and the outside check.
 
@@ -106,8 +106,12 @@ impl GridPlacements {
                     })
                     .map(|(j, _)| j)
                     .collect();
-                // At most the candidates (the grid has per_axis^dims of them).
+                // A table only where places repeat: fewer entries than candidates (a
+                // finger holding every searched dimension has a place per candidate).
                 let size = (0..dims.len()).try_fold(1usize, |s, _| s.checked_mul(per_axis))?;
+                if size >= planner.candidates {
+                    return None;
+                }
                 Some(Table {
                     dims,
                     entries: (0..size).map(|_| OnceLock::new()).collect(),
