@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{example, graspstab, stdout_of, vectors_dir};
+use common::{example, graspstab, repo_root, stdout_of, vectors_dir};
 use predicates::prelude::*;
 
 fn check_output(args: &[&str]) -> String {
@@ -149,4 +149,25 @@ fn a_joint_torque_above_its_torque_limit_is_a_warning() {
     );
     assert!(!out.contains("joint[2]: |tau_s|"), "{out}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_readme_shows_the_end_of_the_first_command_as_it_is() {
+    // The README's set-up command (`check examples/yamada-example-1.toml`) with the lines
+    // it ends with: they must be the real output's last lines.
+    let readme = std::fs::read_to_string(repo_root().join("README.md")).unwrap();
+    let after = readme
+        .split_once("ends with the answer and why:")
+        .expect("the README introduces the first command's output")
+        .1;
+    let block = after
+        .split_once("```text\n")
+        .and_then(|(_, rest)| rest.split_once("```"))
+        .expect("a text block follows")
+        .0;
+    let text = check_output(&[example("yamada-example-1.toml").to_str().unwrap()]);
+    assert!(
+        text.trim_end().ends_with(block.trim_end()),
+        "README block:\n{block}\nreal output:\n{text}"
+    );
 }
