@@ -50,3 +50,11 @@ pub(crate) fn bad_option(name: &str, got: &str, allowed: &[&str]) -> PyErr {
             .join(", ")
     ))
 }
+
+/// The name of `obj`'s type, for error messages.
+pub(crate) fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_else(|_| "?".into())
+}

@@ -31,7 +31,7 @@ use pyo3::types::{PyBool, PyDict, PyList, PyMapping, PyString, PyTuple};
 use crate::analysis::{json_to_py, PyAnalysis};
 use crate::arrays::{array, float_input, Expected};
 use crate::build::PYTHON_ORIGIN;
-use crate::errors::{bad_option, file_error, key_error};
+use crate::errors::{bad_option, file_error, key_error, type_name};
 use crate::grasp::{placement_dicts, PyGrasp};
 
 /// Where the plan's grasp came from (kept to pickle the plan).
@@ -91,65 +91,22 @@ struct Built {
     args: Args,
 }
 
-/// A count or index argument (`samples`, `top`, `refine`, `seed`, `start`, ...) from a
-/// Python int (or an object with `__index__`, a NumPy integer say), converted by hand so
-/// that a negative or too large value is a `GraspError` (a `ValueError`) naming the
-/// argument rather than an `OverflowError`; a bool or a non-integer is a `TypeError`.
-/// `None` (or no argument) is `default`.
-fn int_arg(
-    py: Python<'_>,
-    name: &str,
-    obj: Option<&Bound<'_, PyAny>>,
-    default: u64,
-) -> PyResult<u64> {
-    let Some(obj) = obj.filter(|o| !o.is_none()) else {
-        return Ok(default);
-    };
-    if obj.is_instance_of::<PyBool>() {
-        return Err(PyTypeError::new_err(format!(
-            "{name} must be an integer, not a bool"
-        )));
+/// An optional count argument: `None` (or no argument) is `default`, anything else goes
+/// through [`crate::counts::count`] (at most `u64::MAX`).
+fn int_arg(name: &str, obj: Option<&Bound<'_, PyAny>>, default: u64) -> PyResult<u64> {
+    match obj.filter(|o| !o.is_none()) {
+        Some(obj) => crate::counts::count(obj, name, u64::MAX),
+        None => Ok(default),
     }
-    let index = py
-        .import("operator")?
-        .call_method1("index", (obj,))
-        .map_err(|_| {
-            PyTypeError::new_err(format!("{name} must be an integer, got {}", type_name(obj)))
-        })?;
-    if index.lt(0)? {
-        return Err(key_error(
-            py,
-            PYTHON_ORIGIN,
-            name,
-            format!("must be an integer >= 0, not {index}"),
-        ));
-    }
-    index.extract::<u64>().map_err(|_| {
-        key_error(
-            py,
-            PYTHON_ORIGIN,
-            name,
-            format!("must be at most {}, not {index}", u64::MAX),
-        )
-    })
 }
 
 /// [`int_arg`] as a `usize`.
-fn count_arg(
-    py: Python<'_>,
-    name: &str,
-    obj: Option<&Bound<'_, PyAny>>,
-    default: usize,
-) -> PyResult<usize> {
-    let v = int_arg(py, name, obj, default as u64)?;
-    usize::try_from(v).map_err(|_| {
-        key_error(
-            py,
-            PYTHON_ORIGIN,
-            name,
-            format!("must be at most {}, not {v}", usize::MAX),
-        )
-    })
+fn count_arg(name: &str, obj: Option<&Bound<'_, PyAny>>, default: usize) -> PyResult<usize> {
+    match obj.filter(|o| !o.is_none()) {
+        // Lossless: usize is at most 64 bits wide, and the value at most usize::MAX.
+        Some(obj) => crate::counts::count(obj, name, usize::MAX as u64).map(|v| v as usize),
+        None => Ok(default),
+    }
 }
 
 /// The `ranges` mapping as (key, span) pairs, in its order.
@@ -182,13 +139,6 @@ fn parse_ranges(
         out.push((key, span));
     }
     Ok(out)
-}
-
-fn type_name(obj: &Bound<'_, PyAny>) -> String {
-    obj.get_type()
-        .name()
-        .map(|n| n.to_string())
-        .unwrap_or_else(|_| "?".into())
 }
 
 /// A number (not a bool, not a string).
@@ -396,13 +346,13 @@ fn build(
     };
     let defaults = PlanOptions::default();
     let args = Args {
-        samples: count_arg(py, "samples", samples, defaults.samples)?,
-        top: count_arg(py, "top", top, defaults.top)?,
-        seed: int_arg(py, "seed", seed, defaults.seed)?,
+        samples: count_arg("samples", samples, defaults.samples)?,
+        top: count_arg("top", top, defaults.top)?,
+        seed: int_arg("seed", seed, defaults.seed)?,
         length,
         mu,
         rank: parse_rank(rank)?,
-        refine: count_arg(py, "refine", refine, defaults.refine_evaluations)?,
+        refine: count_arg("refine", refine, defaults.refine_evaluations)?,
         sampling: parse_sampling(sampling)?,
     };
     let ranges = parse_ranges(py, ranges)?;
@@ -565,8 +515,8 @@ impl PyPlanner {
         start: Option<&Bound<'_, PyAny>>,
         stop: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyPlanSamples> {
-        let start = count_arg(py, "start", start, 0)?;
-        let stop = count_arg(py, "stop", stop, usize::MAX)?;
+        let start = count_arg("start", start, 0)?;
+        let stop = count_arg("stop", stop, usize::MAX)?;
         let built = &self.built;
         let samples = py.allow_threads(|| built.planner.sample(start..stop));
         Ok(PyPlanSamples {

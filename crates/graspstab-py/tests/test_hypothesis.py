@@ -438,7 +438,7 @@ def test_boundaries_of_any_interval(examples: List[gs.Grasp], data: st.DataObjec
 @given(data=st.data())
 def test_negative_counts_are_value_errors(examples: List[gs.Grasp], data: st.DataObject) -> None:
     """Integers out of range for the count arguments (negative, beyond 64 bits) are a
-    ValueError naming the argument, not pyo3's OverflowError."""
+    GraspError (a ValueError) keyed by the argument, not pyo3's OverflowError."""
     g = examples[0]
     count = data.draw(st.integers(max_value=-1) | st.integers(min_value=2**64))
     calls: List[Tuple[str, Callable[[], Any]]] = [
@@ -451,5 +451,8 @@ def test_negative_counts_are_value_errors(examples: List[gs.Grasp], data: st.Dat
         ("n", lambda: gs.Shape.circle(0.05).polyline(count)),
     ]
     for name, f in calls:
-        with pytest.raises(ValueError, match=rf"^{name} must be an integer in 0\.\.=\d+ \(got {count}\)$"):
+        with pytest.raises(gs.GraspError) as e:
             f()
+        assert isinstance(e.value, ValueError) and not isinstance(e.value, OverflowError)
+        assert e.value.key == name, e.value
+        assert re.fullmatch(rf"must be an integer in 0\.\.=\d+ \((>= 0|at most \d+)\), not {count}", e.value.reason), e.value
