@@ -169,13 +169,16 @@ pub fn stability_boundaries(
         evaluations: 0,
     };
     let n = options.samples;
-    // Both ends exactly (the last value is `upper` itself, not a rounded sum).
+    // Both ends exactly (the last value is `upper` itself, not a rounded sum). The
+    // fraction is formed first: the width is finite (checked), but the width times the
+    // index need not be, near f64::MAX.
     let grid: Vec<f64> = (0..n)
         .map(|i| {
             if i + 1 == n {
                 upper
             } else {
-                lower + (upper - lower) * (i as f64) / ((n - 1) as f64)
+                let v = lower + (upper - lower) * (i as f64 / (n - 1) as f64);
+                v.clamp(lower, upper)
             }
         })
         .collect();
@@ -190,7 +193,7 @@ pub fn stability_boundaries(
     let mut boundaries = Vec::new();
     while let Some((mut below, mut above)) = brackets.pop() {
         loop {
-            let mid = 0.5 * (below.value + above.value);
+            let mid = midpoint(below.value, above.value);
             let resolution = width.max(4.0 * f64::EPSILON * mid.abs());
             if above.value - below.value <= resolution || mid <= below.value || mid >= above.value {
                 break;
@@ -208,7 +211,7 @@ pub fn stability_boundaries(
             }
         }
         boundaries.push(Boundary {
-            value: 0.5 * (below.value + above.value),
+            value: midpoint(below.value, above.value),
             below,
             above,
         });
@@ -223,6 +226,12 @@ pub fn stability_boundaries(
         boundaries,
         evaluations: probe.evaluations,
     })
+}
+
+/// The midpoint of `a < b`, finite whenever `b - a` is (the sum `a + b` overflows when
+/// both are near ±f64::MAX).
+fn midpoint(a: f64, b: f64) -> f64 {
+    a + 0.5 * (b - a)
 }
 
 /// The checks of [`stability_boundaries`] on its numeric arguments, with the reason of

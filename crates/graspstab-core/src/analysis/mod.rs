@@ -25,6 +25,8 @@ pub use grasp::{analyse, object_gravity_terms, Evaluator, GraspAnalysis, Reason,
 pub use validate::validate;
 
 pub(crate) use chain::Chain3;
+// The force optimiser's per-finger pieces (optimize::pieces) analyse fingers one by one.
+#[cfg(feature = "optimize")]
 pub(crate) use finger::analyse_finger3;
 pub(crate) use finger::{
     b_transpose_times, contact_matrix_transpose_times, curvature_block, times_b,
