@@ -100,14 +100,6 @@ pub(super) fn read_shape(r: &mut Reader, object: &Table) -> Res<Option<Shape>> {
         }
         _ => Shape::spline(&points(r)?),
     };
-    let built = built.and_then(|shape| {
-        let (size, perimeter) = (shape.size(), shape.perimeter());
-        if size.is_finite() && perimeter.is_finite() {
-            Ok(shape)
-        } else {
-            Err(ShapeError::TooLarge { size, perimeter })
-        }
-    });
     built.map(Some).map_err(|e| {
         let key = t.child(key_of(&e, kind));
         let span = t

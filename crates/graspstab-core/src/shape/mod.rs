@@ -94,8 +94,9 @@ pub enum ShapeError {
         /// Its value.
         value: f64,
     },
-    /// The outline is so large that its size R or its perimeter overflows.
-    #[error("the outline is too large: its size R ({size:e} m) or perimeter ({perimeter:e} m) is not a finite number")]
+    /// The outline is so large that its size R or its perimeter overflows (finite
+    /// coordinates whose differences do not fit in an f64, say).
+    #[error("the outline is too large: its size R ({size:e} m) or perimeter ({perimeter:e} m) is not a finite number > 0")]
     TooLarge {
         /// R, the largest distance from the origin to the outline.
         size: f64,
@@ -305,6 +306,17 @@ fn corner_radius_checked(r: f64) -> Result<f64, ShapeError> {
     }
 }
 
+/// `shape`, if its size R and perimeter are finite and positive: every constructor ends
+/// here, so no outline whose arithmetic overflowed reaches a caller.
+fn checked(shape: Shape) -> Result<Shape, ShapeError> {
+    let (size, perimeter) = (shape.size(), shape.perimeter());
+    if size.is_finite() && size > 0.0 && perimeter.is_finite() && perimeter > 0.0 {
+        Ok(shape)
+    } else {
+        Err(ShapeError::TooLarge { size, perimeter })
+    }
+}
+
 fn points_checked(
     points: &[[f64; 2]],
     kind: &'static str,
@@ -409,7 +421,7 @@ impl Shape {
             )],
             true,
         );
-        Ok(Shape::Circle(Circle { radius, outline }))
+        checked(Shape::Circle(Circle { radius, outline }))
     }
 
     /// An ellipse with semi-axes `a` along x and `b` along y (both > 0), centred on the origin.
@@ -423,7 +435,7 @@ impl Shape {
         let b = positive("semi_axes[1]", b)?;
         let curve = EllipseCurve { a, b };
         let data = curve.data();
-        Ok(Shape::Ellipse(Ellipse { curve, data }))
+        checked(Shape::Ellipse(Ellipse { curve, data }))
     }
 
     /// A stadium: semicircles of `radius` (> 0) centred at (±`length`/2, 0) (`length` > 0),
@@ -462,7 +474,7 @@ impl Shape {
             ],
             true,
         );
-        Ok(Shape::Stadium(Stadium {
+        checked(Shape::Stadium(Stadium {
             length,
             radius,
             outline,
@@ -519,7 +531,7 @@ impl Shape {
             ],
             true,
         );
-        Ok(Shape::Rectangle(Rectangle {
+        checked(Shape::Rectangle(Rectangle {
             size: [w, h],
             corner_radius: r,
             outline,
@@ -635,7 +647,7 @@ impl Shape {
             }
         }
         let convex = turn.iter().all(|&t| t >= 0.0);
-        Ok(Shape::Polygon(Polygon {
+        checked(Shape::Polygon(Polygon {
             points: pts,
             corner_radius: r,
             outline: Piecewise::new(pieces, convex),
@@ -675,7 +687,7 @@ impl Shape {
             .map(|i| (pts[(i + 1) % n] - pts[i]).norm())
             .fold(f64::INFINITY, f64::min);
         let size = data.farthest(&curve);
-        Ok(Shape::Spline(Spline {
+        checked(Shape::Spline(Spline {
             points: pts,
             curve,
             data,

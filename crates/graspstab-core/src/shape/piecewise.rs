@@ -228,12 +228,13 @@ pub(crate) struct Piecewise {
 pub(crate) const CORNER_TOLERANCE: f64 = 1e-12;
 
 impl Piecewise {
-    /// Pieces with zero length are dropped; `sharp[i]` tells whether the join before
-    /// piece i is a corner.
+    /// Pieces with zero length are dropped (a NaN length is kept, so the perimeter is
+    /// NaN and the shape's constructor refuses it); `sharp[i]` tells whether the join
+    /// before piece i is a corner.
     pub(crate) fn new(pieces: Vec<(Piece, bool)>, convex: bool) -> Piecewise {
         let pieces: Vec<(Piece, bool)> = pieces
             .into_iter()
-            .filter(|(p, _)| p.length() > 0.0)
+            .filter(|(p, _)| p.length() != 0.0)
             .collect();
         let mut starts = Vec::with_capacity(pieces.len());
         let mut total = 0.0;

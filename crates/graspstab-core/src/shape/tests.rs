@@ -619,6 +619,24 @@ fn every_shape_error() {
     );
     let big = Shape::polygon(&[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], 0.5).unwrap_err();
     assert!(matches!(big, E::CornerRadiusTooLarge { .. }), "{big}");
+    // Finite numbers whose outline overflows (found by the structured fuzz target: a
+    // polygon whose edges' lengths overflowed kept no piece, and placing on it panicked).
+    let m = f64::MAX;
+    for (what, built) in [
+        ("polygon", Shape::polygon(&[[-m, 0.0], [m, 0.0], [0.0, m]], 0.0)),
+        ("filleted polygon", Shape::polygon(&[[-m, -m], [m, -m], [0.0, m]], 1.0)),
+        ("circle", Shape::circle(1e308)),
+        ("ellipse", Shape::ellipse(1e308, 1.0)),
+        ("stadium", Shape::stadium(m, 1.0)),
+        ("rectangle", Shape::rectangle(m, m, 0.0)),
+        ("spline", Shape::spline(&[[m, 0.0], [0.0, m], [-m, 0.0], [0.0, -m]])),
+    ] {
+        assert!(
+            matches!(built, Err(E::TooLarge { .. }) | Err(E::NotCounterClockwise { .. })),
+            "{what}: {built:?}"
+        );
+    }
+    assert!(matches!(Shape::circle(1e307), Ok(c) if c.perimeter().is_finite()));
     let sq = Shape::rectangle(1.0, 1.0, 0.0).unwrap();
     assert_eq!(sq.at_s(1.0), Err(E::SOutOfRange { s: 1.0 }));
     assert!(matches!(sq.at_s(-1e-300), Err(E::SOutOfRange { .. })));
