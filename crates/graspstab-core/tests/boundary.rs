@@ -279,7 +279,10 @@ fn intervals_near_the_largest_float_stay_inside_their_ends() {
         let b = stability_boundaries(&file, "object.mass", from, to, &options).unwrap();
         for edge in &b.boundaries {
             for v in [edge.value, edge.below.value, edge.above.value] {
-                assert!(v.is_finite() && from <= v && v <= to, "{v} in [{from}, {to}]");
+                assert!(
+                    v.is_finite() && from <= v && v <= to,
+                    "{v} in [{from}, {to}]"
+                );
             }
             assert_ne!(edge.below.state, edge.above.state);
         }

@@ -376,16 +376,27 @@ fn away_normal(line: &[Point; 2], object: &Point) -> Vector2<f64> {
     }
 }
 
-/// Slanted strokes every `0.15 size` along `line`, towards `normal`.
+/// At most this many strokes hatch one palm line: a palm many times longer than the
+/// grasp's size (a finger base far away) is drawn with sparser strokes, not with
+/// millions of them.
+const MAX_HATCH_STROKES: usize = 256;
+
+/// Slanted strokes every `0.15 size` along `line` (sparser on a line longer than
+/// [`MAX_HATCH_STROKES`] of those), towards `normal`.
 fn hatch(line: &[Point; 2], normal: &Vector2<f64>, size: f64) -> Vec<[Point; 2]> {
     let [a, b] = *line;
     let len = (b - a).norm();
-    if !(len > 0.0) {
+    if !(len > 0.0 && len.is_finite()) {
         return Vec::new();
     }
     let dir = (b - a) / len;
-    let step = 0.15 * size;
-    let count = (len / step).floor() as usize;
+    let mut step = 0.15 * size;
+    let mut count = (len / step).floor();
+    if !(count <= MAX_HATCH_STROKES as f64) {
+        count = MAX_HATCH_STROKES as f64;
+        step = len / count;
+    }
+    let count = count as usize;
     (0..=count)
         .map(|i| {
             let p = a + dir * (i as f64 * step);
@@ -403,4 +414,33 @@ pub(crate) fn translational_block_in_base(
     let sym = 0.5 * (block + block.transpose());
     let r = object_pose.rotation();
     r * sym * r.transpose()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_palm_line_far_longer_than_the_grasp_gets_a_bounded_hatch() {
+        // Found by the structured fuzz target: a finger base 1e16 sizes away asked for
+        // 1e17 strokes (an allocation of 1.5e16 bytes).
+        let line = [Point::new(0.0, 0.0), Point::new(1e16, 0.0)];
+        let strokes = hatch(&line, &Vector2::new(0.0, 1.0), 1.0);
+        assert_eq!(strokes.len(), MAX_HATCH_STROKES + 1);
+        assert_eq!(strokes[MAX_HATCH_STROKES][0], line[1]);
+        // An ordinary palm keeps its spacing of 0.15 size.
+        let short = hatch(
+            &[Point::new(0.0, 0.0), Point::new(1.0, 0.0)],
+            &Vector2::y(),
+            1.0,
+        );
+        assert_eq!(short.len(), 7);
+        assert!((short[1][0].x - 0.15).abs() < 1e-15);
+        let inf = hatch(
+            &[Point::new(0.0, 0.0), Point::new(f64::MAX, f64::MAX)],
+            &Vector2::y(),
+            1.0,
+        );
+        assert!(inf.is_empty());
+    }
 }

@@ -623,16 +623,28 @@ fn every_shape_error() {
     // polygon whose edges' lengths overflowed kept no piece, and placing on it panicked).
     let m = f64::MAX;
     for (what, built) in [
-        ("polygon", Shape::polygon(&[[-m, 0.0], [m, 0.0], [0.0, m]], 0.0)),
-        ("filleted polygon", Shape::polygon(&[[-m, -m], [m, -m], [0.0, m]], 1.0)),
+        (
+            "polygon",
+            Shape::polygon(&[[-m, 0.0], [m, 0.0], [0.0, m]], 0.0),
+        ),
+        (
+            "filleted polygon",
+            Shape::polygon(&[[-m, -m], [m, -m], [0.0, m]], 1.0),
+        ),
         ("circle", Shape::circle(1e308)),
         ("ellipse", Shape::ellipse(1e308, 1.0)),
         ("stadium", Shape::stadium(m, 1.0)),
         ("rectangle", Shape::rectangle(m, m, 0.0)),
-        ("spline", Shape::spline(&[[m, 0.0], [0.0, m], [-m, 0.0], [0.0, -m]])),
+        (
+            "spline",
+            Shape::spline(&[[m, 0.0], [0.0, m], [-m, 0.0], [0.0, -m]]),
+        ),
     ] {
         assert!(
-            matches!(built, Err(E::TooLarge { .. }) | Err(E::NotCounterClockwise { .. })),
+            matches!(
+                built,
+                Err(E::TooLarge { .. }) | Err(E::NotCounterClockwise { .. })
+            ),
             "{what}: {built:?}"
         );
     }
