@@ -9,6 +9,14 @@
 #   scripts/fuzz.sh 600 structured     # one target
 #   FUZZ_SANITIZER=address scripts/fuzz.sh 60   # with AddressSanitizer (slower)
 #   FUZZ_TIMEOUT=10 nice -n 19 scripts/fuzz.sh 3600  # on a loaded machine (see below)
+#   FUZZ_FORK=2 scripts/fuzz.sh 3600 structured     # two fuzzing processes (libFuzzer -fork)
+#
+# `structured` is built without libFuzzer's comparison tracing (--no-trace-compares, its
+# own build in fuzz/target/no-trace-compares/): its input is `arbitrary`-derived, so the
+# magic values that tracing finds are enum tags and lengths that edge coverage already
+# tells apart, and the tracing callbacks (every integer comparison, every slice iterator
+# step) took 2.2x the time of the target itself. The byte-level targets keep it (key
+# names, number syntax).
 #
 # The timeout is wall-clock time: on a machine busy with other work a niced fuzzer can be
 # descheduled for over a second, which libFuzzer reports as a timeout. FUZZ_TIMEOUT raises
@@ -46,8 +54,27 @@ fi
 ALL=(grasp_file constant_force_file structured cli_specs)
 if [ $# -gt 0 ]; then TARGETS=("$@"); else TARGETS=("${ALL[@]}"); fi
 
-# -a: debug assertions and overflow checks on, as in the test profile.
-cargo +nightly fuzz build -s "$SANITIZER" -a
+FORK=${FUZZ_FORK:-0}
+if ! [[ "$FORK" =~ ^[0-9]+$ ]]; then
+    echo "FUZZ_FORK must be a whole number of processes (0: no fork mode), got '$FORK'" >&2
+    exit 2
+fi
+fork=()
+if [ "$FORK" -gt 0 ]; then fork=(-fork="$FORK"); fi
+
+# The build flags of target $1 (see the top of this file).
+build_flags() {
+    # -a: debug assertions and overflow checks on, as in the test profile.
+    local flags=(-s "$SANITIZER" -a)
+    if [ "$1" = structured ]; then
+        flags+=(--no-trace-compares --target-dir target/no-trace-compares)
+    fi
+    echo "${flags[@]}"
+}
+for t in "${TARGETS[@]}"; do
+    # shellcheck disable=SC2046
+    cargo +nightly fuzz build $(build_flags "$t") "$t"
+done
 
 failed=()
 mkdir -p target/logs
@@ -55,11 +82,12 @@ for t in "${TARGETS[@]}"; do
     mkdir -p "target/corpus/$t" "corpus/$t" "artifacts/$t"
     log="target/logs/$t.log"
     echo "== $t: ${SECS}s (log $log)"
-    if cargo +nightly fuzz run -s "$SANITIZER" -a "$t" "target/corpus/$t" "corpus/$t" -- \
+    # shellcheck disable=SC2046
+    if cargo +nightly fuzz run $(build_flags "$t") "$t" "target/corpus/$t" "corpus/$t" -- \
         -max_total_time="$SECS" -timeout="$TIMEOUT" -report_slow_units=1 \
-        -rss_limit_mb=2048 -print_final_stats=1 \
+        -rss_limit_mb=2048 -print_final_stats=1 "${fork[@]}" \
         > "$log" 2>&1; then
-        grep -E '^#[0-9]+.*(DONE|pulse)' "$log" | tail -1 || true
+        grep -E '^#[0-9]+' "$log" | tail -1 || true
         grep -E 'stat::number_of_executed_units|stat::peak_rss_mb' "$log" || true
         grep -E '^Slowest unit' "$log" | tail -3 || true
     else
