@@ -148,15 +148,25 @@ impl CurveData {
     }
 }
 
+/// Golden-section steps that narrow a bracket to 1e-13 of its width: R^63 < 1e-13 in
+/// exact arithmetic; the spare steps allow for rounding.
+const GOLDEN_STEPS: usize = 80;
+
 /// Golden-section search for the maximum of a unimodal `f` on [a, b]: (argmax, max),
-/// bracket narrowed to 1e-13 of its width.
+/// bracket narrowed to 1e-13 of its width, or as far as [`GOLDEN_STEPS`] steps narrow
+/// it: a bracket a few ulps wide at parameters far larger than its width stops
+/// shrinking in floating point (found by the structured fuzz target: a spline with one
+/// short chord among long ones searched forever).
 pub(crate) fn golden_max<F: Fn(f64) -> f64>(f: &F, mut a: f64, mut b: f64) -> (f64, f64) {
     const R: f64 = 0.618_033_988_749_894_8;
     let width = b - a;
     let mut c = b - R * (b - a);
     let mut d = a + R * (b - a);
     let (mut fc, mut fd) = (f(c), f(d));
-    while b - a > 1e-13 * width {
+    for _ in 0..GOLDEN_STEPS {
+        if !(b - a > 1e-13 * width) {
+            break;
+        }
         if fc >= fd {
             b = d;
             d = c;

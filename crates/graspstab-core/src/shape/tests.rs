@@ -672,3 +672,14 @@ fn every_shape_error() {
         assert!(!e.to_string().is_empty());
     }
 }
+
+#[test]
+fn golden_section_ends_on_a_bracket_too_narrow_for_its_parameters() {
+    // 1e-13 of this bracket's width is below one ulp of its ends: the bracket stops
+    // shrinking in floating point, and the search used to loop forever.
+    let (a, b) = (1e20, 1e20 + 1e5);
+    let (u, v) = golden_max(&|u: f64| -(u - (a + 3e4)).powi(2), a, b);
+    assert!((a..=b).contains(&u), "{u}");
+    assert!((u - (a + 3e4)).abs() <= 1e5 * 1e-12 + 4.0 * 16384.0, "{u}");
+    assert!(v <= 0.0);
+}
