@@ -9,7 +9,7 @@
 #   scripts/fuzz.sh 600 structured     # one target
 #   FUZZ_SANITIZER=address scripts/fuzz.sh 60   # with AddressSanitizer (slower)
 #   FUZZ_TIMEOUT=10 nice -n 19 scripts/fuzz.sh 3600  # on a loaded machine (see below)
-#   FUZZ_FORK=2 scripts/fuzz.sh 3600 structured     # two fuzzing processes (libFuzzer -fork)
+#   FUZZ_JOBS=2 scripts/fuzz.sh 3600 structured     # two fuzzers sharing one corpus
 #
 # `structured` is built without libFuzzer's comparison tracing (--no-trace-compares, its
 # own build in fuzz/target/no-trace-compares/): its input is `arbitrary`-derived, so the
@@ -54,13 +54,14 @@ fi
 ALL=(grasp_file constant_force_file structured cli_specs)
 if [ $# -gt 0 ]; then TARGETS=("$@"); else TARGETS=("${ALL[@]}"); fi
 
-FORK=${FUZZ_FORK:-0}
-if ! [[ "$FORK" =~ ^[0-9]+$ ]]; then
-    echo "FUZZ_FORK must be a whole number of processes (0: no fork mode), got '$FORK'" >&2
+# FUZZ_JOBS fuzzers per target at once, on one corpus directory (each reloads what the
+# others add, libFuzzer's -reload). Not libFuzzer's -fork: its restarts and merges gave
+# half the executions per CPU second here.
+JOBS=${FUZZ_JOBS:-1}
+if ! [[ "$JOBS" =~ ^[0-9]+$ ]] || [ "$JOBS" -lt 1 ]; then
+    echo "FUZZ_JOBS must be a whole number of processes >= 1, got '$JOBS'" >&2
     exit 2
 fi
-fork=()
-if [ "$FORK" -gt 0 ]; then fork=(-fork="$FORK"); fi
 
 # The build flags of target $1 (see the top of this file).
 build_flags() {
@@ -80,21 +81,33 @@ failed=()
 mkdir -p target/logs
 for t in "${TARGETS[@]}"; do
     mkdir -p "target/corpus/$t" "corpus/$t" "artifacts/$t"
-    log="target/logs/$t.log"
-    echo "== $t: ${SECS}s (log $log)"
-    # shellcheck disable=SC2046
-    if cargo +nightly fuzz run $(build_flags "$t") "$t" "target/corpus/$t" "corpus/$t" -- \
-        -max_total_time="$SECS" -timeout="$TIMEOUT" -report_slow_units=1 \
-        -rss_limit_mb=2048 -print_final_stats=1 "${fork[@]}" \
-        > "$log" 2>&1; then
-        grep -E '^#[0-9]+' "$log" | tail -1 || true
-        grep -E 'stat::number_of_executed_units|stat::peak_rss_mb' "$log" || true
-        grep -E '^Slowest unit' "$log" | tail -3 || true
-    else
-        echo "!! $t: a finding (see $log and fuzz/artifacts/$t/)" >&2
-        grep -E 'panicked|ERROR|Test unit written' "$log" | head -5 >&2 || true
-        failed+=("$t")
-    fi
+    rm -f "target/logs/$t".*.log
+    echo "== $t: ${SECS}s, $JOBS process(es) (logs target/logs/$t.*.log)"
+    pids=()
+    for j in $(seq 1 "$JOBS"); do
+        # shellcheck disable=SC2046
+        cargo +nightly fuzz run $(build_flags "$t") "$t" "target/corpus/$t" "corpus/$t" -- \
+            -max_total_time="$SECS" -timeout="$TIMEOUT" -report_slow_units=1 \
+            -rss_limit_mb=2048 -print_final_stats=1 \
+            > "target/logs/$t.$j.log" 2>&1 &
+        pids+=($!)
+    done
+    found=0
+    for j in "${!pids[@]}"; do
+        log="target/logs/$t.$((j + 1)).log"
+        if wait "${pids[$j]}"; then
+            grep -E '^#[0-9]+.*(DONE|pulse)' "$log" | tail -1 || true
+            grep -E '^Slowest unit' "$log" | tail -3 || true
+        else
+            echo "!! $t: a finding (see $log and fuzz/artifacts/$t/)" >&2
+            grep -E 'panicked|ERROR|Test unit written' "$log" | head -5 >&2 || true
+            found=1
+        fi
+    done
+    cat "target/logs/$t".*.log | awk '/stat::number_of_executed_units/ { n += $2 }
+        /stat::peak_rss_mb/ { if ($2 > rss) rss = $2 }
+        END { printf "executions: %d, peak RSS %d MB\n", n, rss }'
+    if [ "$found" -ne 0 ]; then failed+=("$t"); fi
 done
 if [ ${#failed[@]} -gt 0 ]; then
     echo "findings in: ${failed[*]}" >&2

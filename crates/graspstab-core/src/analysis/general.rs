@@ -224,6 +224,21 @@ fn closure_bases(a: &DMatrix<f64>, length: f64, finger: &str) -> Result<ClosureB
         scaled[(0, c)] /= length;
         scaled[(1, c)] /= length;
     }
+    // Finite inputs can overflow the kinematics; the SVD of a non-finite matrix has no
+    // meaning (and nalgebra's panics sorting NaN singular values). The caller names the
+    // largest input (`overflow_error`). Dividing by the largest entry first keeps the
+    // SVD itself from overflowing on large finite entries (rcond does not change).
+    let peak = scaled.amax();
+    if !peak.is_finite() {
+        return Err(GraspError::Overflow {
+            quantity: format!("finger '{finger}': the closure Jacobian A_y (eq 12)"),
+            largest_key: String::new(),
+            largest_value: f64::NAN,
+        });
+    }
+    if peak > 0.0 {
+        scaled /= peak;
+    }
     let sv = scaled.singular_values();
     let (lo, hi) = (sv.min(), sv.max());
     let rcond = if hi > 0.0 { lo / hi } else { 0.0 };
@@ -292,7 +307,9 @@ fn solve_bordered(
 ///
 /// For n = 3 the result equals the closed forms, with the α-parametrised stability
 /// condition of eqs (21), (30); for n ≠ 3 the condition is
-/// [`StabilityCondition::Tangent`]. The finger is assumed validated.
+/// [`StabilityCondition::Tangent`]. The finger is assumed validated; finite inputs
+/// whose kinematics overflow give [`GraspError::Overflow`] with an empty `largest_key`
+/// (the finger alone does not know the grasp's inputs; [`crate::analyse`] fills it in).
 pub fn analyse_finger_general(
     finger: &Finger,
     object_pose: &Pose,

@@ -450,7 +450,13 @@ fn analyse_validated(grasp: &Grasp, options: &Options, out: &mut GraspAnalysis) 
         if finger.joints.len() == 3 {
             check += analyse_finger3(finger, &object_pose, &grasp.gravity, options.terms, fa)?;
         } else {
-            analyse_finger_general(finger, &object_pose, &grasp.gravity, options.terms, fa)?;
+            analyse_finger_general(finger, &object_pose, &grasp.gravity, options.terms, fa)
+                .map_err(|e| match e {
+                    GraspError::Overflow { quantity, .. } => {
+                        super::validate::overflow_error(grasp, quantity)
+                    }
+                    e => e,
+                })?;
             for (_, values) in fa.checked_results() {
                 check += values.iter().sum::<f64>();
             }
