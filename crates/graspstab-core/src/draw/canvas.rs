@@ -13,6 +13,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::draw_error;
+use super::labels::Rect;
 use super::tagged::{TaggedSvg, Tagger};
 use crate::error::Result;
 
@@ -37,14 +38,37 @@ const BACKGROUNDS: [&str; 3] = ["object-fill", "stiffness-inset-fill", "zoom-ins
 /// The footprint of a drawn element, in display pixels.
 #[derive(Clone, Debug)]
 pub(crate) enum Drawn {
-    /// A polyline and its stroke width.
-    Path(Vec<Px>, f64),
-    /// A filled polygon.
-    Area(Vec<Px>),
+    /// A polyline, its stroke width and its points' bounding box ([`bounds`]).
+    Path(Vec<Px>, f64, Rect),
+    /// A filled polygon and its bounding box.
+    Area(Vec<Px>, Rect),
     /// A circle (filled or not) of a radius.
     Disc(Px, f64),
     /// A text's box: left, top, right, bottom.
     Box([f64; 4]),
+}
+
+/// The bounding box (left, top, right, bottom) of `points`; the whole plane when one is
+/// not finite, so the box never excludes what the exact tests would find.
+pub(crate) fn bounds(points: &[Px]) -> Rect {
+    let mut b = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for p in points {
+        if !(p.0.is_finite() && p.1.is_finite()) {
+            return [
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::INFINITY,
+            ];
+        }
+        b = [b[0].min(p.0), b[1].min(p.1), b[2].max(p.0), b[3].max(p.1)];
+    }
+    b
 }
 
 /// Where a text is anchored.
@@ -80,7 +104,10 @@ impl Canvas<'_, '_> {
         width: u32,
     ) -> Result<()> {
         self.tagger.set(Some(tag));
-        self.record(tag, Drawn::Path(points.to_vec(), width as f64));
+        self.record(
+            tag,
+            Drawn::Path(points.to_vec(), width as f64, bounds(points)),
+        );
         let pts: Vec<(i32, i32)> = points.iter().map(|p| self.px(*p)).collect();
         self.area
             .draw(&PathElement::new(
@@ -101,7 +128,10 @@ impl Canvas<'_, '_> {
         gap: u32,
     ) -> Result<()> {
         self.tagger.set(Some(tag));
-        self.record(tag, Drawn::Path(points.to_vec(), width as f64));
+        self.record(
+            tag,
+            Drawn::Path(points.to_vec(), width as f64, bounds(points)),
+        );
         let pts: Vec<(i32, i32)> = points.iter().map(|p| self.px(*p)).collect();
         self.area
             .draw(&DashedPathElement::new(
@@ -122,7 +152,7 @@ impl Canvas<'_, '_> {
         opacity: f64,
     ) -> Result<()> {
         self.tagger.set(Some(tag));
-        self.record(tag, Drawn::Area(points.to_vec()));
+        self.record(tag, Drawn::Area(points.to_vec(), bounds(points)));
         let pts: Vec<(i32, i32)> = points.iter().map(|p| self.px(*p)).collect();
         self.area
             .draw(&Polygon::new(pts, colour.mix(opacity).filled()))

@@ -114,6 +114,13 @@ fn candidates(label: &Label, hw: f64, hh: f64) -> Vec<Px> {
     out
 }
 
+/// Whether two boxes may share a point (edges included, as [`segment_meets`] counts
+/// them): false only when one lies wholly beyond the other, so a box holding a NaN (an
+/// overflowed label) goes on to the exact tests as before.
+fn touch(a: &Rect, b: &Rect) -> bool {
+    !(a[0] > b[2] || b[0] > a[2] || a[1] > b[3] || b[1] > a[3])
+}
+
 /// Whether two boxes overlap.
 pub(crate) fn rects_meet(a: &Rect, b: &Rect) -> bool {
     a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
@@ -165,16 +172,20 @@ impl Drawn {
     /// Whether this drawn element meets the box `r`.
     pub(crate) fn meets(&self, r: &Rect) -> bool {
         match self {
-            Drawn::Path(pts, width) => {
+            // The bounding box first: an outline of 720 points is tested against every
+            // candidate box of every label, and most candidates are far from most paths.
+            Drawn::Path(pts, width, bounds) => {
                 let grow = 0.5 * width;
                 let r = [r[0] - grow, r[1] - grow, r[2] + grow, r[3] + grow];
-                pts.windows(2).any(|w| segment_meets(w[0], w[1], &r))
-                    || (pts.len() == 1 && segment_meets(pts[0], pts[0], &r))
+                touch(bounds, &r)
+                    && (pts.windows(2).any(|w| segment_meets(w[0], w[1], &r))
+                        || (pts.len() == 1 && segment_meets(pts[0], pts[0], &r)))
             }
-            Drawn::Area(pts) => {
+            Drawn::Area(pts, bounds) => {
                 let n = pts.len();
-                (0..n).any(|i| segment_meets(pts[i], pts[(i + 1) % n], r))
-                    || inside(pts, (0.5 * (r[0] + r[2]), 0.5 * (r[1] + r[3])))
+                touch(bounds, r)
+                    && ((0..n).any(|i| segment_meets(pts[i], pts[(i + 1) % n], r))
+                        || inside(pts, (0.5 * (r[0] + r[2]), 0.5 * (r[1] + r[3]))))
             }
             Drawn::Disc(c, radius) => {
                 // max/min, not clamp: a non-finite rectangle (an overflowing label
