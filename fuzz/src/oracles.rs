@@ -162,13 +162,34 @@ fn draw(grasp: &Grasp, analysis: &GraspAnalysis) -> Finding {
 /// writes the angle whose (cos, sin) is the stored rotation exactly, which exists nearly
 /// always; a rotation set from an angle far outside (−π, π] may have none, and then the
 /// angle written is `atan2`'s, one or two ulps off).
+///
+/// A zero's sign is not compared (`-0.0 == 0.0`, as `Grasp`'s `PartialEq` has it; the
+/// writer may write a stiffness matrix's −0 as 0).
 pub fn same_but_rotations(a: &Grasp, b: &Grasp) -> bool {
     let (a, b) = (format!("{a:?}"), format!("{b:?}"));
     let (ra, rest_a) = rotations(&a);
     let (rb, rest_b) = rotations(&b);
-    rest_a == rest_b
+    unsigned_zeros(&rest_a) == unsigned_zeros(&rest_b)
         && ra.len() == rb.len()
         && ra.iter().zip(&rb).all(|(x, y)| (x - y).abs() <= 4e-16)
+}
+
+/// `debug` with every `-0.0` (the number, not the start of `-0.05` or `-0.0e3`) as `0.0`.
+fn unsigned_zeros(debug: &str) -> String {
+    let mut out = String::with_capacity(debug.len());
+    let mut rest = debug;
+    while let Some(at) = rest.find("-0.0") {
+        let after = &rest[at + 4..];
+        let number_goes_on = after
+            .chars()
+            .next()
+            .is_some_and(|c| c.is_ascii_digit() || c == 'e' || c == 'E');
+        out.push_str(&rest[..at]);
+        out.push_str(if number_goes_on { "-0.0" } else { "0.0" });
+        rest = after;
+    }
+    out.push_str(rest);
+    out
 }
 
 /// The numbers of every `Complex { re: .., im: .. }` of a `Debug` text, and the text

@@ -161,6 +161,13 @@ fn the_oracles_catch_what_they_are_for() {
     let mut heavier = turned(0.0);
     heavier.object.mass *= 1.0 + ulps;
     assert!(!oracles::same_but_rotations(&turned(0.0), &heavier));
+    // A zero's sign does not count (a stiffness matrix's -0.0 may be written as 0.0);
+    // -0.05 is no zero.
+    let mut signed = turned(0.0);
+    signed.fingers[0].stiffness[(0, 1)] = -0.0;
+    assert!(oracles::same_but_rotations(&turned(0.0), &signed));
+    signed.fingers[0].stiffness[(0, 1)] = -0.05;
+    assert!(!oracles::same_but_rotations(&turned(0.0), &signed));
     // An open finding is recognised by its text, nothing else is.
     for (name, text) in oracles::OPEN {
         assert_eq!(oracles::open_finding(&format!("...{text}...")), Some(*name));
