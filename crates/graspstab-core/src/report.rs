@@ -100,7 +100,9 @@ pub struct ObjectReport {
 pub struct FrictionReport {
     /// The Coulomb coefficient μ of the file.
     pub coefficient: f64,
-    /// |f_y| / (−f_x) (`f64::MAX` when the finger does not press and f_y ≠ 0).
+    /// |f_y| / (−f_x) (`f64::MAX` when the finger does not press and f_y ≠ 0, and when
+    /// the quotient overflows: a normal force below |f_y| / f64::MAX, far inside the
+    /// verdict's `no_normal_force` tolerance).
     pub ratio: f64,
     /// The verdict's test: |f_y| ≤ μ·(−f_x) + τ_f·F (no `outside_friction_cone` reason
     /// for this finger).
@@ -116,7 +118,7 @@ impl FrictionReport {
         let ratio = if f.y == 0.0 {
             0.0
         } else if f.x < 0.0 {
-            f.y.abs() / -f.x
+            (f.y.abs() / -f.x).min(f64::MAX)
         } else {
             f64::MAX
         };
