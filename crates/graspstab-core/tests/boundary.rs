@@ -266,16 +266,16 @@ fn intervals_near_the_largest_float_stay_inside_their_ends() {
     // Found by the fuzzer: the width (finite) times the sample index overflowed to inf,
     // and so did the bisection's `below + above` for two ends near -f64::MAX.
     let file = example("yamada-example-1.toml");
+    let options = BoundaryOptions {
+        samples: 8,
+        tolerance: 1e-3,
+        ..BoundaryOptions::default()
+    };
     for (from, to) in [
         (-1.7e308, 0.04),
         (-f64::MAX, -0.5 * f64::MAX),
         (0.9 * f64::MAX, f64::MAX),
     ] {
-        let options = BoundaryOptions {
-            samples: 8,
-            tolerance: 1e-3,
-            ..BoundaryOptions::default()
-        };
         let b = stability_boundaries(&file, "object.mass", from, to, &options).unwrap();
         for edge in &b.boundaries {
             for v in [edge.value, edge.below.value, edge.above.value] {
@@ -289,11 +289,6 @@ fn intervals_near_the_largest_float_stay_inside_their_ends() {
     }
     // The negative masses are invalid, the small positive ones stable: one boundary, at 0
     // within the bracket's width (1e-3 of 1.7e308).
-    let options = BoundaryOptions {
-        samples: 8,
-        tolerance: 1e-3,
-        ..BoundaryOptions::default()
-    };
     let b = stability_boundaries(&file, "object.mass", -1.7e308, 0.002, &options).unwrap();
     assert_eq!((b.at_lower, b.at_upper), (State::Invalid, State::Stable));
     assert_eq!(b.boundaries.len(), 1);
