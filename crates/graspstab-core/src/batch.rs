@@ -439,29 +439,42 @@ impl<'a> Rows<'a> {
         self.errors[i] = None;
     }
 
-    /// Row `i` (local) from lane `lane` of the lanes' `row`.
+    /// Row `i` (local) from lane `lane` of the lanes' `row`. Each output row is sliced
+    /// once (its length then known), so the stores need no bounds checks.
     #[inline(always)]
     fn write_lane<T: Real>(&mut self, i: usize, row: &Row<T>, lane: usize) {
+        let (joints, fingers) = (self.joints, self.fingers);
+        let stiffness = &mut self.stiffness[9 * i..][..9];
+        let vectors = &mut self.eigenvectors[9 * i..][..9];
+        let wrench = &mut self.wrench[3 * i..][..3];
+        let values = &mut self.eigenvalues[3 * i..][..3];
         for r in 0..3 {
             for c in 0..3 {
-                self.stiffness[9 * i + 3 * r + c] = row.stiffness[r][c].lane(lane);
-                self.eigenvectors[9 * i + 3 * r + c] = row.eigenvectors[r][c].lane(lane);
+                stiffness[3 * r + c] = row.stiffness[r][c].lane(lane);
+                vectors[3 * r + c] = row.eigenvectors[r][c].lane(lane);
             }
-            self.wrench[3 * i + r] = row.wrench[r].lane(lane);
-            self.eigenvalues[3 * i + r] = row.eigenvalues[r].lane(lane);
+            wrench[r] = row.wrench[r].lane(lane);
+            values[r] = row.eigenvalues[r].lane(lane);
         }
         let reasons = row.reason_codes(lane);
         self.stable[i] = reasons.is_empty();
         self.equilibrium[i] = T::mask_lane(row.equilibrium, lane);
         self.reasons[i] = reasons;
-        for k in 0..self.fingers {
-            for l in 0..3 {
-                self.joint_torques[self.joints * i + 3 * k + l] =
-                    row.joint_torques[k][l].lane(lane);
+        let torques = &mut self.joint_torques[joints * i..joints * (i + 1)];
+        let condition = &mut self.finger_condition_min[fingers * i..fingers * (i + 1)];
+        let forces = &mut self.forces[2 * fingers * i..2 * fingers * (i + 1)];
+        for (k, ((t, c), f)) in torques
+            .chunks_exact_mut(3)
+            .zip(condition.iter_mut())
+            .zip(forces.chunks_exact_mut(2))
+            .enumerate()
+        {
+            for (dst, src) in t.iter_mut().zip(&row.joint_torques[k]) {
+                *dst = src.lane(lane);
             }
-            self.finger_condition_min[self.fingers * i + k] = row.condition[k].lane(lane);
-            self.forces[2 * self.fingers * i + 2 * k] = row.forces[k][0].lane(lane);
-            self.forces[2 * self.fingers * i + 2 * k + 1] = row.forces[k][1].lane(lane);
+            *c = row.condition[k].lane(lane);
+            f[0] = row.forces[k][0].lane(lane);
+            f[1] = row.forces[k][1].lane(lane);
         }
         self.errors[i] = None;
     }
@@ -608,28 +621,19 @@ fn lane_rows_with<T: Real>(
     let mut start = 0;
     while start < len {
         let lanes = (len - start).min(T::LANES);
-        let sample = |lane: usize| first + start + lane.min(lanes - 1);
-        let per_joint = |values: Option<&[f64]>, default: &[f64], out: &mut [T]| {
-            for l in 0..joints {
-                out[l] = match values {
-                    Some(v) => T::from_fn(|lane| v[joints * sample(lane) + l]),
-                    None => T::splat(default[l]),
-                };
-            }
+        let group = Group {
+            first: first + start,
+            last: lanes - 1,
         };
-        per_joint(inputs.joint_positions, &default_q, &mut q);
-        per_joint(inputs.link_masses, &default_m, &mut m);
-        let per_sample = |values: Option<&[f64]>, default: f64| match values {
-            Some(v) => T::from_fn(|lane| v[sample(lane)]),
-            None => T::splat(default),
-        };
+        group.per_joint(inputs.joint_positions, &default_q[..joints], &mut q);
+        group.per_joint(inputs.link_masses, &default_m[..joints], &mut m);
         let row = kernel::evaluate(
             template,
             &Sample {
                 positions: &q[..joints],
                 link_masses: &m[..joints],
-                object_mass: per_sample(inputs.object_mass, grasp.object.mass),
-                grip: per_sample(inputs.grip, 0.0),
+                object_mass: group.per_sample(inputs.object_mass, grasp.object.mass),
+                grip: group.per_sample(inputs.grip, 0.0),
             },
         );
         for lane in 0..lanes {
@@ -640,6 +644,45 @@ fn lane_rows_with<T: Real>(
             }
         }
         start += T::LANES;
+    }
+}
+
+/// The samples `first..=first + last` of one group of lanes; lanes past `last` repeat
+/// sample `first + last`. (Methods, not closures: a closure called twice goes out of
+/// line, where the AVX2 of [`lane_rows_avx2`] does not reach.)
+#[derive(Clone, Copy)]
+struct Group {
+    first: usize,
+    last: usize,
+}
+
+impl Group {
+    /// The sample of `lane`.
+    #[inline(always)]
+    fn sample(self, lane: usize) -> usize {
+        self.first + lane.min(self.last)
+    }
+
+    /// `out[l]`, joint `l` of each lane's sample from the N × joints `values`, or
+    /// `default[l]` in every lane.
+    #[inline(always)]
+    fn per_joint<T: Real>(self, values: Option<&[f64]>, default: &[f64], out: &mut [T]) {
+        let joints = default.len();
+        for l in 0..joints {
+            out[l] = match values {
+                Some(v) => T::from_fn(|lane| v[joints * self.sample(lane) + l]),
+                None => T::splat(default[l]),
+            };
+        }
+    }
+
+    /// Each lane's value from the N `values`, or `default` in every lane.
+    #[inline(always)]
+    fn per_sample<T: Real>(self, values: Option<&[f64]>, default: f64) -> T {
+        match values {
+            Some(v) => T::from_fn(|lane| v[self.sample(lane)]),
+            None => T::splat(default),
+        }
     }
 }
 

@@ -10,7 +10,7 @@
 //! other lanes. A lane still not converged after the sweeps (not seen on finite
 //! matrices) is flagged as ill-conditioned.
 
-use super::Real;
+use super::{arr3, Real};
 
 /// A 3×3 matrix, row-major.
 pub(crate) type M3<T> = [[T; 3]; 3];
@@ -42,10 +42,11 @@ pub(crate) fn sorted_eigen3<T: Real>(m: &M3<T>, vectors: bool) -> Eigen3<T> {
             a[r][c] = half * (m[r][c] + m[c][r]);
         }
     }
-    let (values, v, unconverged) = jacobi(a, vectors);
+    let mut v = [[T::splat(0.0); 3]; 3];
+    let (values, unconverged) = jacobi(&mut a, &mut v, vectors);
     // Three compare-and-swaps, stable (like the scalar path's): ascending values.
     let mut idx_values = values;
-    let mut cols = [0usize, 1, 2].map(|c| [v[0][c], v[1][c], v[2][c]]);
+    let mut cols = arr3(|c| [v[0][c], v[1][c], v[2][c]]);
     for (p, q) in [(0, 1), (1, 2), (0, 1)] {
         let swap = idx_values[q].lt(idx_values[p]);
         let (vp, vq) = (idx_values[p], idx_values[q]);
@@ -71,9 +72,9 @@ pub(crate) fn sorted_eigen3<T: Real>(m: &M3<T>, vectors: bool) -> Eigen3<T> {
         for (c, col) in cols.iter().enumerate() {
             let norm = (col[0] * col[0] + col[1] * col[1] + col[2] * col[2]).sqrt();
             // nalgebra's `v /= norm` divides each component.
-            let unit = col.map(|x| T::select(zero.lt(norm), x / norm, x));
+            let unit = arr3(|r| T::select(zero.lt(norm), col[r] / norm, col[r]));
             // The first index of the largest magnitude (`iamax`) and its sign.
-            let mags = unit.map(T::abs);
+            let mags = arr3(|r| unit[r].abs());
             let first_is_big = mags[1].le(mags[0]) & mags[2].le(mags[0]);
             let second_is_big = !first_is_big & mags[2].le(mags[1]);
             let big = T::select(
@@ -102,19 +103,21 @@ pub(crate) fn sorted_eigen3<T: Real>(m: &M3<T>, vectors: bool) -> Eigen3<T> {
     }
 }
 
-/// Cyclic Jacobi on a symmetric `a`: (diagonal, rotations, lanes not converged).
+/// Cyclic Jacobi on a symmetric `a`, rotated in place to (nearly) diagonal; the
+/// rotations accumulate in `v` (the identity on return unless `vectors`). Returns the
+/// diagonal and the lanes not converged. (Out-parameters: matrices returned by value
+/// are copied through memory.)
 #[inline(always)]
-#[allow(clippy::type_complexity)]
-fn jacobi<T: Real>(mut a: M3<T>, vectors: bool) -> ([T; 3], M3<T>, T::Mask) {
+fn jacobi<T: Real>(a: &mut M3<T>, v: &mut M3<T>, vectors: bool) -> ([T; 3], T::Mask) {
     const PAIRS: [(usize, usize, usize); 3] = [(0, 1, 2), (0, 2, 1), (1, 2, 0)];
     let zero = T::splat(0.0);
     let one = T::splat(1.0);
-    let mut v = [[zero; 3]; 3];
     for (i, row) in v.iter_mut().enumerate() {
+        *row = [zero; 3];
         row[i] = one;
     }
     let mut norm2 = zero;
-    for row in &a {
+    for row in a.iter() {
         for x in row {
             norm2 += *x * *x;
         }
@@ -160,7 +163,7 @@ fn jacobi<T: Real>(mut a: M3<T>, vectors: bool) -> ([T; 3], M3<T>, T::Mask) {
     }
     let off2 = T::splat(2.0) * (a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2]);
     let unconverged = (eps2 * norm2).lt(off2) | !norm2.is_finite();
-    ([a[0][0], a[1][1], a[2][2]], v, unconverged)
+    ([a[0][0], a[1][1], a[2][2]], unconverged)
 }
 
 #[cfg(test)]

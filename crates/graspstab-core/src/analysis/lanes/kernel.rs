@@ -14,7 +14,7 @@
 //! path's on random batches.
 
 use super::eigen::{sorted_eigen3, M3};
-use super::Real;
+use super::{arr3, Real};
 use crate::analysis::{Options, ReasonCodes, Terms};
 use crate::model::{ContactModel, Grasp, JointKind};
 use crate::se2::{Pose, OMEGA};
@@ -340,11 +340,12 @@ fn inverse3<T: Real>(m: &M3<T>) -> (M3<T>, T) {
     (inv, det)
 }
 
-/// Forward kinematics of finger `f` (eq 3): the link frames Σ_kl and the contact frame.
+/// Forward kinematics of finger `f` (eq 3): the link frames Σ_kl into `frames` and the
+/// contact frame into `contact` (out-parameters: returned by value, the compiler copies
+/// them through memory).
 #[inline(always)]
-fn kinematics<T: Real>(f: &FingerC, q: &[T]) -> ([P<T>; 3], P<T>) {
+fn kinematics<T: Real>(f: &FingerC, q: &[T], frames: &mut [P<T>; 3], contact: &mut P<T>) {
     let mut frame = P::splat(&f.base);
-    let mut frames = [frame; 3];
     for l in 0..3 {
         let offset = P::<T>::splat(&f.offsets[l]);
         // offset · M(q): A_r(q) of a revolute joint, A_t(q u₁) of a prismatic one.
@@ -367,8 +368,7 @@ fn kinematics<T: Real>(f: &FingerC, q: &[T]) -> ([P<T>; 3], P<T>) {
         frame = frame.mul(&joint);
         frames[l] = frame;
     }
-    let contact = frame.mul(&P::splat(&f.tip));
-    (frames, contact)
+    *contact = frame.mul(&P::splat(&f.tip));
 }
 
 /// The balancing forces of [`crate::forces::balance`] for rolling contacts: the
@@ -479,9 +479,8 @@ pub(crate) fn evaluate<T: Real>(t: &Template, sample: &Sample<T>) -> Row<T> {
         y: zero,
     }; MAX_FINGERS];
     for (k, f) in t.fingers.iter().enumerate() {
-        let (fr, contact) = kinematics(f, &sample.positions[3 * k..3 * k + 3]);
-        frames[k] = fr;
-        contacts[k] = contact;
+        let q = &sample.positions[3 * k..3 * k + 3];
+        kinematics(f, q, &mut frames[k], &mut contacts[k]);
     }
     let mut forces = [[zero; 2]; MAX_FINGERS];
     if t.balanced {
@@ -514,7 +513,7 @@ pub(crate) fn evaluate<T: Real>(t: &Template, sample: &Sample<T>) -> Row<T> {
         let contact = contacts[k];
         let [fx, fy] = forces[k];
         let inv = contact.inverse();
-        let in_contact = [0, 1, 2].map(|l| inv.mul(&frames[l]));
+        let in_contact = arr3(|l| inv.mul(&frames[l]));
         // Eq (14): column l is [y, −x, 1] (revolute) or [c, s, 0] (prismatic) of Σ_kl in Σ_Lfk.
         let mut j = zeros::<T>();
         for l in 0..3 {
@@ -573,7 +572,7 @@ pub(crate) fn evaluate<T: Real>(t: &Template, sample: &Sample<T>) -> Row<T> {
             add_pattern(&mut s_g, lp, -c, &f.revolute);
         }
         // τ_sk = Jᵀ w − τ_gk (eq 41), w = [f_x, f_y, 0].
-        let tau_s = [0, 1, 2].map(|l| j[0][l] * fx + j[1][l] * fy - tau_g[l]);
+        let tau_s = arr3(|l| j[0][l] * fx + j[1][l] * fy - tau_g[l]);
         // S_Lfk (B6).
         let mut s_lf = zeros::<T>();
         for (l, p) in in_contact.iter().enumerate() {
@@ -585,7 +584,7 @@ pub(crate) fn evaluate<T: Real>(t: &Template, sample: &Sample<T>) -> Row<T> {
             add_pattern(&mut s_lf, l, -c, &f.revolute);
         }
         // Eq (19): Lfk S = J⁻ᵀ (S_k + S_g + S_Lf) J⁻¹.
-        let mut joint_space = [0, 1, 2].map(|r| [0, 1, 2].map(|c| T::splat(f.stiffness[r][c])));
+        let mut joint_space = arr3(|r| arr3(|c| T::splat(f.stiffness[r][c])));
         if t.full {
             for r in 0..3 {
                 for c in 0..3 {
@@ -616,8 +615,8 @@ pub(crate) fn evaluate<T: Real>(t: &Template, sample: &Sample<T>) -> Row<T> {
         // sb = Lfk S · B_o, sc = Lfk S · C.
         let col = |m: &M3<T>, c: usize| [m[0][c], m[1][c], m[2][c]];
         let (m0, m1, m2) = (col(&lf_s, 0), col(&lf_s, 1), col(&lf_s, 2));
-        let sb: [[T; 3]; 3] = [0, 1, 2].map(|c| {
-            [0, 1, 2].map(|r| {
+        let sb: [[T; 3]; 3] = arr3(|c| {
+            arr3(|r| {
                 let v = m0[r] * b[0][c] + m1[r] * b[1][c];
                 if c == 2 {
                     v + m2[r]
@@ -626,10 +625,7 @@ pub(crate) fn evaluate<T: Real>(t: &Template, sample: &Sample<T>) -> Row<T> {
                 }
             })
         }); // columns
-        let sc: [[T; 3]; 2] = [
-            [0, 1, 2].map(|r| -m1[r] + m2[r] * ko),
-            [0, 1, 2].map(|r| -m1[r] - m2[r] * kf),
-        ]; // columns
+        let sc: [[T; 3]; 2] = [arr3(|r| -m1[r] + m2[r] * ko), arr3(|r| -m1[r] - m2[r] * kf)]; // columns
         let mut u_ee = zeros::<T>();
         for r in 0..3 {
             for c in 0..3 {
@@ -657,13 +653,13 @@ pub(crate) fn evaluate<T: Real>(t: &Template, sample: &Sample<T>) -> Row<T> {
             ],
         ];
         // Rolling (eqs 32-34, D2): u = U_εα z, s = zᵀ U_αα z, Q = −u/s, H_k = U_εε + Q uᵀ.
-        let u = [0, 1, 2].map(|r| u_ea[r][0] - u_ea[r][1]);
+        let u = arr3(|r| u_ea[r][0] - u_ea[r][1]);
         let s = (u_aa[0][0] - u_aa[0][1]) - (u_aa[1][0] - u_aa[1][1]);
         let s_scale = u_aa[0][0].abs() + u_aa[0][1].abs() + u_aa[1][0].abs() + u_aa[1][1].abs();
         // Not finite or zero (the scalar path's errors), or too near 0 to sign alike.
         fallback =
             fallback | !s.is_finite() | s.abs().le(near * s_scale) | !T::splat(1e-300).lt(s.abs());
-        let q = u.map(|x| -x / s);
+        let q = arr3(|r| -u[r] / s);
         for r in 0..3 {
             for c in 0..3 {
                 let hk_rc = u_ee[r][c] + q[r] * u[c];

@@ -26,6 +26,22 @@ pub(crate) mod kernel;
 
 use std::ops::{Add, AddAssign, BitAnd, BitOr, Div, Mul, MulAssign, Neg, Not, Sub, SubAssign};
 
+/// `[f(0), f(1), f(2)]`, always inlined: `[0, 1, 2].map(f)` and `std::array::from_fn`
+/// go through a generic function that the compiler keeps out of line, and so compiled
+/// without the AVX2 of the batch's dispatching function (a call and a copy of the
+/// array through memory per use).
+#[inline(always)]
+pub(crate) fn arr3<T>(mut f: impl FnMut(usize) -> T) -> [T; 3] {
+    [f(0), f(1), f(2)]
+}
+
+/// `F64x4` of `f` applied to each lane, inlined (as [`arr3`]).
+macro_rules! lanes4 {
+    ($x:expr, $f:expr) => {
+        F64x4([$f($x.0[0]), $f($x.0[1]), $f($x.0[2]), $f($x.0[3])])
+    };
+}
+
 /// The scalar of the generic closed forms: `f64` or a vector of lanes.
 pub(crate) trait Real:
     Copy
@@ -277,11 +293,11 @@ impl Real for F64x4 {
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
-        F64x4(self.0.map(f64::sqrt))
+        lanes4!(self, f64::sqrt)
     }
     #[inline(always)]
     fn abs(self) -> Self {
-        F64x4(self.0.map(f64::abs))
+        lanes4!(self, f64::abs)
     }
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
