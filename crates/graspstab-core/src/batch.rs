@@ -194,6 +194,120 @@ pub fn evaluate_batch_into(
     Ok(())
 }
 
+/// A batch's result arrays owned by the caller (the arrays of an earlier result that a
+/// Python user passes back as `out=`, say), for [`evaluate_batch_into_slices`]: the rows
+/// of [`BatchResults`]' vectors of the same names, with each row's reason codes as their
+/// bits ([`ReasonCodes::bits`]). Each slice must hold N rows of its width.
+#[derive(Debug)]
+pub struct BatchSlices<'a> {
+    /// N × 9, as [`BatchResults::stiffness`].
+    pub stiffness: &'a mut [f64],
+    /// N × 3, as [`BatchResults::wrench`].
+    pub wrench: &'a mut [f64],
+    /// N × 3, as [`BatchResults::eigenvalues`].
+    pub eigenvalues: &'a mut [f64],
+    /// N × 9, as [`BatchResults::eigenvectors`].
+    pub eigenvectors: &'a mut [f64],
+    /// N, as [`BatchResults::stable`].
+    pub stable: &'a mut [bool],
+    /// N, as [`BatchResults::equilibrium`].
+    pub equilibrium: &'a mut [bool],
+    /// N, the bits of [`BatchResults::reasons`].
+    pub reasons: &'a mut [u8],
+    /// N × (total joints), as [`BatchResults::joint_torques`].
+    pub joint_torques: &'a mut [f64],
+    /// N × fingers, as [`BatchResults::finger_condition_min`].
+    pub finger_condition_min: &'a mut [f64],
+    /// N × fingers × 2, as [`BatchResults::forces`].
+    pub forces: &'a mut [f64],
+}
+
+/// Like [`evaluate_batch_into`], writing into arrays the caller owns, so that a batch
+/// repeated with new inputs reuses its memory: the same numbers, row by row. Returns the
+/// samples that failed, `(row, error)` in row order (their rows hold NaN, false and
+/// empty reasons, as in [`BatchResults`]).
+///
+/// Errors when the inputs have inconsistent shapes, or a slice does not hold N rows
+/// (named).
+///
+/// ```
+/// use graspstab_core::batch::{evaluate_batch_into_slices, BatchInputs, BatchSlices};
+/// use graspstab_core::{examples::yamada_example, Options};
+/// let grasp = yamada_example(1, 0.0).unwrap(); // 2 fingers, 6 joints
+/// let n = 3;
+/// let (mut h, mut g, mut e, mut v) = (vec![0.0; 9 * n], vec![0.0; 3 * n], vec![0.0; 3 * n], vec![0.0; 9 * n]);
+/// let (mut stable, mut equilibrium, mut reasons) = (vec![false; n], vec![false; n], vec![0u8; n]);
+/// let (mut torques, mut condition, mut forces) = (vec![0.0; 6 * n], vec![0.0; 2 * n], vec![0.0; 4 * n]);
+/// let masses = [0.0, 0.5, -1.0]; // the last one is invalid
+/// let grip = [10.0; 3];
+/// let inputs = BatchInputs { object_mass: Some(&masses), grip: Some(&grip), ..Default::default() };
+/// let out = BatchSlices {
+///     stiffness: &mut h, wrench: &mut g, eigenvalues: &mut e, eigenvectors: &mut v,
+///     stable: &mut stable, equilibrium: &mut equilibrium, reasons: &mut reasons,
+///     joint_torques: &mut torques, finger_condition_min: &mut condition, forces: &mut forces,
+/// };
+/// let failed = evaluate_batch_into_slices(&grasp, &inputs, &Options::default(), out).unwrap();
+/// assert_eq!(failed.len(), 1);
+/// assert_eq!(failed[0].0, 2);
+/// assert!(failed[0].1.to_string().contains("object.mass"));
+/// assert_eq!(stable, [true, false, false]);
+/// assert!(e[6].is_nan());
+/// ```
+pub fn evaluate_batch_into_slices(
+    grasp: &Grasp,
+    inputs: &BatchInputs,
+    options: &Options,
+    out: BatchSlices<'_>,
+) -> Result<Vec<(usize, GraspError)>> {
+    let fingers = grasp.fingers.len();
+    let joints: usize = grasp.fingers.iter().map(|f| f.joints.len()).sum();
+    let len = sample_count(inputs, joints)?;
+    let widths = [
+        ("stiffness", out.stiffness.len(), 9),
+        ("wrench", out.wrench.len(), 3),
+        ("eigenvalues", out.eigenvalues.len(), 3),
+        ("eigenvectors", out.eigenvectors.len(), 9),
+        ("stable", out.stable.len(), 1),
+        ("equilibrium", out.equilibrium.len(), 1),
+        ("reasons", out.reasons.len(), 1),
+        ("joint_torques", out.joint_torques.len(), joints),
+        (
+            "finger_condition_min",
+            out.finger_condition_min.len(),
+            fingers,
+        ),
+        ("forces", out.forces.len(), 2 * fingers),
+    ];
+    if let Some((name, got, width)) = widths.into_iter().find(|&(_, got, w)| got != len * w) {
+        return Err(GraspError::Invalid(format!(
+            "batch output `{name}` has {got} values; {len} samples need {len} × {width} = {}",
+            len * width
+        )));
+    }
+    let rows = Rows {
+        first: 0,
+        len,
+        stiffness: out.stiffness,
+        wrench: out.wrench,
+        eigenvalues: out.eigenvalues,
+        eigenvectors: out.eigenvectors,
+        stable: out.stable,
+        equilibrium: out.equilibrium,
+        reasons: Reasons::Bits(out.reasons),
+        joint_torques: out.joint_torques,
+        finger_condition_min: out.finger_condition_min,
+        forces: out.forces,
+        errors: Errors::Listed(Vec::new()),
+        joints,
+        fingers,
+    };
+    let chunks = rows.split_into(chunk_rows(len));
+    let listed = run_chunks(chunks, |rows: Rows| {
+        evaluate_chunk(grasp, inputs, options, rows)
+    });
+    Ok(listed.into_iter().flatten().collect())
+}
+
 /// Fills `out[i] = row(&mut state, i)` for every row, in chunks of consecutive rows on all
 /// cores (with the `parallel` feature; one after the other without), each chunk with its
 /// own `state = init()`: the batch machinery for per-row work that is not
@@ -240,15 +354,16 @@ pub fn map_rows_into<T, S>(
     });
 }
 
-/// Runs every chunk, on rayon's pool with the `parallel` feature.
-fn run_chunks<C: Send>(chunks: Vec<C>, run: impl Fn(C) + Sync) {
+/// Runs every chunk, on rayon's pool with the `parallel` feature; the results in chunk
+/// order.
+fn run_chunks<C: Send, R: Send>(chunks: Vec<C>, run: impl Fn(C) -> R + Sync) -> Vec<R> {
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
-        chunks.into_par_iter().for_each(&run);
+        chunks.into_par_iter().map(&run).collect()
     }
     #[cfg(not(feature = "parallel"))]
-    chunks.into_iter().for_each(run);
+    chunks.into_iter().map(run).collect()
 }
 
 /// N from the given inputs, checking that they agree.
@@ -307,13 +422,71 @@ struct Rows<'a> {
     eigenvectors: &'a mut [f64],
     stable: &'a mut [bool],
     equilibrium: &'a mut [bool],
-    reasons: &'a mut [ReasonCodes],
+    reasons: Reasons<'a>,
     joint_torques: &'a mut [f64],
     finger_condition_min: &'a mut [f64],
     forces: &'a mut [f64],
-    errors: &'a mut [Option<GraspError>],
+    errors: Errors<'a>,
     joints: usize,
     fingers: usize,
+}
+
+/// Where [`Rows`] writes the reason codes: [`BatchResults::reasons`], or their bits
+/// ([`BatchSlices::reasons`]).
+enum Reasons<'a> {
+    Codes(&'a mut [ReasonCodes]),
+    Bits(&'a mut [u8]),
+}
+
+impl<'a> Reasons<'a> {
+    #[inline(always)]
+    fn set(&mut self, i: usize, codes: ReasonCodes) {
+        match self {
+            Reasons::Codes(c) => c[i] = codes,
+            Reasons::Bits(b) => b[i] = codes.bits(),
+        }
+    }
+
+    fn split_at(self, rows: usize) -> (Self, Self) {
+        match self {
+            Reasons::Codes(c) => {
+                let (a, b) = c.split_at_mut(rows);
+                (Reasons::Codes(a), Reasons::Codes(b))
+            }
+            Reasons::Bits(c) => {
+                let (a, b) = c.split_at_mut(rows);
+                (Reasons::Bits(a), Reasons::Bits(b))
+            }
+        }
+    }
+}
+
+/// Where [`Rows`] puts the errors: one slot per row ([`BatchResults::errors`]), or a list
+/// of the failed rows (global row, error) in row order ([`evaluate_batch_into_slices`]).
+enum Errors<'a> {
+    Slots(&'a mut [Option<GraspError>]),
+    Listed(Vec<(usize, GraspError)>),
+}
+
+impl<'a> Errors<'a> {
+    /// The first `rows` rows and the rest (a list is split before anything is listed).
+    fn split_at(self, rows: usize) -> (Self, Self) {
+        match self {
+            Errors::Slots(e) => {
+                let (a, b) = e.split_at_mut(rows);
+                (Errors::Slots(a), Errors::Slots(b))
+            }
+            Errors::Listed(_) => (Errors::Listed(Vec::new()), Errors::Listed(Vec::new())),
+        }
+    }
+
+    /// The listed errors (none with slots: they are in the slots).
+    fn into_listed(self) -> Vec<(usize, GraspError)> {
+        match self {
+            Errors::Slots(_) => Vec::new(),
+            Errors::Listed(list) => list,
+        }
+    }
 }
 
 impl<'a> Rows<'a> {
@@ -327,11 +500,11 @@ impl<'a> Rows<'a> {
             eigenvectors: &mut r.eigenvectors,
             stable: &mut r.stable,
             equilibrium: &mut r.equilibrium,
-            reasons: &mut r.reasons,
+            reasons: Reasons::Codes(&mut r.reasons),
             joint_torques: &mut r.joint_torques,
             finger_condition_min: &mut r.finger_condition_min,
             forces: &mut r.forces,
-            errors: &mut r.errors,
+            errors: Errors::Slots(&mut r.errors),
             joints: r.joints,
             fingers: r.fingers,
         }
@@ -345,11 +518,11 @@ impl<'a> Rows<'a> {
         let (v0, v1) = self.eigenvectors.split_at_mut(rows * 9);
         let (b0, b1) = self.stable.split_at_mut(rows);
         let (q0, q1) = self.equilibrium.split_at_mut(rows);
-        let (y0, y1) = self.reasons.split_at_mut(rows);
+        let (y0, y1) = self.reasons.split_at(rows);
         let (t0, t1) = self.joint_torques.split_at_mut(rows * self.joints);
         let (c0, c1) = self.finger_condition_min.split_at_mut(rows * self.fingers);
         let (f0, f1) = self.forces.split_at_mut(rows * self.fingers * 2);
-        let (r0, r1) = self.errors.split_at_mut(rows);
+        let (r0, r1) = self.errors.split_at(rows);
         let part = |first, len, s, w, e, v, (b, q, y), t, c, f, r| Rows {
             first,
             len,
@@ -420,7 +593,7 @@ impl<'a> Rows<'a> {
         self.eigenvectors[9 * i..9 * i + 9].copy_from_slice(a.eigenvectors.transpose().as_slice());
         self.stable[i] = a.stable();
         self.equilibrium[i] = a.equilibrium;
-        self.reasons[i] = a.reason_codes();
+        self.reasons.set(i, a.reason_codes());
         let mut torques = self.joint_torques[self.joints * i..self.joints * (i + 1)].iter_mut();
         let forces = self.forces[2 * self.fingers * i..2 * self.fingers * (i + 1)].chunks_mut(2);
         for ((fa, cond), force) in a
@@ -436,7 +609,7 @@ impl<'a> Rows<'a> {
                 *dst = *src;
             }
         }
-        self.errors[i] = None;
+        self.clear_error(i);
     }
 
     /// Row `i` (local) from lane `lane` of the lanes' `row`. Each output row is sliced
@@ -459,7 +632,7 @@ impl<'a> Rows<'a> {
         let reasons = row.reason_codes(lane);
         self.stable[i] = reasons.is_empty();
         self.equilibrium[i] = T::mask_lane(row.equilibrium, lane);
-        self.reasons[i] = reasons;
+        self.reasons.set(i, reasons);
         let torques = &mut self.joint_torques[joints * i..joints * (i + 1)];
         let condition = &mut self.finger_condition_min[fingers * i..fingers * (i + 1)];
         let forces = &mut self.forces[2 * fingers * i..2 * fingers * (i + 1)];
@@ -476,7 +649,7 @@ impl<'a> Rows<'a> {
             f[0] = row.forces[k][0].lane(lane);
             f[1] = row.forces[k][1].lane(lane);
         }
-        self.errors[i] = None;
+        self.clear_error(i);
     }
 
     /// Row `i` (local) of a sample that failed.
@@ -487,18 +660,35 @@ impl<'a> Rows<'a> {
         self.eigenvectors[9 * i..9 * i + 9].fill(f64::NAN);
         self.stable[i] = false;
         self.equilibrium[i] = false;
-        self.reasons[i] = ReasonCodes::empty();
+        self.reasons.set(i, ReasonCodes::empty());
         self.joint_torques[self.joints * i..self.joints * (i + 1)].fill(f64::NAN);
         self.finger_condition_min[self.fingers * i..self.fingers * (i + 1)].fill(f64::NAN);
         self.forces[2 * self.fingers * i..2 * self.fingers * (i + 1)].fill(f64::NAN);
-        self.errors[i] = Some(error);
+        match &mut self.errors {
+            Errors::Slots(e) => e[i] = Some(error),
+            Errors::Listed(list) => list.push((self.first + i, error)),
+        }
+    }
+
+    /// Row `i` (local) has no error.
+    #[inline(always)]
+    fn clear_error(&mut self, i: usize) {
+        if let Errors::Slots(e) = &mut self.errors {
+            e[i] = None;
+        }
     }
 }
 
 /// The samples of one chunk: by the SIMD lanes ([`crate::analysis::lanes`]) when the
 /// template's structure allows it, each sample the lanes defer and every sample of any
-/// other template by the scalar path ([`ScalarSamples`]).
-fn evaluate_chunk(grasp: &Grasp, inputs: &BatchInputs, options: &Options, mut rows: Rows) {
+/// other template by the scalar path ([`ScalarSamples`]). Returns the listed errors
+/// ([`Errors::Listed`]), in row order.
+fn evaluate_chunk(
+    grasp: &Grasp,
+    inputs: &BatchInputs,
+    options: &Options,
+    mut rows: Rows,
+) -> Vec<(usize, GraspError)> {
     let mut scalar = ScalarSamples::new(grasp, options);
     match Template::new(grasp, options, inputs.grip.is_some()) {
         Some(template) => {
@@ -514,6 +704,10 @@ fn evaluate_chunk(grasp: &Grasp, inputs: &BatchInputs, options: &Options, mut ro
             }
         }
     }
+    // The deferred rows came last.
+    let mut listed = rows.errors.into_listed();
+    listed.sort_by_key(|(row, _)| *row);
+    listed
 }
 
 /// The scalar path of a chunk, on one copy of the grasp with one evaluator.
@@ -771,6 +965,118 @@ mod tests {
         assert_eq!(r.equilibrium, [true, true]);
         assert_eq!(r.reasons, [ReasonCodes::empty(), ReasonCodes::FINGER_PULLS]);
         assert_eq!(r.reasons[1].names().collect::<Vec<_>>(), ["finger_pulls"]);
+    }
+
+    /// `evaluate_batch_into_slices` into buffers full of stale values gives the rows of
+    /// `evaluate_batch`, bit for bit, and lists exactly the samples whose slots hold an
+    /// error; lanes, deferred and scalar rows alike (Example 1 with lanes; a template
+    /// with a two-joint finger, scalar only).
+    #[test]
+    fn slices_hold_the_rows_of_evaluate_batch() {
+        let lanes = yamada_example(1, 0.5).unwrap();
+        let n = 300;
+        let mut q = example1_positions(n);
+        q[6 * 20 + 1] = 0.0; // sample 20 singular, as in the test below
+        q[6 * 20 + 2] = 0.0;
+        let mut mass: Vec<f64> = (0..n).map(|i| 0.01 * (i % 50) as f64).collect();
+        mass[7] = -1.0;
+        mass[299] = f64::NAN;
+        let grip: Vec<f64> = (0..n).map(|i| 5.0 + (i % 11) as f64).collect();
+        let inputs = BatchInputs {
+            joint_positions: Some(&q),
+            object_mass: Some(&mass),
+            grip: Some(&grip),
+            ..Default::default()
+        };
+        let mut scalar_only = crate::examples::yamada_example(2, 0.0).unwrap();
+        scalar_only.fingers[1].joints.truncate(2);
+        let scalar_inputs = BatchInputs {
+            object_mass: Some(&mass),
+            ..Default::default()
+        };
+        for (grasp, inputs) in [(&lanes, &inputs), (&scalar_only, &scalar_inputs)] {
+            let want = evaluate_batch(grasp, inputs, &Options::default()).unwrap();
+            let (f, j) = (want.fingers, want.joints);
+            let stale = |k: usize| vec![7.5; n * k];
+            let (mut h, mut g, mut e, mut v) = (stale(9), stale(3), stale(3), stale(9));
+            let (mut st, mut eq, mut re) = (vec![true; n], vec![true; n], vec![0xff_u8; n]);
+            let (mut t, mut c, mut fo) = (stale(j), stale(f), stale(2 * f));
+            let listed = evaluate_batch_into_slices(
+                grasp,
+                inputs,
+                &Options::default(),
+                BatchSlices {
+                    stiffness: &mut h,
+                    wrench: &mut g,
+                    eigenvalues: &mut e,
+                    eigenvectors: &mut v,
+                    stable: &mut st,
+                    equilibrium: &mut eq,
+                    reasons: &mut re,
+                    joint_torques: &mut t,
+                    finger_condition_min: &mut c,
+                    forces: &mut fo,
+                },
+            )
+            .unwrap();
+            let bits = |xs: &[f64]| xs.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&h), bits(&want.stiffness));
+            assert_eq!(bits(&g), bits(&want.wrench));
+            assert_eq!(bits(&e), bits(&want.eigenvalues));
+            assert_eq!(bits(&v), bits(&want.eigenvectors));
+            assert_eq!(bits(&t), bits(&want.joint_torques));
+            assert_eq!(bits(&c), bits(&want.finger_condition_min));
+            assert_eq!(bits(&fo), bits(&want.forces));
+            assert_eq!((st, eq), (want.stable.clone(), want.equilibrium.clone()));
+            let codes: Vec<u8> = want.reasons.iter().map(|r| r.bits()).collect();
+            assert_eq!(re, codes);
+            let slots: Vec<(usize, GraspError)> = want
+                .errors
+                .iter()
+                .enumerate()
+                .filter_map(|(i, e)| e.clone().map(|e| (i, e)))
+                .collect();
+            assert!(slots.len() >= 3, "{}", slots.len());
+            // Debug texts: a NaN in an error is not equal to itself.
+            assert_eq!(format!("{listed:?}"), format!("{slots:?}"));
+            // A NaN mass is named as the input it is (not as an overflow of the balance).
+            let last = &listed.last().unwrap().1;
+            assert!(
+                matches!(last, GraspError::NonFinite { key, .. } if key == "object.mass"),
+                "{last:?}"
+            );
+        }
+        // A slice of the wrong length is named.
+        let (mut a, mut b) = (vec![0.0; 9], vec![false; 1]);
+        let mut r = [0u8; 1];
+        let (mut w3, mut e3, mut v9) = (vec![0.0; 3], vec![0.0; 3], vec![0.0; 9]);
+        let (mut t6, mut c2, mut f4) = (vec![0.0; 5], vec![0.0; 2], vec![0.0; 4]);
+        let mut eq = vec![false; 1];
+        let err = evaluate_batch_into_slices(
+            &lanes,
+            &BatchInputs {
+                object_mass: Some(&[0.0]),
+                ..Default::default()
+            },
+            &Options::default(),
+            BatchSlices {
+                stiffness: &mut a,
+                wrench: &mut w3,
+                eigenvalues: &mut e3,
+                eigenvectors: &mut v9,
+                stable: &mut b,
+                equilibrium: &mut eq,
+                reasons: &mut r,
+                joint_torques: &mut t6,
+                finger_condition_min: &mut c2,
+                forces: &mut f4,
+            },
+        )
+        .unwrap_err();
+        assert!(
+            err.to_string().contains("`joint_torques` has 5 values"),
+            "{err}"
+        );
     }
 
     #[test]

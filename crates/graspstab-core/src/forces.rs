@@ -101,16 +101,25 @@ pub fn balance(grasp: &mut Grasp, grip: f64) -> Result<()> {
     // A weightless object needs no gravity part (sliding contacts could not carry one).
     let weighs = grasp.object.mass != 0.0;
     let frame_of = |k: usize| grasp.fingers[k].contact_frame();
-    if n <= STACK_FINGERS {
+    let result = if n <= STACK_FINGERS {
         let mut a = [Vector2::zeros(); STACK_FINGERS];
         let mut b = [Vector2::zeros(); STACK_FINGERS];
-        parts_into(grasp, frame_of, &mut a[..n], &mut b[..n], weighs)?;
-        set_forces(grasp, grip, &a[..n], &b[..n])
+        parts_into(grasp, frame_of, &mut a[..n], &mut b[..n], weighs)
+            .and_then(|()| set_forces(grasp, grip, &a[..n], &b[..n]))
     } else {
         let mut a = vec![Vector2::zeros(); n];
         let mut b = vec![Vector2::zeros(); n];
-        parts_into(grasp, frame_of, &mut a, &mut b, weighs)?;
-        set_forces(grasp, grip, &a, &b)
+        parts_into(grasp, frame_of, &mut a, &mut b, weighs)
+            .and_then(|()| set_forces(grasp, grip, &a, &b))
+    };
+    match result {
+        // A NaN or infinite input (a NaN object mass, say) is named as such, not as an
+        // overflow of the finite inputs.
+        Err(GraspError::Overflow { .. }) => match crate::analysis::validate(grasp, None) {
+            Err(e @ GraspError::NonFinite { .. }) => Err(e),
+            _ => result,
+        },
+        _ => result,
     }
 }
 
