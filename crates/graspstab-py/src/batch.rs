@@ -1,7 +1,8 @@
 //! `graspstab.evaluate_batch` and `graspstab.sweep`: many evaluations of one grasp with
 //! rows of changed values, on all cores with the GIL released, stacked into arrays.
 //!
-//! `evaluate_batch` is [`graspstab_core::batch::evaluate_batch`]. `sweep` (any file key,
+//! `evaluate_batch` is [`graspstab_core::batch::evaluate_batch_into_slices`] (into fresh
+//! arrays, or with `out=` into those of an earlier result). `sweep` (any file key,
 //! set by [`GraspFile::set`]) and a batch with per-row contact forces (not an input of the
 //! core's batch) run here the same way: the rows are cut into chunks; each chunk (one
 //! rayon task) owns a copy of the grasp and an [`Evaluator`], writes the row's values into
@@ -9,8 +10,10 @@
 //! evaluates. Results are in row order.
 
 use graspstab_core::analysis::{Evaluator, GraspAnalysis, Options, ReasonCodes};
-use graspstab_core::batch::BatchInputs;
+use graspstab_core::batch::{BatchInputs, BatchSlices};
 use graspstab_core::file::{FileError, ForcesMode, GraspFile};
+use numpy::{Element, PyArrayDyn, PyArrayMethods, PyReadwriteArrayDyn, PyUntypedArrayMethods};
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyList;
 use rayon::prelude::*;
@@ -54,17 +57,26 @@ struct OutChunk<'a> {
 }
 
 /// Sizes of one row: fingers and the largest joint count (shorter fingers are padded).
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq)]
 struct Dims {
     fingers: usize,
     joints: usize,
+}
+
+impl Dims {
+    fn of(g: &graspstab_core::model::Grasp) -> Self {
+        Dims {
+            fingers: g.fingers.len(),
+            joints: g.fingers.iter().map(|f| f.joints.len()).max().unwrap_or(0),
+        }
+    }
 }
 
 impl Outputs {
     /// Zeroed buffers (fresh zero pages, not written until used): every row is then
     /// written, by [`OutChunk::write`] or [`OutChunk::fail`].
     fn new(rows: usize, d: Dims) -> Self {
-        let zeros = |k: usize| vec![0.0; rows * k];
+        let zeros = |k: usize| fresh(rows * k);
         Outputs {
             stiffness: zeros(9),
             wrench: zeros(3),
@@ -80,7 +92,70 @@ impl Outputs {
         }
     }
 
-    fn chunks(&mut self, d: Dims) -> Vec<OutChunk<'_>> {
+    /// Every buffer, borrowed.
+    fn views(&mut self) -> OutViews<'_> {
+        OutViews {
+            stiffness: &mut self.stiffness,
+            wrench: &mut self.wrench,
+            eigenvalues: &mut self.eigenvalues,
+            eigenvectors: &mut self.eigenvectors,
+            stable: &mut self.stable,
+            equilibrium: &mut self.equilibrium,
+            reason_flags: &mut self.reason_flags,
+            ok: &mut self.ok,
+            joint_torques: &mut self.joint_torques,
+            condition_min_eigenvalue: &mut self.condition_min_eigenvalue,
+            forces: &mut self.forces,
+        }
+    }
+}
+
+/// `len` zeros, in memory the kernel may back with 2 MB pages where it supports them
+/// (Linux's transparent huge pages in `madvise` mode): the arrays of a batch of 10⁶ rows
+/// are ~300 MB, fresh per call (NumPy owns them after), and faulting them in 4 kB pages
+/// took about a third of the call's time (issue "Speed, second round",
+/// docs/performance.md). Only a hint: where it is refused nothing changes.
+fn fresh(len: usize) -> Vec<f64> {
+    // Zeroed by calloc: a large block is fresh pages from mmap, not yet touched.
+    let v = vec![0.0; len];
+    #[cfg(target_os = "linux")]
+    {
+        const HUGE: usize = 2 << 20;
+        let bytes = len * std::mem::size_of::<f64>();
+        if bytes >= 2 * HUGE {
+            let start = v.as_ptr() as usize;
+            let first = start.next_multiple_of(HUGE);
+            let end = (start + bytes) / HUGE * HUGE;
+            if end > first {
+                // SAFETY: [first, end) lies inside `v`'s allocation; MADV_HUGEPAGE only
+                // changes how the kernel backs those pages, never their contents.
+                unsafe {
+                    libc::madvise(first as *mut libc::c_void, end - first, libc::MADV_HUGEPAGE);
+                }
+            }
+        }
+    }
+    v
+}
+
+/// The outputs as flat row-major slices: of fresh [`Outputs`], or of the arrays of an
+/// earlier `BatchResult` given as `out=` (see [`OutArrays`]).
+struct OutViews<'a> {
+    stiffness: &'a mut [f64],
+    wrench: &'a mut [f64],
+    eigenvalues: &'a mut [f64],
+    eigenvectors: &'a mut [f64],
+    stable: &'a mut [bool],
+    equilibrium: &'a mut [bool],
+    reason_flags: &'a mut [u8],
+    ok: &'a mut [bool],
+    joint_torques: &'a mut [f64],
+    condition_min_eigenvalue: &'a mut [f64],
+    forces: &'a mut [f64],
+}
+
+impl<'a> OutViews<'a> {
+    fn chunks(self, d: Dims) -> Vec<OutChunk<'a>> {
         let c = CHUNK_ROWS;
         let (f, j) = (d.fingers, d.joints);
         let mut s = self.stiffness.chunks_mut(9 * c);
@@ -173,13 +248,24 @@ fn run<P>(
 where
     P: Fn(&mut GraspFile, usize) -> Result<(), FileError> + Sync,
 {
-    let g = &base.grasp;
-    let d = Dims {
-        fingers: g.fingers.len(),
-        joints: g.fingers.iter().map(|f| f.joints.len()).max().unwrap_or(0),
-    };
+    let d = Dims::of(&base.grasp);
     let mut out = Outputs::new(rows, d);
-    let errors: Vec<(usize, FileError)> = out
+    let errors = run_into(base, options, out.views(), prepare);
+    (out, errors)
+}
+
+/// [`run`] into `views`, which hold the rows to evaluate.
+fn run_into<P>(
+    base: &GraspFile,
+    options: &Options,
+    views: OutViews<'_>,
+    prepare: P,
+) -> Vec<(usize, FileError)>
+where
+    P: Fn(&mut GraspFile, usize) -> Result<(), FileError> + Sync,
+{
+    let d = Dims::of(&base.grasp);
+    views
         .chunks(d)
         .into_par_iter()
         .flat_map_iter(|mut chunk| {
@@ -200,8 +286,7 @@ where
             }
             errors
         })
-        .collect();
-    (out, errors)
+        .collect()
 }
 
 /// Stacked results of `evaluate_batch` / `sweep`: row i is the grasp of input row i.
@@ -521,11 +606,16 @@ impl Inputs<'_> {
 /// terms: `"full"` or `"structural"`.
 /// on_error: `"raise"` (default: a `GraspError` for the first failing row, naming the row
 ///     and the key) or `"mask"` (failing rows get `ok = False` and are listed in `errors`).
+/// out: a `BatchResult` of an earlier `evaluate_batch` of the same grasp with as many
+///     rows: its arrays are overwritten with this batch's rows, its `errors` list is
+///     refilled, and it is returned. A batch repeated with new inputs then writes no new
+///     memory (for 10**6 rows, about 300 MB less to allocate and fault in per call).
+///     Arrays you hold from it change with it (copy them to keep them).
 ///
-/// Returns a `BatchResult`. Wrong shapes raise `ValueError`, non-real dtypes `TypeError`,
-/// both naming the expected shape.
+/// Returns a `BatchResult` (`out` when given). Wrong shapes raise `ValueError`, non-real
+/// dtypes `TypeError`, both naming the expected shape.
 #[pyfunction]
-#[pyo3(signature = (grasp, *, joint_positions = None, object_mass = None, link_masses = None, grip = None, forces = None, terms = "full", on_error = "raise"))]
+#[pyo3(signature = (grasp, *, joint_positions = None, object_mass = None, link_masses = None, grip = None, forces = None, terms = "full", on_error = "raise", out = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn evaluate_batch(
     py: Python<'_>,
@@ -537,7 +627,8 @@ pub(crate) fn evaluate_batch(
     forces: Option<&Bound<'_, PyAny>>,
     terms: &str,
     on_error: &str,
-) -> PyResult<PyBatchResult> {
+    out: Option<Bound<'_, PyBatchResult>>,
+) -> PyResult<Py<PyBatchResult>> {
     let options = PyGrasp::options(terms)?;
     let policy = self::on_error(on_error)?;
     let base = &grasp.file;
@@ -644,34 +735,65 @@ pub(crate) fn evaluate_batch(
         grip: grip.as_ref().map(|a| a.as_slice()).transpose()?,
         forces: forces.as_ref().map(|a| a.as_slice()).transpose()?,
     };
+    // Per-row contact forces (explicit mode only) are not an input of the core's batch:
+    // each row is evaluated with the core's Evaluator here (same outputs).
+    let explicit = |work: &mut GraspFile, i: usize| {
+        inputs.prepare_explicit(work, i, j);
+        Ok(())
+    };
+    if let Some(out) = out {
+        let mut arrays = OutArrays::borrow(py, out.get(), rows, Dims::of(g))?;
+        let views = arrays.views()?;
+        let errors = if inputs.forces.is_some() {
+            py.allow_threads(|| run_into(base, &options, views, explicit))
+        } else {
+            core_batch_into(py, base, &inputs, rows, &options, views)?
+        };
+        drop(arrays);
+        refill_errors(py, grasp, &out, errors, policy)?;
+        return Ok(out.unbind());
+    }
     let result = if inputs.forces.is_some() {
-        // Per-row contact forces (explicit mode only) are not an input of the core's
-        // batch: evaluate each row with the core's Evaluator here (same outputs).
-        py.allow_threads(|| {
-            run(base, rows, &options, |work, i| {
-                inputs.prepare_explicit(work, i, j);
-                Ok(())
-            })
-        })
+        py.allow_threads(|| run(base, rows, &options, explicit))
     } else {
         core_batch(py, base, &inputs, rows, &options)?
     };
-    finish(py, grasp, rows, result, policy, None)
+    Py::new(py, finish(py, grasp, rows, result, policy, None)?)
 }
 
-/// The batch by [`graspstab_core::batch::evaluate_batch`], without the GIL. In balance
-/// mode every row is re-balanced (with the file's grip unless `grip` is given), as
-/// `Grasp.set` does; explicit forces are kept.
-fn core_batch(
+/// The `errors` of `out` (written in place by `evaluate_batch(..., out=out)`) replaced by
+/// `errors`; then, with `on_error="raise"`, the first of them raised.
+fn refill_errors(
     py: Python<'_>,
+    grasp: &PyGrasp,
+    out: &Bound<'_, PyBatchResult>,
+    mut errors: Vec<(usize, FileError)>,
+    policy: OnError,
+) -> PyResult<()> {
+    errors.sort_by_key(|(row, _)| *row);
+    let list = out.get().errors.bind(py).downcast::<PyList>()?.clone();
+    list.call_method0("clear")?;
+    for (row, e) in &errors {
+        list.append((row, &e.key, &e.reason))?;
+    }
+    match (policy, errors.into_iter().next()) {
+        (OnError::Raise, Some((row, mut e))) => {
+            e.reason = format!("row {row}: {}", e.reason);
+            Err(grasp.error(py, e))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Calls `f` with the core's batch inputs for `inputs`: one link mass for every link
+/// spread over the links; in balance mode without `grip`, the file's grip on every row.
+fn with_core_inputs<R>(
     base: &GraspFile,
     inputs: &Inputs<'_>,
     rows: usize,
-    options: &Options,
-) -> PyResult<(Outputs, Vec<(usize, FileError)>)> {
-    let g = &base.grasp;
-    let counts: Vec<usize> = g.fingers.iter().map(|f| f.joints.len()).collect();
-    let total: usize = counts.iter().sum();
+    f: impl FnOnce(&BatchInputs<'_>) -> R,
+) -> R {
+    let total: usize = base.grasp.fingers.iter().map(|f| f.joints.len()).sum();
     let all_links: Option<Vec<f64>> = match inputs.link_masses {
         Some(LinkMasses::All(m)) => Some(
             m.iter()
@@ -684,7 +806,7 @@ fn core_batch(
         (ForcesMode::Balance { grip }, None) => Some(vec![grip; rows]),
         _ => None,
     };
-    let core_inputs = BatchInputs {
+    f(&BatchInputs {
         joint_positions: inputs.joint_positions,
         object_mass: inputs.object_mass,
         link_masses: match inputs.link_masses {
@@ -692,46 +814,217 @@ fn core_batch(
             _ => all_links.as_deref(),
         },
         grip: inputs.grip.or(file_grip.as_deref()),
-    };
-    let r = py
-        .allow_threads(|| graspstab_core::batch::evaluate_batch(g, &core_inputs, options))
-        .map_err(|e| file_error(py, &base.locate(&e)))?;
+    })
+}
+
+/// The core lists each row's joint torques finger after finger (`counts` joints each);
+/// `padded` has room for the longest finger's count per finger, NaN where a shorter one
+/// has no joint.
+fn pad_joint_torques(compact: &[f64], counts: &[usize], padded: &mut [f64]) {
     let joints = counts.iter().copied().max().unwrap_or(0);
-    // The core lists each row's joint torques finger after finger; pad shorter fingers.
-    let joint_torques = if counts.iter().all(|&c| c == joints) {
-        r.joint_torques
-    } else {
-        let mut padded = vec![f64::NAN; rows * counts.len() * joints];
-        for i in 0..rows {
-            let mut from = i * total;
-            for (k, &c) in counts.iter().enumerate() {
-                let to = (i * counts.len() + k) * joints;
-                padded[to..to + c].copy_from_slice(&r.joint_torques[from..from + c]);
-                from += c;
-            }
+    let total: usize = counts.iter().sum();
+    padded.fill(f64::NAN);
+    for (i, row) in compact.chunks_exact(total.max(1)).enumerate() {
+        let mut from = 0;
+        for (k, &c) in counts.iter().enumerate() {
+            let to = (i * counts.len() + k) * joints;
+            padded[to..to + c].copy_from_slice(&row[from..from + c]);
+            from += c;
         }
-        padded
-    };
-    let errors = r
-        .errors
-        .iter()
-        .enumerate()
-        .filter_map(|(i, e)| e.as_ref().map(|e| (i, base.locate(e))))
-        .collect();
-    let out = Outputs {
-        stiffness: r.stiffness,
-        wrench: r.wrench,
-        eigenvalues: r.eigenvalues,
-        eigenvectors: r.eigenvectors,
-        stable: r.stable,
-        equilibrium: r.equilibrium,
-        reason_flags: r.reasons.iter().map(|c| c.bits()).collect(),
-        ok: r.errors.iter().map(Option::is_none).collect(),
-        joint_torques,
-        condition_min_eigenvalue: r.finger_condition_min,
-        forces: r.forces,
-    };
+    }
+}
+
+/// The batch by the core's [`graspstab_core::batch::evaluate_batch_into_slices`] into
+/// fresh outputs, without the GIL. In balance mode every row is re-balanced (with the
+/// file's grip unless `grip` is given), as `Grasp.set` does; explicit forces are kept.
+/// (Not `evaluate_batch`: its per-row error slots and reason codes would be memory to
+/// fill and convert, beside the arrays handed to NumPy.)
+fn core_batch(
+    py: Python<'_>,
+    base: &GraspFile,
+    inputs: &Inputs<'_>,
+    rows: usize,
+    options: &Options,
+) -> PyResult<(Outputs, Vec<(usize, FileError)>)> {
+    let mut out = Outputs::new(rows, Dims::of(&base.grasp));
+    let errors = core_batch_into(py, base, inputs, rows, options, out.views())?;
     Ok((out, errors))
+}
+
+/// The core's batch into the arrays of `views`
+/// ([`graspstab_core::batch::evaluate_batch_into_slices`]: no new output memory).
+fn core_batch_into(
+    py: Python<'_>,
+    base: &GraspFile,
+    inputs: &Inputs<'_>,
+    rows: usize,
+    options: &Options,
+    views: OutViews<'_>,
+) -> PyResult<Vec<(usize, FileError)>> {
+    let g = &base.grasp;
+    let counts: Vec<usize> = g.fingers.iter().map(|f| f.joints.len()).collect();
+    let joints = counts.iter().copied().max().unwrap_or(0);
+    let uniform = counts.iter().all(|&c| c == joints);
+    let mut compact = if uniform {
+        Vec::new()
+    } else {
+        vec![0.0; rows * counts.iter().sum::<usize>()]
+    };
+    let OutViews {
+        stiffness,
+        wrench,
+        eigenvalues,
+        eigenvectors,
+        stable,
+        equilibrium,
+        reason_flags,
+        ok,
+        joint_torques,
+        condition_min_eigenvalue,
+        forces,
+    } = views;
+    let failed = with_core_inputs(base, inputs, rows, |core_inputs| {
+        py.allow_threads(|| {
+            let slices = BatchSlices {
+                stiffness,
+                wrench,
+                eigenvalues,
+                eigenvectors,
+                stable,
+                equilibrium,
+                reasons: reason_flags,
+                joint_torques: if uniform {
+                    &mut *joint_torques
+                } else {
+                    &mut compact
+                },
+                finger_condition_min: condition_min_eigenvalue,
+                forces,
+            };
+            graspstab_core::batch::evaluate_batch_into_slices(g, core_inputs, options, slices)
+        })
+    })
+    .map_err(|e| file_error(py, &base.locate(&e)))?;
+    if !uniform {
+        pad_joint_torques(&compact, &counts, joint_torques);
+    }
+    ok.fill(true);
+    for (row, _) in &failed {
+        ok[*row] = false;
+    }
+    Ok(failed
+        .into_iter()
+        .map(|(row, e)| (row, base.locate(&e)))
+        .collect())
+}
+
+/// The arrays of a `BatchResult` given as `out=`, borrowed for writing: each must have
+/// its dtype, this batch's shape and be C-contiguous and writeable; rust-numpy's borrow
+/// checking refuses arrays that overlap each other or an input of the call.
+struct OutArrays<'py> {
+    stiffness: PyReadwriteArrayDyn<'py, f64>,
+    wrench: PyReadwriteArrayDyn<'py, f64>,
+    eigenvalues: PyReadwriteArrayDyn<'py, f64>,
+    eigenvectors: PyReadwriteArrayDyn<'py, f64>,
+    stable: PyReadwriteArrayDyn<'py, bool>,
+    equilibrium: PyReadwriteArrayDyn<'py, bool>,
+    reason_flags: PyReadwriteArrayDyn<'py, u8>,
+    ok: PyReadwriteArrayDyn<'py, bool>,
+    joint_torques: PyReadwriteArrayDyn<'py, f64>,
+    condition_min_eigenvalue: PyReadwriteArrayDyn<'py, f64>,
+    forces: PyReadwriteArrayDyn<'py, f64>,
+}
+
+/// `out.NAME` as a writeable array of `shape`.
+fn writeable<'py, T: Element>(
+    py: Python<'py>,
+    array: &PyObject,
+    name: &str,
+    shape: &[usize],
+) -> PyResult<PyReadwriteArrayDyn<'py, T>> {
+    let bound = array.bind(py);
+    let typed = bound.downcast::<PyArrayDyn<T>>().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "out.{name} is not a NumPy array of the dtype evaluate_batch writes"
+        ))
+    })?;
+    if typed.shape() != shape {
+        // As NumPy writes shapes: (8, 3, 3), (8,).
+        let tuple = |s: &[usize]| match s {
+            [n] => format!("({n},)"),
+            _ => format!(
+                "({})",
+                s.iter()
+                    .map(usize::to_string)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        };
+        return Err(PyValueError::new_err(format!(
+            "out.{name} has shape {}; this batch needs {} (out= takes a BatchResult of the same grasp and number of rows)",
+            tuple(typed.shape()),
+            tuple(shape)
+        )));
+    }
+    if !typed.is_c_contiguous() {
+        return Err(PyValueError::new_err(format!(
+            "out.{name} is not C-contiguous"
+        )));
+    }
+    typed.try_readwrite().map_err(|e| {
+        PyValueError::new_err(format!(
+            "out.{name} cannot be written: {e} (not writeable, or it shares memory with another array of this call)"
+        ))
+    })
+}
+
+impl<'py> OutArrays<'py> {
+    fn borrow(py: Python<'py>, out: &PyBatchResult, rows: usize, d: Dims) -> PyResult<Self> {
+        if let Some(key) = &out.key {
+            return Err(PyValueError::new_err(format!(
+                "out= takes a BatchResult of evaluate_batch; this one is a sweep of {key:?}"
+            )));
+        }
+        let (f, j) = (d.fingers, d.joints);
+        Ok(OutArrays {
+            stiffness: writeable(py, &out.stiffness, "stiffness", &[rows, 3, 3])?,
+            wrench: writeable(py, &out.wrench, "wrench", &[rows, 3])?,
+            eigenvalues: writeable(py, &out.eigenvalues, "eigenvalues", &[rows, 3])?,
+            eigenvectors: writeable(py, &out.eigenvectors, "eigenvectors", &[rows, 3, 3])?,
+            stable: writeable(py, &out.stable, "stable", &[rows])?,
+            equilibrium: writeable(py, &out.equilibrium, "equilibrium", &[rows])?,
+            reason_flags: writeable(py, &out.reason_flags, "reason_flags", &[rows])?,
+            ok: writeable(py, &out.ok, "ok", &[rows])?,
+            joint_torques: writeable(py, &out.joint_torques, "joint_torques", &[rows, f, j])?,
+            condition_min_eigenvalue: writeable(
+                py,
+                &out.condition_min_eigenvalue,
+                "condition_min_eigenvalue",
+                &[rows, f],
+            )?,
+            forces: writeable(py, &out.forces, "forces", &[rows, f, 2])?,
+        })
+    }
+
+    fn views(&mut self) -> PyResult<OutViews<'_>> {
+        let contiguous = |e: numpy::NotContiguousError| PyValueError::new_err(e.to_string());
+        Ok(OutViews {
+            stiffness: self.stiffness.as_slice_mut().map_err(contiguous)?,
+            wrench: self.wrench.as_slice_mut().map_err(contiguous)?,
+            eigenvalues: self.eigenvalues.as_slice_mut().map_err(contiguous)?,
+            eigenvectors: self.eigenvectors.as_slice_mut().map_err(contiguous)?,
+            stable: self.stable.as_slice_mut().map_err(contiguous)?,
+            equilibrium: self.equilibrium.as_slice_mut().map_err(contiguous)?,
+            reason_flags: self.reason_flags.as_slice_mut().map_err(contiguous)?,
+            ok: self.ok.as_slice_mut().map_err(contiguous)?,
+            joint_torques: self.joint_torques.as_slice_mut().map_err(contiguous)?,
+            condition_min_eigenvalue: self
+                .condition_min_eigenvalue
+                .as_slice_mut()
+                .map_err(contiguous)?,
+            forces: self.forces.as_slice_mut().map_err(contiguous)?,
+        })
+    }
 }
 
 /// Evaluates `grasp` with the file key `key` set to each of `values` (as `Grasp.set`,

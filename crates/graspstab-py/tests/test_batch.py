@@ -276,3 +276,72 @@ def test_batch_says_why_each_row_is_unstable(balanced: gs.Grasp, example1_file: 
     kept = gs.evaluate_batch(gs.load(example1_file), object_mass=[0.5, 0.0])
     assert kept.equilibrium.tolist() == [True, False]
     assert kept.reason("not_in_equilibrium").tolist() == [False, True]
+
+
+def assert_results_equal(got: gs.BatchResult, want: gs.BatchResult) -> None:
+    """Every array equal (NaN where NaN), and the same errors."""
+    mine, theirs = got.to_dict(), want.to_dict()
+    assert mine.keys() == theirs.keys()
+    for name in mine:
+        np.testing.assert_array_equal(mine[name], theirs[name], err_msg=name)
+    assert got.errors == want.errors
+
+
+def test_batch_into_out_reuses_the_arrays(balanced: gs.Grasp, example1_file: Path) -> None:
+    rng = np.random.default_rng(3)
+    n = 50
+
+    def inputs(seed: int) -> dict:
+        r = np.random.default_rng(seed)
+        m = r.uniform(0.0, 1.0, size=n)
+        m[[5, 17]] = [-1.0, np.nan]  # two rows that fail
+        return dict(
+            joint_positions=balanced.joint_positions + r.uniform(-0.05, 0.05, size=(n, 2, 3)),
+            object_mass=m,
+            link_masses=r.uniform(0.0, 0.08, size=(n, 2, 3)),
+            grip=r.uniform(5.0, 15.0, size=n),
+            on_error="mask",
+        )
+
+    first = gs.evaluate_batch(balanced, **inputs(1))
+    stiffness = first.stiffness
+    again = gs.evaluate_batch(balanced, **inputs(2), out=first)
+    assert again is first and again.stiffness is stiffness  # the same arrays, rewritten
+    assert_results_equal(again, gs.evaluate_batch(balanced, **inputs(2)))
+    assert [row for row, _, _ in again.errors] == [5, 17]
+    # No failing row now: the errors list is emptied, the rows' ok and numbers restored.
+    clean = {**inputs(3), "object_mass": rng.uniform(0.0, 1.0, size=n)}
+    gs.evaluate_batch(balanced, **clean, out=first)
+    assert first.errors == [] and first.ok.all() and np.isfinite(first.stiffness).all()
+    assert_results_equal(first, gs.evaluate_batch(balanced, **clean))
+    # on_error="raise": the arrays and errors are this batch's, then the first is raised.
+    with pytest.raises(gs.GraspError) as e:
+        gs.evaluate_batch(balanced, object_mass=inputs(4)["object_mass"], out=first)
+    assert e.value.reason.startswith("row 5: ")
+    assert [row for row, _, _ in first.errors] == [5, 17] and not first.ok[5]
+    # Explicit per-row forces (evaluated row by row, not by the core's batch).
+    g = gs.load(example1_file)
+    forces = np.array([g.forces * s for s in np.linspace(0.9, 1.2, n)])
+    want = gs.evaluate_batch(g, forces=forces)
+    out = gs.evaluate_batch(g, forces=forces * 0.5)
+    assert_results_equal(gs.evaluate_batch(g, forces=forces, out=out), want)
+
+
+def test_batch_into_out_checks_what_it_writes(balanced: gs.Grasp) -> None:
+    m = np.linspace(0.0, 0.5, 8)
+    out = gs.evaluate_batch(balanced, object_mass=m)
+    with pytest.raises(ValueError, match=r"out.stiffness has shape \(8, 3, 3\); this batch needs \(9, 3, 3\)"):
+        gs.evaluate_batch(balanced, object_mass=np.linspace(0.0, 0.5, 9), out=out)
+    swept = gs.sweep(balanced, "object.mass", m)
+    with pytest.raises(ValueError, match="sweep of \"object.mass\""):
+        gs.evaluate_batch(balanced, object_mass=m, out=swept)
+    # An input that is one of out's arrays cannot be written while it is read.
+    shared = out.eigenvalues.reshape(-1)[:8]  # contiguous: read in place, not copied
+    with pytest.raises(ValueError, match="out.eigenvalues cannot be written"):
+        gs.evaluate_batch(balanced, object_mass=shared, out=out)
+    with pytest.raises(TypeError):
+        gs.evaluate_batch(balanced, object_mass=m, out="not a result")  # type: ignore[arg-type]
+    # A read-only array (a user's, or after unpickling with flags changed) is refused.
+    out.stable.flags.writeable = False
+    with pytest.raises(ValueError, match="out.stable cannot be written"):
+        gs.evaluate_batch(balanced, object_mass=m, out=out)

@@ -64,8 +64,9 @@ def test_batch_throughput_script_runs() -> None:
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
-    times = module.measure(1000, 2)
-    assert len(times) == 2 and all(t > 0 for t in times)
+    for reuse in (False, True):
+        times = module.measure(1000, 2, reuse=reuse)
+        assert len(times) == 2 and all(wall > 0 and cpu >= 0 for wall, cpu in times)
 
 
 def test_plan_on_a_local_cluster_equals_one_plan() -> None:

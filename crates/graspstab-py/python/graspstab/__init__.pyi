@@ -709,6 +709,7 @@ def evaluate_batch(
     forces: Optional[ArrayLike] = ...,
     terms: Terms = ...,
     on_error: OnError = ...,
+    out: Optional[BatchResult] = ...,
 ) -> BatchResult: ...
 def sweep(
     grasp: Grasp,
