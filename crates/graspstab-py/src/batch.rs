@@ -40,20 +40,10 @@ struct Outputs {
     forces: Vec<f64>,
 }
 
-/// One chunk's rows of every output.
+/// One chunk's rows of every output, the first being row `first_row` of the batch.
 struct OutChunk<'a> {
     first_row: usize,
-    stiffness: &'a mut [f64],
-    wrench: &'a mut [f64],
-    eigenvalues: &'a mut [f64],
-    eigenvectors: &'a mut [f64],
-    stable: &'a mut [bool],
-    equilibrium: &'a mut [bool],
-    reason_flags: &'a mut [u8],
-    ok: &'a mut [bool],
-    joint_torques: &'a mut [f64],
-    condition_min_eigenvalue: &'a mut [f64],
-    forces: &'a mut [f64],
+    rows: OutViews<'a>,
 }
 
 /// Sizes of one row: fingers and the largest joint count (shorter fingers are padded).
@@ -173,8 +163,7 @@ impl<'a> OutViews<'a> {
         let mut first_row = 0;
         while let (Some(stiffness), Some(stable)) = (s.next(), st.next()) {
             let rows = stable.len();
-            out.push(OutChunk {
-                first_row,
+            let rows_of_chunk = OutViews {
                 stiffness,
                 wrench: w.next().unwrap_or_default(),
                 eigenvalues: ev.next().unwrap_or_default(),
@@ -186,6 +175,10 @@ impl<'a> OutViews<'a> {
                 joint_torques: jt.next().unwrap_or_default(),
                 condition_min_eigenvalue: cm.next().unwrap_or_default(),
                 forces: fo.next().unwrap_or_default(),
+            };
+            out.push(OutChunk {
+                first_row,
+                rows: rows_of_chunk,
             });
             first_row += rows;
         }
@@ -196,44 +189,46 @@ impl<'a> OutViews<'a> {
 impl OutChunk<'_> {
     /// Writes the analysis of local row `r`.
     fn write(&mut self, r: usize, a: &GraspAnalysis, d: Dims) {
+        let v = &mut self.rows;
         for i in 0..9 {
-            self.stiffness[9 * r + i] = a.stiffness[(i / 3, i % 3)];
-            self.eigenvectors[9 * r + i] = a.eigenvectors[(i / 3, i % 3)];
+            v.stiffness[9 * r + i] = a.stiffness[(i / 3, i % 3)];
+            v.eigenvectors[9 * r + i] = a.eigenvectors[(i / 3, i % 3)];
         }
         for i in 0..3 {
-            self.wrench[3 * r + i] = a.wrench[i];
-            self.eigenvalues[3 * r + i] = a.eigenvalues[i];
+            v.wrench[3 * r + i] = a.wrench[i];
+            v.eigenvalues[3 * r + i] = a.eigenvalues[i];
         }
-        self.stable[r] = a.stable();
-        self.equilibrium[r] = a.equilibrium;
-        self.reason_flags[r] = a.reason_codes().bits();
-        self.ok[r] = true;
+        v.stable[r] = a.stable();
+        v.equilibrium[r] = a.equilibrium;
+        v.reason_flags[r] = a.reason_codes().bits();
+        v.ok[r] = true;
         for (k, fa) in a.fingers.iter().enumerate() {
             let row_f = r * d.fingers + k;
-            let torques = &mut self.joint_torques[row_f * d.joints..(row_f + 1) * d.joints];
+            let torques = &mut v.joint_torques[row_f * d.joints..(row_f + 1) * d.joints];
             for (l, out) in torques.iter_mut().enumerate() {
                 // Fingers with fewer joints than the longest are padded with NaN.
                 *out = fa.joint_torques.get(l).copied().unwrap_or(f64::NAN);
             }
-            self.condition_min_eigenvalue[row_f] = fa.condition.min_eigenvalue();
-            self.forces[2 * row_f..2 * row_f + 2].copy_from_slice(fa.force.as_slice());
+            v.condition_min_eigenvalue[row_f] = fa.condition.min_eigenvalue();
+            v.forces[2 * row_f..2 * row_f + 2].copy_from_slice(fa.force.as_slice());
         }
     }
 
     /// Marks local row `r` as not evaluated: NaN in every number, false in every flag.
     fn fail(&mut self, r: usize, d: Dims) {
+        let v = &mut self.rows;
         let nan = |s: &mut [f64], per_row: usize| s[r * per_row..(r + 1) * per_row].fill(f64::NAN);
-        nan(self.stiffness, 9);
-        nan(self.eigenvectors, 9);
-        nan(self.wrench, 3);
-        nan(self.eigenvalues, 3);
-        nan(self.joint_torques, d.fingers * d.joints);
-        nan(self.condition_min_eigenvalue, d.fingers);
-        nan(self.forces, 2 * d.fingers);
-        self.stable[r] = false;
-        self.equilibrium[r] = false;
-        self.reason_flags[r] = 0;
-        self.ok[r] = false;
+        nan(v.stiffness, 9);
+        nan(v.eigenvectors, 9);
+        nan(v.wrench, 3);
+        nan(v.eigenvalues, 3);
+        nan(v.joint_torques, d.fingers * d.joints);
+        nan(v.condition_min_eigenvalue, d.fingers);
+        nan(v.forces, 2 * d.fingers);
+        v.stable[r] = false;
+        v.equilibrium[r] = false;
+        v.reason_flags[r] = 0;
+        v.ok[r] = false;
     }
 }
 
@@ -272,7 +267,7 @@ where
             let mut work = base.clone();
             let mut ev = Evaluator::new(*options);
             let mut errors = Vec::new();
-            for r in 0..chunk.stable.len() {
+            for r in 0..chunk.rows.stable.len() {
                 let row = chunk.first_row + r;
                 let result = prepare(&mut work, row)
                     .and_then(|()| ev.evaluate(&work.grasp).map_err(|e| base.locate(&e)));
