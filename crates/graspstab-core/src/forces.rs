@@ -101,25 +101,16 @@ pub fn balance(grasp: &mut Grasp, grip: f64) -> Result<()> {
     // A weightless object needs no gravity part (sliding contacts could not carry one).
     let weighs = grasp.object.mass != 0.0;
     let frame_of = |k: usize| grasp.fingers[k].contact_frame();
-    let result = if n <= STACK_FINGERS {
+    if n <= STACK_FINGERS {
         let mut a = [Vector2::zeros(); STACK_FINGERS];
         let mut b = [Vector2::zeros(); STACK_FINGERS];
-        parts_into(grasp, frame_of, &mut a[..n], &mut b[..n], weighs)
-            .and_then(|()| set_forces(grasp, grip, &a[..n], &b[..n]))
+        parts_into(grasp, frame_of, &mut a[..n], &mut b[..n], weighs)?;
+        set_forces(grasp, grip, &a[..n], &b[..n])
     } else {
         let mut a = vec![Vector2::zeros(); n];
         let mut b = vec![Vector2::zeros(); n];
-        parts_into(grasp, frame_of, &mut a, &mut b, weighs)
-            .and_then(|()| set_forces(grasp, grip, &a, &b))
-    };
-    match result {
-        // A NaN or infinite input (a NaN object mass, say) is named as such, not as an
-        // overflow of the finite inputs.
-        Err(GraspError::Overflow { .. }) => match crate::analysis::validate(grasp, None) {
-            Err(e @ GraspError::NonFinite { .. }) => Err(e),
-            _ => result,
-        },
-        _ => result,
+        parts_into(grasp, frame_of, &mut a, &mut b, weighs)?;
+        set_forces(grasp, grip, &a, &b)
     }
 }
 
@@ -133,6 +124,13 @@ fn set_forces(
     grip_part: &[Vector2<f64>],
 ) -> Result<()> {
     let m = grasp.object.mass;
+    if !m.is_finite() {
+        // NaN or infinite: named as such, not as an overflow of finite inputs.
+        return Err(GraspError::NonFinite {
+            key: "object.mass".into(),
+            value: m,
+        });
+    }
     for (k, (a, b)) in mass_part.iter().zip(grip_part).enumerate() {
         let (gravity, squeeze) = (m * a, grip * b);
         if !(gravity + squeeze).iter().all(|x| x.is_finite()) {
@@ -204,6 +202,15 @@ fn parts_into(
         pts[k] = lf.translation() - com;
         // The finger pushes the object along the x axis of Σ_Lfk (into the object).
         normals[k] = lf.transform_vector(&Vector2::x());
+    }
+    // Before any validation (the balance runs first): a NaN or infinite input, or finite
+    // ones whose kinematics overflow, named by the grasp's keys.
+    let finite = |v: &Vector2<f64>| v.x.is_finite() && v.y.is_finite();
+    if !(pts.iter().all(finite) && normals.iter().all(finite)) {
+        return Err(crate::analysis::overflow_error(
+            grasp,
+            "the contact points".into(),
+        ));
     }
     // Forces on the object, base frame: gravity part per kg (eq 12), internal part of
     // unit inward pushes (eq 13).
@@ -349,4 +356,38 @@ fn remove_tangential(
         *v = Vector2::new(corrected[2 * k], corrected[2 * k + 1]);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::examples::yamada_example;
+
+    /// A NaN or infinite input reaches the balance before any validation: it is named as
+    /// the input it is, not as an overflow of finite inputs.
+    #[test]
+    fn a_non_finite_input_is_named_not_called_an_overflow() {
+        type Spoil = fn(&mut Grasp);
+        let cases: [(&str, Spoil); 3] = [
+            ("object.mass", |g| g.object.mass = f64::NAN),
+            ("object.mass", |g| g.object.mass = f64::INFINITY),
+            ("finger[1].joint[2].position", |g| {
+                g.fingers[0].joints[1].position = f64::NAN
+            }),
+        ];
+        for (key, spoil) in cases {
+            let mut g = yamada_example(1, 0.5).unwrap();
+            spoil(&mut g);
+            match balance(&mut g, 10.0) {
+                Err(GraspError::NonFinite { key: k, .. }) => assert_eq!(k, key),
+                other => panic!("{key}: {other:?}"),
+            }
+        }
+        // Finite inputs that overflow are still an overflow, naming the largest.
+        let mut g = yamada_example(1, 0.5).unwrap();
+        g.object.mass = 1e308;
+        assert!(
+            matches!(balance(&mut g, 10.0), Err(GraspError::Overflow { ref largest_key, .. }) if largest_key == "object.mass")
+        );
+    }
 }

@@ -376,10 +376,15 @@ fn explain(grasp: &Grasp, joints: Option<usize>) -> Result<()> {
     Ok(())
 }
 
-/// The [`GraspError::Overflow`] for a `quantity` computed from `grasp` that is not finite.
+/// The [`GraspError::Overflow`] for a `quantity` computed from `grasp` that is not finite;
+/// [`GraspError::NonFinite`] instead when an input is NaN or infinite (a caller that
+/// computes before validating, such as [`crate::forces::balance`], gets there with one).
 #[cold]
 pub(crate) fn overflow_error(grasp: &Grasp, quantity: String) -> GraspError {
     let (largest_key, largest_value) = largest_input(grasp);
+    if !largest_value.is_finite() {
+        return non_finite(largest_key, largest_value);
+    }
     GraspError::Overflow {
         quantity,
         largest_key,
@@ -389,11 +394,12 @@ pub(crate) fn overflow_error(grasp: &Grasp, quantity: String) -> GraspError {
 
 /// The input of largest magnitude and its key, for [`GraspError::Overflow`]: every number
 /// a result scales with (lengths, masses, forces, gravity, stiffness, curvatures; not
-/// the bounded rotations).
+/// the bounded rotations). The first NaN or infinite one, if there is one.
 fn largest_input(grasp: &Grasp) -> (String, f64) {
     let mut best = (String::new(), 0.0_f64);
     let mut see = |key: &dyn Fn() -> String, v: f64| {
-        if v.abs() > best.1.abs() || best.0.is_empty() {
+        let larger = v.abs() > best.1.abs() || !v.is_finite();
+        if best.0.is_empty() || (best.1.is_finite() && larger) {
             best = (key(), v);
         }
     };
