@@ -85,17 +85,19 @@ impl Outputs {
     /// Every buffer, borrowed.
     fn views(&mut self) -> OutViews<'_> {
         OutViews {
-            stiffness: &mut self.stiffness,
-            wrench: &mut self.wrench,
-            eigenvalues: &mut self.eigenvalues,
-            eigenvectors: &mut self.eigenvectors,
-            stable: &mut self.stable,
-            equilibrium: &mut self.equilibrium,
-            reason_flags: &mut self.reason_flags,
+            slices: BatchSlices {
+                stiffness: &mut self.stiffness,
+                wrench: &mut self.wrench,
+                eigenvalues: &mut self.eigenvalues,
+                eigenvectors: &mut self.eigenvectors,
+                stable: &mut self.stable,
+                equilibrium: &mut self.equilibrium,
+                reasons: &mut self.reason_flags,
+                joint_torques: &mut self.joint_torques,
+                finger_condition_min: &mut self.condition_min_eigenvalue,
+                forces: &mut self.forces,
+            },
             ok: &mut self.ok,
-            joint_torques: &mut self.joint_torques,
-            condition_min_eigenvalue: &mut self.condition_min_eigenvalue,
-            forces: &mut self.forces,
         }
     }
 }
@@ -129,56 +131,52 @@ fn fresh(len: usize) -> Vec<f64> {
 }
 
 /// The outputs as flat row-major slices: of fresh [`Outputs`], or of the arrays of an
-/// earlier `BatchResult` given as `out=` (see [`OutArrays`]).
+/// earlier `BatchResult` given as `out=` (see [`OutArrays`]). The core's slices (its
+/// `reasons` are `reason_flags`, its `finger_condition_min` `condition_min_eigenvalue`),
+/// and `ok`.
 struct OutViews<'a> {
-    stiffness: &'a mut [f64],
-    wrench: &'a mut [f64],
-    eigenvalues: &'a mut [f64],
-    eigenvectors: &'a mut [f64],
-    stable: &'a mut [bool],
-    equilibrium: &'a mut [bool],
-    reason_flags: &'a mut [u8],
+    slices: BatchSlices<'a>,
     ok: &'a mut [bool],
-    joint_torques: &'a mut [f64],
-    condition_min_eigenvalue: &'a mut [f64],
-    forces: &'a mut [f64],
 }
 
 impl<'a> OutViews<'a> {
     fn chunks(self, d: Dims) -> Vec<OutChunk<'a>> {
         let c = CHUNK_ROWS;
         let (f, j) = (d.fingers, d.joints);
-        let mut s = self.stiffness.chunks_mut(9 * c);
-        let mut w = self.wrench.chunks_mut(3 * c);
-        let mut ev = self.eigenvalues.chunks_mut(3 * c);
-        let mut evec = self.eigenvectors.chunks_mut(9 * c);
-        let mut st = self.stable.chunks_mut(c);
-        let mut eq = self.equilibrium.chunks_mut(c);
-        let mut rf = self.reason_flags.chunks_mut(c);
+        let v = self.slices;
+        let mut s = v.stiffness.chunks_mut(9 * c);
+        let mut w = v.wrench.chunks_mut(3 * c);
+        let mut ev = v.eigenvalues.chunks_mut(3 * c);
+        let mut evec = v.eigenvectors.chunks_mut(9 * c);
+        let mut st = v.stable.chunks_mut(c);
+        let mut eq = v.equilibrium.chunks_mut(c);
+        let mut rf = v.reasons.chunks_mut(c);
         let mut ok = self.ok.chunks_mut(c);
-        let mut jt = self.joint_torques.chunks_mut((f * j).max(1) * c);
-        let mut cm = self.condition_min_eigenvalue.chunks_mut(f.max(1) * c);
-        let mut fo = self.forces.chunks_mut(2 * f.max(1) * c);
+        let mut jt = v.joint_torques.chunks_mut((f * j).max(1) * c);
+        let mut cm = v.finger_condition_min.chunks_mut(f.max(1) * c);
+        let mut fo = v.forces.chunks_mut(2 * f.max(1) * c);
         let mut out = Vec::new();
         let mut first_row = 0;
         while let (Some(stiffness), Some(stable)) = (s.next(), st.next()) {
             let rows = stable.len();
-            let rows_of_chunk = OutViews {
+            let slices = BatchSlices {
                 stiffness,
                 wrench: w.next().unwrap_or_default(),
                 eigenvalues: ev.next().unwrap_or_default(),
                 eigenvectors: evec.next().unwrap_or_default(),
                 stable,
                 equilibrium: eq.next().unwrap_or_default(),
-                reason_flags: rf.next().unwrap_or_default(),
-                ok: ok.next().unwrap_or_default(),
+                reasons: rf.next().unwrap_or_default(),
                 joint_torques: jt.next().unwrap_or_default(),
-                condition_min_eigenvalue: cm.next().unwrap_or_default(),
+                finger_condition_min: cm.next().unwrap_or_default(),
                 forces: fo.next().unwrap_or_default(),
             };
             out.push(OutChunk {
                 first_row,
-                rows: rows_of_chunk,
+                rows: OutViews {
+                    slices,
+                    ok: ok.next().unwrap_or_default(),
+                },
             });
             first_row += rows;
         }
@@ -189,7 +187,7 @@ impl<'a> OutViews<'a> {
 impl OutChunk<'_> {
     /// Writes the analysis of local row `r`.
     fn write(&mut self, r: usize, a: &GraspAnalysis, d: Dims) {
-        let v = &mut self.rows;
+        let (v, ok) = (&mut self.rows.slices, &mut self.rows.ok);
         for i in 0..9 {
             v.stiffness[9 * r + i] = a.stiffness[(i / 3, i % 3)];
             v.eigenvectors[9 * r + i] = a.eigenvectors[(i / 3, i % 3)];
@@ -200,8 +198,8 @@ impl OutChunk<'_> {
         }
         v.stable[r] = a.stable();
         v.equilibrium[r] = a.equilibrium;
-        v.reason_flags[r] = a.reason_codes().bits();
-        v.ok[r] = true;
+        v.reasons[r] = a.reason_codes().bits();
+        ok[r] = true;
         for (k, fa) in a.fingers.iter().enumerate() {
             let row_f = r * d.fingers + k;
             let torques = &mut v.joint_torques[row_f * d.joints..(row_f + 1) * d.joints];
@@ -209,26 +207,26 @@ impl OutChunk<'_> {
                 // Fingers with fewer joints than the longest are padded with NaN.
                 *out = fa.joint_torques.get(l).copied().unwrap_or(f64::NAN);
             }
-            v.condition_min_eigenvalue[row_f] = fa.condition.min_eigenvalue();
+            v.finger_condition_min[row_f] = fa.condition.min_eigenvalue();
             v.forces[2 * row_f..2 * row_f + 2].copy_from_slice(fa.force.as_slice());
         }
     }
 
     /// Marks local row `r` as not evaluated: NaN in every number, false in every flag.
     fn fail(&mut self, r: usize, d: Dims) {
-        let v = &mut self.rows;
+        let (v, ok) = (&mut self.rows.slices, &mut self.rows.ok);
         let nan = |s: &mut [f64], per_row: usize| s[r * per_row..(r + 1) * per_row].fill(f64::NAN);
         nan(v.stiffness, 9);
         nan(v.eigenvectors, 9);
         nan(v.wrench, 3);
         nan(v.eigenvalues, 3);
         nan(v.joint_torques, d.fingers * d.joints);
-        nan(v.condition_min_eigenvalue, d.fingers);
+        nan(v.finger_condition_min, d.fingers);
         nan(v.forces, 2 * d.fingers);
         v.stable[r] = false;
         v.equilibrium[r] = false;
-        v.reason_flags[r] = 0;
-        v.ok[r] = false;
+        v.reasons[r] = 0;
+        ok[r] = false;
     }
 }
 
@@ -267,7 +265,7 @@ where
             let mut work = base.clone();
             let mut ev = Evaluator::new(*options);
             let mut errors = Vec::new();
-            for r in 0..chunk.rows.stable.len() {
+            for r in 0..chunk.rows.ok.len() {
                 let row = chunk.first_row + r;
                 let result = prepare(&mut work, row)
                     .and_then(|()| ev.evaluate(&work.grasp).map_err(|e| base.locate(&e)));
@@ -865,42 +863,25 @@ fn core_batch_into(
     } else {
         vec![0.0; rows * counts.iter().sum::<usize>()]
     };
-    let OutViews {
-        stiffness,
-        wrench,
-        eigenvalues,
-        eigenvectors,
-        stable,
-        equilibrium,
-        reason_flags,
-        ok,
-        joint_torques,
-        condition_min_eigenvalue,
-        forces,
-    } = views;
+    let OutViews { slices, ok } = views;
+    // Shorter fingers: the core writes the compact rows, padded into the array after.
+    let target = slices.joint_torques;
+    let (into_core, padded) = if uniform {
+        (target, None)
+    } else {
+        (&mut compact[..], Some(target))
+    };
+    let slices = BatchSlices {
+        joint_torques: into_core,
+        ..slices
+    };
     let failed = with_core_inputs(base, inputs, rows, |core_inputs| {
         py.allow_threads(|| {
-            let slices = BatchSlices {
-                stiffness,
-                wrench,
-                eigenvalues,
-                eigenvectors,
-                stable,
-                equilibrium,
-                reasons: reason_flags,
-                joint_torques: if uniform {
-                    &mut *joint_torques
-                } else {
-                    &mut compact
-                },
-                finger_condition_min: condition_min_eigenvalue,
-                forces,
-            };
             graspstab_core::batch::evaluate_batch_into_slices(g, core_inputs, options, slices)
         })
     })
     .map_err(|e| file_error(py, &base.locate(&e)))?;
-    if !uniform {
+    if let Some(joint_torques) = padded {
         pad_joint_torques(&compact, &counts, joint_torques);
     }
     ok.fill(true);
@@ -1004,20 +985,22 @@ impl<'py> OutArrays<'py> {
     fn views(&mut self) -> PyResult<OutViews<'_>> {
         let contiguous = |e: numpy::NotContiguousError| PyValueError::new_err(e.to_string());
         Ok(OutViews {
-            stiffness: self.stiffness.as_slice_mut().map_err(contiguous)?,
-            wrench: self.wrench.as_slice_mut().map_err(contiguous)?,
-            eigenvalues: self.eigenvalues.as_slice_mut().map_err(contiguous)?,
-            eigenvectors: self.eigenvectors.as_slice_mut().map_err(contiguous)?,
-            stable: self.stable.as_slice_mut().map_err(contiguous)?,
-            equilibrium: self.equilibrium.as_slice_mut().map_err(contiguous)?,
-            reason_flags: self.reason_flags.as_slice_mut().map_err(contiguous)?,
+            slices: BatchSlices {
+                stiffness: self.stiffness.as_slice_mut().map_err(contiguous)?,
+                wrench: self.wrench.as_slice_mut().map_err(contiguous)?,
+                eigenvalues: self.eigenvalues.as_slice_mut().map_err(contiguous)?,
+                eigenvectors: self.eigenvectors.as_slice_mut().map_err(contiguous)?,
+                stable: self.stable.as_slice_mut().map_err(contiguous)?,
+                equilibrium: self.equilibrium.as_slice_mut().map_err(contiguous)?,
+                reasons: self.reason_flags.as_slice_mut().map_err(contiguous)?,
+                joint_torques: self.joint_torques.as_slice_mut().map_err(contiguous)?,
+                finger_condition_min: self
+                    .condition_min_eigenvalue
+                    .as_slice_mut()
+                    .map_err(contiguous)?,
+                forces: self.forces.as_slice_mut().map_err(contiguous)?,
+            },
             ok: self.ok.as_slice_mut().map_err(contiguous)?,
-            joint_torques: self.joint_torques.as_slice_mut().map_err(contiguous)?,
-            condition_min_eigenvalue: self
-                .condition_min_eigenvalue
-                .as_slice_mut()
-                .map_err(contiguous)?,
-            forces: self.forces.as_slice_mut().map_err(contiguous)?,
         })
     }
 }
