@@ -25,6 +25,7 @@
 //! | [`export`] | the grasp as a MuJoCo model (MJCF) | eqs (2), (4)-(7), (41) |
 //! | [`verify`] | exact-energy verifier: G, H by differentiating the exact energy numerically | eqs (2)-(12), (38)-(40) |
 //! | `draw` (feature `draw`) | SVG grasp pictures and sweep plots | Figs 3-7 |
+//! | [`spatial`] | spatial (3-D) grasps: the same model in space (format 2) | Section 2 in 3-D |
 //!
 //! ```
 //! use graspstab_core::{analysis::{analyse, Options}, examples::yamada_example};
@@ -61,6 +62,7 @@ pub mod plan;
 pub mod report;
 pub mod se2;
 pub mod shape;
+pub mod spatial;
 pub mod verify;
 
 pub use analysis::{analyse, Evaluator, GraspAnalysis, Options, Terms};

@@ -1,0 +1,25 @@
+//! Spatial (3-D) grasps: the potential-energy model of Yamada et al. 2015 carried to
+//! space (grasp file format 2, docs/grasp-files.md).
+//!
+//! The planar model (`model`, `analysis`) is untouched; the spatial model reproduces it
+//! exactly through the planar embedding (a tested contract: the (x, y, θ_z) block of the
+//! 6×6 stiffness equals the planar H).
+//!
+//! | module | what lives there |
+//! |---|---|
+//! | [`model`] | the spatial grasp as data: object (with an optional solid shape), fingers of URDF-style joints, sphere fingertips, contacts |
+//! | [`result`] | what an analysis returns: G (6), H (6×6), feasible and blocked directions, neutral directions, per-finger results, the verdict's reasons |
+//!
+//! Displacement chart (the contract): ε = (x, y, z, θ_x, θ_y, θ_z) in the initial object
+//! frame Σ_bo, applied as `g_o(ε)·p = o_bo + R_bo (x + exp([θ]×) p)`: translate in the
+//! initial object frame, then rotate about the object origin by the rotation vector θ. On
+//! the plane (θ = θ_z e_z, z = 0) this is the planar chart `A_t(x, y) A_r(ζ)` (eq 2).
+
+pub mod model;
+pub mod result;
+
+pub use model::{
+    ObjectCurvature, SolidShape, SpatialContact, SpatialFinger, SpatialGrasp, SpatialJoint,
+    SpatialObject, SphereTip,
+};
+pub use result::{NeutralDirection, SpatialAnalysis, SpatialFingerAnalysis, SpatialReason};
