@@ -105,6 +105,9 @@ impl Program {
 
     /// Solves the program with clarabel.
     pub fn solve(&self) -> Solution {
+        // clarabel's PSD cones call the BLAS/LAPACK routines by their Fortran names: keep
+        // graspstab-lapack's definitions (or its link to the system library) in the link.
+        graspstab_lapack::link();
         let n = self.variables();
         let mut rows: Vec<Vec<f64>> = Vec::new();
         let mut b = Vec::new();
