@@ -104,7 +104,8 @@ for d <= 2, else N points of a seeded Kronecker (R_d) low-discrepancy sequence
 (N = --samples). Each candidate is placed from the file's guesses, checked (links vs
 object, fingers vs each other), balanced with its grip, analysed; the first failure is its
 rejection reason: unreachable, penetration, finger_collision, no_balancing_forces,
-not_analysable, outside_friction_cone, unstable. Stable candidates are ranked (--rank:
+not_analysable, outside_friction_cone (a rolling contact outside the cone of its
+`friction`, else of --mu, default 0.5), unstable. Stable candidates are ranked (--rank:
 margin = smallest eigenvalue of D H D, D = diag(1, 1, 1/L); finger_margin; epsilon =
 Ferrari-Canny, cones linearised with contact.friction, 0 for sliding contacts, --mu for
 rolling ones without friction; sigma_min of the grasp matrix; torque rows / L), and the
@@ -176,8 +177,9 @@ pub struct PlanArgs {
     /// The length L (m, > 0) of the margins, epsilon and sigma_min.
     #[arg(long, value_name = "METRES", value_parser = parse_length)]
     pub length: Option<f64>,
-    /// Friction coefficient of epsilon's cones at rolling contacts without `friction`.
-    #[arg(long, default_value_t = 0.5, value_name = "M")]
+    /// Friction coefficient of rolling contacts without `friction`: candidates outside
+    /// its cone are rejected (outside_friction_cone), and epsilon's cones use it.
+    #[arg(long, default_value_t = graspstab_core::model::DEFAULT_FRICTION, value_name = "MU")]
     pub mu: f64,
     /// What ranks the candidates.
     #[arg(long, value_enum, default_value_t = RankArg::Margin)]
@@ -207,7 +209,8 @@ forces vary. Maximised: the stability margin, the smallest eigenvalue of D H D w
 D = diag(1, 1, 1/L), in N/m (L: --length, else the file's `length`, else the largest
 distance from the object frame to a contact). Constraints: object equilibrium under
 gravity, sliding contacts without tangential force, f_min <= -f_x <= f_max at every finger,
-|f_y| <= friction * (-f_x) where `contact.friction` is given, |joint torque| <=
+|f_y| <= mu * (-f_x) at rolling contacts (mu = `contact.friction`, else --mu, default 0.5;
+--mu inf: no cone where the file gives no friction), |joint torque| <=
 `torque_limit` where given, and every finger's stability condition. The margin cannot be
 unbounded (the forces are bounded by f_max). --min-grip MARGIN instead minimises the total
 normal force with a margin >= MARGIN; when the least squeeze already has it, that is the
@@ -217,14 +220,20 @@ Output (JSON): `forces` (one [f_x, f_y] per finger, file order, the contact.forc
 convention), `margin` (N/m, by the analysis at these forces), `solver_margin`, `length`,
 `total_normal_force`, `active` (the constraints holding with equality: code, finger,
 joint, side, message), `file_margin` (the file's own forces; null if they cannot be
-analysed), `least_squeeze`, `f_min`, `f_max`, `objective`, `solver` ({status,
+analysed), `least_squeeze`, `f_min`, `f_max`, `friction` ({mu, fingers: [{finger, mu,
+from: file|assumed|sliding}]}: the mu used, null for none), `binding` (per finger on a force
+bound: {finger, bound: min_force|max_force|friction_cone}) and `bounds_decide` (a sentence
+when every finger is on a bound, e.g. all at f_min: the margin rises as the squeeze falls,
+your f_min decides; else null; also printed on stderr), `objective`, `solver` ({status,
 iterations}) and `analysis` (the `eval` report at these forces). No feasible forces: exit
-1 with the binding constraint named (e.g. `torque limit of finger-2 joint 1`).
+1 with the binding constraint named (e.g. `torque limit of finger-2 joint 1`, or the
+friction cones with the weight and the normal force they would need).
 
 Examples:
   graspstab optimize examples/yamada-example-1.toml --pretty
   graspstab optimize examples/three-finger-prismatic.toml --fmin 0.5 --fmax 20
   graspstab optimize examples/three-finger-prismatic.toml --min-grip 851
+  graspstab optimize examples/yamada-example-1.toml --mu 1.0
   graspstab optimize examples/yamada-example-1.toml --write optimal.toml";
 
 /// Arguments of `graspstab optimize`.
@@ -251,6 +260,10 @@ pub struct OptimizeArgs {
     /// The length L of the margin (m).
     #[arg(long, value_name = "L")]
     pub length: Option<f64>,
+    /// Friction coefficient of rolling contacts without `friction` (>= 0; `inf`: no
+    /// cone there, the paper's contact that never slips).
+    #[arg(long, value_name = "MU", default_value_t = graspstab_core::model::DEFAULT_FRICTION)]
+    pub mu: f64,
     /// Also write the grasp file with the optimal forces (explicit) to OUT.
     #[arg(long, value_name = "OUT")]
     pub write: Option<PathBuf>,
@@ -657,7 +670,8 @@ as in the file, and qpos = 0 is the file's configuration, in equilibrium: the jo
 springs give the analysis's joint torques (eq 41). The object is the body `object` with
 the joints object_x, object_y, object_zeta, whose qpos is the displacement (x_o, y_o,
 zeta_o) of the analysis, so the model's static stiffness is H. Rolling contacts stick
-(friction with noslip iterations), sliding contacts are frictionless (condim 1); the
+(friction with noslip iterations; mu = `contact.friction`, else --mu, default 0.5; a
+contact whose force needs more is an error), sliding contacts are frictionless (condim 1); the
 contacts' solref is a direct stiffness and damping (negative values).
 Masses and inertias: the file's `object.inertia` and `joint.inertia` (kg m^2 about the
 centre of mass), else a uniform disc for the object and a uniform rod per link.
@@ -699,6 +713,9 @@ pub struct ExportArgs {
     /// Simulation time step in seconds (default 0.05/sqrt(K)).
     #[arg(long, value_name = "SECONDS", value_parser = positive_number)]
     pub timestep: Option<f64>,
+    /// Friction coefficient of rolling contacts without `friction` (default 0.5).
+    #[arg(long, value_name = "MU", value_parser = non_negative_number)]
+    pub mu: Option<f64>,
 }
 
 /// The export formats.

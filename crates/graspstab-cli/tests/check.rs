@@ -171,3 +171,92 @@ fn the_readme_shows_the_end_of_the_first_command_as_it_is() {
         "README block:\n{block}\nreal output:\n{text}"
     );
 }
+
+#[test]
+fn unit_slips_are_warned_about_at_their_keys() {
+    // Degrees in a radian key, g in mm/s^2, a tip radius in mm typed as m, grams as kg.
+    let text = modified_example_1(|t| {
+        t.replacen("position_deg = 45.0 ", "position = 45.0 ", 1)
+            .replace("gravity = [0.0, -9.8]", "gravity = [0.0, -9800.0]")
+            .replacen("radius = 0.005 ", "radius = 5.0 ", 1)
+            .replacen("mass = 0.5 ", "mass = 500.0 ", 1)
+    });
+    let out = graspstab()
+        .args(["check", "-"])
+        .write_stdin(text.clone())
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let out = String::from_utf8(out.stdout).unwrap();
+    for needle in [
+        "finger[1].joint[1].position: finger[1] 'finger-1' joint 1: |q| = 45 rad is more than a full turn (2 pi); degrees? use position_deg",
+        "gravity: |g| = 9800 m/s^2 is outside the plausible 0.1-100 m/s^2",
+        "finger[1].tip.radius: finger[1] 'finger-1': tip radius 5 m is far from the grasp size",
+        "object.mass: 500 kg is heavier than a cube of osmium",
+    ] {
+        assert!(out.contains(needle), "missing `{needle}` in:\n{out}");
+    }
+    // eval lists them, with their codes and keys, under `warnings`.
+    let eval = graspstab()
+        .args(["eval", "-"])
+        .write_stdin(text)
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let v: serde_json::Value = serde_json::from_slice(&eval.stdout).unwrap();
+    let keys: Vec<(&str, &str)> = v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| (w["code"].as_str().unwrap(), w["key"].as_str().unwrap()))
+        .collect();
+    for want in [
+        ("gravity_magnitude", "gravity"),
+        ("object_mass", "object.mass"),
+        ("joint_position_turns", "finger[1].joint[1].position"),
+        ("tip_radius_size", "finger[1].tip.radius"),
+    ] {
+        assert!(keys.contains(&want), "{want:?} not in {keys:?}");
+    }
+    // The example itself draws none.
+    let v = common::json_of(&["eval", example("yamada-example-1.toml").to_str().unwrap()]);
+    assert_eq!(v["warnings"], serde_json::json!([]));
+}
+
+#[test]
+fn friction_on_a_sliding_contact_is_ignored_and_said_so() {
+    let text = std::fs::read_to_string(example("yamada-example-1-sliding.toml")).unwrap();
+    let text = text.replace(
+        "  model = \"sliding\"",
+        "  model = \"sliding\"\n  friction = 0.5",
+    );
+    let out = graspstab()
+        .args(["check", "-"])
+        .write_stdin(text)
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let out = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        out.contains("finger[1].contact.friction: finger[1] 'finger-1': friction = 0.5 is ignored: a sliding contact is frictionless"),
+        "{out}"
+    );
+    assert!(
+        out.contains("friction              none: a sliding contact is frictionless"),
+        "{out}"
+    );
+    assert!(!out.contains("vs mu"), "{out}");
+}
+
+#[test]
+fn the_friction_each_rolling_contact_needs_is_printed() {
+    let text = check_output(&[example("yamada-example-1.toml").to_str().unwrap()]);
+    // 2.45 N over 10 N: below the warning threshold of 1.
+    assert!(
+        text.contains("friction              needs mu >= 0.245 (|f_y|/(-f_x)); no `friction` given: assumed not to slip (warned above mu = 1)"),
+        "{text}"
+    );
+}

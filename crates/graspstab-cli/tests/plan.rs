@@ -227,3 +227,39 @@ fn a_progress_bar_on_a_terminal() {
         "{shown:?}"
     );
 }
+
+#[test]
+fn rolling_contacts_without_friction_are_held_to_the_cone_of_mu() {
+    // The same candidates with the default mu (0.5) and with mu = 0: with no friction at
+    // all every candidate whose balanced contacts carry a tangential force is rejected
+    // for it, and the top grasps (if any) carry none beyond the verdict's tolerance.
+    let counts = |extra: &[&str]| {
+        let out = plan_with(extra);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let cone = v["rejected"]["outside_friction_cone"].as_u64().unwrap_or(0);
+        (
+            v["mu"].as_f64().unwrap(),
+            cone,
+            v["accepted"].as_u64().unwrap(),
+            v,
+        )
+    };
+    let (mu, cone_default, accepted_default, _) = counts(&[]);
+    assert_eq!(mu, 0.5);
+    let (mu, cone_none, accepted_none, v) = counts(&["--mu", "0"]);
+    assert_eq!(mu, 0.0);
+    assert!(cone_none > cone_default, "{cone_none} vs {cone_default}");
+    assert!(accepted_none < accepted_default);
+    for top in v["top"].as_array().unwrap() {
+        for f in top["analysis"]["fingers"].as_array().unwrap() {
+            let force = &f["force"];
+            let (fx, fy) = (force[0].as_f64().unwrap(), force[1].as_f64().unwrap());
+            assert!(fy.abs() <= 1e-9 * 100.0, "{fx} {fy}");
+        }
+    }
+}

@@ -16,6 +16,7 @@
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use serde::Serialize;
 
+use crate::analysis::advice::{advise, required_friction, Advice};
 use crate::analysis::sensitivity::{FingerSensitivity, Sensitivity};
 use crate::analysis::why::Why;
 use crate::analysis::{FingerAnalysis, GraspAnalysis, Reason, StabilityCondition};
@@ -111,17 +112,17 @@ pub struct FrictionReport {
 
 impl FrictionReport {
     /// The friction-cone check of finger `k` of `analysis` (of `grasp`), `None` when its
-    /// contact gives no friction coefficient.
+    /// contact gives no friction coefficient or slides (a sliding contact is frictionless;
+    /// its `friction` draws a `friction_ignored` warning instead).
     pub fn of(grasp: &Grasp, analysis: &GraspAnalysis, k: usize) -> Option<FrictionReport> {
-        let mu = grasp.fingers.get(k)?.contact.friction?;
+        let contact = &grasp.fingers.get(k)?.contact;
+        if contact.model == ContactModel::Sliding {
+            // Frictionless in the model: a ratio against μ would mean nothing.
+            return None;
+        }
+        let mu = contact.friction?;
         let f = analysis.fingers.get(k)?.force;
-        let ratio = if f.y == 0.0 {
-            0.0
-        } else if f.x < 0.0 {
-            (f.y.abs() / -f.x).min(f64::MAX)
-        } else {
-            f64::MAX
-        };
+        let ratio = required_friction([f.x, f.y]).unwrap_or(f64::MAX);
         Some(FrictionReport {
             coefficient: mu,
             ratio,
@@ -188,7 +189,11 @@ pub struct FingerReport {
     pub dalpha_deps: Vec<Vec<f64>>,
     /// κ_o, κ_f.
     pub curvatures: Curvatures,
-    /// Present when the file gives a friction coefficient.
+    /// Rolling contacts: |f_y| / (−f_x), the least μ that keeps the force in its cone
+    /// (whether or not the file gives `friction`); `null` for a sliding contact and for
+    /// a finger that does not press.
+    pub required_friction: Option<f64>,
+    /// Present when a rolling contact gives a friction coefficient.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub friction: Option<FrictionReport>,
     /// Present for a placed finger (`[finger.place]`; [`GraspReport::with_placements`]).
@@ -262,6 +267,10 @@ impl FingerReport {
             curvatures: Curvatures {
                 kappa_o: f.object_curvature,
                 kappa_f: f.finger_curvature,
+            },
+            required_friction: match f.model {
+                ContactModel::Rolling => required_friction([f.force.x, f.force.y]),
+                ContactModel::Sliding => None,
             },
             friction: FrictionReport::of(grasp, analysis, k),
             placement: None,
@@ -454,6 +463,9 @@ pub struct GraspReport {
     /// for with [`GraspReport::with_why`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub why: Option<WhyReport>,
+    /// The plausibility warnings ([`crate::analysis::advice`]): `{code, key, message}`,
+    /// empty when nothing looks like a unit slip or an implausible friction.
+    pub warnings: Vec<Advice>,
     /// The units of the numbers, by key.
     pub units: &'static Units,
 }
@@ -552,6 +564,7 @@ impl GraspReport {
             sensitivity: sensitivity.map(SensitivityReport::from),
             constant_force: ConstantForceSummary::of_grasp(grasp, analysis).ok(),
             why: None,
+            warnings: advise(grasp, analysis),
             units: &UNITS,
         }
     }

@@ -16,6 +16,7 @@ use graspstab_core::model::{ContactModel, Grasp};
 use graspstab_core::optimize::pieces::FingerPieces;
 use graspstab_core::optimize::{
     margin_at_own_forces, optimize, ForceOptimum, Objective, OptimizeError, OptimizeOptions,
+    DEFAULT_FRICTION,
 };
 use nalgebra::{DMatrix, DVector, Vector2};
 use random::Rng;
@@ -37,6 +38,16 @@ const EXAMPLES: [&str; 9] = [
     "four-joint-redundant.toml",
     "two-joint-fingers.toml",
 ];
+
+/// The options of these tests: the defaults without friction cones where a contact gives
+/// no `friction` (μ = ∞, the paper's rolling contact), so that they test the SDP of the
+/// paper's model; the cones of the default μ are tested on their own below.
+fn unconstrained() -> OptimizeOptions {
+    OptimizeOptions {
+        friction: f64::INFINITY,
+        ..OptimizeOptions::default()
+    }
+}
 
 /// What "to solver tolerance" means for a margin: the solver's relative tolerance (1e-8)
 /// is relative to the size of the matrix inequality, whose scale is the largest scaled
@@ -143,7 +154,7 @@ fn moved(
 
 #[test]
 fn the_optimum_is_feasible_by_the_analysis_own_tests_and_its_margin_is_the_solvers() {
-    let o = OptimizeOptions::default();
+    let o = unconstrained();
     for name in EXAMPLES {
         let g = grasp(name);
         let r = optimize(&g, &o).unwrap();
@@ -184,7 +195,7 @@ fn the_optimum_is_feasible_by_the_analysis_own_tests_and_its_margin_is_the_solve
 #[test]
 fn no_feasible_point_nearby_raises_the_margin() {
     let mut rng = Rng::new(16);
-    let o = OptimizeOptions::default();
+    let o = unconstrained();
     for name in [
         "yamada-example-1.toml",
         "three-finger-prismatic.toml",
@@ -226,7 +237,7 @@ fn no_feasible_point_nearby_raises_the_margin() {
 #[test]
 fn a_fine_grip_scan_of_example_1_is_never_better_than_the_optimum() {
     let g = grasp("yamada-example-1.toml");
-    let o = OptimizeOptions::default();
+    let o = unconstrained();
     let r = optimize(&g, &o).unwrap();
     let tol = margin_tolerance(&r);
     let mut best = (f64::NEG_INFINITY, 0.0);
@@ -258,7 +269,7 @@ fn three_fingers_have_an_interior_optimum_on_the_friction_cones() {
     // Friction cones bind (fingers 1, 2) and the flat contact of finger 2 is pressed above
     // f_min: the most stable forces are not the least squeeze.
     let g = grasp("three-finger-prismatic.toml");
-    let o = OptimizeOptions::default();
+    let o = unconstrained();
     let r = optimize(&g, &o).unwrap();
     let codes: Vec<_> = r.active.iter().map(|a| a.code()).collect();
     assert!(codes.contains(&"friction_cone"), "{codes:?}");
@@ -291,7 +302,7 @@ fn three_fingers_have_an_interior_optimum_on_the_friction_cones() {
 #[test]
 fn min_grip_finds_the_least_squeeze_with_the_margin() {
     let g = grasp("three-finger-prismatic.toml");
-    let o = OptimizeOptions::default();
+    let o = unconstrained();
     let best = optimize(&g, &o).unwrap();
     let least = optimize(
         &g,
@@ -421,7 +432,7 @@ fn infeasible(g: &Grasp, o: &OptimizeOptions) -> (&'static str, String) {
 
 #[test]
 fn infeasible_problems_name_the_binding_constraint() {
-    let o = OptimizeOptions::default();
+    let o = unconstrained();
     // Sliding fingers under gravity.
     let mut g = grasp("yamada-example-1-sliding.toml");
     g.object.mass = 0.5;
@@ -458,7 +469,7 @@ fn a_torque_limit_that_binds_is_active_and_held() {
     // needs there: where forces exist (the problem is convex and the free optimum cuts
     // the limit), the new optimum sits on it, within it, in equilibrium, and no better.
     let g0 = grasp("three-finger-prismatic.toml");
-    let o = OptimizeOptions::default();
+    let o = unconstrained();
     let free = optimize(&g0, &o).unwrap();
     let mut solved = 0;
     for k in 0..g0.fingers.len() {
@@ -515,7 +526,7 @@ fn a_concave_contact_has_an_interior_optimum_above_the_least_squeeze() {
     for f in &mut g.fingers {
         f.contact.object_curvature = -108.0;
     }
-    let o = OptimizeOptions::default();
+    let o = unconstrained();
     let r = optimize(&g, &o).unwrap();
     assert!(r.active.is_empty(), "{:?}", r.active);
     let grip = -r.forces[0].x;
@@ -590,10 +601,107 @@ fn bad_options_are_named() {
             },
             "min_grip",
         ),
+        (
+            OptimizeOptions {
+                friction: -0.1,
+                ..Default::default()
+            },
+            "friction",
+        ),
+        (
+            OptimizeOptions {
+                friction: f64::NAN,
+                ..Default::default()
+            },
+            "friction",
+        ),
     ] {
         match optimize(&g, &o) {
             Err(OptimizeError::InvalidOption { option, .. }) => assert_eq!(option, name),
             other => panic!("{name}: {other:?}"),
         }
+    }
+}
+
+#[test]
+fn the_default_friction_keeps_every_rolling_force_inside_its_cone() {
+    let o = OptimizeOptions::default();
+    assert_eq!(o.friction, DEFAULT_FRICTION);
+    for name in EXAMPLES {
+        let g = grasp(name);
+        let r = optimize(&g, &o).unwrap_or_else(|e| panic!("{name}: {e}"));
+        for (f, force) in g.fingers.iter().zip(&r.forces) {
+            let Some(mu) = f.contact.friction_or(DEFAULT_FRICTION) else {
+                continue;
+            };
+            // The polish puts an active cone row to 1e-11 of f_max (1 + mu).
+            assert!(
+                force.y.abs() <= mu * -force.x + 1e-9,
+                "{name} {}: {force:?} outside mu = {mu}",
+                f.name
+            );
+        }
+        assert!(r.analysis.equilibrium, "{name}");
+    }
+    // Example 1: the weight 4.9 N is carried by f_y = +-2.45 N, so mu = 0.5 needs
+    // -f_x >= 4.9 N; the margin falls with the squeeze, so both fingers sit on the cone.
+    let g = grasp("yamada-example-1.toml");
+    let r = optimize(&g, &o).unwrap();
+    for (f, fy) in r.forces.iter().zip([2.45, -2.45]) {
+        assert!((f.x + 4.9).abs() < 1e-9 && (f.y - fy).abs() < 1e-9, "{f:?}");
+    }
+    let note = r.bounds_decide(&g).unwrap();
+    assert!(
+        note.contains("friction cone") && note.contains("finger-1"),
+        "{note}"
+    );
+    // Without cones the same grasp sits at f_min, and says so.
+    let free = optimize(&g, &unconstrained()).unwrap();
+    assert!(free.margin > r.margin);
+    let note = free.bounds_decide(&g).unwrap();
+    assert!(note.contains("your f_min decides"), "{note}");
+    // A concave object (the test above) has an interior optimum, inside the cones of
+    // mu = 0.5 too (2.45 N over 18 N): no finger on a bound, no sentence.
+    let mut g = grasp("yamada-example-1.toml");
+    for f in &mut g.fingers {
+        f.contact.object_curvature = -108.0;
+    }
+    let r = optimize(&g, &o).unwrap();
+    assert_eq!(r.finger_bounds(), [None, None]);
+    assert_eq!(r.bounds_decide(&g), None);
+    // Three fingers, friction 0.8 given: right and left on their cones, the thumb on a
+    // bound too: said so, naming each finger and its bound.
+    let g = grasp("three-finger-prismatic.toml");
+    let r = optimize(&g, &o).unwrap();
+    let note = r.bounds_decide(&g).unwrap_or_default();
+    assert!(
+        note.starts_with("every finger sits"),
+        "{note} {:?}",
+        r.active
+    );
+    for name in [
+        "right on its friction cone",
+        "left on its friction cone",
+        "thumb",
+    ] {
+        assert!(note.contains(name), "{note}");
+    }
+}
+
+#[test]
+fn a_mass_typed_in_grams_is_infeasible_inside_the_cones_and_the_error_says_why() {
+    let mut g = grasp("yamada-example-1.toml");
+    g.object.mass = 500.0;
+    let (c, m) = infeasible(&g, &OptimizeOptions::default());
+    assert_eq!(c, "friction_cone", "{m}");
+    // The weight, the mu assumed and the normal force needed (2450 N / 0.5 = 4900 N).
+    for needle in [
+        "4.9000e3 N",
+        "object.mass = 500 kg",
+        "finger-1 mu = 0.5 (assumed)",
+        "normal force of 4.9000e3 N",
+        "f_max = 100 N",
+    ] {
+        assert!(m.contains(needle), "missing `{needle}` in {m}");
     }
 }

@@ -2,6 +2,7 @@
 //! [`graspstab_core::analysis::analyse`] as NumPy arrays, and `to_dict()` = the JSON
 //! report of `graspstab eval` ([`GraspReport`]).
 
+use graspstab_core::analysis::advice::advise;
 use graspstab_core::analysis::sensitivity::Sensitivity;
 use graspstab_core::analysis::why::why;
 use graspstab_core::analysis::{FingerAnalysis, GraspAnalysis, Options, Terms};
@@ -288,6 +289,26 @@ impl PyAnalysis {
             let d = PyDict::new(py);
             d.set_item("code", r.code())?;
             d.set_item("message", r.describe(&names))?;
+            list.append(d)?;
+        }
+        Ok(list.into_any())
+    }
+
+    /// The plausibility warnings (never errors; the `warnings` list of the JSON): a list of
+    /// `{"code": ..., "key": ..., "message": ...}`, each naming the file key it is about.
+    /// Codes: `required_friction` (a rolling contact without `friction` needs
+    /// |f_y|/(-f_x) > 1), `friction_ignored` (`friction` on a sliding contact),
+    /// `joint_position_turns` (a revolute |q| > 2 pi: degrees?), `gravity_magnitude`
+    /// (|g| outside 0.1-100 m/s^2), `tip_radius_size`, `link_length_size` (far from the
+    /// grasp size L), `object_mass` (heavier than a cube of osmium of side 2L).
+    #[getter]
+    fn warnings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let list = PyList::empty(py);
+        for w in advise(&self.grasp, &self.analysis) {
+            let d = PyDict::new(py);
+            d.set_item("code", w.code)?;
+            d.set_item("key", w.key)?;
+            d.set_item("message", w.message)?;
             list.append(d)?;
         }
         Ok(list.into_any())

@@ -334,19 +334,22 @@ impl PyGrasp {
     ///
     /// Maximises the stability margin (the smallest eigenvalue of D H D, D = diag(1, 1,
     /// 1/length), N/m) subject to object equilibrium under gravity, no tangential force at
-    /// sliding contacts, f_min <= -f_x <= f_max at every finger, the friction cones where
-    /// `contact.friction` is given, |joint torque| <= `torque_limit` where given, and the
+    /// sliding contacts, f_min <= -f_x <= f_max at every finger, the friction cones
+    /// |f_y| <= mu (-f_x) of rolling contacts (mu = `contact.friction`, else the `mu`
+    /// argument), |joint torque| <= `torque_limit` where given, and the
     /// finger stability conditions (a semidefinite program). With `min_grip` = MARGIN it
     /// instead minimises the total normal force with a margin >= MARGIN.
     ///
     /// f_min, f_max: the normal-force bounds (N; defaults 1 and 100).
+    /// mu: the friction coefficient of rolling contacts without `friction` (default 0.5,
+    ///     `graspstab.DEFAULT_FRICTION`; `float("inf")`: no cone there).
     /// length: the margin's length L (m; default the file's `length`, else the largest
     ///     distance from the object frame to a contact).
     ///
     /// Returns a `ForceOptimum`. Raises `GraspError` naming the binding constraint when no
     /// forces are feasible (e.g. "torque limit of finger-2 joint 1"), `ValueError` for bad
     /// options.
-    #[pyo3(signature = (*, f_min = graspstab_core::optimize::DEFAULT_F_MIN, f_max = graspstab_core::optimize::DEFAULT_F_MAX, min_grip = None, length = None))]
+    #[pyo3(signature = (*, f_min = graspstab_core::optimize::DEFAULT_F_MIN, f_max = graspstab_core::optimize::DEFAULT_F_MAX, min_grip = None, length = None, mu = graspstab_core::model::DEFAULT_FRICTION))]
     fn optimize(
         &self,
         py: Python<'_>,
@@ -354,8 +357,18 @@ impl PyGrasp {
         f_max: f64,
         min_grip: Option<f64>,
         length: Option<f64>,
+        mu: f64,
     ) -> PyResult<crate::optimize::PyForceOptimum> {
-        crate::optimize::optimize_grasp(py, self, f_min, f_max, min_grip, length)
+        let options = graspstab_core::optimize::OptimizeOptions {
+            f_min,
+            f_max,
+            length,
+            objective: min_grip.map_or(graspstab_core::optimize::Objective::MaxMargin, |margin| {
+                graspstab_core::optimize::Objective::MinGrip { margin }
+            }),
+            friction: mu,
+        };
+        crate::optimize::optimize_grasp(py, self, &options)
     }
 
     /// The grasp as an SVG picture (text): palm, links, joints (revolute as circles,
@@ -417,24 +430,28 @@ impl PyGrasp {
     /// damping: joint damping as a fraction of each joint spring's critical damping
     ///     (default 0.5). contact_stiffness: K of the contacts' solref = (-K, -B), MuJoCo's
     ///     direct stiffness per unit effective mass in 1/s^2 (default 1e7). timestep:
-    ///     seconds (default 0.05/sqrt(K)).
+    ///     seconds (default 0.05/sqrt(K)). mu: the friction coefficient of rolling contacts
+    ///     without `friction` (default 0.5, `graspstab.DEFAULT_FRICTION`).
     /// Raises `GraspError` for what cannot be exported (a concave object patch or
-    /// fingertip, a grasp out of equilibrium) or analysed.
+    /// fingertip, a grasp out of equilibrium, a rolling contact whose force needs more
+    /// friction than its mu) or analysed.
     ///
     /// Example: `mujoco.MjModel.from_xml_string(gs.load("grasp.toml").to_mjcf())`.
-    #[pyo3(signature = (*, damping = None, contact_stiffness = None, timestep = None))]
+    #[pyo3(signature = (*, damping = None, contact_stiffness = None, timestep = None, mu = None))]
     fn to_mjcf(
         &self,
         py: Python<'_>,
         damping: Option<f64>,
         contact_stiffness: Option<f64>,
         timestep: Option<f64>,
+        mu: Option<f64>,
     ) -> PyResult<String> {
         let defaults = MjcfOptions::default();
         let options = MjcfOptions {
             damping_ratio: damping.unwrap_or(defaults.damping_ratio),
             contact_stiffness: contact_stiffness.unwrap_or(defaults.contact_stiffness),
             timestep: timestep.or(defaults.timestep),
+            friction: mu.unwrap_or(defaults.friction),
             ..defaults
         };
         to_mjcf(&self.file.grasp, &options).map_err(|e| self.core_error(py, &e))

@@ -69,5 +69,12 @@ fn _graspstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
         .map(|r| r.code())
         .collect();
     m.add("REJECTIONS", pyo3::types::PyTuple::new(m.py(), rejections)?)?;
+    // The friction coefficient assumed at rolling contacts without `friction` (optimize,
+    // plan, to_mjcf) and the required friction above which `Analysis.warnings` warns.
+    m.add("DEFAULT_FRICTION", graspstab_core::model::DEFAULT_FRICTION)?;
+    m.add(
+        "REQUIRED_FRICTION_WARNING",
+        graspstab_core::analysis::advice::REQUIRED_FRICTION_WARNING,
+    )?;
     Ok(())
 }

@@ -3,7 +3,7 @@
 
 use graspstab_core::file::ForcesMode;
 use graspstab_core::optimize::{
-    margin_at_own_forces, optimize, ForceOptimum, Objective, OptimizeError, OptimizeOptions,
+    margin_at_own_forces, optimize, ForceOptimum, OptimizeError, OptimizeOptions,
 };
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -23,6 +23,7 @@ pub struct PyForceOptimum {
     optimum: ForceOptimum,
     grasp: PyGrasp,
     file_margin: Option<f64>,
+    friction: f64,
 }
 
 #[pymethods]
@@ -99,6 +100,39 @@ impl PyForceOptimum {
             .collect()
     }
 
+    /// The friction coefficient assumed at rolling contacts without `friction` (the `mu`
+    /// argument; `inf`: no cone there).
+    #[getter]
+    fn mu(&self) -> f64 {
+        self.friction
+    }
+
+    /// Per finger on a force bound at the optimum: dicts `{"finger": name, "bound":
+    /// "min_force" | "max_force" | "friction_cone"}`.
+    #[getter]
+    fn binding<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let g = &self.optimum.grasp;
+        self.optimum
+            .finger_bounds()
+            .iter()
+            .flatten()
+            .map(|a| {
+                let d = PyDict::new(py);
+                d.set_item("finger", a.finger().map(|k| g.fingers[k].name.clone()))?;
+                d.set_item("bound", a.code())?;
+                Ok(d)
+            })
+            .collect()
+    }
+
+    /// A sentence when every finger sits on a force bound, so that the bounds decide the
+    /// answer (e.g. all at f_min: "the margin rises as the squeeze falls, so your f_min
+    /// decides"); None when some finger's force is inside its bounds.
+    #[getter]
+    fn bounds_decide(&self) -> Option<String> {
+        self.optimum.bounds_decide(&self.optimum.grasp)
+    }
+
     /// The solver's report: `{"status": ..., "iterations": ...}`.
     #[getter]
     fn solver<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
@@ -143,20 +177,11 @@ impl PyForceOptimum {
 pub(crate) fn optimize_grasp(
     py: Python<'_>,
     grasp: &PyGrasp,
-    f_min: f64,
-    f_max: f64,
-    min_grip: Option<f64>,
-    length: Option<f64>,
+    options: &OptimizeOptions,
 ) -> PyResult<PyForceOptimum> {
-    let options = OptimizeOptions {
-        f_min,
-        f_max,
-        length,
-        objective: min_grip.map_or(Objective::MaxMargin, |margin| Objective::MinGrip { margin }),
-    };
     let core = &grasp.file.grasp;
     let optimum = py
-        .allow_threads(|| optimize(core, &options))
+        .allow_threads(|| optimize(core, options))
         .map_err(|e| match e {
             OptimizeError::Grasp(g) => grasp.core_error(py, &g),
             OptimizeError::InvalidOption { .. } => PyValueError::new_err(e.to_string()),
@@ -170,5 +195,6 @@ pub(crate) fn optimize_grasp(
         optimum,
         grasp: copy,
         file_margin,
+        friction: options.friction,
     })
 }

@@ -450,7 +450,7 @@ pub struct PyPlanner {
 impl PyPlanner {
     #[new]
     #[pyo3(
-        signature = (grasp, ranges = None, *, samples = None, top = None, seed = None, length = None, mu = 0.5, rank = "margin", refine = None, sampling = "auto"),
+        signature = (grasp, ranges = None, *, samples = None, top = None, seed = None, length = None, mu = graspstab_core::model::DEFAULT_FRICTION, rank = "margin", refine = None, sampling = "auto"),
         text_signature = "(grasp, ranges=None, *, samples=4096, top=5, seed=0, length=None, mu=0.5, rank='margin', refine=200, sampling='auto')"
     )]
     #[allow(clippy::too_many_arguments)]
@@ -1134,7 +1134,9 @@ pub(crate) fn _plan_result_from_state(
 /// samples: the most candidates (a grid takes the largest n**d not above it); top: how
 ///     many of the best to return; seed: the Kronecker sequence's seed; length: the
 ///     length L (m) of the margins, ε and σ_min (default: the grasp's `length`, else R of
-///     the shape); mu: μ of ε at rolling contacts without `friction`; rank: `"margin"`,
+///     the shape); mu: μ of rolling contacts without `friction` (default 0.5,
+///     `graspstab.DEFAULT_FRICTION`): candidates outside its cone are rejected
+///     (`outside_friction_cone`), and ε's cones use it; rank: `"margin"`,
 ///     `"finger_margin"`, `"epsilon"` or `"sigma_min"`; refine: the evaluations of each
 ///     refinement (0: none); sampling: `"auto"` (a grid up to two dimensions, else the
 ///     Kronecker sequence), `"grid"` or `"kronecker"`.
@@ -1145,7 +1147,7 @@ pub(crate) fn _plan_result_from_state(
 /// type; `ValueError` for an unknown `rank` or `sampling`.
 #[pyfunction]
 #[pyo3(
-    signature = (grasp, ranges = None, *, samples = None, top = None, seed = None, length = None, mu = 0.5, rank = "margin", refine = None, sampling = "auto"),
+    signature = (grasp, ranges = None, *, samples = None, top = None, seed = None, length = None, mu = graspstab_core::model::DEFAULT_FRICTION, rank = "margin", refine = None, sampling = "auto"),
     text_signature = "(grasp, ranges=None, *, samples=4096, top=5, seed=0, length=None, mu=0.5, rank='margin', refine=200, sampling='auto')"
 )]
 #[allow(clippy::too_many_arguments)]

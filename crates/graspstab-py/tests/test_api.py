@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import graspstab as gs
-from conftest import yamada_finger
+from conftest import REPO, yamada_finger
 
 
 def test_load_and_loads_agree(example1_file: Path) -> None:
@@ -305,3 +305,25 @@ def test_pose_helpers() -> None:
     with pytest.raises(ValueError, match="a pose is"):
         gs.Finger([], gs.Tip(), gs.Contact("rolling", 1.0), base=(1.0,))
     assert math.isclose(gs.Joint("revolute", position_deg=90.0)._table()["position_deg"], 90.0)
+
+
+def test_plausibility_warnings_name_their_keys() -> None:
+    """Unit slips (issue 28): warnings in `Analysis.warnings` and in `to_dict()`."""
+    text = open(REPO / "examples" / "yamada-example-1.toml").read()
+    text = text.replace("position_deg = 45.0 ", "position = 45.0 ", 1)
+    text = text.replace("gravity = [0.0, -9.8]", "gravity = [0.0, -9800.0]")
+    a = gs.loads(text).evaluate()
+    keys = {(w["code"], w["key"]) for w in a.warnings}
+    assert ("joint_position_turns", "finger[1].joint[1].position") in keys
+    assert ("gravity_magnitude", "gravity") in keys
+    assert a.to_dict()["warnings"] == a.warnings
+    assert gs.load(str(REPO / "examples" / "yamada-example-1.toml")).evaluate().warnings == []
+
+
+def test_friction_on_a_sliding_contact_is_ignored_with_a_warning() -> None:
+    text = open(REPO / "examples" / "yamada-example-1-sliding.toml").read()
+    text = text.replace('  model = "sliding"', '  model = "sliding"\n  friction = 0.5')
+    a = gs.loads(text).evaluate()
+    assert [w["code"] for w in a.warnings] == ["friction_ignored", "friction_ignored"]
+    assert "friction" not in a.to_dict()["fingers"][0]
+    assert a.to_dict()["fingers"][0]["required_friction"] is None

@@ -15,7 +15,8 @@ def example_path(name: str) -> str:
 
 def test_example_1_is_most_stable_at_the_least_squeeze() -> None:
     g = gs.load(example_path("yamada-example-1.toml"))
-    best = g.optimize()
+    # mu = inf: the paper's rolling contacts without friction cones.
+    best = g.optimize(mu=float("inf"))
     assert isinstance(best, gs.ForceOptimum)
     assert best.forces.shape == (2, 2)
     np.testing.assert_allclose(best.forces, [[-1.0, 2.45], [-1.0, -2.45]], atol=1e-9)
@@ -56,3 +57,35 @@ def test_errors() -> None:
     limited = gs.loads(text)
     with pytest.raises(gs.GraspError, match="torque limit of finger-2 joint 1"):
         limited.optimize()
+
+
+def test_the_default_mu_keeps_the_forces_in_the_cones_and_says_what_decides() -> None:
+    g = gs.load(example_path("yamada-example-1.toml"))
+    best = g.optimize()
+    assert best.mu == gs.DEFAULT_FRICTION == 0.5
+    fx, fy = best.forces[:, 0], best.forces[:, 1]
+    assert np.all(np.abs(fy) <= best.mu * np.abs(fx) + 1e-9)
+    np.testing.assert_allclose(best.forces, [[-4.9, 2.45], [-4.9, -2.45]], atol=1e-9)
+    assert [b["bound"] for b in best.binding] == ["friction_cone", "friction_cone"]
+    assert "friction cone" in best.bounds_decide
+    free = g.optimize(mu=float("inf"))
+    assert "your f_min decides" in free.bounds_decide
+    assert free.binding[0] == {"finger": "finger-1", "bound": "min_force"}
+    # The optimised file without cones needs mu = 2.45: its analysis warns, naming it.
+    warnings = free.grasp.evaluate().warnings
+    assert [w["code"] for w in warnings] == ["required_friction", "required_friction"]
+    assert warnings[0]["key"] == "finger[1].contact.friction"
+    assert "needs mu >= 2.4500" in warnings[0]["message"]
+    assert best.grasp.evaluate().warnings == []
+    with pytest.raises(ValueError, match="friction"):
+        g.optimize(mu=-1.0)
+
+
+def test_a_mass_in_grams_is_infeasible_in_the_cones_and_warned_about() -> None:
+    g = gs.load(example_path("yamada-example-1.toml"))
+    g.set("object.mass", 500.0)
+    with pytest.raises(gs.GraspError, match="friction cones.*4.9000e3 N"):
+        g.optimize()
+    codes = {w["code"]: w["key"] for w in g.evaluate().warnings}
+    assert codes["object_mass"] == "object.mass"
+    assert codes["required_friction"] == "finger[1].contact.friction"

@@ -3,7 +3,8 @@
 use std::fmt::Write as _;
 use std::io::Write as _;
 
-use graspstab_core::file::{parse_str_partial, ForcesMode, GraspFile};
+use graspstab_core::analysis::advice::REQUIRED_FRICTION_WARNING;
+use graspstab_core::file::{parse_str_partial, FileError, ForcesMode, GraspFile};
 use graspstab_core::placement::geometry::outline_contact;
 use graspstab_core::placement::outline::OutlineAt;
 use graspstab_core::report::{FingerReport, GraspReport};
@@ -105,6 +106,18 @@ fn summary(
         finger_warnings(&mut warnings, k, finger, ratio, threshold);
         torque_limit_warnings(&mut warnings, k, finger, &file.grasp.fingers[k]);
     }
+    // The plausibility warnings (unit slips, the friction a contact needs), at their keys.
+    for w in &report.warnings {
+        let pos = file.position(&w.key);
+        let located = FileError {
+            file: file.origin.clone(),
+            line: pos.map(|p| p.0),
+            column: pos.map(|p| p.1),
+            key: w.key.clone(),
+            reason: w.message.clone(),
+        };
+        warnings.push(located.to_string());
+    }
     equilibrium_section(&mut s, report);
     let _ = writeln!(s);
     if warnings.is_empty() {
@@ -180,6 +193,10 @@ fn finger_section(s: &mut String, k: usize, f: &FingerReport, file: &GraspFile, 
         "  Jacobian conditioning smallest/largest singular value {}",
         num(ratio)
     );
+    let needs = match f.required_friction {
+        Some(mu) => format!("needs mu >= {} (|f_y|/(-f_x))", num(mu)),
+        None => "needs: undefined, the finger does not press".into(),
+    };
     if let Some(fr) = &f.friction {
         let inside = if fr.inside_cone {
             "inside the cone"
@@ -191,6 +208,18 @@ fn finger_section(s: &mut String, k: usize, f: &FingerReport, file: &GraspFile, 
             "  friction              |f_y|/|f_x| = {} vs mu = {} ({inside})",
             num(fr.ratio),
             num(fr.coefficient)
+        );
+    } else if f.contact == "sliding" {
+        let _ = writeln!(
+            s,
+            "  friction              none: a sliding contact is frictionless"
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "  friction              {needs}; no `friction` given: assumed not to slip \
+             (warned above mu = {})",
+            num(REQUIRED_FRICTION_WARNING)
         );
     }
 }

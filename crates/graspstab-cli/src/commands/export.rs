@@ -16,6 +16,7 @@ pub fn run(args: &ExportArgs) -> Result<(), CliError> {
         damping_ratio: args.damping.unwrap_or(defaults.damping_ratio),
         contact_stiffness: args.contact_stiffness.unwrap_or(defaults.contact_stiffness),
         timestep: args.timestep.or(defaults.timestep),
+        friction: args.mu.unwrap_or(defaults.friction),
         ..defaults
     };
     let text = match args.format {

@@ -6,12 +6,13 @@ use graspstab_core::optimize::{
     margin_at_own_forces, optimize, ForceOptimum, Objective, OptimizeError, OptimizeOptions,
 };
 use graspstab_core::report::GraspReport;
+use graspstab_core::ContactModel;
 use serde_json::{json, Value};
 
 use crate::cli::OptimizeArgs;
 use crate::error::{file_error, CliError};
 use crate::input::read_grasp_file;
-use crate::output::{non_finite_paths, write_json, write_text_to};
+use crate::output::{non_finite_paths, warn, write_json, write_text_to};
 
 /// Runs `graspstab optimize`.
 pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
@@ -24,6 +25,7 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
             Some(margin) => Objective::MinGrip { margin },
             None => Objective::MaxMargin,
         },
+        friction: args.mu,
     };
     let best = optimize(&file.grasp, &options).map_err(|e| error_of(&file, e))?;
     let analysis = GraspReport::new(&best.grasp, &best.analysis, None);
@@ -37,6 +39,12 @@ pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
         .into());
     }
     let report = report_of(&file, &best, &options, analysis);
+    if let Some(assumed) = assumed_note(&file, &options) {
+        warn(&format!("graspstab optimize: {assumed}"));
+    }
+    if let Some(note) = best.bounds_decide(&file.grasp) {
+        warn(&format!("graspstab optimize: {note}"));
+    }
     if let Some(out) = &args.write {
         write_text_to(out, &grasp_to_toml(&best.grasp, ForcesMode::Explicit))?;
     }
@@ -53,6 +61,7 @@ fn error_of(file: &GraspFile, e: OptimizeError) -> CliError {
                 "f_min" => "--fmin",
                 "f_max" => "--fmax",
                 "min_grip" => "--min-grip",
+                "friction" => "--mu",
                 other => other,
             };
             CliError::Usage(format!("{flag}: {e}"))
@@ -62,6 +71,49 @@ fn error_of(file: &GraspFile, e: OptimizeError) -> CliError {
         }
         other => file_error(&file.origin, "", other.to_string()).into(),
     }
+}
+
+/// Where each finger's μ comes from: `file`, `assumed` (the `--mu` default) or `sliding`
+/// (frictionless), with the μ (`None`: no cone).
+fn friction_of(file: &GraspFile, options: &OptimizeOptions) -> Vec<(&'static str, Option<f64>)> {
+    file.grasp
+        .fingers
+        .iter()
+        .map(|f| {
+            let mu = f
+                .contact
+                .friction_or(options.friction)
+                .filter(|m| m.is_finite());
+            let from = match (f.contact.model, f.contact.friction) {
+                (ContactModel::Sliding, _) => "sliding",
+                (_, Some(_)) => "file",
+                (_, None) => "assumed",
+            };
+            (from, mu)
+        })
+        .collect()
+}
+
+/// The line that says which fingers take the assumed μ, `None` when none does.
+fn assumed_note(file: &GraspFile, options: &OptimizeOptions) -> Option<String> {
+    let names: Vec<&str> = friction_of(file, options)
+        .iter()
+        .zip(&file.grasp.fingers)
+        .filter(|((from, _), _)| *from == "assumed")
+        .map(|(_, f)| f.name.as_str())
+        .collect();
+    if names.is_empty() {
+        return None;
+    }
+    let mu = if options.friction.is_finite() {
+        format!("mu = {}", options.friction)
+    } else {
+        "no friction cone (mu = inf)".into()
+    };
+    Some(format!(
+        "assumed {mu} at the rolling contacts without `friction` ({}); --mu changes it",
+        names.join(", ")
+    ))
 }
 
 fn report_of(
@@ -102,6 +154,24 @@ fn report_of(
         "file_margin": margin_at_own_forces(&file.grasp, best.length).ok(),
         "f_min": options.f_min,
         "f_max": options.f_max,
+        "friction": {
+            "mu": options.friction.is_finite().then_some(options.friction),
+            "fingers": friction_of(file, options)
+                .iter()
+                .zip(&file.grasp.fingers)
+                .map(|((from, mu), f)| json!({"finger": f.name, "mu": mu, "from": from}))
+                .collect::<Vec<_>>(),
+        },
+        "binding": best
+            .finger_bounds()
+            .iter()
+            .flatten()
+            .map(|a| json!({
+                "finger": a.finger().map(|k| file.grasp.fingers[k].name.clone()),
+                "bound": a.code(),
+            }))
+            .collect::<Vec<_>>(),
+        "bounds_decide": best.bounds_decide(&file.grasp),
         "solver": {"status": best.solver.status, "iterations": best.solver.iterations},
         "analysis": analysis,
     })

@@ -10,6 +10,7 @@
 //! assert_eq!(a.eigenvalues.len(), 3);
 //! ```
 
+pub mod advice;
 mod chain;
 mod finger;
 pub mod general;

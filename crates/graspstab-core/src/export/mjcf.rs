@@ -10,6 +10,7 @@ use super::inertia::{
 };
 use super::patch::{surface_patch, Patch};
 use super::MjcfOptions;
+use crate::analysis::advice::required_friction;
 use crate::analysis::{analyse, GraspAnalysis, Options};
 use crate::error::GraspError;
 use crate::model::{ContactModel, Finger, Grasp, JointKind};
@@ -20,9 +21,6 @@ use crate::se2::Pose;
 const NOSLIP_ITERATIONS: u32 = 100;
 const SOLVER_ITERATIONS: u32 = 200;
 const SOLVER_TOLERANCE: f64 = 1e-12;
-/// The friction coefficient of a rolling contact whose file gives none: large enough that
-/// the contact sticks (pure rolling) well beyond the file's forces.
-const DEFAULT_ROLLING_FRICTION: f64 = 2.0;
 
 /// The MuJoCo model of `grasp` as MJCF text (see [`crate::export`]).
 ///
@@ -51,6 +49,27 @@ pub fn to_mjcf(grasp: &Grasp, options: &MjcfOptions) -> Result<String, GraspErro
             ),
         });
     }
+    for (f, a) in grasp.fingers.iter().zip(&analysis.fingers) {
+        let Some(mu) = f.contact.friction_or(options.friction) else {
+            continue;
+        };
+        let needed = required_friction([a.force.x, a.force.y]).unwrap_or(f64::INFINITY);
+        // Round-off of a force put on the cone's edge (the optimiser's) is not a slip.
+        if needed > mu * (1.0 + 1e-9) {
+            let source = match f.contact.friction {
+                Some(_) => "its `friction`",
+                None => "the export's mu (the file gives no `friction`)",
+            };
+            return Err(GraspError::NotExportable {
+                what: format!("finger '{}'", f.name),
+                reason: format!(
+                    "its contact force needs mu >= {needed:.6} to roll without slipping, above \
+                     {source} = {mu}: the model would slip at once; give `friction` or a \
+                     larger mu"
+                ),
+            });
+        }
+    }
     Writer::new(grasp, &analysis, options)?.write()
 }
 
@@ -60,6 +79,7 @@ fn check_options(o: &MjcfOptions) -> Result<(), GraspError> {
         ("contact stiffness", o.contact_stiffness, false),
         ("contact damping ratio", o.contact_damping_ratio, true),
         ("timestep", o.timestep.unwrap_or(1.0), false),
+        ("friction coefficient", o.friction, true),
     ];
     for (name, v, zero_ok) in checks {
         if !v.is_finite() || v < 0.0 || (!zero_ok && v == 0.0) {
@@ -455,7 +475,7 @@ impl<'a> Writer<'a> {
         let b = 2.0 * self.options.contact_damping_ratio * k.sqrt();
         let d = self.options.contact_impedance;
         let _ = writeln!(o, "  <contact>");
-        for (f, a) in self.grasp.fingers.iter().zip(&self.analysis.fingers) {
+        for f in &self.grasp.fingers {
             let name = esc(&f.name);
             let common = format!(
                 r#"name="{name}/contact" geom1="{name}/tip" geom2="object/patch-{name}" solref="{} {}" solimp="{d} {d} 0.001 0.5 2" margin="0" gap="0""#,
@@ -465,11 +485,7 @@ impl<'a> Writer<'a> {
             );
             match f.contact.model {
                 ContactModel::Rolling => {
-                    let needed = a.force.y.abs() / (-a.force.x).max(f64::MIN_POSITIVE);
-                    let mu = f
-                        .contact
-                        .friction
-                        .unwrap_or(DEFAULT_ROLLING_FRICTION.max(2.0 * needed));
+                    let mu = f.contact.friction.unwrap_or(self.options.friction);
                     let _ = writeln!(
                         o,
                         r#"    <pair {common} condim="3" friction="{m} {m} 0 0 0"/>"#,

@@ -22,7 +22,9 @@
 //!   coordinates is H (eq 40).
 //! * Contacts are explicit `<pair>`s between each fingertip and its object patch (every
 //!   other collision is off): pure rolling is sticking friction (`condim` 3, MuJoCo's
-//!   `noslip` iterations on, since its soft friction creeps), frictionless sliding is
+//!   `noslip` iterations on, since its soft friction creeps) with the contact's `friction`,
+//!   else [`MjcfOptions::friction`] (a force outside that cone is an error), frictionless
+//!   sliding is
 //!   `condim` 1. Their `solref` is a direct stiffness and damping (negative values), see
 //!   [`MjcfOptions::contact_stiffness`].
 //!
@@ -80,6 +82,11 @@ pub struct MjcfOptions {
     /// Simulation time step (s); `None` (the default) takes 0.05/√K, a twentieth of the
     /// contact's time constant (1.6e-5 s for K = 1e7).
     pub timestep: Option<f64>,
+    /// μ (finite, ≥ 0) of the rolling contacts whose `friction` is not given (a
+    /// contact's own `friction` wins). A rolling contact whose force needs more,
+    /// |f_y|/(−f_x) > μ, would slip at once, and is an error naming the finger.
+    /// Default [`crate::model::DEFAULT_FRICTION`].
+    pub friction: f64,
 }
 
 impl Default for MjcfOptions {
@@ -90,6 +97,7 @@ impl Default for MjcfOptions {
             contact_damping_ratio: 1.0,
             contact_impedance: 0.99,
             timestep: None,
+            friction: crate::model::DEFAULT_FRICTION,
         }
     }
 }

@@ -85,6 +85,13 @@ impl Fingertip {
     }
 }
 
+/// The Coulomb coefficient μ assumed for a rolling contact whose file gives no `friction`
+/// wherever friction limits the forces (the force optimiser's cones, the planner's
+/// rejection and Ferrari-Canny ε, the MuJoCo export's contact pairs): a common
+/// engineering value for rubber or plastic fingertips on dry wood, metal or plastic,
+/// on the safe side of the 0.6-1 rubber reaches on clean surfaces.
+pub const DEFAULT_FRICTION: f64 = 0.5;
+
 /// The contact of one finger with the object.
 ///
 /// ```
@@ -101,7 +108,10 @@ pub struct Contact {
     /// `Lfk f = [f_x, f_y]`: the force of the object on the finger in Σ_Lfk (N).
     /// A pressing finger has f_x < 0.
     pub force: Vector2<f64>,
-    /// Optional Coulomb friction coefficient, only used for friction-cone warnings.
+    /// Optional Coulomb friction coefficient μ of a rolling contact: the analysis checks
+    /// the cone where it is given (reason `outside_friction_cone`); the force optimiser,
+    /// the planner and the MuJoCo export take [`DEFAULT_FRICTION`] where it is not
+    /// ([`Contact::friction_or`]). A sliding contact is frictionless and ignores it.
     pub friction: Option<f64>,
 }
 
@@ -113,6 +123,27 @@ impl Contact {
             object_curvature,
             force: Vector2::new(force[0], force[1]),
             friction: None,
+        }
+    }
+
+    /// μ where friction limits the forces: `None` for a sliding contact (frictionless),
+    /// else the contact's `friction`, or `default` when it gives none (the callers pass
+    /// [`DEFAULT_FRICTION`] or a user's μ; infinite: no cone).
+    ///
+    /// ```
+    /// use graspstab_core::model::{Contact, ContactModel, DEFAULT_FRICTION};
+    /// let mut c = Contact::new(ContactModel::Rolling, 100.0, [-10.0, 2.45]);
+    /// assert_eq!(c.friction_or(DEFAULT_FRICTION), Some(0.5));
+    /// c.friction = Some(0.8);
+    /// assert_eq!(c.friction_or(DEFAULT_FRICTION), Some(0.8));
+    /// c.model = ContactModel::Sliding;
+    /// assert_eq!(c.friction_or(DEFAULT_FRICTION), None);
+    /// ```
+    #[inline]
+    pub fn friction_or(&self, default: f64) -> Option<f64> {
+        match self.model {
+            ContactModel::Rolling => Some(self.friction.unwrap_or(default)),
+            ContactModel::Sliding => None,
         }
     }
 

@@ -8,7 +8,7 @@ mod finger;
 mod grasp;
 mod joint;
 
-pub use contact::{Contact, ContactModel, Fingertip};
+pub use contact::{Contact, ContactModel, Fingertip, DEFAULT_FRICTION};
 pub use finger::Finger;
 pub use grasp::{Grasp, Object};
 pub use joint::{Joint, JointKind};

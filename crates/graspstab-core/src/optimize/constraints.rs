@@ -83,6 +83,8 @@ pub(super) struct Constraints {
     inequalities: Vec<Tagged>,
     f_min: f64,
     f_max: f64,
+    /// The friction cones: (finger, μ, whether the contact gives it).
+    cones: Vec<(usize, f64, bool)>,
 }
 
 impl Constraints {
@@ -120,6 +122,7 @@ impl Constraints {
         // 1e-10 N per newton of f_max: far inside the 1e-9 N promised for the bounds.
         let force_accepted = 1e-11 * f_max;
         let mut inequalities = Vec::new();
+        let mut cones = Vec::new();
         for (k, (finger, p)) in grasp.fingers.iter().zip(pieces).enumerate() {
             let ix = layout.fx[k];
             let tag = |row, family, what, scale: f64| Tagged {
@@ -142,7 +145,9 @@ impl Constraints {
                 Active::MaxForce { finger: k },
                 f_max,
             ));
-            if let (Some(mu), Some(iy)) = (finger.contact.friction, layout.fy[k]) {
+            let mu = finger.contact.friction_or(options.friction);
+            if let (Some(mu), Some(iy)) = (mu.filter(|m| m.is_finite()), layout.fy[k]) {
+                cones.push((k, mu, finger.contact.friction.is_some()));
                 // ±f_y + μ f_x ≤ 0.
                 for side in [1i8, -1] {
                     inequalities.push(tag(
@@ -188,6 +193,7 @@ impl Constraints {
             inequalities,
             f_min,
             f_max,
+            cones,
         }
     }
 
@@ -325,7 +331,7 @@ impl Constraints {
         if !feasible(&|f| bounded(f) || *f == Family::Friction) {
             return Some(OptimizeError::Infeasible {
                 constraint: "friction_cone",
-                message: "no forces inside the friction cones balance gravity".into(),
+                message: self.cone_message(grasp),
             });
         }
         let mut torques: Vec<(usize, usize)> = Vec::new();
@@ -356,6 +362,51 @@ impl Constraints {
             }
         }
         None
+    }
+}
+
+impl Constraints {
+    /// Why the friction cones bind: the weight, the μ of each rolling contact (given or
+    /// assumed) and the largest normal force the least squeeze inside the cones needs
+    /// (the linear program without f_max), against f_max.
+    fn cone_message(&self, grasp: &Grasp) -> String {
+        let weight = grasp.object.mass * grasp.gravity.norm();
+        let mut objective = vec![0.0; self.n];
+        let mut fx = Vec::new();
+        for t in &self.inequalities {
+            if let Active::MinForce { .. } = t.what {
+                let i = t.row.a.iter().position(|&v| v != 0.0).unwrap_or(0);
+                objective[i] = -1.0;
+                fx.push(i);
+            }
+        }
+        let keep = |f: &Family| matches!(f, Family::MinForce | Family::Friction);
+        let least = self.program_of(objective, None, &[], keep).solve();
+        let needed = if least.solved() {
+            let most = fx.iter().map(|&i| -least.x[i]).fold(0.0, f64::max);
+            format!(
+                "; the least squeeze inside the cones needs a normal force of {most:.4e} N, \
+                 above f_max = {} N",
+                self.f_max
+            )
+        } else {
+            String::new()
+        };
+        let cones: Vec<String> = self
+            .cones
+            .iter()
+            .map(|(k, mu, given)| {
+                let how = if *given { "given" } else { "assumed" };
+                format!("{} mu = {mu} ({how})", grasp.fingers[*k].name)
+            })
+            .collect();
+        format!(
+            "no forces inside the friction cones ({}) balance the weight {weight:.4e} N \
+             (object.mass = {} kg){needed}: a larger mu or f_max would be needed (is the \
+             mass in kg?)",
+            cones.join(", "),
+            grasp.object.mass
+        )
     }
 }
 

@@ -21,7 +21,10 @@
 //! * object equilibrium under gravity, Σ G_k(f_k) + G_go = 0 (eqs 39-40), linear;
 //! * sliding contacts carry no tangential force (f_y = 0: not a variable);
 //! * every finger presses with `f_min ≤ −f_x ≤ f_max`;
-//! * friction cones `|f_y| ≤ μ (−f_x)` where `contact.friction` = μ is given;
+//! * friction cones `|f_y| ≤ μ (−f_x)` at rolling contacts, two linear rows each, with
+//!   μ = `contact.friction`, else [`OptimizeOptions::friction`] (default
+//!   [`DEFAULT_FRICTION`]; infinite: no cone), so the margin cannot be bought with
+//!   tangential forces no real contact carries;
 //! * joint torque limits `|τ_s| ≤ τ_max` where `torque_limit` is given.
 //!
 //! The margin cannot be unbounded: the forces are bounded by f_max, and H is affine in
@@ -42,8 +45,10 @@
 //! let best = optimize(&grasp, &OptimizeOptions::default()).unwrap();
 //! assert!(best.analysis.equilibrium);
 //! assert_eq!(best.forces.len(), 2);
-//! // Example 1 is most stable at the least squeeze allowed.
-//! assert!(best.active.iter().any(|a| a.code() == "min_force"));
+//! // Example 1 is most stable at the least squeeze that carries the weight inside the
+//! // cones of the default μ = 0.5: both fingers on their cone edges.
+//! assert!(best.active.iter().all(|a| a.code() == "friction_cone"));
+//! assert!(best.bounds_decide(&grasp).is_some());
 //! ```
 
 mod constraints;
@@ -55,6 +60,7 @@ use nalgebra::{DMatrix, Vector2};
 use crate::analysis::margin::resolve_length;
 use crate::analysis::{analyse, object_gravity_terms, GraspAnalysis, Options};
 use crate::error::GraspError;
+pub use crate::model::DEFAULT_FRICTION;
 use crate::model::{ContactModel, Grasp};
 use constraints::{Constraints, Layout};
 use pieces::FingerPieces;
@@ -90,6 +96,10 @@ pub struct OptimizeOptions {
     pub length: Option<f64>,
     /// Maximise the margin or minimise the squeeze.
     pub objective: Objective,
+    /// μ ≥ 0 of the friction cones of rolling contacts whose `friction` is not given
+    /// (a contact's own `friction` wins); `f64::INFINITY`: no cone there (the paper's
+    /// rolling contact that never slips). Default [`DEFAULT_FRICTION`].
+    pub friction: f64,
 }
 
 impl Default for OptimizeOptions {
@@ -99,6 +109,7 @@ impl Default for OptimizeOptions {
             f_max: DEFAULT_F_MAX,
             length: None,
             objective: Objective::MaxMargin,
+            friction: DEFAULT_FRICTION,
         }
     }
 }
@@ -213,7 +224,7 @@ pub enum OptimizeError {
     /// An option out of range.
     #[error("{option} = {value}: {reason}")]
     InvalidOption {
-        /// `f_min`, `f_max`, `length` or `min_grip`.
+        /// `f_min`, `f_max`, `length`, `min_grip` or `friction`.
         option: &'static str,
         /// The value given.
         value: f64,
@@ -282,6 +293,76 @@ pub struct ForceOptimum {
     pub grasp: Grasp,
     /// The analysis of `grasp`.
     pub analysis: GraspAnalysis,
+}
+
+impl ForceOptimum {
+    /// The force bound each finger sits on at the optimum (`None`: its force is inside
+    /// every bound): at f_min, at f_max, or on its friction cone, in that order of
+    /// precedence (a finger at f_min on its cone edge counts as at f_min).
+    pub fn finger_bounds(&self) -> Vec<Option<Active>> {
+        (0..self.forces.len())
+            .map(|k| {
+                let on = |want: fn(&Active) -> bool| {
+                    self.active
+                        .iter()
+                        .find(|a| a.finger() == Some(k) && want(a))
+                        .copied()
+                };
+                on(|a| matches!(a, Active::MinForce { .. }))
+                    .or_else(|| on(|a| matches!(a, Active::MaxForce { .. })))
+                    .or_else(|| on(|a| matches!(a, Active::FrictionCone { .. })))
+            })
+            .collect()
+    }
+
+    /// A sentence when every finger's force sits on a bound ([`ForceOptimum::finger_bounds`]),
+    /// so that the bounds, not the trade-off inside them, decide the answer: e.g. every
+    /// finger at f_min means the margin rises as the squeeze falls and f_min decides.
+    /// `None` when some finger's force is inside its bounds. `grasp` gives the names.
+    ///
+    /// ```
+    /// use graspstab_core::optimize::{optimize, OptimizeOptions};
+    /// let grasp = graspstab_core::examples::yamada_example(1, 0.5).unwrap();
+    /// // Without friction cones Example 1 sits at the least squeeze allowed.
+    /// let o = OptimizeOptions { friction: f64::INFINITY, ..Default::default() };
+    /// let best = optimize(&grasp, &o).unwrap();
+    /// assert!(best.bounds_decide(&grasp).unwrap().contains("f_min decides"));
+    /// ```
+    pub fn bounds_decide(&self, grasp: &Grasp) -> Option<String> {
+        let bounds: Option<Vec<Active>> = self.finger_bounds().into_iter().collect();
+        let bounds = bounds.filter(|b| !b.is_empty())?;
+        let all = |want: fn(&Active) -> bool| bounds.iter().all(want);
+        let least = self.solver_margin.is_nan() || self.active.contains(&Active::Margin);
+        let said = if least {
+            "every finger sits on a bound, so the bounds set the least squeeze"
+        } else if all(|a| matches!(a, Active::MinForce { .. })) {
+            "every finger sits at f_min: the margin rises as the squeeze falls, so your \
+             f_min decides (a smaller f_min gives a larger margin)"
+        } else if all(|a| matches!(a, Active::MaxForce { .. })) {
+            "every finger sits at f_max: the margin rises with the squeeze, so your f_max \
+             decides (a larger f_max gives a larger margin)"
+        } else if all(|a| matches!(a, Active::FrictionCone { .. })) {
+            "every finger sits on the edge of its friction cone: the margin rises as the \
+             squeeze falls, so the least squeeze that carries the weight inside the cones \
+             decides, and with it mu (a larger mu allows a smaller squeeze)"
+        } else {
+            "every finger sits on a bound: the bounds, not the trade-off inside them, \
+             decide the answer"
+        };
+        let names: Vec<String> = bounds
+            .iter()
+            .map(|a| {
+                let at = match a {
+                    Active::MinForce { .. } => "at f_min",
+                    Active::MaxForce { .. } => "at f_max",
+                    _ => "on its friction cone",
+                };
+                let k = a.finger().unwrap_or(0);
+                format!("{} {at}", grasp.fingers[k].name)
+            })
+            .collect();
+        Some(format!("{said} ({})", names.join(", ")))
+    }
 }
 
 /// The margin of `grasp` at its own forces, with length `length`.
@@ -398,6 +479,13 @@ fn check_options(o: &OptimizeOptions) -> Result<(), OptimizeError> {
     }
     if !(o.f_max > o.f_min && o.f_max.is_finite()) {
         return bad("f_max", o.f_max, "must be finite and > f_min (N)");
+    }
+    if !(o.friction >= 0.0) {
+        return bad(
+            "friction",
+            o.friction,
+            "must be a friction coefficient >= 0 (inf: no cone)",
+        );
     }
     if let Some(l) = o.length {
         if !(l > 0.0 && l.is_finite()) {

@@ -33,7 +33,8 @@ pub enum Rejection {
     /// The analysis cannot be made: a finger at a kinematic singularity, κ_o + κ_f ≤ 0
     /// (a concave stretch under too large a fingertip), a degenerate contact.
     NotAnalysable,
-    /// A contact with `friction` is outside its cone.
+    /// A rolling contact is outside its friction cone: of its `friction`, else of the
+    /// plan's μ ([`super::PlanOptions::mu`]).
     OutsideFrictionCone,
     /// Balanced but not stable: a scaled eigenvalue of H or a finger's stability
     /// condition is not positive.
@@ -173,7 +174,8 @@ impl Workspace {
             .evaluator
             .evaluate(&self.grasp)
             .map_err(|_| Rejection::NotAnalysable)?;
-        verdict(analysis)?;
+        let outside = outside_assumed_cone(&self.grasp, analysis, planner.options.mu);
+        verdict(analysis, outside)?;
         Ok(analysis.margin())
     }
 
@@ -245,11 +247,10 @@ impl Workspace {
             let frame = fa.object_contact_frame;
             let outward = frame.transform_vector(&Vector2::x());
             let sliding = finger.contact.model == ContactModel::Sliding;
-            let friction = if sliding {
-                0.0
-            } else {
-                finger.contact.friction.unwrap_or(planner.options.mu)
-            };
+            let friction = finger
+                .contact
+                .friction_or(planner.options.mu)
+                .unwrap_or(0.0);
             self.contacts.push(ContactWrench {
                 point: frame.translation(),
                 normal: -outward,
@@ -308,15 +309,33 @@ fn set_at(place: &mut Option<FingerPlace>, at: OutlineAt) {
     }
 }
 
-/// The rejection of an analysed grasp's verdict, if any.
-fn verdict(analysis: &GraspAnalysis) -> Result<(), Rejection> {
-    if analysis.stable() {
+/// True when a rolling contact without `friction` is outside the cone of the plan's μ
+/// (`mu`): |f_y| > μ·(−f_x) + τ_f·F, the verdict's test of a given `friction` (τ_f = 1e-9,
+/// F = m_o|g| + Σ|f_k|, docs/grasp-files.md "The verdict").
+fn outside_assumed_cone(grasp: &Grasp, analysis: &GraspAnalysis, mu: f64) -> bool {
+    let scale = grasp.object.mass * grasp.gravity.norm()
+        + analysis.fingers.iter().map(|f| f.force.norm()).sum::<f64>();
+    grasp
+        .fingers
+        .iter()
+        .zip(&analysis.fingers)
+        .any(|(finger, f)| {
+            finger.contact.friction.is_none()
+                && finger.contact.model == ContactModel::Rolling
+                && f.force.y.abs() > mu * -f.force.x + 1e-9 * scale
+        })
+}
+
+/// The rejection of an analysed grasp's verdict, if any; `outside`: a contact is outside
+/// the cone of the plan's μ ([`outside_assumed_cone`]).
+fn verdict(analysis: &GraspAnalysis, outside: bool) -> Result<(), Rejection> {
+    if analysis.stable() && !outside {
         return Ok(());
     }
     let has = |f: fn(&Reason) -> bool| analysis.reasons.iter().any(f);
     if has(|r| matches!(r, Reason::FingerPulls { .. } | Reason::NoNormalForce { .. })) {
         Err(Rejection::NoBalancingForces)
-    } else if has(|r| matches!(r, Reason::OutsideFrictionCone { .. })) {
+    } else if outside || has(|r| matches!(r, Reason::OutsideFrictionCone { .. })) {
         Err(Rejection::OutsideFrictionCone)
     } else {
         Err(Rejection::Unstable)

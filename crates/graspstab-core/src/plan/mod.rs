@@ -17,7 +17,8 @@
 //! 4. the balance mode's forces with the candidate's grip ([`crate::forces::balance`],
 //!    Svinin eqs 12-13), every finger pressing: `no_balancing_forces`;
 //! 5. the analysis (G, H, eq 40): `not_analysable` when it cannot be made;
-//! 6. the friction cones of contacts with `friction`: `outside_friction_cone`;
+//! 6. the friction cones of rolling contacts, μ = `friction`, else [`PlanOptions::mu`]:
+//!    `outside_friction_cone`;
 //! 7. the verdict: `unstable`.
 //!
 //! A stable candidate gets its [`Metrics`]: the stability margin (the smallest eigenvalue
@@ -179,8 +180,10 @@ pub struct PlanOptions {
     /// The length L (m) of the margins, ε and σ_min; `None`: the template's `length`,
     /// else R of the shape ([`crate::analysis::margin::resolve_length`]).
     pub length: Option<f64>,
-    /// μ of the linearised friction cones of ε at rolling contacts without `friction`
-    /// (default 0.5; sliding contacts are frictionless, μ = 0).
+    /// μ of rolling contacts without `friction`: a candidate whose balanced force is
+    /// outside this cone is rejected (`outside_friction_cone`), and it linearises their
+    /// cones in ε (default [`crate::model::DEFAULT_FRICTION`]; sliding contacts are
+    /// frictionless, μ = 0).
     pub mu: f64,
     /// The metric that ranks the candidates.
     pub rank: Rank,
@@ -203,7 +206,7 @@ impl Default for PlanOptions {
             seed: 0,
             sampling: Sampling::Auto,
             length: None,
-            mu: 0.5,
+            mu: crate::model::DEFAULT_FRICTION,
             rank: Rank::Margin,
             refine_evaluations: 200,
             place: PlaceOptions::default(),

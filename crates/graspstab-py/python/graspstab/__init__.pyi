@@ -13,6 +13,7 @@ __all__ = [
     "BatchResult",
     "BoolArray",
     "ConstantForceAnalysis",
+    "DEFAULT_FRICTION",
     "Contact",
     "Finger",
     "FingerResult",
@@ -30,6 +31,7 @@ __all__ = [
     "Pose",
     "REASONS",
     "REJECTIONS",
+    "REQUIRED_FRICTION_WARNING",
     "Shape",
     "Simulation",
     "StiffnessMeasurement",
@@ -55,6 +57,13 @@ __version__: str
 
 REASONS: Tuple[str, ...]
 """The codes of `Analysis.reasons`, in the bit order of `BatchResult.reason_flags`."""
+
+DEFAULT_FRICTION: float
+"""The friction coefficient (0.5) assumed at rolling contacts without `friction` by
+`Grasp.optimize`, `plan` and `Grasp.to_mjcf` (their `mu` argument's default)."""
+
+REQUIRED_FRICTION_WARNING: float
+"""`Analysis.warnings` warns when a rolling contact without `friction` needs more (1.0)."""
 
 REJECTIONS: Tuple[str, ...]
 """The planner's rejection reasons in order: `PlanResult.rejection` holds i + 1 for
@@ -256,6 +265,9 @@ class Analysis:
     def reasons(self) -> List[Dict[str, str]]:
         """`{"code": ..., "message": ...}` for each reason the grasp is not stable."""
     @property
+    def warnings(self) -> List[Dict[str, str]]:
+        """`{"code", "key", "message"}` for each plausibility warning (unit slips, friction)."""
+    @property
     def terms(self) -> Terms: ...
     @property
     def fingers(self) -> List[FingerResult]: ...
@@ -378,6 +390,15 @@ class ForceOptimum:
     @property
     def active(self) -> List[Dict[str, Any]]: ...
     @property
+    def mu(self) -> float:
+        """The friction coefficient assumed at rolling contacts without `friction`."""
+    @property
+    def binding(self) -> List[Dict[str, Any]]:
+        """Per finger on a force bound: `{"finger", "bound"}`."""
+    @property
+    def bounds_decide(self) -> Optional[str]:
+        """A sentence when every finger sits on a force bound, else None."""
+    @property
     def solver(self) -> Dict[str, Any]: ...
     @property
     def grasp(self) -> Grasp: ...
@@ -447,6 +468,7 @@ class Grasp:
         f_max: float = ...,
         min_grip: Optional[float] = ...,
         length: Optional[float] = ...,
+        mu: float = ...,
     ) -> ForceOptimum:
         """The contact forces that make the grasp most stable (or the least squeeze)."""
     def draw(
@@ -481,6 +503,7 @@ class Grasp:
         damping: Optional[float] = ...,
         contact_stiffness: Optional[float] = ...,
         timestep: Optional[float] = ...,
+        mu: Optional[float] = ...,
     ) -> str:
         """The grasp as a MuJoCo model (MJCF XML) starting in its equilibrium."""
     def _repr_svg_(self) -> Optional[str]: ...
