@@ -75,7 +75,7 @@ def main(argv: Optional[List[str]] = None) -> None:
     p.add_argument("--samples", type=int, default=4096, help="the most candidates, as graspstab plan --samples")
     p.add_argument("--chunk", type=int, default=1024, help="candidates per Dask task")
     p.add_argument("--top", type=int, default=5)
-    p.add_argument("--refine", type=int, default=200)
+    p.add_argument("--refine", type=int, default=1000)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--grip", type=float, nargs=2, metavar=("LOW", "HIGH"), help="search the grip too (N)")
     p.add_argument("--check", action="store_true", help="also run the plan in this process and compare")

@@ -108,14 +108,25 @@ not_analysable, outside_friction_cone, unstable. Stable candidates are ranked (-
 margin = smallest eigenvalue of D H D, D = diag(1, 1, 1/L); finger_margin; epsilon =
 Ferrari-Canny, cones linearised with contact.friction, 0 for sliding contacts, --mu for
 rolling ones without friction; sigma_min of the grasp matrix; torque rows / L), and the
-best are refined by a bounded compass search (--refine evaluations each, 0: none).
-L = --length, else the file's `length`, else R of the shape.
+best are refined by a mesh adaptive direct search (a new orthonormal basis of poll
+directions each iteration, so it follows ridges between rejections; it stops when its
+step falls below 1e-6 of each range's width, `converged`, or after --refine evaluations;
+0: none). The top grasps are at least --distinct D apart (default 0.05): the distance of
+two grasps is the largest |difference| / width over the searched ranges (wrapped on a
+whole loop). L = --length, else the file's `length`, else R of the shape.
+
+Warnings (stderr, one line each; also in the JSON): a top grasp's searched keys at a
+bound of their range (within 0.1 % of its width: a better grasp may lie outside), its
+fragile contacts (kappa_o L > 10: kappa_o the object's curvature at the contact, L as
+above), a refinement that did not converge.
 
 Output (JSON on stdout, no timings): name, candidates, accepted, sampling {kind,
-per_axis|seed}, length, rank, mu, parameters [{key, low, high}], rejected {reason: count},
-top [{rank, file, sample, values {key: value}, metrics {margin, finger_margin, epsilon,
-sigma_min, finger_margins}, sampled (metrics before refinement), gain, evaluations,
-analysis (the `eval` report)}]. --out DIR writes rank-1.toml ... rank-K.toml: explicit
+per_axis|seed}, length, rank, distinct, mu, parameters [{key, low, high}], rejected
+{reason: count}, top [{rank, file, sample, values {key: value}, metrics {margin,
+finger_margin, epsilon, sigma_min, finger_margins}, sampled (metrics before refinement),
+gain, evaluations, converged, at_bounds [{key, bound: low|high, value}],
+fragile_contacts [{finger, object_curvature, curvature_length}], analysis (the `eval`
+report)}]. --out DIR writes rank-1.toml ... rank-K.toml: explicit
 files (solved postures, explicit forces, `length` = L) that `graspstab eval` reproduces
 exactly. Threads: RAYON_NUM_THREADS; results do not depend on it. A progress bar appears
 on stderr when it is a terminal and the search takes long (--no-progress: never).
@@ -182,9 +193,14 @@ pub struct PlanArgs {
     /// What ranks the candidates.
     #[arg(long, value_enum, default_value_t = RankArg::Margin)]
     pub rank: RankArg,
-    /// Candidate evaluations of each refinement (0: no refinement).
-    #[arg(long, default_value_t = 200, value_name = "EVALUATIONS")]
+    /// The most candidate evaluations of each refinement; it stops earlier once it has
+    /// converged (0: no refinement).
+    #[arg(long, default_value_t = graspstab_core::plan::PlanOptions::default().refine_evaluations, value_name = "EVALUATIONS")]
     pub refine: usize,
+    /// Keep the top grasps at least D apart: D is a fraction of each searched range's
+    /// width, the distance the largest |difference| / width over the searched keys.
+    #[arg(long, default_value_t = graspstab_core::plan::PlanOptions::default().distinct, value_name = "D", value_parser = parse_distinct)]
+    pub distinct: f64,
     /// Indent the JSON.
     #[arg(long)]
     pub pretty: bool,
@@ -723,6 +739,17 @@ fn positive_number(s: &str) -> Result<f64, String> {
 }
 
 /// A `--length` value: a finite number > 0 (metres).
+/// `--distinct D` of `graspstab plan`: a fraction of each range's width in [0, 1].
+fn parse_distinct(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(d) if (0.0..=1.0).contains(&d) => Ok(d),
+        Ok(d) => Err(format!(
+            "the distance must be a fraction of each range's width in [0, 1], got {d}"
+        )),
+        Err(e) => Err(format!("not a number: {e}")),
+    }
+}
+
 fn parse_length(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
         Ok(l) if l > 0.0 && l.is_finite() => Ok(l),

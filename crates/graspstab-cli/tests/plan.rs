@@ -3,7 +3,9 @@
 //! rejection counts add up to the candidates, the JSON does not depend on the thread
 //! count, and `eval` refuses a file with ranges, saying to use `plan`. `--picture` writes
 //! SVG, PNG or PDF by the extension and leaves the JSON byte for byte as it is; no
-//! progress bar is drawn when stderr is not a terminal.
+//! progress bar is drawn when stderr is not a terminal. The top grasps' warnings (at a
+//! bound, not converged) are in the JSON and on stderr; `--distinct` keeps the top apart
+//! and a bad value is a usage error.
 
 mod common;
 
@@ -184,9 +186,15 @@ fn no_progress_bar_when_stderr_is_not_a_terminal() {
         .expect("graspstab runs");
     assert!(out.status.success());
     let stderr = String::from_utf8(out.stderr).unwrap();
-    // Only the timing line: no bar, no carriage returns or escape sequences.
+    // Only the timing line and the warnings of the top grasp: no bar, no carriage
+    // returns or escape sequences.
     let lines: Vec<&str> = stderr.lines().collect();
-    assert_eq!(lines.len(), 1, "{stderr:?}");
+    assert!(
+        lines[1..]
+            .iter()
+            .all(|l| l.starts_with("graspstab plan: rank 1: ")),
+        "{stderr:?}"
+    );
     assert!(
         lines[0].starts_with("graspstab plan: 4096 candidates in "),
         "{stderr:?}"
@@ -226,4 +234,88 @@ fn a_progress_bar_on_a_terminal() {
         shown.contains("graspstab plan: 4096 candidates in "),
         "{shown:?}"
     );
+}
+
+#[test]
+fn the_top_grasps_warnings_are_in_the_json_and_on_stderr() {
+    // Example 1's best is the corner θ = ±90°: both tip angles at a bound.
+    let out = plan_with(&["--refine", "1000"]);
+    assert!(out.status.success());
+    let json: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(json["distinct"], 0.05);
+    let best = &json["top"][0];
+    assert_eq!(best["converged"], Value::Bool(true), "{best}");
+    let bounds: Vec<(&str, &str)> = best["at_bounds"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| (b["key"].as_str().unwrap(), b["bound"].as_str().unwrap()))
+        .collect();
+    assert_eq!(
+        bounds,
+        [
+            ("finger[1].place.tip_angle", "high"),
+            ("finger[2].place.tip_angle", "low")
+        ]
+    );
+    assert_eq!(best["fragile_contacts"], serde_json::json!([]));
+    assert!(
+        stderr.contains(
+            "graspstab plan: rank 1: at a bound of its range: finger[1].place.tip_angle = 1.5708 (high), finger[2].place.tip_angle = -1.5708 (low)"
+        ),
+        "{stderr}"
+    );
+    // Five evaluations do not converge, and stderr says so.
+    let out = plan_with(&[]);
+    let json: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["top"][0]["converged"], Value::Bool(false));
+    assert!(
+        String::from_utf8_lossy(&out.stderr)
+            .contains("rank 1: the refinement did not converge in 5 evaluations"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn distinct_keeps_the_top_apart_and_a_bad_value_is_a_usage_error() {
+    let out = plan_with(&["--refine", "0", "--top", "4", "--distinct", "0.5"]);
+    assert!(out.status.success());
+    let json: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let width: Vec<f64> = json["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["high"].as_f64().unwrap() - p["low"].as_f64().unwrap())
+        .collect();
+    let keys: Vec<&str> = json["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["key"].as_str().unwrap())
+        .collect();
+    let top = json["top"].as_array().unwrap();
+    assert!(!top.is_empty());
+    for (i, a) in top.iter().enumerate() {
+        for b in &top[..i] {
+            let gap = keys
+                .iter()
+                .zip(&width)
+                .map(|(k, w)| {
+                    (a["values"][k].as_f64().unwrap() - b["values"][k].as_f64().unwrap()).abs() / w
+                })
+                .fold(0.0, f64::max);
+            assert!(gap >= 0.5, "{gap}: {a} {b}");
+        }
+    }
+    for bad in ["-0.1", "1.5", "nan", "x"] {
+        let out = plan_with(&["--distinct", bad]);
+        assert_eq!(out.status.code(), Some(2), "{bad}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("--distinct"),
+            "{bad}"
+        );
+        assert!(out.stdout.is_empty());
+    }
 }

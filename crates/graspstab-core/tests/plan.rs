@@ -13,6 +13,17 @@
 //!   θ = ±45°; refinement never loses.
 //! - One and two threads give identical results, with and without a progress hook; the
 //!   hook's counts rise to the number of candidates.
+//! - What a ranked grasp says of itself: the keys at a bound of their range (Example 1's
+//!   corner θ = ±90°), whether its refinement converged, its fragile contacts (a tight
+//!   fillet); `distinct` keeps the top list apart.
+//! - The planner finds the best grasp of its box: on seeded two-finger problems (Example
+//!   1's three-joint fingers on an ellipse or a stadium, each finger's contact ray angle
+//!   and tip angle searched: 4-D), `plan`'s best with the default refinement budget is at
+//!   least 0.99 of a brute-force search of the same box (a dense grid, then finer grids
+//!   around its best three points), and every ranked refinement converged. The optima lie
+//!   on a ridge between rejections — a finger's elbow straight (the edge of its reach) and
+//!   a finger on its friction cone — which the test checks at the brute-force optimum:
+//!   there a compass search along the axes stalls.
 #![cfg(all(feature = "plan", feature = "parallel"))]
 
 use std::f64::consts::{FRAC_PI_4, PI};
@@ -26,10 +37,11 @@ use graspstab_core::placement::grasp::FingerPlace;
 use graspstab_core::placement::outline::OutlineAt;
 use graspstab_core::placement::{PlaceOptions, Placer};
 use graspstab_core::plan::collision::{first_collision, segment_distance, FingerOutline};
+use graspstab_core::plan::flags::{Bound, FRAGILE_CURVATURE};
 use graspstab_core::plan::quality::{ferrari_canny, grasp_singular_values, ContactWrench};
 use graspstab_core::plan::{
-    FingerSearch, ParamKind, PlanError, PlanOptions, PlanResult, PlanSamples, Planner,
-    PositionSpan, Rank, Rejection, SamplingKind, SearchSpace, Span,
+    FingerSearch, ParamKind, PlanError, PlanOptions, PlanResult, PlanSamples, PlannedGrasp,
+    Planner, PositionSpan, Rank, Rejection, Sampling, SamplingKind, SearchSpace, Span,
 };
 use graspstab_core::shape::Shape;
 use graspstab_core::Pose;
@@ -466,16 +478,22 @@ fn independent(planner: &Planner, template: &Grasp, values: &[f64]) -> Option<f6
     a.stable().then(|| a.margin())
 }
 
-#[test]
-fn the_best_of_a_small_grid_is_the_best_of_every_candidate_evaluated_alone() {
-    let template = example_1(0.0);
-    let space = SearchSpace {
+/// Example 1's fingers, each one's outline position searched around its end of the
+/// stadium (finger-1 −40°..40°, finger-2 150°..210°), θ_k solved, grip 10 N.
+fn two_positions() -> SearchSpace {
+    SearchSpace {
         fingers: vec![
             placed(PositionSpan::Angle(range(-40.0 * DEG, 40.0 * DEG)), None),
             placed(PositionSpan::Angle(range(150.0 * DEG, 210.0 * DEG)), None),
         ],
         grip: Span::Fixed(10.0),
-    };
+    }
+}
+
+#[test]
+fn the_best_of_a_small_grid_is_the_best_of_every_candidate_evaluated_alone() {
+    let template = example_1(0.0);
+    let space = two_positions();
     let planner = Planner::new(&template, &space, no_refine(49)).unwrap();
     assert_eq!(planner.sampling(), SamplingKind::Grid { per_axis: 7 });
     let result = planner.run();
@@ -831,4 +849,302 @@ fn a_plan_split_into_parts_in_any_order_is_the_whole_plan_and_bad_parts_are_refu
     let other = Planner::new(&template, &space, PlanOptions { seed: 5, ..options }).unwrap();
     let r = reason(vec![planner.sample(0..100), other.sample(100..150)]);
     assert!(r.contains("is not of this plan"), "{r}");
+}
+
+#[test]
+fn a_best_grasp_on_a_range_bound_says_so_and_its_refinement_converges() {
+    // Example 1's tip angles: the best is the corner θ_1 = 90°, θ_2 = −90° (the upper
+    // bound of θ_1's range, the lower of θ_2's); the grip is fixed, so it is not listed.
+    let template = example_1(0.0);
+    let space = SearchSpace {
+        fingers: vec![
+            placed(fixed_angle(0.0), Some(range(0.0, 90.0 * DEG))),
+            placed(fixed_angle(PI), Some(range(-90.0 * DEG, 0.0))),
+        ],
+        grip: Span::Fixed(10.0),
+    };
+    let options = PlanOptions {
+        samples: 49,
+        top: 3,
+        ..PlanOptions::default()
+    };
+    let planner = Planner::new(&template, &space, options).unwrap();
+    let result = planner.run();
+    let best = &result.top[0];
+    assert!(best.converged && best.evaluations > 0, "{best:?}");
+    let bounds: Vec<(ParamKind, Bound)> = best
+        .at_bounds
+        .iter()
+        .map(|b| (planner.params()[b.param].kind, b.bound))
+        .collect();
+    assert_eq!(
+        bounds,
+        [
+            (ParamKind::TipAngle(0), Bound::High),
+            (ParamKind::TipAngle(1), Bound::Low)
+        ]
+    );
+    // Five evaluations are not enough to converge; no refinement never converges.
+    let short = PlanOptions {
+        refine_evaluations: 5,
+        ..options
+    };
+    let r = Planner::new(&template, &space, short).unwrap().run();
+    assert!(r.top.iter().all(|g| !g.converged && g.evaluations == 5));
+    let r = Planner::new(&template, &space, no_refine(49))
+        .unwrap()
+        .run();
+    assert!(r.top.iter().all(|g| !g.converged && g.evaluations == 0));
+}
+
+#[test]
+fn the_top_list_is_kept_apart_by_distinct() {
+    let template = example_1(0.0);
+    let space = two_positions();
+    let width = [80.0 * DEG, 60.0 * DEG];
+    let gap = |a: &[f64], b: &[f64]| {
+        (0..2)
+            .map(|j| (a[j] - b[j]).abs() / width[j])
+            .fold(0.0, f64::max)
+    };
+    let mut sizes = Vec::new();
+    for distinct in [0.0, 0.05, 0.3] {
+        let options = PlanOptions {
+            distinct,
+            top: 6,
+            ..no_refine(400)
+        };
+        let result = Planner::new(&template, &space, options).unwrap().run();
+        let top = &result.top;
+        for (i, a) in top.iter().enumerate() {
+            for b in &top[..i] {
+                assert!(gap(&a.values, &b.values) >= distinct, "{distinct}");
+                assert!(rank_margin(b) >= rank_margin(a));
+            }
+        }
+        if distinct == 0.0 {
+            // Without the constraint the top is the six best samples of the 20 × 20 grid,
+            // neighbours included.
+            let min = (0..top.len())
+                .flat_map(|i| (0..i).map(move |j| (i, j)))
+                .map(|(i, j)| gap(&top[i].values, &top[j].values))
+                .fold(f64::INFINITY, f64::min);
+            assert!(min <= 1.0 / 19.0 + 1e-12, "{min}"); // grid neighbours
+        }
+        sizes.push(top.len());
+    }
+    assert_eq!(sizes[0], 6);
+    // Refined, the top grasps are apart too (the samples near a better refined grasp are
+    // not refined, so the list fills up with other hills).
+    let options = PlanOptions {
+        top: 4,
+        refine_evaluations: 60,
+        ..no_refine(400)
+    };
+    let result = Planner::new(&template, &space, options).unwrap().run();
+    for (i, a) in result.top.iter().enumerate() {
+        for b in &result.top[..i] {
+            assert!(gap(&a.values, &b.values) >= 0.05);
+        }
+    }
+    let bad = PlanOptions {
+        distinct: 1.5,
+        ..PlanOptions::default()
+    };
+    match Planner::new(&template, &space, bad) {
+        Err(PlanError::Invalid { key, .. }) => assert_eq!(key, "distinct"),
+        other => panic!("{other:?}"),
+    }
+}
+
+fn rank_margin(g: &PlannedGrasp) -> f64 {
+    g.metrics.margin
+}
+
+#[test]
+fn a_contact_on_a_tight_fillet_is_fragile() {
+    // A 40 × 20 mm rectangle with 1.5 mm fillets: finger-1 on the upper right fillet
+    // (κ_o = 667 1/m, κ_o L ≈ 14 with L = R ≈ 21 mm), finger-2 on the flat left side.
+    let mut template = example_1(0.0);
+    let points = [[-0.02, -0.01], [0.02, -0.01], [0.02, 0.01], [-0.02, 0.01]];
+    template.object.shape = Some(Shape::polygon(&points, 0.0015).unwrap());
+    let corner = (0.0085_f64).atan2(0.0185);
+    let space = SearchSpace {
+        fingers: vec![
+            placed(fixed_angle(corner), None),
+            placed(fixed_angle(PI), None),
+        ],
+        grip: Span::Fixed(10.0),
+    };
+    let planner = Planner::new(&template, &space, no_refine(1)).unwrap();
+    let result = planner.run();
+    assert_eq!(result.rejections[0], None, "{:?}", result.rejections[0]);
+    let fragile = &result.top[0].fragile;
+    assert_eq!(fragile.len(), 1, "{fragile:?}");
+    let f = fragile[0];
+    assert_eq!(f.finger, 0);
+    assert!((f.object_curvature - 1.0 / 0.0015).abs() < 1e-6, "{f:?}");
+    assert_eq!(f.curvature_length, f.object_curvature * result.length);
+    assert!(f.curvature_length > FRAGILE_CURVATURE);
+    // Example 1's stadium: κ_o L = 100 · 0.02 = 2, not fragile.
+    let stadium = Planner::new(&example_1(0.0), &table_2_space(10.0), no_refine(1))
+        .unwrap()
+        .run();
+    assert!(stadium.top[0].fragile.is_empty());
+}
+
+// ---- the best of the box: against a brute-force search ----
+
+/// The problem of `seed`: an ellipse (even seeds) or a stadium (odd), the object 7 to
+/// 9.5 cm over the palm (so that the best grasps stretch a finger straight), friction μ
+/// from 0.2 to 0.5 at both contacts; finger 1's ray angle in [−40°, 40°] and tip angle
+/// in [−20°, 160°], finger 2's in [140°, 220°] and [−160°, 20°].
+fn problem(seed: u64) -> (Grasp, SearchSpace) {
+    let mut r = Rng(seed);
+    let mut g = yamada_example(1, 0.0).unwrap();
+    g.object.shape = Some(if seed % 2 == 0 {
+        Shape::ellipse(r.range(0.016, 0.024), r.range(0.008, 0.014)).unwrap()
+    } else {
+        Shape::stadium(r.range(0.01, 0.03), r.range(0.007, 0.012)).unwrap()
+    });
+    g.object.pose = Pose::new(0.0, r.range(0.07, 0.095), 0.0);
+    let mu = r.range(0.2, 0.5);
+    for f in &mut g.fingers {
+        f.contact.friction = Some(mu);
+    }
+    let finger = |at: (f64, f64), tip: (f64, f64)| {
+        Some(FingerSearch {
+            at: PositionSpan::Angle(Span::Range {
+                lo: at.0 * DEG,
+                hi: at.1 * DEG,
+            }),
+            tip_angle: Some(Span::Range {
+                lo: tip.0 * DEG,
+                hi: tip.1 * DEG,
+            }),
+        })
+    };
+    let space = SearchSpace {
+        fingers: vec![
+            finger((-40.0, 40.0), (-20.0, 160.0)),
+            finger((140.0, 220.0), (-160.0, 20.0)),
+        ],
+        grip: Span::Fixed(10.0),
+    };
+    (g, space)
+}
+
+/// Fewer placement starts than the default, to keep the test short (the same for the
+/// plan and the brute force).
+fn place() -> PlaceOptions {
+    PlaceOptions {
+        starts: 8,
+        ..PlaceOptions::default()
+    }
+}
+
+/// The space with each searched range narrowed to `centre ± half` (within the range).
+fn around(space: &SearchSpace, centre: &[f64], half: &[f64], bounds: &[(f64, f64)]) -> SearchSpace {
+    let mut s = space.clone();
+    let narrow = |j: usize| Span::Range {
+        lo: (centre[j] - half[j]).max(bounds[j].0),
+        hi: (centre[j] + half[j]).min(bounds[j].1),
+    };
+    let mut j = 0;
+    for f in s.fingers.iter_mut().flatten() {
+        f.at = PositionSpan::Angle(narrow(j));
+        f.tip_angle = Some(narrow(j + 1));
+        j += 2;
+    }
+    s
+}
+
+/// A brute-force search of the box: a 12⁴ grid, then around each of its best three
+/// points (at least 15 % of a range apart) seven finer 9⁴ grids, each over 0.3 of the
+/// last one's extent around its best point. A grid shares each finger's placements
+/// between candidates, so this is cheap. The best grasp found.
+fn brute_force(g: &Grasp, space: &SearchSpace) -> PlannedGrasp {
+    let grid = |space: &SearchSpace, per_axis: usize, top: usize| {
+        let options = PlanOptions {
+            samples: per_axis.pow(4),
+            top,
+            refine_evaluations: 0,
+            distinct: 0.15,
+            sampling: Sampling::Grid,
+            place: place(),
+            ..PlanOptions::default()
+        };
+        Planner::new(g, space, options).unwrap().run().top
+    };
+    let planner = Planner::new(g, space, PlanOptions::default()).unwrap();
+    let bounds: Vec<(f64, f64)> = planner.dims().map(|p| p.span.bounds()).collect();
+    let values = |t: &PlannedGrasp| -> Vec<f64> { t.values[..4].to_vec() };
+    let mut best: Option<PlannedGrasp> = None;
+    for start in grid(space, 12, 3) {
+        let mut here = start;
+        let mut half: Vec<f64> = bounds.iter().map(|(lo, hi)| (hi - lo) / 11.0).collect();
+        for _ in 0..7 {
+            let finer = grid(&around(space, &values(&here), &half, &bounds), 9, 1);
+            if let Some(t) = finer.into_iter().next() {
+                if t.metrics.margin > here.metrics.margin {
+                    here = t;
+                }
+            }
+            half.iter_mut().for_each(|h| *h *= 0.3);
+        }
+        if best
+            .as_ref()
+            .is_none_or(|b| here.metrics.margin > b.metrics.margin)
+        {
+            best = Some(here);
+        }
+    }
+    best.expect("the box holds a stable grasp")
+}
+
+#[test]
+fn the_plan_is_within_one_percent_of_a_brute_force_search_of_its_box() {
+    let mut ridges = 0;
+    for seed in [0, 2, 5, 6] {
+        let (g, space) = problem(seed);
+        let options = PlanOptions {
+            samples: 1024,
+            place: place(),
+            ..PlanOptions::default()
+        };
+        let result = Planner::new(&g, &space, options).unwrap().run();
+        let best = &result.top[0];
+        let reference = brute_force(&g, &space);
+        let (found, optimum) = (best.metrics.margin, reference.metrics.margin);
+        assert!(
+            found >= 0.99 * optimum,
+            "seed {seed}: plan {found} < 0.99 × brute force {optimum} ({:?} vs {:?})",
+            best.values,
+            reference.values
+        );
+        assert!(
+            result.top.iter().all(|t| t.converged),
+            "seed {seed}: {:?}",
+            result
+                .top
+                .iter()
+                .map(|t| (t.evaluations, t.converged))
+                .collect::<Vec<_>>()
+        );
+        // The ridge: a finger's elbow (its second joint) straight, and a finger's
+        // tangential force on its friction cone, at the box's optimum.
+        let grasp = &reference.grasp;
+        let straight = grasp
+            .fingers
+            .iter()
+            .any(|f| f.joints[1].position.abs() < 1.0 * DEG);
+        let on_cone = grasp.fingers.iter().any(|f| {
+            let (fx, fy) = (f.contact.force[0], f.contact.force[1]);
+            (fy / -fx).abs() > 0.98 * f.contact.friction.unwrap()
+        });
+        if straight && on_cone {
+            ridges += 1;
+        }
+    }
+    assert!(ridges >= 2, "{ridges} ridge cases");
 }

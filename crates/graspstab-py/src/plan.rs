@@ -53,6 +53,7 @@ struct Args {
     mu: f64,
     rank: Rank,
     refine: usize,
+    distinct: f64,
     sampling: Sampling,
 }
 
@@ -67,6 +68,7 @@ impl Args {
             mu: self.mu,
             rank: self.rank,
             refine_evaluations: self.refine,
+            distinct: self.distinct,
             ..PlanOptions::default()
         }
     }
@@ -260,6 +262,7 @@ impl Built {
         d.set_item("mu", a.mu)?;
         d.set_item("rank", a.rank.as_str())?;
         d.set_item("refine", a.refine)?;
+        d.set_item("distinct", a.distinct)?;
         d.set_item("sampling", sampling_name(a.sampling))?;
         Ok(d)
     }
@@ -293,6 +296,10 @@ impl Built {
             mu: get("mu")?.extract()?,
             rank: parse_rank(&rank)?,
             refine: get("refine")?.extract()?,
+            distinct: match state.get_item("distinct")? {
+                Some(d) => d.extract()?,
+                None => PlanOptions::default().distinct,
+            },
             sampling: parse_sampling(&sampling)?,
         };
         Built::new(py, source, ranges, args)
@@ -328,6 +335,7 @@ fn build(
     mu: f64,
     rank: &str,
     refine: Option<&Bound<'_, PyAny>>,
+    distinct: f64,
     sampling: &str,
 ) -> PyResult<Built> {
     let source = if let Ok(g) = grasp.downcast::<PyGrasp>() {
@@ -353,6 +361,7 @@ fn build(
         mu,
         rank: parse_rank(rank)?,
         refine: count_arg("refine", refine, defaults.refine_evaluations)?,
+        distinct,
         sampling: parse_sampling(sampling)?,
     };
     let ranges = parse_ranges(py, ranges)?;
@@ -450,8 +459,8 @@ pub struct PyPlanner {
 impl PyPlanner {
     #[new]
     #[pyo3(
-        signature = (grasp, ranges = None, *, samples = None, top = None, seed = None, length = None, mu = 0.5, rank = "margin", refine = None, sampling = "auto"),
-        text_signature = "(grasp, ranges=None, *, samples=4096, top=5, seed=0, length=None, mu=0.5, rank='margin', refine=200, sampling='auto')"
+        signature = (grasp, ranges = None, *, samples = None, top = None, seed = None, length = None, mu = 0.5, rank = "margin", refine = None, distinct = 0.05, sampling = "auto"),
+        text_signature = "(grasp, ranges=None, *, samples=4096, top=5, seed=0, length=None, mu=0.5, rank='margin', refine=REFINE, distinct=0.05, sampling='auto')"
     )]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -465,10 +474,11 @@ impl PyPlanner {
         mu: f64,
         rank: &str,
         refine: Option<&Bound<'_, PyAny>>,
+        distinct: f64,
         sampling: &str,
     ) -> PyResult<Self> {
         let built = build(
-            py, grasp, ranges, samples, top, seed, length, mu, rank, refine, sampling,
+            py, grasp, ranges, samples, top, seed, length, mu, rank, refine, distinct, sampling,
         )?;
         Ok(PyPlanner {
             built: Arc::new(built),
@@ -828,6 +838,46 @@ impl PyPlannedGrasp {
         self.planned.evaluations
     }
 
+    /// Whether the refinement converged: its step fell below 1e-6 of the ranges' widths
+    /// (a local optimum to that precision) within its budget (`refine`); False without
+    /// refinement (`refine=0`).
+    #[getter]
+    fn converged(&self) -> bool {
+        self.planned.converged
+    }
+
+    /// The searched parameters at a bound of their range (within 0.1 % of its width):
+    /// dicts `{"key", "bound": "low" | "high", "value"}` (rad, N). A grasp at a bound may
+    /// be bettered outside the range.
+    #[getter]
+    fn at_bounds<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let list = PyList::empty(py);
+        for b in &self.planned.at_bounds {
+            let d = PyDict::new(py);
+            d.set_item("key", &self.keys[b.param])?;
+            d.set_item("bound", b.bound.as_str())?;
+            d.set_item("value", self.planned.values[b.param])?;
+            list.append(d)?;
+        }
+        Ok(list)
+    }
+
+    /// The fragile contacts: κ_o·L above 10 (κ_o the object's curvature at the contact,
+    /// L the plan's length): dicts `{"finger", "object_curvature" (1/m),
+    /// "curvature_length"}`, the finger by name.
+    #[getter]
+    fn fragile<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let list = PyList::empty(py);
+        for f in &self.planned.fragile {
+            let d = PyDict::new(py);
+            d.set_item("finger", &self.planned.grasp.fingers[f.finger].name)?;
+            d.set_item("object_curvature", f.object_curvature)?;
+            d.set_item("curvature_length", f.curvature_length)?;
+            list.append(d)?;
+        }
+        Ok(list)
+    }
+
     /// The grasp, explicit: the fingers at their placed joint positions, the balancing
     /// forces as `contact.force`, `length` = the plan's L (the file `graspstab plan --out`
     /// writes as `rank-K.toml`); its `evaluate()` reproduces `metrics["margin"]`.
@@ -1136,7 +1186,9 @@ pub(crate) fn _plan_result_from_state(
 ///     length L (m) of the margins, ε and σ_min (default: the grasp's `length`, else R of
 ///     the shape); mu: μ of ε at rolling contacts without `friction`; rank: `"margin"`,
 ///     `"finger_margin"`, `"epsilon"` or `"sigma_min"`; refine: the evaluations of each
-///     refinement (0: none); sampling: `"auto"` (a grid up to two dimensions, else the
+///     refinement, which stops earlier once converged (0: none); distinct: the top
+///     grasps are at least this far apart (a fraction of each searched range's width,
+///     the distance the largest |difference| / width over the searched keys); sampling: `"auto"` (a grid up to two dimensions, else the
 ///     Kronecker sequence), `"grid"` or `"kronecker"`.
 ///
 /// Returns a `PlanResult`. Raises `GraspError` (a `ValueError`, with `key`) for a bad
@@ -1145,8 +1197,8 @@ pub(crate) fn _plan_result_from_state(
 /// type; `ValueError` for an unknown `rank` or `sampling`.
 #[pyfunction]
 #[pyo3(
-    signature = (grasp, ranges = None, *, samples = None, top = None, seed = None, length = None, mu = 0.5, rank = "margin", refine = None, sampling = "auto"),
-    text_signature = "(grasp, ranges=None, *, samples=4096, top=5, seed=0, length=None, mu=0.5, rank='margin', refine=200, sampling='auto')"
+    signature = (grasp, ranges = None, *, samples = None, top = None, seed = None, length = None, mu = 0.5, rank = "margin", refine = None, distinct = 0.05, sampling = "auto"),
+    text_signature = "(grasp, ranges=None, *, samples=4096, top=5, seed=0, length=None, mu=0.5, rank='margin', refine=REFINE, distinct=0.05, sampling='auto')"
 )]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn plan(
@@ -1160,10 +1212,11 @@ pub(crate) fn plan(
     mu: f64,
     rank: &str,
     refine: Option<&Bound<'_, PyAny>>,
+    distinct: f64,
     sampling: &str,
 ) -> PyResult<PyPlanResult> {
     let planner = PyPlanner::new(
-        py, grasp, ranges, samples, top, seed, length, mu, rank, refine, sampling,
+        py, grasp, ranges, samples, top, seed, length, mu, rank, refine, distinct, sampling,
     )?;
     planner.run(py)
 }

@@ -228,6 +228,8 @@ def test_an_explicit_grasp_needs_placed_fingers_and_a_grip(small: gs.PlanResult)
         (dict(mu=-0.1), gs.GraspError, "mu", ">= 0"),
         (dict(mu=float("nan")), gs.GraspError, "mu", "finite"),
         (dict(length=0.0), gs.GraspError, "length", "> 0"),
+        (dict(distinct=-0.1), gs.GraspError, "distinct", "[0, 1]"),
+        (dict(distinct=float("nan")), gs.GraspError, "distinct", "[0, 1]"),
         (dict(samples=True), TypeError, None, "bool"),
         (dict(samples=4.0), TypeError, None, "integer"),
         (dict(top="5"), TypeError, None, "integer"),
@@ -303,3 +305,40 @@ def test_the_result_describes_itself(small: gs.PlanResult) -> None:
     assert planner.length == small.length and planner.parameters == small.parameters
     parts: List[gs.PlanSamples] = [planner.sample()]
     assert "PlanSamples(start=0, stop=4" in repr(parts[0])
+
+
+def test_top_grasps_say_where_they_stand() -> None:
+    # Example 1's best is the corner theta = +-90 deg: both tip angles at a bound, the
+    # refinement converged, no fragile contact (kappa_o L = 100 * 0.02 = 2 on the stadium).
+    p = gs.plan(PLAN_FILE, samples=49, top=3)
+    best = p.top[0]
+    assert best.converged and best.evaluations > 0
+    assert best.at_bounds == [
+        {"key": "finger[1].place.tip_angle", "bound": "high", "value": best.values["finger[1].place.tip_angle"]},
+        {"key": "finger[2].place.tip_angle", "bound": "low", "value": best.values["finger[2].place.tip_angle"]},
+    ]
+    assert best.fragile == []
+    d = p.to_dict()
+    assert d["distinct"] == 0.05
+    assert d["top"][0]["converged"] is True
+    assert d["top"][0]["at_bounds"] == best.at_bounds
+    assert d["top"][0]["fragile_contacts"] == []
+    # Not refined: not converged.
+    assert not gs.plan(PLAN_FILE, samples=49, top=1, refine=0).top[0].converged
+
+
+def test_distinct_keeps_the_top_apart() -> None:
+    keys = None
+    for distinct in (0.0, 0.3):
+        p = gs.plan(PLAN_FILE, samples=100, top=5, refine=0, distinct=distinct)
+        keys = p.parameters
+        width = [k["high"] - k["low"] for k in keys]
+        points = [[g.values[k["key"]] for k in keys] for g in p.top]
+        for i, a in enumerate(points):
+            for b in points[:i]:
+                gap = max(abs(x - y) / w for x, y, w in zip(a, b, width))
+                assert gap >= distinct, (distinct, a, b)
+        if distinct == 0.0:
+            assert len(p.top) == 5
+    pickled = pickle.loads(pickle.dumps(gs.plan(PLAN_FILE, samples=16, top=2, refine=0, distinct=0.4)))
+    assert pickled.to_dict()["distinct"] == 0.4

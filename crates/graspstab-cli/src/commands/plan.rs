@@ -1,7 +1,8 @@
 //! `graspstab plan FILE`: the grasp planner (`graspstab_core::plan`) over the ranges of a
 //! grasp file (`graspstab_core::file::parse_plan_str`), its best grasps as JSON, with
 //! `--out DIR` as explicit grasp files, and with `--picture` the plan's picture
-//! (`graspstab_core::draw::PlanPicture`), written after the JSON.
+//! (`graspstab_core::draw::PlanPicture`), written after the JSON. The warnings of the top
+//! grasps (`PlanReport::warnings`: at a bound, fragile, not converged) go to stderr.
 
 use graspstab_core::draw::{PlanPicture, PlanPictureOptions};
 use graspstab_core::file::{grasp_to_toml, load_plan, FileError, ForcesMode};
@@ -38,6 +39,7 @@ pub fn run(args: &PlanArgs) -> Result<(), CliError> {
         mu: args.mu,
         rank,
         refine_evaluations: args.refine,
+        distinct: args.distinct,
         ..PlanOptions::default()
     };
     let planner = Planner::new(&plan.template, &plan.space, options).map_err(|e| {
@@ -64,6 +66,9 @@ pub fn run(args: &PlanArgs) -> Result<(), CliError> {
         started.elapsed().as_secs_f64()
     ));
     let mut report = PlanReport::new(&plan.file.grasp.name, &planner, &result);
+    for line in report.warnings() {
+        warn(&format!("graspstab plan: {line}"));
+    }
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir).map_err(CliError::Output)?;
         for (i, g) in result.top.iter().enumerate() {

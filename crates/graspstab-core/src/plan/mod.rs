@@ -27,12 +27,16 @@
 //! ([`PlanOptions::length`], else the template's `length`, else R of the shape). The
 //! candidates are ranked by [`PlanOptions::rank`] (the margin by default), ties broken by
 //! the candidate index, and the best are refined ([`PlanOptions::refine_evaluations`]): a
-//! compass search (Kolda, Lewis & Torczon, *Optimization by direct search*, SIAM Review
-//! 45, 2003, §3), a bounded derivative-free local search over the searched parameters in
-//! the unit cube: poll ±step along each axis, move to the best improvement, halve the step
-//! when none improves, stop below 1e-7 or at the evaluation budget; rejected points count
-//! as −∞. Refined candidates that end within 1e-4 (unit coordinates) of a better one are
-//! listed once, and the next best sample is refined instead.
+//! mesh adaptive direct search ([`refine`]: Audet & Dennis, SIAM J. Optim. 17, 2006;
+//! OrthoMADS, Abramson et al., SIAM J. Optim. 20, 2009), a bounded derivative-free local
+//! search over the searched parameters in the unit cube that polls a new orthonormal
+//! basis of directions each iteration, follows an improving direction with doubled
+//! steps, halves its step when nothing improves and stops when the step is below 10⁻⁶
+//! (*converged*) or at the evaluation budget; rejected points count as −∞. The top list
+//! keeps grasps at least [`PlanOptions::distinct`] apart (the largest |Δ|/width over the
+//! searched parameters): a refined grasp nearer to a better one is left out and the next
+//! best sample refined instead. Each ranked grasp says which searched parameters lie at a
+//! bound of their range and which contacts are fragile ([`flags`]).
 //!
 //! The candidates run in chunks, on rayon's pool with the `parallel` feature (threads from
 //! `RAYON_NUM_THREADS`); each candidate's result depends only on its index, so the result
@@ -70,10 +74,11 @@
 
 mod candidate;
 pub mod collision;
+pub mod flags;
 mod memo;
 use memo::GridPlacements;
 pub mod quality;
-mod refine;
+pub mod refine;
 #[cfg(feature = "serde")]
 pub mod report;
 pub mod space;
@@ -184,8 +189,14 @@ pub struct PlanOptions {
     pub mu: f64,
     /// The metric that ranks the candidates.
     pub rank: Rank,
-    /// The evaluation budget of each refinement (0: no refinement).
+    /// The most candidate evaluations of each refinement, which stops earlier once it
+    /// has converged ([`refine::MIN_STEP`]; 0: no refinement).
     pub refine_evaluations: usize,
+    /// The least distance between two top grasps (≥ 0, ≤ 1): the largest |Δ|/width over
+    /// the searched parameters (|Δ| wrapped on a whole loop), a fraction of each range's
+    /// width. A refined grasp nearer than this to a better one is left out of the top
+    /// (refinements that end within 10⁻⁴ are the same grasp, whatever `distinct`).
+    pub distinct: f64,
     /// The placement solver's options (the default is that of a grasp file's placements,
     /// so a candidate is placed as `eval` places the same file).
     pub place: PlaceOptions,
@@ -195,7 +206,8 @@ pub struct PlanOptions {
 
 impl Default for PlanOptions {
     /// 4096 samples, top 5, seed 0, automatic sampling, μ = 0.5, ranked by the margin,
-    /// 200 evaluations per refinement, default placement and analysis options.
+    /// at most 1000 evaluations per refinement, top grasps 5 % of each range apart,
+    /// default placement and analysis options.
     fn default() -> Self {
         PlanOptions {
             samples: 4096,
@@ -205,7 +217,8 @@ impl Default for PlanOptions {
             length: None,
             mu: 0.5,
             rank: Rank::Margin,
-            refine_evaluations: 200,
+            refine_evaluations: 1000,
+            distinct: 0.05,
             place: PlaceOptions::default(),
             analysis: Options::default(),
         }
@@ -266,6 +279,13 @@ pub struct PlannedGrasp {
     pub sampled: Metrics,
     /// The candidate evaluations the refinement made (0 without refinement).
     pub evaluations: usize,
+    /// Whether the refinement converged within its budget ([`refine::MIN_STEP`]); `false`
+    /// without refinement.
+    pub converged: bool,
+    /// The searched parameters at a bound of their range ([`flags::BOUND_TOLERANCE`]).
+    pub at_bounds: Vec<flags::AtBound>,
+    /// The fragile contacts ([`flags::FRAGILE_CURVATURE`]).
+    pub fragile: Vec<flags::Fragile>,
     /// The grasp: fingers placed, forces balanced, `length` = the plan's L.
     pub grasp: Grasp,
     /// The placement of each finger (`None` for a finger not placed).
@@ -378,6 +398,15 @@ impl Planner {
             return Err(invalid(
                 "mu",
                 format!("must be a finite number >= 0, not {}", options.mu),
+            ));
+        }
+        if !(0.0..=1.0).contains(&options.distinct) {
+            return Err(invalid(
+                "distinct",
+                format!(
+                    "must be a fraction of each range's width in [0, 1], not {}",
+                    options.distinct
+                ),
             ));
         }
         if let Some(l) = options.length {
@@ -782,7 +811,10 @@ impl Planner {
         }
     }
 
-    /// The top grasps: the best samples, refined, duplicates dropped.
+    /// The top grasps: the best samples refined, best first, each at least
+    /// [`PlanOptions::distinct`] from every better one. A sample that lies that near a
+    /// refined grasp at least as good is not refined (it climbs the same hill); at most
+    /// 4 × `top` samples are refined.
     fn best(&self, rejections: &[Option<Rejection>], metrics: &[Metrics]) -> Vec<PlannedGrasp> {
         let rank = self.options.rank;
         let mut order: Vec<usize> = (0..rejections.len())
@@ -793,20 +825,45 @@ impl Planner {
                 .total_cmp(&rank.value(&metrics[a]))
                 .then(a.cmp(&b))
         });
+        let apart = self.options.distinct.max(refine::SAME);
+        let better = |a: &PlannedGrasp, b: &PlannedGrasp| {
+            rank.value(&b.metrics)
+                .total_cmp(&rank.value(&a.metrics))
+                .then(a.sample.cmp(&b.sample))
+        };
+        // The top of the refined grasps: greedily, best first, those apart from the kept.
+        let select = |refined: &mut Vec<(PlannedGrasp, Vec<f64>)>| -> Vec<usize> {
+            refined.sort_by(|a, b| better(&a.0, &b.0));
+            let mut kept: Vec<usize> = Vec::new();
+            for (i, (_, u)) in refined.iter().enumerate() {
+                if kept.len() < self.options.top
+                    && kept
+                        .iter()
+                        .all(|&k| refine::distance(u, &refined[k].1, &self.loops) >= apart)
+                {
+                    kept.push(i);
+                }
+            }
+            kept
+        };
         let mut ws = self.workspace();
-        let mut kept: Vec<(PlannedGrasp, Vec<f64>)> = Vec::new();
+        let mut refined: Vec<(PlannedGrasp, Vec<f64>)> = Vec::new();
         let attempts = 4 * self.options.top.max(1);
-        for &index in order.iter().take(attempts) {
-            if kept.len() >= self.options.top {
+        let mut u = vec![0.0; self.searched.len()];
+        for &index in &order {
+            if refined.len() >= attempts || select(&mut refined).len() >= self.options.top {
                 break;
             }
-            let mut u = vec![0.0; self.searched.len()];
             self.sampling
                 .unit_point(index, &self.loops, &self.steps, &mut u);
-            let refined = refine::compass(self, &mut ws, &mut u, rank.value(&metrics[index]));
-            if kept.iter().any(|(_, v)| refine::near(&u, v, &self.loops)) {
+            let sampled = rank.value(&metrics[index]);
+            let climbed = refined.iter().any(|(g, v)| {
+                rank.value(&g.metrics) >= sampled && refine::distance(&u, v, &self.loops) < apart
+            });
+            if climbed {
                 continue;
             }
+            let refinement = refine::refine(self, &mut ws, &mut u, sampled);
             let mut values = Vec::new();
             self.values_at(&u, &mut values);
             let Ok(m) = ws.evaluate(self, &values) else {
@@ -814,27 +871,27 @@ impl Planner {
             };
             let mut grasp = ws.grasp().clone();
             grasp.length = Some(self.length);
-            kept.push((
+            refined.push((
                 PlannedGrasp {
                     sample: index,
+                    at_bounds: flags::at_bounds(&self.params, &self.searched, &u),
+                    fragile: flags::fragile(&grasp, self.length),
                     values,
                     metrics: m,
                     sampled: metrics[index],
-                    evaluations: refined,
+                    evaluations: refinement.evaluations,
+                    converged: refinement.converged,
                     grasp,
                     placements: ws.placements().to_vec(),
                     analysis: ws.analysis().clone(),
                 },
-                u,
+                u.clone(),
             ));
         }
-        let mut top: Vec<PlannedGrasp> = kept.into_iter().map(|(g, _)| g).collect();
-        top.sort_by(|a, b| {
-            rank.value(&b.metrics)
-                .total_cmp(&rank.value(&a.metrics))
-                .then(a.sample.cmp(&b.sample))
-        });
-        top
+        let kept = select(&mut refined);
+        let mut top: Vec<Option<PlannedGrasp>> =
+            refined.into_iter().map(|(g, _)| Some(g)).collect();
+        kept.into_iter().filter_map(|i| top[i].take()).collect()
     }
 }
 

@@ -34,6 +34,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+use super::flags::FRAGILE_CURVATURE;
 use super::{Metrics, PlanResult, Planner, Rejection, SamplingKind};
 use crate::report::GraspReport;
 
@@ -101,6 +102,29 @@ impl From<&Metrics> for MetricsReport {
     }
 }
 
+/// A searched parameter of a ranked grasp at a bound of its range
+/// ([`super::flags::BOUND_TOLERANCE`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AtBoundReport {
+    /// Its key ([`super::ParamKind::key`]).
+    pub key: String,
+    /// `low` or `high`.
+    pub bound: &'static str,
+    /// Its value (rad, N).
+    pub value: f64,
+}
+
+/// A fragile contact of a ranked grasp ([`super::flags::FRAGILE_CURVATURE`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FragileReport {
+    /// The finger's name.
+    pub finger: String,
+    /// κ_o (1/m), the object's curvature at the contact.
+    pub object_curvature: f64,
+    /// κ_o·L, L the plan's length.
+    pub curvature_length: f64,
+}
+
 /// One of the best grasps.
 #[derive(Clone, Debug, Serialize)]
 pub struct PlannedReport {
@@ -123,6 +147,13 @@ pub struct PlannedReport {
     pub gain: f64,
     /// The candidate evaluations of the refinement.
     pub evaluations: usize,
+    /// Whether the refinement converged (its step below 1e-6 of the ranges' widths within
+    /// its budget); `false` without refinement.
+    pub converged: bool,
+    /// The searched parameters at a bound of their range.
+    pub at_bounds: Vec<AtBoundReport>,
+    /// The contacts with κ_o·L above [`FRAGILE_CURVATURE`].
+    pub fragile_contacts: Vec<FragileReport>,
     /// The report of its analysis, as `graspstab eval` gives it (placements included,
     /// without the why-breakdown).
     pub analysis: Box<GraspReport>,
@@ -143,6 +174,8 @@ pub struct PlanReport {
     pub length: f64,
     /// The ranking metric ([`super::Rank::as_str`]).
     pub rank: &'static str,
+    /// The least distance between two top grasps ([`super::PlanOptions::distinct`]).
+    pub distinct: f64,
     /// μ of ε at rolling contacts without `friction`.
     pub mu: f64,
     /// The searched parameters.
@@ -192,6 +225,25 @@ impl PlanReport {
                 sampled: MetricsReport::from(&g.sampled),
                 gain: rank.value(&g.metrics) - rank.value(&g.sampled),
                 evaluations: g.evaluations,
+                converged: g.converged,
+                at_bounds: g
+                    .at_bounds
+                    .iter()
+                    .map(|b| AtBoundReport {
+                        key: params[b.param].kind.key(),
+                        bound: b.bound.as_str(),
+                        value: g.values[b.param],
+                    })
+                    .collect(),
+                fragile_contacts: g
+                    .fragile
+                    .iter()
+                    .map(|f| FragileReport {
+                        finger: g.grasp.fingers[f.finger].name.clone(),
+                        object_curvature: f.object_curvature,
+                        curvature_length: f.curvature_length,
+                    })
+                    .collect(),
                 analysis: Box::new(
                     GraspReport::new(&g.grasp, &g.analysis, None).with_placements(&g.placements),
                 ),
@@ -204,6 +256,7 @@ impl PlanReport {
             sampling: SamplingReport::from(result.sampling),
             length: result.length,
             rank: rank.as_str(),
+            distinct: planner.options().distinct,
             mu: planner.options().mu,
             parameters: result
                 .dims
@@ -257,5 +310,66 @@ impl PlanReport {
             t.file = Some(rank_file_name(t.rank));
         }
         self
+    }
+
+    /// One line per warning of the top grasps, as `graspstab plan` prints them on stderr:
+    /// the parameters at a bound of their range (a better grasp may lie outside it), the
+    /// fragile contacts, the refinements that did not converge.
+    ///
+    /// ```
+    /// use graspstab_core::examples::yamada_example;
+    /// use graspstab_core::plan::report::PlanReport;
+    /// use graspstab_core::plan::{FingerSearch, PlanOptions, Planner, PositionSpan, SearchSpace, Span};
+    /// use graspstab_core::shape::Shape;
+    /// // Example 1's stadium, θ_1 ∈ [0°, 90°] and θ_2 ∈ [−90°, 0°]: the best is the corner ±90°.
+    /// let mut template = yamada_example(1, 0.0).unwrap();
+    /// template.object.shape = Some(Shape::stadium(0.02, 0.01).unwrap());
+    /// let finger = |at: f64, lo: f64, hi: f64| Some(FingerSearch {
+    ///     at: PositionSpan::Angle(Span::Fixed(at)),
+    ///     tip_angle: Some(Span::Range { lo: lo.to_radians(), hi: hi.to_radians() }),
+    /// });
+    /// let space = SearchSpace {
+    ///     fingers: vec![finger(0.0, 0.0, 90.0), finger(std::f64::consts::PI, -90.0, 0.0)],
+    ///     grip: Span::Fixed(10.0),
+    /// };
+    /// let options = PlanOptions { samples: 25, top: 1, refine_evaluations: 0, ..PlanOptions::default() };
+    /// let planner = Planner::new(&template, &space, options).unwrap();
+    /// let warnings = PlanReport::new("plan", &planner, &planner.run()).warnings();
+    /// assert!(warnings[0].starts_with("rank 1: at a bound of its range: finger[1].place.tip_angle = 1.5708 (high)"), "{warnings:?}");
+    /// assert!(warnings[1].starts_with("rank 1: not refined"), "{warnings:?}");
+    /// ```
+    pub fn warnings(&self) -> Vec<String> {
+        let mut lines = Vec::new();
+        for t in &self.top {
+            if !t.at_bounds.is_empty() {
+                let keys: Vec<String> = t
+                    .at_bounds
+                    .iter()
+                    .map(|b| format!("{} = {:.4} ({})", b.key, b.value, b.bound))
+                    .collect();
+                lines.push(format!(
+                    "rank {}: at a bound of its range: {}; a better grasp may lie outside the range",
+                    t.rank,
+                    keys.join(", ")
+                ));
+            }
+            for f in &t.fragile_contacts {
+                lines.push(format!(
+                    "rank {}: fragile contact of {}: kappa_o L = {:.3} > {FRAGILE_CURVATURE} (kappa_o = {:.4} 1/m): its margin hinges on where exactly the fingertip lands",
+                    t.rank, f.finger, f.curvature_length, f.object_curvature
+                ));
+            }
+            if !t.converged {
+                lines.push(if t.evaluations == 0 {
+                    format!("rank {}: not refined (--refine 0): the sampled candidate", t.rank)
+                } else {
+                    format!(
+                        "rank {}: the refinement did not converge in {} evaluations (raise --refine)",
+                        t.rank, t.evaluations
+                    )
+                });
+            }
+        }
+        lines
     }
 }

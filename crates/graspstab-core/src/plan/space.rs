@@ -259,7 +259,7 @@ impl SamplingKind {
     }
 
     /// A step (in unit coordinates) of the order of the spacing between candidates: where
-    /// the refinement's compass search starts.
+    /// the refinement starts.
     pub(crate) fn spacing(&self, candidates: usize, dims: usize) -> f64 {
         match *self {
             SamplingKind::Single => 0.0,

@@ -556,6 +556,15 @@ class PlannedGrasp:
     def evaluations(self) -> int:
         """The candidate evaluations of the refinement."""
     @property
+    def converged(self) -> bool:
+        """Whether the refinement converged within its budget (False without refinement)."""
+    @property
+    def at_bounds(self) -> List[Dict[str, Any]]:
+        """The searched parameters at a bound of their range: `{"key", "bound", "value"}`."""
+    @property
+    def fragile(self) -> List[Dict[str, Any]]:
+        """The contacts with kappa_o L > 10: `{"finger", "object_curvature", "curvature_length"}`."""
+    @property
     def grasp(self) -> Grasp:
         """The explicit grasp (`rank-K.toml` of `graspstab plan --out`); its `evaluate()`
         reproduces `metrics["margin"]`."""
@@ -662,6 +671,7 @@ class Planner:
         mu: float = ...,
         rank: Literal["margin", "finger_margin", "epsilon", "sigma_min"] = ...,
         refine: int = ...,
+        distinct: float = ...,
         sampling: Literal["auto", "grid", "kronecker"] = ...,
     ) -> Planner: ...
     @property
@@ -691,6 +701,7 @@ def plan(
     mu: float = ...,
     rank: Literal["margin", "finger_margin", "epsilon", "sigma_min"] = ...,
     refine: int = ...,
+    distinct: float = ...,
     sampling: Literal["auto", "grid", "kronecker"] = ...,
 ) -> PlanResult:
     """Where to put the fingers: samples the ranges of a plan file or a `Grasp` with placed
