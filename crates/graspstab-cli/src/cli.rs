@@ -49,7 +49,7 @@ pub enum Command {
     Verify(VerifyArgs),
     /// Constant-force rotational stability (Svinin et al.) of a constant-force file, as JSON.
     Forces(ForcesArgs),
-    /// Draw a grasp file as an SVG picture.
+    /// Draw a grasp file as a picture (SVG, PNG or PDF).
     Draw(DrawArgs),
     /// Export a grasp file for a simulator (MuJoCo MJCF).
     Export(ExportArgs),
@@ -605,8 +605,9 @@ Examples:
 /// Arguments of `graspstab draw`.
 #[derive(Debug, Args)]
 #[command(
-    long_about = "Draw a grasp file as an SVG picture: mechanism, object, contact frames \
-and forces, centre of mass and gravity, and optionally the stiffness ellipse.",
+    long_about = "Draw a grasp file as a picture (SVG, PNG or PDF, by the extension of -o): \
+mechanism, object, contact frames and forces, centre of mass and gravity, and optionally the \
+stiffness ellipse.",
     after_help = DRAW_AFTER_HELP
 )]
 pub struct DrawArgs {

@@ -17,7 +17,7 @@ fn every_command_has_help_with_examples() {
             "Compare the closed forms with the exact-energy verifier",
         ),
         ("forces", "Constant-force rotational stability"),
-        ("draw", "Draw a grasp file as an SVG picture"),
+        ("draw", "Draw a grasp file as a picture (SVG, PNG or PDF)"),
     ] {
         graspstab()
             .args([command, "--help"])
@@ -47,4 +47,14 @@ fn help_explains_exit_codes_and_version_works() {
         .assert()
         .success()
         .stdout(predicate::str::starts_with("graspstab "));
+}
+
+#[test]
+fn draw_help_names_every_picture_format() {
+    graspstab()
+        .args(["draw", "--help"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("as a picture (SVG, PNG or PDF"))
+        .stdout(predicate::str::contains("SVG picture").not());
 }

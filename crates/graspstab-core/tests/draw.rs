@@ -1125,3 +1125,351 @@ fn the_zoom_option_turns_the_inset_on_and_off() {
         .unwrap_err()
         .contains("auto, on or off"));
 }
+
+/// The box of every drawn element (text by [`text_extent`]), with its class.
+fn all_element_boxes(doc: &roxmltree::Document) -> Vec<(String, Box2)> {
+    doc.descendants()
+        .filter(|n| {
+            matches!(
+                n.tag_name().name(),
+                "polyline" | "polygon" | "circle" | "text"
+            )
+        })
+        .filter_map(|n| {
+            let class = n.attribute("class")?.to_string();
+            let mut b = element_box(&n);
+            // plotters writes the y axis's description turned by a quarter turn.
+            if n.attribute("transform")
+                .is_some_and(|t| t.starts_with("rotate("))
+            {
+                let (x, y) = (attr(&n, "x"), attr(&n, "y"));
+                let (hw, hh) = ((b[2] - b[0]) / 2.0, (b[3] - b[1]) / 2.0);
+                b = [x - hh, y - hw, x + hh, y + hw];
+            }
+            b.iter().all(|v| v.is_finite()).then_some((class, b))
+        })
+        .collect()
+}
+
+/// The classes drawn inside the stiffness inset (its content, not what it may cover).
+const STIFFNESS_CONTENT: [&str; 5] = [
+    "stiffness-ellipse",
+    "eigen-direction",
+    "unstable-direction",
+    "unstable-rotation",
+    "inset-origin",
+];
+
+/// Whether two segments cross (or touch).
+fn segments_cross(p: (f64, f64), q: (f64, f64), r: (f64, f64), s: (f64, f64)) -> bool {
+    let orient = |a: (f64, f64), b: (f64, f64), c: (f64, f64)| {
+        (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0)
+    };
+    let (d1, d2) = (orient(r, s, p), orient(r, s, q));
+    let (d3, d4) = (orient(p, q, r), orient(p, q, s));
+    if d1 == 0.0 && d2 == 0.0 {
+        // On one line: whether their extents overlap.
+        let apart = |a: f64, b: f64, c: f64, d: f64| a.max(b) < c.min(d) || c.max(d) < a.min(b);
+        return !(apart(p.0, q.0, r.0, s.0) || apart(p.1, q.1, r.1, s.1));
+    }
+    d1 * d2 <= 0.0 && d3 * d4 <= 0.0
+}
+
+/// Everything wrong with the layout of a grasp picture, as messages: an element beyond
+/// the canvas; two texts (labels, legend, title, zoom captions) on each other; a label or
+/// a legend text on a drawn element; an inset on a drawn element of the overview or on a
+/// label outside it; a gravity arrow on a force arrow along the same line; a slider
+/// smaller than `min_slider` pixels.
+fn layout_faults(svg: &str, min_slider: f64) -> Vec<String> {
+    let doc = parse(svg);
+    let root = doc.root_element();
+    // The canvas in user units (the drawing is supersampled: its viewBox is larger
+    // than its display size).
+    let view: Vec<f64> = root
+        .attribute("viewBox")
+        .map(|v| v.split_whitespace().map(|x| x.parse().unwrap()).collect())
+        .unwrap_or_else(|| vec![0.0, 0.0, attr(&root, "width"), attr(&root, "height")]);
+    let (w, h) = (view[2], view[3]);
+    let mut out = Vec::new();
+    for (class, b) in all_element_boxes(&doc) {
+        // The zoomed layers are clipped to the inset.
+        let clipped = class.starts_with("zoom-")
+            && !matches!(
+                class.as_str(),
+                "zoom-inset" | "zoom-caption" | "zoom-region"
+            );
+        if !clipped && (b[0] < -0.5 || b[1] < -0.5 || b[2] > w + 0.5 || b[3] > h + 0.5) {
+            out.push(format!("a {class} {b:?} leaves the {w}×{h} canvas"));
+        }
+    }
+    let texts: Vec<(String, String, Box2)> = doc
+        .descendants()
+        .filter(|n| n.tag_name().name() == "text")
+        .filter_map(|n| {
+            let class = n.attribute("class")?;
+            matches!(class, "label" | "legend" | "title" | "zoom-caption").then(|| {
+                (
+                    class.to_string(),
+                    n.text().unwrap_or("").trim().to_string(),
+                    text_extent(&n),
+                )
+            })
+        })
+        .collect();
+    for (i, (ca, a, ba)) in texts.iter().enumerate() {
+        for (cb, b, bb) in &texts[i + 1..] {
+            if boxes_overlap(ba, bb) {
+                out.push(format!("{ca} '{a}' overlaps {cb} '{b}'"));
+            }
+        }
+    }
+    let mut solid = drawn_shapes(&doc);
+    // The legend's swatches, and the layers drawn again in the zoom inset.
+    solid.extend(doc.descendants().filter_map(|n| {
+        let class = n.attribute("class")?;
+        let zoomed = class
+            .strip_prefix("zoom-")
+            .is_some_and(|c| drawn_shapes(&doc).iter().any(|(s, _)| s == c));
+        ((class == "legend" && n.tag_name().name() != "text") || zoomed)
+            .then(|| (class.to_string(), n))
+    }));
+    for (ct, t, bt) in &texts {
+        for (class, n) in &solid {
+            if shape_hits(n, bt) {
+                out.push(format!("{ct} '{t}' covers a {class}"));
+            }
+        }
+    }
+    // The insets: on no drawn element of the overview, on no label outside them.
+    for inset in ["stiffness-inset", "zoom-inset"] {
+        let Some(frame) = doc
+            .descendants()
+            .find(|n| n.attribute("class") == Some(inset) && n.tag_name().name() == "polyline")
+        else {
+            continue;
+        };
+        let b = element_box(&frame);
+        for (class, n) in &solid {
+            let own = class.as_str() == inset
+                || class.starts_with("zoom-")
+                || (inset == "stiffness-inset" && STIFFNESS_CONTENT.contains(&class.as_str()));
+            if !own && shape_hits(n, &b) {
+                out.push(format!("the {inset} {b:?} covers a {class}"));
+            }
+        }
+        for (ct, t, bt) in &texts {
+            if boxes_overlap(bt, &b) && !inside_box(bt, &b) {
+                out.push(format!("the {inset} {b:?} covers {ct} '{t}'"));
+            }
+        }
+    }
+    // Gravity beside, not on, a force arrow along the same line.
+    let outlines = |class: &str| -> Vec<Vec<(f64, f64)>> {
+        doc.descendants()
+            .filter(|n| n.attribute("class") == Some(class))
+            .map(|n| points_of(&n))
+            .filter(|p| p.len() >= 4)
+            .collect()
+    };
+    let direction = |p: &[(f64, f64)]| {
+        // From the shaft's start to the tip (arrow outlines: start, …, tip at index 3).
+        let start = (
+            (p[0].0 + p[p.len() - 1].0) / 2.0,
+            (p[0].1 + p[p.len() - 1].1) / 2.0,
+        );
+        (p[3].1 - start.1).atan2(p[3].0 - start.0)
+    };
+    for g in outlines("gravity-arrow") {
+        for f in outlines("force-arrow") {
+            let turn = (direction(&g) - direction(&f)).rem_euclid(std::f64::consts::PI);
+            let parallel = turn.min(std::f64::consts::PI - turn) < 0.15;
+            let edges = |p: &[(f64, f64)]| -> Vec<((f64, f64), (f64, f64))> {
+                (0..p.len()).map(|i| (p[i], p[(i + 1) % p.len()])).collect()
+            };
+            let crossing = edges(&g).iter().any(|(p, q)| {
+                edges(&f)
+                    .iter()
+                    .any(|(r, s)| segments_cross(*p, *q, *r, *s))
+            });
+            if parallel && crossing {
+                out.push(format!(
+                    "the gravity arrow lies on a force arrow: {g:?} on {f:?}"
+                ));
+            }
+        }
+    }
+    for n in doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("joint") && n.tag_name().name() == "polyline")
+    {
+        let p = points_of(&n);
+        if p.len() == 5 {
+            let side =
+                |a: (f64, f64), b: (f64, f64)| ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+            let small = side(p[0], p[1]).min(side(p[1], p[2]));
+            if small < min_slider {
+                out.push(format!("a prismatic joint is {small:.1} px across"));
+            }
+        }
+    }
+    out
+}
+
+/// Every grasp file of `examples/` (the constant-force files are another format).
+#[cfg(feature = "toml")]
+fn example_grasp_files() -> Vec<(String, graspstab_core::file::GraspFile)> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut paths: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .filter(|p| {
+            !p.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with("constant-force-")
+        })
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 15, "{} example files", paths.len());
+    paths
+        .into_iter()
+        .map(|p| {
+            let name = p.file_stem().unwrap().to_string_lossy().into_owned();
+            (name, graspstab_core::file::load(&p).unwrap())
+        })
+        .collect()
+}
+
+/// Every example at every font size from 8 to 24 px, with the stiffness inset (when the
+/// grasp can be analysed) and without: nothing leaves the canvas, and no label, legend
+/// text or inset is on another or on a drawn element (see [`layout_faults`]).
+#[cfg(feature = "toml")]
+#[test]
+fn every_example_at_every_font_size_keeps_its_texts_and_insets_clear() {
+    let files = example_grasp_files();
+    let faults: Vec<String> = std::thread::scope(|s| {
+        let jobs: Vec<_> = files
+            .iter()
+            .map(|(name, file)| {
+                s.spawn(move || {
+                    let analysis = file.analyse(&Options::default()).ok();
+                    let mut out = Vec::new();
+                    for font_size in 8..=24 {
+                        for stiffness in [false, true] {
+                            if stiffness && analysis.is_none() {
+                                continue;
+                            }
+                            let options = DrawOptions {
+                                stiffness,
+                                font_size,
+                                ..Default::default()
+                            };
+                            let svg =
+                                draw::grasp_svg(&file.grasp, analysis.as_ref(), &options).unwrap();
+                            // A slider at least as wide as a revolute joint's radius.
+                            let min_slider = (0.45 * font_size as f64).max(4.0);
+                            out.extend(layout_faults(&svg, min_slider).into_iter().map(|f| {
+                                format!("{name} ({font_size} px, stiffness {stiffness}): {f}")
+                            }));
+                        }
+                    }
+                    out
+                })
+            })
+            .collect();
+        jobs.into_iter().flat_map(|j| j.join().unwrap()).collect()
+    });
+    assert!(
+        faults.is_empty(),
+        "{} faults:\n{}",
+        faults.len(),
+        faults.join("\n")
+    );
+}
+
+/// The faults the layout test looks for are found: a legend line cut at the right edge,
+/// overlapping texts, an inset on a link, gravity on a collinear force, a thin slider.
+#[test]
+fn the_layout_check_finds_what_it_looks_for() {
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="400" height="300">
+<text class="legend" x="380" y="20" font-size="14">cut at the right edge</text>
+<text class="label" x="10" y="100" font-size="14">one</text>
+<text class="label" x="20" y="102" font-size="14">two</text>
+<polyline class="link" points="150,150 250,150"/>
+<polyline class="stiffness-inset" points="200,120 260,120 260,180 200,180 200,120"/>
+<polygon class="force-arrow" points="50,200 100,200 100,196 110,202 100,208 100,204 50,204"/>
+<polygon class="gravity-arrow" points="120,201 70,201 70,198 60,202 70,206 70,203 120,203"/>
+<polyline class="joint" points="300,50 302,50 302,70 300,70 300,50"/>
+</svg>"#;
+    let faults = layout_faults(svg, 6.0);
+    for want in [
+        "a legend [380.0",
+        "label 'one' overlaps label 'two'",
+        "the stiffness-inset",
+        "the gravity arrow lies on a force arrow",
+        "a prismatic joint is 2.0 px across",
+    ] {
+        assert!(
+            faults.iter().any(|f| f.contains(want)),
+            "{want} not in {faults:#?}"
+        );
+    }
+}
+
+/// Where friction decides (a contact leaves its cone as the mass grows), the sweep has a
+/// panel of the friction-cone margin whose zero crossing is the stability boundary.
+#[test]
+fn a_sweep_where_friction_decides_has_a_friction_margin_panel() {
+    let masses: Vec<f64> = (0..=8).map(|i| 0.25 * i as f64).collect();
+    let build = |m: f64| {
+        let mut g = yamada_example(1, m)?;
+        g.fingers[0].contact.friction = Some(0.3);
+        Ok(g)
+    };
+    let plot = draw::sweep(
+        "friction",
+        "m_o",
+        "kg",
+        masses.clone(),
+        build,
+        &Options::default(),
+    )
+    .unwrap();
+    let panel = plot
+        .panels
+        .iter()
+        .find(|p| p.title.starts_with("friction-cone margin"))
+        .expect("a friction panel");
+    assert!(panel.stability);
+    assert_eq!(panel.series.len(), 1, "only finger-1 gives μ");
+    let margin = &panel.series[0].values;
+    assert!(margin[0] > 0.0, "{margin:?}");
+    assert!(margin[margin.len() - 1] < 0.0, "{margin:?}");
+    // The verdict follows the margin's sign where the eigenvalues stay positive.
+    for (i, m) in masses.iter().enumerate() {
+        let a = analyse(&build(*m).unwrap(), &Options::default()).unwrap();
+        let slips = a
+            .reasons
+            .iter()
+            .any(|r| r.code() == "outside_friction_cone");
+        assert_eq!(slips, margin[i] < 0.0, "m_o = {m}: margin {}", margin[i]);
+    }
+    let svg = draw::sweep_svg(&plot).unwrap();
+    assert!(svg.contains("friction-cone margin"));
+    assert!(svg.contains("class=\"stability-boundary\""));
+    // Without μ, no such panel.
+    let plain = draw::sweep(
+        "t",
+        "m_o",
+        "kg",
+        masses,
+        |m| yamada_example(1, m),
+        &Options::default(),
+    )
+    .unwrap();
+    assert!(plain
+        .panels
+        .iter()
+        .all(|p| !p.title.starts_with("friction")));
+}

@@ -13,12 +13,9 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::draw_error;
-use super::labels::Rect;
+use super::geometry::{bounds, inside, rects_meet, segment_meets, text_box, touch, Px, Rect};
 use super::tagged::{TaggedSvg, Tagger};
 use crate::error::Result;
-
-/// A pixel position (x right, y down).
-pub(crate) type Px = (f64, f64);
 
 /// The drawing area of a picture in screen coordinates, with its tagger.
 pub(crate) struct Canvas<'a, 'b> {
@@ -46,29 +43,6 @@ pub(crate) enum Drawn {
     Disc(Px, f64),
     /// A text's box: left, top, right, bottom.
     Box([f64; 4]),
-}
-
-/// The bounding box (left, top, right, bottom) of `points`; the whole plane when one is
-/// not finite, so the box never excludes what the exact tests would find.
-pub(crate) fn bounds(points: &[Px]) -> Rect {
-    let mut b = [
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    ];
-    for p in points {
-        if !(p.0.is_finite() && p.1.is_finite()) {
-            return [
-                f64::NEG_INFINITY,
-                f64::NEG_INFINITY,
-                f64::INFINITY,
-                f64::INFINITY,
-            ];
-        }
-        b = [b[0].min(p.0), b[1].min(p.1), b[2].max(p.0), b[3].max(p.1)];
-    }
-    b
 }
 
 /// Where a text is anchored.
@@ -197,7 +171,7 @@ impl Canvas<'_, '_> {
         anchor: Anchor,
     ) -> Result<()> {
         self.tagger.set(Some(tag));
-        let b = super::labels::text_box(text, size, at);
+        let b = text_box(text, size, at);
         let (w, shift) = (b[2] - b[0], 0.5 * (b[2] - b[0]));
         let left = match anchor {
             Anchor::Left => at.0,
@@ -274,4 +248,52 @@ pub(crate) fn arrow_outline(from: Px, to: Px, width: f64, head: f64) -> Option<V
         (base.0 - nx * w, base.1 - ny * w),
         (from.0 - nx * w, from.1 - ny * w),
     ])
+}
+
+impl Drawn {
+    /// Whether this drawn element meets the box `r`.
+    pub(crate) fn meets(&self, r: &Rect) -> bool {
+        match self {
+            // The bounding box first: an outline of 720 points is tested against every
+            // candidate box of every label, and most candidates are far from most paths.
+            Drawn::Path(pts, width, bounds) => {
+                let grow = 0.5 * width;
+                let r = [r[0] - grow, r[1] - grow, r[2] + grow, r[3] + grow];
+                touch(bounds, &r)
+                    && (pts.windows(2).any(|w| segment_meets(w[0], w[1], &r))
+                        || (pts.len() == 1 && segment_meets(pts[0], pts[0], &r)))
+            }
+            Drawn::Area(pts, bounds) => {
+                let n = pts.len();
+                touch(bounds, r)
+                    && ((0..n).any(|i| segment_meets(pts[i], pts[(i + 1) % n], r))
+                        || inside(pts, (0.5 * (r[0] + r[2]), 0.5 * (r[1] + r[3]))))
+            }
+            Drawn::Disc(c, radius) => {
+                // max/min, not clamp: a non-finite rectangle (an overflowing label
+                // position) must not panic; it meets nothing it should not.
+                let x = c.0.max(r[0]).min(r[2]);
+                let y = c.1.max(r[1]).min(r[3]);
+                (x - c.0).powi(2) + (y - c.1).powi(2) <= radius * radius
+            }
+            Drawn::Box(b) => rects_meet(b, r),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn footprints_meet_boxes() {
+        let r = [0.0, 0.0, 10.0, 10.0];
+        assert!(Drawn::Disc((12.0, 5.0), 2.5).meets(&r));
+        assert!(!Drawn::Disc((13.0, 13.0), 3.0).meets(&r));
+        // A label rectangle that overflowed (hypothesis: force_scale = 5.6e306 made a force
+        // label's position inf, its rectangle NaN): no panic.
+        let nan = [f64::NAN, f64::NAN, f64::NAN, f64::NAN];
+        let _ = Drawn::Disc((1.0, 1.0), 1.0).meets(&nan);
+        let _ = Drawn::Disc((1.0, 1.0), 1.0).meets(&[f64::INFINITY, 0.0, f64::NEG_INFINITY, 1.0]);
+    }
 }

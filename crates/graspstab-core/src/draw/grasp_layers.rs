@@ -4,46 +4,26 @@
 use nalgebra::Vector2;
 use plotters::style::{BLACK, WHITE};
 
-use super::canvas::{Canvas, Px};
-use super::grasp_picture::{Annotations, MetricMap};
-use super::labels::{place_labels, Label};
+use super::canvas::Canvas;
+use super::geometry::Px;
+use super::labels::Label;
 use super::palette::*;
-use super::scene::{JointShape, Point, Scene};
-use super::stiffness::draw_stiffness;
-use super::zoom::{draw_zoom, ZoomPlan};
+use super::scene::{JointShape, MetricMap, Point, Scene};
+use super::stiffness::StiffnessShape;
 use super::{fmt_num, magnitude, DrawOptions};
 use crate::error::Result;
 use crate::model::{Fingertip, Grasp};
 
-/// Draws everything of the grasp inside the plot area: the layers, the zoom inset around
-/// the object when `zoom` plans one (it then carries the labels of the contacts), the
-/// stiffness inset, and the labels. Returns the zoom inset's box (pixels), if drawn.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn draw_grasp(
-    c: &Canvas,
-    m: &MetricMap,
-    grasp: &Grasp,
-    scene: &Scene,
-    notes: &Annotations,
-    options: &DrawOptions,
-    area: [f64; 4],
-    zoom: Option<&ZoomPlan>,
-) -> Result<Option<[f64; 4]>> {
-    let fs = options.font_size;
-    let (contact_labels, mut labels) = draw_layers(c, m, grasp, scene, notes, options)?;
-    let inset = match zoom {
-        Some(plan) => Some(draw_zoom(c, m, plan, grasp, scene, notes, options, area)?),
-        None => {
-            // Labels are placed last, clear of everything drawn (see `labels`).
-            labels.splice(0..0, contact_labels);
-            None
-        }
-    };
-    if let Some(s) = &notes.stiffness {
-        draw_stiffness(c, m, s, scene, fs, area, options.labels, inset)?;
-    }
-    place_labels(c, area, &labels)?;
-    Ok(inset)
+/// What is drawn besides the mechanism, in metres.
+pub(super) struct Annotations {
+    /// Per finger: contact point and the force of the finger on the object (N, base frame).
+    pub(super) forces: Vec<(Point, Vector2<f64>)>,
+    /// Metres per newton.
+    pub(super) force_scale: f64,
+    /// The gravity arrow (from the centre of mass).
+    pub(super) gravity: Option<[Point; 2]>,
+    /// The stiffness ellipse and unstable directions, when asked for.
+    pub(super) stiffness: Option<StiffnessShape>,
 }
 
 /// Draws the layers of the grasp through `m` and returns the labels to place: those of
@@ -119,7 +99,7 @@ pub(super) fn draw_layers(
                     c.circle("joint", p, joint_r, BLACK, false, 2)?;
                 }
                 JointShape::Prismatic(corners) => {
-                    let mut pts = m.all(corners);
+                    let mut pts = visible_slider(m.all(corners), joint_r);
                     c.polygon("joint-fill", &pts, SLIDER_FILL, 1.0)?;
                     pts.push(pts[0]);
                     c.polyline("joint", &pts, BLACK, 2)?;
@@ -179,7 +159,7 @@ pub(super) fn draw_layers(
     for ((contact, force), f) in notes.forces.iter().zip(&scene.fingers) {
         let a = m.px(contact);
         let b = m.px(&(contact + notes.force_scale * force));
-        c.arrow("force-arrow", a, b, FORCE, 3.5, 13.0)?;
+        c.arrow("force-arrow", a, b, FORCE, 3.5, FORCE_HEAD)?;
         if options.labels && force.norm() > 0.0 {
             let d = unit_px(a, b, 1.0);
             let y_axis = f.contact_frame.transform_vector(&Vector2::y());
@@ -202,8 +182,16 @@ pub(super) fn draw_layers(
     // Centre of mass and gravity.
     let com = m.px(&scene.com);
     if let Some(g) = &notes.gravity {
-        let (a, b) = (m.px(&g[0]), m.px(&g[1]));
-        c.arrow("gravity-arrow", a, b, GRAVITY, 2.5, 11.0)?;
+        let (mut a, mut b) = (m.px(&g[0]), m.px(&g[1]));
+        // Beside a force arrow along the same line, not over it.
+        for (contact, force) in &notes.forces {
+            let f = (m.px(contact), m.px(&(contact + notes.force_scale * force)));
+            if let Some(shift) = beside(f, (a, b), FORCE_HEAD_HALF + GRAVITY_HEAD_HALF + 3.0) {
+                a = (a.0 + shift.0, a.1 + shift.1);
+                b = (b.0 + shift.0, b.1 + shift.1);
+            }
+        }
+        c.arrow("gravity-arrow", a, b, GRAVITY, 2.5, GRAVITY_HEAD)?;
         if options.labels {
             let text = if grasp.object.mass > 0.0 {
                 format!(
@@ -248,6 +236,67 @@ pub(super) fn draw_layers(
         }
     }
     Ok((contact_labels, labels))
+}
+
+/// Head lengths of the force and gravity arrows (pixels).
+const FORCE_HEAD: f64 = 13.0;
+const GRAVITY_HEAD: f64 = 11.0;
+/// Half the width of those heads (the canvas draws a head 0.9 times as wide as long).
+const FORCE_HEAD_HALF: f64 = 0.45 * FORCE_HEAD;
+const GRAVITY_HEAD_HALF: f64 = 0.45 * GRAVITY_HEAD;
+
+/// The shift (pixels) that moves the segment `g` beside the segment `f` when they lie
+/// along one line and overlap there: perpendicular to `f`, `gap` pixels from its line,
+/// on the side `g` already leans to (right of `f` when on it); `None` when `g` is more
+/// than `gap` from `f`'s line or beyond its ends by more than `gap`.
+fn beside(f: (Px, Px), g: (Px, Px), gap: f64) -> Option<Px> {
+    let u = unit_px(f.0, f.1, 1.0);
+    if u == (0.0, 0.0) {
+        return None;
+    }
+    let n = (-u.1, u.0);
+    let along = |p: Px| (p.0 - f.0 .0) * u.0 + (p.1 - f.0 .1) * u.1;
+    let across = |p: Px| (p.0 - f.0 .0) * n.0 + (p.1 - f.0 .1) * n.1;
+    let len = along(f.1);
+    let (s0, s1) = (along(g.0), along(g.1));
+    let (d0, d1) = (across(g.0), across(g.1));
+    // Within `gap` of its ends too: the heads are wider than the shafts.
+    let overlaps = s0.max(s1) > -gap && s0.min(s1) < len + gap;
+    if !overlaps || d0.abs().min(d1.abs()) >= gap {
+        return None;
+    }
+    // The whole segment moves so that its nearer end is `gap` off the line.
+    let side = if d0 + d1 < 0.0 { -1.0 } else { 1.0 };
+    let nearer = if side > 0.0 { d0.min(d1) } else { d0.max(d1) };
+    let by = side * gap - nearer;
+    Some((n.0 * by, n.1 * by))
+}
+
+/// The slider `corners` (pixels: the rectangle of a prismatic joint along its axis) at
+/// least 1.6 `joint_r` wide and 2.4 `joint_r` long about its centre, so that it reads
+/// like a revolute joint's circle (of radius `joint_r`) however small the scene's slider.
+fn visible_slider(corners: Vec<Px>, joint_r: f64) -> Vec<Px> {
+    let [p0, p1, _, p3] = [corners[0], corners[1], corners[2], corners[3]];
+    let centre = (
+        0.25 * corners.iter().map(|p| p.0).sum::<f64>(),
+        0.25 * corners.iter().map(|p| p.1).sum::<f64>(),
+    );
+    let (along, across) = (unit_px(p0, p1, 1.0), unit_px(p0, p3, 1.0));
+    if along == (0.0, 0.0) || across == (0.0, 0.0) {
+        return corners;
+    }
+    let dist = |a: Px, b: Px| ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+    let half_l = 0.5 * dist(p0, p1).max(2.4 * joint_r);
+    let half_w = 0.5 * dist(p0, p3).max(1.6 * joint_r);
+    [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .iter()
+        .map(|(l, w)| {
+            (
+                centre.0 + l * half_l * along.0 + w * half_w * across.0,
+                centre.1 + l * half_l * along.1 + w * half_w * across.1,
+            )
+        })
+        .collect()
 }
 
 /// The unit pixel direction from `a` to `b`, times `sign` (zero when they coincide).

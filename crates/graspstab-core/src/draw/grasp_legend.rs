@@ -1,22 +1,23 @@
 //! The legend rows of the grasp picture: symbols, scale bars, eigenvalues, verdict.
 
-use super::grasp_picture::{Annotations, MetricMap};
+use super::grasp_layers::Annotations;
 use super::legend::{LegendEntry, Swatch};
 use super::palette::*;
-use super::scene::Scene;
+use super::scene::{MetricMap, Scene};
 use super::stiffness::inset_scale;
 use super::{fmt_num, magnitude, nice_floor};
 use crate::analysis::GraspAnalysis;
 use crate::model::{Grasp, JointKind};
 
-/// The rows for `grasp`: what is drawn, the scales, and the analysis when given.
+/// The rows for `grasp`: what is drawn, the scales (the stiffness inset's of its side,
+/// pixels), and the analysis when given.
 pub(super) fn legend_entries(
     grasp: &Grasp,
     analysis: Option<&GraspAnalysis>,
     scene: &Scene,
     notes: &Annotations,
     m: &MetricMap,
-    area: [f64; 4],
+    stiffness_side: Option<f64>,
 ) -> Vec<LegendEntry> {
     let mut e = vec![
         LegendEntry::new(Swatch::Line(MECHANISM, 4), "link"),
@@ -73,11 +74,15 @@ pub(super) fn legend_entries(
     ));
     if let Some(s) = &notes.stiffness {
         let largest = s.axes.iter().map(|(v, _)| v.abs()).fold(0.0, f64::max);
-        if largest > 0.0 {
+        e.push(LegendEntry::new(
+            Swatch::Ellipse(STIFFNESS),
+            "stiffness ellipse {K u : |u| = 1}, K the translational block of H (in the framed inset, + at the object origin)",
+        ));
+        if let (true, Some(side)) = (largest > 0.0, stiffness_side) {
             let unit = nice_floor(largest);
             e.push(LegendEntry::new(
-                Swatch::ScaledLine(STIFFNESS, 2, unit * s.scale * inset_scale(s, scene, area)),
-                &format!("stiffness (inset at +): {} N/m", fmt_num(unit)),
+                Swatch::ScaledLine(STIFFNESS, 2, unit * s.scale * inset_scale(s, scene, side)),
+                &format!("ellipse semi-axis scale: {} N/m", fmt_num(unit)),
             ));
         }
         e.push(LegendEntry::new(

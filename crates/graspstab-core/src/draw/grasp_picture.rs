@@ -4,14 +4,17 @@
 use nalgebra::Vector2;
 use plotters::prelude::*;
 
-use super::canvas::{Anchor, Canvas, Px};
-use super::grasp_layers::draw_grasp;
+use super::canvas::{Anchor, Canvas};
+use super::geometry::WIDE_EM;
+use super::grasp_layers::{draw_layers, Annotations};
 use super::grasp_legend::legend_entries;
-use super::legend::draw_legend;
+use super::labels::place_labels;
+use super::legend::draw_legend_within;
 use super::palette::{GRID_BOLD, GRID_LIGHT};
-use super::scene::{Bounds, Point, Scene};
-use super::stiffness::{stiffness_shape, StiffnessShape};
+use super::scene::{Bounds, MetricMap, Point, Scene};
+use super::stiffness::{draw_stiffness, stiffness_shape};
 use super::tagged::{apply_tags, TaggedSvg, Tagger};
+use super::zoom::{draw_zoom, ZoomPlan};
 use super::{
     draw_error, fmt_num, magnitude, set_display_size, tick_label, xml_escape, DrawOptions,
     SUPERSAMPLE,
@@ -20,41 +23,6 @@ use crate::analysis::GraspAnalysis;
 use crate::error::{GraspError, Result};
 use crate::model::Grasp;
 
-/// Metres in the base frame to pixels, with the same scale on both axes.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct MetricMap {
-    pub(super) x0: f64,
-    pub(super) y0: f64,
-    pub(super) scale: f64,
-    pub(super) left: f64,
-    pub(super) bottom: f64,
-}
-
-impl MetricMap {
-    pub(super) fn px(&self, p: &Point) -> Px {
-        (
-            self.left + (p.x - self.x0) * self.scale,
-            self.bottom - (p.y - self.y0) * self.scale,
-        )
-    }
-
-    pub(super) fn all(&self, points: &[Point]) -> Vec<Px> {
-        points.iter().map(|p| self.px(p)).collect()
-    }
-}
-
-/// What is drawn besides the mechanism, in metres.
-pub(super) struct Annotations {
-    /// Per finger: contact point and the force of the finger on the object (N, base frame).
-    pub(super) forces: Vec<(Point, Vector2<f64>)>,
-    /// Metres per newton.
-    pub(super) force_scale: f64,
-    /// The gravity arrow (from the centre of mass).
-    pub(super) gravity: Option<[Point; 2]>,
-    /// The stiffness ellipse and unstable directions, when asked for.
-    pub(super) stiffness: Option<StiffnessShape>,
-}
-
 /// Draws `grasp` as an SVG document (metres, base frame, equal scales on both axes).
 ///
 /// With `analysis` the title shows the verdict; with `options.stiffness` (needs
@@ -62,9 +30,9 @@ pub(super) struct Annotations {
 /// `{K u : |u| = 1}` about the object origin (semi-axes |eigenvalue|, N/m), its axes in
 /// teal when positive and red (dashed) when not, and every non-positive eigenvalue of the
 /// full H as a red arrow along its translational part and a red arc for its rotational
-/// part — all in an inset (class `stiffness-inset`) where it covers the fewest drawn elements,
-/// at its own scale (the legend's scale bar), so that it covers neither the centre of
-/// mass nor the gravity arrow.
+/// part — all in an inset (class `stiffness-inset`) at its own scale (the legend's scale
+/// bar), where it covers no drawn element (it shrinks, and the extent of the picture
+/// grows, until there is such a place).
 ///
 /// Labels (class `label`: force magnitudes, every tip radius, the contact frames' y
 /// axes, gravity, finger names, unstable eigenvalues) are placed after all the geometry,
@@ -117,8 +85,24 @@ pub fn grasp_svg(
         bounds.add_all(g);
     }
     // The stiffness ellipse is drawn in an inset, at its own scale: not in the bounds.
-    render(grasp, analysis, options, &scene, &notes, &bounds)
+    // The insets take free room in the plot area; when there is none, the extent grows
+    // (by a quarter of the scene's larger span on every side, up to ROOM_TRIES times).
+    let span = bounds.max - bounds.min;
+    let step = 0.25 * span.x.max(span.y);
+    let mut tries = 0;
+    loop {
+        let (svg, free) = render(grasp, analysis, options, &scene, &notes, &bounds)?;
+        if free || tries == ROOM_TRIES {
+            return Ok(svg);
+        }
+        tries += 1;
+        bounds.min -= Point::repeat(step);
+        bounds.max += Point::repeat(step);
+    }
 }
+
+/// How many times [`grasp_svg`] grows the extent to make room for the insets.
+const ROOM_TRIES: usize = 3;
 
 fn check_options(options: &DrawOptions, analysis: Option<&GraspAnalysis>) -> Result<()> {
     if options.stiffness && analysis.is_none() {
@@ -247,7 +231,7 @@ fn render(
     scene: &Scene,
     notes: &Annotations,
     bounds: &Bounds,
-) -> Result<String> {
+) -> Result<(String, bool)> {
     let tagger = Tagger::default();
     let mut buf = String::new();
     let fs = options.font_size;
@@ -255,7 +239,7 @@ fn render(
     // Display pixels are multiplied by k for the backend (see `SUPERSAMPLE`).
     let k = SUPERSAMPLE;
     let kf = k as f64;
-    let (plot_area, extent, inset);
+    let (plot_area, extent, insets);
     {
         let size = (k * options.width, k * options.height);
         let backend = TaggedSvg::new(&mut buf, size, tagger.clone());
@@ -276,11 +260,15 @@ fn render(
             .title
             .clone()
             .unwrap_or_else(|| default_title(grasp, analysis));
+        // 1.3 times the font size, smaller when the title would not fit the width.
+        let chars = title.chars().count().max(1) as f64;
+        let fitting = (options.width as f64 - 16.0) / (WIDE_EM * chars);
+        let title_size = (1.3 * fs as f64).min(fitting).floor().max(6.0) as u32;
         canvas.text(
             "title",
             &title,
             (0.5 * options.width as f64, 0.55 * title_h),
-            (1.3 * fs as f64) as u32,
+            title_size,
             BLACK,
             Anchor::Centre,
         )?;
@@ -308,7 +296,8 @@ fn render(
         let (x1, y1) = (x0 + w / scale, y0 + h / scale);
         let mut chart = builder(x0..x1, y0..y1)?;
         let step = (x1 - x0).max(y1 - y0) / 8.0;
-        let fmt = move |v: &f64| tick_label(*v, step);
+        let fmt_x = move |v: &f64| tick_label(*v, step, (x0, x1));
+        let fmt_y = move |v: &f64| tick_label(*v, step, (y0, y1));
         tagger.set(Some("axis"));
         chart
             .configure_mesh()
@@ -316,8 +305,8 @@ fn render(
             .y_desc("y (m)")
             .x_labels(8)
             .y_labels(8)
-            .x_label_formatter(&fmt)
-            .y_label_formatter(&fmt)
+            .x_label_formatter(&fmt_x)
+            .y_label_formatter(&fmt_y)
             .label_style((font, k * (fs - 2)))
             .axis_desc_style((font, k * fs))
             .bold_line_style(GRID_BOLD.stroke_width(k))
@@ -338,7 +327,7 @@ fn render(
         plot_area = area;
         extent = [x0, x1, y0, y1];
         let zoom = super::zoom::plan(options, scene, notes, scale, area);
-        inset = draw_grasp(
+        insets = draw_grasp(
             &canvas,
             &map,
             grasp,
@@ -348,12 +337,15 @@ fn render(
             area,
             zoom.as_ref(),
         )?;
-        let entries = legend_entries(grasp, analysis, scene, notes, &map, area);
+        let entries = legend_entries(grasp, analysis, scene, notes, &map, insets.stiffness_side);
         let legend_x = (options.width - options.legend_width) as f64;
-        draw_legend(
+        draw_legend_within(
             &canvas,
             (legend_x + 8.0, title_h + 8.0),
-            options.legend_width as f64 - 16.0,
+            (
+                options.legend_width as f64 - 16.0,
+                options.height as f64 - title_h - 16.0,
+            ),
             fs,
             &entries,
         )?;
@@ -371,9 +363,61 @@ fn render(
         extent[3],
         xml_escape(&grasp.name)
     );
-    let clip = inset.map(|r: [f64; 4]| r.map(|v| v * kf));
+    let clip = insets.zoom.map(|r: [f64; 4]| r.map(|v| v * kf));
     let svg = apply_tags(&buf, &tagger.take(), &attrs, clip)?;
-    Ok(set_display_size(&svg, (options.width, options.height)))
+    Ok((
+        set_display_size(&svg, (options.width, options.height)),
+        insets.free,
+    ))
+}
+
+/// What [`draw_grasp`] placed: the zoom inset's box, the stiffness inset's side (pixels),
+/// and whether both insets cover no drawn element.
+struct Insets {
+    zoom: Option<[f64; 4]>,
+    stiffness_side: Option<f64>,
+    free: bool,
+}
+
+/// Draws everything of the grasp inside the plot area: the layers, the zoom inset around
+/// the object when `zoom` plans one (it then carries the labels of the contacts), the
+/// stiffness inset, and the labels.
+#[allow(clippy::too_many_arguments)]
+fn draw_grasp(
+    c: &Canvas,
+    m: &MetricMap,
+    grasp: &Grasp,
+    scene: &Scene,
+    notes: &Annotations,
+    options: &DrawOptions,
+    area: [f64; 4],
+    zoom: Option<&ZoomPlan>,
+) -> Result<Insets> {
+    let fs = options.font_size;
+    let (contact_labels, mut labels) = draw_layers(c, m, grasp, scene, notes, options)?;
+    let (inset, mut free) = match zoom {
+        Some(plan) => {
+            let (rect, free) = draw_zoom(c, m, plan, grasp, scene, notes, options, area)?;
+            (Some(rect), free)
+        }
+        None => {
+            // Labels are placed last, clear of everything drawn (see `labels`).
+            labels.splice(0..0, contact_labels);
+            (None, true)
+        }
+    };
+    let mut stiffness_side = None;
+    if let Some(s) = &notes.stiffness {
+        let (side, clear) = draw_stiffness(c, s, scene, fs, area, options.labels, inset)?;
+        stiffness_side = Some(side);
+        free &= clear;
+    }
+    place_labels(c, area, &labels)?;
+    Ok(Insets {
+        zoom: inset,
+        stiffness_side,
+        free,
+    })
 }
 
 fn default_title(grasp: &Grasp, analysis: Option<&GraspAnalysis>) -> String {

@@ -2,8 +2,8 @@
 //! clipped to rectangles, so that the hatching of neighbouring rectangles lines up into
 //! one continuous pattern.
 
-use super::canvas::Px;
-use super::labels::Rect;
+use super::geometry::Px;
+use super::geometry::Rect;
 
 /// A hatch pattern: none, one family of parallel lines, or two crossed families.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

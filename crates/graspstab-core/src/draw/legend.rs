@@ -2,7 +2,8 @@
 
 use plotters::style::{RGBColor, BLACK, WHITE};
 
-use super::canvas::{Anchor, Canvas, Px};
+use super::canvas::{Anchor, Canvas};
+use super::geometry::{Px, WIDE_EM};
 #[cfg(feature = "plan")]
 use super::hatch::Hatch;
 #[cfg(feature = "plan")]
@@ -19,6 +20,8 @@ pub(crate) enum Swatch {
     ScaledLine(RGBColor, u32, f64),
     /// A dashed warning line.
     Dashed(RGBColor),
+    /// A flat ellipse with its axes and a cross at its centre (the stiffness ellipse).
+    Ellipse(RGBColor),
     /// An arrow of a colour and shaft width.
     Arrow(RGBColor, f64),
     /// An arrow of a given pixel length (a scale bar).
@@ -77,7 +80,8 @@ impl LegendEntry {
     }
 }
 
-/// Draws the rows from `origin` downwards in a column `width` pixels wide.
+/// Draws the rows from `origin` downwards in a column `width` pixels wide, one line per
+/// row, `1.65 font_size` apart, the texts `font_size - 2` px.
 pub(crate) fn draw_legend(
     c: &Canvas,
     origin: Px,
@@ -85,31 +89,156 @@ pub(crate) fn draw_legend(
     font_size: u32,
     entries: &[LegendEntry],
 ) -> Result<()> {
-    let row = 1.65 * font_size as f64;
-    // Scale bars may be longer than the usual swatch.
-    let swatch_w = entries
+    let fs = font_size.saturating_sub(2).max(6);
+    let lines: Vec<Vec<String>> = entries.iter().map(|e| vec![e.text.clone()]).collect();
+    let rows = Rows {
+        fs,
+        row: 1.65 * font_size as f64,
+        line: 0.0,
+        lines,
+    };
+    draw_rows(c, origin, width, &rows, entries)
+}
+
+/// The smallest text size [`draw_legend_within`] shrinks to (pixels).
+const MIN_FONT: u32 = 6;
+
+/// Room kept for a swatch: rows are at least this high (pixels), so that the swatches
+/// (at most 18 px high) never meet.
+const MIN_ROW: f64 = 20.0;
+
+/// Draws the rows from `origin` downwards within `width` × `height` pixels: texts of
+/// `font_size - 2` px wrapped at spaces to the column's width (by the upper estimate of a
+/// glyph's width, [`WIDE_EM`]), and when the rows are then higher than `height`, in
+/// smaller fonts (down to [`MIN_FONT`] px) until they fit. Returns the text size used.
+pub(crate) fn draw_legend_within(
+    c: &Canvas,
+    origin: Px,
+    (width, height): (f64, f64),
+    font_size: u32,
+    entries: &[LegendEntry],
+) -> Result<u32> {
+    let swatch_w = swatch_width(entries, width);
+    let mut fs = font_size.saturating_sub(2).max(MIN_FONT);
+    loop {
+        let rows = wrapped_rows(entries, fs, width - swatch_w - SWATCH_GAP);
+        if rows.height() <= height || fs <= MIN_FONT {
+            draw_rows(c, origin, width, &rows, entries)?;
+            return Ok(fs);
+        }
+        fs -= 1;
+    }
+}
+
+/// Pixels between a swatch and its text.
+const SWATCH_GAP: f64 = 10.0;
+
+/// The laid-out rows: text size, the distance of one entry's first line from the
+/// previous entry's last, the distance of its further lines, and each entry's lines.
+struct Rows {
+    fs: u32,
+    row: f64,
+    line: f64,
+    lines: Vec<Vec<String>>,
+}
+
+impl Rows {
+    fn height(&self) -> f64 {
+        self.lines
+            .iter()
+            .map(|l| self.row + self.line * l.len().saturating_sub(1) as f64)
+            .sum()
+    }
+}
+
+/// The entries' texts in `fs` px wrapped to `room` pixels (a text row with no swatch has
+/// the swatch's room too).
+fn wrapped_rows(entries: &[LegendEntry], fs: u32, room: f64) -> Rows {
+    let per_char = WIDE_EM * fs as f64;
+    let lines = entries
+        .iter()
+        .map(|e| {
+            let room = if e.swatch.is_some() {
+                room
+            } else {
+                room + SWATCH_GAP
+            };
+            wrap(&e.text, ((room / per_char).floor() as usize).max(1))
+        })
+        .collect();
+    Rows {
+        fs,
+        row: (1.65 * (fs + 2) as f64).max(MIN_ROW),
+        line: 1.2 * fs as f64,
+        lines,
+    }
+}
+
+/// `text` in lines of at most `max` characters, broken at spaces (a longer word is cut).
+fn wrap(text: &str, max: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split(' ') {
+        let mut word: Vec<char> = word.chars().collect();
+        let len = line.chars().count();
+        if len > 0 && len + 1 + word.len() <= max {
+            line.push(' ');
+            line.extend(word);
+            continue;
+        }
+        if len > 0 {
+            lines.push(std::mem::take(&mut line));
+        }
+        while word.len() > max {
+            lines.push(word.drain(..max).collect());
+        }
+        line = word.into_iter().collect();
+    }
+    lines.push(line);
+    lines
+}
+
+/// The width of the swatch column: 36 px, or a longer scale bar, at most 0.45 `width`.
+fn swatch_width(entries: &[LegendEntry], width: f64) -> f64 {
+    entries
         .iter()
         .filter_map(|e| match e.swatch {
             Some(Swatch::ScaledLine(_, _, l)) | Some(Swatch::ScaledArrow(_, _, l)) => Some(l),
             _ => None,
         })
         .fold(36.0, f64::max)
-        .min(0.45 * width);
-    let fs = font_size.saturating_sub(2).max(6);
-    for (i, e) in entries.iter().enumerate() {
-        let y = origin.1 + row * (i as f64 + 0.5);
+        .min(0.45 * width)
+}
+
+fn draw_rows(
+    c: &Canvas,
+    origin: Px,
+    width: f64,
+    rows: &Rows,
+    entries: &[LegendEntry],
+) -> Result<()> {
+    // Scale bars may be longer than the usual swatch.
+    let swatch_w = swatch_width(entries, width);
+    let mut y = origin.1 + 0.5 * rows.row;
+    for (e, lines) in entries.iter().zip(&rows.lines) {
         let x = origin.0;
         let text_x = match e.swatch {
             Some(s) => {
                 draw_swatch(c, s, (x, y), swatch_w)?;
-                x + swatch_w + 10.0
+                x + swatch_w + SWATCH_GAP
             }
             None => x,
         };
         let colour = if e.warning { WARNING } else { BLACK };
-        if !e.text.is_empty() {
-            c.text("legend", &e.text, (text_x, y), fs, colour, Anchor::Left)?;
+        for (i, text) in lines.iter().enumerate() {
+            if i > 0 {
+                y += rows.line;
+            }
+            if !text.is_empty() {
+                c.text("legend", text, (text_x, y), rows.fs, colour, Anchor::Left)?;
+            }
         }
+        y += rows.row;
     }
     Ok(())
 }
@@ -127,6 +256,19 @@ fn draw_swatch(c: &Canvas, s: Swatch, at: Px, w: f64) -> Result<()> {
             Ok(())
         }
         Swatch::Dashed(colour) => c.dashed("legend", &[(x, y), (x + w, y)], colour, 3, 8, 5),
+        Swatch::Ellipse(colour) => {
+            let (cx, a, b) = (x + 0.5 * w, 0.45 * w, 6.0);
+            let ring: Vec<Px> = (0..=32)
+                .map(|j| {
+                    let t = std::f64::consts::TAU * j as f64 / 32.0;
+                    (cx + a * t.cos(), y + b * t.sin())
+                })
+                .collect();
+            c.polyline("legend", &ring, colour, 2)?;
+            c.polyline("legend", &[(cx - a, y), (cx + a, y)], colour, 1)?;
+            c.polyline("legend", &[(cx - 4.0, y), (cx + 4.0, y)], BLACK, 2)?;
+            c.polyline("legend", &[(cx, y - 4.0), (cx, y + 4.0)], BLACK, 2)
+        }
         Swatch::Arrow(colour, width) => c.arrow("legend", (x, y), (x + w, y), colour, width, 10.0),
         Swatch::ScaledArrow(colour, width, len) => {
             c.arrow("legend", (x, y), (x + len.min(w), y), colour, width, 12.0)
@@ -180,5 +322,23 @@ fn draw_swatch(c: &Canvas, s: Swatch, at: Px, w: f64) -> Result<()> {
             c.circle("legend", (x + w - 5.0, y), 5.0, WHITE, true, 1)?;
             c.circle("legend", (x + w - 5.0, y), 5.0, BLACK, false, 2)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn texts_wrap_at_spaces() {
+        assert_eq!(
+            wrap("object mass m_o = 0.5 kg", 12),
+            ["object mass", "m_o = 0.5 kg"]
+        );
+        assert_eq!(wrap("abcdefgh", 3), ["abc", "def", "gh"]);
+        assert_eq!(wrap("", 5), [""]);
+        assert!(wrap("a bb ccc dddd eeeee", 6)
+            .iter()
+            .all(|l| l.chars().count() <= 6));
     }
 }

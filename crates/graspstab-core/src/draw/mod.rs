@@ -27,8 +27,24 @@
 //! let svg = draw::grasp_svg(&grasp, Some(&analysis), &options).unwrap();
 //! assert_eq!(svg.matches("class=\"link\"").count(), 6); // 2 fingers × 3 links
 //! ```
+//!
+//! # Layers of the module
+//!
+//! The files are layered: each uses only the helpers of this file (`mod.rs`: options,
+//! number formats) and the files above it in this table, never one below it, so there is
+//! no import cycle (the test `files_use_only_the_layers_below` checks every `super::`
+//! path against this order).
+//!
+//! | layer | files (in order) | what |
+//! |---|---|---|
+//! | base | `geometry`, `palette`, `tagged`, `scene`, `sweep` | pixel boxes and intersection tests, colours, the tagging SVG backend, the grasp in metres (and its map to pixels), sweep data |
+//! | canvas | `canvas`, `hatch` | tagged primitives in pixels, recording their footprints; hatch patterns |
+//! | labels | `labels`, `legend` | placing labels and boxes clear of what is drawn; the legend column |
+//! | layers | `stiffness`, `grasp_layers`, `zoom`, `grasp_legend` | the stiffness inset, the grasp's layers, the zoom inset, the grasp's legend rows |
+//! | picture | `grasp_picture`, `sweep_picture`, `plan_picture`, `plan_render`, `render` | whole pictures: layout, axes, title, and PNG/PDF |
 
 mod canvas;
+mod geometry;
 mod grasp_layers;
 mod grasp_legend;
 mod grasp_picture;
@@ -92,7 +108,9 @@ pub struct DrawOptions {
     pub stiffness_scale: Option<f64>,
     /// Title; `None`: the grasp name and the verdict ("stable" / "unstable").
     pub title: Option<String>,
-    /// Font size of labels in pixels (the title is 1.3 times larger).
+    /// Font size of labels in pixels. The title is 1.3 times larger (smaller when it would
+    /// not fit the width); the legend's text is 2 px smaller, wrapped to its column, and
+    /// smaller still (down to 6 px) when its rows would not fit the picture's height.
     pub font_size: u32,
     /// Write labels (finger names, force magnitudes, frame axes) into the picture.
     pub labels: bool,
@@ -306,15 +324,18 @@ fn trim_zeros(s: &str) -> &str {
     }
 }
 
-/// A tick label for `v` on an axis whose ticks are about `step` apart: as many decimals
-/// as the step needs, an exponent beyond [1e-3, 1e5), and exactly "0" for round-off.
-fn tick_label(v: f64, step: f64) -> String {
+/// A tick label for `v` on an axis over `range` whose ticks are about `step` apart, in
+/// one format per axis: with an exponent on every tick when the axis's largest end lies
+/// beyond [1e-3, 1e5) (the mantissa as many decimals as the step needs), else as many
+/// decimals as the step needs on every tick; exactly "0" for round-off.
+fn tick_label(v: f64, step: f64, range: (f64, f64)) -> String {
     let step = nice_floor(step.abs());
     if !(v.abs() > 1e-6 * step) {
         return "0".into();
     }
-    let a = v.abs();
-    if !(1e-3..1e5).contains(&a) {
+    let end = range.0.abs().max(range.1.abs());
+    if end.is_finite() && !(1e-3..1e5).contains(&end) {
+        let a = v.abs();
         let d = (a.log10().floor() - step.log10().floor()).clamp(0.0, 6.0) as usize;
         let s = format!("{v:.d$e}");
         return match s.split_once('e') {
@@ -336,16 +357,109 @@ mod tests {
         assert_eq!(fmt_num(0.5), "0.5");
         assert_eq!(fmt_num(1.424e6), "1.424e6");
         assert_eq!(fmt_num(-0.1539), "-0.1539");
-        assert_eq!(tick_label(-1.11e-16, 0.2), "0");
-        assert_eq!(tick_label(0.2, 0.2), "0.2");
-        assert_eq!(tick_label(5.0, 2.5), "5");
-        assert_eq!(tick_label(8e5, 2e5), "8e5");
-        assert_eq!(tick_label(1.5e-4, 5e-5), "1.5e-4");
+        assert_eq!(tick_label(-1.11e-16, 0.2, (0.0, 1.0)), "0");
+        assert_eq!(tick_label(0.2, 0.2, (0.0, 1.0)), "0.2");
+        assert_eq!(tick_label(5.0, 2.5, (0.0, 10.0)), "5");
+        assert_eq!(tick_label(8e5, 2e5, (0.0, 1e6)), "8e5");
+        assert_eq!(tick_label(1.5e-4, 5e-5, (0.0, 3e-4)), "1.5e-4");
+        // One format per axis: an axis up to 1.2e5 writes 8e4, not 80000, beside 1.2e5.
+        let axis = (0.0, 1.2e5);
+        assert_eq!(tick_label(8e4, 2e4, axis), "8e4");
+        assert_eq!(tick_label(1.2e5, 2e4, axis), "1.2e5");
+        // And an axis up to 0.002 in steps of 5e-4 writes 0.0005 beside 0.0015.
+        assert_eq!(tick_label(5e-4, 5e-4, (0.0, 0.002)), "0.0005");
         assert_eq!(fmt_num(f64::INFINITY), "over 1.798e308");
         assert_eq!(fmt_num(f64::NEG_INFINITY), "below -1.798e308");
         assert_eq!(fmt_num(f64::NAN), "undefined");
         let big = nalgebra::Vector2::new(1e308, -1e308);
         assert_eq!(fmt_num(magnitude(&big)), "1.414e308");
         assert!(big.norm().is_infinite()); // what the label said before
+    }
+
+    /// The files of the module in layer order (the table in the module doc).
+    const LAYERS: [(&str, &str); 19] = [
+        ("geometry", include_str!("geometry.rs")),
+        ("palette", include_str!("palette.rs")),
+        ("tagged", include_str!("tagged.rs")),
+        ("scene", include_str!("scene.rs")),
+        ("sweep", include_str!("sweep.rs")),
+        ("canvas", include_str!("canvas.rs")),
+        ("hatch", include_str!("hatch.rs")),
+        ("labels", include_str!("labels.rs")),
+        ("legend", include_str!("legend.rs")),
+        ("stiffness", include_str!("stiffness.rs")),
+        ("grasp_layers", include_str!("grasp_layers.rs")),
+        ("zoom", include_str!("zoom.rs")),
+        ("grasp_legend", include_str!("grasp_legend.rs")),
+        ("grasp_picture", include_str!("grasp_picture.rs")),
+        ("sweep_picture", include_str!("sweep_picture.rs")),
+        ("plan_picture", include_str!("plan_picture.rs")),
+        ("plan_render", include_str!("plan_render.rs")),
+        ("render", include_str!("render.rs")),
+        ("mod", include_str!("mod.rs")),
+    ];
+
+    /// The sibling modules a file names through `super::` (`super::x::…` and
+    /// `super::{x::…, …}`).
+    fn siblings_used(source: &str) -> Vec<&str> {
+        let ident = |s: &str| {
+            let end = s
+                .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+                .unwrap_or(s.len());
+            s[..end].to_string()
+        };
+        let mut out = Vec::new();
+        for (i, _) in source.match_indices("super::") {
+            let rest = &source[i + "super::".len()..];
+            let names: Vec<String> = match rest.strip_prefix('{') {
+                Some(group) => {
+                    let group = &group[..group.find('}').unwrap_or(group.len())];
+                    group
+                        .split(',')
+                        .map(|item| item.trim())
+                        .filter(|item| item.contains("::"))
+                        .map(ident)
+                        .collect()
+                }
+                None if ident(rest).len() < rest.len()
+                    && rest[ident(rest).len()..].starts_with("::") =>
+                {
+                    vec![ident(rest)]
+                }
+                None => Vec::new(),
+            };
+            for n in names {
+                if let Some((name, _)) = LAYERS.iter().find(|(m, _)| *m == n) {
+                    out.push(*name);
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn files_use_only_the_layers_below() {
+        let mut files: Vec<String> =
+            std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/src/draw"))
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+        files.sort();
+        let mut listed: Vec<String> = LAYERS.iter().map(|(m, _)| format!("{m}.rs")).collect();
+        listed.sort();
+        assert_eq!(files, listed, "every file of draw/ has its place in LAYERS");
+        for (i, (name, source)) in LAYERS.iter().enumerate().take(LAYERS.len() - 1) {
+            for used in siblings_used(source) {
+                let j = LAYERS.iter().position(|(m, _)| *m == used).unwrap();
+                assert!(j < i, "draw/{name}.rs uses {used}, which is not above it");
+            }
+        }
+        // The check sees the forms the files use.
+        assert_eq!(
+            siblings_used("use super::canvas::{Anchor, Canvas};"),
+            ["canvas"]
+        );
+        assert_eq!(siblings_used("use super::{fmt_num, zoom::plan};"), ["zoom"]);
+        assert!(siblings_used("use super::{fmt_num, DrawOptions};").is_empty());
     }
 }

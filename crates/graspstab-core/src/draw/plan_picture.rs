@@ -2,7 +2,7 @@
 //! search space, why the others were rejected, and drawings of the best.
 //! The layout rules are documented at [`PlanPicture`]; the drawing is `plan_render`.
 
-use super::canvas::Px;
+use super::geometry::Px;
 use super::hatch::Hatch;
 use crate::error::{GraspError, Result};
 use crate::plan::{Param, ParamKind, PlanResult, Planner, Rank, Rejection, SamplingKind};
@@ -241,30 +241,6 @@ impl<'a> PlanPicture<'a> {
     /// The metric shown: the one the plan ranks by.
     pub fn metric(&self) -> Rank {
         self.planner.options().rank
-    }
-
-    /// The picture as an SVG document (the layout of [`PlanPicture`]).
-    ///
-    /// The root element carries `data-layout` (`map` or `histogram`), `data-candidates`,
-    /// `data-accepted`, `data-rejected` (`code:count` for each reason that occurs),
-    /// `data-plot-area` (the map's or histogram's plot area in pixels: left top right
-    /// bottom) and `data-extent` (what it spans in the axes' display units, degrees for
-    /// angles: x_min x_max y_min y_max); a map also `data-cells` (columns rows) and
-    /// `data-axes` (the two keys), a histogram `data-counts` (the bins' counts).
-    ///
-    /// Classes: `map-cell` (one per cell), `map-hatch`, `histogram-bin` (one per bin),
-    /// `colour-bar`, `colour-bar-label`, `top-marker` (one ring per top grasp: the refined
-    /// point on a map, the refined metric on a histogram), `top-marker-fill`, `top-label`,
-    /// `top-line` (a histogram's dashed line at each top metric), `top-sample` and
-    /// `refine-arrow` (the sampled candidate and the way refinement moved it, on a map),
-    /// `top-list` (one row per listed top grasp), `note`, `title`, `subtitle`, `legend`,
-    /// `axis`; each drawing is a nested `<svg class="top-grasp" data-rank="k">` holding
-    /// the classes of [`super::grasp_svg`].
-    ///
-    /// # Errors
-    /// A drawing that fails ([`super::grasp_svg`]), named by its rank.
-    pub fn to_svg(&self) -> Result<String> {
-        super::plan_render::render(self)
     }
 }
 

@@ -5,7 +5,8 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::canvas::{Anchor, Canvas, Px};
+use super::canvas::{Anchor, Canvas};
+use super::geometry::Px;
 use super::hatch::Hatch;
 use super::legend::{draw_legend, LegendEntry, Swatch};
 use super::palette::{viridis, GRID_BOLD, GRID_FRAME, REJECTED_HATCH};
@@ -61,6 +62,34 @@ impl Layout {
     fn width(&self) -> f64 {
         // The column is kept when nothing can be drawn, to say so.
         self.drawings_x() + self.drawing.0 as f64
+    }
+}
+
+// In this file, not in plan_picture.rs: the data sits below its drawing (see the layers
+// in mod.rs).
+impl PlanPicture<'_> {
+    /// The picture as an SVG document (the layout of [`PlanPicture`]).
+    ///
+    /// The root element carries `data-layout` (`map` or `histogram`), `data-candidates`,
+    /// `data-accepted`, `data-rejected` (`code:count` for each reason that occurs),
+    /// `data-plot-area` (the map's or histogram's plot area in pixels: left top right
+    /// bottom) and `data-extent` (what it spans in the axes' display units, degrees for
+    /// angles: x_min x_max y_min y_max); a map also `data-cells` (columns rows) and
+    /// `data-axes` (the two keys), a histogram `data-counts` (the bins' counts).
+    ///
+    /// Classes: `map-cell` (one per cell), `map-hatch`, `histogram-bin` (one per bin),
+    /// `colour-bar`, `colour-bar-label`, `top-marker` (one ring per top grasp: the refined
+    /// point on a map, the refined metric on a histogram), `top-marker-fill`, `top-label`,
+    /// `top-line` (a histogram's dashed line at each top metric), `top-sample` and
+    /// `refine-arrow` (the sampled candidate and the way refinement moved it, on a map),
+    /// `top-list` (one row per listed top grasp), `note`, `title`, `subtitle`, `legend`,
+    /// `axis`; each drawing is a nested `<svg class="top-grasp" data-rank="k">` holding
+    /// the classes of [`super::grasp_svg`].
+    ///
+    /// # Errors
+    /// A drawing that fails ([`super::grasp_svg`]), named by its rank.
+    pub fn to_svg(&self) -> Result<String> {
+        render(self)
     }
 }
 
@@ -307,12 +336,12 @@ fn axes(
         .build_cartesian_2d(x.0..x.1, y.0..y.1)
         .map_err(draw_error)?;
     let (xs, ys) = ((x.1 - x.0) / 8.0, (y.1 - y.0) / 8.0);
-    let fx = move |v: &f64| tick_label(*v, xs);
+    let fx = move |v: &f64| tick_label(*v, xs, x);
     let fy = move |v: &f64| {
         if y_integer {
             format!("{}", v.round())
         } else {
-            tick_label(*v, ys)
+            tick_label(*v, ys, y)
         }
     };
     let mut mesh = chart.configure_mesh();
@@ -633,7 +662,7 @@ fn draw_colour_bar(
         )?;
         c.text(
             "colour-bar-label",
-            &tick_label(v, step),
+            &tick_label(v, step, (lo, hi)),
             (x, bottom + 1.0 * fs),
             (fs - 2.0) as u32,
             BLACK,

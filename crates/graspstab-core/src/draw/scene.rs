@@ -3,6 +3,7 @@
 
 use nalgebra::{Matrix2, Vector2};
 
+use super::geometry::Px;
 use crate::model::{Finger, Fingertip, Grasp, JointKind};
 use crate::se2::Pose;
 
@@ -414,6 +415,29 @@ pub(crate) fn translational_block_in_base(
     let sym = 0.5 * (block + block.transpose());
     let r = object_pose.rotation();
     r * sym * r.transpose()
+}
+
+/// Metres in the base frame to pixels, with the same scale on both axes.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct MetricMap {
+    pub(crate) x0: f64,
+    pub(crate) y0: f64,
+    pub(crate) scale: f64,
+    pub(crate) left: f64,
+    pub(crate) bottom: f64,
+}
+
+impl MetricMap {
+    pub(crate) fn px(&self, p: &Point) -> Px {
+        (
+            self.left + (p.x - self.x0) * self.scale,
+            self.bottom - (p.y - self.y0) * self.scale,
+        )
+    }
+
+    pub(crate) fn all(&self, points: &[Point]) -> Vec<Px> {
+        points.iter().map(|p| self.px(p)).collect()
+    }
 }
 
 #[cfg(test)]

@@ -4,11 +4,11 @@ use nalgebra::{SymmetricEigen, Vector2};
 
 use plotters::style::{BLACK, WHITE};
 
-use super::canvas::{Canvas, Drawn, Px};
-use super::grasp_picture::MetricMap;
-use super::labels::{place_labels, Label};
+use super::canvas::{Canvas, Drawn};
+use super::geometry::Px;
+use super::labels::{least_crowded, place_labels, Label};
 use super::palette::{GRID_FRAME, STIFFNESS, WARNING};
-use super::scene::{translational_block_in_base, Point, Scene};
+use super::scene::{translational_block_in_base, MetricMap, Point, Scene};
 use super::{fmt_num, DrawOptions};
 use crate::analysis::GraspAnalysis;
 use crate::error::{GraspError, Result};
@@ -90,16 +90,20 @@ pub(super) fn stiffness_shape(
     })
 }
 
-/// The side of the square stiffness inset, in pixels, for a plot area
+/// The largest side of the square stiffness inset, in pixels, for a plot area
 /// (left, top, right, bottom).
 fn inset_side(area: [f64; 4]) -> f64 {
     0.34 * (area[2] - area[0]).min(area[3] - area[1])
 }
 
-/// Metres (of the stiffness shape) to inset pixels: the ellipse, the unstable arrows and
-/// the rotation arc fill 0.36 of the inset's side from its centre. The legend's scale bar
-/// uses the same scale.
-pub(super) fn inset_scale(s: &StiffnessShape, scene: &Scene, area: [f64; 4]) -> f64 {
+/// The sides [`draw_stiffness`] tries, as shares of [`inset_side`]: the largest that
+/// covers nothing drawn.
+const INSET_SHARES: [f64; 5] = [1.0, 0.85, 0.72, 0.6, 0.5];
+
+/// Metres (of the stiffness shape) to pixels of an inset of `side` pixels: the ellipse,
+/// the unstable arrows and the rotation arc fill 0.36 of the side from its centre. The
+/// legend's scale bar uses the same scale.
+pub(super) fn inset_scale(s: &StiffnessShape, scene: &Scene, side: f64) -> f64 {
     let semi = s
         .axes
         .iter()
@@ -111,71 +115,41 @@ pub(super) fn inset_scale(s: &StiffnessShape, scene: &Scene, area: [f64; 4]) -> 
         0.45 * scene.size
     });
     if reach > 0.0 {
-        0.36 * inset_side(area) / reach
+        0.36 * side / reach
     } else {
         1.0
     }
 }
 
-/// The top-left corner of a `size` (w, h) pixel box in `area`: of the positions on a
-/// 9 × 9 grid over the area (6 px from its edges), the one that covers the fewest drawn
-/// elements (never within 12 px of `avoid` when another position can), nearest to a corner among equals.
-pub(super) fn least_crowded(
-    c: &Canvas,
-    area: [f64; 4],
-    (w, h): (f64, f64),
-    avoid: Option<[f64; 4]>,
-) -> Px {
-    let margin = 6.0;
-    let (x_lo, x_hi) = (
-        area[0] + margin,
-        (area[2] - margin - w).max(area[0] + margin),
-    );
-    let (y_lo, y_hi) = (
-        area[1] + margin,
-        (area[3] - margin - h).max(area[1] + margin),
-    );
-    let grid = (0..9).flat_map(|i| (0..9).map(move |j| (i, j)));
-    let crowding = |(x, y): (f64, f64)| {
-        let b = [x, y, x + w, y + h];
-        // At least 12 px from `avoid`.
-        let hidden = avoid.is_some_and(|a| {
-            super::labels::rects_meet(&[a[0] - 12.0, a[1] - 12.0, a[2] + 12.0, a[3] + 12.0], &b)
-        });
-        let covered = c.drawn.borrow().iter().filter(|(_, d)| d.meets(&b)).count();
-        (hidden, covered)
-    };
-    grid.map(|(i, j)| {
-        let p = (
-            x_lo + (x_hi - x_lo) * i as f64 / 8.0,
-            y_lo + (y_hi - y_lo) * j as f64 / 8.0,
-        );
-        let to_corner = (i.min(8 - i) + j.min(8 - j)) as usize;
-        (crowding(p), to_corner, p)
-    })
-    .min_by_key(|(n, d, _)| (*n, *d))
-    .map(|(_, _, p)| p)
-    .unwrap_or((x_lo, y_lo))
-}
-
-/// Draws the stiffness layer in an inset (a framed square in the plot area), so that it covers neither the centre of mass nor the
-/// gravity arrow (a place on a 9 × 9 grid covering the fewest drawn elements, and not
-/// `avoid`, the zoom inset): the translational ellipse about the object origin (a cross; the legend
-/// says so), its axes,
-/// the unstable directions and rotation, and (with `labels`) their λ values.
-#[allow(clippy::too_many_arguments)]
+/// Draws the stiffness layer in an inset (a framed square in the plot area) where it
+/// covers nothing drawn (the largest of [`INSET_SHARES`] of [`inset_side`] that has a free
+/// place on the grid of [`least_crowded`], not on `avoid`, the zoom inset; else the least
+/// crowded place at the largest side): the translational ellipse about the object origin
+/// (a cross; the legend says so), its axes, the unstable directions and rotation, and
+/// (with `labels`) their λ values. Returns the inset's side (pixels) and whether it
+/// covers nothing.
 pub(super) fn draw_stiffness(
     c: &Canvas,
-    _m: &MetricMap,
     s: &StiffnessShape,
     scene: &Scene,
     fs: u32,
     area: [f64; 4],
     labels: bool,
     avoid: Option<[f64; 4]>,
-) -> Result<()> {
-    let side = inset_side(area);
-    let (x, y) = least_crowded(c, area, (side, side), avoid);
+) -> Result<(f64, bool)> {
+    let largest = inset_side(area);
+    let ((x, y), side, free) = INSET_SHARES
+        .iter()
+        .map(|share| {
+            let side = share * largest;
+            let (p, free) = least_crowded(c, area, (side, side), avoid);
+            (p, side, free)
+        })
+        .find(|(_, _, free)| *free)
+        .unwrap_or_else(|| {
+            let (p, _) = least_crowded(c, area, (largest, largest), avoid);
+            (p, largest, false)
+        });
     let frame = [(x, y), (x + side, y), (x + side, y + side), (x, y + side)];
     c.polygon("stiffness-inset-fill", &frame, WHITE, 0.92)?;
     let mut closed = frame.to_vec();
@@ -185,23 +159,10 @@ pub(super) fn draw_stiffness(
     let im = MetricMap {
         x0: s.centre.x,
         y0: s.centre.y,
-        scale: inset_scale(s, scene, area),
+        scale: inset_scale(s, scene, side),
         left: centre.0,
         bottom: centre.1,
     };
-    let arm = 0.35 * fs as f64;
-    c.polyline(
-        "inset-origin",
-        &[(centre.0 - arm, centre.1), (centre.0 + arm, centre.1)],
-        BLACK,
-        1,
-    )?;
-    c.polyline(
-        "inset-origin",
-        &[(centre.0, centre.1 - arm), (centre.0, centre.1 + arm)],
-        BLACK,
-        1,
-    )?;
     c.polyline("stiffness-ellipse", &im.all(&s.ellipse), STIFFNESS, 2)?;
     for (value, ends) in &s.axes {
         let pts = im.all(ends);
@@ -211,6 +172,20 @@ pub(super) fn draw_stiffness(
             c.dashed("unstable-direction", &pts, WARNING, 3, 8, 5)?;
         }
     }
+    // The object origin, over the axes.
+    let arm = (0.5 * fs as f64).max(5.0);
+    c.polyline(
+        "inset-origin",
+        &[(centre.0 - arm, centre.1), (centre.0 + arm, centre.1)],
+        BLACK,
+        2,
+    )?;
+    c.polyline(
+        "inset-origin",
+        &[(centre.0, centre.1 - arm), (centre.0, centre.1 + arm)],
+        BLACK,
+        2,
+    )?;
     let len = 0.45 * scene.size * im.scale;
     let mut texts = Vec::new();
     for (i, value, t, rot) in &s.unstable {
@@ -253,13 +228,14 @@ pub(super) fn draw_stiffness(
             gap: 4.0,
         });
     }
-    // The eigenvalue labels go inside the inset now; then the whole inset is kept clear
-    // of the other labels.
+    // The eigenvalue labels are placed now, in the inset when there is room (else beside
+    // it: its frame is drawn, so no label straddles it); then the whole inset is kept
+    // clear of the other labels.
     if labels {
-        place_labels(c, [x, y, x + side, y + side], &texts)?;
+        place_labels(c, area, &texts)?;
     }
     c.drawn
         .borrow_mut()
         .push(("stiffness-inset", Drawn::Box([x, y, x + side, y + side])));
-    Ok(())
+    Ok((side, free))
 }

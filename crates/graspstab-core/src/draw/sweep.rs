@@ -385,7 +385,9 @@ impl SweepPlot {
     /// grid): per value of `values` its analysis, or why it could not be evaluated
     /// (hatched, the reason in the legend). The finger names and joint units come from
     /// `grasp` (the grasp of the sweep); the panels are those of
-    /// [`SweepPlot::from_analyses`]. [`sweep`] evaluates its samples and calls this.
+    /// [`SweepPlot::from_analyses`] and, when a contact gives a friction coefficient, the
+    /// friction-cone margin of [`SweepPlot::with_friction`]. [`sweep`] evaluates its samples
+    /// and calls this.
     ///
     /// ```
     /// use graspstab_core::{analyse, draw::SweepPlot, examples::yamada_example};
@@ -414,10 +416,57 @@ impl SweepPlot {
             })
             .unzip();
         let names: Vec<&str> = grasp.fingers.iter().map(|f| f.name.as_str()).collect();
-        Ok(
-            SweepPlot::from_analyses(title, parameter, unit, values, &names, &analyses)?
-                .with_joint_units(grasp)
-                .with_failures(failures),
-        )
+        let plot = SweepPlot::from_analyses(title, parameter, unit, values, &names, &analyses)?
+            .with_joint_units(grasp)
+            .with_friction(grasp, &analyses);
+        Ok(plot.with_failures(failures))
+    }
+
+    /// Adds the panel of the friction-cone margin μ·(−f_x) − |f_y| (N) of every contact
+    /// of `grasp` that gives a friction coefficient μ (one curve per such finger, from
+    /// `analyses`, one per value): positive inside the cone, so that where friction
+    /// decides the verdict (the contact slips: reason `outside_friction_cone`) its zero
+    /// crossing is marked as a stability boundary. No panel when no contact gives μ.
+    ///
+    /// ```
+    /// use graspstab_core::{analyse, draw::SweepPlot, examples::yamada_example};
+    /// let mut grasp = yamada_example(1, 0.5).unwrap();
+    /// grasp.fingers[0].contact.friction = Some(0.3);
+    /// let a = vec![analyse(&grasp, &Default::default()).ok()];
+    /// let plot = SweepPlot::new("t", "m_o", "kg", vec![0.5]).with_friction(&grasp, &a);
+    /// assert_eq!(plot.panels[0].series.len(), 1);
+    /// let f = a[0].as_ref().unwrap().fingers[0].force;
+    /// assert!((plot.panels[0].series[0].values[0] - (0.3 * -f[0] - f[1].abs())).abs() < 1e-12);
+    /// ```
+    pub fn with_friction(mut self, grasp: &Grasp, analyses: &[Option<GraspAnalysis>]) -> Self {
+        let series: Vec<SweepSeries> = grasp
+            .fingers
+            .iter()
+            .enumerate()
+            .filter_map(|(k, finger)| {
+                let mu = finger.contact.friction?;
+                let values = analyses
+                    .iter()
+                    .map(|a| {
+                        a.as_ref()
+                            .and_then(|a| a.fingers.get(k))
+                            .map_or(f64::NAN, |f| mu * -f.force[0] - f.force[1].abs())
+                    })
+                    .collect();
+                Some(SweepSeries {
+                    name: format!("{} (μ = {})", finger.name, super::fmt_num(mu)),
+                    values,
+                })
+            })
+            .collect();
+        if !series.is_empty() {
+            self.panels.push(SweepPanel {
+                title: "friction-cone margin μ·(−f_x) − |f_y| (> 0: sticks)".into(),
+                unit: "N".into(),
+                series,
+                stability: true,
+            });
+        }
+        self
     }
 }

@@ -5,12 +5,10 @@
 use plotters::style::WHITE;
 
 use super::canvas::{Anchor, Canvas, Drawn};
-use super::grasp_layers::draw_layers;
-use super::grasp_picture::{Annotations, MetricMap};
-use super::labels::place_labels;
+use super::grasp_layers::{draw_layers, Annotations};
+use super::labels::{least_crowded, place_labels};
 use super::palette::{GRID_FRAME, MECHANISM};
-use super::scene::{Bounds, Point, Scene};
-use super::stiffness::least_crowded;
+use super::scene::{Bounds, MetricMap, Point, Scene};
 use super::{fmt_num, nice_floor, DrawOptions, Zoom};
 use crate::error::Result;
 use crate::model::Grasp;
@@ -124,7 +122,8 @@ pub(super) fn plan(
 /// Draws the zoom inset (classes `zoom-inset`, `zoom-inset-fill`, `zoom-region` for the
 /// dashed box of the overview it magnifies, `zoom-caption`, `zoom-scale-bar`, and every
 /// layer again as `zoom-{class}`, clipped to the inset) with the labels of the contacts;
-/// returns the inset's box (pixels: left, top, right, bottom).
+/// returns the inset's box (pixels: left, top, right, bottom) and whether it covers no
+/// drawn element of the overview.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn draw_zoom(
     c: &Canvas,
@@ -135,7 +134,7 @@ pub(super) fn draw_zoom(
     notes: &Annotations,
     options: &DrawOptions,
     area: [f64; 4],
-) -> Result<[f64; 4]> {
+) -> Result<([f64; 4], bool)> {
     let fs = options.font_size;
     // The magnified region, marked in the overview.
     let (a, b) = (
@@ -153,7 +152,7 @@ pub(super) fn draw_zoom(
         ]
     };
     c.dashed("zoom-region", &corners(marked), GRID_FRAME, 1, 5, 4)?;
-    let (x, y) = least_crowded(c, area, plan.size, Some(marked));
+    let ((x, y), free) = least_crowded(c, area, plan.size, Some(marked));
     let rect = [x, y, x + plan.size.0, y + plan.size.1];
     // The inset's own drawn elements are what its labels keep clear of; the overview's
     // are set aside meanwhile (the inset covers them).
@@ -218,5 +217,5 @@ pub(super) fn draw_zoom(
     let mut drawn = c.drawn.borrow_mut();
     *drawn = overview;
     drawn.push(("zoom-inset", Drawn::Box(rect)));
-    Ok(rect)
+    Ok((rect, free))
 }
