@@ -295,6 +295,7 @@ fn edit(g: &mut Grasp, e: &Edit) {
                     com: Vector2::new(0.005, 0.0),
                     inertia: None,
                     torque_limit: None,
+                    limits: None,
                 });
             }
         }

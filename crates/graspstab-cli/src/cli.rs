@@ -103,8 +103,9 @@ of the ranges (d dimensions) is sampled: a grid of n = floor(N^(1/d)) points per
 for d <= 2, else N points of a seeded Kronecker (R_d) low-discrepancy sequence
 (N = --samples). Each candidate is placed from the file's guesses, checked (links vs
 object, fingers vs each other), balanced with its grip, analysed; the first failure is its
-rejection reason: unreachable, penetration, finger_collision, no_balancing_forces,
-not_analysable, outside_friction_cone, unstable. Stable candidates are ranked (--rank:
+rejection reason: unreachable, joint_limit (no touching posture within the joints'
+limits), penetration, finger_collision, no_balancing_forces, not_analysable, torque (a
+spring torque above its joint's torque_limit), outside_friction_cone, unstable. Stable candidates are ranked (--rank:
 margin = smallest eigenvalue of D H D, D = diag(1, 1, 1/L); finger_margin; epsilon =
 Ferrari-Canny, cones linearised with contact.friction, 0 for sliding contacts, --mu for
 rolling ones without friction; sigma_min of the grasp matrix; torque rows / L), and the

@@ -148,7 +148,7 @@ pub enum GraspError {
     },
     /// The object has an outline and a finger's contact point is not on it (a finger
     /// without placement must already touch the outline).
-    #[error("finger '{finger}': the contact point is {distance:.3e} m {side} the object's outline (tolerance {tolerance:.1e} m = 1e-9 R); move the finger onto the outline or place it")]
+    #[error("finger '{finger}': the contact point is {distance:.3e} m {side} the object's outline (tolerance {tolerance:.1e} m = 1e-9 R); move the finger onto the outline or place it, or for a measured posture add `snap = true` to the finger (moves it onto the outline by the smallest change of its joint positions)")]
     OffOutline {
         /// Finger name.
         finger: String,
@@ -160,12 +160,33 @@ pub enum GraspError {
         tolerance: f64,
     },
     /// The finger's contact normal is not opposed to the outline's outward normal.
-    #[error("finger '{finger}': the contact frame's x axis is {angle:.3e} rad away from minus the outline's outward normal at the contact (tolerance 1e-9 rad); the fingertip must press along the outline's normal")]
+    #[error("finger '{finger}': the contact frame's x axis is {angle:.3e} rad away from minus the outline's outward normal at the contact (tolerance 1e-9 rad); the fingertip must press along the outline's normal (for a measured posture, `snap = true` on the finger re-opposes the normals by the smallest change of its joint positions)")]
     NormalsNotOpposed {
         /// Finger name.
         finger: String,
         /// Angle between the x axis of Σ_Lfk and minus the outward normal (rad).
         angle: f64,
+    },
+    /// A finger with `snap = true` is farther off the outline than a snap moves
+    /// ([`crate::placement::snap::SNAP_BOUND`]).
+    #[error("finger '{finger}': `snap = true` moves a measured posture at most {bound:.1e} m (1e-3 R) onto the outline and 1e-3 rad to re-oppose the normals, but its contact is {distance:.3e} m off the outline with the normals {angle:.3e} rad apart: a typo or a wrong geometry rather than a measurement; correct the joint positions (or place the finger with `[finger.place]`)")]
+    SnapTooFar {
+        /// Finger name.
+        finger: String,
+        /// Distance of the given contact point from the outline (m).
+        distance: f64,
+        /// Angle between the given contact frame's x axis and minus the outward normal (rad).
+        angle: f64,
+        /// The largest distance a snap moves (m).
+        bound: f64,
+    },
+    /// A snap did not reach the outline.
+    #[error("finger '{finger}': `snap = true` could not move the contact onto the outline by changing the joint positions: {reason}")]
+    SnapFailed {
+        /// Finger name.
+        finger: String,
+        /// What the geometry check says of the closest posture found.
+        reason: String,
     },
     /// The contact is on a sharp corner of the outline, where κ_o is undefined.
     #[error("finger '{finger}': the contact is on a sharp corner of the object's outline (at s = {s:.9}), where the normal and curvature are undefined; round the corners (corner_radius) or move the contact")]

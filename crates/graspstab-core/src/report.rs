@@ -22,6 +22,7 @@ use crate::analysis::{FingerAnalysis, GraspAnalysis, Reason, StabilityCondition}
 use crate::constant_force::ConstantForceSummary;
 use crate::model::{ContactModel, Grasp};
 use crate::placement::grasp::PlacementRecord;
+use crate::placement::snap::SnapRecord;
 use crate::se2::Pose;
 
 /// Rows of a 3×3 matrix.
@@ -194,6 +195,21 @@ pub struct FingerReport {
     /// Present for a placed finger (`[finger.place]`; [`GraspReport::with_placements`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub placement: Option<PlacementReport>,
+    /// Present for a finger with `snap = true` ([`GraspReport::with_snaps`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub snap: Option<SnapReport>,
+}
+
+/// What snapping a finger's measured posture onto the outline changed
+/// ([`crate::placement::snap::SnapRecord`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SnapReport {
+    /// Δq per joint (rad or m): the snapped positions minus the given ones.
+    pub delta: Vec<f64>,
+    /// How far the given contact point was from the outline (m).
+    pub distance: f64,
+    /// The given angle between Σ_Lfk's x axis and minus the outward normal (rad).
+    pub angle: f64,
 }
 
 /// The outputs of a finger's placement on the object's outline
@@ -265,6 +281,7 @@ impl FingerReport {
             },
             friction: FrictionReport::of(grasp, analysis, k),
             placement: None,
+            snap: None,
         }
     }
 }
@@ -580,6 +597,19 @@ impl GraspReport {
     pub fn with_placements(mut self, records: &[Option<PlacementRecord>]) -> Self {
         for (finger, record) in self.fingers.iter_mut().zip(records) {
             finger.placement = record.as_ref().map(PlacementReport::from);
+        }
+        self
+    }
+
+    /// The report with each snapped finger's `snap` key: `records[k]` of finger k (what
+    /// `file::GraspFile::snaps` gives; `None` for a finger without `snap = true`).
+    pub fn with_snaps(mut self, records: &[Option<SnapRecord>]) -> Self {
+        for (finger, record) in self.fingers.iter_mut().zip(records) {
+            finger.snap = record.as_ref().map(|r| SnapReport {
+                delta: r.delta.clone(),
+                distance: r.distance,
+                angle: r.angle,
+            });
         }
         self
     }

@@ -76,6 +76,7 @@ fn mutate(g: &mut Grasp, rng: &mut Rng) -> String {
                 com: nalgebra::Vector2::new(0.005, 0.0),
                 inertia: None,
                 torque_limit: None,
+                limits: None,
             });
             format!("finger {k}: a {kind:?} joint added (stiffness not resized)")
         }

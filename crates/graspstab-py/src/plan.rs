@@ -871,7 +871,7 @@ impl PyPlannedGrasp {
 /// stable grasp and i + 1 for reason `REJECTIONS[i]` (`rejected(code)` is one reason as a
 /// bool array, `stable` the accepted ones); `margin`, `finger_margin`, `epsilon`,
 /// `sigma_min` (N,) float64, NaN for rejected candidates; `counts` the candidates
-/// rejected for each of the seven reasons; `top` the best grasps, best first
+/// rejected for each reason of `REJECTIONS`; `top` the best grasps, best first
 /// (`PlannedGrasp`). The arrays are read-only (copy them to change them). `to_dict()` is
 /// the JSON of `graspstab plan` with the same options.
 #[pyclass(module = "graspstab", name = "PlanResult", frozen)]

@@ -101,7 +101,7 @@ def test_top_grasps_reproduce_their_margins(small: gs.PlanResult) -> None:
 
 def test_counts_add_up(small: gs.PlanResult) -> None:
     counts = small.counts
-    assert list(counts) == list(gs.REJECTIONS) and len(gs.REJECTIONS) == 7
+    assert list(counts) == list(gs.REJECTIONS) and len(gs.REJECTIONS) == 9
     assert sum(counts.values()) + small.accepted == small.candidates == len(small) == 49
     for i, code in enumerate(gs.REJECTIONS):
         mask = small.rejected(code)

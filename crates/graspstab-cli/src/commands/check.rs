@@ -104,6 +104,7 @@ fn summary(
         finger_section(&mut s, k, finger, file, ratio);
         finger_warnings(&mut warnings, k, finger, ratio, threshold);
         torque_limit_warnings(&mut warnings, k, finger, &file.grasp.fingers[k]);
+        joint_limit_warnings(&mut warnings, k, &file.grasp.fingers[k]);
     }
     equilibrium_section(&mut s, report);
     let _ = writeln!(s);
@@ -300,6 +301,15 @@ fn outline_lines(s: &mut String, k: usize, file: &GraspFile) {
         list(&[tidy(point.x, size), tidy(point.y, size)]),
         num(curvature)
     );
+    if let Some(snap) = file.snaps().get(k).and_then(Option::as_ref) {
+        let _ = writeln!(
+            s,
+            "  snapped               joint positions moved by dq = {} (rad or m); the given posture was {} m off the outline, normals {} rad apart",
+            list(&snap.delta),
+            num(snap.distance),
+            num(snap.angle)
+        );
+    }
     let (Some(r), Some(Some(place))) = (record, file.places().get(k)) else {
         return;
     };
@@ -385,6 +395,40 @@ fn torque_limit_warnings(
                 ));
             }
         }
+    }
+}
+
+/// A joint at or past one of its `limits` (within `LIMIT_TOLERANCE` of the span counts as
+/// at it): a warning, not an error, for an explicit posture (a placement never leaves
+/// the limits).
+fn joint_limit_warnings(warnings: &mut Vec<String>, k: usize, finger: &graspstab_core::Finger) {
+    use graspstab_core::model::LimitState;
+    for (l, joint) in finger.joints.iter().enumerate() {
+        let (Some(state), Some([lower, upper])) = (joint.limit_state(joint.position), joint.limits)
+        else {
+            continue;
+        };
+        let (what, limit) = match state {
+            LimitState::Within => continue,
+            LimitState::AtLower => ("is at its lower limit", lower),
+            LimitState::AtUpper => ("is at its upper limit", upper),
+            LimitState::BelowLower => ("is below its lower limit", lower),
+            LimitState::AboveUpper => ("is above its upper limit", upper),
+        };
+        let unit = match joint.kind {
+            graspstab_core::JointKind::Revolute => "rad",
+            graspstab_core::JointKind::Prismatic => "m",
+        };
+        warnings.push(format!(
+            "finger[{}] '{}' joint[{}]: position {} {unit} {what} {} {unit} (limits [{}, {}])",
+            k + 1,
+            finger.name,
+            l + 1,
+            num(joint.position),
+            num(limit),
+            num(lower),
+            num(upper)
+        ));
     }
 }
 

@@ -145,7 +145,8 @@ fn report_of(
     };
     let mut report = GraspReport::new(&file.grasp, &analysis, sensitivity.as_ref())
         .with_why(&file.grasp, &why)
-        .with_placements(file.placements());
+        .with_placements(file.placements())
+        .with_snaps(file.snaps());
     report.terms = options.terms.as_str();
     let bad = non_finite_paths(&report);
     if let Some(first) = bad.first() {

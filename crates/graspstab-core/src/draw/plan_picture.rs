@@ -497,7 +497,7 @@ fn plan_map(
     let ((xlo, xhi), (ylo, yhi)) = (px.span.bounds(), py.span.bounds());
     // Per cell: the best metric of its stable candidates, and its rejection counts.
     let mut best = vec![None::<f64>; nx * ny];
-    let mut reasons = vec![[0usize; 7]; nx * ny];
+    let mut reasons = vec![[0usize; Rejection::ALL.len()]; nx * ny];
     for i in 0..result.candidates {
         let vx = unwrapped(px, result.values[i * d + x]);
         let vy = unwrapped(py, result.values[i * d + y]);
@@ -608,10 +608,12 @@ pub(super) fn rejection_style(reason: Rejection) -> (plotters::style::RGBColor, 
     use plotters::style::RGBColor;
     match reason {
         Rejection::Unreachable => (RGBColor(217, 217, 217), Hatch::None),
+        Rejection::JointLimit => (RGBColor(189, 189, 189), Hatch::Vertical),
         Rejection::Penetration => (RGBColor(253, 208, 162), Hatch::Cross),
         Rejection::FingerCollision => (RGBColor(218, 202, 230), Hatch::Backward),
         Rejection::NoBalancingForces => (RGBColor(255, 237, 160), Hatch::Horizontal),
         Rejection::NotAnalysable => (RGBColor(198, 219, 239), Hatch::Vertical),
+        Rejection::Torque => (RGBColor(229, 245, 224), Hatch::Cross),
         Rejection::OutsideFrictionCone => (RGBColor(204, 236, 230), Hatch::Grid),
         Rejection::Unstable => (RGBColor(252, 187, 161), Hatch::Forward),
     }

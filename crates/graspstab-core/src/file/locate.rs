@@ -32,6 +32,9 @@ fn key_and_reason(err: &GraspError, grasp: &Grasp) -> (String, String) {
         | GraspError::NormalsNotOpposed { finger: f, .. }
         | GraspError::ContactOnCorner { finger: f, .. }
         | GraspError::Penetration { finger: f, .. } => (finger(f), err.to_string()),
+        GraspError::SnapTooFar { finger: f, .. } | GraspError::SnapFailed { finger: f, .. } => {
+            (format!("{}.snap", finger(f)), err.to_string())
+        }
         GraspError::CurvatureDiffers { finger: f, .. } => (
             format!("{}.contact.object_curvature", finger(f)),
             err.to_string(),

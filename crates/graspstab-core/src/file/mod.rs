@@ -82,6 +82,7 @@ pub(crate) mod parse;
 mod place;
 #[cfg(feature = "plan")]
 mod plan;
+mod ranges;
 mod units;
 mod write;
 
@@ -102,6 +103,7 @@ use crate::forces::balance;
 use crate::model::Grasp;
 use crate::placement::geometry::{check_geometry, outline_contact};
 use crate::placement::grasp::{FingerPlace, PlacementRecord};
+use crate::placement::snap::{snap_finger, SnapRecord};
 
 /// How the contact forces of a grasp file are given (`[forces]`).
 ///
@@ -153,6 +155,10 @@ pub struct GraspFile {
     template: Option<Box<Grasp>>,
     /// Per finger: the outputs of its placement (`None`: not placed, or not yet).
     records: Vec<Option<PlacementRecord>>,
+    /// Per finger: `snap = true`.
+    snaps: Vec<bool>,
+    /// Per finger: what its last snap changed (`None`: not snapped, or not yet).
+    snap_records: Vec<Option<SnapRecord>>,
     positions: HashMap<String, Position>,
     warnings: Vec<FileError>,
 }
@@ -226,6 +232,8 @@ pub fn parse_str_partial(text: &str, origin: &str) -> Result<PartialFile, FileEr
         places: parsed.places,
         template,
         records: vec![None; count],
+        snaps: parsed.snaps,
+        snap_records: vec![None; count],
         positions: parsed.positions,
         warnings: parsed.warnings,
     };
@@ -327,6 +335,7 @@ impl GraspFile {
     /// ([`crate::placement::geometry::check_geometry`]).
     fn solve_and_validate(&mut self, solved: &mut bool) -> Result<(), FileError> {
         self.place_fingers()?;
+        self.snap_fingers()?;
         self.curvatures_from_shape().map_err(|e| self.locate(&e))?;
         validate(&self.grasp, None).map_err(|e| self.locate(&e))?;
         if let ForcesMode::Balance { grip } = self.forces {
@@ -357,6 +366,57 @@ impl GraspFile {
             }
         }
         Ok(())
+    }
+
+    /// Snaps every finger with `snap = true` onto the object's outline
+    /// ([`crate::placement::snap::snap_finger`]) from its current joint positions.
+    fn snap_fingers(&mut self) -> Result<(), FileError> {
+        let grasp = &mut self.grasp;
+        let Some(shape) = &grasp.object.shape else {
+            return Ok(());
+        };
+        let pose = grasp.object.pose;
+        for (k, finger) in grasp.fingers.iter_mut().enumerate() {
+            if !self.snaps.get(k).copied().unwrap_or(false) {
+                continue;
+            }
+            match snap_finger(shape, &pose, finger) {
+                Ok(record) => self.snap_records[k] = Some(record),
+                Err(e) => {
+                    return Err(locate::locate_error(
+                        &e,
+                        &self.grasp,
+                        &self.origin,
+                        &self.positions,
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Per finger, what `snap = true` changed: the joint positions' Δq and how far off the
+    /// outline the given posture was (`None` for a finger without `snap`). After a
+    /// [`GraspFile::set`], of the snap made then (from the posture before it).
+    ///
+    /// ```
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/yamada-example-1-stadium.toml");
+    /// let placed = graspstab_core::file::load(std::path::Path::new(path)).unwrap();
+    /// let text = placed.to_explicit_toml().replace("\n[[finger]]", "\n[[finger]]\nsnap = true");
+    /// let mut file = graspstab_core::file::parse_str(&text, "measured.toml").unwrap();
+    /// // A joint angle typed to four decimals is snapped back onto the stadium.
+    /// file.set("finger[1].joint[1].position", 0.7854).unwrap();
+    /// let snap = file.snaps()[0].as_ref().unwrap();
+    /// assert!(snap.distance > 1e-10 && snap.distance < 1e-5);
+    /// assert!(snap.delta.iter().all(|d| d.abs() < 1e-4));
+    /// ```
+    pub fn snaps(&self) -> &[Option<SnapRecord>] {
+        &self.snap_records
+    }
+
+    /// Whether finger `k` (0-based) has `snap = true`.
+    pub(crate) fn is_snapped(&self, k: usize) -> bool {
+        self.snaps.get(k).copied().unwrap_or(false)
     }
 
     /// Whether finger `k`'s (0-based) κ_o is taken from the object's outline.

@@ -16,7 +16,7 @@ pub(crate) enum Node {
     Str(String),
     Int(i64),
     Float(f64),
-    Bool,
+    Bool(bool),
     Datetime,
     Array(Vec<Spanned<Node>>),
     Table(Vec<(Spanned<String>, Spanned<Node>)>),
@@ -29,7 +29,7 @@ impl Node {
             Node::Str(_) => "a string",
             Node::Int(_) => "an integer",
             Node::Float(_) => "a float",
-            Node::Bool => "a boolean",
+            Node::Bool(_) => "a boolean",
             Node::Datetime => "a datetime",
             Node::Array(_) => "an array",
             Node::Table(_) => "a table",
@@ -53,8 +53,7 @@ impl<'de> Visitor<'de> for NodeVisitor {
     }
 
     fn visit_bool<E: de::Error>(self, v: bool) -> Result<Node, E> {
-        let _ = v;
-        Ok(Node::Bool)
+        Ok(Node::Bool(v))
     }
 
     fn visit_i64<E: de::Error>(self, v: i64) -> Result<Node, E> {

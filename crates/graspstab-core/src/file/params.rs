@@ -1,11 +1,13 @@
 //! [`GraspFile::get`] and [`GraspFile::set`]: every number of a grasp file by its key path.
 
 use super::error::{closest, unknown_key_reason, FileError};
+use super::ranges::{self, Ranged};
 use super::{ForcesMode, GraspFile};
 use crate::error::Shown;
 use crate::model::{Fingertip, Grasp, JointKind};
 use crate::placement::grasp::{FingerPlace, PlacementRecord};
 use crate::placement::outline::OutlineAt;
+use crate::placement::snap::SnapRecord;
 use crate::se2::Pose;
 
 type Res<T> = Result<T, FileError>;
@@ -786,13 +788,20 @@ impl GraspFile {
             self.forces,
             self.places.clone(),
             self.records.clone(),
+            self.snap_records.clone(),
         );
         let restore = |file: &mut GraspFile, before: Saved| {
-            (file.grasp, file.forces, file.places, file.records) = before;
+            (
+                file.grasp,
+                file.forces,
+                file.places,
+                file.records,
+                file.snap_records,
+            ) = before;
         };
         let mut count = 0;
         for &(key, value) in pairs {
-            match self.write_key(key, value) {
+            match self.write_key(key, value, true) {
                 Ok(n) => count += n,
                 Err(err) => {
                     restore(self, before);
@@ -831,37 +840,37 @@ impl GraspFile {
         Ok(count)
     }
 
-    /// Writes `value` to every number matching `key`, without solving or validating.
-    fn write_key(&mut self, key: &str, value: f64) -> Result<usize, FileError> {
+    /// Writes `value` to every number matching `key`, without solving or validating; with
+    /// `ranged`, refuses a value outside the key's own range as the reader does
+    /// ([`ranges::check`]).
+    fn write_key(&mut self, key: &str, value: f64, ranged: bool) -> Result<usize, FileError> {
         let targets = self.targets(key)?;
+        let refuse = |reason: String| FileError {
+            file: self.origin.clone(),
+            line: None,
+            column: None,
+            key: key.to_owned(),
+            reason,
+        };
         if matches!(self.forces, ForcesMode::Balance { .. })
             && targets.iter().any(|t| matches!(t, Target::Force(..)))
         {
-            return Err(FileError {
-                file: self.origin.clone(),
-                line: None,
-                column: None,
-                key: key.to_owned(),
-                reason: "contact forces are solved with forces.mode = \"balance\"; change `forces.grip` or the grasp instead".into(),
-            });
+            return Err(refuse("contact forces are solved with forces.mode = \"balance\"; change `forces.grip` or the grasp instead".into()));
         }
         if let Some(reason) = targets.iter().find_map(|&t| self.placement_output(t)) {
-            return Err(FileError {
-                file: self.origin.clone(),
-                line: None,
-                column: None,
-                key: key.to_owned(),
-                reason,
-            });
+            return Err(refuse(reason));
         }
         if !value.is_finite() {
-            return Err(FileError {
-                file: self.origin.clone(),
-                line: None,
-                column: None,
-                key: key.to_owned(),
-                reason: format!("the value is not a finite number ({value})"),
-            });
+            return Err(refuse(format!(
+                "the value is not a finite number ({value})"
+            )));
+        }
+        if let Some(reason) = targets.iter().find_map(|&t| {
+            range_of(t)
+                .filter(|_| ranged)
+                .and_then(|what| ranges::check(what, value).err())
+        }) {
+            return Err(refuse(reason));
         }
         for &t in &targets {
             if self.write(t, value).is_none() {
@@ -903,7 +912,7 @@ impl GraspFile {
     /// ```
     pub fn settable(&self, key: &str) -> Result<usize, FileError> {
         let mut probe = self.clone();
-        probe.write_key(key, 0.0)
+        probe.write_key(key, 0.0, false)
     }
 
     /// Every concrete numeric key of this grasp, in file order (for listing parameters).
@@ -991,12 +1000,24 @@ impl GraspFile {
     }
 }
 
+/// The range of its own that a target's value must be in, as the reader checks it
+/// ([`ranges::check`]); `None` for a number with no range of its own.
+fn range_of(t: Target) -> Option<Ranged> {
+    match t {
+        Target::Grip => Some(Ranged::Grip),
+        Target::JointStiffness(..) => Some(Ranged::JointStiffness),
+        Target::PlaceS(_) => Some(Ranged::PlaceS),
+        _ => None,
+    }
+}
+
 /// What [`GraspFile::set_many`] keeps to undo a failed set.
 type Saved = (
     Grasp,
     ForcesMode,
     Vec<Option<FingerPlace>>,
     Vec<Option<PlacementRecord>>,
+    Vec<Option<SnapRecord>>,
 );
 
 /// The key of `pairs` to blame for a check that failed on `failed`: the same key, else a
@@ -1049,6 +1070,10 @@ impl GraspFile {
         })
     }
 }
+
+#[cfg(test)]
+#[path = "set_roundtrip.rs"]
+mod set_roundtrip;
 
 #[cfg(test)]
 mod tests {

@@ -9,11 +9,11 @@ use serde_spanned::Spanned;
 
 use super::error::{unknown_key_reason, FileError, LineIndex, Position};
 use super::node::{span_of, Node};
+use super::ranges::{self, Ranged};
 use super::{ForcesMode, MAX_FINGERS, MAX_JOINTS};
 
 #[path = "shape.rs"]
 pub(crate) mod shape;
-use crate::error::Shown;
 use crate::model::{Contact, ContactModel, Finger, Fingertip, Grasp, Joint, JointKind, Object};
 use crate::placement::grasp::FingerPlace;
 use crate::placement::outline::OutlineAt;
@@ -37,6 +37,7 @@ const FINGER_KEYS: &[&str] = &[
     "tip",
     "place",
     "contact",
+    "snap",
 ];
 const PLACE_KEYS: &[&str] = &["at", "tip_angle", "tip_angle_deg"];
 const AT_KEYS: &[&str] = &["angle", "angle_deg", "s"];
@@ -50,6 +51,8 @@ const JOINT_KEYS: &[&str] = &[
     "com",
     "inertia",
     "torque_limit",
+    "limits",
+    "limits_deg",
 ];
 const TIP_KEYS: &[&str] = &[
     "offset",
@@ -71,6 +74,8 @@ pub(crate) struct Parsed {
     pub curvature_from_shape: Vec<bool>,
     /// Per finger: its `[finger.place]`, if any.
     pub places: Vec<Option<FingerPlace>>,
+    /// Per finger: `snap = true` (its posture is snapped onto the outline).
+    pub snaps: Vec<bool>,
     pub positions: HashMap<String, Position>,
     pub warnings: Vec<FileError>,
 }
@@ -182,17 +187,17 @@ impl Reader<'_> {
     /// An optional moment of inertia (kg·m² about the centre of mass), > 0.
     fn inertia(&mut self, t: &Table, key: &str) -> Res<Option<f64>> {
         let value = self.number(t, key)?;
-        match value {
-            Some(i) if !(i > 0.0) => Err(self.error(
-                &t.child(key),
-                t.get(key).and_then(span_of),
-                format!(
-                    "a moment of inertia must be > 0 kg m^2 (got {}); leave the key out for the default",
-                    Shown(i)
-                ),
-            )),
-            _ => Ok(value),
+        if let Some(i) = value {
+            self.in_range(t, key, Ranged::Inertia, i)?;
         }
+        Ok(value)
+    }
+
+    /// An error at `key` of `t` unless `value` is in the range of `what`
+    /// ([`ranges::check`], which [`super::GraspFile::set`] applies too).
+    fn in_range(&self, t: &Table, key: &str, what: Ranged, value: f64) -> Res<()> {
+        ranges::check(what, value)
+            .map_err(|reason| self.error(&t.child(key), t.get(key).and_then(span_of), reason))
     }
 
     fn required_number(&mut self, t: &Table, key: &str, why: &str) -> Res<f64> {
@@ -404,8 +409,10 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
     }
     let mut fingers = Vec::with_capacity(finger_tables.len());
     let mut places = Vec::with_capacity(finger_tables.len());
+    let mut snaps = Vec::with_capacity(finger_tables.len());
     for (k, ft) in finger_tables.iter().enumerate() {
         let (finger, place) = read_finger(&mut r, ft, k, &forces)?;
+        snaps.push(read_snap(&r, ft, place.is_some())?);
         places.push(place);
         if let Some(other) = fingers.iter().position(|f: &Finger| f.name == finger.name) {
             return Err(r.error(
@@ -441,6 +448,7 @@ pub(crate) fn parse_document(text: &str, origin: &str) -> Res<Parsed> {
         pose_defaulted,
         curvature_from_shape,
         places,
+        snaps,
         positions: r.positions,
         warnings: r.warnings,
     })
@@ -503,13 +511,7 @@ fn read_forces(r: &mut Reader, top: &Table) -> Res<ForcesMode> {
             let grip = grip.ok_or_else(|| {
                 r.missing(&t, "grip", " (the squeezing force in N, required when forces.mode = \"balance\")")
             })?;
-            if grip < 0.0 {
-                return Err(r.error(
-                    &t.child("grip"),
-                    t.get("grip").and_then(span_of),
-                    format!("the grip must be >= 0 N (got {})", Shown(grip)),
-                ));
-            }
+            r.in_range(&t, "grip", Ranged::Grip, grip)?;
             Ok(ForcesMode::Balance { grip })
         }
         Some(other) => Err(r.error(
@@ -627,6 +629,33 @@ fn read_finger(
     Ok((finger, place))
 }
 
+/// `snap = true | false` (default false): snap the finger's posture onto the outline
+/// ([`crate::placement::snap`]); needs the outline, and a finger that is not placed.
+fn read_snap(r: &Reader, ft: &Table, placed: bool) -> Res<bool> {
+    let Some(v) = ft.get("snap") else {
+        return Ok(false);
+    };
+    let key = ft.child("snap");
+    let Node::Bool(snap) = v.get_ref() else {
+        return Err(r.wrong_type(&key, v, "a boolean (`snap = true`)"));
+    };
+    if *snap && !r.has_shape {
+        return Err(r.error(
+            &key,
+            span_of(v),
+            "`snap = true` moves the finger's contact onto the object's outline: add `[object.shape]` (and `object.pose`), or remove it",
+        ));
+    }
+    if *snap && placed {
+        return Err(r.error(
+            &key,
+            span_of(v),
+            "this finger is placed (`[finger.place]`): its posture is solved on the outline already; remove `snap`",
+        ));
+    }
+    Ok(*snap)
+}
+
 /// `[finger.place]`: where on the outline the finger touches, and θ_k if given. Needs the
 /// object's outline.
 fn read_place(r: &mut Reader, pt: &Table) -> Res<FingerPlace> {
@@ -658,16 +687,9 @@ fn read_place(r: &mut Reader, pt: &Table) -> Res<FingerPlace> {
             ))
         }
         (Some(phi), None) => OutlineAt::Angle(phi),
-        (None, Some(s)) if (0.0..1.0).contains(&s) => OutlineAt::S(s),
         (None, Some(s)) => {
-            return Err(r.error(
-                &at.child("s"),
-                at.get("s").and_then(span_of),
-                format!(
-                    "s is the fraction of the perimeter counter-clockwise from the outline's start point and must be in [0, 1), got {}",
-                    Shown(s)
-                ),
-            ))
+            r.in_range(&at, "s", Ranged::PlaceS, s)?;
+            OutlineAt::S(s)
         }
         (None, None) => {
             return Err(r.error(
@@ -767,36 +789,62 @@ fn read_joint(
                 " (the joint's spring stiffness; needed because the finger gives no full `stiffness` matrix)",
             ))
         }
-        Some(s) if !has_full && s <= 0.0 => {
-            return Err(r.error(
-                &jt.child("stiffness"),
-                jt.get("stiffness").and_then(span_of),
-                format!("a joint stiffness must be > 0 (got {})", Shown(s)),
-            ))
-        }
+        Some(s) if !has_full => r.in_range(jt, "stiffness", Ranged::JointStiffness, s)?,
         _ => {}
     }
     let mass = r.number(jt, "mass")?.unwrap_or(0.0);
     let com = r.vector2(jt, "com")?.unwrap_or_else(Vector2::zeros);
     let torque_limit = r.number(jt, "torque_limit")?;
     if let Some(l) = torque_limit {
-        if !(l > 0.0) {
-            return Err(r.error(
-                &jt.child("torque_limit"),
-                jt.get("torque_limit").and_then(span_of),
-                format!(
-                    "a torque limit must be > 0 (N m revolute, N prismatic; got {})",
-                    Shown(l)
-                ),
-            ));
-        }
+        r.in_range(jt, "torque_limit", Ranged::TorqueLimit, l)?;
     }
     let mut joint = Joint::new(kind, offset, position);
     joint.mass = mass;
     joint.com = com;
     joint.inertia = r.inertia(jt, "inertia")?;
     joint.torque_limit = torque_limit;
+    joint.limits = read_limits(r, jt, kind)?;
     Ok((joint, stiffness))
+}
+
+/// `limits = [lower, upper]` (rad or m) or, for a revolute joint, `limits_deg`: finite,
+/// lower < upper ([`ranges::check_limits`]).
+fn read_limits(r: &mut Reader, jt: &Table, kind: JointKind) -> Res<Option<[f64; 2]>> {
+    let (key, deg) = match (jt.has("limits"), jt.has("limits_deg")) {
+        (true, true) => {
+            return Err(r.error(
+                &jt.child("limits_deg"),
+                jt.get("limits_deg").and_then(span_of),
+                "give either `limits` (rad or m) or `limits_deg` (degrees), not both",
+            ))
+        }
+        (true, false) => ("limits", false),
+        (false, true) => ("limits_deg", true),
+        (false, false) => return Ok(None),
+    };
+    if deg && kind == JointKind::Prismatic {
+        return Err(r.error(
+            &jt.child(key),
+            jt.get(key).and_then(span_of),
+            "a prismatic joint's limits are lengths in m: give `limits`, not `limits_deg`",
+        ));
+    }
+    let Some(v) = r.vector2(jt, key)? else {
+        return Ok(None);
+    };
+    let (lower, upper) = if deg {
+        (v.x.to_radians(), v.y.to_radians())
+    } else {
+        (v.x, v.y)
+    };
+    let unit = match (kind, deg) {
+        (JointKind::Prismatic, _) => "m",
+        (JointKind::Revolute, true) => "deg",
+        (JointKind::Revolute, false) => "rad",
+    };
+    ranges::check_limits(v.x, v.y, unit)
+        .map_err(|reason| r.error(&jt.child(key), jt.get(key).and_then(span_of), reason))?;
+    Ok(Some([lower, upper]))
 }
 
 /// The tip; of a placed finger (`place`), a round tip's `contact_angle` is the initial

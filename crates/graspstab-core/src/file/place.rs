@@ -171,14 +171,16 @@ impl GraspFile {
 
     /// A placement error at the key it is about: `finger[k].place.at.*` for a position
     /// that is not a point of the outline, `finger[k].place.tip_angle` for a tip angle
-    /// on a frame tip, else `finger[k].place`.
+    /// on a frame tip, `finger[k].joint[l].limits` (or `_deg`) for no posture within the
+    /// joint limits, else `finger[k].place`.
     fn placement_error(&self, e: &PlacementError) -> FileError {
         let finger = match e {
             PlacementError::Unreachable { finger, .. }
             | PlacementError::NonFinite { finger, .. }
             | PlacementError::OutOfRange { finger, .. }
             | PlacementError::Outline { finger, .. }
-            | PlacementError::NoTipAngle { finger } => Some(finger.as_str()),
+            | PlacementError::NoTipAngle { finger }
+            | PlacementError::JointLimits { finger, .. } => Some(finger.as_str()),
             _ => None,
         };
         let k = finger.and_then(|name| self.grasp.fingers.iter().position(|f| f.name == name));
@@ -186,6 +188,15 @@ impl GraspFile {
             (Some(k), PlacementError::Outline { .. }) => self.at_key(k),
             (Some(k), PlacementError::NoTipAngle { .. }) => {
                 format!("finger[{}].place.tip_angle", k + 1)
+            }
+            (Some(k), PlacementError::JointLimits { joint, .. }) => {
+                let limits = format!("finger[{}].joint[{joint}].limits", k + 1);
+                let deg = format!("{limits}_deg");
+                if self.positions.contains_key(&deg) {
+                    deg
+                } else {
+                    limits
+                }
             }
             (Some(k), _) => format!("finger[{}].place", k + 1),
             (None, _) => String::new(),

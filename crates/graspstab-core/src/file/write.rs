@@ -92,7 +92,10 @@ impl GraspFile {
                 Some((place, guess))
             })
             .collect();
-        write_grasp(&self.grasp, self.forces, &placed)
+        let snaps: Vec<bool> = (0..self.grasp.fingers.len())
+            .map(|k| self.is_snapped(k))
+            .collect();
+        write_grasp(&self.grasp, self.forces, &placed, &snaps)
     }
 
     /// The explicit file of this grasp (what `graspstab place` writes): every placed
@@ -138,11 +141,12 @@ type Placed<'a> = (FingerPlace, &'a Finger);
 /// assert_eq!(file.grasp.object, grasp.object);
 /// ```
 pub fn grasp_to_toml(g: &Grasp, forces: ForcesMode) -> String {
-    write_grasp(g, forces, &[])
+    write_grasp(g, forces, &[], &[])
 }
 
-/// The file of `g`; `placed[k]`, when given, writes finger k as placed.
-fn write_grasp(g: &Grasp, forces: ForcesMode, placed: &[Option<Placed>]) -> String {
+/// The file of `g`; `placed[k]`, when given, writes finger k as placed, and `snaps[k]`
+/// with `snap = true`.
+fn write_grasp(g: &Grasp, forces: ForcesMode, placed: &[Option<Placed>], snaps: &[bool]) -> String {
     let mut out = String::new();
     // Writing to a String cannot fail: the results of writeln! are ignored below.
     let _ = writeln!(
@@ -175,17 +179,28 @@ fn write_grasp(g: &Grasp, forces: ForcesMode, placed: &[Option<Placed>]) -> Stri
         }
     }
     for (k, f) in g.fingers.iter().enumerate() {
-        write_finger(&mut out, f, forces, placed.get(k).copied().flatten());
+        let snap = snaps.get(k).copied().unwrap_or(false);
+        write_finger(&mut out, f, forces, placed.get(k).copied().flatten(), snap);
     }
     out
 }
 
 /// Finger `f`; when `placed`, with its `[finger.place]`, the guesses' joint positions and
-/// contact angle and no `object_curvature`.
-fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode, placed: Option<Placed>) {
+/// contact angle and no `object_curvature`; with `snap = true` when `snap` (its positions
+/// are the snapped ones, so reading it back snaps by nothing).
+fn write_finger(
+    out: &mut String,
+    f: &Finger,
+    forces: ForcesMode,
+    placed: Option<Placed>,
+    snap: bool,
+) {
     let _ = writeln!(out, "\n[[finger]]");
     let _ = writeln!(out, "name = {}", string(&f.name));
     let _ = writeln!(out, "base = {}", pose(&f.base));
+    if snap {
+        let _ = writeln!(out, "snap = true");
+    }
     let diagonal = f.has_diagonal_stiffness();
     if !diagonal {
         let rows: Vec<String> = f
@@ -218,6 +233,9 @@ fn write_finger(out: &mut String, f: &Finger, forces: ForcesMode, placed: Option
         }
         if let Some(l) = j.torque_limit {
             let _ = writeln!(out, "  torque_limit = {}", num(l));
+        }
+        if let Some([lower, upper]) = j.limits {
+            let _ = writeln!(out, "  limits = {}", vec2(lower, upper));
         }
     }
     let _ = writeln!(out, "\n  [finger.tip]");

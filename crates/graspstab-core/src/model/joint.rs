@@ -89,7 +89,44 @@ pub struct Joint {
     /// Optional limit τ_max > 0 of the spring torque |τ_s| (N·m revolute, N prismatic):
     /// a constraint of the force optimiser, not part of the stability analysis.
     pub torque_limit: Option<f64>,
+    /// Optional joint limits `[lower, upper]` (rad revolute, m prismatic; finite, lower <
+    /// upper), file key `finger[k].joint[l].limits` (or `limits_deg`). Not part of the
+    /// stability analysis: a placement picks the nearest posture within them, the planner
+    /// rejects candidates outside them (`joint_limit`), and `graspstab check` warns about a
+    /// position at or past one ([`Joint::limit_state`]).
+    pub limits: Option<[f64; 2]>,
 }
+
+/// Where a joint's position stands against its [`Joint::limits`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LimitState {
+    /// Strictly between the limits (farther than the tolerance from both).
+    Within,
+    /// At the lower limit, within the tolerance.
+    AtLower,
+    /// At the upper limit, within the tolerance.
+    AtUpper,
+    /// Below the lower limit by more than the tolerance.
+    BelowLower,
+    /// Above the upper limit by more than the tolerance.
+    AboveUpper,
+}
+
+impl LimitState {
+    /// At or past a limit.
+    pub fn is_at_or_past(self) -> bool {
+        self != LimitState::Within
+    }
+
+    /// Past a limit (by more than the tolerance).
+    pub fn is_past(self) -> bool {
+        matches!(self, LimitState::BelowLower | LimitState::AboveUpper)
+    }
+}
+
+/// A position within this fraction of the limits' span (upper − lower) of a limit is at
+/// it ([`Joint::limit_state`]): round-off of a position solved or typed at the limit.
+pub const LIMIT_TOLERANCE: f64 = 1e-9;
 
 impl Joint {
     /// A massless joint.
@@ -102,7 +139,39 @@ impl Joint {
             com: Vector2::zeros(),
             inertia: None,
             torque_limit: None,
+            limits: None,
         }
+    }
+
+    /// Where `position` stands against the joint's limits (`None` without limits), a
+    /// position within [`LIMIT_TOLERANCE`] · (upper − lower) of a limit counting as at it.
+    /// A revolute position is compared as it is, not modulo 2π: the limits of a joint are
+    /// about its actual travel.
+    ///
+    /// ```
+    /// use graspstab_core::model::{Joint, JointKind, LimitState};
+    /// use graspstab_core::se2::Pose;
+    /// let mut j = Joint::new(JointKind::Revolute, Pose::identity(), 0.5);
+    /// assert_eq!(j.limit_state(0.5), None);
+    /// j.limits = Some([-1.0, 1.0]);
+    /// assert_eq!(j.limit_state(0.5), Some(LimitState::Within));
+    /// assert_eq!(j.limit_state(1.0), Some(LimitState::AtUpper));
+    /// assert_eq!(j.limit_state(-1.5), Some(LimitState::BelowLower));
+    /// ```
+    pub fn limit_state(&self, position: f64) -> Option<LimitState> {
+        let [lower, upper] = self.limits?;
+        let tol = LIMIT_TOLERANCE * (upper - lower);
+        Some(if position < lower - tol {
+            LimitState::BelowLower
+        } else if position > upper + tol {
+            LimitState::AboveUpper
+        } else if position <= lower + tol {
+            LimitState::AtLower
+        } else if position >= upper - tol {
+            LimitState::AtUpper
+        } else {
+            LimitState::Within
+        })
     }
 
     /// The same joint with a link mass and centre of mass (in the link frame).

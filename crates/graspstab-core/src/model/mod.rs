@@ -11,4 +11,4 @@ mod joint;
 pub use contact::{Contact, ContactModel, Fingertip};
 pub use finger::Finger;
 pub use grasp::{Grasp, Object};
-pub use joint::{Joint, JointKind};
+pub use joint::{Joint, JointKind, LimitState, LIMIT_TOLERANCE};

@@ -36,6 +36,22 @@ pub enum PlacementError {
         /// What is wrong.
         what: String,
     },
+    /// Postures touch the target, but none found has every joint within its
+    /// [`crate::model::Joint::limits`]: the nearest of them has joint `joint` at
+    /// `position`, outside `[lower, upper]`.
+    #[error("finger '{finger}' cannot reach its placement within its joint limits: the nearest posture found that touches it has joint[{joint}] at {position:.6} (rad or m), outside its limits [{lower}, {upper}]")]
+    JointLimits {
+        /// Finger name.
+        finger: String,
+        /// The joint outside its limits, 1-based.
+        joint: usize,
+        /// Its position in that posture (rad or m).
+        position: f64,
+        /// Its lower limit.
+        lower: f64,
+        /// Its upper limit.
+        upper: f64,
+    },
     /// `at` names no point of the outline a finger can touch.
     #[error("finger '{finger}': place.at: {source}")]
     Outline {

@@ -17,6 +17,14 @@
 //! the closure to the nearest posture (Newton on the KKT conditions); candidates nearer
 //! by less than 1e-9 (relative) than an earlier one do not replace it.
 //!
+//! Joint limits ([`crate::model::Joint::limits`]): a posture with a joint outside its
+//! limits is no candidate (a revolute joint is first turned by the fewest whole turns that
+//! bring it inside, where some do), so the nearest posture within the limits is taken;
+//! when postures touch but none found is within them, the error
+//! ([`PlacementError::JointLimits`]) names the joint of the nearest. The local solves do
+//! not know the limits: a redundant finger's slide to the nearest posture can leave them
+//! where a posture within them exists on the same branch, which the other starts may miss.
+//!
 //! A multi-start search cannot prove that no posture is nearer. Of 4000 seeded random
 //! fingers (2-5 joints, guesses near a solution or anywhere), one, a five-joint finger
 //! whose guesses were about 2 rad from every posture, had a nearer posture that the 32
@@ -68,6 +76,7 @@ pub mod grasp;
 mod kinematics;
 mod local;
 pub mod outline;
+pub mod snap;
 
 use nalgebra::{UnitComplex, Vector2};
 
@@ -210,6 +219,9 @@ impl Placer {
 
         let mut best_metric = f64::INFINITY;
         let mut closest = f64::INFINITY;
+        // The nearest posture that touches but leaves a joint's limits: (metric, joint,
+        // position).
+        let mut limited: Option<(f64, usize, f64)> = None;
         for start in 0..self.options.starts.max(1) {
             for i in 0..m {
                 // Start 0 is the guess itself; start k is frac(½ + k·α_i) mapped to
@@ -234,12 +246,28 @@ impl Placer {
                 }
             }
             let metric = local::norm_squared(&self.z[..m]);
+            if let Err((l, q)) = into_limits(&problem, &mut self.z[..m]) {
+                if limited.is_none_or(|(nearest, ..)| metric < nearest) {
+                    limited = Some((metric, l, q));
+                }
+                continue;
+            }
             if !best_metric.is_finite() || metric < best_metric - 1e-9 * (1.0 + best_metric) {
                 best_metric = metric;
                 self.best.copy_from_slice(&self.z[..m]);
             }
         }
         if !best_metric.is_finite() {
+            if let Some((_, l, position)) = limited {
+                let [lower, upper] = finger.joints[l].limits.unwrap_or([f64::NAN; 2]);
+                return Err(PlacementError::JointLimits {
+                    finger: finger.name.clone(),
+                    joint: l + 1,
+                    position,
+                    lower,
+                    upper,
+                });
+            }
             return Err(PlacementError::Unreachable {
                 finger: finger.name.clone(),
                 distance: closest,
@@ -347,6 +375,31 @@ fn problem_of<'a>(
         size: target.size,
         free_tip,
     })
+}
+
+/// Puts a solution `z` (wrapped differences from the guesses) within the joints'
+/// [`crate::model::Joint::limits`]: a revolute joint outside them is turned by the fewest
+/// whole turns that bring it inside, when some do. `Err((l, q))`: joint `l` (0-based) is
+/// outside its limits at position `q` whatever the turn.
+fn into_limits(problem: &Problem, z: &mut [f64]) -> Result<(), (usize, f64)> {
+    use std::f64::consts::TAU;
+    for (l, joint) in problem.finger.joints.iter().enumerate() {
+        let Some([lower, upper]) = joint.limits else {
+            continue;
+        };
+        let q = problem.value(l, z[l]);
+        let turns = match problem.kind(l) {
+            Unknown::Revolute if q < lower => ((lower - q) / TAU).ceil(),
+            Unknown::Revolute if q > upper => ((upper - q) / TAU).floor(),
+            _ => 0.0,
+        };
+        let turned = q + turns * TAU;
+        if !(lower <= turned && turned <= upper) {
+            return Err((l, q));
+        }
+        z[l] += turns * TAU;
+    }
+    Ok(())
 }
 
 /// Wraps an angle into (−π, π].

@@ -13,7 +13,7 @@ use crate::model::{ContactModel, Finger, Grasp};
 use crate::placement::geometry::check_finger_outside;
 use crate::placement::grasp::{FingerPlace, PlacementRecord};
 use crate::placement::outline::OutlineAt;
-use crate::placement::Placer;
+use crate::placement::{PlacementError, Placer};
 
 /// Why a candidate is not a stable grasp, in the order the checks run: the first that
 /// fails is the candidate's reason.
@@ -38,11 +38,21 @@ pub enum Rejection {
     /// Balanced but not stable: a scaled eigenvalue of H or a finger's stability
     /// condition is not positive.
     Unstable,
+    /// Postures of a finger touch the point, but none within its joints'
+    /// [`crate::model::Joint::limits`] ([`PlacementError::JointLimits`]); checked with the
+    /// placement, right after `Unreachable`.
+    JointLimit,
+    /// A joint's spring torque |τ_s| (eq 41) at the balancing forces exceeds its
+    /// [`crate::model::Joint::torque_limit`]; checked once every finger presses, before
+    /// the friction cones.
+    Torque,
 }
 
 impl Rejection {
-    /// Every reason, in check order.
-    pub const ALL: [Rejection; 7] = [
+    /// Every reason: the first seven in check order, then the ones added since
+    /// (`joint_limit`, `torque`; see each for where it is checked), appended so that the
+    /// indices of the others stay what they were.
+    pub const ALL: [Rejection; 9] = [
         Rejection::Unreachable,
         Rejection::Penetration,
         Rejection::FingerCollision,
@@ -50,17 +60,22 @@ impl Rejection {
         Rejection::NotAnalysable,
         Rejection::OutsideFrictionCone,
         Rejection::Unstable,
+        Rejection::JointLimit,
+        Rejection::Torque,
     ];
 
     /// Its machine-readable code: `unreachable`, `penetration`, `finger_collision`,
-    /// `no_balancing_forces`, `not_analysable`, `outside_friction_cone`, `unstable`.
+    /// `no_balancing_forces`, `not_analysable`, `outside_friction_cone`, `unstable`,
+    /// `joint_limit`, `torque`.
     pub fn code(&self) -> &'static str {
         match self {
             Rejection::Unreachable => "unreachable",
+            Rejection::JointLimit => "joint_limit",
             Rejection::Penetration => "penetration",
             Rejection::FingerCollision => "finger_collision",
             Rejection::NoBalancingForces => "no_balancing_forces",
             Rejection::NotAnalysable => "not_analysable",
+            Rejection::Torque => "torque",
             Rejection::OutsideFrictionCone => "outside_friction_cone",
             Rejection::Unstable => "unstable",
         }
@@ -173,7 +188,7 @@ impl Workspace {
             .evaluator
             .evaluate(&self.grasp)
             .map_err(|_| Rejection::NotAnalysable)?;
-        verdict(analysis)?;
+        verdict(analysis, &self.grasp)?;
         Ok(analysis.margin())
     }
 
@@ -200,10 +215,12 @@ impl Workspace {
             let guess = &planner.template.fingers[k];
             let finger = &mut self.grasp.fingers[k];
             let record = &mut self.records[k];
-            let solve = |placer: &mut Placer, finger: &mut Finger, record: &mut _| {
-                placer
-                    .place_finger(guess, &planner.shape, &pose, &place, finger, record)
-                    .is_ok()
+            let solve = |placer: &mut Placer, finger: &mut Finger, record: &mut _| match placer
+                .place_finger(guess, &planner.shape, &pose, &place, finger, record)
+            {
+                Ok(()) => Ok(()),
+                Err(PlacementError::JointLimits { .. }) => Err(Rejection::JointLimit),
+                Err(_) => Err(Rejection::Unreachable),
             };
             let (placed, outside) = match grid.and_then(|(g, digits)| g.entry(k, digits)) {
                 Some(cell) => {
@@ -211,7 +228,7 @@ impl Workspace {
                         Some(entry) => entry,
                         None => cell.get_or_init(|| {
                             let placed = solve(&mut self.placer, finger, record);
-                            let outside = placed
+                            let outside = placed.is_ok()
                                 && check_finger_outside(&planner.shape, &pose, finger).is_ok();
                             Entry::of(placed, outside, finger, record)
                         }),
@@ -221,9 +238,7 @@ impl Workspace {
                 }
                 None => (solve(&mut self.placer, finger, record), None),
             };
-            if !placed {
-                return Err(Rejection::Unreachable);
-            }
+            placed?;
             self.outside.push(outside);
         }
         for (finger, outside) in self.grasp.fingers.iter().zip(&self.outside) {
@@ -308,17 +323,40 @@ fn set_at(place: &mut Option<FingerPlace>, at: OutlineAt) {
     }
 }
 
-/// The rejection of an analysed grasp's verdict, if any.
-fn verdict(analysis: &GraspAnalysis) -> Result<(), Rejection> {
-    if analysis.stable() {
-        return Ok(());
-    }
+/// The rejection of an analysed grasp, if any: its verdict's, or a joint torque past its
+/// limit (checked after the fingers press, before the friction cones).
+fn verdict(analysis: &GraspAnalysis, grasp: &Grasp) -> Result<(), Rejection> {
     let has = |f: fn(&Reason) -> bool| analysis.reasons.iter().any(f);
     if has(|r| matches!(r, Reason::FingerPulls { .. } | Reason::NoNormalForce { .. })) {
-        Err(Rejection::NoBalancingForces)
+        return Err(Rejection::NoBalancingForces);
+    }
+    if torque_past_limit(analysis, grasp) {
+        return Err(Rejection::Torque);
+    }
+    if analysis.stable() {
+        Ok(())
     } else if has(|r| matches!(r, Reason::OutsideFrictionCone { .. })) {
         Err(Rejection::OutsideFrictionCone)
     } else {
         Err(Rejection::Unstable)
     }
+}
+
+/// Whether some joint's spring torque |τ_s| (eq 41) exceeds its `torque_limit`.
+fn torque_past_limit(analysis: &GraspAnalysis, grasp: &Grasp) -> bool {
+    grasp
+        .fingers
+        .iter()
+        .zip(&analysis.fingers)
+        .any(|(finger, fa)| {
+            finger
+                .joints
+                .iter()
+                .zip(fa.joint_torques.iter())
+                .any(|(joint, tau)| {
+                    joint
+                        .torque_limit
+                        .is_some_and(|limit| !(tau.abs() <= limit))
+                })
+        })
 }

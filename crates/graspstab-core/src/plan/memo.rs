@@ -14,15 +14,15 @@
 use std::sync::OnceLock;
 
 use super::space::ParamKind;
-use super::{Planner, SamplingKind};
+use super::{Planner, Rejection, SamplingKind};
 use crate::model::{Finger, Fingertip};
 use crate::placement::grasp::PlacementRecord;
 
 /// What one finger at one place gave.
 #[derive(Clone, Debug)]
 pub(crate) struct Entry {
-    /// `false`: the finger cannot be placed there.
-    pub(crate) placed: bool,
+    /// `Err`: the finger cannot be placed there, and why.
+    pub(crate) placed: Result<(), Rejection>,
     /// Placed, and no link or disc enters the object.
     pub(crate) outside: bool,
     joint_positions: Vec<f64>,
@@ -34,7 +34,7 @@ pub(crate) struct Entry {
 impl Entry {
     /// The state of `finger` as solved (`placed`), with its outside check and record.
     pub(crate) fn of(
-        placed: bool,
+        placed: Result<(), Rejection>,
         outside: bool,
         finger: &Finger,
         record: &Option<PlacementRecord>,
@@ -54,7 +54,7 @@ impl Entry {
 
     /// Writes the solved state into `finger` and `record` (nothing when not placed).
     pub(crate) fn restore(&self, finger: &mut Finger, record: &mut Option<PlacementRecord>) {
-        if !self.placed {
+        if self.placed.is_err() {
             return;
         }
         for (joint, &q) in finger.joints.iter_mut().zip(&self.joint_positions) {

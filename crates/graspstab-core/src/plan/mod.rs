@@ -10,15 +10,18 @@
 //! low-discrepancy sequence) goes through, in this order, the first failure being its [`Rejection`]:
 //!
 //! 1. placement of every placed finger from the template's guesses
-//!    ([`crate::placement::Placer::place_grasp`]): `unreachable`;
+//!    ([`crate::placement::Placer::place_grasp`]): `unreachable`, or `joint_limit` when
+//!    postures touch but none within the joints' `limits`;
 //! 2. links and fingertip discs outside the object
 //!    ([`crate::placement::geometry::check_finger_outside`]): `penetration`;
 //! 3. no two fingers overlapping ([`collision`]): `finger_collision`;
 //! 4. the balance mode's forces with the candidate's grip ([`crate::forces::balance`],
 //!    Svinin eqs 12-13), every finger pressing: `no_balancing_forces`;
 //! 5. the analysis (G, H, eq 40): `not_analysable` when it cannot be made;
-//! 6. the friction cones of contacts with `friction`: `outside_friction_cone`;
-//! 7. the verdict: `unstable`.
+//! 6. every joint's spring torque |τ_s| (eq 41) within its `torque_limit` (checked once
+//!    every finger presses): `torque`;
+//! 7. the friction cones of contacts with `friction`: `outside_friction_cone`;
+//! 8. the verdict: `unstable`.
 //!
 //! A stable candidate gets its [`Metrics`]: the stability margin (the smallest eigenvalue
 //! of D H D, D = diag(1, 1, 1/L), [`crate::analysis::margin`]), the smallest finger
@@ -306,7 +309,7 @@ pub struct PlanResult {
     /// Each candidate's metrics ([`Metrics::NAN`] for a rejected one).
     pub metrics: Vec<Metrics>,
     /// The number of candidates rejected for each reason, indexed like [`Rejection::ALL`].
-    pub counts: [usize; 7],
+    pub counts: [usize; Rejection::ALL.len()],
     /// The best grasps, best first.
     pub top: Vec<PlannedGrasp>,
 }
@@ -764,7 +767,7 @@ impl Planner {
         rejections: Vec<Option<Rejection>>,
         metrics: Vec<Metrics>,
     ) -> PlanResult {
-        let mut counts = [0; 7];
+        let mut counts = [0; Rejection::ALL.len()];
         for r in rejections.iter().flatten() {
             counts[r.index()] += 1;
         }

@@ -165,6 +165,12 @@ class Joint(_Table):
     stiffness: diagonal entry of S_k (N·m/rad or N/m), > 0 (unless the finger gives a
         full ``stiffness`` matrix).
     mass: link mass m_kl (kg), default 0. com: link centre of mass in the link frame (m).
+    limits: ``(lower, upper)`` joint limits (rad, or m for prismatic), lower < upper; or
+        ``limits_deg`` in degrees. A placement picks the nearest posture within them, the
+        planner rejects candidates outside them (reason ``"joint_limit"``), and a position
+        at or past one is a warning of ``graspstab check``, not an error.
+    torque_limit: the largest spring torque |τ_s| (N·m, or N for prismatic), > 0: a
+        constraint of ``Grasp.optimize_forces`` and of the planner (reason ``"torque"``).
     Further keys of the file format (e.g. ``position_deg``) pass through as keywords.
     """
 
@@ -177,10 +183,20 @@ class Joint(_Table):
         stiffness: Optional[float] = None,
         mass: Optional[float] = None,
         com: Optional[Sequence[float]] = None,
+        limits: Optional[Sequence[float]] = None,
+        torque_limit: Optional[float] = None,
         **extra: Any,
     ) -> None:
         self._keys = dict(
-            type=type, offset=_pose(offset), position=position, stiffness=stiffness, mass=mass, com=com, **extra
+            type=type,
+            offset=_pose(offset),
+            position=position,
+            stiffness=stiffness,
+            mass=mass,
+            com=com,
+            limits=None if limits is None else list(limits),
+            torque_limit=torque_limit,
+            **extra,
         )
 
 

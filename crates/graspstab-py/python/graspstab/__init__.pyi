@@ -95,7 +95,8 @@ class Pose:
 PoseLike = Union[Pose, Mapping[str, float], Sequence[float]]
 
 class Joint:
-    """A `[[finger.joint]]` table: type, position (rad or m), offset, stiffness, mass, com."""
+    """A `[[finger.joint]]` table: type, position (rad or m), offset, stiffness, mass, com,
+    limits (lower, upper), torque_limit."""
 
     def __init__(
         self,
@@ -106,6 +107,8 @@ class Joint:
         stiffness: Optional[float] = ...,
         mass: Optional[float] = ...,
         com: Optional[Sequence[float]] = ...,
+        limits: Optional[Sequence[float]] = ...,
+        torque_limit: Optional[float] = ...,
         **extra: Any,
     ) -> None: ...
 
