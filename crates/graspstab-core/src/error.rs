@@ -208,6 +208,21 @@ pub enum GraspError {
         /// Why, and what to do instead.
         reason: String,
     },
+    /// A spatial contact whose relative curvature K_o + I/r (spatial-model §1.4) is not
+    /// positive definite: a line or area contact, outside the point-contact model.
+    #[error("finger '{finger}': the relative curvature K_o + I/r at the contact is not positive definite (smallest eigenvalue {eigenvalue:e} 1/m): a line or area contact, outside the point-contact model")]
+    RelativeCurvature {
+        /// Finger name.
+        finger: String,
+        /// The smallest eigenvalue of K_o + I/r (1/m).
+        eigenvalue: f64,
+    },
+    /// A spatial finger whose joints cannot move its contact point in any direction.
+    #[error("finger '{finger}': no joint moves the contact point (the joint Jacobian at the contact is zero); the finger cannot follow any direction")]
+    FingerCannotMove {
+        /// Finger name.
+        finger: String,
+    },
     /// Any other invalid input to a computation (shapes, counts).
     #[error("{0}")]
     Invalid(String),

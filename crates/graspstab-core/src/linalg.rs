@@ -77,6 +77,25 @@ pub(crate) fn pseudo_inverse(a: &DMatrix<f64>, relative_cut: f64) -> (DMatrix<f6
 /// [`pseudo_inverse`] of a matrix with at least as many rows as columns.
 fn square_pseudo_inverse(a: &DMatrix<f64>, relative_cut: f64) -> (DMatrix<f64>, usize) {
     // a = U Σ Vᵀ with U Σ = a V: orthogonalise the columns of a by rotations from the right.
+    let (sigma, u, v) = jacobi_svd(a);
+    let largest = sigma.iter().copied().fold(0.0, f64::max);
+    let cut = relative_cut * largest;
+    let mut pinv = DMatrix::zeros(a.ncols(), a.nrows());
+    let mut rank = 0;
+    for (k, &s) in sigma.iter().enumerate() {
+        if s > cut && s > 0.0 {
+            rank += 1;
+            // V_k σ_k⁻¹ U_kᵀ with U_k = u_k / σ_k.
+            pinv += v.column(k) * u.column(k).transpose() / (s * s);
+        }
+    }
+    (pinv, rank)
+}
+
+/// One-sided (Hestenes) Jacobi SVD of any `a` (m×q): the singular values σ_k (q of them,
+/// unsorted; zero for the null space when q > m), `a V` (its columns are σ_k u_k) and the
+/// orthogonal V (q×q). Columns of V with σ_k at or below a cut span the null space of `a`.
+pub(crate) fn jacobi_svd(a: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>, DMatrix<f64>) {
     let q = a.ncols();
     let mut u = a.clone();
     let mut v = DMatrix::<f64>::identity(q, q);
@@ -100,19 +119,8 @@ fn square_pseudo_inverse(a: &DMatrix<f64>, relative_cut: f64) -> (DMatrix<f64>, 
             break;
         }
     }
-    let sigma: Vec<f64> = (0..q).map(|k| u.column(k).norm()).collect();
-    let largest = sigma.iter().copied().fold(0.0, f64::max);
-    let cut = relative_cut * largest;
-    let mut pinv = DMatrix::zeros(q, a.nrows());
-    let mut rank = 0;
-    for (k, &s) in sigma.iter().enumerate() {
-        if s > cut && s > 0.0 {
-            rank += 1;
-            // V_k σ_k⁻¹ U_kᵀ with U_k = u_k / σ_k.
-            pinv += v.column(k) * u.column(k).transpose() / (s * s);
-        }
-    }
-    (pinv, rank)
+    let sigma = (0..q).map(|k| u.column(k).norm()).collect();
+    (sigma, u, v)
 }
 
 /// The Jacobi rotation (c, s) that zeroes the off-diagonal `off` of the symmetric 2×2

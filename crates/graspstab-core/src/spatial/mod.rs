@@ -8,6 +8,10 @@
 //! | module | what lives there |
 //! |---|---|
 //! | [`model`] | the spatial grasp as data: object (with an optional solid shape), fingers of URDF-style joints, sphere fingertips, contacts |
+//! | [`se3`] | the chart (1.1), exp and the left Jacobian of SO(3) with stable coefficients, generic over dual numbers |
+//! | [`surface`] | sphere, ellipsoid, cylinder side: normal, shape operator K_o (1.3), nearest point; the contact patch |
+//! | [`analysis`] | G, H = H_go + Σ H_k (1.6)-(1.8), feasible/blocked/neutral directions, the verdict |
+//! | [`why`] | the margin split into object gravity and, per finger, springs, link gravity, contact force (finger / object side), curvature, rolling |
 //! | [`result`] | what an analysis returns: G (6), H (6×6), feasible and blocked directions, neutral directions, per-finger results, the verdict's reasons |
 //!
 //! Displacement chart (the contract): ε = (x, y, z, θ_x, θ_y, θ_z) in the initial object
@@ -15,9 +19,18 @@
 //! initial object frame, then rotate about the object origin by the rotation vector θ. On
 //! the plane (θ = θ_z e_z, z = 0) this is the planar chart `A_t(x, y) A_r(ζ)` (eq 2).
 
+// Equation numbers (1.1)-(1.8) and section numbers (§) are those of the design note of the
+// spatial model, summarised in docs/theory.md ("Spatial grasps").
+pub mod analysis;
+pub(crate) mod finger;
 pub mod model;
 pub mod result;
+pub mod se3;
+pub mod surface;
+pub mod why;
 
+pub use analysis::{analyse, validate, SpatialEvaluator, CHART};
+pub use finger::{object_gravity, SPATIAL_RANK_TOLERANCE};
 pub use model::{
     ObjectCurvature, SolidShape, SpatialContact, SpatialFinger, SpatialGrasp, SpatialJoint,
     SpatialObject, SphereTip,

@@ -1,0 +1,717 @@
+//! One spatial finger as a constrained system (the spatial model, §1.2–1.6): its kinematics,
+//! energy (1.2), closure (1.4) and no-slip Pfaffian (1.5), written once generic over the
+//! scalar type ([`Real`]) and differentiated exactly by dual numbers, and the reduction
+//! (1.8) of its Lagrangian Hessian onto the object displacement.
+//!
+//! Coordinates of finger k: z = (ε (6), q_d (n), s (2)), s the chart of the object's
+//! osculating quadric at the contact ([`ContactPatch::chart`]).
+//!
+//! * closure `c(z) = c_f(q) − g_o(ε)·(y(s) + r n(s))` (3, world frame), multiplier μ: the
+//!   normal force, `μ = −n nᵀ f_w` with f_w the object's force on the finger in the world
+//!   frame;
+//! * Pfaffian (rolling) `A(z) ż = T_wᵀ [v_f(x_c) − v_o(x_c)]` (2 rows, no ṡ column),
+//!   multiplier λ: the tangential force, `λ = −T_wᵀ f_w`;
+//! * `W = ∇²U + Σ μ_i ∇²c_i + sym(Σ λ_j ∂A_j/∂z)` (1.7), with `(∂A_j/∂z)[a, b] =
+//!   ∂A_{j,b}/∂z_a`.
+//!
+//! With these multipliers the finger is in equilibrium in q and s by construction
+//! (τ_s = Jᵀ f_w − τ_g), and G_k = (C_ε)ᵀ μ + (A_ε)ᵀ λ (envelope theorem).
+
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector2, Vector3, Vector6};
+use num_dual::{Derivative, Dual64};
+
+use super::se3::{axis_rotation, hat, left_jacobian, Frame, HyperDual64, Real};
+use super::surface::ContactPatch;
+use crate::error::{GraspError, Result};
+use crate::model::JointKind;
+
+/// Below this ratio of a singular value to the largest one, the column-equilibrated
+/// constraint Jacobian Y of a finger (closure and no-slip rows, joint and contact-parameter
+/// columns each scaled to unit norm, so the test does not depend on units) counts as
+/// rank-deficient: the object directions it cannot follow are blocked (the spatial model, §5.7),
+/// and no ill-conditioned inverse is ever formed. The planar `SINGULAR_CLOSURE`.
+pub const SPATIAL_RANK_TOLERANCE: f64 = 1e-10;
+
+/// A joint's constants.
+#[derive(Clone, Debug)]
+pub(crate) struct JointData {
+    pub kind: JointKind,
+    pub offset: Frame<f64>,
+    pub axis: Vector3<f64>,
+    pub position: f64,
+    pub mass: f64,
+    pub com: Vector3<f64>,
+}
+
+/// Which part of the Lagrangian a Hessian is taken of (for `why`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Part {
+    /// Everything.
+    All,
+    /// The links' weight (qq block).
+    LinkGravity,
+    /// μ · c_f(q): the contact force through the finger kinematics (qq block).
+    FingerContact,
+}
+
+/// One finger's constants at the configuration.
+#[derive(Clone, Debug)]
+pub(crate) struct FingerModel {
+    pub base: Frame<f64>,
+    pub joints: Vec<JointData>,
+    /// Tip centre in the last link frame.
+    pub tip_center: Vector3<f64>,
+    pub radius: f64,
+    pub patch: ContactPatch,
+    pub object: Frame<f64>,
+    pub gravity: Vector3<f64>,
+    pub rolling: bool,
+    /// The closure multiplier (world frame).
+    pub mu: Vector3<f64>,
+    /// The no-slip multiplier (in T_w).
+    pub lambda: Vector2<f64>,
+    /// Spring torques τ_s.
+    pub tau_s: DVector<f64>,
+    pub stiffness: DMatrix<f64>,
+}
+
+impl FingerModel {
+    pub fn n(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Number of coordinates m = 6 + n + 2.
+    pub fn m(&self) -> usize {
+        8 + self.joints.len()
+    }
+
+    /// Walks the chain at q = q⁰ + q_d; `visit(i, joint frame before its motion, link
+    /// frame)`; returns the last link frame.
+    fn walk<T: Real>(
+        &self,
+        q: &[T],
+        mut visit: impl FnMut(usize, &Frame<T>, &Frame<T>),
+    ) -> Frame<T> {
+        let mut frame = Frame {
+            rotation: self.base.rotation.map(T::c),
+            translation: self.base.translation.map(T::c),
+        };
+        for (i, j) in self.joints.iter().enumerate() {
+            let offset = Frame {
+                rotation: j.offset.rotation.map(T::c),
+                translation: j.offset.translation.map(T::c),
+            };
+            let pre = frame.compose(&offset);
+            let qi = T::c(j.position) + q[i];
+            let motion = match j.kind {
+                JointKind::Revolute => Frame {
+                    rotation: axis_rotation(&j.axis, qi),
+                    translation: Vector3::zeros(),
+                },
+                JointKind::Prismatic => Frame {
+                    rotation: Matrix3::identity(),
+                    translation: j.axis.map(T::c) * qi,
+                },
+            };
+            let link = pre.compose(&motion);
+            visit(i, &pre, &link);
+            frame = link;
+        }
+        frame
+    }
+
+    /// The object pose g_o(ε), the surface point y(s) and normal n(s) (object frame).
+    fn object_side<T: Real>(&self, z: &[T]) -> (Frame<T>, Vector3<T>, Vector3<T>) {
+        let x = Vector3::new(z[0], z[1], z[2]);
+        let theta = Vector3::new(z[3], z[4], z[5]);
+        let n = self.n();
+        let s = Vector2::new(z[6 + n], z[7 + n]);
+        let initial = Frame {
+            rotation: self.object.rotation.map(T::c),
+            translation: self.object.translation.map(T::c),
+        };
+        let g = super::se3::object_pose(&initial, &x, &theta);
+        let (y, normal) = self.patch.chart(&s);
+        (g, y, normal)
+    }
+
+    /// The closure c(z) (1.4).
+    pub fn closure<T: Real>(&self, z: &[T]) -> Vector3<T> {
+        let n = self.n();
+        let last = self.walk(&z[6..6 + n], |_, _, _| {});
+        let tip = last.point(&self.tip_center.map(T::c));
+        let (g, y, normal) = self.object_side(z);
+        tip - g.point(&(y + normal * T::c(self.radius)))
+    }
+
+    /// The finger's energy part of the Lagrangian in q: `τ_sᵀ q_d + ½ q_dᵀ S q_d`
+    /// (the spring energy about the configuration, eq 1.2 without its constant) minus the
+    /// links' weight, plus `μ · c_f(q)` — as selected by `part`.
+    fn q_lagrangian<T: Real>(&self, q: &[T], part: Part) -> T {
+        let mut u = T::zero();
+        let g = self.gravity.map(T::c);
+        let last = self.walk(q, |i, _, link| {
+            let j = &self.joints[i];
+            if j.mass != 0.0 && part != Part::FingerContact {
+                u -= g.dot(&link.point(&j.com.map(T::c))) * T::c(j.mass);
+            }
+        });
+        if part != Part::LinkGravity {
+            let tip = last.point(&self.tip_center.map(T::c));
+            u += tip.dot(&self.mu.map(T::c));
+        }
+        if part == Part::All {
+            let n = q.len();
+            for i in 0..n {
+                u += q[i] * T::c(self.tau_s[i]);
+                for k in 0..n {
+                    u += q[i] * q[k] * T::c(0.5 * self.stiffness[(i, k)]);
+                }
+            }
+        }
+        u
+    }
+
+    /// `−μ · g_o(ε)·w(s)`: the closure's object side times its multiplier.
+    fn object_lagrangian<T: Real>(&self, z: &[T]) -> T {
+        let (g, y, normal) = self.object_side(z);
+        -g.point(&(y + normal * T::c(self.radius)))
+            .dot(&self.mu.map(T::c))
+    }
+
+    /// `wᵀ A(z)` (1.5) into `out` (m entries).
+    fn pfaffian_row<T: Real>(&self, z: &[T], w: &Vector2<f64>, out: &mut [T]) {
+        let n = self.n();
+        let (g, y, normal) = self.object_side(z);
+        let xc = g.point(&y);
+        // T(s): the tangent basis at n(s) from the patch's t₁ (any smooth choice gives
+        // the same form on the admissible set, the spatial model, §1.5).
+        let t1c = self.patch.tangent.column(0).into_owned().map(T::c);
+        let t1 = (t1c - normal * normal.dot(&t1c)).normalize();
+        let t2 = normal.cross(&t1);
+        let tw = (g.rotation * t1) * T::c(w.x) + (g.rotation * t2) * T::c(w.y);
+        // Object side: v_o = R_bo ẋ + ω × (x_c − o_o), ω = R_bo J_l(θ) θ̇.
+        let rbo = self.object.rotation.map(T::c);
+        let theta = Vector3::new(z[3], z[4], z[5]);
+        let r = xc - g.translation;
+        let ex = -(rbo.transpose() * tw);
+        let eth = (hat(&r) * rbo * left_jacobian(&theta)).transpose() * tw;
+        for i in 0..3 {
+            out[i] = ex[i];
+            out[3 + i] = eth[i];
+        }
+        // Finger side: v_f = Σ J_i(x_c) q̇_i.
+        self.walk(&z[6..6 + n], |i, pre, _| {
+            let a = pre.rotation * self.joints[i].axis.map(T::c);
+            let col = match self.joints[i].kind {
+                JointKind::Revolute => a.cross(&(xc - pre.translation)),
+                JointKind::Prismatic => a,
+            };
+            out[6 + i] = tw.dot(&col);
+        });
+        out[6 + n] = T::zero();
+        out[7 + n] = T::zero();
+    }
+
+    /// The contact point x_c and the joint Jacobian J(x_c) (3×n), the tip-centre Jacobian
+    /// and the gravity torques τ_g = ∂U_g/∂q, all at the configuration.
+    pub fn statics(&self) -> (Vector3<f64>, DMatrix<f64>, DVector<f64>) {
+        let n = self.n();
+        let mut axes = Vec::with_capacity(n);
+        let mut coms = Vec::with_capacity(n);
+        let zeros = vec![0.0; n];
+        let last = self.walk(&zeros, |i, pre, link| {
+            axes.push((
+                self.joints[i].kind,
+                pre.rotation * self.joints[i].axis,
+                pre.translation,
+            ));
+            coms.push(link.point(&self.joints[i].com));
+        });
+        let tip = last.point(&self.tip_center);
+        let column = |i: usize, p: &Vector3<f64>| {
+            let (kind, a, o) = axes[i];
+            match kind {
+                JointKind::Revolute => a.cross(&(p - o)),
+                JointKind::Prismatic => a,
+            }
+        };
+        let direction = -(self.object.rotation * self.patch.normal);
+        let xc = tip + direction * self.radius;
+        let j = DMatrix::from_fn(3, n, |r, c| column(c, &xc)[r]);
+        let tau_g = DVector::from_fn(n, |i, _| {
+            (i..n)
+                .map(|l| -self.joints[l].mass * self.gravity.dot(&column(i, &coms[l])))
+                .sum()
+        });
+        (xc, j, tau_g)
+    }
+}
+
+/// The differentiated constraint system of one finger at z = 0.
+#[derive(Clone, Debug)]
+pub(crate) struct FingerSystem {
+    /// Constraint Jacobian (r × m): closure rows, then no-slip rows.
+    pub jacobian: DMatrix<f64>,
+    /// The Lagrangian Hessian W (m × m) (1.7).
+    pub hessian: DMatrix<f64>,
+    /// sym(Σ λ_j ∂A_j/∂z): the rolling term of W (m × m, zero for sliding).
+    pub rolling: DMatrix<f64>,
+}
+
+/// `f(z)` with coordinate `a` seeded by a dual unit.
+fn dual_point(m: usize, a: usize) -> Vec<Dual64> {
+    (0..m)
+        .map(|i| Dual64::new(0.0, if i == a { 1.0 } else { 0.0 }))
+        .collect()
+}
+
+/// `f(z)` with coordinates `a` (ε₁) and `b` (ε₂) seeded.
+fn hyper_point(m: usize, a: usize, b: usize) -> Vec<HyperDual64> {
+    (0..m)
+        .map(|i| {
+            let seed = [
+                if i == a { 1.0 } else { 0.0 },
+                if i == b { 1.0 } else { 0.0 },
+            ];
+            HyperDual64::new(
+                0.0,
+                Derivative::some(nalgebra::RowVector2::from(seed)),
+                Derivative::none(),
+            )
+        })
+        .collect()
+}
+
+impl FingerModel {
+    /// The Hessian of the q-part of the Lagrangian (n × n) by hyper-dual numbers.
+    pub fn q_hessian(&self, part: Part) -> DMatrix<f64> {
+        let n = self.n();
+        let mut h = DMatrix::zeros(n, n);
+        for a in 0..n {
+            for b in a..n {
+                let q = hyper_point(n, a, b);
+                let v = self
+                    .q_lagrangian(&q, part)
+                    .v2
+                    .unwrap_generic(nalgebra::U2, nalgebra::U2)[(0, 1)];
+                h[(a, b)] = v;
+                h[(b, a)] = v;
+            }
+        }
+        h
+    }
+
+    /// The Hessian of `−μ · g_o(ε)·w(s)` in (ε, s) (8 × 8, rows/columns ε then s).
+    pub fn object_hessian(&self) -> DMatrix<f64> {
+        let n = self.n();
+        let m = self.m();
+        let index = |i: usize| if i < 6 { i } else { i + n };
+        let mut h = DMatrix::zeros(8, 8);
+        for a in 0..8 {
+            for b in a..8 {
+                let z = hyper_point(m, index(a), index(b));
+                let v = self
+                    .object_lagrangian(&z)
+                    .v2
+                    .unwrap_generic(nalgebra::U2, nalgebra::U2)[(0, 1)];
+                h[(a, b)] = v;
+                h[(b, a)] = v;
+            }
+        }
+        h
+    }
+
+    /// The constraint Jacobian, the Lagrangian Hessian W and its rolling term, exact
+    /// (dual numbers). The q–(ε, s) block of ∇²U + μ∇²c is zero by structure (U depends
+    /// on q only, the closure is c_f(q) minus a function of (ε, s)).
+    pub fn system(&self) -> FingerSystem {
+        let n = self.n();
+        let m = self.m();
+        let rows = if self.rolling { 5 } else { 3 };
+        let mut jacobian = DMatrix::zeros(rows, m);
+        let mut rolling = DMatrix::zeros(m, m);
+        let mut row = vec![Dual64::from(0.0); m];
+        for a in 0..m {
+            let z = dual_point(m, a);
+            let c = self.closure(&z);
+            for r in 0..3 {
+                jacobian[(r, a)] = c[r].eps;
+            }
+            if self.rolling {
+                // Row a of Σ λ_j ∂A_j/∂z: ∂(λᵀA)_b/∂z_a.
+                self.pfaffian_row(&z, &self.lambda, &mut row);
+                for b in 0..m {
+                    rolling[(a, b)] = row[b].eps;
+                }
+            }
+        }
+        if self.rolling {
+            let zero = vec![0.0; m];
+            let mut a_row = vec![0.0; m];
+            for j in 0..2 {
+                let w = if j == 0 { Vector2::x() } else { Vector2::y() };
+                self.pfaffian_row(&zero, &w, &mut a_row);
+                for b in 0..m {
+                    jacobian[(3 + j, b)] = a_row[b];
+                }
+            }
+            rolling = (&rolling + rolling.transpose()) * 0.5;
+        }
+        let mut hessian = rolling.clone();
+        let hq = self.q_hessian(Part::All);
+        for a in 0..n {
+            for b in 0..n {
+                hessian[(6 + a, 6 + b)] += hq[(a, b)];
+            }
+        }
+        let ho = self.object_hessian();
+        let index = |i: usize| if i < 6 { i } else { i + n };
+        for a in 0..8 {
+            for b in 0..8 {
+                hessian[(index(a), index(b))] += ho[(a, b)];
+            }
+        }
+        FingerSystem {
+            jacobian,
+            hessian,
+            rolling,
+        }
+    }
+}
+
+/// The reduction (1.8) of one finger onto the object displacement.
+#[derive(Clone, Debug)]
+pub(crate) struct FingerReduction {
+    /// H_k on every ξ (6×6, symmetric); meaningful on the feasible subspace only.
+    pub stiffness: Matrix6<f64>,
+    /// G_k = Eᵀ (μ, λ).
+    pub wrench: Vector6<f64>,
+    /// Rows `U_⊥ᵀ E`: object directions the finger cannot follow are those not in their
+    /// null space.
+    pub blocked_rows: Vec<Vector6<f64>>,
+    /// The finger condition `Nᵀ W_yy N` in an orthonormal basis N of ker Y.
+    pub condition: DMatrix<f64>,
+    /// Its eigenvalues, ascending.
+    pub condition_eigenvalues: Vec<f64>,
+    /// The stationary internal motion ẏ = R ξ ((n+2) × 6): `−Y⁺E + N η*`.
+    pub response: DMatrix<f64>,
+}
+
+/// Reduces one finger's system: the bordered Schur complement (1.8) with Y's rank found
+/// by a column-equilibrated Jacobi SVD ([`SPATIAL_RANK_TOLERANCE`]).
+pub(crate) fn reduce(
+    sys: &FingerSystem,
+    multipliers: &DVector<f64>,
+    name: &str,
+) -> Result<FingerReduction> {
+    let m = sys.hessian.nrows();
+    let my = m - 6;
+    let rows = sys.jacobian.nrows();
+    let e = sys.jacobian.columns(0, 6).into_owned();
+    let y = sys.jacobian.columns(6, my).into_owned();
+    // Column equilibration: Ỹ = Y D_c.
+    let scale: Vec<f64> = (0..my)
+        .map(|c| {
+            let norm = y.column(c).norm();
+            if norm > 0.0 {
+                1.0 / norm
+            } else {
+                1.0
+            }
+        })
+        .collect();
+    let ye = DMatrix::from_fn(rows, my, |r, c| y[(r, c)] * scale[c]);
+    if !ye.iter().all(|v| v.is_finite()) || !sys.hessian.iter().all(|v| v.is_finite()) {
+        return Err(GraspError::Overflow {
+            quantity: format!("finger '{name}': the constraint Jacobian (spatial eq 1.4-1.5)"),
+            largest_key: String::new(),
+            largest_value: f64::NAN,
+        });
+    }
+    let (sigma, us, v) = crate::linalg::jacobi_svd(&ye);
+    let largest = sigma.iter().copied().fold(0.0, f64::max);
+    let cut = SPATIAL_RANK_TOLERANCE * largest;
+    // Ỹ⁺ = Σ_{σ>cut} v_k (σ_k u_k)ᵀ / σ_k²; null space columns of V.
+    let mut pinv = DMatrix::zeros(my, rows);
+    let mut null = Vec::new();
+    let mut rank = 0;
+    for (k, &s) in sigma.iter().enumerate() {
+        if s > cut && s > 0.0 {
+            rank += 1;
+            pinv += v.column(k) * us.column(k).transpose() / (s * s);
+        } else {
+            null.push(k);
+        }
+    }
+    // Left null space of Y: the null space of Ỹᵀ.
+    let mut blocked_rows = Vec::new();
+    if rank < rows {
+        let (sig_t, _, v_t) = crate::linalg::jacobi_svd(&ye.transpose());
+        let mut order: Vec<usize> = (0..rows).collect();
+        order.sort_by(|&a, &b| sig_t[a].total_cmp(&sig_t[b]));
+        for &k in order.iter().take(rows - rank) {
+            let u = v_t.column(k);
+            let row = e.transpose() * u;
+            blocked_rows.push(Vector6::from_fn(|i, _| row[i]));
+        }
+    }
+    // Particular solution ẏ_p = −D_c Ỹ⁺ E ξ and an orthonormal basis of ker Y.
+    let mut p = -(&pinv * &e);
+    for r in 0..my {
+        for c in 0..6 {
+            p[(r, c)] *= scale[r];
+        }
+    }
+    let k = null.len();
+    let basis = if k > 0 {
+        let raw = DMatrix::from_fn(my, k, |r, c| v[(r, null[c])] * scale[r]);
+        let mut padded = DMatrix::zeros(my, my);
+        padded.view_mut((0, 0), (my, k)).copy_from(&raw);
+        padded.qr().q().columns(0, k).into_owned()
+    } else {
+        DMatrix::zeros(my, 0)
+    };
+    let w = &sys.hessian;
+    let w_ee = w.view((0, 0), (6, 6));
+    let w_ey = w.view((0, 6), (6, my));
+    let w_yy = w.view((6, 6), (my, my));
+    // Z₀ᵀ W Z₀ with Z₀ = [I; P].
+    let wp = w_yy * &p;
+    let h0 = w_ee + w_ey * &p + (w_ey * &p).transpose() + p.transpose() * &wp;
+    let condition = basis.transpose() * w_yy * &basis;
+    let condition = (&condition + condition.transpose()) * 0.5;
+    let (values, vectors) = crate::linalg::symmetric_eigen(&condition);
+    let mut response = p.clone();
+    let mut h = h0;
+    if k > 0 {
+        // Z₀ᵀ W Z_N = (W_εy + Pᵀ W_yy) N.
+        let b = (w_ey + p.transpose() * w_yy) * &basis;
+        let peak = values.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
+        if values.iter().any(|v| !(v.abs() > 1e-12 * peak)) {
+            return Err(GraspError::DegenerateContact {
+                finger: name.to_string(),
+                value: values.iter().fold(f64::INFINITY, |a, v| a.min(v.abs())),
+            });
+        }
+        let inv = &vectors
+            * DMatrix::from_diagonal(&DVector::from_iterator(k, values.iter().map(|v| 1.0 / v)))
+            * vectors.transpose();
+        // η* = −C⁻¹ Bᵀ ξ.
+        let eta = -(&inv * b.transpose());
+        response += &basis * &eta;
+        h -= &b * &inv * b.transpose();
+    }
+    let stiffness = Matrix6::from_fn(|r, c| 0.5 * (h[(r, c)] + h[(c, r)]));
+    let g = e.transpose() * multipliers;
+    Ok(FingerReduction {
+        stiffness,
+        wrench: Vector6::from_fn(|i, _| g[i]),
+        blocked_rows,
+        condition,
+        condition_eigenvalues: values,
+        response,
+    })
+}
+
+/// The object's weight in chart (1.1): G_go = (−m g′, −m c_o × g′) and
+/// H_go,θθ = m [(g′·c_o) I − ½(g′c_oᵀ + c_o g′ᵀ)], g′ = R_boᵀ g (the spatial model, §1.3).
+pub fn object_gravity(
+    mass: f64,
+    com: &Vector3<f64>,
+    rotation: &Matrix3<f64>,
+    gravity: &Vector3<f64>,
+) -> (Vector6<f64>, Matrix6<f64>) {
+    let g = rotation.transpose() * gravity;
+    let force = -mass * g;
+    let moment = -mass * com.cross(&g);
+    let hth = mass
+        * (Matrix3::identity() * g.dot(com) - 0.5 * (g * com.transpose() + com * g.transpose()));
+    let mut h = Matrix6::zeros();
+    h.fixed_view_mut::<3, 3>(3, 3).copy_from(&hth);
+    (
+        Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z),
+        h,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix2, Matrix3x2, UnitQuaternion};
+
+    /// A skewed three-joint finger (one prismatic) with masses, on a patch with a full
+    /// curvature tensor; multipliers arbitrary (the derivatives do not need equilibrium).
+    fn model() -> FingerModel {
+        let iso = |t: [f64; 3], r: [f64; 3]| {
+            Frame::from_isometry(&nalgebra::Isometry3::from_parts(
+                nalgebra::Translation3::from(Vector3::from(t)),
+                UnitQuaternion::from_euler_angles(r[0], r[1], r[2]),
+            ))
+        };
+        let joint = |kind, t, r, a: [f64; 3], q| JointData {
+            kind,
+            offset: iso(t, r),
+            axis: Vector3::from(a).normalize(),
+            position: q,
+            mass: 0.03,
+            com: Vector3::new(0.01, -0.003, 0.002),
+        };
+        let n = Vector3::new(0.3, -0.5, 0.8).normalize();
+        let t1 = (Vector3::x() - n * n.x).normalize();
+        FingerModel {
+            base: iso([0.05, 0.02, -0.01], [0.2, -0.1, 0.4]),
+            joints: vec![
+                joint(
+                    JointKind::Revolute,
+                    [0.0; 3],
+                    [0.0; 3],
+                    [0.1, 0.3, 1.0],
+                    0.3,
+                ),
+                joint(
+                    JointKind::Prismatic,
+                    [0.03, 0.0, 0.01],
+                    [0.1, 0.2, -0.3],
+                    [1.0, 0.2, 0.1],
+                    0.01,
+                ),
+                joint(
+                    JointKind::Revolute,
+                    [0.02, 0.01, 0.0],
+                    [-0.2, 0.1, 0.3],
+                    [0.3, 1.0, -0.2],
+                    -0.4,
+                ),
+            ],
+            tip_center: Vector3::new(0.02, 0.003, -0.004),
+            radius: 0.007,
+            patch: ContactPatch {
+                point: Vector3::new(0.01, -0.02, 0.015),
+                normal: n,
+                tangent: Matrix3x2::from_columns(&[t1, n.cross(&t1)]),
+                curvature: Matrix2::new(40.0, 7.0, 7.0, 15.0),
+            },
+            object: iso([0.01, 0.0, 0.02], [0.3, 0.2, -0.1]),
+            gravity: Vector3::new(0.5, -1.0, -9.7),
+            rolling: true,
+            mu: Vector3::new(1.3, -0.4, 2.1),
+            lambda: Vector2::new(0.7, -0.35),
+            tau_s: DVector::from_vec(vec![0.1, -0.2, 0.05]),
+            stiffness: DMatrix::from_row_slice(
+                3,
+                3,
+                &[2.0, 0.2, 0.1, 0.2, 50.0, 0.0, 0.1, 0.0, 1.0],
+            ),
+        }
+    }
+
+    fn lagrangian<T: Real>(m: &FingerModel, z: &[T]) -> T {
+        m.q_lagrangian(&z[6..9], Part::All) + m.object_lagrangian(z)
+    }
+
+    /// The gradient of the Lagrangian by dual numbers (exact first derivatives).
+    fn gradient(m: &FingerModel, z: &[f64]) -> DVector<f64> {
+        DVector::from_fn(z.len(), |a, _| {
+            let zd: Vec<Dual64> = z
+                .iter()
+                .enumerate()
+                .map(|(i, &v)| Dual64::new(v, if i == a { 1.0 } else { 0.0 }))
+                .collect();
+            lagrangian(m, &zd).eps
+        })
+    }
+
+    #[test]
+    fn dual_derivatives_match_central_differences() {
+        let m = model();
+        let sys = m.system();
+        let dim = m.m();
+        let h = 1e-6;
+        let at = |a: usize, t: f64| {
+            let mut z = vec![0.0; dim];
+            z[a] = t;
+            z
+        };
+        // Closure Jacobian.
+        for a in 0..dim {
+            let d = (m.closure(&at(a, h)) - m.closure(&at(a, -h))) / (2.0 * h);
+            for r in 0..3 {
+                let e = (d[r] - sys.jacobian[(r, a)]).abs();
+                assert!(
+                    e < 1e-7 * (1.0 + d[r].abs()),
+                    "C[{r},{a}]: {} vs {}",
+                    sys.jacobian[(r, a)],
+                    d[r]
+                );
+            }
+        }
+        // Lagrangian Hessian without the rolling term: differences of the exact gradient.
+        let w = &sys.hessian - &sys.rolling;
+        let scale = w.amax();
+        for a in 0..dim {
+            let d = (gradient(&m, &at(a, h)) - gradient(&m, &at(a, -h))) / (2.0 * h);
+            for b in 0..dim {
+                let e = (d[b] - w[(a, b)]).abs();
+                assert!(e < 1e-6 * scale, "W[{a},{b}]: {} vs {}", w[(a, b)], d[b]);
+            }
+        }
+        // The rolling term: differences of λᵀA(z).
+        let mut plus = vec![0.0; dim];
+        let mut minus = vec![0.0; dim];
+        let mut raw = DMatrix::zeros(dim, dim);
+        for a in 0..dim {
+            m.pfaffian_row(&at(a, h), &m.lambda, &mut plus);
+            m.pfaffian_row(&at(a, -h), &m.lambda, &mut minus);
+            for b in 0..dim {
+                raw[(a, b)] = (plus[b] - minus[b]) / (2.0 * h);
+            }
+        }
+        let sym = (&raw + raw.transpose()) * 0.5;
+        assert!(
+            (&sym - &sys.rolling).amax() < 1e-6 * sym.amax(),
+            "{sym} {}",
+            sys.rolling
+        );
+        // A itself: the material velocities of the finger and object points at x_c.
+        let zero = vec![0.0; dim];
+        let (g0, y0, _) = m.object_side(&zero);
+        let xc = g0.point(&y0);
+        let last = m.walk(&[0.0; 3], |_, _, _| {});
+        let local = last.rotation.transpose() * (xc - last.translation);
+        let tw = m.object.rotation * m.patch.tangent;
+        for a in 0..dim {
+            let za = at(a, h);
+            let zb = at(a, -h);
+            let finger = |z: &[f64]| m.walk(&z[6..9], |_, _, _| {}).point(&local);
+            let object = |z: &[f64]| m.object_side(z).0.point(&y0);
+            let v = (finger(&za) - finger(&zb) - object(&za) + object(&zb)) / (2.0 * h);
+            let want = tw.transpose() * v;
+            for j in 0..2 {
+                let e = (want[j] - sys.jacobian[(3 + j, a)]).abs();
+                assert!(
+                    e < 1e-7 * (1.0 + want[j].abs()),
+                    "A[{j},{a}]: {} vs {}",
+                    sys.jacobian[(3 + j, a)],
+                    want[j]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_curvature_block_is_minus_fn_k_times_i_plus_r_k() {
+        // μ = −f_n n_w: the ss block of −μ·∂²(g_o w) is −f_n K (I + r K) (the spatial model, §1.7).
+        let mut m = model();
+        let fn_ = 3.0;
+        m.mu = -(m.object.rotation * m.patch.normal) * fn_;
+        let ho = m.object_hessian();
+        let k = m.patch.curvature;
+        let want = -(k * (Matrix2::identity() + k * m.radius)) * fn_;
+        for r in 0..2 {
+            for c in 0..2 {
+                assert!((ho[(6 + r, 6 + c)] - want[(r, c)]).abs() < 1e-12 * want.amax());
+            }
+        }
+    }
+}
