@@ -430,3 +430,29 @@ fn claim_rolling_is_stiffer_than_sliding_at_zero_tangential_force() {
         }
     }
 }
+
+#[test]
+fn the_parts_of_why_add_up_to_the_margin() {
+    for g in [
+        example1(0.5),
+        ellipsoid_grasp(ContactModel::Rolling),
+        ellipsoid_grasp(ContactModel::Sliding),
+    ] {
+        let a = spatial::analyse(&g, &Options::default()).unwrap();
+        let w = spatial::why::why(&g, &Options::default()).unwrap();
+        let scale = a
+            .scaled_eigenvalues
+            .iter()
+            .fold(0.0_f64, |m, v| m.max(v.abs()));
+        assert_eq!(w.margin, a.margin());
+        assert!(
+            (w.total() - w.margin).abs() <= 1e-9 * scale,
+            "{} vs {}",
+            w.total(),
+            w.margin
+        );
+    }
+    // Example 1 embedded: the rolling term is part of its margin.
+    let w = spatial::why::why(&example1(0.5), &Options::default()).unwrap();
+    assert!(w.fingers.iter().any(|f| f.rolling.abs() > 0.0));
+}
