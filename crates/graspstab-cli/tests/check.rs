@@ -179,6 +179,9 @@ fn unit_slips_are_warned_about_at_their_keys() {
         t.replacen("position_deg = 45.0 ", "position = 45.0 ", 1)
             .replace("gravity = [0.0, -9.8]", "gravity = [0.0, -9800.0]")
             .replacen("radius = 0.005 ", "radius = 5.0 ", 1)
+            // The size L of the tip test: without it L is the contact length, which a
+            // 5 m tip moves with it.
+            .replacen("gravity = ", "length = 0.02\ngravity = ", 1)
             .replacen("mass = 0.5 ", "mass = 500.0 ", 1)
     });
     let out = graspstab()

@@ -232,6 +232,8 @@ mod tests {
         let mut g = yamada_example(1, 0.5).unwrap();
         g.fingers[0].joints[1].position = 45.0;
         g.gravity.y = -9800.0;
+        // L given: without it L is the contact length, which a 5 m tip moves with it.
+        g.length = Some(0.02);
         if let Fingertip::Round { radius, .. } = &mut g.fingers[1].tip {
             *radius = 5.0;
         }
