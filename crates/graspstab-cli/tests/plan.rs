@@ -24,7 +24,9 @@ fn plan_json(threads: &str, out: &std::path::Path) -> (String, Value) {
             "--top",
             "2",
         ])
-        .args(["--refine", "10", "--out", &out.to_string_lossy()])
+        // Refined, every candidate may climb to the same corner (one grasp): the two
+        // best grid points, not refined.
+        .args(["--refine", "0", "--out", &out.to_string_lossy()])
         .output()
         .expect("graspstab runs");
     assert!(
@@ -236,10 +238,20 @@ fn a_progress_bar_on_a_terminal() {
     );
 }
 
+/// `graspstab plan` of the planning example with 16 candidates and `args`.
+fn plan_args(args: &[&str]) -> std::process::Output {
+    let file = example("plan/yamada-example-1-plan.toml");
+    graspstab()
+        .args(["plan", &file.to_string_lossy(), "--samples", "16"])
+        .args(args)
+        .output()
+        .expect("graspstab runs")
+}
+
 #[test]
 fn the_top_grasps_warnings_are_in_the_json_and_on_stderr() {
     // Example 1's best is the corner θ = ±90°: both tip angles at a bound.
-    let out = plan_with(&["--refine", "1000"]);
+    let out = plan_args(&["--top", "2", "--refine", "1000"]);
     assert!(out.status.success());
     let json: Value = serde_json::from_slice(&out.stdout).unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -280,7 +292,7 @@ fn the_top_grasps_warnings_are_in_the_json_and_on_stderr() {
 
 #[test]
 fn distinct_keeps_the_top_apart_and_a_bad_value_is_a_usage_error() {
-    let out = plan_with(&["--refine", "0", "--top", "4", "--distinct", "0.5"]);
+    let out = plan_args(&["--refine", "0", "--top", "4", "--distinct", "0.5"]);
     assert!(out.status.success());
     let json: Value = serde_json::from_slice(&out.stdout).unwrap();
     let width: Vec<f64> = json["parameters"]

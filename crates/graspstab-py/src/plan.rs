@@ -460,7 +460,7 @@ impl PyPlanner {
     #[new]
     #[pyo3(
         signature = (grasp, ranges = None, *, samples = None, top = None, seed = None, length = None, mu = 0.5, rank = "margin", refine = None, distinct = 0.05, sampling = "auto"),
-        text_signature = "(grasp, ranges=None, *, samples=4096, top=5, seed=0, length=None, mu=0.5, rank='margin', refine=REFINE, distinct=0.05, sampling='auto')"
+        text_signature = "(grasp, ranges=None, *, samples=4096, top=5, seed=0, length=None, mu=0.5, rank='margin', refine=1000, distinct=0.05, sampling='auto')"
     )]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -1198,7 +1198,7 @@ pub(crate) fn _plan_result_from_state(
 #[pyfunction]
 #[pyo3(
     signature = (grasp, ranges = None, *, samples = None, top = None, seed = None, length = None, mu = 0.5, rank = "margin", refine = None, distinct = 0.05, sampling = "auto"),
-    text_signature = "(grasp, ranges=None, *, samples=4096, top=5, seed=0, length=None, mu=0.5, rank='margin', refine=REFINE, distinct=0.05, sampling='auto')"
+    text_signature = "(grasp, ranges=None, *, samples=4096, top=5, seed=0, length=None, mu=0.5, rank='margin', refine=1000, distinct=0.05, sampling='auto')"
 )]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn plan(
