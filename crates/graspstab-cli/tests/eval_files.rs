@@ -15,7 +15,8 @@ fn arg(p: &std::path::Path) -> String {
     p.to_string_lossy().into_owned()
 }
 
-/// `examples/*.toml`, sorted as a shell expands the glob.
+/// `examples/*.toml`, sorted as a shell expands the glob (the constant-force files
+/// included).
 fn every_example() -> Vec<String> {
     let mut files: Vec<String> = std::fs::read_dir(repo_root().join("examples"))
         .unwrap()
@@ -38,31 +39,53 @@ fn temp_file(name: &str, text: &[u8]) -> PathBuf {
 
 #[test]
 fn the_help_example_eval_examples_glob_prints_every_result() {
-    let files = every_example();
-    assert!(files.len() >= 10, "{files:?}");
+    // `graspstab eval examples/yamada-example-*.toml`: every grasp file's report, exit 0.
+    let files: Vec<String> = every_example()
+        .into_iter()
+        .filter(|f| f.contains("/yamada-example-"))
+        .collect();
+    assert!(files.len() >= 8, "{files:?}");
     let mut args = vec!["eval".to_owned()];
     args.extend(files.iter().cloned());
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     let v = json_of(&args); // exit 0
     let items = v.as_array().expect("an array");
     assert_eq!(items.len(), files.len());
-    let mut constant_force = 0;
     for (file, item) in files.iter().zip(items) {
         assert_eq!(item["file"], file.as_str());
         assert!(item.get("error").is_none(), "{item}");
-        if item["format"] == "graspstab-constant-force-report/1" {
-            constant_force += 1;
-            // The same report as `graspstab forces FILE`.
-            assert_eq!(item, &json_of(&["forces", file]));
-        } else {
-            // The single-file report, with the file's name added.
-            let mut alone = json_of(&["eval", file]);
-            assert!(alone.get("file").is_none(), "one file keeps its old output");
-            alone["file"] = Value::from(file.as_str());
-            assert_eq!(item, &alone);
+        // The single-file report, with the file's name added.
+        let mut alone = json_of(&["eval", file]);
+        assert!(alone.get("file").is_none(), "one file keeps its old output");
+        alone["file"] = Value::from(file.as_str());
+        assert_eq!(item, &alone);
+    }
+}
+
+#[test]
+fn every_example_with_the_constant_force_files_refused_in_their_place() {
+    // `graspstab eval examples/*.toml`: the grasp files' reports, an error object for each
+    // constant-force file (the error of `check`, naming `graspstab forces`), exit 1.
+    let files = every_example();
+    let mut args = vec!["eval".to_owned()];
+    args.extend(files.iter().cloned());
+    let out = graspstab().args(&args).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let items = v.as_array().expect("an array");
+    assert_eq!(items.len(), files.len());
+    let mut refused = 0;
+    for (file, item) in files.iter().zip(items) {
+        assert_eq!(item["file"], file.as_str());
+        let constant_force = file.contains("/constant-force-");
+        assert_eq!(item.get("error").is_some(), constant_force, "{item}");
+        if constant_force {
+            refused += 1;
+            let message = item["error"]["message"].as_str().unwrap();
+            assert!(message.contains("use `graspstab forces`"), "{message}");
         }
     }
-    assert_eq!(constant_force, 4, "the four constant-force-*.toml examples");
+    assert_eq!(refused, 4, "the four constant-force-*.toml examples");
 }
 
 #[test]

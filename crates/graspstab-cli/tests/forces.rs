@@ -94,22 +94,24 @@ fn a_bad_constant_force_file_exits_1_naming_the_key() {
 
 #[test]
 fn a_file_given_to_the_wrong_command_names_the_right_one() {
-    // `eval` reads both kinds (a constant-force file gives the `forces` report, so that
-    // `graspstab eval examples/*.toml` works); the grasp-only commands and `forces` name
-    // the command that reads the other kind.
+    // The grasp commands (`eval` as `check`) refuse a constant-force file with the same
+    // error, naming `graspstab forces`; `forces` names `graspstab eval` for a grasp file.
     let constant_force = example("constant-force-planar-springs.toml");
     let path = constant_force.to_str().unwrap();
-    let eval = graspstab().args(["eval", path]).output().unwrap();
-    let forces = graspstab().args(["forces", path]).output().unwrap();
-    assert!(eval.status.success());
-    assert_eq!(eval.stdout, forces.stdout);
-    graspstab()
-        .args(["check", path])
-        .assert()
-        .code(1)
-        .stdout("")
-        .stderr(predicate::str::contains(":9:1: mass: unknown key"))
-        .stderr(predicate::str::contains("use `graspstab forces`"));
+    let check = graspstab().args(["check", path]).output().unwrap();
+    assert_eq!(check.status.code(), Some(1));
+    assert!(check.stdout.is_empty());
+    let stderr = String::from_utf8(check.stderr).unwrap();
+    assert!(stderr.contains(":9:1: mass: unknown key"), "{stderr}");
+    assert!(stderr.contains("use `graspstab forces`"), "{stderr}");
+    for command in ["eval", "eval --pretty"] {
+        let mut args: Vec<&str> = command.split(' ').collect();
+        args.push(path);
+        let eval = graspstab().args(&args).output().unwrap();
+        assert_eq!(eval.status.code(), Some(1), "{command}");
+        assert!(eval.stdout.is_empty(), "{command}: nothing on stdout");
+        assert_eq!(String::from_utf8(eval.stderr).unwrap(), stderr, "{command}");
+    }
     let grasp = example("yamada-example-1.toml");
     graspstab()
         .args(["forces", grasp.to_str().unwrap()])

@@ -45,6 +45,19 @@ fn csv_has_one_row_per_value_and_the_documented_columns() {
     ] {
         assert!(columns.contains(&c), "no column {c} in {columns:?}");
     }
+    // The varied key, then the margin and the verdict.
+    assert_eq!(
+        columns[..7],
+        [
+            "object.mass",
+            "scaled_eigenvalue_1",
+            "scaled_eigenvalue_2",
+            "scaled_eigenvalue_3",
+            "stable",
+            "reasons",
+            "equilibrium"
+        ]
+    );
     let col = |name: &str| columns.iter().position(|c| *c == name).unwrap();
     let mass: Vec<f64> = rows
         .iter()

@@ -4,18 +4,17 @@
 //! stderr). Several files print one JSON array in argument order, with an element for
 //! every file: its report with a `file` key added, or `{"file", "error"}` when the file
 //! cannot be analysed; every error is also printed on stderr, and the exit code is 1 when
-//! any file failed. A constant-force file gives the report of `graspstab forces`.
+//! any file failed. A constant-force file is refused as `check` refuses it (the error
+//! names `graspstab forces`, exit code 1): its report has another schema.
 
 use std::path::Path;
 
-use graspstab_core::constant_force::{is_constant_force_text, ConstantForceReport};
 use graspstab_core::file::{parse_str, FileError, GraspFile};
 use graspstab_core::report::GraspReport;
 use graspstab_core::{Options, Terms};
 use serde::Serialize;
 
 use crate::cli::EvalArgs;
-use crate::commands::forces;
 use crate::error::{file_error, CliError};
 use crate::input::{analyse_file_with, check_stdin_once, read_text, sensitivity_of, why_of};
 use crate::output::{non_finite_paths, warn, write_json};
@@ -32,8 +31,6 @@ enum Outcome {
         #[serde(flatten)]
         report: Box<GraspReport>,
     },
-    /// A constant-force file's report (it names its `file` itself).
-    ConstantForce(Box<ConstantForceReport>),
     /// With several files: a file that failed, in its place.
     Failed { file: String, error: ErrorObject },
 }
@@ -108,22 +105,15 @@ pub fn run(args: &EvalArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The report of one file (a grasp file or a constant-force file).
+/// The report of one grasp file. A constant-force file is a parse error whose reason
+/// names `graspstab forces` (the same error as `check` gives).
 fn outcome_of(
     path: &Path,
     options: &Options,
     with_sensitivity: bool,
 ) -> Result<Outcome, FileError> {
     let (text, origin) = read_text(path)?;
-    let file = match parse_str(&text, &origin) {
-        Ok(file) => file,
-        // Only a file that is not a grasp file is looked at again.
-        Err(_) if is_constant_force_text(&text) => {
-            let report = forces::report_of(&text, &origin)?;
-            return Ok(Outcome::ConstantForce(Box::new(report)));
-        }
-        Err(e) => return Err(e),
-    };
+    let file = parse_str(&text, &origin)?;
     Ok(Outcome::Grasp {
         file: Some(origin),
         report: Box::new(report_of(&file, options, with_sensitivity)?),

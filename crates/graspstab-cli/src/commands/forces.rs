@@ -16,8 +16,8 @@ pub fn run(args: &ForcesArgs) -> Result<(), CliError> {
 }
 
 /// The report of the constant-force file `text`, refused when it would contain a NaN or
-/// an infinity (also used by `eval` for a constant-force file).
-pub fn report_of(text: &str, origin: &str) -> Result<ConstantForceReport, FileError> {
+/// an infinity.
+fn report_of(text: &str, origin: &str) -> Result<ConstantForceReport, FileError> {
     let report = analyse_toml(text, origin)?;
     if let Some(bad) = non_finite_paths(&report).first() {
         return Err(file_error(

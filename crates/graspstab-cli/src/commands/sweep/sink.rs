@@ -109,9 +109,13 @@ impl<W: Write> CsvSink<W> {
     }
 
     fn header(layout: &Layout) -> Vec<String> {
+        // The varied keys, then the margin (the scaled eigenvalues, ascending) and the
+        // verdict, so that a spreadsheet shows what decides next to what was varied.
         let mut h: Vec<String> = layout.keys.clone();
-        h.extend(["stable", "equilibrium", "reasons"].map(String::from));
+        h.extend((1..=3).map(|i| format!("scaled_eigenvalue_{i}")));
+        h.extend(["stable", "reasons", "equilibrium"].map(String::from));
         h.extend((1..=3).map(|i| format!("eigenvalue_{i}")));
+        h.push("length".into());
         for (k, (_, joints, condition)) in layout.fingers.iter().enumerate() {
             let f = format!("finger[{}]", k + 1);
             h.push(format!("{f}.force_x"));
@@ -121,9 +125,6 @@ impl<W: Write> CsvSink<W> {
             h.push(format!("{f}.stable"));
         }
         h.push("error".into());
-        // Appended after `error`, so the columns before it keep their places.
-        h.push("length".into());
-        h.extend((1..=3).map(|i| format!("scaled_eigenvalue_{i}")));
         for (k, friction) in layout.friction.iter().enumerate() {
             let f = format!("finger[{}]", k + 1);
             h.push(format!("{f}.presses"));
@@ -210,8 +211,8 @@ impl RowFormat for CsvFormat {
         r.extend(values.iter().map(|&v| number(v)));
         match outcome {
             RowOutcome::Analysed(d) => {
+                r.extend(d.scaled_eigenvalues.iter().map(|&x| number(x)));
                 r.push(d.stable.to_string());
-                r.push(d.equilibrium.to_string());
                 r.push(
                     d.reasons
                         .iter()
@@ -219,13 +220,13 @@ impl RowFormat for CsvFormat {
                         .collect::<Vec<_>>()
                         .join(";"),
                 );
+                r.push(d.equilibrium.to_string());
                 r.extend(d.eigenvalues.iter().map(|&x| number(x)));
+                r.push(number(d.length));
                 for (k, &(_, joints, condition)) in self.layout.fingers.iter().enumerate() {
                     Self::push_finger(r, d.fingers.get(k), joints, condition);
                 }
                 r.push(String::new());
-                r.push(number(d.length));
-                r.extend(d.scaled_eigenvalues.iter().map(|&x| number(x)));
                 for (k, friction) in self.layout.friction.iter().enumerate() {
                     let f = d.fingers.get(k);
                     r.push(f.map(|f| f.presses.to_string()).unwrap_or_default());
@@ -237,12 +238,13 @@ impl RowFormat for CsvFormat {
                 }
             }
             RowOutcome::Failed(message) => {
-                r.extend(std::iter::repeat_n(String::new(), 6));
+                // scaled eigenvalues, stable, reasons, equilibrium, eigenvalues, length
+                r.extend(std::iter::repeat_n(String::new(), 10));
                 for &(_, joints, condition) in &self.layout.fingers {
                     Self::push_finger(r, None, joints, condition);
                 }
                 r.push(message.to_string());
-                let appended: usize = 4 + self
+                let appended: usize = self
                     .layout
                     .friction
                     .iter()
