@@ -292,13 +292,13 @@ exit code 1. Several files: one JSON array in argument order with an element per
 its report with a `file` key added, or, for a file that cannot be read or analysed,
 {\"file\": ..., \"error\": {\"line\", \"column\", \"key\", \"reason\", \"message\"}} in its place;
 each error is also printed on stderr and the exit code is 1 when any file failed.
-A constant-force file (docs/constant-force.md) gives what `graspstab forces` prints.
-An unstable grasp exits 0: `stable` is false and `reasons` says why. Files larger than
+A constant-force file (docs/constant-force.md) is refused as `check` refuses it (exit
+code 1, the error says to use `graspstab forces`). An unstable grasp exits 0: `stable` is false and `reasons` says why. Files larger than
 16 MiB, or with more than 64 fingers or 64 joints in a finger, are refused.
 
 Examples:
   graspstab eval examples/yamada-example-1.toml --pretty
-  graspstab eval examples/*.toml > all.json
+  graspstab eval examples/yamada-example-*.toml > all.json
   graspstab eval --sensitivity grasp.toml
   graspstab eval --terms structural grasp.toml
   graspstab eval --length 0.05 grasp.toml     # the margin for a 5 cm lever arm
@@ -444,12 +444,13 @@ FROM:TO:STEPS gives STEPS evenly spaced values from FROM to TO, both included (S
 means FROM alone, which then must equal TO). Several --vary make the cartesian product;
 the last one varies fastest. In balance mode the forces are solved again at every point.
 
-Each row: the parameter values, `stable`, `equilibrium`, `reasons` (codes, `;`-separated
-in CSV), the eigenvalues of H ascending, and per finger the contact force, the joint
-torques, the eigenvalues of the stability condition and whether the finger is stable.
-After `error`, appended: `length`, `scaled_eigenvalue_1..3` (N/m) and per finger
-`presses` and, for a contact with a friction coefficient, `friction_ratio` |f_y|/(-f_x)
-and `inside_friction_cone`.
+Each CSV row: the parameter values, the margin `scaled_eigenvalue_1..3` (of D H D, N/m,
+ascending: the verdict tests these), `stable`, `reasons` (codes, `;`-separated),
+`equilibrium`, the eigenvalues of H ascending, `length` L, per finger the contact force,
+the joint torques, the eigenvalues of the stability condition and whether the finger is
+stable, `error`, and per finger `presses` and, for a contact with a friction coefficient,
+`friction_ratio` |f_y|/(-f_x) and `inside_friction_cone`. JSON rows have the same values
+by name.
 A grid point where the grasp is invalid (e.g. a singular finger) gives a row with the
 `error` column set; the exit code is 1 only when no point at all could be evaluated.
 The grid points are evaluated on all cores (RAYON_NUM_THREADS=N limits them); the rows
@@ -661,8 +662,13 @@ zeta_o) of the analysis, so the model's static stiffness is H. Rolling contacts 
 contacts' solref is a direct stiffness and damping (negative values).
 Masses and inertias: the file's `object.inertia` and `joint.inertia` (kg m^2 about the
 centre of mass), else a uniform disc for the object and a uniform rod per link.
-A concave object patch or fingertip cannot be exported without the object's outline,
-and a grasp out of equilibrium would not start at rest: both are errors (exit 1).
+With an object outline ([object.shape]) the object is that outline (cylinders, an
+ellipsoid, boxes, or convex mesh pieces within 1e-3 R of it), and at each contact a local
+patch with the contact's curvature is what meets the fingertip (explicit pairs; a concave
+patch becomes its tangent plane). Each pair's margin is the contact's equilibrium depth,
+so the contacts carry the file's forces at qpos = 0. A concave fingertip, a concave object
+patch without an outline, and a grasp out of equilibrium are errors (exit 1); an option
+value that is not a finite number > 0 (>= 0 for --damping) is wrong usage (exit 2).
 
 Watch it: python -m mujoco.viewer --mjcf=grasp.xml (double-click the object, then
 Ctrl + right-drag to push it).
@@ -696,7 +702,7 @@ pub struct ExportArgs {
     /// 1/s^2 (default 1e7).
     #[arg(long, value_name = "K", value_parser = positive_number)]
     pub contact_stiffness: Option<f64>,
-    /// Simulation time step in seconds (default 0.05/sqrt(K)).
+    /// Simulation time step in seconds (default 0.2/sqrt(K): 6.3e-5 s at K = 1e7).
     #[arg(long, value_name = "SECONDS", value_parser = positive_number)]
     pub timestep: Option<f64>,
 }

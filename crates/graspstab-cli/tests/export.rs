@@ -105,3 +105,32 @@ fn help_has_examples() {
         .stdout(predicate::str::contains("graspstab export mjcf examples/"))
         .stdout(predicate::str::contains("mujoco.viewer"));
 }
+
+#[test]
+fn bad_option_values_are_wrong_usage_exit_2() {
+    // docs/mujoco.md and the README's exit codes: a malformed option is wrong usage (2)
+    let ex1 = example("yamada-example-1.toml");
+    let path = ex1.to_str().unwrap();
+    for (option, value) in [
+        ("--damping", "-1"),
+        ("--contact-stiffness", "0"),
+        ("--timestep", "nan"),
+    ] {
+        graspstab()
+            .args(["export", "mjcf", path, "-o", "-", option, value])
+            .assert()
+            .code(2)
+            .stdout("")
+            .stderr(predicate::str::contains(option));
+    }
+}
+
+#[test]
+fn the_concave_spline_exports_with_its_outline() {
+    // the dent's patch is its tangent plane, named in a comment; the outline is meshes
+    let spline = example("shape-concave-spline.toml");
+    let xml = stdout_of(&["export", "mjcf", spline.to_str().unwrap(), "-o", "-"]);
+    assert!(xml.contains("finger 'finger-1': the outline is concave at the contact"));
+    assert!(xml.contains(r#"<geom name="object/outline-2" type="mesh""#));
+    assert!(attribute(&xml, "finger-1/contact", "margin") > 0.0);
+}

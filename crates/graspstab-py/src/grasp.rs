@@ -412,14 +412,15 @@ impl PyGrasp {
     /// body `object` with the joints `object_x`, `object_y`, `object_zeta` (its `qpos` is
     /// the displacement (x_o, y_o, zeta_o), so the model's static stiffness is H), joint
     /// springs holding the analysis's joint torques, rolling contacts sticking and sliding
-    /// contacts frictionless (docs/mujoco.md).
+    /// contacts frictionless, each contact starting at its equilibrium depth; with an
+    /// object shape the object is its outline (docs/mujoco.md).
     ///
     /// damping: joint damping as a fraction of each joint spring's critical damping
     ///     (default 0.5). contact_stiffness: K of the contacts' solref = (-K, -B), MuJoCo's
     ///     direct stiffness per unit effective mass in 1/s^2 (default 1e7). timestep:
-    ///     seconds (default 0.05/sqrt(K)).
-    /// Raises `GraspError` for what cannot be exported (a concave object patch or
-    /// fingertip, a grasp out of equilibrium) or analysed.
+    ///     seconds (default 0.2/sqrt(K)).
+    /// Raises `GraspError` for what cannot be exported (a concave fingertip, a concave
+    /// object patch without an object shape, a grasp out of equilibrium) or analysed.
     ///
     /// Example: `mujoco.MjModel.from_xml_string(gs.load("grasp.toml").to_mjcf())`.
     #[pyo3(signature = (*, damping = None, contact_stiffness = None, timestep = None))]

@@ -161,3 +161,78 @@ def test_inertia_keys_reach_the_model_and_round_trip() -> None:
     assert "inertia = 0.00025" in g.to_toml() and "inertia = 7e-6" in g.to_toml()
     with pytest.raises(gs.GraspError, match="inertia"):
         gs.loads(text.replace("inertia = 2.5e-4", "inertia = -1.0"))
+
+
+
+SHAPED = [
+    "yamada-example-1-stadium",
+    "yamada-example-2-stadium",
+    "three-finger-ellipse",
+    "shape-rounded-polygon",
+    "shape-concave-spline",
+]
+
+
+@pytest.mark.parametrize("name", SHAPED)
+def test_an_object_with_a_shape_is_its_outline_in_mujoco(name: str) -> None:
+    """The outline geoms load in MuJoCo (meshes included); only the fingertip-patch pairs
+    touch at qpos = 0 (the outline collides with nothing of the model), and each starts
+    at its equilibrium depth. (The cross-section's distance to the outline is checked in
+    Rust: crates/graspstab-core/tests/export_outline.rs.)"""
+    g = load(name)
+    m, d = model_of(g)
+    mujoco.mj_forward(m, d)
+    outline = [i for i in range(m.ngeom) if m.geom(i).name.startswith("object/outline-")]
+    assert outline
+    assert d.ncon == len(g.evaluate().fingers)
+    assert all(m.geom_bodyid[d.contact[i].geom1] != m.body("object").id or
+               not m.geom(d.contact[i].geom1).name.startswith("object/outline-")
+               for i in range(d.ncon))
+    assert all(d.contact[i].includemargin > 0.0 for i in range(d.ncon))
+    if name == "three-finger-ellipse":
+        (e,) = outline
+        assert m.geom_type[e] == mujoco.mjtGeom.mjGEOM_ELLIPSOID
+        np.testing.assert_allclose(m.geom_size[e][[0, 2]], [0.03, 0.02], rtol=1e-15)
+    if name == "shape-concave-spline":
+        assert len(outline) >= 2
+        assert all(m.geom_type[i] == mujoco.mjtGeom.mjGEOM_MESH for i in outline)
+
+
+@pytest.mark.parametrize("name", ["yamada-example-2", "three-finger-ellipse"])
+def test_the_model_starts_at_rest(name: str) -> None:
+    """Each contact starts at its equilibrium depth, so the settled pose (0.3 s from
+    qpos = 0) is within 0.1 of the largest depth of qpos = 0 in (x, y, L zeta). Before
+    the depths, the three-finger ellipse moved 6.4 times its depth (1.1e-6 m)."""
+    g = load(name)
+    length = gs._simulate.object_size(g)
+    m, d = model_of(g)
+    mujoco.mj_forward(m, d)
+    depth = max(d.contact[i].includemargin for i in range(d.ncon))
+    ids = [m.joint(j).qposadr[0] for j in ("object_x", "object_y", "object_zeta")]
+    mujoco.mj_step(m, d, nstep=int(0.3 / m.opt.timestep))
+    moved = float(np.linalg.norm(d.qpos[ids] * np.array([1.0, 1.0, length])))
+    assert moved <= 0.1 * depth, (moved, depth)
+
+
+def test_stiffness_on_the_exported_ellipse_is_h() -> None:
+    """The three-finger ellipse (outline: an ellipsoid; patches of the contacts'
+    curvatures): MuJoCo's static stiffness at K = 1e7 is H within 1e-3 (measured 1.9e-5)."""
+    g = load("three-finger-ellipse")
+    h = np.asarray(g.evaluate().stiffness)
+    length = gs._simulate.object_size(g)
+    r = gs.measure_stiffness(g, contact_stiffness=(1e7,))
+    err = np.abs(scaled(r.stiffness - h, length)).max() / np.abs(scaled(h, length)).max()
+    assert err <= 1e-3, (err, r.stiffness, h)
+
+
+def test_a_push_separates_stable_from_unstable_on_the_outline() -> None:
+    """The stadium examples: Example 2 (stable) swings back, Example 1 (unstable) leaves."""
+    stable = load("yamada-example-2-stadium")
+    assert stable.evaluate().stable
+    back = gs.simulate(stable, push=(0.5, 0.5, 0.005), seconds=1.0)
+    assert back.returned and back.peak > 1e-5
+    unstable = load("yamada-example-1-stadium")
+    assert not unstable.evaluate().stable
+    length = gs._simulate.object_size(unstable)
+    away = gs.simulate(unstable, push=(1e-3, 0.0, 1e-5), seconds=1.0, stop_deviation=0.05 * length)
+    assert not away.returned

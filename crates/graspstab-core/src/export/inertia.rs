@@ -13,9 +13,9 @@
 //! (`gravcomp` = 1), so the statics are the file's; every inertia is at least
 //! m (R/1000)², which a zero-length link would otherwise give as 0.
 
-use nalgebra::Vector2;
+use nalgebra::{DMatrix, Vector2};
 
-use crate::model::{Finger, Fingertip, Grasp};
+use crate::model::{Finger, Fingertip, Grasp, JointKind};
 
 /// The body mass used for a massless body: 0.1 of the grasp's largest mass (object or
 /// link), or 0.01 kg when everything is massless. Not smaller: MuJoCo's contact stiffness
@@ -104,6 +104,75 @@ pub(crate) fn tip_reference_point(tip: &Fingertip) -> Vector2<f64> {
         Fingertip::Round { offset, .. } => offset.translation(),
         Fingertip::Frame { frame, .. } => frame.translation(),
     }
+}
+
+/// MuJoCo's translational inverse weight of the object body at `qpos` = 0
+/// (`body_invweight0`, the mean over MuJoCo's three axes of the diagonal of J M⁻¹ Jᵀ, J the
+/// Jacobian of the body's centre of mass and M the model's inertia matrix): the object's
+/// three joints move it freely in the plane, so in the plane J M⁻¹ Jᵀ is the identity over
+/// the mass and along y it is 0: 2 / (3 m).
+///
+/// ```
+/// assert_eq!(graspstab_core::export::inertia::object_inverse_weight(0.5), 4.0 / 3.0);
+/// ```
+pub fn object_inverse_weight(mass: f64) -> f64 {
+    2.0 / (3.0 * mass)
+}
+
+/// MuJoCo's translational inverse weight (`body_invweight0`) of the last link of `finger`
+/// at `qpos` = 0: the mean over MuJoCo's three axes of the diagonal of J M⁻¹ Jᵀ, J the
+/// Jacobian of the link's centre of mass and M the finger's joint-space inertia matrix
+/// (each finger is its own kinematic tree, so M is block diagonal); 1/m for the body MuJoCo
+/// treats as simple (a single prismatic joint, the centre of mass at the body origin).
+/// `masses[l]` and `inertias[l]` are the exported bodies' masses and inertias (about the
+/// plane's normal). `None` when M is singular.
+///
+/// ```
+/// use graspstab_core::export::inertia::link_inverse_weight;
+/// let g = graspstab_core::examples::yamada_example(1, 0.5).unwrap();
+/// let w = link_inverse_weight(&g.fingers[0], &[0.04; 3], &[3e-6; 3]).unwrap();
+/// assert!(w > 1.0 / (3.0 * 0.04)); // lighter than the link alone: the chain moves it
+/// ```
+pub fn link_inverse_weight(finger: &Finger, masses: &[f64], inertias: &[f64]) -> Option<f64> {
+    let n = finger.joints.len();
+    if n == 1
+        && finger.joints[0].kind == JointKind::Prismatic
+        && finger.joints[0].com == Vector2::zeros()
+    {
+        return Some(1.0 / masses[0]);
+    }
+    let mut frames = Vec::with_capacity(n);
+    finger.for_each_link_frame(|_, f| frames.push(*f));
+    // J_c of link m's centre of mass (2 x n, in the plane) and whether joint j turns it
+    let jacobian = |m: usize| {
+        let c = frames[m].transform_point(&finger.joints[m].com);
+        let mut j = DMatrix::zeros(2, n);
+        for (l, frame) in frames.iter().enumerate().take(m + 1) {
+            let column = match finger.joints[l].kind {
+                JointKind::Revolute => {
+                    let r = c - frame.translation();
+                    Vector2::new(-r.y, r.x)
+                }
+                JointKind::Prismatic => frame.transform_vector(&Vector2::x()),
+            };
+            j.set_column(l, &column);
+        }
+        j
+    };
+    let mut inertia = DMatrix::zeros(n, n);
+    for m in 0..n {
+        let j = jacobian(m);
+        inertia += j.transpose() * &j * masses[m];
+        let turns = DMatrix::from_fn(1, n, |_, l| {
+            f64::from(u8::from(
+                l <= m && finger.joints[l].kind == JointKind::Revolute,
+            ))
+        });
+        inertia += turns.transpose() * turns * inertias[m];
+    }
+    let j = jacobian(n - 1);
+    let solved = inertia.cholesky()?.solve(&j.transpose());
+    Some((j * solved).trace() / 3.0)
 }
 
 fn floor(mass: f64, size: f64) -> f64 {

@@ -6,8 +6,10 @@ use std::fmt::Write;
 use nalgebra::{SymmetricEigen, Vector2};
 
 use super::inertia::{
-    link_inertia, object_inertia, object_size, placeholder_mass, tip_reference_point,
+    link_inertia, link_inverse_weight, object_inertia, object_inverse_weight, object_size,
+    placeholder_mass, tip_reference_point,
 };
+use super::outline::{outline_solids, Solid};
 use super::patch::{surface_patch, Patch};
 use super::MjcfOptions;
 use crate::analysis::{analyse, GraspAnalysis, Options};
@@ -23,12 +25,17 @@ const SOLVER_TOLERANCE: f64 = 1e-12;
 /// The friction coefficient of a rolling contact whose file gives none: large enough that
 /// the contact sticks (pure rolling) well beyond the file's forces.
 const DEFAULT_ROLLING_FRICTION: f64 = 2.0;
+/// The outline's half-thickness along MuJoCo's y, relative to the shape's size R.
+const HALF_THICKNESS: f64 = 0.5;
+/// The rotation taking a MuJoCo cylinder's axis (its z) to MuJoCo's y: −90° about x.
+const CYLINDER_ALONG_Y: &str = "0.7071067811865476 -0.7071067811865476 0 0";
 
 /// The MuJoCo model of `grasp` as MJCF text (see [`crate::export`]).
 ///
 /// Errors: the grasp's own analysis errors, a grasp out of equilibrium (the model would
-/// not start at rest), a concave object patch or fingertip (needs the outline), and
-/// options that are not finite and positive ([`GraspError::NotExportable`] names which).
+/// not start at rest), a concave fingertip, a concave object patch of an object without
+/// an outline, and options that are not finite and positive
+/// ([`GraspError::NotExportable`] names which).
 ///
 /// ```
 /// use graspstab_core::export::{to_mjcf, MjcfOptions};
@@ -132,6 +139,13 @@ struct Writer<'a> {
     placeholder: f64,
     /// Per finger: the fingertip patch (last link frame) and the object patch (object frame).
     patches: Vec<(Patch, Patch)>,
+    /// Per finger: the object patch is concave and exported as its tangent plane.
+    tangent_plane: Vec<bool>,
+    /// Per finger: the contact's equilibrium depth, its pair's `margin` (m).
+    depths: Vec<f64>,
+    /// The object's outline (empty without a shape) and its half-thickness along y.
+    outline: Vec<Solid>,
+    half_thickness: f64,
     out: String,
 }
 
@@ -142,7 +156,9 @@ impl<'a> Writer<'a> {
         options: &'a MjcfOptions,
     ) -> Result<Self, GraspError> {
         let size = object_size(grasp);
+        let shape = grasp.object.shape.as_ref();
         let mut patches = Vec::with_capacity(grasp.fingers.len());
+        let mut tangent_plane = Vec::with_capacity(grasp.fingers.len());
         for (f, a) in grasp.fingers.iter().zip(&analysis.fingers) {
             let what = format!("finger '{}'", f.name);
             let tip = surface_patch(
@@ -152,24 +168,60 @@ impl<'a> Writer<'a> {
                 &what,
                 "fingertip",
             )?;
+            // A concave object patch has no primitive; with the outline it is its tangent
+            // plane (the outline is the object's body, the plane only meets the fingertip).
+            let concave = a.object_curvature < 0.0 && shape.is_some();
             let object = surface_patch(
                 &a.object_contact_frame,
-                a.object_curvature,
+                if concave { 0.0 } else { a.object_curvature },
                 size,
                 &what,
                 "object patch",
             )?;
             patches.push((tip, object));
+            tangent_plane.push(concave);
         }
-        Ok(Writer {
+        let mut writer = Writer {
             grasp,
             analysis,
             options,
             size,
             placeholder: placeholder_mass(grasp),
             patches,
+            tangent_plane,
+            depths: Vec::new(),
+            outline: shape.map(outline_solids).unwrap_or_default(),
+            half_thickness: shape.map_or(0.0, |s| HALF_THICKNESS * s.size()),
             out: String::new(),
-        })
+        };
+        writer.depths = (0..grasp.fingers.len())
+            .map(|k| writer.equilibrium_depth(k))
+            .collect();
+        Ok(writer)
+    }
+
+    /// The penetration at which MuJoCo's soft contact k carries the analysis's normal
+    /// force −f_x at rest: its force is K r / ((1 − d) Â) (the steady state of the
+    /// reference acceleration −k d r of `solref` (−K, −B), k = K/d², against the
+    /// regularisation R = (1 − d)/d Â), Â = the two bodies' `body_invweight0`, so
+    /// r = −f_x (1 − d) Â / K. 0 for a contact that does not press.
+    fn equilibrium_depth(&self, k: usize) -> f64 {
+        let f = &self.grasp.fingers[k];
+        let load = -self.analysis.fingers[k].force.x;
+        if !(load > 0.0) {
+            return 0.0;
+        }
+        let (object_mass, _) = self.body_mass(self.grasp.object.mass);
+        let masses: Vec<f64> = f.joints.iter().map(|j| self.body_mass(j.mass).0).collect();
+        let inertias: Vec<f64> = (0..f.joints.len())
+            .map(|l| link_inertia(f, l, masses[l], self.size))
+            .collect();
+        let Some(tip) = link_inverse_weight(f, &masses, &inertias) else {
+            return 0.0;
+        };
+        let d = self.options.contact_impedance;
+        load * (1.0 - d) * (object_inverse_weight(object_mass) + tip)
+            / self.options.contact_stiffness
     }
 
     /// The body mass of a file mass and whether the body must be made weightless.
@@ -184,7 +236,7 @@ impl<'a> Writer<'a> {
     fn timestep(&self) -> f64 {
         self.options
             .timestep
-            .unwrap_or(0.05 / self.options.contact_stiffness.sqrt())
+            .unwrap_or(0.2 / self.options.contact_stiffness.sqrt())
     }
 
     fn write(mut self) -> Result<String, GraspError> {
@@ -214,6 +266,8 @@ impl<'a> Writer<'a> {
             pos3(&g.object.pose.translation()),
             num(extent)
         );
+        self.write_meshes();
+        let o = &mut self.out;
         let _ = writeln!(o, "  <worldbody>");
         let _ = writeln!(
             o,
@@ -297,9 +351,20 @@ impl<'a> Writer<'a> {
             pos3(&g.object.com),
             num(0.05 * self.size)
         );
+        self.write_outline();
         for (k, f) in g.fingers.iter().enumerate() {
             let patch = self.patches[k].1;
             let name = format!("object/patch-{}", esc(&f.name));
+            if self.tangent_plane[k] {
+                let _ = writeln!(
+                    self.out,
+                    "      <!-- finger '{}': the outline is concave at the contact (kappa_o = {} 1/m); \
+                     no MuJoCo primitive is concave, so its patch is the tangent plane: MuJoCo sees \
+                     kappa_o = 0 there -->",
+                    esc(&f.name),
+                    num(self.analysis.fingers[k].object_curvature)
+                );
+            }
             self.write_patch(&name, &patch, "0.3 0.5 0.8 0.6", "      ");
             let contact = self.analysis.fingers[k].object_contact_frame.translation();
             let _ = writeln!(
@@ -313,13 +378,81 @@ impl<'a> Writer<'a> {
         self.out.push_str("    </body>\n");
     }
 
+    /// The outline's meshes (its convex prisms), in `<asset>`: each section at y = ±h.
+    fn write_meshes(&mut self) {
+        let h = self.half_thickness;
+        let mut meshes = String::new();
+        for (i, solid) in self.outline.iter().enumerate() {
+            if let Solid::Prism { vertices } = solid {
+                let vertex: Vec<String> = vertices
+                    .iter()
+                    .flat_map(|v| [-h, h].map(|y| format!("{} {} {}", num(v.x), num(y), num(v.y))))
+                    .collect();
+                let _ = writeln!(
+                    meshes,
+                    r#"    <mesh name="object/outline-{}" vertex="{}"/>"#,
+                    i + 1,
+                    vertex.join("  ")
+                );
+            }
+        }
+        if !meshes.is_empty() {
+            self.out.push_str("  <asset>\n");
+            self.out.push_str(&meshes);
+            self.out.push_str("  </asset>\n");
+        }
+    }
+
+    /// The object's outline: `object/outline-1` ... (what collides with the fingertips are
+    /// the patches, through the pairs; the outline collides with what a user adds, since
+    /// every geom of the model has contype = conaffinity = 0 but these).
+    fn write_outline(&mut self) {
+        let h = num(self.half_thickness);
+        let o = &mut self.out;
+        let common = r#"contype="1" conaffinity="1" rgba="0.3 0.5 0.8 1""#;
+        for (i, solid) in self.outline.iter().enumerate() {
+            let name = format!("object/outline-{}", i + 1);
+            let _ = match solid {
+                Solid::Cylinder { centre, radius } => writeln!(
+                    o,
+                    r#"      <geom name="{name}" type="cylinder" pos="{}" quat="{CYLINDER_ALONG_Y}" size="{} {h}" {common}/>"#,
+                    pos3(centre),
+                    num(*radius)
+                ),
+                Solid::Ellipsoid { semi_axes: [a, b] } => writeln!(
+                    o,
+                    r#"      <geom name="{name}" type="ellipsoid" pos="0 0 0" size="{} {h} {}" {common}/>"#,
+                    num(*a),
+                    num(*b)
+                ),
+                Solid::Box { centre, half_size } => writeln!(
+                    o,
+                    r#"      <geom name="{name}" type="box" pos="{}" size="{} {h} {}" {common}/>"#,
+                    pos3(centre),
+                    num(half_size[0]),
+                    num(half_size[1])
+                ),
+                Solid::Prism { .. } => writeln!(
+                    o,
+                    r#"      <geom name="{name}" type="mesh" mesh="{name}" {common}/>"#
+                ),
+            };
+        }
+    }
+
     fn write_patch(&mut self, name: &str, patch: &Patch, rgba: &str, indent: &str) {
+        // With an outline the patches are hidden by default (geom group 3 of the viewer).
+        let group = if self.outline.is_empty() {
+            ""
+        } else {
+            r#" group="3""#
+        };
         let o = &mut self.out;
         match *patch {
             Patch::Circle { centre, radius } => {
                 let _ = writeln!(
                     o,
-                    r#"{indent}<geom name="{name}" type="sphere" pos="{}" size="{}" contype="0" conaffinity="0" rgba="{rgba}"/>"#,
+                    r#"{indent}<geom name="{name}" type="sphere" pos="{}" size="{}" contype="0" conaffinity="0"{group} rgba="{rgba}"/>"#,
                     pos3(&centre),
                     num(radius)
                 );
@@ -331,7 +464,7 @@ impl<'a> Writer<'a> {
             } => {
                 let _ = writeln!(
                     o,
-                    r#"{indent}<geom name="{name}" type="box" pos="{}" quat="{}" size="{} {} {}" contype="0" conaffinity="0" rgba="{rgba}"/>"#,
+                    r#"{indent}<geom name="{name}" type="box" pos="{}" quat="{}" size="{} {} {}" contype="0" conaffinity="0"{group} rgba="{rgba}"/>"#,
                     pos3(&patch.centre()),
                     quat(frame.angle()),
                     num(half_depth),
@@ -455,12 +588,20 @@ impl<'a> Writer<'a> {
         let b = 2.0 * self.options.contact_damping_ratio * k.sqrt();
         let d = self.options.contact_impedance;
         let _ = writeln!(o, "  <contact>");
-        for (f, a) in self.grasp.fingers.iter().zip(&self.analysis.fingers) {
+        for ((f, a), depth) in self
+            .grasp
+            .fingers
+            .iter()
+            .zip(&self.analysis.fingers)
+            .zip(&self.depths)
+        {
             let name = esc(&f.name);
+            // margin: the equilibrium depth, so that the contact carries its force at rest
             let common = format!(
-                r#"name="{name}/contact" geom1="{name}/tip" geom2="object/patch-{name}" solref="{} {}" solimp="{d} {d} 0.001 0.5 2" margin="0" gap="0""#,
+                r#"name="{name}/contact" geom1="{name}/tip" geom2="object/patch-{name}" solref="{} {}" solimp="{d} {d} 0.001 0.5 2" margin="{}" gap="0""#,
                 num(-k),
                 num(-b),
+                num(*depth),
                 d = num(d)
             );
             match f.contact.model {

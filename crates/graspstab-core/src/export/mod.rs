@@ -26,13 +26,20 @@
 //!   `condim` 1. Their `solref` is a direct stiffness and damping (negative values), see
 //!   [`MjcfOptions::contact_stiffness`].
 //!
+//! * Each contact starts at its equilibrium depth: the pair's `margin` is the penetration
+//!   at which MuJoCo's soft contact carries the analysis's normal force at rest,
+//!   −f_x (1 − d) Â / K, Â the two bodies' inverse weights (MuJoCo's `body_invweight0`,
+//!   [`inertia::object_inverse_weight`], [`inertia::link_inverse_weight`]).
+//!
 //! Masses sit at their centres of mass with the inertias of [`inertia`]; what is massless
 //! in the file gets a small placeholder mass with `gravcomp` = 1 (weightless, so the statics
-//! are the file's). The geometry without an object shape is local ([`patch`]): a round
-//! fingertip is a sphere (a circle in the plane), a curved object patch the sphere of
-//! radius 1/κ_o tangent at the contact, a flat patch or flat fingertip a box. What cannot be
-//! exported that way (a concave patch or fingertip: its outline is needed) is an error
-//! naming the finger.
+//! are the file's). What meets the fingertips is local ([`patch`]): a round fingertip is a
+//! sphere (a circle in the plane), a curved object patch the sphere of radius 1/κ_o tangent
+//! at the contact, a flat patch or flat fingertip a box. With an object shape the object's
+//! body is its outline ([`outline`]: primitives where they are exact in the plane, convex
+//! mesh pieces otherwise), the patches are hidden (geom group 3) and a concave object patch
+//! is its tangent plane; without one, a concave patch is an error naming the finger, as is
+//! a concave fingertip.
 //!
 //! ```
 //! use graspstab_core::export::{to_mjcf, MjcfOptions};
@@ -44,6 +51,7 @@
 
 pub mod inertia;
 mod mjcf;
+pub mod outline;
 pub mod patch;
 
 pub use mjcf::to_mjcf;
@@ -77,8 +85,9 @@ pub struct MjcfOptions {
     /// d of the contacts' `solimp` = (d, d, ...): the same impedance at every penetration,
     /// so the contact is a linear spring. Default 0.99.
     pub contact_impedance: f64,
-    /// Simulation time step (s); `None` (the default) takes 0.05/√K, a twentieth of the
-    /// contact's time constant (1.6e-5 s for K = 1e7).
+    /// Simulation time step (s); `None` (the default) takes 0.2/√K, a fifth of the
+    /// contact's time constant 1/√K (6.3e-5 s for K = 1e7). The statics do not depend on
+    /// it: MuJoCo's measured stiffness is the same to 1e-8 relative from 0.05/√K to 0.4/√K.
     pub timestep: Option<f64>,
 }
 

@@ -8,8 +8,9 @@
 //!   MuJoCo, which in the plane y = 0 is that circle: for a round fingertip this is the
 //!   tip itself);
 //! * κ = 0: a flat face, a box whose face x = 0 of the frame passes through the contact;
-//! * κ < 0: a concave piece, which no primitive reproduces: an error. Exporting it needs the
-//!   object's outline; an object shape, when the grasp has one, replaces these patches.
+//! * κ < 0: a concave piece, which no primitive reproduces: an error. With the object's
+//!   outline a concave object patch is exported as its tangent plane (κ = 0), and the
+//!   outline is the object's body (see [`super::outline`]).
 
 use nalgebra::Vector2;
 
@@ -87,9 +88,14 @@ pub fn surface_patch(
         Err(GraspError::NotExportable {
             what: what.to_owned(),
             reason: format!(
-                "its {surface} is concave (curvature {curvature} 1/m); without the object's \
-                 outline a concave piece has no MuJoCo primitive (only convex circles and flat \
-                 faces are exported)"
+                "its {surface} is concave (curvature {curvature} 1/m); a concave piece has no \
+                 MuJoCo primitive (only convex circles and flat faces are exported){}",
+                if surface == "object patch" {
+                    "; with the object's outline ([object.shape]) it is exported as its \
+                     tangent plane"
+                } else {
+                    ""
+                }
             ),
         })
     }

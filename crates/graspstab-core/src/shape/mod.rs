@@ -843,6 +843,70 @@ impl Shape {
         }
     }
 
+    /// Points on the outline, counter-clockwise from the start point, such that the closed
+    /// polygon through them is within `tolerance` (m, > 0) of the outline: every point of
+    /// either is at most `tolerance` from the other (Hausdorff distance).
+    ///
+    /// Lines and arcs (circle, stadium, rectangle, polygon) are exact: every piece's start
+    /// is a point (sharp corners included) and each arc is split into equal chords of
+    /// sagitta r (1 − cos(θ/2)) ≤ `tolerance`. Curves (ellipse, spline) are stepped by arc
+    /// length L with κ̂ L²/8 ≤ `tolerance`, κ̂ 1.25 times the largest |κ| of nine samples
+    /// over the step: a chord of a curve with |κ| ≤ κ̂ is within κ̂ L²/8 of its arc (the
+    /// error of linear interpolation, |x''| = |κ| in arc length), at most L = perimeter/16.
+    /// A `tolerance` that is not a finite number > 0 is taken as 1e-3 R.
+    ///
+    /// ```
+    /// use graspstab_core::shape::Shape;
+    /// let c = Shape::circle(0.01).unwrap();
+    /// let pts = c.polyline_within(1e-5);
+    /// // chords of a circle of radius r with sagitta <= 1e-5: angle 2 acos(1 - 1e-5/r) each
+    /// let max_angle = 2.0 * (1.0f64 - 1e-3).acos();
+    /// assert_eq!(pts.len(), (std::f64::consts::TAU / max_angle).ceil() as usize);
+    /// assert!(pts.iter().all(|p| (p.norm() - 0.01).abs() < 1e-15));
+    /// ```
+    pub fn polyline_within(&self, tolerance: f64) -> Vec<Vector2<f64>> {
+        let tolerance = if tolerance.is_finite() && tolerance > 0.0 {
+            tolerance
+        } else {
+            1e-3 * self.size()
+        };
+        if let Some(o) = self.piecewise() {
+            return o.chords(tolerance);
+        }
+        let perimeter = self.perimeter();
+        let longest = perimeter / 16.0;
+        let curvature = |s: f64| {
+            self.at_s(s.rem_euclid(1.0))
+                .map_or(0.0, |p| p.curvature.abs())
+        };
+        let mut out = Vec::new();
+        let mut s = 0.0;
+        while s < 1.0 {
+            if let Ok(p) = self.at_s(s) {
+                out.push(p.point);
+            }
+            // The step shrinks until the curvature sampled over it allows it.
+            let mut step = longest;
+            for _ in 0..64 {
+                let k = 1.25
+                    * (0..=8)
+                        .map(|i| curvature(s + step / perimeter * f64::from(i) / 8.0))
+                        .fold(0.0, f64::max);
+                let allowed = if k > 0.0 {
+                    (8.0 * tolerance / k).sqrt().min(longest)
+                } else {
+                    longest
+                };
+                if allowed >= step {
+                    break;
+                }
+                step = allowed;
+            }
+            s += step / perimeter;
+        }
+        out
+    }
+
     /// The signed distance from `p` to the outline: < 0 inside, > 0 outside (m).
     ///
     /// ```

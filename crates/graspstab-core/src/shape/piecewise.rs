@@ -335,6 +335,29 @@ impl Piecewise {
         out
     }
 
+    /// Points along the outline, counter-clockwise from the start, every piece's start
+    /// included (so sharp corners are exact) and each arc split into equal chords whose
+    /// sagitta r (1 − cos(θ/2)) is at most `tolerance` (> 0): the closed polygon through
+    /// them is within `tolerance` of the outline.
+    pub(crate) fn chords(&self, tolerance: f64) -> Vec<Vector2<f64>> {
+        let mut out = Vec::new();
+        for piece in &self.pieces {
+            let len = piece.length();
+            let k = match piece {
+                Piece::Line { .. } => 1,
+                Piece::Arc(a) => {
+                    let cos_half = 1.0 - (tolerance / a.radius).min(1.0);
+                    let angle = (2.0 * cos_half.acos()).min(std::f64::consts::FRAC_PI_2);
+                    ((a.sweep.abs() / angle).ceil() as usize).max(1)
+                }
+            };
+            for i in 0..k {
+                out.push(piece.eval(len * i as f64 / k as f64).0);
+            }
+        }
+        out
+    }
+
     /// Crossings of the ray from the origin at unit `direction`: (count of distinct
     /// crossings, capped at 2; arc length of the first).
     pub(crate) fn ray(&self, direction: &Vector2<f64>) -> (usize, f64) {
