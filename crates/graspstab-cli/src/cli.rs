@@ -23,7 +23,8 @@ Examples:
   graspstab draw examples/yamada-example-1.toml -o grasp.svg --stiffness
   graspstab export mjcf examples/yamada-example-2.toml -o grasp.xml
   graspstab place examples/yamada-example-1-stadium.toml -o explicit.toml
-  graspstab optimize examples/yamada-example-1.toml --pretty";
+  graspstab optimize examples/yamada-example-1.toml --pretty
+  graspstab embed examples/yamada-example-1.toml -o example-1-3d.toml";
 
 /// Static stability of planar grasps held by spring-loaded fingers (Yamada et al. 2015).
 #[derive(Debug, Parser)]
@@ -59,6 +60,45 @@ pub enum Command {
     Place(PlaceArgs),
     /// Search the placements of a grasp file's ranges for the most stable grasps.
     Plan(PlanArgs),
+    /// Write the format 2 (spatial) file of a format 1 grasp file (the planar embedding).
+    Embed(EmbedArgs),
+}
+
+const EMBED_AFTER_HELP: &str = "\
+The planar embedding of docs/grasp-files.md (\"Format 2\"): poses (x, y, angle) become
+xyz = [x, y, 0], rpy = [0, 0, angle]; revolute axes [0, 0, 1]; prismatic joints keep their
+in-plane axis [1, 0, 0]; com, gravity and forces get a zero z; a round tip becomes a
+sphere of the same radius with contact_direction (cos(theta_k + a), sin(theta_k + a), 0);
+an explicit tip of curvature kappa_f > 0 a sphere of radius 1/kappa_f (a flat or concave
+tip is an error); kappa_o becomes object_curvature = [kappa_o, k_z] along the in-plane
+tangent. A balance file stays balance with the same grip (the spatial rule gives the same
+forces). A 2-D shape is not embedded: its fingers are written as placed, and its size R as
+`length` when the file gives none. The (x, y, theta_z) block of the spatial analysis of
+OUT is the planar analysis of FILE; k_z (--kz, default kappa_o of each contact) is the
+object's curvature across the plane, which only the out-of-plane directions see.
+
+Examples:
+  graspstab embed examples/yamada-example-1.toml
+  graspstab embed examples/yamada-example-1.toml --kz 0 -o example-1-3d.toml";
+
+/// Arguments of `graspstab embed`.
+#[derive(Debug, Args)]
+#[command(
+    long_about = "Write the format 2 (spatial) grasp file of a format 1 grasp file: the same \
+grasp in the plane z = 0 of space (the planar embedding).",
+    after_help = EMBED_AFTER_HELP
+)]
+pub struct EmbedArgs {
+    /// The format 1 grasp file (TOML); `-` reads it from standard input.
+    #[arg(value_name = "FILE")]
+    pub file: PathBuf,
+    /// The object's curvature across the plane k_z (1/m) at every contact; default: the
+    /// in-plane curvature kappa_o of each contact.
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    pub kz: Option<f64>,
+    /// Where to write the format 2 file; standard output when absent (or `-`).
+    #[arg(short, long, value_name = "OUT.toml")]
+    pub output: Option<PathBuf>,
 }
 
 const PLACE_AFTER_HELP: &str = "\

@@ -48,6 +48,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         Command::Optimize(args) => commands::optimize::run(&args),
         Command::Place(args) => commands::place::run(&args),
         Command::Plan(args) => commands::plan::run(&args),
+        Command::Embed(args) => commands::embed::run(&args),
     }
 }
 

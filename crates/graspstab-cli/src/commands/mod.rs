@@ -3,6 +3,7 @@
 pub mod boundary;
 pub mod check;
 pub mod draw;
+pub mod embed;
 pub mod eval;
 pub mod export;
 pub mod forces;

@@ -82,6 +82,7 @@ pub(crate) mod parse;
 mod place;
 #[cfg(feature = "plan")]
 mod plan;
+pub mod spatial;
 mod units;
 mod write;
 

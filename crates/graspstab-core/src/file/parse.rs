@@ -13,6 +13,8 @@ use super::{ForcesMode, MAX_FINGERS, MAX_JOINTS};
 
 #[path = "shape.rs"]
 pub(crate) mod shape;
+#[path = "spatial/read.rs"]
+pub(crate) mod spatial_read;
 use crate::error::Shown;
 use crate::model::{Contact, ContactModel, Finger, Fingertip, Grasp, Joint, JointKind, Object};
 use crate::placement::grasp::FingerPlace;
@@ -457,6 +459,9 @@ pub(crate) fn default_object_pose(fingers: &[Finger]) -> Pose {
     Pose::new(c.x, c.y, 0.0)
 }
 
+/// The reason a reader of format 1 only gives a format 2 file.
+pub(crate) const NOT_YET_FORMAT_2: &str = "a format 2 (spatial) grasp file: not yet for format 2 here (this command reads format 1 files; format 2 is read by the library's `file::spatial` and written by `graspstab embed`)";
+
 fn check_format(r: &Reader, top: &Table) -> Res<()> {
     let Some(v) = top.get("format") else {
         return Err(r.missing(
@@ -467,6 +472,7 @@ fn check_format(r: &Reader, top: &Table) -> Res<()> {
     };
     match v.get_ref() {
         Node::Int(1) => Ok(()),
+        Node::Int(2) => Err(r.error("format", span_of(v), NOT_YET_FORMAT_2)),
         Node::Int(n) => Err(r.error(
             "format",
             span_of(v),
@@ -709,6 +715,34 @@ fn read_matrix(r: &mut Reader, key: &str, v: &Spanned<Node>) -> Res<Vec<Vec<f64>
         .collect()
 }
 
+/// A joint's `type`: "revolute" or "prismatic" (formats 1 and 2).
+fn joint_kind(r: &Reader, jt: &Table) -> Res<JointKind> {
+    match r.string(jt, "type")? {
+        Some(("revolute", _)) => Ok(JointKind::Revolute),
+        Some(("prismatic", _)) => Ok(JointKind::Prismatic),
+        Some((other, span)) => Err(r.error(
+            &jt.child("type"),
+            span,
+            format!("unknown joint type \"{other}\": expected \"revolute\" or \"prismatic\""),
+        )),
+        None => Err(r.missing(jt, "type", " (\"revolute\" or \"prismatic\")")),
+    }
+}
+
+/// A contact's `model`: "rolling" or "sliding" (formats 1 and 2).
+fn contact_model(r: &Reader, t: &Table) -> Res<ContactModel> {
+    match r.string(t, "model")? {
+        Some(("rolling", _)) => Ok(ContactModel::Rolling),
+        Some(("sliding", _)) => Ok(ContactModel::Sliding),
+        Some((other, span)) => Err(r.error(
+            &t.child("model"),
+            span,
+            format!("unknown contact model \"{other}\": expected \"rolling\" or \"sliding\""),
+        )),
+        None => Err(r.missing(t, "model", " (\"rolling\" or \"sliding\")")),
+    }
+}
+
 /// One joint, and its per-joint stiffness (required unless the finger has a full matrix).
 /// A placed finger's positions are initial guesses, default 0.
 fn read_joint(
@@ -718,18 +752,7 @@ fn read_joint(
     placed: bool,
 ) -> Res<(Joint, Option<f64>)> {
     r.check_keys(jt, JOINT_KEYS)?;
-    let kind = match r.string(jt, "type")? {
-        Some(("revolute", _)) => JointKind::Revolute,
-        Some(("prismatic", _)) => JointKind::Prismatic,
-        Some((other, span)) => {
-            return Err(r.error(
-                &jt.child("type"),
-                span,
-                format!("unknown joint type \"{other}\": expected \"revolute\" or \"prismatic\""),
-            ))
-        }
-        None => return Err(r.missing(jt, "type", " (\"revolute\" or \"prismatic\")")),
-    };
+    let kind = joint_kind(r, jt)?;
     let offset = r.pose(jt, "offset")?.unwrap_or_else(Pose::identity);
     let position = match kind {
         JointKind::Revolute => match r.angle(jt, "position")? {
@@ -872,18 +895,7 @@ fn read_contact(r: &mut Reader, t: &Table, forces: &ForcesMode, placed: bool) ->
             "this finger is placed (`[finger.place]`): κ_o comes from the outline at its placement; remove `object_curvature`",
         ));
     }
-    let model = match r.string(t, "model")? {
-        Some(("rolling", _)) => ContactModel::Rolling,
-        Some(("sliding", _)) => ContactModel::Sliding,
-        Some((other, span)) => {
-            return Err(r.error(
-                &t.child("model"),
-                span,
-                format!("unknown contact model \"{other}\": expected \"rolling\" or \"sliding\""),
-            ))
-        }
-        None => return Err(r.missing(t, "model", " (\"rolling\" or \"sliding\")")),
-    };
+    let model = contact_model(r, t)?;
     let object_curvature = match r.number(t, "object_curvature")? {
         Some(k) => k,
         // Taken from the outline after parsing (see parse_document).

@@ -9,11 +9,11 @@ use crate::placement::outline::OutlineAt;
 use crate::se2::Pose;
 
 /// An f64 as TOML: Rust's shortest round-trip form (`0.1`, `1e-7`, `-0.0`) is valid TOML.
-fn num(v: f64) -> String {
+pub(super) fn num(v: f64) -> String {
     format!("{v:?}")
 }
 
-fn string(s: &str) -> String {
+pub(super) fn string(s: &str) -> String {
     toml::Value::String(s.to_owned()).to_string()
 }
 
@@ -43,7 +43,7 @@ fn exact_angle(p: &Pose) -> f64 {
 }
 
 /// The neighbouring float of `x` in the direction of `to` (finite, non-NaN `x`).
-fn next_toward(x: f64, to: f64) -> f64 {
+pub(super) fn next_toward(x: f64, to: f64) -> f64 {
     if x == 0.0 {
         let tiny = f64::from_bits(1);
         return if to > 0.0 { tiny } else { -tiny };

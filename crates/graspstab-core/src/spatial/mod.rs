@@ -7,7 +7,10 @@
 //!
 //! | module | what lives there |
 //! |---|---|
+//! | [`embed`] | the planar embedding: a format 1 grasp as the spatial grasp in the plane z = 0 |
+//! | [`forces`] | `forces.mode = "balance"` in space: minimum-norm gravity part plus the internal squeeze |
 //! | [`model`] | the spatial grasp as data: object (with an optional solid shape), fingers of URDF-style joints, sphere fingertips, contacts |
+//! | `report` (feature `serde`) | the JSON report of `graspstab eval` for format 2, directions in words |
 //! | [`result`] | what an analysis returns: G (6), H (6×6), feasible and blocked directions, neutral directions, per-finger results, the verdict's reasons |
 //!
 //! Displacement chart (the contract): ε = (x, y, z, θ_x, θ_y, θ_z) in the initial object
@@ -15,7 +18,11 @@
 //! initial object frame, then rotate about the object origin by the rotation vector θ. On
 //! the plane (θ = θ_z e_z, z = 0) this is the planar chart `A_t(x, y) A_r(ζ)` (eq 2).
 
+pub mod embed;
+pub mod forces;
 pub mod model;
+#[cfg(feature = "serde")]
+pub mod report;
 pub mod result;
 
 pub use model::{
