@@ -83,6 +83,7 @@ mod place;
 #[cfg(feature = "plan")]
 mod plan;
 mod ranges;
+pub mod spatial;
 mod units;
 mod write;
 

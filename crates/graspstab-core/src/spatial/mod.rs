@@ -7,11 +7,14 @@
 //!
 //! | module | what lives there |
 //! |---|---|
+//! | [`embed`] | the planar embedding: a format 1 grasp as the spatial grasp in the plane z = 0 |
+//! | [`forces`] | `forces.mode = "balance"` in space: minimum-norm gravity part plus the internal squeeze |
 //! | [`model`] | the spatial grasp as data: object (with an optional solid shape), fingers of URDF-style joints, sphere fingertips, contacts |
 //! | [`se3`] | the chart (1.1), exp and the left Jacobian of SO(3) with stable coefficients, generic over dual numbers |
 //! | [`surface`] | sphere, ellipsoid, cylinder side: normal, shape operator K_o (1.3), nearest point; the contact patch |
 //! | [`analysis`] | G, H = H_go + Σ H_k (1.6)-(1.8), feasible/blocked/neutral directions, the verdict |
 //! | [`why`] | the margin split into object gravity and, per finger, springs, link gravity, contact force (finger / object side), curvature, rolling |
+//! | `report` (feature `serde`) | the JSON report of `graspstab eval` for format 2, directions in words |
 //! | [`result`] | what an analysis returns: G (6), H (6×6), feasible and blocked directions, neutral directions, per-finger results, the verdict's reasons |
 //!
 //! Displacement chart (the contract): ε = (x, y, z, θ_x, θ_y, θ_z) in the initial object
@@ -22,8 +25,12 @@
 // Equation numbers (1.1)-(1.8) and section numbers (§) are those of the design note of the
 // spatial model, summarised in docs/theory.md ("Spatial grasps").
 pub mod analysis;
+pub mod embed;
 pub(crate) mod finger;
+pub mod forces;
 pub mod model;
+#[cfg(feature = "serde")]
+pub mod report;
 pub mod result;
 pub mod se3;
 pub mod surface;
