@@ -16,7 +16,6 @@ use super::{ForcesMode, MAX_FINGERS, MAX_JOINTS};
 pub(crate) mod shape;
 #[path = "spatial/read.rs"]
 pub(crate) mod spatial_read;
-use crate::error::Shown;
 use crate::model::{Contact, ContactModel, Finger, Fingertip, Grasp, Joint, JointKind, Object};
 use crate::placement::grasp::FingerPlace;
 use crate::placement::outline::OutlineAt;
