@@ -117,7 +117,14 @@ fn bad_option_values_are_wrong_usage_exit_2() {
         ("--timestep", "nan"),
     ] {
         graspstab()
-            .args(["export", "mjcf", path, "-o", "-", option, value])
+            .args([
+                "export",
+                "mjcf",
+                path,
+                "-o",
+                "-",
+                &format!("{option}={value}"),
+            ])
             .assert()
             .code(2)
             .stdout("")
@@ -132,5 +139,7 @@ fn the_concave_spline_exports_with_its_outline() {
     let xml = stdout_of(&["export", "mjcf", spline.to_str().unwrap(), "-o", "-"]);
     assert!(xml.contains("finger 'finger-1': the outline is concave at the contact"));
     assert!(xml.contains(r#"<geom name="object/outline-2" type="mesh""#));
-    assert!(attribute(&xml, "finger-1/contact", "margin") > 0.0);
+    // the pair (not the site of the same name) starts at its equilibrium depth
+    let pair = &xml[xml.find("<pair ").expect("a contact pair")..];
+    assert!(attribute(pair, "finger-1/contact", "margin") > 0.0);
 }

@@ -175,16 +175,19 @@ fn the_default_mu_keeps_the_forces_inside_the_cones_and_is_printed_as_assumed() 
         note.contains("the margin rises as the squeeze falls, so your f_min decides"),
         "{note}"
     );
-    // An interior optimum (three fingers with friction 0.8): no sentence.
+    // Three fingers with friction 0.8 in the file: two on their cones, the thumb at f_min;
+    // every finger on a bound, each named.
     let v = json_of(&[
         "optimize",
         &example("three-finger-prismatic.toml").to_string_lossy(),
     ]);
-    assert_eq!(v["bounds_decide"], serde_json::Value::Null);
+    let note = v["bounds_decide"].as_str().unwrap();
+    assert!(note.contains("every finger sits on a bound"), "{note}");
+    assert!(note.contains("thumb at f_min"), "{note}");
     assert_eq!(v["friction"]["fingers"][0]["from"], "file");
     // A bad mu is a usage error naming --mu.
     let out = graspstab()
-        .args(["optimize", &ex1(), "--mu", "-1"])
+        .args(["optimize", &ex1(), "--mu=-1"])
         .assert()
         .code(2)
         .get_output()

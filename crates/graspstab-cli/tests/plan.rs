@@ -158,8 +158,13 @@ fn picture_writes_svg_png_and_pdf_by_the_extension_and_leaves_the_json_unchanged
             // grasps marked and drawn.
             assert!(svg.contains("data-layout=\"map\""));
             assert_eq!(svg.matches("class=\"map-cell\"").count(), 16);
-            assert_eq!(svg.matches("class=\"top-marker\"").count(), 2);
-            assert_eq!(svg.matches("class=\"top-grasp\"").count(), 2);
+            // The top grasps of the JSON (the refinements may meet at one corner, kept
+            // once: --distinct), each marked and drawn.
+            let plain: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
+            let top = plain["top"].as_array().unwrap().len();
+            assert!(top >= 1);
+            assert_eq!(svg.matches("class=\"top-marker\"").count(), top);
+            assert_eq!(svg.matches("class=\"top-grasp\"").count(), top);
             assert!(!svg.contains("NaN"));
         }
     }
@@ -253,8 +258,20 @@ fn rolling_contacts_without_friction_are_held_to_the_cone_of_mu() {
     // The same candidates with the default mu (0.5) and with mu = 0: with no friction at
     // all every candidate whose balanced contacts carry a tangential force is rejected
     // for it, and the top grasps (if any) carry none beyond the verdict's tolerance.
+    // The planning example with a 0.5 kg object, so that the balanced contacts carry
+    // its weight tangentially (|f_y| = 2.45 N at grip 10 N: mu 0.245 is needed).
+    let text = std::fs::read_to_string(example("plan/yamada-example-1-plan.toml")).unwrap();
+    let heavy = text.replacen("mass = 0.0 ", "mass = 0.5 ", 1);
+    assert_ne!(heavy, text);
+    let file = temp_dir("heavy-plan").join("heavy.toml");
+    std::fs::write(&file, heavy).unwrap();
     let counts = |extra: &[&str]| {
-        let out = plan_with(extra);
+        let out = graspstab()
+            .args(["plan", &file.to_string_lossy()])
+            .args(["--samples", "16", "--top", "2", "--refine", "5"])
+            .args(extra)
+            .output()
+            .expect("graspstab runs");
         assert!(
             out.status.success(),
             "{}",
@@ -358,7 +375,7 @@ fn distinct_keeps_the_top_apart_and_a_bad_value_is_a_usage_error() {
         }
     }
     for bad in ["-0.1", "1.5", "nan", "x"] {
-        let out = plan_with(&["--distinct", bad]);
+        let out = plan_with(&[&format!("--distinct={bad}")]);
         assert_eq!(out.status.code(), Some(2), "{bad}");
         assert!(
             String::from_utf8_lossy(&out.stderr).contains("--distinct"),

@@ -129,10 +129,12 @@ fn a_grip_sweep_from_zero_says_no_normal_force_and_appends_its_columns() {
     ]);
     let (header, rows) = csv_rows(&text);
     let col = |name: &str| header.iter().position(|c| c == name).unwrap();
-    // The appended columns come after `error`, which keeps its place.
-    assert!(col("error") < col("length"));
-    assert!(col("length") < col("scaled_eigenvalue_1"));
-    assert!(col("scaled_eigenvalue_3") < col("finger[1].presses"));
+    // The margin and the verdict come right after the varied key; the appended columns
+    // after `error`.
+    assert!(col("scaled_eigenvalue_3") < col("stable"));
+    assert!(col("stable") < col("length"));
+    assert!(col("length") < col("error"));
+    assert!(col("error") < col("finger[1].presses"));
     assert_eq!(header.last().unwrap(), "finger[2].presses"); // no friction in the file
     assert_eq!(rows[0][col("reasons")], "no_normal_force;no_normal_force");
     assert_eq!(rows[0][col("stable")], "false");

@@ -475,7 +475,17 @@ fn independent(planner: &Planner, template: &Grasp, values: &[f64]) -> Option<f6
         },
     )
     .ok()?;
-    a.stable().then(|| a.margin())
+    // The plan's friction rule: a rolling contact without `friction` stays inside the cone
+    // of the plan's mu (the default here), |f_y| <= mu (-f_x) + 1e-9 F.
+    let mu = graspstab_core::model::DEFAULT_FRICTION;
+    let scale = grasp.object.mass * grasp.gravity.norm()
+        + a.fingers.iter().map(|f| f.force.norm()).sum::<f64>();
+    let inside = grasp.fingers.iter().zip(&a.fingers).all(|(finger, f)| {
+        finger.contact.friction.is_some()
+            || finger.contact.model != graspstab_core::ContactModel::Rolling
+            || f.force.y.abs() <= mu * -f.force.x + 1e-9 * scale
+    });
+    (a.stable() && inside).then(|| a.margin())
 }
 
 /// Example 1's fingers, each one's outline position searched around its end of the

@@ -127,8 +127,9 @@ def test_landscape_shapes_and_nan_pattern(small: gs.PlanResult) -> None:
         assert column.shape == (n,) and column.dtype == np.float64
         np.testing.assert_array_equal(np.isnan(column), rejected)
     assert np.all(small.margin[~rejected] > 0)  # accepted candidates are stable
-    best = int(np.nanargmax(small.margin))
-    assert small.top[0].sample == best
+    # The refined best is at least the best sample (it may have been refined from another
+    # sample that climbed higher; --distinct keeps one of grasps that meet).
+    assert small.top[0].metrics["margin"] >= np.nanmax(small.margin)
     with pytest.raises(ValueError, match="read-only"):
         small.margin[0] = 1.0  # the result's arrays are the plan's
 

@@ -485,7 +485,7 @@ fn check_format(r: &Reader, top: &Table) -> Res<()> {
             "format",
             span_of(v),
             format!(
-                "unsupported grasp file format {n}: this version of graspstab reads format 1 only"
+                "unsupported grasp file format {n}: this version of graspstab reads formats 1 (planar) and 2 (spatial)"
             ),
         )),
         other => Err(r.error(

@@ -27,7 +27,7 @@
 //! assert_eq!(json["candidates"], 25);
 //! assert_eq!(json["sampling"]["kind"], "grid");
 //! assert_eq!(json["top"][0]["file"], "rank-1.toml");
-//! assert_eq!(json["rejected"].as_object().unwrap().len(), 7);
+//! assert_eq!(json["rejected"].as_object().unwrap().len(), 9); // every rejection reason
 //! ```
 
 use std::collections::BTreeMap;

@@ -28,7 +28,7 @@
 //! "#;
 //! let err = parse_str(text, "pinch.toml").unwrap_err();
 //! assert_eq!(err.key, "finger[1].contact.extra");
-//! assert_eq!((err.line, err.column), (Some(20), Some(3)));
+//! assert_eq!((err.line, err.column), (Some(20), Some(19))); // at the unknown key
 //! ```
 //!
 //! Choices beyond the contract (listed in docs/grasp-files.md): `offset` of a tip takes
