@@ -957,24 +957,7 @@ fn read_contact(r: &mut Reader, t: &Table, forces: &ForcesMode, placed: bool) ->
         }
     };
     let force = r.vector2(t, "force")?;
-    let force = match (forces, force) {
-        (ForcesMode::Explicit, Some(f)) => f,
-        (ForcesMode::Explicit, None) => {
-            return Err(r.missing(
-                t,
-                "force",
-                " (contact force [f_x, f_y] in Σ_Lfk; every finger needs one when forces.mode = \"explicit\", the default)",
-            ))
-        }
-        (ForcesMode::Balance { .. }, Some(_)) => {
-            return Err(r.error(
-                &t.child("force"),
-                t.get("force").and_then(span_of),
-                "contact.force is not used with forces.mode = \"balance\" (the forces are solved); remove it or use mode = \"explicit\"",
-            ))
-        }
-        (ForcesMode::Balance { .. }, None) => Vector2::zeros(),
-    };
+    let force = contact_force(r, t, forces, force, "[f_x, f_y]")?.unwrap_or_else(Vector2::zeros);
     let friction = r.number(t, "friction")?;
     Ok(Contact {
         model,
@@ -982,4 +965,30 @@ fn read_contact(r: &mut Reader, t: &Table, forces: &ForcesMode, placed: bool) ->
         force,
         friction,
     })
+}
+
+/// The contact force of `[finger.contact]` as the forces mode wants it (formats 1 and 2):
+/// required with explicit forces, refused in balance mode (`None`: solved later). `form`
+/// names the components in the message (`[f_x, f_y]` or `[f_x, f_y, f_z]`).
+fn contact_force<V>(
+    r: &Reader,
+    t: &Table,
+    forces: &ForcesMode,
+    force: Option<V>,
+    form: &str,
+) -> Res<Option<V>> {
+    match (forces, force) {
+        (ForcesMode::Explicit, Some(f)) => Ok(Some(f)),
+        (ForcesMode::Explicit, None) => Err(r.missing(
+            t,
+            "force",
+            &format!(" (contact force {form} in Σ_Lfk; every finger needs one when forces.mode = \"explicit\", the default)"),
+        )),
+        (ForcesMode::Balance { .. }, Some(_)) => Err(r.error(
+            &t.child("force"),
+            t.get("force").and_then(span_of),
+            "contact.force is not used with forces.mode = \"balance\" (the forces are solved); remove it or use mode = \"explicit\"",
+        )),
+        (ForcesMode::Balance { .. }, None) => Ok(None),
+    }
 }

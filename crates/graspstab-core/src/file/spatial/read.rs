@@ -11,7 +11,9 @@ use nalgebra::{
 };
 use serde_spanned::Spanned;
 
-use super::{contact_model, joint_kind, read_forces, read_matrix, Node, Reader, Res, Table};
+use super::{
+    contact_force, contact_model, joint_kind, read_forces, read_matrix, Node, Reader, Res, Table,
+};
 use crate::error::Shown;
 use crate::file::error::LineIndex;
 use crate::file::node::span_of;
@@ -651,24 +653,8 @@ fn read_contact(r: &mut Reader, t: &Table, forces: &ForcesMode) -> Res<SpatialCo
     r.check_keys(t, CONTACT_KEYS)?;
     let model = contact_model(r, t)?;
     let force = r.vector3(t, "force")?;
-    let force = match (forces, force) {
-        (ForcesMode::Explicit, Some(f)) => f,
-        (ForcesMode::Explicit, None) => {
-            return Err(r.missing(
-                t,
-                "force",
-                " (contact force [f_x, f_y, f_z] in Σ_Lfk; every finger needs one when forces.mode = \"explicit\", the default)",
-            ))
-        }
-        (ForcesMode::Balance { .. }, Some(_)) => {
-            return Err(r.error(
-                &t.child("force"),
-                t.get("force").and_then(span_of),
-                "contact.force is not used with forces.mode = \"balance\" (the forces are solved); remove it or use mode = \"explicit\"",
-            ))
-        }
-        (ForcesMode::Balance { .. }, None) => Vector3::zeros(),
-    };
+    let force =
+        contact_force(r, t, forces, force, "[f_x, f_y, f_z]")?.unwrap_or_else(Vector3::zeros);
     if model == ContactModel::Sliding {
         let tangential = force.yz().norm();
         if tangential > 1e-9 * force.norm() {
