@@ -287,6 +287,25 @@ fn optimize(c: &mut Criterion<ThreadCpuTime>) {
     group.bench_function("three_finger_max_margin", |b| {
         b.iter(|| optimize(black_box(&three), &options).unwrap())
     });
+    // Without friction cones (`--mu inf`): the problem of the 0.59 / 1.50 ms measured
+    // before the cones (#28) and the Rust BLAS/LAPACK (#26).
+    let frictionless = OptimizeOptions {
+        friction: f64::INFINITY,
+        ..OptimizeOptions::default()
+    };
+    group.bench_function("example1_max_margin_mu_inf", |b| {
+        b.iter(|| optimize(black_box(&ex1), &frictionless).unwrap())
+    });
+    group.bench_function("three_finger_max_margin_mu_inf", |b| {
+        b.iter(|| optimize(black_box(&three), &frictionless).unwrap())
+    });
+    let min_grip = OptimizeOptions {
+        objective: graspstab::optimize::Objective::MinGrip { margin: 851.0 },
+        ..OptimizeOptions::default()
+    };
+    group.bench_function("three_finger_min_grip_851", |b| {
+        b.iter(|| optimize(black_box(&three), &min_grip).unwrap())
+    });
     group.finish();
 }
 

@@ -30,12 +30,6 @@ def test_example_1_is_most_stable_at_the_least_squeeze() -> None:
     assert best.analysis.stable
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="open bug (issue 26): with the Rust LAPACK routines clarabel stops with "
-    "insufficient_progress on this min-grip problem (three-finger-prismatic, f in [0.5, 20] N, "
-    "the margin midway between least squeeze and best)",
-)
 def test_min_grip_and_bounds() -> None:
     g = gs.load(example_path("three-finger-prismatic.toml"))
     best = g.optimize(f_min=0.5, f_max=20.0)

@@ -45,6 +45,18 @@ impl Layout {
         self.t + 1
     }
 
+    /// The variable vector of the grasp's own contact forces (t = 0).
+    pub fn variables_of(&self, grasp: &Grasp) -> Vec<f64> {
+        let mut x = vec![0.0; self.variables()];
+        for (k, f) in grasp.fingers.iter().enumerate() {
+            x[self.fx[k]] = f.contact.force.x;
+            if let Some(i) = self.fy[k] {
+                x[i] = f.contact.force.y;
+            }
+        }
+        x
+    }
+
     pub fn forces(&self, x: &[f64]) -> Vec<Vector2<f64>> {
         self.fx
             .iter()

@@ -426,6 +426,7 @@ pub fn optimize(grasp: &Grasp, options: &OptimizeOptions) -> Result<ForceOptimum
         Objective::MaxMargin => {
             let mut objective = vec![0.0; layout.variables()];
             objective[layout.t] = -1.0;
+            let lmi = lmi.condensed(&layout.variables_of(grasp), 3);
             let program = cons.program(objective, Some(lmi.clone()), &[]);
             let sol = program.solve();
             if !sol.solved() {
@@ -454,6 +455,7 @@ pub fn optimize(grasp: &Grasp, options: &OptimizeOptions) -> Result<ForceOptimum
                 a: floor,
                 b: -margin,
             }];
+            let lmi = lmi.condensed(&lp.x, 3);
             let sol = cons.program(objective, Some(lmi.clone()), &extra).solve();
             if !sol.solved() {
                 return Err(failure(&cons, &layout, grasp, &sol, Some(margin), &lmi));

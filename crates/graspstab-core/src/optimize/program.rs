@@ -37,6 +37,82 @@ pub struct Lmi {
     pub coefficients: Vec<Option<DMatrix<f64>>>,
 }
 
+impl Lmi {
+    /// The matrix at the point `x`: C₀ + Σ xᵢ Cᵢ.
+    pub fn at(&self, x: &[f64]) -> DMatrix<f64> {
+        let mut m = self.constant.clone();
+        for (c, &xi) in self.coefficients.iter().zip(x) {
+            if let Some(c) = c {
+                m += c * xi;
+            }
+        }
+        m
+    }
+
+    /// The same inequality after the constant congruence `M ↦ Tᵀ M T` with
+    /// `T = [I 0; K I]`, `K = −C⁻¹ Bᵀ`, where `[A B; Bᵀ C]` is the matrix at `reference`
+    /// split after its first `lead` rows (`C` the trailing block). An invertible
+    /// congruence keeps `⪰ 0` exactly and keeps the inequality affine in x; a
+    /// coefficient that is zero outside the leading block (the margin t's −I) is unchanged.
+    ///
+    /// Why: in the force program the leading (ε) block of the energy Hessian is up to
+    /// 10⁴ times the stiffness H that survives the Schur complement over the finger
+    /// coordinates (eq 40). The solver's relative tolerance then applies to the large
+    /// entries, and the margin is resolved only to ~10⁻⁴ of itself, so a `--min-grip`
+    /// between the least squeeze and the best margin stalls. After the congruence the
+    /// leading block is the Schur complement at `reference` and the coupling is the
+    /// small change of B with the forces.
+    ///
+    /// Returns `self` unchanged when `C` at `reference` is not positive definite.
+    ///
+    /// ```
+    /// use graspstab_core::optimize::program::Lmi;
+    /// use nalgebra::DMatrix;
+    /// // [1e4 + x, 100; 100, 1] ⪰ 0: its Schur complement is x.
+    /// let lmi = Lmi {
+    ///     constant: DMatrix::from_row_slice(2, 2, &[1e4, 100.0, 100.0, 1.0]),
+    ///     coefficients: vec![Some(DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 0.0]))],
+    /// };
+    /// let c = lmi.condensed(&[0.0], 1);
+    /// assert!((c.at(&[2.0])[(0, 0)] - 2.0).abs() < 1e-9);
+    /// assert!(c.at(&[2.0])[(0, 1)].abs() < 1e-9);
+    /// ```
+    pub fn condensed(&self, reference: &[f64], lead: usize) -> Lmi {
+        let n = self.constant.nrows();
+        if lead >= n {
+            return self.clone();
+        }
+        let w = self.at(reference);
+        let b = w.view((0, lead), (lead, n - lead));
+        let Some(chol) = w
+            .view((lead, lead), (n - lead, n - lead))
+            .clone_owned()
+            .cholesky()
+        else {
+            return self.clone();
+        };
+        let k = -chol.solve(&b.transpose());
+        if !k.iter().all(|v| v.is_finite()) {
+            return self.clone();
+        }
+        let mut t = DMatrix::identity(n, n);
+        t.view_mut((lead, 0), (n - lead, lead)).copy_from(&k);
+        let congruence = |m: &DMatrix<f64>| {
+            let m = t.transpose() * m * &t;
+            // Exactly symmetric, as the solver's triangle form assumes.
+            (&m + m.transpose()) * 0.5
+        };
+        Lmi {
+            constant: congruence(&self.constant),
+            coefficients: self
+                .coefficients
+                .iter()
+                .map(|c| c.as_ref().map(congruence))
+                .collect(),
+        }
+    }
+}
+
 /// The program.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Program {
