@@ -8,7 +8,9 @@ use graspstab_core::Terms;
 use crate::commands::sweep::VarySpec;
 
 const MAIN_AFTER_HELP: &str = "\
-Grasp files are TOML (format 1, see docs/grasp-files.md). Units are SI.
+Grasp files are TOML (docs/grasp-files.md): format 1 (planar) for every command, format 2
+(spatial, `format = 2`) for `eval` and `check`; the other commands answer a format 2 file
+with \"not yet for format 2\" (exit code 1). Units are SI.
 
 Exit codes: 0 success (an unstable grasp is a result: `stable` is data), 1 invalid input
 (the error says file:line:column: key: reason), 2 wrong command-line usage.
@@ -366,12 +368,20 @@ A constant-force file (docs/constant-force.md) is refused as `check` refuses it 
 code 1, the error says to use `graspstab forces`). An unstable grasp exits 0: `stable` is false and `reasons` says why. Files larger than
 16 MiB, or with more than 64 fingers or 64 joints in a finger, are refused.
 
+A format 2 (spatial) file gives the spatial report (docs/grasp-files.md, \"Format 2\"):
+`format` 2, `chart`, 6-vectors (x, y, z, theta_x, theta_y, theta_z) and 6x6 matrices,
+`free_dimension`, `feasible_basis`, `blocked_directions` and `neutral_directions` (named,
+e.g. the rotation about the line through two contacts; D = diag(1, 1, 1, 1/L, 1/L, 1/L)),
+the reason `neutral_direction`, `warnings`, and `why` with the rolling term per finger.
+--sensitivity is not yet for format 2 (an error); --terms and --length apply.
+
 Examples:
   graspstab eval examples/yamada-example-1.toml --pretty
   graspstab eval examples/yamada-example-*.toml > all.json
   graspstab eval --sensitivity grasp.toml
   graspstab eval --terms structural grasp.toml
   graspstab eval --length 0.05 grasp.toml     # the margin for a 5 cm lever arm
+  graspstab eval examples/spatial/ellipsoid-three-finger.toml --pretty
   cat grasp.toml | graspstab eval -";
 
 /// Arguments of `graspstab eval`.
@@ -469,8 +479,16 @@ but whose grasp cannot be analysed (e.g. a singular finger, or forces that canno
 solved) still prints what it describes (contact points, normals, the forces when they
 were solved), then the error.
 
+A format 2 (spatial) file: the same in 3-D (contact points and normals, where each
+contact meets the object's solid, 3-component forces, the friction each rolling contact
+needs, sqrt(f_y^2 + f_z^2)/(-f_x), warned above 1 without `friction`), then the feasible
+and blocked directions and the neutral directions in words (\"rotation about the line
+through the contacts of right and left\"), the scaled eigenvalues, the margin, the
+verdict and why (with each finger's rolling term).
+
 Examples:
   graspstab check examples/yamada-example-1.toml
+  graspstab check examples/spatial/sphere-pinch.toml
   graspstab check --singularity-threshold 0.05 grasp.toml
   graspstab check --length 0.05 grasp.toml";
 

@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use graspstab_core::analysis::sensitivity::{sensitivity, Sensitivity};
+use graspstab_core::file::spatial::{self, format_of};
 use graspstab_core::file::{
     load, parse_str, read_file_capped, read_text_capped, FileError, GraspFile,
 };
@@ -29,6 +30,35 @@ pub fn check_stdin_once(files: &[PathBuf]) -> Result<(), CliError> {
 
 fn is_stdin(path: &Path) -> bool {
     path.as_os_str() == STDIN_ARG
+}
+
+/// True when `text` is a format 2 (spatial) grasp file: the one test of the format that
+/// every command makes (a text that is not TOML, or has no integer `format`, is left to
+/// the format 1 reader, whose errors say what is wrong).
+pub fn is_format_2(text: &str) -> bool {
+    format_of(text) == Some(2)
+}
+
+/// The text of `path` (as [`read_text`]) for `command`, which reads format 1 files only:
+/// a format 2 file is the error "not yet for format 2" at its `format` key, naming the
+/// file and `command` (e.g. `"place"`).
+pub fn read_planar_text(path: &Path, command: &str) -> Result<(String, String), FileError> {
+    let (text, origin) = read_text(path)?;
+    if is_format_2(&text) {
+        return Err(spatial::not_yet(
+            &text,
+            &origin,
+            &format!("`graspstab {command}`"),
+        ));
+    }
+    Ok((text, origin))
+}
+
+/// Reads and parses the format 1 grasp file `path` (`-`: standard input) for `command`;
+/// a format 2 file is refused as [`read_planar_text`] refuses it.
+pub fn read_planar_file(path: &Path, command: &str) -> Result<GraspFile, FileError> {
+    let (text, origin) = read_planar_text(path, command)?;
+    parse_str(&text, &origin)
 }
 
 /// Reads and parses the grasp file `path`; `-` reads standard input.

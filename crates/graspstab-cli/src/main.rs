@@ -14,6 +14,7 @@ mod input;
 mod output;
 mod progress;
 mod singularity;
+mod spatial;
 mod text;
 
 use std::process::ExitCode;

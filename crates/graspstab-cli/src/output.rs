@@ -4,6 +4,7 @@ use std::io::{BufWriter, StdoutLock, Write};
 use std::path::Path;
 
 use graspstab_core::draw::{encode_picture, PictureFormat};
+use graspstab_core::file::FileError;
 use serde::Serialize;
 
 use crate::error::{file_error, CliError};
@@ -81,6 +82,24 @@ pub fn non_finite_paths<T: Serialize>(value: &T) -> Vec<String> {
     match graspstab_core::report::non_finite(value, "") {
         Ok(found) => found.into_iter().map(|n| n.path).collect(),
         Err(e) => vec![format!("(the output cannot be checked: {e})")],
+    }
+}
+
+/// An error about the file `origin` when `report` holds a NaN or an infinity (which JSON
+/// cannot carry): the first one's path and their number.
+pub fn refuse_non_finite<T: Serialize>(report: &T, origin: &str) -> Result<(), FileError> {
+    let bad = non_finite_paths(report);
+    match bad.first() {
+        None => Ok(()),
+        Some(first) => Err(file_error(
+            origin,
+            "",
+            format!(
+                "the analysis gives a non-finite number at `{first}` of the output ({} in all); \
+                 the grasp is degenerate",
+                bad.len()
+            ),
+        )),
     }
 }
 

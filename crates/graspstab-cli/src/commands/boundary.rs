@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::cli::BoundaryArgs;
 use crate::error::CliError;
-use crate::input::read_grasp_file;
+use crate::input::read_planar_file;
 use crate::output::write_json;
 
 /// Runs `graspstab boundary`.
@@ -32,7 +32,7 @@ pub fn run(args: &BoundaryArgs) -> Result<(), CliError> {
             super::sweep::short(args.tolerance)
         ))
     })?;
-    let file = read_grasp_file(&args.file)?;
+    let file = read_planar_file(&args.file, "boundary")?;
     let found = stability_boundaries(&file, &vary.key, vary.from, vary.to, &options)?;
     let report = Report {
         file: &file.origin,

@@ -1,9 +1,10 @@
-//! `graspstab check FILE`: what the file describes, for a human reader, with warnings.
+//! `graspstab check FILE`: what the file describes, for a human reader, with warnings; a
+//! format 2 (spatial) file gets the summary of `crate::spatial`.
 
 use std::fmt::Write as _;
 use std::io::Write as _;
 
-use graspstab_core::analysis::advice::REQUIRED_FRICTION_WARNING;
+use graspstab_core::analysis::advice::{Advice, REQUIRED_FRICTION_WARNING};
 use graspstab_core::file::{parse_str_partial, FileError, ForcesMode, GraspFile};
 use graspstab_core::placement::geometry::outline_contact;
 use graspstab_core::placement::outline::OutlineAt;
@@ -14,7 +15,7 @@ use nalgebra::Vector2;
 
 use crate::cli::CheckArgs;
 use crate::error::{file_error, CliError};
-use crate::input::{analyse_file_with, read_text, why_of};
+use crate::input::{analyse_file_with, is_format_2, read_text, why_of};
 use crate::output::stdout;
 use crate::singularity::jacobian_singular_ratio;
 use crate::text::{list, num};
@@ -31,6 +32,9 @@ pub fn run(args: &CheckArgs) -> Result<(), CliError> {
         )));
     }
     let (text, origin) = read_text(&args.file)?;
+    if is_format_2(&text) {
+        return run_spatial(&text, &origin, args);
+    }
     let partial = parse_str_partial(&text, &origin)?;
     let file = &partial.file;
     let options = Options {
@@ -63,6 +67,24 @@ pub fn run(args: &CheckArgs) -> Result<(), CliError> {
         &report,
         args.singularity_threshold,
     ))
+}
+
+/// `check` of a format 2 (spatial) file: its summary ([`crate::spatial::summary`]); a
+/// file whose keys read but whose grasp cannot be analysed prints what it describes, then
+/// fails with the error (exit 1), as for format 1.
+fn run_spatial(text: &str, origin: &str, args: &CheckArgs) -> Result<(), CliError> {
+    let file = graspstab_core::file::spatial::parse_str(text, origin)?;
+    let options = Options {
+        length: args.length,
+        ..Options::default()
+    };
+    match crate::spatial::report_of(&file, &options) {
+        Ok((analysis, report)) => print(&crate::spatial::summary(&file, &analysis, &report)),
+        Err(e) => {
+            print(&crate::spatial::geometry_only(&file))?;
+            Err(e.into())
+        }
+    }
 }
 
 fn print(text: &str) -> Result<(), CliError> {
@@ -108,28 +130,58 @@ fn summary(
         joint_limit_warnings(&mut warnings, k, &file.grasp.fingers[k]);
     }
     // The plausibility warnings (unit slips, the friction a contact needs), at their keys.
-    for w in &report.warnings {
-        let pos = file.position(&w.key);
-        let located = FileError {
-            file: file.origin.clone(),
-            line: pos.map(|p| p.0),
-            column: pos.map(|p| p.1),
-            key: w.key.clone(),
-            reason: w.message.clone(),
-        };
-        warnings.push(located.to_string());
-    }
+    warnings.extend(located(&file.origin, &report.warnings, |key| {
+        file.position(key)
+    }));
     equilibrium_section(&mut s, report);
+    warnings_section(&mut s, &warnings);
+    s
+}
+
+/// The plausibility warnings `advice` of the file `origin`, each at its key's line and
+/// column (`position`), as `check` prints them.
+pub(crate) fn located(
+    origin: &str,
+    advice: &[Advice],
+    position: impl Fn(&str) -> Option<(usize, usize)>,
+) -> Vec<String> {
+    advice
+        .iter()
+        .map(|w| {
+            let pos = position(&w.key);
+            FileError {
+                file: origin.to_owned(),
+                line: pos.map(|p| p.0),
+                column: pos.map(|p| p.1),
+                key: w.key.clone(),
+                reason: w.message.clone(),
+            }
+            .to_string()
+        })
+        .collect()
+}
+
+/// The closing `warnings:` list (or `warnings: none`), after a blank line.
+pub(crate) fn warnings_section(s: &mut String, warnings: &[String]) {
     let _ = writeln!(s);
     if warnings.is_empty() {
         let _ = writeln!(s, "warnings: none");
     } else {
         let _ = writeln!(s, "warnings:");
-        for w in &warnings {
+        for w in warnings {
             let _ = writeln!(s, "  - {w}");
         }
     }
-    s
+}
+
+/// How the file gives its contact forces, in words.
+pub(crate) fn forces_words(forces: ForcesMode) -> String {
+    match forces {
+        ForcesMode::Explicit => "explicit (given in the file)".to_owned(),
+        ForcesMode::Balance { grip } => {
+            format!("balance (solved against gravity, grip {} N)", num(grip))
+        }
+    }
 }
 
 fn header(s: &mut String, file: &GraspFile) {
@@ -138,12 +190,7 @@ fn header(s: &mut String, file: &GraspFile) {
     if !g.name.is_empty() {
         let _ = writeln!(s, "name: {}", g.name);
     }
-    let forces = match file.forces {
-        ForcesMode::Explicit => "explicit (given in the file)".to_owned(),
-        ForcesMode::Balance { grip } => {
-            format!("balance (solved against gravity, grip {} N)", num(grip))
-        }
-    };
+    let forces = forces_words(file.forces);
     let _ = writeln!(s, "fingers: {}    forces: {forces}", g.fingers.len());
     let _ = writeln!(
         s,
@@ -247,21 +294,20 @@ fn finger_geometry(
     force: Option<(Vector2<f64>, bool)>,
 ) {
     let finger = &file.grasp.fingers[k];
-    let kinds: Vec<&str> = finger.joints.iter().map(|j| j.kind.as_str()).collect();
-    let _ = writeln!(s);
-    let _ = writeln!(
-        s,
-        "finger[{}] '{}': {} joints ({}), {} contact, kappa_o = {} 1/m, kappa_f = {} 1/m",
-        k + 1,
-        finger.name,
-        finger.joints.len(),
-        kinds.join(", "),
-        finger.contact.model.as_str(),
+    let joints: Vec<_> = finger.joints.iter().map(|j| (j.kind, j.position)).collect();
+    let curvatures = format!(
+        "kappa_o = {} 1/m, kappa_f = {} 1/m",
         num(finger.contact.object_curvature),
         num(finger.tip_curvature())
     );
-    let positions: Vec<f64> = finger.joints.iter().map(|j| j.position).collect();
-    let _ = writeln!(s, "  joint positions       {} (rad or m)", list(&positions));
+    finger_header(
+        s,
+        k,
+        &finger.name,
+        &joints,
+        finger.contact.model,
+        &curvatures,
+    );
     let [bx, by, ba] = frames.0;
     let [ox, oy, oa] = frames.1;
     // Round-off (1e-17 m, 1e-14 deg) would only distract here.
@@ -300,6 +346,30 @@ fn finger_geometry(
         "  contact force Lf f    {} N ({source}; {presses})",
         list(&[force.x, force.y])
     );
+}
+
+/// A finger's first lines (either format): its name, its joints (kind, position), its
+/// contact law and `tip` (what the format says about the fingertip).
+pub(crate) fn finger_header(
+    s: &mut String,
+    k: usize,
+    name: &str,
+    joints: &[(graspstab_core::JointKind, f64)],
+    contact: graspstab_core::ContactModel,
+    tip: &str,
+) {
+    let kinds: Vec<&str> = joints.iter().map(|j| j.0.as_str()).collect();
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "finger[{}] '{name}': {} joints ({}), {} contact, {tip}",
+        k + 1,
+        joints.len(),
+        kinds.join(", "),
+        contact.as_str(),
+    );
+    let positions: Vec<f64> = joints.iter().map(|j| j.1).collect();
+    let _ = writeln!(s, "  joint positions       {} (rad or m)", list(&positions));
 }
 
 /// With an object outline: where finger `k` touches it (s, the ray angle from the object
@@ -359,7 +429,7 @@ fn outline_lines(s: &mut String, k: usize, file: &GraspFile) {
 }
 
 /// `x`, or 0 when it is round-off relative to `scale`.
-fn tidy(x: f64, scale: f64) -> f64 {
+pub(crate) fn tidy(x: f64, scale: f64) -> f64 {
     if x.abs() <= 1e-12 * scale {
         0.0
     } else {
@@ -461,20 +531,32 @@ fn joint_limit_warnings(warnings: &mut Vec<String>, k: usize, finger: &graspstab
     }
 }
 
-fn equilibrium_section(s: &mut String, report: &GraspReport) {
+/// The equilibrium line (after a blank line): the residual G in `units`, whether it is in
+/// equilibrium, and the magnitude of its force part (the first `forces` entries).
+pub(crate) fn equilibrium_line(
+    s: &mut String,
+    wrench: &[f64],
+    forces: usize,
+    units: &str,
+    equilibrium: bool,
+) {
     let _ = writeln!(s);
-    let w = report.wrench;
-    let state = if report.equilibrium {
+    let state = if equilibrium {
         "in equilibrium"
     } else {
         "NOT in equilibrium"
     };
+    let force = wrench[..forces].iter().map(|x| x * x).sum::<f64>().sqrt();
     let _ = writeln!(
         s,
-        "equilibrium residual G = {} (N, N, N m): {state}, |force| = {} N",
-        list(&w),
-        num(w[0].hypot(w[1]))
+        "equilibrium residual G = {} ({units}): {state}, |force| = {} N",
+        list(wrench),
+        num(force)
     );
+}
+
+fn equilibrium_section(s: &mut String, report: &GraspReport) {
+    equilibrium_line(s, &report.wrench, 2, "N, N, N m", report.equilibrium);
     let _ = writeln!(
         s,
         "eigenvalues of H: {} (ascending)",

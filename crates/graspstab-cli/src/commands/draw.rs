@@ -5,13 +5,13 @@ use graspstab_core::Terms;
 
 use crate::cli::DrawArgs;
 use crate::error::CliError;
-use crate::input::{analyse_file, read_grasp_file};
+use crate::input::{analyse_file, read_planar_file};
 use crate::output::{picture_format, warn, write_picture_to};
 
 /// Runs `graspstab draw`.
 pub fn run(args: &DrawArgs) -> Result<(), CliError> {
     let format = picture_format("--output", &args.output)?;
-    let file = read_grasp_file(&args.file)?;
+    let file = read_planar_file(&args.file, "draw")?;
     // The picture of a grasp that cannot be analysed (e.g. a singular finger) still helps
     // to see why; only the stiffness ellipse needs the analysis.
     let analysis = match analyse_file(&file, Terms::Full) {

@@ -1,4 +1,5 @@
-//! `graspstab eval FILE...`: the JSON report of docs/grasp-files.md for each file.
+//! `graspstab eval FILE...`: the JSON report of docs/grasp-files.md for each file, of
+//! either format (a format 2 file gives the spatial report, `crate::spatial`).
 //!
 //! One file prints its report (or, when it is invalid, nothing on stdout and the error on
 //! stderr). Several files print one JSON array in argument order, with an element for
@@ -11,13 +12,16 @@ use std::path::Path;
 
 use graspstab_core::file::{parse_str, FileError, GraspFile};
 use graspstab_core::report::GraspReport;
+use graspstab_core::spatial::report::SpatialReport;
 use graspstab_core::{Options, Terms};
 use serde::Serialize;
 
 use crate::cli::EvalArgs;
 use crate::error::{file_error, CliError};
-use crate::input::{analyse_file_with, check_stdin_once, read_text, sensitivity_of, why_of};
-use crate::output::{non_finite_paths, warn, write_json};
+use crate::input::{
+    analyse_file_with, check_stdin_once, is_format_2, read_text, sensitivity_of, why_of,
+};
+use crate::output::{refuse_non_finite, warn, write_json};
 
 /// What `eval` prints for one file.
 #[derive(Serialize)]
@@ -30,6 +34,13 @@ enum Outcome {
         file: Option<String>,
         #[serde(flatten)]
         report: Box<GraspReport>,
+    },
+    /// A format 2 (spatial) grasp file's report.
+    Spatial {
+        #[serde(skip_serializing_if = "Option::is_none")]
+        file: Option<String>,
+        #[serde(flatten)]
+        report: Box<SpatialReport>,
     },
     /// With several files: a file that failed, in its place.
     Failed { file: String, error: ErrorObject },
@@ -76,6 +87,7 @@ pub fn run(args: &EvalArgs) -> Result<(), CliError> {
     if let [path] = args.files.as_slice() {
         let outcome = match outcome_of(path, &options, args.sensitivity)? {
             Outcome::Grasp { report, .. } => Outcome::Grasp { file: None, report },
+            Outcome::Spatial { report, .. } => Outcome::Spatial { file: None, report },
             other => other,
         };
         return write_json(&outcome, args.pretty);
@@ -105,14 +117,30 @@ pub fn run(args: &EvalArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// The report of one grasp file. A constant-force file is a parse error whose reason
-/// names `graspstab forces` (the same error as `check` gives).
+/// The report of one grasp file of either format. A constant-force file is a parse error
+/// whose reason names `graspstab forces` (the same error as `check` gives).
 fn outcome_of(
     path: &Path,
     options: &Options,
     with_sensitivity: bool,
 ) -> Result<Outcome, FileError> {
     let (text, origin) = read_text(path)?;
+    if is_format_2(&text) {
+        let file = graspstab_core::file::spatial::parse_str(&text, &origin)?;
+        if with_sensitivity {
+            return Err(file_error(
+                &origin,
+                "format",
+                "not yet for format 2: `--sensitivity` is computed for format 1 (planar) \
+                 grasp files only; drop it for this format 2 (spatial) one",
+            ));
+        }
+        let (_, report) = crate::spatial::report_of(&file, options)?;
+        return Ok(Outcome::Spatial {
+            file: Some(origin),
+            report: Box::new(report),
+        });
+    }
     let file = parse_str(&text, &origin)?;
     Ok(Outcome::Grasp {
         file: Some(origin),
@@ -138,17 +166,6 @@ fn report_of(
         .with_placements(file.placements())
         .with_snaps(file.snaps());
     report.terms = options.terms.as_str();
-    let bad = non_finite_paths(&report);
-    if let Some(first) = bad.first() {
-        return Err(file_error(
-            &file.origin,
-            "",
-            format!(
-                "the analysis gives a non-finite number at `{first}` of the output ({} in all); \
-                 the grasp is degenerate",
-                bad.len()
-            ),
-        ));
-    }
+    refuse_non_finite(&report, &file.origin)?;
     Ok(report)
 }

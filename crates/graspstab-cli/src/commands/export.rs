@@ -5,12 +5,12 @@ use graspstab_core::export::{to_mjcf, MjcfOptions};
 
 use crate::cli::{ExportArgs, ExportFormat};
 use crate::error::CliError;
-use crate::input::read_grasp_file;
+use crate::input::read_planar_file;
 use crate::output::write_text_to;
 
 /// Runs `graspstab export`.
 pub fn run(args: &ExportArgs) -> Result<(), CliError> {
-    let file = read_grasp_file(&args.file)?;
+    let file = read_planar_file(&args.file, "export")?;
     let defaults = MjcfOptions::default();
     let options = MjcfOptions {
         damping_ratio: args.damping.unwrap_or(defaults.damping_ratio),

@@ -11,12 +11,12 @@ use serde_json::{json, Value};
 
 use crate::cli::OptimizeArgs;
 use crate::error::{file_error, CliError};
-use crate::input::read_grasp_file;
+use crate::input::read_planar_file;
 use crate::output::{non_finite_paths, warn, write_json, write_text_to};
 
 /// Runs `graspstab optimize`.
 pub fn run(args: &OptimizeArgs) -> Result<(), CliError> {
-    let file = read_grasp_file(&args.file)?;
+    let file = read_planar_file(&args.file, "optimize")?;
     let options = OptimizeOptions {
         f_min: args.fmin,
         f_max: args.fmax,

@@ -3,12 +3,12 @@
 
 use crate::cli::PlaceArgs;
 use crate::error::CliError;
-use crate::input::read_grasp_file;
+use crate::input::read_planar_file;
 use crate::output::{warn, write_text_to};
 
 /// Runs `graspstab place`: reads (and so places) the file, writes its explicit form.
 pub fn run(args: &PlaceArgs) -> Result<(), CliError> {
-    let file = read_grasp_file(&args.file)?;
+    let file = read_planar_file(&args.file, "place")?;
     if file.placements().iter().all(Option::is_none) {
         warn(&format!(
             "graspstab: {}: no finger is placed (none has `[finger.place]`); the file is written as it is",

@@ -5,7 +5,7 @@
 //! grasps (`PlanReport::warnings`: at a bound, fragile, not converged) go to stderr.
 
 use graspstab_core::draw::{PlanPicture, PlanPictureOptions};
-use graspstab_core::file::{grasp_to_toml, load_plan, FileError, ForcesMode};
+use graspstab_core::file::{grasp_to_toml, parse_plan_str, FileError, ForcesMode};
 use graspstab_core::plan::report::{rank_file_name, PlanReport};
 use graspstab_core::plan::{PlanError, PlanOptions, Planner, Rank};
 
@@ -24,7 +24,8 @@ pub fn run(args: &PlanArgs) -> Result<(), CliError> {
         Some(path) => Some((path, picture_format("--picture", path)?)),
         None => None,
     };
-    let plan = load_plan(&args.file).map_err(|e| CliError::Input(vec![e]))?;
+    let (text, origin) = crate::input::read_planar_text(&args.file, "plan")?;
+    let plan = parse_plan_str(&text, &origin).map_err(|e| CliError::Input(vec![e]))?;
     let rank = match args.rank {
         RankArg::Margin => Rank::Margin,
         RankArg::FingerMargin => Rank::FingerMargin,

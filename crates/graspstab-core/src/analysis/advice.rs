@@ -93,18 +93,7 @@ pub fn required_friction(force: [f64; 2]) -> Option<f64> {
 pub fn advise(grasp: &Grasp, analysis: &GraspAnalysis) -> Vec<Advice> {
     let mut out = Vec::new();
     let size = resolve_length(grasp, &Options::default());
-    let g = grasp.gravity.norm();
-    if g != 0.0 && !(GRAVITY_RANGE[0]..=GRAVITY_RANGE[1]).contains(&g) {
-        out.push(Advice {
-            code: "gravity_magnitude",
-            key: "gravity".into(),
-            message: format!(
-                "|g| = {g} m/s^2 is outside the plausible {}-{} m/s^2 (Earth: 9.8); \
-                 gravity is in m/s^2",
-                GRAVITY_RANGE[0], GRAVITY_RANGE[1]
-            ),
-        });
-    }
+    out.extend(gravity_advice(grasp.gravity.norm()));
     let heaviest = MAX_DENSITY * (2.0 * size).powi(3);
     if size > 0.0 && grasp.object.mass > heaviest {
         out.push(Advice {
@@ -122,18 +111,7 @@ pub fn advise(grasp: &Grasp, analysis: &GraspAnalysis) -> Vec<Advice> {
         let who = format!("finger[{}] '{}'", k + 1, finger.name);
         let at = format!("finger[{}]", k + 1);
         for (l, joint) in finger.joints.iter().enumerate() {
-            if joint.kind == JointKind::Revolute && joint.position.abs() > TAU {
-                out.push(Advice {
-                    code: "joint_position_turns",
-                    key: format!("{at}.joint[{}].position", l + 1),
-                    message: format!(
-                        "{who} joint {}: |q| = {} rad is more than a full turn (2 pi); \
-                         degrees? use position_deg",
-                        l + 1,
-                        joint.position.abs()
-                    ),
-                });
-            }
+            out.extend(joint_turns_advice(&who, &at, l, joint.kind, joint.position));
             if l > 0 {
                 let length = joint.offset.translation().norm();
                 let key = format!("{at}.joint[{}].offset", l + 1);
@@ -157,15 +135,7 @@ pub fn advise(grasp: &Grasp, analysis: &GraspAnalysis) -> Vec<Advice> {
         let contact = &finger.contact;
         let key = format!("{at}.contact.friction");
         match (contact.model, contact.friction) {
-            (ContactModel::Sliding, Some(mu)) => out.push(Advice {
-                code: "friction_ignored",
-                key,
-                message: format!(
-                    "{who}: friction = {mu} is ignored: a sliding contact is frictionless \
-                     in the model (no tangential force); use model = \"rolling\" for a \
-                     contact that sticks"
-                ),
-            }),
+            (ContactModel::Sliding, Some(mu)) => out.push(friction_ignored_advice(&who, key, mu)),
             (ContactModel::Rolling, None) => {
                 let Some(f) = analysis.fingers.get(k).map(|f| f.force) else {
                     continue;
@@ -190,6 +160,53 @@ pub fn advise(grasp: &Grasp, analysis: &GraspAnalysis) -> Vec<Advice> {
         }
     }
     out
+}
+
+/// The `gravity_magnitude` warning for |g| = `g` (m/s²), if it is due.
+pub(crate) fn gravity_advice(g: f64) -> Option<Advice> {
+    (g != 0.0 && !(GRAVITY_RANGE[0]..=GRAVITY_RANGE[1]).contains(&g)).then(|| Advice {
+        code: "gravity_magnitude",
+        key: "gravity".into(),
+        message: format!(
+            "|g| = {g} m/s^2 is outside the plausible {}-{} m/s^2 (Earth: 9.8); \
+             gravity is in m/s^2",
+            GRAVITY_RANGE[0], GRAVITY_RANGE[1]
+        ),
+    })
+}
+
+/// The `joint_position_turns` warning of joint `l` (0-based) of the finger `who` (its key
+/// prefix `at`), if it is due.
+pub(crate) fn joint_turns_advice(
+    who: &str,
+    at: &str,
+    l: usize,
+    kind: JointKind,
+    position: f64,
+) -> Option<Advice> {
+    (kind == JointKind::Revolute && position.abs() > TAU).then(|| Advice {
+        code: "joint_position_turns",
+        key: format!("{at}.joint[{}].position", l + 1),
+        message: format!(
+            "{who} joint {}: |q| = {} rad is more than a full turn (2 pi); \
+             degrees? use position_deg",
+            l + 1,
+            position.abs()
+        ),
+    })
+}
+
+/// The `friction_ignored` warning of the sliding contact of finger `who` that gives μ.
+pub(crate) fn friction_ignored_advice(who: &str, key: String, mu: f64) -> Advice {
+    Advice {
+        code: "friction_ignored",
+        key,
+        message: format!(
+            "{who}: friction = {mu} is ignored: a sliding contact is frictionless \
+             in the model (no tangential force); use model = \"rolling\" for a \
+             contact that sticks"
+        ),
+    }
 }
 
 /// The warning for a link of length `length` far from the grasp size `size`.

@@ -467,9 +467,6 @@ pub(crate) fn default_object_pose(fingers: &[Finger]) -> Pose {
     Pose::new(c.x, c.y, 0.0)
 }
 
-/// The reason a reader of format 1 only gives a format 2 file.
-pub(crate) const NOT_YET_FORMAT_2: &str = "a format 2 (spatial) grasp file: not yet for format 2 here (this command reads format 1 files; format 2 is read by the library's `file::spatial` and written by `graspstab embed`)";
-
 fn check_format(r: &Reader, top: &Table) -> Res<()> {
     let Some(v) = top.get("format") else {
         return Err(r.missing(
@@ -480,7 +477,11 @@ fn check_format(r: &Reader, top: &Table) -> Res<()> {
     };
     match v.get_ref() {
         Node::Int(1) => Ok(()),
-        Node::Int(2) => Err(r.error("format", span_of(v), NOT_YET_FORMAT_2)),
+        Node::Int(2) => Err(r.error(
+            "format",
+            span_of(v),
+            crate::file::spatial::not_yet_reason("this reader"),
+        )),
         Node::Int(n) => Err(r.error(
             "format",
             span_of(v),

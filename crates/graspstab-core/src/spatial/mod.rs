@@ -12,6 +12,7 @@
 //! | [`model`] | the spatial grasp as data: object (with an optional solid shape), fingers of URDF-style joints, sphere fingertips, contacts |
 //! | [`se3`] | the chart (1.1), exp and the left Jacobian of SO(3) with stable coefficients, generic over dual numbers |
 //! | [`surface`] | sphere, ellipsoid, cylinder side: normal, shape operator K_o (1.3), nearest point; the contact patch |
+//! | [`advice`] | plausibility warnings: the friction a rolling contact needs, a sliding contact's ignored friction, unit slips |
 //! | [`analysis`] | G, H = H_go + Σ H_k (1.6)-(1.8), feasible/blocked/neutral directions, the verdict |
 //! | [`why`] | the margin split into object gravity and, per finger, springs, link gravity, contact force (finger / object side), curvature, rolling |
 //! | `report` (feature `serde`) | the JSON report of `graspstab eval` for format 2, directions in words |
@@ -24,6 +25,7 @@
 
 // Equation numbers (1.1)-(1.8) and section numbers (§) are those of the design note of the
 // spatial model, summarised in docs/theory.md ("Spatial grasps").
+pub mod advice;
 pub mod analysis;
 pub mod embed;
 pub(crate) mod finger;

@@ -9,8 +9,10 @@
 use nalgebra::{Matrix6, Vector3, Vector6};
 use serde::Serialize;
 
+use super::advice::{advise, Advice};
 use super::model::SpatialGrasp;
 use super::result::{SpatialAnalysis, SpatialReason};
+use super::why::{SpatialFingerParts, SpatialWhy};
 use crate::error::Shown;
 
 /// The chart of the displacement ε, as the report states it.
@@ -125,9 +127,84 @@ pub struct SpatialReport {
     pub reasons: Vec<SpatialReasonReport>,
     /// Per finger.
     pub fingers: Vec<SpatialFingerReport>,
+    /// The plausibility warnings ([`crate::spatial::advice`]): `{code, key, message}`.
+    pub warnings: Vec<Advice>,
+    /// The margin split into its parts ([`SpatialReport::with_why`]); absent when the
+    /// object is held rigidly (no margin to split).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub why: Option<SpatialWhyReport>,
+}
+
+/// One finger's parts of the margin in the report (N/m, [`SpatialFingerParts`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SpatialFingerWhyReport {
+    /// The finger's name.
+    pub name: String,
+    /// The joint springs.
+    pub joint_springs: f64,
+    /// The links' weight.
+    pub link_gravity: f64,
+    /// The contact force through the finger kinematics.
+    pub contact_force_finger: f64,
+    /// The contact force through the object motion.
+    pub contact_force_object: f64,
+    /// The contact curvature.
+    pub contact_curvature: f64,
+    /// The rolling (no-slip) term.
+    pub rolling: f64,
+    /// Their sum, ξᵀ H_k ξ.
+    pub total: f64,
+}
+
+/// The margin's breakdown in the report ([`SpatialWhy`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SpatialWhyReport {
+    /// The smallest scaled eigenvalue on F (N/m).
+    pub margin: f64,
+    /// Its unit direction, D-scaled (x, y, z, Lθ_x, Lθ_y, Lθ_z).
+    pub direction: [f64; 6],
+    /// The displacement ξ = D u the parts are taken along (m, rad).
+    pub displacement: [f64; 6],
+    /// ξᵀ H_go ξ: the object's weight.
+    pub object_gravity: f64,
+    /// Per finger.
+    pub fingers: Vec<SpatialFingerWhyReport>,
+    /// The sum of every part (equal to `margin` up to round-off).
+    pub total: f64,
+}
+
+impl SpatialWhyReport {
+    /// The report of `why` for `grasp` (its finger names).
+    pub fn new(grasp: &SpatialGrasp, why: &SpatialWhy) -> Self {
+        let finger =
+            |(f, p): (&super::model::SpatialFinger, &SpatialFingerParts)| SpatialFingerWhyReport {
+                name: f.name.clone(),
+                joint_springs: p.joint_springs,
+                link_gravity: p.link_gravity,
+                contact_force_finger: p.contact_force_finger,
+                contact_force_object: p.contact_force_object,
+                contact_curvature: p.contact_curvature,
+                rolling: p.rolling,
+                total: p.total(),
+            };
+        SpatialWhyReport {
+            margin: why.margin,
+            direction: vec6(&why.direction),
+            displacement: vec6(&why.displacement),
+            object_gravity: why.object_gravity,
+            fingers: grasp.fingers.iter().zip(&why.fingers).map(finger).collect(),
+            total: why.total(),
+        }
+    }
 }
 
 impl SpatialReport {
+    /// The report with the margin's breakdown `why` ([`crate::spatial::why::why`]).
+    pub fn with_why(mut self, grasp: &SpatialGrasp, why: &SpatialWhy) -> Self {
+        self.why = Some(SpatialWhyReport::new(grasp, why));
+        self
+    }
+
     /// The report of `analysis` of `grasp`.
     pub fn new(grasp: &SpatialGrasp, analysis: &SpatialAnalysis) -> SpatialReport {
         let l = analysis.length;
@@ -189,6 +266,8 @@ impl SpatialReport {
                 })
                 .collect(),
             fingers,
+            warnings: advise(grasp, analysis),
+            why: None,
         }
     }
 }

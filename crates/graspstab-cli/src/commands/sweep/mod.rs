@@ -28,7 +28,7 @@ use sink::{CsvSink, JsonSink, Layout, RowFormat, RowSink};
 
 use crate::cli::{SweepArgs, SweepFormat};
 use crate::error::{file_error, CliError};
-use crate::input::read_grasp_file;
+use crate::input::read_planar_file;
 use crate::output::{picture_format, stdout, warn, write_picture_to};
 use crate::progress::Progress;
 
@@ -59,7 +59,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         Some(path) => Some(picture_format("--plot", path)?),
         None => None,
     };
-    let mut file = read_grasp_file(&args.file)?;
+    let mut file = read_planar_file(&args.file, "sweep")?;
     if args.length.is_some() {
         // --length overrides the file's `length` (the analysis options have none here).
         file.grasp.length = args.length;

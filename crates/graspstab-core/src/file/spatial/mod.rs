@@ -88,7 +88,39 @@ pub struct SpatialGraspFile {
 /// assert_eq!(graspstab_core::file::spatial::format_of("not toml ["), None);
 /// ```
 pub fn format_of(text: &str) -> Option<i64> {
-    read::format_of(text)
+    read::format_of(text).map(|(n, _)| n)
+}
+
+/// The commands of `graspstab` that read format 2 files, as the "not yet" error names them.
+pub const FORMAT_2_COMMANDS: &str = "`graspstab eval` and `graspstab check`";
+
+/// The error of a reader or command of format 1 files only given a format 2 file: at the
+/// `format` key of `text` (its line and column), naming `what` reads format 1 only (e.g.
+/// ``"`graspstab place`"``) and what reads format 2 ([`FORMAT_2_COMMANDS`]).
+///
+/// ```
+/// use graspstab_core::file::spatial::not_yet;
+/// let e = not_yet("# a spatial grasp\nformat = 2\n", "pinch.toml", "`graspstab place`");
+/// assert_eq!((e.key.as_str(), e.line, e.column), ("format", Some(2), Some(10)));
+/// assert!(e.to_string().starts_with("pinch.toml:2:10: format: not yet for format 2: `graspstab place`"));
+/// ```
+pub fn not_yet(text: &str, origin: &str, what: &str) -> FileError {
+    let pos = read::format_of(text).and_then(|(_, p)| p);
+    FileError {
+        file: origin.to_owned(),
+        line: pos.map(|p| p.0),
+        column: pos.map(|p| p.1),
+        key: "format".into(),
+        reason: not_yet_reason(what),
+    }
+}
+
+/// The reason of [`not_yet`]: `what` reads format 1 (planar) files only.
+pub(crate) fn not_yet_reason(what: &str) -> String {
+    format!(
+        "not yet for format 2: {what} reads format 1 (planar) grasp files, and this is a \
+         format 2 (spatial) one; {FORMAT_2_COMMANDS} analyse it"
+    )
 }
 
 /// Reads a format 2 grasp file from text; `origin` names it in errors. Balance-mode

@@ -81,19 +81,20 @@ fn parse_toml(text: &str, origin: &str, lines: &LineIndex) -> Res<Node> {
 }
 
 /// The integer value of the top-level `format` key of a grasp file's text, when the text
-/// is TOML and has one.
-pub(crate) fn format_of(text: &str) -> Option<i64> {
+/// is TOML and has one, with the position (line, column) of that value.
+pub(crate) fn format_of(text: &str) -> Option<(i64, Option<crate::file::error::Position>)> {
     let root: Node = toml::from_str(text).ok()?;
     let Node::Table(entries) = &root else {
         return None;
     };
-    entries
-        .iter()
-        .find(|(k, _)| k.get_ref() == "format")
-        .and_then(|(_, v)| match v.get_ref() {
-            Node::Int(n) => Some(*n),
-            _ => None,
-        })
+    let (_, v) = entries.iter().find(|(k, _)| k.get_ref() == "format")?;
+    match v.get_ref() {
+        Node::Int(n) => Some((
+            *n,
+            span_of(v).map(|s| LineIndex::new(text).position(s.start)),
+        )),
+        _ => None,
+    }
 }
 
 impl Reader<'_> {
