@@ -9,7 +9,7 @@ use graspstab_core::file::{FileError, ForcesMode};
 use graspstab_core::spatial::advice::REQUIRED_FRICTION_WARNING;
 use graspstab_core::spatial::report::{describe_direction, SpatialReport, SpatialWhyReport};
 use graspstab_core::spatial::SpatialReason;
-use graspstab_core::spatial::{analyse, why::why, SolidShape, SpatialAnalysis};
+use graspstab_core::spatial::{SolidShape, SpatialAnalysis};
 use graspstab_core::Options;
 use nalgebra::{Point3, Vector6};
 
@@ -25,12 +25,8 @@ pub fn report_of(
     file: &SpatialGraspFile,
     options: &Options,
 ) -> Result<(SpatialAnalysis, SpatialReport), FileError> {
-    let analysis = analyse(&file.grasp, options).map_err(|e| file.locate(&e))?;
-    let mut report = SpatialReport::new(&file.grasp, &analysis);
-    if analysis.free_dimension > 0 {
-        let parts = why(&file.grasp, options).map_err(|e| file.locate(&e))?;
-        report = report.with_why(&file.grasp, &parts);
-    }
+    let (analysis, report) =
+        SpatialReport::analyse(&file.grasp, options).map_err(|e| file.locate(&e))?;
     refuse_non_finite(&report, &file.origin)?;
     Ok((analysis, report))
 }

@@ -629,5 +629,10 @@ pub(crate) fn _analysis_from_toml(
     sensitivity: bool,
     terms: &str,
 ) -> PyResult<PyAnalysis> {
-    crate::grasp::loads(py, text, "<pickled analysis>")?.evaluate(py, sensitivity, terms, None)
+    crate::grasp::PyGrasp::from_text(py, text, "<pickled analysis>", true)?.evaluate(
+        py,
+        sensitivity,
+        terms,
+        None,
+    )
 }

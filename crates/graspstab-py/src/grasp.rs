@@ -19,6 +19,7 @@ use crate::arrays::{array, float_input, Expected};
 use crate::build::{toml_text, PYTHON_ORIGIN};
 use crate::draw::grasp_picture;
 use crate::errors::{bad_option, file_error, key_error};
+use crate::spatial::PySpatialGrasp;
 
 /// Parses `terms="full" | "structural"`.
 pub(crate) fn parse_terms(terms: &str) -> PyResult<Terms> {
@@ -26,6 +27,16 @@ pub(crate) fn parse_terms(terms: &str) -> PyResult<Terms> {
         "full" => Ok(Terms::Full),
         "structural" => Ok(Terms::Structural),
         other => Err(bad_option("terms", other, &["full", "structural"])),
+    }
+}
+
+/// Checks `length=` of `evaluate`: a finite number > 0 (metres) when given.
+pub(crate) fn check_length(length: Option<f64>) -> PyResult<()> {
+    match length {
+        Some(l) if !(l > 0.0 && l.is_finite()) => Err(PyValueError::new_err(format!(
+            "length must be a finite number > 0 (metres), got {l}"
+        ))),
+        _ => Ok(()),
     }
 }
 
@@ -171,35 +182,53 @@ impl PyGrasp {
         self.set_all(py, &pairs)
     }
 
-    fn from_text(py: Python<'_>, text: &str, origin: &str, has_source: bool) -> PyResult<Self> {
+    /// Reads a format 1 file from its text; `has_source`: its positions are the user's.
+    pub(crate) fn from_text(
+        py: Python<'_>,
+        text: &str,
+        origin: &str,
+        has_source: bool,
+    ) -> PyResult<Self> {
         let file = file::parse_str(text, origin)
             .map_err(|e| file_error(py, &positioned(e, has_source)))?;
         Ok(PyGrasp { file, has_source })
     }
 }
 
-/// Reads a grasp file (TOML, format 1) from `path`.
+/// Reads a grasp file (TOML) from `path`: a `Grasp` for format 1, a `SpatialGrasp` for
+/// format 2 (`format = 2`).
 ///
 /// Raises `GraspError` (a `ValueError`) naming the file, line, column, key and reason when
 /// the file is invalid, and when it cannot be read. At most 16 MiB are read (the read
 /// itself stops there, so `/dev/zero` is refused at once); a grasp has at most 64
 /// fingers of at most 64 joints.
 #[pyfunction]
-pub(crate) fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyGrasp> {
-    let file = file::load(&path).map_err(|e| file_error(py, &e))?;
-    Ok(PyGrasp {
-        file,
-        has_source: true,
-    })
+pub(crate) fn load(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyAny>> {
+    let text = file::read_file_capped(&path).map_err(|e| file_error(py, &e))?;
+    let origin = path.display().to_string();
+    if file::spatial::format_of(&text) == Some(2) {
+        return Ok(PySpatialGrasp::from_text(py, &text, &origin)?
+            .into_pyobject(py)?
+            .into_any());
+    }
+    let grasp = PyGrasp::from_text(py, &text, &origin, true)?;
+    Ok(grasp.into_pyobject(py)?.into_any())
 }
 
-/// Reads a grasp file from its text; `origin` names it in errors (default `"<string>"`).
-/// A text longer than 16 MiB is refused (`GraspError`) before it is parsed.
+/// Reads a grasp file from its text (a `Grasp` for format 1, a `SpatialGrasp` for format
+/// 2); `origin` names it in errors (default `"<string>"`). A text longer than 16 MiB is
+/// refused (`GraspError`) before it is parsed.
 #[pyfunction]
 #[pyo3(signature = (text, origin = "<string>"))]
-pub(crate) fn loads(py: Python<'_>, text: &str, origin: &str) -> PyResult<PyGrasp> {
+pub(crate) fn loads<'py>(py: Python<'py>, text: &str, origin: &str) -> PyResult<Bound<'py, PyAny>> {
+    if file::spatial::format_of(text) == Some(2) {
+        return Ok(PySpatialGrasp::from_text(py, text, origin)?
+            .into_pyobject(py)?
+            .into_any());
+    }
     // Text written by `to_toml` of a built grasp (pickles) keeps its positions hidden.
-    PyGrasp::from_text(py, text, origin, origin != PYTHON_ORIGIN)
+    let grasp = PyGrasp::from_text(py, text, origin, origin != PYTHON_ORIGIN)?;
+    Ok(grasp.into_pyobject(py)?.into_any())
 }
 
 /// A grasp from a dict with the tables and keys of the grasp file (`format` defaults to 1;
@@ -305,12 +334,8 @@ impl PyGrasp {
         let options = Self::options(terms)?;
         let with_length;
         let mut grasp = &self.file.grasp;
+        check_length(length)?;
         if let Some(l) = length {
-            if !(l > 0.0 && l.is_finite()) {
-                return Err(PyValueError::new_err(format!(
-                    "length must be a finite number > 0 (metres), got {l}"
-                )));
-            }
             // Kept in the grasp the analysis stores, so a pickled copy has it too.
             with_length = Grasp {
                 length: Some(l),

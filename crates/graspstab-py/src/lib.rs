@@ -23,6 +23,7 @@ mod grasp;
 mod optimize;
 mod plan;
 mod shape;
+mod spatial;
 
 use pyo3::prelude::*;
 
@@ -36,6 +37,8 @@ fn _graspstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<batch::PyBatchResult>()?;
     m.add_class::<constant_force::PyConstantForce>()?;
     m.add_class::<shape::PyShape>()?;
+    m.add_class::<spatial::PySpatialGrasp>()?;
+    m.add_class::<spatial::PySpatialAnalysis>()?;
     m.add_class::<plan::PyPlanner>()?;
     m.add_class::<plan::PyPlanSamples>()?;
     m.add_class::<plan::PyPlannedGrasp>()?;

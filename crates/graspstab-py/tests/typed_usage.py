@@ -57,6 +57,13 @@ def run() -> Dict[str, float]:
     svg += gs.sweep_plot(grasp, "object.mass", np.linspace(0.0, 0.5, 3), font_size=18)
     examples = Path(__file__).resolve().parents[3] / "examples"
     stadium = gs.load(examples / "yamada-example-1-stadium.toml")
+    assert isinstance(stadium, gs.Grasp)  # load gives a SpatialGrasp for format 2
+    pinch = gs.load(examples / "spatial" / "sphere-pinch.toml")
+    assert isinstance(pinch, gs.SpatialGrasp)
+    spatial: gs.SpatialAnalysis = pinch.evaluate(length=0.02)
+    h6: npt.NDArray[np.float64] = spatial.stiffness
+    neutral: List[Dict[str, Any]] = spatial.neutral_directions
+    spatial_why: Optional[Dict[str, Any]] = spatial.why
     plan: gs.PlanResult = gs.plan(examples / "plan" / "yamada-example-1-plan.toml", samples=4, top=1, refine=0)
     planner = gs.Planner(stadium, {"forces.grip": (5.0, 15.0)}, samples=4, top=1, refine=0, rank="epsilon")
     parts: List[gs.PlanSamples] = [planner.sample(0, 2), planner.sample(2)]
@@ -73,6 +80,7 @@ def run() -> Dict[str, float]:
         key = e.key
     return {
         "h00": float(h[0, 0]),
+        "spatial": float(h6[0, 0]) + len(neutral) + float(spatial_why is not None),
         "lam0": float(lam[0]),
         "stable": float(stable),
         "reasons": float(len(reasons)),

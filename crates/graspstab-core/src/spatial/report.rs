@@ -199,6 +199,32 @@ impl SpatialWhyReport {
 }
 
 impl SpatialReport {
+    /// Analyses `grasp` ([`crate::spatial::analyse`]) and reports it with the margin's
+    /// breakdown ([`crate::spatial::why::why`]; absent when the object is held rigidly):
+    /// what `graspstab eval` prints for a format 2 file, and Python's
+    /// `SpatialGrasp.evaluate()`.
+    ///
+    /// ```
+    /// use graspstab_core::{analysis::Options, spatial::report::SpatialReport};
+    /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/spatial/sphere-pinch.toml");
+    /// let file = graspstab_core::file::spatial::load(std::path::Path::new(path)).unwrap();
+    /// let (analysis, report) = SpatialReport::analyse(&file.grasp, &Options::default()).unwrap();
+    /// let why = report.why.unwrap();
+    /// assert_eq!(why.margin, analysis.margin());
+    /// assert!((why.total - why.margin).abs() <= 1e-9 * why.margin.abs());
+    /// ```
+    pub fn analyse(
+        grasp: &SpatialGrasp,
+        options: &crate::analysis::Options,
+    ) -> crate::error::Result<(SpatialAnalysis, SpatialReport)> {
+        let analysis = super::analyse(grasp, options)?;
+        let mut report = SpatialReport::new(grasp, &analysis);
+        if analysis.free_dimension > 0 {
+            report = report.with_why(grasp, &super::why::why(grasp, options)?);
+        }
+        Ok((analysis, report))
+    }
+
     /// The report with the margin's breakdown `why` ([`crate::spatial::why::why`]).
     pub fn with_why(mut self, grasp: &SpatialGrasp, why: &SpatialWhy) -> Self {
         self.why = Some(SpatialWhyReport::new(grasp, why));

@@ -34,6 +34,8 @@ __all__ = [
     "REQUIRED_FRICTION_WARNING",
     "Shape",
     "Simulation",
+    "SpatialAnalysis",
+    "SpatialGrasp",
     "StiffnessMeasurement",
     "Terms",
     "Tip",
@@ -283,6 +285,87 @@ class Analysis:
         """The content of the JSON of `graspstab eval`."""
     def to_json(self, pretty: bool = ...) -> str: ...
     def _repr_html_(self) -> str: ...
+
+@final
+class SpatialAnalysis:
+    """The analysis of a spatial (format 2) grasp, in the initial object frame Σ_bo for
+    ε = (x, y, z, θ_x, θ_y, θ_z); sets of 6-vectors as COLUMNS (the JSON lists rows)."""
+
+    @property
+    def wrench(self) -> FloatArray:
+        """G, shape (6,): N, N, N, N·m, N·m, N·m."""
+    @property
+    def stiffness(self) -> FloatArray:
+        """H on the feasible directions, zero on the blocked ones, shape (6, 6)."""
+    @property
+    def eigenvalues(self) -> FloatArray:
+        """Eigenvalues of H on the feasible directions, ascending, shape (free_dimension,)."""
+    @property
+    def eigenvectors(self) -> FloatArray:
+        """Their unit eigenvectors in ε coordinates as columns, shape (6, free_dimension)."""
+    @property
+    def scaled_eigenvalues(self) -> FloatArray:
+        """Eigenvalues of D H D, D = diag(1, 1, 1, 1/L, 1/L, 1/L), ascending, N/m."""
+    @property
+    def scaled_eigenvectors(self) -> FloatArray:
+        """Their unit eigenvectors, D-scaled, as columns, shape (6, free_dimension)."""
+    @property
+    def margin(self) -> float:
+        """The smallest scaled eigenvalue (N/m); inf when the object is held rigidly."""
+    @property
+    def length(self) -> float:
+        """The length L (m) of D."""
+    @property
+    def free_dimension(self) -> int:
+        """The dimension of the feasible subspace (≤ 6)."""
+    @property
+    def feasible_basis(self) -> FloatArray:
+        """An orthonormal D-scaled basis of the feasible subspace, columns, (6, free_dimension)."""
+    @property
+    def blocked_directions(self) -> FloatArray:
+        """An orthonormal D-scaled basis of the blocked directions, columns, (6, 6 - free_dimension)."""
+    @property
+    def neutral_directions(self) -> List[Dict[str, Any]]:
+        """`{"direction": (6,), "scaled_eigenvalue": float, "name": str}` per neutral direction."""
+    @property
+    def stable(self) -> bool: ...
+    @property
+    def equilibrium(self) -> bool: ...
+    @property
+    def reasons(self) -> List[Dict[str, str]]:
+        """`{"code": ..., "message": ...}` for each reason the grasp is not stable."""
+    @property
+    def warnings(self) -> List[Dict[str, str]]:
+        """`{"code", "key", "message"}` for each plausibility warning (friction, unit slips)."""
+    @property
+    def why(self) -> Optional[Dict[str, Any]]:
+        """The margin split by finger and by term (None when held rigidly)."""
+    @property
+    def forces(self) -> FloatArray:
+        """(fingers, 3): each finger's contact force in its contact frame (N)."""
+    @property
+    def joint_torques(self) -> List[FloatArray]:
+        """Per finger, the joint spring torques (n,)."""
+    @property
+    def fingers(self) -> List[Dict[str, Any]]:
+        """Per finger: name, contact, force, joint_torques, stability_condition, wrench, stiffness, ..."""
+    def to_dict(self) -> Dict[str, Any]:
+        """The content of the JSON of `graspstab eval`."""
+    def to_json(self, pretty: bool = ...) -> str: ...
+
+@final
+class SpatialGrasp:
+    """A spatial grasp (grasp file format 2) in memory, SI units, poses in the base frame."""
+
+    def evaluate(self, length: Optional[float] = ..., terms: Terms = ...) -> SpatialAnalysis: ...
+    def to_toml(self) -> str: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def finger_names(self) -> List[str]: ...
+    @property
+    def file_warnings(self) -> List[str]:
+        """The file's own warnings, as `file:line:column: key: reason`."""
 
 @final
 class BatchResult:
@@ -733,8 +816,10 @@ def plan(
     """Where to put the fingers: samples the ranges of a plan file or a `Grasp` with placed
     fingers, keeps the stable grasps, ranks and refines the best (`graspstab plan`)."""
 
-def load(path: Union[str, PathLike[str]]) -> Grasp: ...
-def loads(text: str, origin: str = ...) -> Grasp: ...
+def load(path: Union[str, PathLike[str]]) -> Union[Grasp, SpatialGrasp]:
+    """A `Grasp` for a format 1 file, a `SpatialGrasp` for a format 2 one."""
+def loads(text: str, origin: str = ...) -> Union[Grasp, SpatialGrasp]:
+    """A `Grasp` for format 1 text, a `SpatialGrasp` for format 2."""
 def from_dict(table: Mapping[str, Any]) -> Grasp: ...
 def evaluate_batch(
     grasp: Grasp,
