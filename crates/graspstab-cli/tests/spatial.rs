@@ -330,6 +330,11 @@ fn every_other_command_answers_not_yet_for_format_2_naming_the_file_and_itself()
     let dir = std::env::temp_dir().join(format!("graspstab-notyet-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = spatial("sphere-pinch.toml");
+    let line = text_of("sphere-pinch.toml")
+        .lines()
+        .position(|l| l.starts_with("format = 2"))
+        .unwrap()
+        + 1;
     let out = |name: &str| dir.join(name).to_str().unwrap().to_owned();
     let (svg, xml, toml) = (out("p.svg"), out("p.xml"), out("p.toml"));
     let runs: Vec<(&str, Vec<&str>)> = vec![
@@ -351,7 +356,7 @@ fn every_other_command_answers_not_yet_for_format_2_naming_the_file_and_itself()
             .code(1)
             .stdout(predicate::str::is_empty())
             .stderr(predicate::str::contains(format!(
-                "{file}:3:10: format: not yet for format 2: `graspstab {command}` reads format 1 (planar) grasp files"
+                "{file}:{line}:10: format: not yet for format 2: `graspstab {command}` reads format 1 (planar) grasp files"
             )))
             .stderr(predicate::str::contains("`graspstab eval` and `graspstab check` analyse it"));
     }
