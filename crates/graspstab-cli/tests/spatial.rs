@@ -216,6 +216,12 @@ fn the_ellipsoid_and_the_cylinder_are_unstable_with_their_own_directions() {
         text.contains("friction              none: a sliding contact is frictionless"),
         "{text}"
     );
+    // An axis in words has no "-0.0000" for a component that rounds to zero.
+    assert!(
+        text.contains("translation along the axis [0.9880, -0.1543, 0.0000]")
+            && !text.contains("-0.0000"),
+        "{text}"
+    );
     assert!(
         text.contains("cylinder of radius 0.02 m, length 0.12 m"),
         "{text}"

@@ -382,7 +382,12 @@ fn axis_words(v: &Vector3<f64>) -> String {
             return format!("the {axis} axis");
         }
     }
-    format!("the axis [{:.4}, {:.4}, {:.4}]", v.x, v.y, v.z)
+    // Four decimals, without a "-0.0000" for a component that rounds to zero.
+    let c = |x: f64| {
+        let r = (x * 1e4).round() / 1e4;
+        format!("{:.4}", if r == 0.0 { 0.0 } else { r })
+    };
+    format!("the axis [{}, {}, {}]", c(v.x), c(v.y), c(v.z))
 }
 
 /// A D-scaled displacement direction (x, y, z, Lθ_x, Lθ_y, Lθ_z) in words: a
