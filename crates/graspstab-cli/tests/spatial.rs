@@ -66,6 +66,7 @@ fn reason_codes(r: &Value) -> Vec<String> {
 fn eval_prints_the_contract_keys_with_their_sizes_for_every_example() {
     for name in [
         "sphere-pinch.toml",
+        "sphere-pinch-vertical.toml",
         "ellipsoid-three-finger.toml",
         "cylinder-sliding.toml",
         "yamada-example-1.toml",
@@ -483,6 +484,7 @@ fn the_readme_shows_each_spatial_examples_check_output_as_it_is() {
     let readme = std::fs::read_to_string(repo_root().join("README.md")).unwrap();
     for name in [
         "sphere-pinch.toml",
+        "sphere-pinch-vertical.toml",
         "ellipsoid-three-finger.toml",
         "cylinder-sliding.toml",
         "yamada-example-1.toml",
