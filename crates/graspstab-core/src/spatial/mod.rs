@@ -15,6 +15,7 @@
 //! | [`analysis`] | G, H = H_go + Σ H_k (1.6)-(1.8), feasible/blocked/neutral directions, the verdict |
 //! | [`why`] | the margin split into object gravity and, per finger, springs, link gravity, contact force (finger / object side), curvature, rolling |
 //! | `report` (feature `serde`) | the JSON report of `graspstab eval` for format 2, directions in words |
+//! | [`verify`] | the exact-energy verifier: Newton on the closure (sliding), the no-slip ODE along rays (rolling), Richardson-extrapolated differences of the energy |
 //! | [`result`] | what an analysis returns: G (6), H (6×6), feasible and blocked directions, neutral directions, per-finger results, the verdict's reasons |
 //!
 //! Displacement chart (the contract): ε = (x, y, z, θ_x, θ_y, θ_z) in the initial object
@@ -34,6 +35,7 @@ pub mod report;
 pub mod result;
 pub mod se3;
 pub mod surface;
+pub mod verify;
 pub mod why;
 
 pub use analysis::{analyse, validate, SpatialEvaluator, CHART};

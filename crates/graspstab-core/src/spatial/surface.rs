@@ -26,7 +26,7 @@ use super::se3::Real;
 
 /// The weights w of the shape's quadric `F(y) = Σ w_i y_i² − 1` (F < 0 inside; the
 /// cylinder ignores z).
-fn quadric_weights(shape: &SolidShape) -> Vector3<f64> {
+pub(crate) fn quadric_weights(shape: &SolidShape) -> Vector3<f64> {
     match shape {
         SolidShape::Sphere { radius } => Vector3::repeat(1.0 / (radius * radius)),
         SolidShape::Ellipsoid { semi_axes } => semi_axes.map(|a| 1.0 / (a * a)),

@@ -101,7 +101,7 @@ impl std::fmt::Display for Comparison {
 
 /// The shape of a compared block: its entries are labelled `name[i]` or `name[r][c]`.
 #[derive(Clone, Copy)]
-enum Shape {
+pub(crate) enum Shape {
     Vector,
     /// A matrix with this many columns, given row by row.
     Matrix(usize),
@@ -109,7 +109,7 @@ enum Shape {
 
 /// Appends the entries of one vector or matrix, measured against `scale` (default: its
 /// own largest closed-form magnitude, NaN when it holds a NaN).
-fn push(
+pub(crate) fn push(
     entries: &mut Vec<ComparisonEntry>,
     name: &str,
     closed: &[f64],

@@ -46,10 +46,10 @@
 //! assert!(exact.relative_error_estimate() < 1e-10);
 //! ```
 
-mod compare;
+pub(crate) mod compare;
 mod finger;
 mod motion;
-mod richardson;
+pub(crate) mod richardson;
 mod worst;
 
 pub use compare::{compare, comparison_of, Comparison, ComparisonEntry};
