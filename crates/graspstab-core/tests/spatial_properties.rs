@@ -456,3 +456,53 @@ fn the_parts_of_why_add_up_to_the_margin() {
     let w = spatial::why::why(&example1(0.5), &Options::default()).unwrap();
     assert!(w.fingers.iter().any(|f| f.rolling.abs() > 0.0));
 }
+
+#[test]
+fn the_second_order_energy_is_path_independent() {
+    // Along any admissible path ë(0) = żᵀWż + G·ε̈(0) (eq 1.7): a straight ray and a curved
+    // path ε = t d + t² c with the same initial velocity d give the same second-order form
+    // once G·ε̈ = 2 G·c is taken off, although rolling is nonholonomic. Measured by the
+    // exact energy (the fingers rolled along each path), on the three-finger ellipsoid
+    // grasp (off equilibrium: G ≠ 0) and on the same grasp balanced.
+    let options = spatial::verify::VerifyOptions::default();
+    let mut balanced = ellipsoid_grasp(ContactModel::Rolling);
+    spatial::forces::balance(&mut balanced, 5.0).unwrap();
+    for g in [ellipsoid_grasp(ContactModel::Rolling), balanced] {
+        let a = spatial::analyse(&g, &Options::default()).unwrap();
+        let l = a.length;
+        let d = Vector6::new(0.4 * l, -0.3 * l, 0.2 * l, 0.5, -0.2, 0.3);
+        let c = Vector6::new(-0.6 * l, 0.2 * l, 0.5 * l, 0.3, 0.7, -0.4);
+        let along = |c: &Vector6<f64>| {
+            spatial::verify::energy_derivatives_along(&g, &d, c, &options).unwrap()
+        };
+        let (g_straight, straight) = along(&Vector6::zeros());
+        let (g_curved, curved) = along(&c);
+        let form = d.dot(&(a.stiffness * d));
+        let scale = form.abs().max(a.wrench.dot(&c).abs());
+        // ė(0) = G·d on both paths, to the scale of the finger wrenches.
+        let gscale = a
+            .fingers
+            .iter()
+            .map(|f| f.wrench.norm())
+            .fold(0.0, f64::max)
+            * d.norm();
+        assert!(
+            (g_straight - a.wrench.dot(&d)).abs() < 1e-8 * gscale,
+            "{g_straight}"
+        );
+        assert!((g_curved - g_straight).abs() < 1e-8 * gscale, "{g_curved}");
+        let curved_form = curved - 2.0 * a.wrench.dot(&c);
+        assert!(
+            (curved_form - straight).abs() < 1e-6 * scale,
+            "straight {straight}, curved {curved} − 2G·c = {curved_form}"
+        );
+        assert!(
+            (straight - form).abs() < 1e-6 * scale,
+            "{straight} vs dᵀHd = {form}"
+        );
+        eprintln!(
+            "equilibrium {}: straight {straight:.9e}, curved − 2G·c {curved_form:.9e}, dᵀHd {form:.9e}",
+            a.equilibrium
+        );
+    }
+}

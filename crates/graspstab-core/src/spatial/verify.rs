@@ -78,8 +78,9 @@ use nalgebra::{
 };
 
 use super::analysis::SpatialEvaluator;
-use super::model::{SolidShape, SpatialFinger, SpatialGrasp};
+use super::model::{SpatialFinger, SpatialGrasp};
 use super::result::SpatialAnalysis;
+use super::se3::left_jacobian;
 use super::surface::{quadric_weights, tangent_basis, ContactPatch};
 use crate::analysis::Options;
 use crate::error::{GraspError, Result};
@@ -569,7 +570,7 @@ struct ObjectMotion {
     origin: Vector3<f64>,
     /// R_bo ẋ.
     velocity: Vector3<f64>,
-    /// ω = R_bo θ̇ (exact on a ray: J_l(t d) d = d).
+    /// ω = R_bo J_l(θ) θ̇ (on a ray J_l(t d) d = d).
     omega: Vector3<f64>,
 }
 
@@ -582,7 +583,7 @@ impl ObjectMotion {
             rotation: rbo * Rotation3::new(theta).into_inner(),
             origin: obo + rbo * Vector3::new(eps[0], eps[1], eps[2]),
             velocity: rbo * Vector3::new(rate[0], rate[1], rate[2]),
-            omega: rbo * Vector3::new(rate[3], rate[4], rate[5]),
+            omega: rbo * left_jacobian(&theta) * Vector3::new(rate[3], rate[4], rate[5]),
         }
     }
 
@@ -974,11 +975,13 @@ struct Health {
     condition: f64,
 }
 
-/// Integrates (rolling) or solves (sliding) finger `case` along ε(t) = t σ∘d.
+/// Integrates (rolling) or solves (sliding) finger `case` along ε(t) = t·dir + t²·curve.
+#[allow(clippy::too_many_arguments)]
 fn finger_ray(
     case: &FingerCase<'_>,
     start: &DVector<f64>,
     dir: &Vector6<f64>,
+    curve: &Vector6<f64>,
     free: Option<(&DMatrix<f64>, &DVector<f64>)>,
     steps: &[f64],
     opts: &VerifyOptions,
@@ -986,6 +989,7 @@ fn finger_ray(
 ) -> Result<RayEnergies> {
     let grasp = case.grasp;
     let n = case.n();
+    let at = |t: f64| (dir * t + curve * (t * t), dir + curve * (2.0 * t));
     let zero_motion = ObjectMotion::along(grasp, &Vector6::zeros(), dir);
     let mut out = RayEnergies {
         zero: 0.0,
@@ -999,8 +1003,8 @@ fn finger_ray(
         for sign in [1.0, -1.0] {
             let mut u = start.clone();
             for (i, h) in steps.iter().enumerate().rev() {
-                let eps = dir * (sign * h);
-                let m = ObjectMotion::along(grasp, &eps, dir);
+                let (eps, rate) = at(sign * h);
+                let m = ObjectMotion::along(grasp, &eps, &rate);
                 u = case.sliding_solve(&u, &m, opts, &eps)?;
                 let (e, c) = case.sliding_energy(&u, &m);
                 health.closure = nan_max(health.closure, c);
@@ -1018,7 +1022,8 @@ fn finger_ray(
     let smallest = steps.last().copied().unwrap_or(opts.step);
     let delta = smallest / opts.ode_substeps as f64;
     let rhs = |t: f64, y: &DVector<f64>, health: &mut Health| -> Result<DVector<f64>> {
-        let m = ObjectMotion::along(grasp, &(dir * t), dir);
+        let (eps, rate) = at(t);
+        let m = ObjectMotion::along(grasp, &eps, &rate);
         let (v, cond, residual) = case.rolling_velocity(y, &m, free);
         health.condition = nan_max(health.condition, cond);
         if !(cond <= opts.max_condition) {
@@ -1026,7 +1031,7 @@ fn finger_ray(
                 "the rolling constraints are near-singular at ε = {:?} (condition number \
                  {cond:.3e} > {:.1e}): the ray runs into a kinematic singularity \
                  (the spatial model §5.9); try smaller --steps",
-                (dir * t).as_slice(),
+                eps.as_slice(),
                 opts.max_condition
             )));
         }
@@ -1035,7 +1040,7 @@ fn finger_ray(
                 "the finger cannot follow the object along the ray at ε = {:?} (relative \
                  residual {residual:.3e} of its rolling constraints): the direction is not \
                  traversable",
-                (dir * t).as_slice()
+                eps.as_slice()
             )));
         }
         Ok(v)
@@ -1057,14 +1062,15 @@ fn finger_ray(
             }
             let q = &y.as_slice()[..n];
             let kin = kinematics(case.finger, q);
-            let m = ObjectMotion::along(grasp, &(dir * t), dir);
+            let (eps, rate) = at(t);
+            let m = ObjectMotion::along(grasp, &eps, &rate);
             let sp = case.surface.at(&Vector2::new(y[n], y[n + 1]));
             let c = case.closure(&kin, &sp, &m).norm();
             health.closure = nan_max(health.closure, c);
             if !(c <= 1e-9 * case.reach) {
                 return Err(case.err(format!(
                     "the integrated path left the closure by {c:.3e} m at ε = {:?}",
-                    (dir * t).as_slice()
+                    eps.as_slice()
                 )));
             }
             let e = case.energy(q, &kin);
@@ -1160,6 +1166,104 @@ fn feasible_basis(
     DMatrix::from_fn(6, keep.len(), |r, c| eig.eigenvectors[(r, keep[c])])
 }
 
+/// The first and second derivatives at t = 0 of the grasp's energy (1.2) along the path
+/// ε(t) = t·d + t²·c of the chart (chart units: m and rad per unit t), every finger kept on
+/// its constraints as in [`exact`] (sliding: Newton on the closure; rolling: the no-slip
+/// constraint integrated along the path), differenced with the steps of `options`
+/// (t = `step`, halved `levels` times) and extrapolated: `(ė(0), ë(0))`.
+///
+/// Along any admissible path `ë(0) = żᵀ W ż + G·ε̈(0)` with ε̈(0) = 2c: only the initial
+/// velocity enters the second-order form (the spatial model, §1.6, §5.2), which a straight
+/// and a curved path with the same d show. Only grasps whose rolling fingers have neither
+/// free motion nor blocked directions (n = 3 joints, Y of full rank): an error otherwise.
+///
+/// ```
+/// use graspstab_core::spatial::{model::*, verify::{energy_derivatives_along, VerifyOptions}};
+/// use graspstab_core::{ContactModel, JointKind};
+/// use nalgebra::{Isometry3, Vector3, Vector6};
+/// // One sliding finger of three prismatic joints pressing on a sphere with 2 N.
+/// let joint = |axis| SpatialJoint::new(JointKind::Prismatic, Isometry3::identity(), axis, 0.0);
+/// let joints = vec![joint(Vector3::x_axis()), joint(Vector3::y_axis()), joint(Vector3::z_axis())];
+/// let tip = SphereTip::new(Vector3::zeros(), 0.0, Vector3::x_axis());
+/// let mut f = SpatialFinger::new("f", Isometry3::translation(-0.01, 0.0, 0.0), joints, tip,
+///     SpatialContact::new(ContactModel::Sliding, [-2.0, 0.0, 0.0]));
+/// f.stiffness *= 500.0;
+/// let object = SpatialObject::new(0.0, Isometry3::identity()).with_shape(SolidShape::Sphere { radius: 0.01 });
+/// let grasp = SpatialGrasp::new([0.0; 3], object, vec![f]);
+/// let d = Vector6::new(1e-3, 0.0, 0.0, 0.0, 0.0, 0.0);
+/// let (first, _) = energy_derivatives_along(&grasp, &d, &Vector6::zeros(), &VerifyOptions::default()).unwrap();
+/// // G along d: the finger pushes the object along +x with 2 N, ė = −2 N × 1 mm.
+/// assert!((first + 2e-3).abs() < 1e-9);
+/// ```
+pub fn energy_derivatives_along(
+    grasp: &SpatialGrasp,
+    d: &Vector6<f64>,
+    c: &Vector6<f64>,
+    options: &VerifyOptions,
+) -> Result<(f64, f64)> {
+    super::validate(grasp)?;
+    let steps: Vec<f64> = (0..options.levels.clamp(2, 12))
+        .map(|i| options.step / f64::from(1u32 << i))
+        .collect();
+    let (cases, starts) = prepare(grasp, options)?;
+    let mut health = Health::default();
+    let mut total = RayEnergies {
+        zero: 0.0,
+        plus: steps
+            .iter()
+            .map(|h| object_energy(grasp, &(d * *h + c * (h * h))))
+            .collect(),
+        minus: steps
+            .iter()
+            .map(|h| object_energy(grasp, &(d * -*h + c * (h * h))))
+            .collect(),
+    };
+    for (case, start) in cases.iter().zip(&starts) {
+        if case.rolling && (case.rank < 5 || case.n() + 2 > 5) {
+            return Err(case.err(
+                "energy_derivatives_along needs rolling fingers of full rank and no free \
+                 motion (3 joints)",
+            ));
+        }
+        let e = finger_ray(case, start, d, c, None, &steps, options, &mut health)?;
+        total.zero += e.zero;
+        for i in 0..steps.len() {
+            total.plus[i] += e.plus[i];
+            total.minus[i] += e.minus[i];
+        }
+    }
+    let ((second, _), (first, _)) = derivatives(&total, &steps);
+    Ok((first, second))
+}
+
+/// The fingers and their consistent states at ε = 0 (the rank of each rolling finger's Y).
+fn prepare<'a>(
+    grasp: &'a SpatialGrasp,
+    opts: &VerifyOptions,
+) -> Result<(Vec<FingerCase<'a>>, Vec<DVector<f64>>)> {
+    let mut cases: Vec<FingerCase<'_>> = grasp
+        .fingers
+        .iter()
+        .map(|f| FingerCase::new(grasp, f))
+        .collect();
+    let mut starts = Vec::with_capacity(cases.len());
+    for case in cases.iter_mut() {
+        let start = if case.rolling {
+            let y0 = case.initial_rolling_state(grasp, opts)?;
+            let m = ObjectMotion::along(grasp, &Vector6::zeros(), &Vector6::zeros());
+            case.rank = rank_of(&equilibrated(&case.rolling_system(&y0, &m).0).0);
+            y0
+        } else {
+            let mut u = DVector::zeros(case.n() + 3);
+            u[case.n() + 2] = case.normal_force;
+            let m = ObjectMotion::along(grasp, &Vector6::zeros(), &Vector6::zeros());
+            case.sliding_solve(&u, &m, opts, &Vector6::zeros())?
+        };
+        starts.push(start);
+    }
+    Ok((cases, starts))
+}
+
 /// Each retry after a failed solve or integration divides the first step by this.
 const STEP_RETRY_FACTOR: f64 = 4.0;
 
@@ -1224,26 +1328,7 @@ fn exact_at_step(grasp: &SpatialGrasp, opts: &VerifyOptions, length: f64) -> Res
     let steps: Vec<f64> = (0..opts.levels)
         .map(|i| opts.step / f64::from(1u32 << i))
         .collect();
-    let mut cases: Vec<FingerCase<'_>> = grasp
-        .fingers
-        .iter()
-        .map(|f| FingerCase::new(grasp, f))
-        .collect();
-    let mut starts = Vec::with_capacity(cases.len());
-    for case in cases.iter_mut() {
-        let start = if case.rolling {
-            let y0 = case.initial_rolling_state(grasp, opts)?;
-            let m = ObjectMotion::along(grasp, &Vector6::zeros(), &Vector6::zeros());
-            case.rank = rank_of(&equilibrated(&case.rolling_system(&y0, &m).0).0);
-            y0
-        } else {
-            let mut u = DVector::zeros(case.n() + 3);
-            u[case.n() + 2] = case.normal_force;
-            let m = ObjectMotion::along(grasp, &Vector6::zeros(), &Vector6::zeros());
-            case.sliding_solve(&u, &m, opts, &Vector6::zeros())?
-        };
-        starts.push(start);
-    }
+    let (cases, starts) = prepare(grasp, opts)?;
     let basis = feasible_basis(grasp, &cases, &starts, &sigma);
     let p = basis.ncols();
     let free: Vec<Option<DMatrix<f64>>> = cases
@@ -1299,7 +1384,16 @@ fn exact_at_step(grasp: &SpatialGrasp, opts: &VerifyOptions, length: f64) -> Res
         for (k, case) in cases.iter().enumerate() {
             let (second, err, first) = match &free[k] {
                 None => {
-                    let e = finger_ray(case, &starts[k], &dir, None, &steps, opts, &mut health)?;
+                    let e = finger_ray(
+                        case,
+                        &starts[k],
+                        &dir,
+                        &Vector6::zeros(),
+                        None,
+                        &steps,
+                        opts,
+                        &mut health,
+                    )?;
                     let ((s, es), (f, _)) = derivatives(&e, &steps);
                     (s, es, f)
                 }
@@ -1400,7 +1494,16 @@ fn stationary_over_free_motion(
 ) -> Result<(f64, f64, f64)> {
     let m = n0.ncols();
     let sample = |eta: DVector<f64>, health: &mut Health| -> Result<(f64, f64, f64)> {
-        let e = finger_ray(case, start, dir, Some((n0, &eta)), steps, opts, health)?;
+        let e = finger_ray(
+            case,
+            start,
+            dir,
+            &Vector6::zeros(),
+            Some((n0, &eta)),
+            steps,
+            opts,
+            health,
+        )?;
         let ((s, es), (f, _)) = derivatives(&e, steps);
         Ok((s, es, f))
     };
@@ -1435,6 +1538,7 @@ fn stationary_over_free_motion(
 
 #[cfg(test)]
 mod tests {
+    use super::super::model::SolidShape;
     use super::*;
 
     #[test]
