@@ -595,9 +595,20 @@ the same matrix or vector (G: to the largest finger wrench), as the reference ve
 tolerance. The verifier is accurate to about 1e-12; the exit code is 0 either way (an
 invalid file exits 1).
 
+A format 2 (spatial) file is compared with the spatial exact-energy verifier: sliding
+fingers by Newton on the closure at displaced object poses, rolling fingers by integrating
+the no-slip constraint (RK4) along rays of object displacement, the energy differenced
+along each ray (Richardson) and H assembled by polarisation. Compared: G and D H D
+(D = diag(1, 1, 1, 1/L, 1/L, 1/L)) in the basis of the feasible directions, per finger
+G_k, H_k and the joint torques. That verifier is good to about 1e-6 of the largest entry
+(default --tolerance 1e-5). A finger near a kinematic singularity along a ray, or a
+feasible direction the fingers cannot follow along a straight ray (planar fingers in 3-D,
+as examples/spatial/yamada-example-1.toml), is an error (exit 1), never a number.
+
 Examples:
   graspstab verify examples/yamada-example-1.toml
-  graspstab verify --tolerance 1e-6 --format json grasp.toml";
+  graspstab verify --tolerance 1e-6 --format json grasp.toml
+  graspstab verify examples/spatial/ellipsoid-three-finger.toml";
 
 /// Arguments of `graspstab verify`.
 #[derive(Debug, Args)]
@@ -610,9 +621,10 @@ pub struct VerifyArgs {
     /// The grasp file (TOML); `-` reads it from standard input.
     #[arg(value_name = "FILE")]
     pub file: PathBuf,
-    /// Relative difference up to which the two are said to agree.
-    #[arg(long, value_name = "REL", default_value_t = 1e-9)]
-    pub tolerance: f64,
+    /// Relative difference up to which the two are said to agree [default: 1e-9; 1e-5
+    /// for a format 2 (spatial) file].
+    #[arg(long, value_name = "REL")]
+    pub tolerance: Option<f64>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = VerifyFormat::Text)]
     pub format: VerifyFormat,

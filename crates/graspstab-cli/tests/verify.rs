@@ -14,24 +14,32 @@ fn the_examples_agree_with_the_exact_energy() {
         "two-joint-fingers.toml",
         "four-joint-redundant.toml",
     ] {
-        let path = example(name);
-        let v = json_of(&["verify", "--format", "json", path.to_str().unwrap()]);
-        assert_eq!(
-            v["agrees"], true,
-            "{name}: {}",
-            v["largest_relative_diff_entry"]
-        );
-        let largest = v["largest_relative_diff"].as_f64().unwrap();
-        assert!(largest < 1e-9, "{name}: {largest}");
+        let v = agreeing_json(name, 1e-9);
         let entries = v["entries"].as_array().unwrap();
         assert!(entries.iter().any(|e| e["name"] == "H[2][2]"), "{name}");
-        // The largest difference is the largest of the entries.
-        let max = entries
-            .iter()
-            .map(|e| e["relative_diff"].as_f64().unwrap())
-            .fold(0.0, f64::max);
-        assert_eq!(max, largest, "{name}");
     }
+}
+
+/// `graspstab verify --format json` of the example `name`: it agrees, its largest
+/// difference is below `bound` and is the largest of the entries'.
+fn agreeing_json(name: &str, bound: f64) -> serde_json::Value {
+    let path = example(name);
+    let v = json_of(&["verify", "--format", "json", path.to_str().unwrap()]);
+    assert_eq!(
+        v["agrees"], true,
+        "{name}: {}",
+        v["largest_relative_diff_entry"]
+    );
+    let largest = v["largest_relative_diff"].as_f64().unwrap();
+    assert!(largest < bound, "{name}: {largest}");
+    let max = v["entries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["relative_diff"].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert_eq!(max, largest, "{name}");
+    v
 }
 
 #[test]
@@ -104,4 +112,96 @@ fn a_grasp_that_needs_smaller_steps_still_agrees_and_says_so() {
     // At the default steps the first-step line is not shown.
     let example = stdout_of(&["verify", example("yamada-example-1.toml").to_str().unwrap()]);
     assert!(!example.contains("first rotation step"), "{example}");
+}
+
+#[test]
+fn spatial_examples_agree_with_the_spatial_exact_energy() {
+    for name in [
+        "spatial/sphere-pinch.toml",
+        "spatial/ellipsoid-three-finger.toml",
+        "spatial/cylinder-sliding.toml",
+    ] {
+        let v = agreeing_json(name, 1e-7);
+        assert_eq!(v["tolerance"].as_f64(), Some(1e-5), "{name}");
+        let entries = v["entries"].as_array().unwrap();
+        for key in [
+            "G[5]",
+            "H[5][5]",
+            "finger[1].H[0][0]",
+            "finger[1].joint_torques[0]",
+        ] {
+            assert!(entries.iter().any(|e| e["name"] == key), "{name}: no {key}");
+        }
+    }
+    let text = stdout_of(&[
+        "verify",
+        example("spatial/sphere-pinch.toml").to_str().unwrap(),
+    ]);
+    for needle in [
+        "spatial analysis",
+        "H[0][0]",
+        "largest difference: ",
+        "within 1e-5: agree",
+    ] {
+        assert!(text.contains(needle), "no `{needle}` in\n{text}");
+    }
+    // --tolerance applies to format 2 as to format 1.
+    let strict = json_of(&[
+        "verify",
+        "--format",
+        "json",
+        "--tolerance=1e-20",
+        example("spatial/sphere-pinch.toml").to_str().unwrap(),
+    ]);
+    assert_eq!(
+        (strict["tolerance"].as_f64(), &strict["agrees"]),
+        (Some(1e-20), &serde_json::Value::Bool(false))
+    );
+}
+
+#[test]
+fn a_spatial_grasp_the_rays_cannot_measure_is_an_error() {
+    // The embedded Example 1 has planar fingers: z and θ_y are blocked, and the fingers'
+    // in-plane rolling combined with the spin about the contact line cannot be followed
+    // along a ray. The verifier says so (exit 1) instead of printing a number.
+    graspstab()
+        .args([
+            "verify",
+            example("spatial/yamada-example-1.toml").to_str().unwrap(),
+        ])
+        .assert()
+        .failure()
+        .code(1)
+        .stderr(predicate::str::contains("not traversable"));
+}
+
+#[test]
+fn a_bad_spatial_file_is_an_error_at_its_key() {
+    // A format 2 file read from standard input with a misspelt key: the spatial reader's
+    // error, at the key's line, exit 1, nothing on stdout.
+    let text = std::fs::read_to_string(example("spatial/sphere-pinch.toml")).unwrap();
+    let line = text.lines().position(|l| l.starts_with("mass = ")).unwrap() + 1;
+    let bad = text.replacen("\nmass = ", "\nmas = ", 1);
+    graspstab()
+        .args(["verify", "-"])
+        .write_stdin(bad)
+        .assert()
+        .code(1)
+        .stdout("")
+        .stderr(predicate::str::contains(format!(
+            "<stdin>:{line}:1: object.mas: unknown key `mas`; did you mean `mass`?"
+        )));
+    // An object whose sphere misses the fingertips: the reader's geometric check, named
+    // at the finger's tip.
+    let off = text.replacen("radius = 0.02", "radius = 0.5", 1);
+    graspstab()
+        .args(["verify", "-"])
+        .write_stdin(off)
+        .assert()
+        .code(1)
+        .stdout("")
+        .stderr(predicate::str::contains(
+            "finger[1].tip: the contact point of finger 'right'",
+        ))
+        .stderr(predicate::str::contains("from the object's surface"));
 }

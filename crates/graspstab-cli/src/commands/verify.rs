@@ -1,16 +1,19 @@
 //! `graspstab verify FILE`: the closed forms of the analysis against the exact-energy
-//! verifier (`graspstab_core::verify`), entry by entry, with the largest difference.
+//! verifier (`graspstab_core::verify`; for a format 2 file `graspstab_core::spatial::verify`),
+//! entry by entry, with the largest difference.
 
 use std::fmt::Write as _;
 use std::io::Write as _;
 
+use graspstab_core::file::spatial::format_of;
+use graspstab_core::spatial::verify as spatial;
 use graspstab_core::verify::{compare, Comparison, VerifyOptions};
 use graspstab_core::Terms;
 use serde::Serialize;
 
 use crate::cli::{VerifyArgs, VerifyFormat};
 use crate::error::CliError;
-use crate::input::{analyse_file, read_grasp_file};
+use crate::input::{analyse_file, read_text};
 use crate::output::{stdout, write_json};
 use crate::text::num;
 
@@ -24,30 +27,87 @@ struct VerifyReport<'a> {
     comparison: &'a Comparison,
 }
 
+/// The default `--tolerance` of a format 1 file: the planar verifier is good to ~1e-12.
+const PLANAR_TOLERANCE: f64 = 1e-9;
+
+/// What the text table says about the method and the verifier's default first step.
+struct Method {
+    header: &'static str,
+    default_step: f64,
+}
+
 /// Runs `graspstab verify`.
 pub fn run(args: &VerifyArgs) -> Result<(), CliError> {
-    if !(args.tolerance > 0.0) {
-        return Err(CliError::Usage(format!(
-            "--tolerance must be > 0 (got {})",
-            args.tolerance
-        )));
+    if let Some(t) = args.tolerance {
+        if !(t > 0.0) {
+            return Err(CliError::Usage(format!(
+                "--tolerance must be > 0 (got {t})"
+            )));
+        }
     }
-    let file = read_grasp_file(&args.file)?;
+    // A format 2 (spatial) file goes to the spatial verifier. Standard input can be read
+    // only once: its text is parsed by whichever format it has.
+    let (text, origin) = read_text(&args.file)?;
+    if format_of(&text) == Some(2) {
+        return run_spatial(args, &text, &origin);
+    }
+    let file = graspstab_core::file::parse_str(&text, &origin)?;
+    let tolerance = args.tolerance.unwrap_or(PLANAR_TOLERANCE);
     let analysis = analyse_file(&file, Terms::Full)?;
     let comparison =
         compare(&file.grasp, &analysis, &VerifyOptions::default()).map_err(|e| file.locate(&e))?;
+    let method = Method {
+        header:
+            "closed forms (Yamada 2015 eqs 14-41) vs exact energy (finite differences of eq 38)",
+        default_step: VerifyOptions::default().rotation_step,
+    };
+    report(args, &file.origin, &comparison, tolerance, &method)
+}
+
+/// `graspstab verify` of a format 2 file: the spatial analysis (dual numbers, eqs 1.6-1.8
+/// of the spatial model) against the spatial exact-energy verifier.
+fn run_spatial(args: &VerifyArgs, text: &str, origin: &str) -> Result<(), CliError> {
+    let file = graspstab_core::file::spatial::parse_str(text, origin)?;
+    let defaults = spatial::VerifyOptions::default();
+    let options = spatial::VerifyOptions {
+        tolerance: args.tolerance.unwrap_or(defaults.tolerance),
+        ..defaults
+    };
+    let v = spatial::verify(&file.grasp, &options).map_err(|e| file.locate(&e))?;
+    let method = Method {
+        header: "spatial analysis (eqs 1.6-1.8, D H D in the feasible basis) vs exact energy \
+                 (Newton on the closure, no-slip integrated along rays, differences of eq 1.2)",
+        default_step: defaults.step,
+    };
+    report(
+        args,
+        &file.origin,
+        &v.comparison,
+        options.tolerance,
+        &method,
+    )
+}
+
+/// Prints the comparison as JSON or as the text table.
+fn report(
+    args: &VerifyArgs,
+    origin: &str,
+    comparison: &Comparison,
+    tolerance: f64,
+    method: &Method,
+) -> Result<(), CliError> {
     match args.format {
         VerifyFormat::Json => write_json(
             &VerifyReport {
-                file: &file.origin,
-                tolerance: args.tolerance,
-                agrees: comparison.agrees(args.tolerance),
-                comparison: &comparison,
+                file: origin,
+                tolerance,
+                agrees: comparison.agrees(tolerance),
+                comparison,
             },
             args.pretty,
         ),
         VerifyFormat::Text => {
-            let text = table(&file.origin, &comparison, args.tolerance, args.all);
+            let text = table(origin, comparison, tolerance, args.all, method);
             let mut out = stdout();
             out.write_all(text.as_bytes())?;
             out.flush()?;
@@ -57,13 +117,10 @@ pub fn run(args: &VerifyArgs) -> Result<(), CliError> {
 }
 
 /// The side-by-side table and the summary.
-fn table(origin: &str, c: &Comparison, tolerance: f64, all: bool) -> String {
+fn table(origin: &str, c: &Comparison, tolerance: f64, all: bool, method: &Method) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "file: {origin}");
-    let _ = writeln!(
-        s,
-        "closed forms (Yamada 2015 eqs 14-41) vs exact energy (finite differences of eq 38)"
-    );
+    let _ = writeln!(s, "{}", method.header);
     let _ = writeln!(s);
     let width = c
         .entries
@@ -112,7 +169,7 @@ fn table(origin: &str, c: &Comparison, tolerance: f64, all: bool) -> String {
         num(c.exact_stiffness_error_estimate),
         num(c.max_closure_residual)
     );
-    let default_step = VerifyOptions::default().rotation_step;
+    let default_step = method.default_step;
     if c.first_rotation_step < default_step {
         let _ = writeln!(
             s,
