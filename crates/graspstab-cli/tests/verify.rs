@@ -118,6 +118,7 @@ fn a_grasp_that_needs_smaller_steps_still_agrees_and_says_so() {
 fn spatial_examples_agree_with_the_spatial_exact_energy() {
     for name in [
         "spatial/sphere-pinch.toml",
+        "spatial/sphere-pinch-vertical.toml",
         "spatial/ellipsoid-three-finger.toml",
         "spatial/cylinder-sliding.toml",
     ] {

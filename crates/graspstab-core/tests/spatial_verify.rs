@@ -334,7 +334,7 @@ fn example_files() -> Vec<PathBuf> {
 #[test]
 fn the_spatial_examples_verify() {
     let files = example_files();
-    assert_eq!(files.len(), 4, "{files:?}");
+    assert_eq!(files.len(), 5, "{files:?}");
     for path in files {
         let file = graspstab_core::file::spatial::load(&path).unwrap();
         let name = path.file_name().unwrap().to_string_lossy().into_owned();

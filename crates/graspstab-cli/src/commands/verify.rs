@@ -5,7 +5,6 @@
 use std::fmt::Write as _;
 use std::io::Write as _;
 
-use graspstab_core::file::spatial::format_of;
 use graspstab_core::spatial::verify as spatial;
 use graspstab_core::verify::{compare, Comparison, VerifyOptions};
 use graspstab_core::Terms;
@@ -13,7 +12,7 @@ use serde::Serialize;
 
 use crate::cli::{VerifyArgs, VerifyFormat};
 use crate::error::CliError;
-use crate::input::{analyse_file, read_text};
+use crate::input::{analyse_file, is_format_2, read_text};
 use crate::output::{stdout, write_json};
 use crate::text::num;
 
@@ -48,7 +47,7 @@ pub fn run(args: &VerifyArgs) -> Result<(), CliError> {
     // A format 2 (spatial) file goes to the spatial verifier. Standard input can be read
     // only once: its text is parsed by whichever format it has.
     let (text, origin) = read_text(&args.file)?;
-    if format_of(&text) == Some(2) {
+    if is_format_2(&text) {
         return run_spatial(args, &text, &origin);
     }
     let file = graspstab_core::file::parse_str(&text, &origin)?;
