@@ -1184,10 +1184,10 @@ fn feasible_basis(
 /// // One sliding finger of three prismatic joints pressing on a sphere with 2 N.
 /// let joint = |axis| SpatialJoint::new(JointKind::Prismatic, Isometry3::identity(), axis, 0.0);
 /// let joints = vec![joint(Vector3::x_axis()), joint(Vector3::y_axis()), joint(Vector3::z_axis())];
-/// let tip = SphereTip::new(Vector3::zeros(), 0.0, Vector3::x_axis());
-/// let mut f = SpatialFinger::new("f", Isometry3::translation(-0.01, 0.0, 0.0), joints, tip,
+/// let tip = SphereTip::new(Vector3::zeros(), 0.005, Vector3::x_axis());
+/// let mut f = SpatialFinger::new("f", Isometry3::translation(-0.015, 0.0, 0.0), joints, tip,
 ///     SpatialContact::new(ContactModel::Sliding, [-2.0, 0.0, 0.0]));
-/// f.stiffness *= 500.0;
+/// f.stiffness *= 2000.0;
 /// let object = SpatialObject::new(0.0, Isometry3::identity()).with_shape(SolidShape::Sphere { radius: 0.01 });
 /// let grasp = SpatialGrasp::new([0.0; 3], object, vec![f]);
 /// let d = Vector6::new(1e-3, 0.0, 0.0, 0.0, 0.0, 0.0);
