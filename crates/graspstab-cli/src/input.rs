@@ -5,9 +5,7 @@ use std::path::{Path, PathBuf};
 
 use graspstab_core::analysis::sensitivity::{sensitivity, Sensitivity};
 use graspstab_core::file::spatial::{self, format_of};
-use graspstab_core::file::{
-    load, parse_str, read_file_capped, read_text_capped, FileError, GraspFile,
-};
+use graspstab_core::file::{parse_str, read_file_capped, read_text_capped, FileError, GraspFile};
 use graspstab_core::{analyse, GraspAnalysis, Options, Terms};
 
 use crate::error::CliError;
@@ -58,15 +56,6 @@ pub fn read_planar_text(path: &Path, command: &str) -> Result<(String, String), 
 /// a format 2 file is refused as [`read_planar_text`] refuses it.
 pub fn read_planar_file(path: &Path, command: &str) -> Result<GraspFile, FileError> {
     let (text, origin) = read_planar_text(path, command)?;
-    parse_str(&text, &origin)
-}
-
-/// Reads and parses the grasp file `path`; `-` reads standard input.
-pub fn read_grasp_file(path: &Path) -> Result<GraspFile, FileError> {
-    if !is_stdin(path) {
-        return load(path);
-    }
-    let (text, origin) = read_text(path)?;
     parse_str(&text, &origin)
 }
 

@@ -365,8 +365,15 @@ fn every_other_command_answers_not_yet_for_format_2_naming_the_file_and_itself()
             .stderr(predicate::str::contains(format!(
                 "{file}:{line}:10: format: not yet for format 2: `graspstab {command}` reads format 1 (planar) grasp files"
             )))
-            .stderr(predicate::str::contains("`graspstab eval` and `graspstab check` analyse it"));
+            .stderr(predicate::str::contains("`graspstab eval`, `graspstab check` and `graspstab verify` analyse it"));
     }
+    // `verify` reads format 2 (the spatial exact-energy verifier): no "not yet".
+    graspstab()
+        .args(["verify", &file])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("within 1e-5: agree"))
+        .stderr(predicate::str::is_empty());
     for written in [&svg, &xml, &toml] {
         assert!(
             !std::path::Path::new(written).exists(),

@@ -92,7 +92,7 @@ pub fn format_of(text: &str) -> Option<i64> {
 }
 
 /// The commands of `graspstab` that read format 2 files, as the "not yet" error names them.
-pub const FORMAT_2_COMMANDS: &str = "`graspstab eval` and `graspstab check`";
+pub const FORMAT_2_COMMANDS: &str = "`graspstab eval`, `graspstab check` and `graspstab verify`";
 
 /// The error of a reader or command of format 1 files only given a format 2 file: at the
 /// `format` key of `text` (its line and column), naming `what` reads format 1 only (e.g.
