@@ -313,6 +313,34 @@ fn an_unknown_key_gets_a_suggestion() {
 }
 
 #[test]
+fn dotted_keys_and_implicit_tables_are_read_and_a_misspelt_table_is_named() {
+    const OBJECT: &str = "[object]\nmass = 0.05\npose = { xyz = [0.0, 0.0, 0.06] }\n  [object.shape]\n  type = \"sphere\"\n  radius = 0.02\n";
+    let base = text_of("sphere-pinch.toml");
+    assert!(base.contains(OBJECT));
+    // The same object as dotted keys (TOML's implicit tables, which have no span).
+    let dotted = base.replacen(
+        OBJECT,
+        "object.mass = 0.05\nobject.pose.xyz = [0.0, 0.0, 0.06]\nobject.shape.type = \"sphere\"\nobject.shape.radius = 0.02\n",
+        1,
+    );
+    let (a, b) = (
+        parse_str(&base, "a.toml").unwrap(),
+        parse_str(&dotted, "b.toml").unwrap(),
+    );
+    assert_eq!(a.grasp, b.grasp);
+    // `[objet]` with a correctly spelt `[object.shape]` (whose parent is implicit): the
+    // misspelt table is named, not a TOML type error.
+    let text = base.replacen("[object]\n", "[objet]\n", 1);
+    let e = error_of(&text);
+    assert_error(
+        &e,
+        "objet",
+        position_of(&text, "gravity", "objet"),
+        "did you mean `object`?",
+    );
+}
+
+#[test]
 fn a_nan_is_an_error_at_its_value() {
     let text = text_of("sphere-pinch.toml").replacen("mass = 0.05", "mass = nan", 1);
     let e = error_of(&text);

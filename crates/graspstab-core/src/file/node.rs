@@ -78,28 +78,116 @@ impl<'de> Visitor<'de> for NodeVisitor {
 
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Node, A::Error> {
         let mut out = Vec::new();
-        while let Some(item) = seq.next_element::<Spanned<Node>>()? {
+        while let Some(SpannedNode(item)) = seq.next_element::<SpannedNode>()? {
             out.push(item);
         }
         Ok(Node::Array(out))
     }
 
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Node, A::Error> {
-        let mut out = Vec::new();
-        while let Some(key) = map.next_key::<Key>()? {
-            let key = match key {
-                Key::Spanned(key) => key,
-                Key::Plain(key) if key == DATETIME_KEY => {
-                    // Consume the datetime's text; the format has no datetime values.
-                    let _: de::IgnoredAny = map.next_value()?;
-                    return Ok(Node::Datetime);
-                }
-                Key::Plain(key) => Spanned::new(0..0, key), // no span: none is known
-            };
-            let value = map.next_value::<Spanned<Node>>()?;
-            out.push((key, value));
+        let first = map.next_key::<Key>()?;
+        table_from(first, map)
+    }
+}
+
+/// The table (or datetime) whose first key has been read already.
+fn table_from<'de, A: MapAccess<'de>>(first: Option<Key>, mut map: A) -> Result<Node, A::Error> {
+    let mut out = Vec::new();
+    let mut next = first;
+    while let Some(key) = next {
+        let key = match key {
+            Key::Spanned(key) => key,
+            Key::Plain(key) if key == DATETIME_KEY => {
+                // Consume the datetime's text; the format has no datetime values.
+                let _: de::IgnoredAny = map.next_value()?;
+                return Ok(Node::Datetime);
+            }
+            Key::Plain(key) => Spanned::new(0..0, key), // no span: none is known
+        };
+        let SpannedNode(value) = map.next_value::<SpannedNode>()?;
+        out.push((key, value));
+        next = map.next_key::<Key>()?;
+    }
+    Ok(Node::Table(out))
+}
+
+/// A value with its span where toml gives one. `Spanned<Node>` cannot read a value that
+/// has none: toml hands the table of a dotted key or of a dotted header's implicit parent
+/// (`a.b = 1`, `[a.b]` without `[a]`) as a plain map, whose owned key strings
+/// `Spanned`'s visitor refuses ("expected a borrowed string"). Such a value gets the
+/// empty span, as a key without a span does.
+struct SpannedNode(Spanned<Node>);
+
+impl<'de> Deserialize<'de> for SpannedNode {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde_spanned::__unstable::{END_FIELD, NAME, START_FIELD, VALUE_FIELD};
+        const FIELDS: &[&str] = &[START_FIELD, END_FIELD, VALUE_FIELD];
+
+        struct SpannedNodeVisitor;
+
+        fn unspanned(node: Node) -> SpannedNode {
+            SpannedNode(Spanned::new(0..0, node))
         }
-        Ok(Node::Table(out))
+
+        impl<'de> Visitor<'de> for SpannedNodeVisitor {
+            type Value = SpannedNode;
+
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a TOML value")
+            }
+
+            fn visit_bool<E: de::Error>(self, v: bool) -> Result<SpannedNode, E> {
+                NodeVisitor.visit_bool(v).map(unspanned)
+            }
+
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<SpannedNode, E> {
+                NodeVisitor.visit_i64(v).map(unspanned)
+            }
+
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<SpannedNode, E> {
+                NodeVisitor.visit_u64(v).map(unspanned)
+            }
+
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<SpannedNode, E> {
+                NodeVisitor.visit_f64(v).map(unspanned)
+            }
+
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<SpannedNode, E> {
+                NodeVisitor.visit_str(v).map(unspanned)
+            }
+
+            fn visit_string<E: de::Error>(self, v: String) -> Result<SpannedNode, E> {
+                NodeVisitor.visit_string(v).map(unspanned)
+            }
+
+            fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<SpannedNode, A::Error> {
+                NodeVisitor.visit_seq(seq).map(unspanned)
+            }
+
+            // Either `Spanned`'s protocol (start, end, value; serde_spanned 0.6) or, for a
+            // value without a span, the table itself.
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<SpannedNode, A::Error> {
+                let first = map.next_key::<Key>()?;
+                if !matches!(&first, Some(Key::Plain(k)) if k == START_FIELD) {
+                    return table_from(first, map).map(unspanned);
+                }
+                let start = map.next_value::<usize>()?;
+                let (mut end, mut value) = (None, None);
+                while let Some(field) = map.next_key::<String>()? {
+                    match field.as_str() {
+                        END_FIELD => end = Some(map.next_value::<usize>()?),
+                        VALUE_FIELD => value = Some(map.next_value::<Node>()?),
+                        other => return Err(de::Error::unknown_field(other, FIELDS)),
+                    }
+                }
+                match (end, value) {
+                    (Some(end), Some(value)) => Ok(SpannedNode(Spanned::new(start..end, value))),
+                    _ => Err(de::Error::custom("a spanned value without its span")),
+                }
+            }
+        }
+
+        d.deserialize_struct(NAME, FIELDS, SpannedNodeVisitor)
     }
 }
 
@@ -190,6 +278,33 @@ mod tests {
         assert_eq!(&text[items[1].span()], "nan");
         eprintln!("finger span {:?} = {:?}", f1.span(), &text[f1.span()]);
         eprintln!("tip span {:?} = {:?}", tip.span(), &text[tip.span()]);
+    }
+
+    #[test]
+    fn dotted_keys_and_implicit_tables_are_read() {
+        // `[a.b]` without `[a]`, and a dotted key: their parent tables have no span.
+        let text = "x.y = 2\n[a.b]\nc = 1\n";
+        let root: Node = toml::from_str(text).unwrap();
+        let Node::Table(top) = root else { panic!() };
+        assert_eq!(top.len(), 2);
+        let (k, x) = &top[0];
+        assert_eq!(&text[k.span()], "x");
+        let Node::Table(xs) = x.get_ref() else {
+            panic!("{x:?}")
+        };
+        assert_eq!(&text[xs[0].0.span()], "y");
+        assert!(matches!(xs[0].1.get_ref(), Node::Int(2)));
+        assert_eq!(&text[xs[0].1.span()], "2");
+        let (_, a) = &top[1];
+        let Node::Table(a_entries) = a.get_ref() else {
+            panic!("{a:?}")
+        };
+        let (bk, b) = &a_entries[0];
+        assert_eq!(&text[bk.span()], "b");
+        let Node::Table(b_entries) = b.get_ref() else {
+            panic!("{b:?}")
+        };
+        assert_eq!(&text[b_entries[0].0.span()], "c");
     }
 
     #[test]
