@@ -420,7 +420,9 @@ fn finger_model(
         lambda: Vector2::zeros(),
         tau_s: DVector::zeros(f.joints.len()),
         stiffness: f.stiffness.clone(),
+        chain: Default::default(),
     };
+    model.update_chain();
     let (_, j, tau_g) = model.statics();
     if j.amax() == 0.0 {
         return Err(GraspError::FingerCannotMove {

@@ -1,7 +1,10 @@
 //! One spatial finger as a constrained system (the spatial model, §1.2–1.6): its kinematics,
-//! energy (1.2), closure (1.4) and no-slip Pfaffian (1.5), written once generic over the
-//! scalar type ([`Real`]) and differentiated exactly by dual numbers, and the reduction
-//! (1.8) of its Lagrangian Hessian onto the object displacement.
+//! energy (1.2), closure (1.4) and no-slip Pfaffian (1.5), their exact first and second
+//! derivatives at the configuration in closed form (screw brackets for the chain, the
+//! osculating quadric for the surface, §1.2, §1.7), and the reduction (1.8) of its
+//! Lagrangian Hessian onto the object displacement. The same model is also written once
+//! generic over the scalar type ([`Real`]); the tests differentiate it by dual numbers
+//! and check the closed forms against it (no finite differences in either).
 //!
 //! Coordinates of finger k: z = (ε (6), q_d (n), s (2)), s the chart of the object's
 //! osculating quadric at the contact ([`ContactPatch::chart`]).
@@ -18,9 +21,12 @@
 //! (τ_s = Jᵀ f_w − τ_g), and G_k = (C_ε)ᵀ μ + (A_ε)ᵀ λ (envelope theorem).
 
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector2, Vector3, Vector6};
+#[cfg(test)]
 use num_dual::{Derivative, Dual64};
 
-use super::se3::{axis_rotation, hat, left_jacobian, Frame, HyperDual64, Real};
+use super::se3::{axis_rotation, Frame, Real};
+#[cfg(test)]
+use super::se3::{hat, left_jacobian, HyperDual64};
 use super::surface::ContactPatch;
 use crate::error::{GraspError, Result};
 use crate::model::JointKind;
@@ -73,6 +79,8 @@ pub(crate) struct FingerModel {
     /// Spring torques τ_s.
     pub tau_s: DVector<f64>,
     pub stiffness: DMatrix<f64>,
+    /// The chain at the configuration ([`FingerModel::update_chain`]).
+    pub chain: Chain,
 }
 
 impl FingerModel {
@@ -85,11 +93,17 @@ impl FingerModel {
         8 + self.joints.len()
     }
 
+    #[cfg(test)]
     /// Walks the chain at q = q⁰ + q_d; `visit(i, joint frame before its motion, link
     /// frame)`; returns the last link frame.
-    fn walk<T: Real>(
+    fn walk<T: Real>(&self, q: &[T], visit: impl FnMut(usize, &Frame<T>, &Frame<T>)) -> Frame<T> {
+        self.walk_by(|i| q[i], visit)
+    }
+
+    /// [`FingerModel::walk`] with q_d given by index (no slice of zeros needed).
+    fn walk_by<T: Real>(
         &self,
-        q: &[T],
+        q: impl Fn(usize) -> T,
         mut visit: impl FnMut(usize, &Frame<T>, &Frame<T>),
     ) -> Frame<T> {
         let mut frame = Frame {
@@ -102,7 +116,7 @@ impl FingerModel {
                 translation: j.offset.translation.map(T::c),
             };
             let pre = frame.compose(&offset);
-            let qi = T::c(j.position) + q[i];
+            let qi = T::c(j.position) + q(i);
             let motion = match j.kind {
                 JointKind::Revolute => Frame {
                     rotation: axis_rotation(&j.axis, qi),
@@ -120,6 +134,7 @@ impl FingerModel {
         frame
     }
 
+    #[cfg(test)]
     /// The object pose g_o(ε), the surface point y(s) and normal n(s) (object frame).
     fn object_side<T: Real>(&self, z: &[T]) -> (Frame<T>, Vector3<T>, Vector3<T>) {
         let x = Vector3::new(z[0], z[1], z[2]);
@@ -135,6 +150,7 @@ impl FingerModel {
         (g, y, normal)
     }
 
+    #[cfg(test)]
     /// The closure c(z) (1.4).
     pub fn closure<T: Real>(&self, z: &[T]) -> Vector3<T> {
         let n = self.n();
@@ -144,6 +160,7 @@ impl FingerModel {
         tip - g.point(&(y + normal * T::c(self.radius)))
     }
 
+    #[cfg(test)]
     /// The finger's energy part of the Lagrangian in q: `τ_sᵀ q_d + ½ q_dᵀ S q_d`
     /// (the spring energy about the configuration, eq 1.2 without its constant) minus the
     /// links' weight, plus `μ · c_f(q)` — as selected by `part`.
@@ -172,6 +189,7 @@ impl FingerModel {
         u
     }
 
+    #[cfg(test)]
     /// `−μ · g_o(ε)·w(s)`: the closure's object side times its multiplier.
     fn object_lagrangian<T: Real>(&self, z: &[T]) -> T {
         let (g, y, normal) = self.object_side(z);
@@ -179,6 +197,7 @@ impl FingerModel {
             .dot(&self.mu.map(T::c))
     }
 
+    #[cfg(test)]
     /// `wᵀ A(z)` (1.5) into `out` (m entries).
     fn pfaffian_row<T: Real>(&self, z: &[T], w: &Vector2<f64>, out: &mut [T]) {
         let n = self.n();
@@ -213,39 +232,110 @@ impl FingerModel {
         out[7 + n] = T::zero();
     }
 
-    /// The contact point x_c and the joint Jacobian J(x_c) (3×n), the tip-centre Jacobian
-    /// and the gravity torques τ_g = ∂U_g/∂q, all at the configuration.
-    pub fn statics(&self) -> (Vector3<f64>, DMatrix<f64>, DVector<f64>) {
-        let n = self.n();
-        let mut axes = Vec::with_capacity(n);
-        let mut coms = Vec::with_capacity(n);
-        let zeros = vec![0.0; n];
-        let last = self.walk(&zeros, |i, pre, link| {
-            axes.push((
-                self.joints[i].kind,
-                pre.rotation * self.joints[i].axis,
-                pre.translation,
-            ));
-            coms.push(link.point(&self.joints[i].com));
-        });
-        let tip = last.point(&self.tip_center);
-        let column = |i: usize, p: &Vector3<f64>| {
-            let (kind, a, o) = axes[i];
-            match kind {
-                JointKind::Revolute => a.cross(&(p - o)),
-                JointKind::Prismatic => a,
+    /// Walks the chain at the configuration into [`FingerModel::chain`] (reusing its
+    /// buffers): world axes, joint origins, link centres of mass and the tip centre.
+    pub fn update_chain(&mut self) {
+        let mut chain = std::mem::take(&mut self.chain);
+        chain.axes.clear();
+        chain.origins.clear();
+        chain.coms.clear();
+        let last = self.walk_by(
+            |_| 0.0,
+            |i, pre, link| {
+                chain.axes.push(pre.rotation * self.joints[i].axis);
+                chain.origins.push(pre.translation);
+                chain.coms.push(link.point(&self.joints[i].com));
+            },
+        );
+        chain.tip = last.point(&self.tip_center);
+        self.chain = chain;
+    }
+
+    /// The geometric Jacobian column of joint `i` at the world point `p` (§1.2):
+    /// `a_i × (p − o_i)` (revolute) or `a_i` (prismatic).
+    #[inline]
+    fn column(&self, i: usize, p: &Vector3<f64>) -> Vector3<f64> {
+        let a = self.chain.axes[i];
+        match self.joints[i].kind {
+            JointKind::Revolute => a.cross(&(p - self.chain.origins[i])),
+            JointKind::Prismatic => a,
+        }
+    }
+
+    /// `∂²p/∂q_i∂q_j` for i ≤ j of a point p moving with a link at or after joint j (the
+    /// screw brackets of §1.2): `a_i × (a_j × (p − o_j))` for two revolute joints,
+    /// `a_i × a_j` for a revolute i and a prismatic j, zero for a prismatic i.
+    #[inline]
+    fn second_derivative(&self, i: usize, j: usize, p: &Vector3<f64>) -> Vector3<f64> {
+        let (ai, aj) = (self.chain.axes[i], self.chain.axes[j]);
+        match (self.joints[i].kind, self.joints[j].kind) {
+            (JointKind::Prismatic, _) => Vector3::zeros(),
+            (JointKind::Revolute, JointKind::Revolute) => {
+                ai.cross(&aj.cross(&(p - self.chain.origins[j])))
             }
-        };
+            (JointKind::Revolute, JointKind::Prismatic) => ai.cross(&aj),
+        }
+    }
+
+    /// The contact point x_c = tip centre − r n_w, the joint Jacobian J(x_c) (3×n, into
+    /// `j`) and the gravity torques τ_g = ∂U_g/∂q (into `tau_g`), at the configuration
+    /// ([`FingerModel::update_chain`] first).
+    pub fn statics_into(&self, j: &mut DMatrix<f64>, tau_g: &mut DVector<f64>) -> Vector3<f64> {
+        let n = self.n();
         let direction = -(self.object.rotation * self.patch.normal);
-        let xc = tip + direction * self.radius;
-        let j = DMatrix::from_fn(3, n, |r, c| column(c, &xc)[r]);
-        let tau_g = DVector::from_fn(n, |i, _| {
-            (i..n)
-                .map(|l| -self.joints[l].mass * self.gravity.dot(&column(i, &coms[l])))
-                .sum()
-        });
+        let xc = self.chain.tip + direction * self.radius;
+        resize(j, 3, n);
+        resize_vector(tau_g, n);
+        for c in 0..n {
+            j.set_column(c, &self.column(c, &xc));
+        }
+        for i in 0..n {
+            tau_g[i] = (i..n)
+                .map(|l| {
+                    -self.joints[l].mass * self.gravity.dot(&self.column(i, &self.chain.coms[l]))
+                })
+                .sum();
+        }
+        xc
+    }
+
+    /// [`FingerModel::statics_into`] into new matrices.
+    pub fn statics(&self) -> (Vector3<f64>, DMatrix<f64>, DVector<f64>) {
+        let (mut j, mut tau_g) = (DMatrix::zeros(0, 0), DVector::zeros(0));
+        let xc = self.statics_into(&mut j, &mut tau_g);
         (xc, j, tau_g)
     }
+}
+
+/// `m` resized to rows × cols and zeroed; reallocates only when the shape changes.
+pub(crate) fn resize(m: &mut DMatrix<f64>, rows: usize, cols: usize) {
+    if m.shape() == (rows, cols) {
+        m.fill(0.0);
+    } else {
+        *m = DMatrix::zeros(rows, cols);
+    }
+}
+
+/// `v` resized to `n` and zeroed; reallocates only when the length changes.
+pub(crate) fn resize_vector(v: &mut DVector<f64>, n: usize) {
+    if v.nrows() == n {
+        v.fill(0.0);
+    } else {
+        *v = DVector::zeros(n);
+    }
+}
+
+/// The chain of a finger at its configuration, world frame (what the closed forms need).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Chain {
+    /// The joint axes a_i.
+    pub axes: Vec<Vector3<f64>>,
+    /// The joint origins o_i (the frame before the joint's motion).
+    pub origins: Vec<Vector3<f64>>,
+    /// The links' centres of mass.
+    pub coms: Vec<Vector3<f64>>,
+    /// The tip centre.
+    pub tip: Vector3<f64>,
 }
 
 /// The differentiated constraint system of one finger at z = 0.
@@ -259,7 +349,18 @@ pub(crate) struct FingerSystem {
     pub rolling: DMatrix<f64>,
 }
 
+impl Default for FingerSystem {
+    fn default() -> Self {
+        FingerSystem {
+            jacobian: DMatrix::zeros(0, 0),
+            hessian: DMatrix::zeros(0, 0),
+            rolling: DMatrix::zeros(0, 0),
+        }
+    }
+}
+
 /// `f(z)` with coordinate `a` seeded by a dual unit.
+#[cfg(test)]
 fn dual_point(m: usize, a: usize) -> Vec<Dual64> {
     (0..m)
         .map(|i| Dual64::new(0.0, if i == a { 1.0 } else { 0.0 }))
@@ -267,6 +368,7 @@ fn dual_point(m: usize, a: usize) -> Vec<Dual64> {
 }
 
 /// `f(z)` with coordinates `a` (ε₁) and `b` (ε₂) seeded.
+#[cfg(test)]
 fn hyper_point(m: usize, a: usize, b: usize) -> Vec<HyperDual64> {
     (0..m)
         .map(|i| {
@@ -283,9 +385,278 @@ fn hyper_point(m: usize, a: usize, b: usize) -> Vec<HyperDual64> {
         .collect()
 }
 
+/// The closed forms of the constraint Jacobian and of W (the spatial model, §1.2, §1.7),
+/// at z = 0 from [`FingerModel::chain`]; the tests check them against dual numbers
+/// applied to the generic model (the finger's energy, closure and Pfaffian written once).
+impl FingerModel {
+    /// Adds the Hessian of the q-part of the Lagrangian (n × n) to `out` at (6, 6):
+    /// `S` (springs), `Σ_l m_l (−g)ᵀ ∂²p_l` (the links' weight) and `μᵀ ∂²c_f` (the
+    /// contact force through the finger kinematics), as `part` selects.
+    fn add_q_hessian(&self, part: Part, out: &mut DMatrix<f64>, at: usize) {
+        let n = self.n();
+        for a in 0..n {
+            for b in a..n {
+                let mut v = 0.0;
+                if part == Part::All {
+                    v += 0.5 * (self.stiffness[(a, b)] + self.stiffness[(b, a)]);
+                }
+                if part != Part::FingerContact {
+                    for l in b..n {
+                        let m = self.joints[l].mass;
+                        if m != 0.0 {
+                            v -= m * self.gravity.dot(&self.second_derivative(
+                                a,
+                                b,
+                                &self.chain.coms[l],
+                            ));
+                        }
+                    }
+                }
+                if part != Part::LinkGravity {
+                    v += self.mu.dot(&self.second_derivative(a, b, &self.chain.tip));
+                }
+                out[(at + a, at + b)] += v;
+                if a != b {
+                    out[(at + b, at + a)] += v;
+                }
+            }
+        }
+    }
+
+    /// The Hessian of the q-part of the Lagrangian (n × n), closed form.
+    pub fn q_hessian(&self, part: Part) -> DMatrix<f64> {
+        let n = self.n();
+        let mut h = DMatrix::zeros(n, n);
+        self.add_q_hessian(part, &mut h, 0);
+        h
+    }
+
+    /// `∂w/∂s_b = T (I + r K) e_b` (object frame), w(s) = y(s) + r n(s) the offset surface.
+    fn offset_tangent(&self, b: usize) -> Vector3<f64> {
+        let t = &self.patch.tangent;
+        let k = &self.patch.curvature;
+        t.column(b) + (t * k.column(b)) * self.radius
+    }
+
+    /// Adds the Hessian of `−μ · g_o(ε)·w(s)` in (ε, s) to `out`, rows/columns ε at 0..6
+    /// and s at `s_at`: with μ' = R_boᵀ μ and w₀ = y₀ + r n₀, θθ = (μ'·w₀) I −
+    /// ½(μ'w₀ᵀ + w₀μ'ᵀ), θs_b = μ' × ∂w/∂s_b, ss = (μ'·n₀)(½(K + Kᵀ) + r KᵀK) (the
+    /// spatial model, §1.7); x enters linearly.
+    fn add_object_hessian(&self, out: &mut DMatrix<f64>, s_at: usize) {
+        let mu = self.object.rotation.transpose() * self.mu;
+        let p = &self.patch;
+        let w0 = p.point + p.normal * self.radius;
+        let tt = mu.dot(&w0);
+        for a in 0..3 {
+            for b in 0..3 {
+                let d = if a == b { tt } else { 0.0 };
+                out[(3 + a, 3 + b)] += d - 0.5 * (mu[a] * w0[b] + w0[a] * mu[b]);
+            }
+        }
+        for b in 0..2 {
+            let ts = mu.cross(&self.offset_tangent(b));
+            for a in 0..3 {
+                out[(3 + a, s_at + b)] += ts[a];
+                out[(s_at + b, 3 + a)] += ts[a];
+            }
+        }
+        let k = &p.curvature;
+        let ss = (k + k.transpose()) * 0.5 + k.transpose() * k * self.radius;
+        let fn_ = mu.dot(&p.normal);
+        for a in 0..2 {
+            for b in 0..2 {
+                out[(s_at + a, s_at + b)] += fn_ * ss[(a, b)];
+            }
+        }
+    }
+
+    /// The Hessian of `−μ · g_o(ε)·w(s)` in (ε, s) (8 × 8, rows/columns ε then s).
+    pub fn object_hessian(&self) -> DMatrix<f64> {
+        let mut h = DMatrix::zeros(8, 8);
+        self.add_object_hessian(&mut h, 6);
+        h
+    }
+
+    /// The constraint Jacobian, the Lagrangian Hessian W and its rolling term, exact
+    /// (closed forms), into `sys` (reusing its matrices). The q–(ε, s) block of
+    /// ∇²U + μ∇²c is zero by structure (U depends on q only, the closure is c_f(q) minus
+    /// a function of (ε, s)).
+    pub fn system_into(&self, sys: &mut FingerSystem) {
+        let n = self.n();
+        let m = self.m();
+        let sa = 6 + n;
+        let rows = if self.rolling { 5 } else { 3 };
+        resize(&mut sys.jacobian, rows, m);
+        resize(&mut sys.rolling, m, m);
+        resize(&mut sys.hessian, m, m);
+        let rot = &self.object.rotation;
+        let e = |a: usize| rot.column(a).into_owned();
+        // Closure c = c_f(q) − g_o(ε)·w(s) (1.4).
+        let p = &self.patch;
+        let ww = rot * (p.point + p.normal * self.radius);
+        let jac = &mut sys.jacobian;
+        for b in 0..3 {
+            let col = ww.cross(&e(b));
+            for r in 0..3 {
+                jac[(r, b)] = -rot[(r, b)];
+                jac[(r, 3 + b)] = col[r];
+            }
+        }
+        for i in 0..n {
+            let col = self.column(i, &self.chain.tip);
+            for r in 0..3 {
+                jac[(r, 6 + i)] = col[r];
+            }
+        }
+        for b in 0..2 {
+            let col = -(rot * self.offset_tangent(b));
+            for r in 0..3 {
+                jac[(r, sa + b)] = col[r];
+            }
+        }
+        if self.rolling {
+            self.rolling_rows(sys);
+        }
+        sys.hessian.copy_from(&sys.rolling);
+        self.add_q_hessian(Part::All, &mut sys.hessian, 6);
+        self.add_object_hessian(&mut sys.hessian, sa);
+    }
+
+    /// The no-slip rows A (1.5) into `sys.jacobian` rows 3, 4 and the rolling term
+    /// sym(λᵀ∂A/∂z) into `sys.rolling`. With t_j = R_bo T e_j, r = R_bo y₀, x_c = o_bo + r,
+    /// E_a = R_bo e_a: `λᵀA ż = λ_w · [v_f(x_c) − v_o(x_c)]`, λ_w = R_bo T λ, whose
+    /// columns are −E_b (x_b), r × E_b (θ_b), J_b(x_c) (q_b) and 0 (s_b). Row a of
+    /// ∂(λᵀA)/∂z is `∂λ_w/∂z_a · col_b + λ_w · ∂col_b/∂z_a`, with ∂λ_w/∂θ_a = E_a × λ_w,
+    /// ∂λ_w/∂s_a = −n_w (Kᵀλ)_a (the tangent basis of [`FingerModel::pfaffian_row`]),
+    /// ∂r/∂θ_a = E_a × r, ∂r/∂s_a = t_a, ∂J_l/∂θ_a = ½[e_a]× at 0, and the joint
+    /// axes and origins moving with the joints before them.
+    fn rolling_rows(&self, sys: &mut FingerSystem) {
+        let n = self.n();
+        let sa = 6 + n;
+        let rot = &self.object.rotation;
+        let e = |a: usize| rot.column(a).into_owned();
+        let p = &self.patch;
+        let tw = rot * p.tangent;
+        let t = |a: usize| tw.column(a).into_owned();
+        let r = rot * p.point;
+        let xc = self.object.translation + r;
+        let nw = rot * p.normal;
+        // The rows of A.
+        for j in 0..2 {
+            let tj = t(j);
+            for b in 0..3 {
+                sys.jacobian[(3 + j, b)] = -e(b).dot(&tj);
+                sys.jacobian[(3 + j, 3 + b)] = tj.dot(&r.cross(&e(b)));
+            }
+            for i in 0..n {
+                sys.jacobian[(3 + j, 6 + i)] = tj.dot(&self.column(i, &xc));
+            }
+        }
+        // The columns of λᵀA at 0, and λ_w.
+        let lw = tw * self.lambda;
+        let col = |b: usize| -> Vector3<f64> {
+            if b < 3 {
+                -e(b)
+            } else if b < 6 {
+                r.cross(&e(b - 3))
+            } else if b < sa {
+                self.column(b - 6, &xc)
+            } else {
+                Vector3::zeros()
+            }
+        };
+        let kl = p.curvature.transpose() * self.lambda;
+        let m = self.m();
+        let raw = &mut sys.rolling;
+        for a in 0..m {
+            // ∂λ_w/∂z_a.
+            let dl = if (3..6).contains(&a) {
+                e(a - 3).cross(&lw)
+            } else if a >= sa {
+                -nw * kl[a - sa]
+            } else {
+                Vector3::zeros()
+            };
+            // ∂x_c/∂z_a (= ∂r/∂z_a except for x).
+            let dx = if a < 3 {
+                e(a)
+            } else if a < 6 {
+                e(a - 3).cross(&r)
+            } else if a >= sa {
+                t(a - sa)
+            } else {
+                Vector3::zeros()
+            };
+            for b in 0..sa {
+                let mut v = dl.dot(&col(b));
+                let dcol = if b < 3 {
+                    Vector3::zeros()
+                } else if b < 6 {
+                    let eb = e(b - 3);
+                    if (3..6).contains(&a) {
+                        let ea = e(a - 3);
+                        dx.cross(&eb) + r.cross(&ea.cross(&eb)) * 0.5
+                    } else if a >= sa {
+                        dx.cross(&eb)
+                    } else {
+                        Vector3::zeros()
+                    }
+                } else {
+                    let jb = b - 6;
+                    let ab = self.chain.axes[jb];
+                    if a < 6 || a >= sa {
+                        match self.joints[jb].kind {
+                            JointKind::Revolute => ab.cross(&dx),
+                            JointKind::Prismatic => Vector3::zeros(),
+                        }
+                    } else if a - 6 < jb {
+                        let ja = a - 6;
+                        let aa = self.chain.axes[ja];
+                        let (da, dob) = match self.joints[ja].kind {
+                            JointKind::Revolute => (
+                                aa.cross(&ab),
+                                aa.cross(&(self.chain.origins[jb] - self.chain.origins[ja])),
+                            ),
+                            JointKind::Prismatic => (Vector3::zeros(), aa),
+                        };
+                        match self.joints[jb].kind {
+                            JointKind::Revolute => {
+                                da.cross(&(xc - self.chain.origins[jb])) - ab.cross(&dob)
+                            }
+                            JointKind::Prismatic => da,
+                        }
+                    } else {
+                        Vector3::zeros()
+                    }
+                };
+                v += lw.dot(&dcol);
+                raw[(a, b)] = v;
+            }
+        }
+        // sym(·) in place.
+        for a in 0..m {
+            for b in a + 1..m {
+                let v = 0.5 * (raw[(a, b)] + raw[(b, a)]);
+                raw[(a, b)] = v;
+                raw[(b, a)] = v;
+            }
+        }
+    }
+
+    /// [`FingerModel::system_into`] into a new system.
+    pub fn system(&self) -> FingerSystem {
+        let mut sys = FingerSystem::default();
+        self.system_into(&mut sys);
+        sys
+    }
+}
+
+/// The dual-number path: the same quantities from the generic model, the oracle of the
+/// closed forms.
+#[cfg(test)]
 impl FingerModel {
     /// The Hessian of the q-part of the Lagrangian (n × n) by hyper-dual numbers.
-    pub fn q_hessian(&self, part: Part) -> DMatrix<f64> {
+    pub fn q_hessian_dual(&self, part: Part) -> DMatrix<f64> {
         let n = self.n();
         let mut h = DMatrix::zeros(n, n);
         for a in 0..n {
@@ -302,8 +673,8 @@ impl FingerModel {
         h
     }
 
-    /// The Hessian of `−μ · g_o(ε)·w(s)` in (ε, s) (8 × 8, rows/columns ε then s).
-    pub fn object_hessian(&self) -> DMatrix<f64> {
+    /// The Hessian of `−μ · g_o(ε)·w(s)` in (ε, s) by hyper-dual numbers.
+    pub fn object_hessian_dual(&self) -> DMatrix<f64> {
         let n = self.n();
         let m = self.m();
         let index = |i: usize| if i < 6 { i } else { i + n };
@@ -322,10 +693,8 @@ impl FingerModel {
         h
     }
 
-    /// The constraint Jacobian, the Lagrangian Hessian W and its rolling term, exact
-    /// (dual numbers). The q–(ε, s) block of ∇²U + μ∇²c is zero by structure (U depends
-    /// on q only, the closure is c_f(q) minus a function of (ε, s)).
-    pub fn system(&self) -> FingerSystem {
+    /// The constraint Jacobian, W and its rolling term by dual numbers.
+    pub fn system_dual(&self) -> FingerSystem {
         let n = self.n();
         let m = self.m();
         let rows = if self.rolling { 5 } else { 3 };
@@ -359,13 +728,13 @@ impl FingerModel {
             rolling = (&rolling + rolling.transpose()) * 0.5;
         }
         let mut hessian = rolling.clone();
-        let hq = self.q_hessian(Part::All);
+        let hq = self.q_hessian_dual(Part::All);
         for a in 0..n {
             for b in 0..n {
                 hessian[(6 + a, 6 + b)] += hq[(a, b)];
             }
         }
-        let ho = self.object_hessian();
+        let ho = self.object_hessian_dual();
         let index = |i: usize| if i < 6 { i } else { i + n };
         for a in 0..8 {
             for b in 0..8 {
@@ -559,7 +928,7 @@ mod tests {
         };
         let n = Vector3::new(0.3, -0.5, 0.8).normalize();
         let t1 = (Vector3::x() - n * n.x).normalize();
-        FingerModel {
+        let mut m = FingerModel {
             base: iso([0.05, 0.02, -0.01], [0.2, -0.1, 0.4]),
             joints: vec![
                 joint(
@@ -603,7 +972,10 @@ mod tests {
                 3,
                 &[2.0, 0.2, 0.1, 0.2, 50.0, 0.0, 0.1, 0.0, 1.0],
             ),
-        }
+            chain: Chain::default(),
+        };
+        m.update_chain();
+        m
     }
 
     fn lagrangian<T: Real>(m: &FingerModel, z: &[T]) -> T {
@@ -694,6 +1066,79 @@ mod tests {
                     "A[{j},{a}]: {} vs {}",
                     sys.jacobian[(3 + j, a)],
                     want[j]
+                );
+            }
+        }
+    }
+
+    /// The closed forms (Jacobian, W, the rolling term, the parts of the q Hessian, the
+    /// object Hessian) against the dual-number derivatives of the generic model, for both
+    /// contact laws and the joint kinds in every order (a prismatic joint before and after
+    /// a revolute one), a non-symmetric K included (the chart uses K as given).
+    #[test]
+    fn closed_forms_match_the_dual_numbers() {
+        let kinds = [
+            [
+                JointKind::Revolute,
+                JointKind::Prismatic,
+                JointKind::Revolute,
+            ],
+            [
+                JointKind::Prismatic,
+                JointKind::Revolute,
+                JointKind::Prismatic,
+            ],
+            [
+                JointKind::Revolute,
+                JointKind::Revolute,
+                JointKind::Revolute,
+            ],
+        ];
+        for (case, kind) in kinds.iter().enumerate() {
+            for rolling in [true, false] {
+                let mut m = model();
+                for (j, k) in m.joints.iter_mut().zip(kind) {
+                    j.kind = *k;
+                }
+                m.rolling = rolling;
+                if case == 2 {
+                    m.patch.curvature[(0, 1)] += 3.0;
+                    m.joints.push(JointData {
+                        kind: JointKind::Revolute,
+                        offset: m.joints[1].offset,
+                        axis: Vector3::new(0.6, -0.2, 0.3).normalize(),
+                        position: 0.2,
+                        mass: 0.01,
+                        com: Vector3::new(0.004, 0.001, 0.002),
+                    });
+                    m.tau_s = DVector::from_vec(vec![0.1, -0.2, 0.05, 0.02]);
+                    m.stiffness = DMatrix::identity(4, 4) * 3.0;
+                }
+                m.update_chain();
+                let closed = m.system();
+                let dual = m.system_dual();
+                let close = |a: &DMatrix<f64>, b: &DMatrix<f64>, what: &str| {
+                    assert_eq!(a.shape(), b.shape(), "{what}");
+                    let e = (a - b).amax();
+                    assert!(
+                        e <= 1e-13 * b.amax().max(1e-300),
+                        "case {case}, rolling {rolling}: {what}: error {e:e}\n{a}{b}"
+                    );
+                };
+                close(&closed.jacobian, &dual.jacobian, "jacobian");
+                close(&closed.hessian, &dual.hessian, "W");
+                if rolling {
+                    close(&closed.rolling, &dual.rolling, "rolling term");
+                } else {
+                    assert_eq!(closed.rolling.amax(), 0.0);
+                }
+                for part in [Part::All, Part::LinkGravity, Part::FingerContact] {
+                    close(&m.q_hessian(part), &m.q_hessian_dual(part), "q Hessian");
+                }
+                close(
+                    &m.object_hessian(),
+                    &m.object_hessian_dual(),
+                    "object Hessian",
                 );
             }
         }
