@@ -1,5 +1,6 @@
 //! The checks of a format 2 file that need the whole grasp: contacts on the object's
-//! solid (the surface point nearest each contact, its distance and angle), principal
+//! solid (the surface point nearest each contact, [`nearest_point`] of the analysis'
+//! surfaces, its distance and angle), principal
 //! curvature directions off the normal, and the relative curvature K_o + I/radius
 //! positive definite (docs/grasp-files.md, "Format 2").
 
@@ -7,6 +8,7 @@ use nalgebra::Vector3;
 
 use crate::error::Shown;
 use crate::spatial::model::{ObjectCurvature, SolidShape, SpatialGrasp};
+use crate::spatial::surface::nearest_point;
 
 /// A contact point must lie within this many R (the shape's size) of the surface.
 pub const SURFACE_DISTANCE_TOLERANCE: f64 = 1e-6;
@@ -25,77 +27,6 @@ pub struct SurfaceContact {
     pub distance: f64,
     /// Angle between the contact direction and minus `normal` (rad).
     pub angle: f64,
-}
-
-/// The point of the solid's surface nearest `p` (object frame) and the outward unit normal
-/// there. A cylinder's surface is its side (infinite, or cut at ±length/2 by the caller's
-/// check). Points on a medial axis (the centre of a sphere, the axis of a cylinder) get
-/// one of their nearest points.
-pub(crate) fn nearest_point(shape: &SolidShape, p: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    match *shape {
-        SolidShape::Sphere { radius } => {
-            let n = p.try_normalize(0.0).unwrap_or_else(Vector3::x);
-            (n * radius, n)
-        }
-        SolidShape::Cylinder { radius, .. } => {
-            let radial = Vector3::new(p.x, p.y, 0.0);
-            let n = radial.try_normalize(0.0).unwrap_or_else(Vector3::x);
-            (n * radius + Vector3::new(0.0, 0.0, p.z), n)
-        }
-        SolidShape::Ellipsoid { semi_axes } => nearest_on_ellipsoid(&semi_axes, p),
-    }
-}
-
-/// The nearest point of the ellipsoid Σ q_i²/a_i² = 1 to `p`: q_i = a_i² p_i / (a_i² + t)
-/// with t the root of F(t) = Σ (a_i p_i / (a_i² + t))² − 1 on t > −min a_i², where F
-/// decreases (the Lagrange condition of min |q − p|²); found by bisection to adjacent
-/// floats. When p lies on the plane of the smallest axis inside (F has no root there),
-/// t = −min a_i² and the smallest-axis coordinate closes the surface.
-fn nearest_on_ellipsoid(a: &Vector3<f64>, p: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let a2 = a.component_mul(a);
-    let f = |t: f64| -> f64 {
-        (0..3)
-            .map(|i| (a[i] * p[i] / (a2[i] + t)).powi(2))
-            .sum::<f64>()
-            - 1.0
-    };
-    let imin = a2.imin();
-    let lo0 = -a2[imin];
-    let mut hi = 2.0 * a.max() * p.norm() + a2.max();
-    let mut lo = lo0;
-    if p[imin] == 0.0 && f(lo0 * (1.0 - 1e-15)) <= 0.0 {
-        // Inside, on the plane of the smallest axis: the degenerate branch.
-        let mut q = Vector3::zeros();
-        for i in (0..3).filter(|&i| i != imin) {
-            q[i] = a2[i] * p[i] / (a2[i] - a2[imin]);
-        }
-        let rest: f64 = (0..3)
-            .filter(|&i| i != imin)
-            .map(|i| (q[i] / a[i]).powi(2))
-            .sum();
-        q[imin] = a[imin] * (1.0 - rest).max(0.0).sqrt();
-        return (q, ellipsoid_normal(&a2, &q));
-    }
-    for _ in 0..2000 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if f(mid) > 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let t = 0.5 * (lo + hi);
-    let q = Vector3::from_fn(|i, _| a2[i] * p[i] / (a2[i] + t));
-    (q, ellipsoid_normal(&a2, &q))
-}
-
-fn ellipsoid_normal(a2: &Vector3<f64>, q: &Vector3<f64>) -> Vector3<f64> {
-    q.component_div(a2)
-        .try_normalize(0.0)
-        .unwrap_or_else(Vector3::x)
 }
 
 /// A failed check: the key it is about (finger-relative keys are prefixed by the caller)
@@ -121,7 +52,8 @@ pub(crate) fn surface_contacts(
         let frame = inverse * finger.contact_frame();
         let p = frame.translation.vector;
         let direction = frame.rotation * Vector3::x();
-        let (point, normal) = nearest_point(shape, &p);
+        let near = nearest_point(shape, &p);
+        let (point, normal) = (near.point, near.normal);
         let distance = (p - point).norm();
         let angle = direction.angle(&-normal);
         let contact = SurfaceContact {
@@ -234,7 +166,8 @@ mod tests {
             Vector3::new(0.0, 0.0, 0.02),
             Vector3::new(0.02, 0.0, 0.0),
         ] {
-            let (q, n) = nearest_on_ellipsoid(&a, &p);
+            let near = nearest_point(&SolidShape::Ellipsoid { semi_axes: a }, &p);
+            let (q, n) = (near.point, near.normal);
             let on: f64 = (0..3).map(|i| (q[i] / a[i]).powi(2)).sum();
             assert!((on - 1.0).abs() < 1e-12, "{p:?}: {on}");
             // p − q is along the normal (the Lagrange condition).
@@ -243,22 +176,28 @@ mod tests {
         }
         // A point on the surface is its own nearest point.
         let q0 = Vector3::new(0.03 * 0.6, 0.02 * 0.8, 0.0);
-        let (q, _) = nearest_on_ellipsoid(&a, &q0);
+        let q = nearest_point(&SolidShape::Ellipsoid { semi_axes: a }, &q0).point;
         assert!((q - q0).norm() < 1e-15);
     }
 
     #[test]
     fn spheres_and_cylinders() {
-        let (q, n) = nearest_point(
+        let near = nearest_point(
             &SolidShape::Sphere { radius: 2.0 },
             &Vector3::new(0.0, 3.0, 0.0),
         );
-        assert_eq!((q, n), (Vector3::new(0.0, 2.0, 0.0), Vector3::y()));
+        assert_eq!(
+            (near.point, near.normal),
+            (Vector3::new(0.0, 2.0, 0.0), Vector3::y())
+        );
         let cyl = SolidShape::Cylinder {
             radius: 1.0,
             length: None,
         };
-        let (q, n) = nearest_point(&cyl, &Vector3::new(2.0, 0.0, 5.0));
-        assert_eq!((q, n), (Vector3::new(1.0, 0.0, 5.0), Vector3::x()));
+        let near = nearest_point(&cyl, &Vector3::new(2.0, 0.0, 5.0));
+        assert_eq!(
+            (near.point, near.normal),
+            (Vector3::new(1.0, 0.0, 5.0), Vector3::x())
+        );
     }
 }
