@@ -355,3 +355,102 @@ fn judging_plan_candidates_again_does_not_allocate() {
         candidates.len()
     );
 }
+
+#[path = "../crates/graspstab-core/tests/support/spatial.rs"]
+mod spatial_support;
+
+/// Evaluates a spatial grasp once to size the buffers, then `repeats` times with a joint
+/// position, the object's mass and a normal force changed in place (`move_things`; else
+/// only a joint stiffness changes); returns the allocations of the repeats.
+fn spatial_allocations(
+    mut grasp: graspstab_core::spatial::SpatialGrasp,
+    repeats: usize,
+    move_things: bool,
+    check: impl Fn(&graspstab_core::spatial::SpatialAnalysis),
+) -> usize {
+    use graspstab_core::spatial::SpatialEvaluator;
+    let mut evaluator = SpatialEvaluator::new(Options::default());
+    let first = evaluator.evaluate(&grasp).map(|a| a.stable());
+    assert!(first.is_ok(), "the test grasp must be valid: {first:?}");
+    let mass = grasp.object.mass;
+    let fx = grasp.fingers[0].contact.force.x;
+    allocations_in(|| {
+        for i in 0..repeats {
+            let d = 1e-5 * (i % 17) as f64;
+            if move_things {
+                grasp.fingers[0].joints[1].position += d;
+                grasp.object.mass = mass + d;
+                grasp.fingers[0].contact.force.x = fx - d;
+            }
+            grasp.fingers[1].stiffness[(0, 0)] *= 1.0 + d;
+            let analysis = evaluator.evaluate(&grasp).expect("still valid");
+            assert!(analysis.scaled_eigenvalues.iter().all(|v| v.is_finite()));
+            check(analysis);
+            grasp.fingers[1].stiffness[(0, 0)] /= 1.0 + d;
+            if move_things {
+                grasp.fingers[0].joints[1].position -= d;
+            }
+        }
+    })
+}
+
+#[test]
+fn evaluating_a_spatial_grasp_again_does_not_allocate() {
+    for model in [ContactModel::Rolling, ContactModel::Sliding] {
+        let grasp = spatial_support::ellipsoid_grasp(model);
+        assert!(grasp.fingers.iter().all(|f| f.joints.len() == 3));
+        let n = spatial_allocations(grasp, 500, true, |a| assert_eq!(a.fingers.len(), 3));
+        assert_eq!(
+            n, 0,
+            "{model:?}: {n} heap allocations in 500 spatial evaluations"
+        );
+    }
+}
+
+#[test]
+fn naming_spatial_neutral_directions_again_does_not_allocate() {
+    // Two opposed rolling fingers of three prismatic joints pinch a sphere: the spin about
+    // the line through the contacts is neutral and named (the analysis module's example).
+    use graspstab_core::spatial::model::*;
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+    let finger = |name: &str, side: f64| {
+        let joint =
+            |axis| SpatialJoint::new(JointKind::Prismatic, Isometry3::identity(), axis, 0.0);
+        let joints = vec![
+            joint(Vector3::x_axis()),
+            joint(Vector3::y_axis()),
+            joint(Vector3::z_axis()),
+        ];
+        let turn = if side > 0.0 {
+            std::f64::consts::PI
+        } else {
+            0.0
+        };
+        let base = Isometry3::from_parts(
+            Translation3::new(0.05 * side, 0.0, 0.0),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), turn),
+        );
+        let tip = SphereTip::new(Vector3::new(0.03, 0.0, 0.0), 0.01, Vector3::x_axis());
+        let contact = SpatialContact::new(ContactModel::Rolling, [-5.0, 0.0, 0.0]);
+        let mut f = SpatialFinger::new(name, base, joints, tip, contact);
+        f.stiffness *= 1e4;
+        f
+    };
+    let object = SpatialObject::new(0.0, Isometry3::identity())
+        .with_shape(SolidShape::Sphere { radius: 0.01 });
+    let grasp = SpatialGrasp::new(
+        [0.0; 3],
+        object,
+        vec![finger("thumb", -1.0), finger("index", 1.0)],
+    );
+    let n = spatial_allocations(grasp, 200, false, |a| {
+        assert!(!a.stable());
+        let name = a.neutral_directions[0].name.as_deref().unwrap_or("");
+        assert!(name.contains("thumb and index"), "{name}");
+        assert!(a.reasons.iter().any(|r| r.code() == "neutral_direction"));
+    });
+    assert_eq!(
+        n, 0,
+        "{n} heap allocations in 200 evaluations naming neutral directions"
+    );
+}

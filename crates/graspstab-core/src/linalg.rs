@@ -17,14 +17,82 @@ const MAX_SWEEPS: usize = 60;
 /// Eigenvalues (ascending) and unit eigenvectors (columns, each signed so that its
 /// largest-magnitude component is positive) of the symmetric part of `a`, by cyclic Jacobi.
 pub(crate) fn symmetric_eigen(a: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
+    let mut work = EigenWork::default();
+    let (mut values, mut vectors) = (Vec::new(), DMatrix::zeros(0, 0));
+    eigen_core(a, false, &mut work, &mut values, &mut vectors);
+    (values, vectors)
+}
+
+/// The buffers of [`symmetric_eigen_into`].
+#[derive(Clone, Debug)]
+pub(crate) struct EigenWork {
+    m: DMatrix<f64>,
+    v: DMatrix<f64>,
+    order: Vec<usize>,
+}
+
+impl Default for EigenWork {
+    fn default() -> Self {
+        EigenWork {
+            m: DMatrix::zeros(0, 0),
+            v: DMatrix::zeros(0, 0),
+            order: Vec::new(),
+        }
+    }
+}
+
+/// [`symmetric_eigen`] into `values` and `vectors`, reusing `work` (no allocation once the
+/// buffers have the size). The sweeps stop when the upper triangle's off-diagonal part is
+/// below 1e-17 of the matrix (in norm): [`symmetric_eigen`] measures both triangles, whose
+/// rounding drifts apart by ~1e-16 relative, so on matrices with entries of very different
+/// sizes (a D-scaled 6×6 stiffness) it runs all its sweeps, with rotations that no longer
+/// change anything.
+pub(crate) fn symmetric_eigen_into(
+    a: &DMatrix<f64>,
+    work: &mut EigenWork,
+    values: &mut Vec<f64>,
+    vectors: &mut DMatrix<f64>,
+) {
+    eigen_core(a, true, work, values, vectors);
+}
+
+/// `m` resized to rows × cols (contents unspecified); reallocates only when the shape
+/// changes.
+pub(crate) fn reshape(m: &mut DMatrix<f64>, rows: usize, cols: usize) {
+    if m.shape() != (rows, cols) {
+        *m = DMatrix::zeros(rows, cols);
+    }
+}
+
+fn eigen_core(
+    a: &DMatrix<f64>,
+    upper: bool,
+    work: &mut EigenWork,
+    values: &mut Vec<f64>,
+    vectors: &mut DMatrix<f64>,
+) {
     let n = a.nrows();
-    let mut m = (a + a.transpose()) * 0.5;
-    let mut v = DMatrix::<f64>::identity(n, n);
+    let EigenWork { m, v, order } = work;
+    reshape(m, n, n);
+    reshape(v, n, n);
+    for c in 0..n {
+        for r in 0..n {
+            m[(r, c)] = (a[(r, c)] + a[(c, r)]) * 0.5;
+            v[(r, c)] = if r == c { 1.0 } else { 0.0 };
+        }
+    }
     for _ in 0..MAX_SWEEPS {
-        let off: f64 = (0..n)
-            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
-            .map(|(i, j)| m[(i, j)] * m[(i, j)])
-            .sum();
+        let off: f64 = if upper {
+            2.0 * (0..n)
+                .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+                .map(|(i, j)| m[(i, j)] * m[(i, j)])
+                .sum::<f64>()
+        } else {
+            (0..n)
+                .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
+                .map(|(i, j)| m[(i, j)] * m[(i, j)])
+                .sum()
+        };
         let total: f64 = m.iter().map(|x| x * x).sum();
         if !(off > 1e-34 * total) {
             break;
@@ -36,25 +104,29 @@ pub(crate) fn symmetric_eigen(a: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
                     continue;
                 }
                 let (c, s) = rotation(m[(q, q)] - m[(p, p)], apq);
-                rotate_columns(&mut m, p, q, c, s);
-                rotate_rows(&mut m, p, q, c, s);
-                rotate_columns(&mut v, p, q, c, s);
+                rotate_columns(m, p, q, c, s);
+                rotate_rows(m, p, q, c, s);
+                rotate_columns(v, p, q, c, s);
             }
         }
     }
-    let mut order: Vec<usize> = (0..n).collect();
+    order.clear();
+    order.extend(0..n);
     order.sort_by(|&x, &y| m[(x, x)].total_cmp(&m[(y, y)]));
-    let values = order.iter().map(|&i| m[(i, i)]).collect();
-    let mut vectors = DMatrix::zeros(n, n);
+    values.clear();
+    values.extend(order.iter().map(|&i| m[(i, i)]));
+    reshape(vectors, n, n);
     for (c, &i) in order.iter().enumerate() {
         let col = v.column(i);
         let largest = col
             .iter()
             .copied()
             .fold(0.0_f64, |acc, x| if x.abs() > acc.abs() { x } else { acc });
-        vectors.set_column(c, &(col * if largest < 0.0 { -1.0 } else { 1.0 }));
+        let sign = if largest < 0.0 { -1.0 } else { 1.0 };
+        for r in 0..n {
+            vectors[(r, c)] = v[(r, i)] * sign;
+        }
     }
-    (values, vectors)
 }
 
 /// The pseudo-inverse of `a` and its rank, by one-sided (Hestenes) Jacobi SVD; singular
@@ -96,9 +168,21 @@ fn square_pseudo_inverse(a: &DMatrix<f64>, relative_cut: f64) -> (DMatrix<f64>, 
 /// unsorted; zero for the null space when q > m), `a V` (its columns are σ_k u_k) and the
 /// orthogonal V (q×q). Columns of V with σ_k at or below a cut span the null space of `a`.
 pub(crate) fn jacobi_svd(a: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>, DMatrix<f64>) {
-    let q = a.ncols();
-    let mut u = a.clone();
-    let mut v = DMatrix::<f64>::identity(q, q);
+    let (mut sigma, mut u, mut v) = (Vec::new(), a.clone(), DMatrix::zeros(0, 0));
+    jacobi_svd_in_place(&mut u, &mut v, &mut sigma);
+    (sigma, u, v)
+}
+
+/// [`jacobi_svd`] of `u` in place: `u` becomes `a V`, `v` (resized) V, `sigma` the
+/// singular values; no allocation once `v` and `sigma` have the size.
+pub(crate) fn jacobi_svd_in_place(
+    u: &mut DMatrix<f64>,
+    v: &mut DMatrix<f64>,
+    sigma: &mut Vec<f64>,
+) {
+    let q = u.ncols();
+    reshape(v, q, q);
+    v.fill_with_identity();
     for _ in 0..MAX_SWEEPS {
         let mut rotated = false;
         for i in 0..q {
@@ -111,16 +195,91 @@ pub(crate) fn jacobi_svd(a: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>, DMatrix<f
                 }
                 rotated = true;
                 let (c, s) = rotation(beta - alpha, gamma);
-                rotate_columns(&mut u, i, j, c, s);
-                rotate_columns(&mut v, i, j, c, s);
+                rotate_columns(u, i, j, c, s);
+                rotate_columns(v, i, j, c, s);
             }
         }
         if !rotated {
             break;
         }
     }
-    let sigma = (0..q).map(|k| u.column(k).norm()).collect();
-    (sigma, u, v)
+    sigma.clear();
+    sigma.extend((0..q).map(|k| u.column(k).norm()));
+}
+
+/// The orthonormal Q (rows × k) of the Householder QR of the first `k` columns of `a`,
+/// exactly as nalgebra's `a.qr().q().columns(0, k)` computes it (the same reflections and
+/// signs, so the same bits), in place: `a` is overwritten by the factorisation, `q`
+/// (resized) receives Q. No allocation once `q` and `diag` have the size.
+pub(crate) fn thin_q_in_place(
+    a: &mut DMatrix<f64>,
+    k: usize,
+    q: &mut DMatrix<f64>,
+    diag: &mut Vec<f64>,
+) {
+    use nalgebra::linalg::householder::clear_column_unchecked;
+    let rows = a.nrows();
+    let k = k.min(rows).min(a.ncols());
+    diag.clear();
+    for i in 0..k {
+        diag.push(clear_column_unchecked(a, i, 0, None));
+    }
+    reshape(q, rows, k);
+    q.fill_with_identity();
+    for i in (0..k).rev() {
+        let axis = a.view_range(i.., i);
+        let reflection = nalgebra::Reflection::new(nalgebra::Unit::new_unchecked(axis), 0.0);
+        let mut block = q.view_range_mut(i.., i..);
+        reflection.reflect_with_sign(&mut block, diag[i].signum());
+    }
+}
+
+/// `out ← a b` by the textbook loop (`out` already of the product's shape): for the small
+/// matrices of the spatial analysis, where it is faster than a general gemm and never
+/// touches the heap.
+pub(crate) fn mul_small<R1, C1, S1, R2, C2, S2, R3, C3, S3>(
+    a: &nalgebra::Matrix<f64, R1, C1, S1>,
+    b: &nalgebra::Matrix<f64, R2, C2, S2>,
+    out: &mut nalgebra::Matrix<f64, R3, C3, S3>,
+) where
+    R1: nalgebra::Dim,
+    C1: nalgebra::Dim,
+    R2: nalgebra::Dim,
+    C2: nalgebra::Dim,
+    R3: nalgebra::Dim,
+    C3: nalgebra::Dim,
+    S1: nalgebra::Storage<f64, R1, C1>,
+    S2: nalgebra::Storage<f64, R2, C2>,
+    S3: nalgebra::StorageMut<f64, R3, C3>,
+{
+    assert!(
+        a.ncols() == b.nrows() && out.shape() == (a.nrows(), b.ncols()),
+        "mul_small: shapes"
+    );
+    for c in 0..b.ncols() {
+        for r in 0..a.nrows() {
+            let mut sum = 0.0;
+            for k in 0..a.ncols() {
+                sum += a[(r, k)] * b[(k, c)];
+            }
+            out[(r, c)] = sum;
+        }
+    }
+}
+
+/// `order` ← its indices `0..len` stably sorted by `cmp` (insertion sort: a handful of
+/// keys, no allocation; the same order as `sort_by`).
+pub(crate) fn stable_order(order: &mut [usize], cmp: impl Fn(usize, usize) -> std::cmp::Ordering) {
+    for (i, o) in order.iter_mut().enumerate() {
+        *o = i;
+    }
+    for i in 1..order.len() {
+        let mut j = i;
+        while j > 0 && cmp(order[j - 1], order[j]).is_gt() {
+            order.swap(j - 1, j);
+            j -= 1;
+        }
+    }
 }
 
 /// The Jacobi rotation (c, s) that zeroes the off-diagonal `off` of the symmetric 2×2
@@ -235,6 +394,24 @@ fn symmetric_eigen3(m: &Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn thin_q_is_nalgebras_q_bit_for_bit() {
+        let a = DMatrix::from_fn(6, 4, |r, c| {
+            ((r * 7 + c * 3) % 5) as f64 - 1.7 * c as f64 + 0.1 * r as f64
+        });
+        for k in 1..=4 {
+            let mut padded = DMatrix::zeros(6, 6);
+            padded.view_mut((0, 0), (6, k)).copy_from(&a.columns(0, k));
+            let want = padded.qr().q().columns(0, k).into_owned();
+            let mut work = a.columns(0, k).into_owned();
+            let (mut q, mut diag) = (DMatrix::zeros(0, 0), Vec::new());
+            thin_q_in_place(&mut work, k, &mut q, &mut diag);
+            assert_eq!(q, want, "k = {k}");
+            let want = a.columns(0, k).into_owned().qr().q();
+            assert_eq!(q, want, "k = {k}");
+        }
+    }
+
     use super::*;
     use nalgebra::SymmetricEigen;
 

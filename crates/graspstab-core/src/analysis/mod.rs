@@ -18,7 +18,7 @@ mod grasp;
 pub(crate) mod lanes;
 pub mod margin;
 pub mod sensitivity;
-mod validate;
+pub(crate) mod validate;
 pub mod why;
 
 pub use finger::{EnergyDerivatives, FingerAnalysis, StabilityCondition, SINGULAR_RCOND};

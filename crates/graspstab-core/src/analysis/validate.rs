@@ -206,12 +206,12 @@ pub(crate) fn sample_values_pass(grasp: &Grasp) -> bool {
 
 /// Symmetry of the column-major `n×n` `entries` to 1e-12 of the largest magnitude `scale`.
 #[inline]
-fn is_symmetric(entries: &[f64], n: usize, scale: f64) -> bool {
+pub(crate) fn is_symmetric(entries: &[f64], n: usize, scale: f64) -> bool {
     (0..n).all(|r| (0..r).all(|c| (entries[c * n + r] - entries[r * n + c]).abs() <= 1e-12 * scale))
 }
 
 /// A Cholesky factorisation exists (on the stack for three joints: no allocation).
-fn is_positive_definite(s: &nalgebra::DMatrix<f64>) -> bool {
+pub(crate) fn is_positive_definite(s: &nalgebra::DMatrix<f64>) -> bool {
     if s.nrows() == 3 {
         nalgebra::Cholesky::new(nalgebra::Matrix3::from_column_slice(s.as_slice())).is_some()
     } else {

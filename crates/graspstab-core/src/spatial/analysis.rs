@@ -35,13 +35,17 @@
 
 use nalgebra::{DMatrix, DVector, Matrix6, Vector2, Vector3, Vector6};
 
-use super::finger::{object_gravity, reduce, FingerModel, FingerReduction, JointData};
+use super::finger::{
+    object_gravity, reduce_into, resize_vector, FingerModel, FingerReduction, FingerSystem,
+    JointData, ReduceWork,
+};
 use super::model::{SolidShape, SpatialFinger, SpatialGrasp};
 use super::result::{NeutralDirection, SpatialAnalysis, SpatialFingerAnalysis, SpatialReason};
 use super::se3::Frame;
 use super::surface::{nearest_point, ContactPatch};
 use crate::analysis::{Options, Terms};
 use crate::error::{GraspError, Result};
+use crate::linalg::EigenWork;
 use crate::model::ContactModel;
 
 /// The chart of the spatial stiffness, as the JSON report names it.
@@ -88,6 +92,64 @@ pub struct SpatialEvaluator {
     analysis: SpatialAnalysis,
     models: Vec<FingerModel>,
     reductions: Vec<FingerReduction>,
+    work: Work,
+}
+
+/// The evaluator's buffers: sized by a first call, reused by the next ones with the same
+/// numbers of fingers and joints, so that those allocate nothing.
+#[derive(Clone, Debug)]
+struct Work {
+    systems: Vec<FingerSystem>,
+    reduce: ReduceWork,
+    rows: Vec<Vector6<f64>>,
+    k: DMatrix<f64>,
+    kv: DMatrix<f64>,
+    sigma: Vec<f64>,
+    bu: DMatrix<f64>,
+    bu_t: DMatrix<f64>,
+    pu: DMatrix<f64>,
+    dbu: DMatrix<f64>,
+    be: DMatrix<f64>,
+    be_t: DMatrix<f64>,
+    diag: Vec<f64>,
+    left: DMatrix<f64>,
+    he: DMatrix<f64>,
+    vectors: DMatrix<f64>,
+    eigen: EigenWork,
+    /// Name strings of the last call, for the names of this one.
+    names: Vec<String>,
+    used: Vec<bool>,
+    free: Vec<usize>,
+    done: Vec<Vector6<f64>>,
+}
+
+impl Default for Work {
+    fn default() -> Self {
+        let e = || DMatrix::zeros(0, 0);
+        Work {
+            systems: Vec::new(),
+            reduce: ReduceWork::default(),
+            rows: Vec::new(),
+            k: e(),
+            kv: e(),
+            sigma: Vec::new(),
+            bu: e(),
+            bu_t: e(),
+            pu: e(),
+            dbu: e(),
+            be: e(),
+            be_t: e(),
+            diag: Vec::new(),
+            left: e(),
+            he: e(),
+            vectors: e(),
+            eigen: EigenWork::default(),
+            names: Vec::new(),
+            used: Vec::new(),
+            free: Vec::new(),
+            done: Vec::new(),
+        }
+    }
 }
 
 impl SpatialEvaluator {
@@ -99,18 +161,21 @@ impl SpatialEvaluator {
             analysis: empty_analysis(),
             models: Vec::new(),
             reductions: Vec::new(),
+            work: Work::default(),
         }
     }
 
-    /// Evaluates the grasp; the result stays valid until the next call.
+    /// Evaluates the grasp; the result stays valid until the next call. After a first
+    /// call, a grasp with the same numbers of fingers and joints is evaluated without
+    /// touching the heap (tests/alloc_free.rs).
     pub fn evaluate(&mut self, grasp: &SpatialGrasp) -> Result<&SpatialAnalysis> {
         validate(grasp)?;
-        self.models.clear();
-        self.reductions.clear();
-        self.analysis.fingers.clear();
-        for (k, finger) in grasp.fingers.iter().enumerate() {
-            let model = finger_model(grasp, finger, k, self.options.terms)?;
-            self.models.push(model);
+        let count = grasp.fingers.len();
+        self.models.resize_with(count, FingerModel::default);
+        self.reductions.resize_with(count, FingerReduction::default);
+        self.work.systems.resize_with(count, FingerSystem::default);
+        for (finger, model) in grasp.fingers.iter().zip(self.models.iter_mut()) {
+            update_model(model, grasp, finger, self.options.terms)?;
         }
         evaluate_models(
             grasp,
@@ -118,6 +183,7 @@ impl SpatialEvaluator {
             self.rolling_term,
             &self.models,
             &mut self.reductions,
+            &mut self.work,
             &mut self.analysis,
         )?;
         Ok(&self.analysis)
@@ -203,9 +269,11 @@ pub fn validate(grasp: &SpatialGrasp) -> Result<()> {
     finite_vec(&|i| format!("object.com[{i}]"), &o.com)?;
     finite_iso(&|| "object.pose".into(), &o.pose)?;
     if let Some(shape) = &o.shape {
-        let sizes: Vec<f64> = match shape {
-            SolidShape::Sphere { radius } | SolidShape::Cylinder { radius, .. } => vec![*radius],
-            SolidShape::Ellipsoid { semi_axes } => semi_axes.iter().copied().collect(),
+        let sizes: &[f64] = match shape {
+            SolidShape::Sphere { radius } | SolidShape::Cylinder { radius, .. } => {
+                std::slice::from_ref(radius)
+            }
+            SolidShape::Ellipsoid { semi_axes } => semi_axes.as_slice(),
         };
         if sizes.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
             return Err(out_of_range(
@@ -264,14 +332,14 @@ pub fn validate(grasp: &SpatialGrasp) -> Result<()> {
         for v in s.iter() {
             finite(|| fk("stiffness"), *v)?;
         }
-        let asym = (s - s.transpose()).amax();
-        if asym > 1e-12 * s.amax() {
+        if !crate::analysis::validate::is_symmetric(s.as_slice(), n, s.amax()) {
+            let asym = (s - s.transpose()).amax();
             return Err(GraspError::StiffnessNotSpd {
                 finger: f.name.clone(),
                 reason: format!("not symmetric (largest asymmetry {asym:e})"),
             });
         }
-        if nalgebra::Cholesky::new(s.clone()).is_none() {
+        if !crate::analysis::validate::is_positive_definite(s) {
             return Err(GraspError::StiffnessNotSpd {
                 finger: f.name.clone(),
                 reason: "not positive definite".into(),
@@ -335,8 +403,11 @@ pub fn validate(grasp: &SpatialGrasp) -> Result<()> {
 /// The contact patch of finger `k` (object frame): the contact point and normal of the
 /// finger (the file layer checks they lie on the shape), the shape's K_o at the nearest
 /// surface point, or the given curvature.
-fn contact_patch(grasp: &SpatialGrasp, finger: &SpatialFinger) -> ContactPatch {
-    let frame = finger.contact_frame();
+fn contact_patch(
+    grasp: &SpatialGrasp,
+    finger: &SpatialFinger,
+    frame: &nalgebra::Isometry3<f64>,
+) -> ContactPatch {
     let inv = grasp.object.pose.inverse();
     let point = (inv * nalgebra::Point3::from(frame.translation.vector)).coords;
     let rot = frame.rotation.to_rotation_matrix().into_inner();
@@ -367,14 +438,16 @@ fn contact_patch(grasp: &SpatialGrasp, finger: &SpatialFinger) -> ContactPatch {
     }
 }
 
-/// The constants of one finger: kinematics, contact patch, multipliers and spring torques.
-fn finger_model(
+/// The constants of one finger into `model` (reusing its buffers): kinematics, contact
+/// patch, multipliers and spring torques.
+fn update_model(
+    model: &mut FingerModel,
     grasp: &SpatialGrasp,
     f: &SpatialFinger,
-    _k: usize,
     terms: Terms,
-) -> Result<FingerModel> {
-    let patch = contact_patch(grasp, f);
+) -> Result<()> {
+    let frame = f.contact_frame();
+    let patch = contact_patch(grasp, f, &frame);
     let r = f.tip.radius;
     // K_rel = K_o + I/r ≻ 0 (always for r = 0).
     if r > 0.0 {
@@ -389,48 +462,55 @@ fn finger_model(
         }
     }
     let full = terms == Terms::Full;
-    let frame = f.contact_frame();
     let rot = frame.rotation.to_rotation_matrix().into_inner();
     let force_world = rot * f.contact.force;
     let object = Frame::from_isometry(&grasp.object.pose);
     let n_world = object.rotation * patch.normal;
     let rolling = f.contact.model == ContactModel::Rolling;
-    let joints = f
-        .joints
-        .iter()
-        .map(|j| JointData {
-            kind: j.kind,
-            offset: Frame::from_isometry(&j.offset),
-            axis: j.axis.into_inner(),
-            position: j.position,
-            mass: j.mass,
-            com: j.com,
-        })
-        .collect();
-    let mut model = FingerModel {
-        base: Frame::from_isometry(&f.base),
-        joints,
-        tip_center: f.tip.center,
-        radius: r,
-        patch,
-        object,
-        gravity: grasp.gravity,
-        rolling,
-        mu: Vector3::zeros(),
-        lambda: Vector2::zeros(),
-        tau_s: DVector::zeros(f.joints.len()),
-        stiffness: f.stiffness.clone(),
-        chain: Default::default(),
-    };
+    model.joints.clear();
+    model.joints.extend(f.joints.iter().map(|j| JointData {
+        kind: j.kind,
+        offset: Frame::from_isometry(&j.offset),
+        axis: j.axis.into_inner(),
+        position: j.position,
+        mass: j.mass,
+        com: j.com,
+    }));
+    model.base = Frame::from_isometry(&f.base);
+    model.tip_center = f.tip.center;
+    model.radius = r;
+    model.patch = patch;
+    model.object = object;
+    model.gravity = grasp.gravity;
+    model.rolling = rolling;
+    model.mu = Vector3::zeros();
+    model.lambda = Vector2::zeros();
+    model.force_world = force_world;
+    let n = f.joints.len();
+    if model.stiffness.shape() == (n, n) {
+        model.stiffness.copy_from(&f.stiffness);
+    } else {
+        model.stiffness = f.stiffness.clone();
+    }
     model.update_chain();
-    let (_, j, tau_g) = model.statics();
-    if j.amax() == 0.0 {
+    let mut j = std::mem::replace(&mut model.contact_jacobian, DMatrix::zeros(0, 0));
+    let mut tau_g = std::mem::replace(&mut model.tau_g, DVector::zeros(0));
+    model.statics_into(&mut j, &mut tau_g);
+    model.contact_jacobian = j;
+    model.tau_g = tau_g;
+    if model.contact_jacobian.amax() == 0.0 {
         return Err(GraspError::FingerCannotMove {
             finger: f.name.clone(),
         });
     }
     let tangent = object.rotation * model.patch.tangent;
-    model.tau_s = j.transpose() * force_world - tau_g;
+    resize_vector(&mut model.force_torques, n);
+    for i in 0..n {
+        model.force_torques[i] = model.contact_jacobian.column(i).dot(&force_world);
+    }
+    resize_vector(&mut model.tau_s, n);
+    model.tau_s.copy_from(&model.force_torques);
+    model.tau_s -= &model.tau_g;
     if full {
         model.mu = -n_world * n_world.dot(&force_world);
         let l = tangent.transpose() * force_world;
@@ -442,18 +522,21 @@ fn finger_model(
             joint.mass = 0.0;
         }
     }
-    Ok(model)
+    Ok(())
 }
 
-/// The whole evaluation from the finger models.
+/// The whole evaluation from the finger models, into `out` (reusing its vectors and the
+/// buffers of `work`).
 fn evaluate_models(
     grasp: &SpatialGrasp,
     options: &Options,
     rolling_term: bool,
     models: &[FingerModel],
-    reductions: &mut Vec<FingerReduction>,
+    reductions: &mut [FingerReduction],
+    work: &mut Work,
     out: &mut SpatialAnalysis,
 ) -> Result<()> {
+    use crate::linalg::{jacobi_svd_in_place, mul_small, reshape, stable_order, thin_q_in_place};
     let o = &grasp.object;
     let (g_go, h_go) = object_gravity(
         o.mass,
@@ -469,32 +552,39 @@ fn evaluate_models(
     let mut g = g_go;
     let mut h = h_go;
     let mut contact_length: f64 = 0.0;
-    for (finger, model) in grasp.fingers.iter().zip(models) {
-        let mut sys = model.system();
+    for (((finger, model), red), sys) in grasp
+        .fingers
+        .iter()
+        .zip(models)
+        .zip(reductions.iter_mut())
+        .zip(work.systems.iter_mut())
+    {
+        model.system_into(sys);
         if !rolling_term {
             sys.hessian -= &sys.rolling;
         }
-        let mut nu = DVector::zeros(sys.jacobian.nrows());
         // The multipliers of the constraint rows; with the structural terms the true
         // contact force still gives G.
-        let frame = finger.contact_frame();
-        let rot = frame.rotation.to_rotation_matrix().into_inner();
-        let force_world = rot * finger.contact.force;
+        let mut nu = [0.0; 5];
+        let force_world = model.force_world;
         let n_world = model.object.rotation * model.patch.normal;
         let mu = -n_world * n_world.dot(&force_world);
-        for i in 0..3 {
-            nu[i] = mu[i];
-        }
+        nu[..3].copy_from_slice(mu.as_slice());
         if model.rolling {
             let l = -((model.object.rotation * model.patch.tangent).transpose() * force_world);
             nu[3] = l.x;
             nu[4] = l.y;
         }
-        let red = reduce(&sys, &nu, &finger.name)?;
+        reduce_into(
+            sys,
+            &nu[..sys.jacobian.nrows()],
+            &finger.name,
+            &mut work.reduce,
+            red,
+        )?;
         g += red.wrench;
         h += red.stiffness;
         contact_length = contact_length.max(model.patch.point.norm());
-        reductions.push(red);
     }
     let length = options
         .length
@@ -508,27 +598,38 @@ fn evaluate_models(
     let d = Vector6::new(1.0, 1.0, 1.0, 1.0 / length, 1.0 / length, 1.0 / length);
 
     // The feasible subspace F: the null space of the stacked blocked rows, D-scaled.
-    let rows: Vec<Vector6<f64>> = reductions
-        .iter()
-        .flat_map(|r| r.blocked_rows.iter().map(|row| row.component_mul(&d)))
-        .collect();
+    let rows = &mut work.rows;
+    rows.clear();
+    rows.extend(
+        reductions
+            .iter()
+            .flat_map(|r| r.blocked_rows.iter().map(|row| row.component_mul(&d))),
+    );
     let mut scale: f64 = 0.0;
     for r in reductions.iter() {
         for row in &r.blocked_rows {
             scale = scale.max(row.component_mul(&d).norm());
         }
     }
-    let mut feasible: Vec<Vector6<f64>> = Vec::new();
-    let mut blocked: Vec<Vector6<f64>> = Vec::new();
+    let feasible = &mut out.feasible_basis;
+    let blocked = &mut out.blocked_directions;
+    feasible.clear();
+    blocked.clear();
     if rows.is_empty() {
         feasible.extend((0..6).map(|i| Vector6::from_fn(|r, _| if r == i { 1.0 } else { 0.0 })));
     } else {
-        let k = DMatrix::from_fn(rows.len(), 6, |r, c| rows[r][c]);
-        let (sigma, _, v) = crate::linalg::jacobi_svd(&k);
+        reshape(&mut work.k, rows.len(), 6);
+        for (r, row) in rows.iter().enumerate() {
+            for c in 0..6 {
+                work.k[(r, c)] = row[c];
+            }
+        }
+        jacobi_svd_in_place(&mut work.k, &mut work.kv, &mut work.sigma);
+        let (sigma, v) = (&work.sigma, &work.kv);
         let largest = sigma.iter().copied().fold(0.0, f64::max);
         let cut = BLOCKED_RANK_TOLERANCE * largest.max(scale);
-        let mut order: Vec<usize> = (0..6).collect();
-        order.sort_by(|&a, &b| sigma[b].total_cmp(&sigma[a]));
+        let mut order = [0usize; 6];
+        stable_order(&mut order, |a, b| sigma[b].total_cmp(&sigma[a]));
         for &i in &order {
             let col = Vector6::from_fn(|r, _| v[(r, i)]);
             if sigma[i] > cut {
@@ -546,9 +647,17 @@ fn evaluate_models(
         }
     }
     let f = feasible.len();
-    let bu = DMatrix::from_fn(6, f, |r, c| feasible[c][r]);
+    reshape(&mut work.bu, 6, f);
+    for (c, u) in feasible.iter().enumerate() {
+        work.bu.set_column(c, u);
+    }
+    let bu = &work.bu;
     // Projector onto F along its D-orthogonal complement, in ε: Π = D P_u D⁻¹.
-    let pu = &bu * bu.transpose();
+    reshape(&mut work.bu_t, f, 6);
+    bu.transpose_to(&mut work.bu_t);
+    reshape(&mut work.pu, 6, 6);
+    mul_small(bu, &work.bu_t, &mut work.pu);
+    let pu = &work.pu;
     let dm = Matrix6::from_diagonal(&d);
     let dinv = Matrix6::from_diagonal(&d.map(|v| 1.0 / v));
     let pi = dm * Matrix6::from_fn(|r, c| pu[(r, c)]) * dinv;
@@ -557,58 +666,86 @@ fn evaluate_models(
         0.5 * (e + e.transpose())
     };
 
-    out.fingers.clear();
-    for ((finger, model), red) in grasp.fingers.iter().zip(models).zip(reductions.iter()) {
-        let (_, j, tau_g) = model.statics();
-        let frame = finger.contact_frame();
-        let rot = frame.rotation.to_rotation_matrix().into_inner();
-        let force_world = rot * finger.contact.force;
+    out.fingers
+        .resize_with(grasp.fingers.len(), empty_finger_analysis);
+    for (((finger, model), red), fa) in grasp
+        .fingers
+        .iter()
+        .zip(models)
+        .zip(reductions.iter())
+        .zip(out.fingers.iter_mut())
+    {
         let c = &finger.contact;
         let normal = -c.force.x;
         let tangential = Vector2::new(c.force.y, c.force.z).norm();
         let k = red.condition.nrows();
-        out.fingers.push(SpatialFingerAnalysis {
-            contact: c.model,
-            force: c.force,
-            joint_torques: j.transpose() * force_world - tau_g,
-            stability_condition: red.condition.clone(),
-            condition_eigenvalues: red.condition_eigenvalues.clone(),
-            stable: k == 0 || red.condition_eigenvalues.first().is_some_and(|v| *v > 0.0),
-            wrench: red.wrench,
-            stiffness: extend(&red.stiffness),
-            friction_ratio: if normal > 0.0 {
-                tangential / normal
-            } else {
-                f64::MAX
-            },
-        });
+        fa.contact = c.model;
+        fa.force = c.force;
+        let torques = if options.terms == Terms::Full {
+            &model.tau_s
+        } else {
+            &model.force_torques
+        };
+        if fa.joint_torques.nrows() == torques.nrows() {
+            fa.joint_torques.copy_from(torques);
+        } else {
+            fa.joint_torques = torques.clone();
+        }
+        reshape(&mut fa.stability_condition, k, k);
+        fa.stability_condition.copy_from(&red.condition);
+        fa.condition_eigenvalues.clear();
+        fa.condition_eigenvalues
+            .extend_from_slice(&red.condition_eigenvalues);
+        fa.stable = k == 0 || red.condition_eigenvalues.first().is_some_and(|v| *v > 0.0);
+        fa.wrench = red.wrench;
+        fa.stiffness = extend(&red.stiffness);
+        fa.friction_ratio = if normal > 0.0 {
+            tangential / normal
+        } else {
+            f64::MAX
+        };
     }
     let stiffness = extend(&h);
 
     // Eigen on F: ε-orthonormal basis of F from D B_u, and the D-scaled form B_uᵀ D H D B_u.
-    let (eigenvalues, eigenvectors, scaled, scaled_vectors) = if f > 0 {
-        let be = (dm * &bu).qr().q().columns(0, f).into_owned();
-        let he = be.transpose() * h * &be;
-        let (values, vectors) = crate::linalg::symmetric_eigen(&he);
-        let vecs: Vec<Vector6<f64>> = (0..f)
-            .map(|i| {
-                let v = &be * vectors.column(i);
-                Vector6::from_fn(|r, _| v[r])
-            })
-            .collect();
+    out.eigenvalues.clear();
+    out.eigenvectors.clear();
+    out.scaled_eigenvalues.clear();
+    out.scaled_eigenvectors.clear();
+    if f > 0 {
+        reshape(&mut work.dbu, 6, f);
+        for c in 0..f {
+            for r in 0..6 {
+                work.dbu[(r, c)] = d[r] * bu[(r, c)];
+            }
+        }
+        thin_q_in_place(&mut work.dbu, f, &mut work.be, &mut work.diag);
+        let be = &work.be;
+        reshape(&mut work.be_t, f, 6);
+        be.transpose_to(&mut work.be_t);
+        let mut form = FormWork {
+            left: &mut work.left,
+            he: &mut work.he,
+            vectors: &mut work.vectors,
+            eigen: &mut work.eigen,
+        };
+        form.eigen_on(
+            be,
+            &work.be_t,
+            &h,
+            &mut out.eigenvalues,
+            &mut out.eigenvectors,
+        );
         let dhd = dm * h * dm;
-        let hs = bu.transpose() * dhd * &bu;
-        let (sv, svec) = crate::linalg::symmetric_eigen(&hs);
-        let svecs: Vec<Vector6<f64>> = (0..f)
-            .map(|i| {
-                let v = &bu * svec.column(i);
-                Vector6::from_fn(|r, _| v[r])
-            })
-            .collect();
-        (values, vecs, sv, svecs)
-    } else {
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new())
-    };
+        form.eigen_on(
+            bu,
+            &work.bu_t,
+            &dhd,
+            &mut out.scaled_eigenvalues,
+            &mut out.scaled_eigenvectors,
+        );
+    }
+    let scaled = &out.scaled_eigenvalues;
 
     let check = g.sum() + stiffness.sum() + scaled.iter().sum::<f64>();
     if !check.is_finite() {
@@ -636,43 +773,57 @@ fn evaluate_models(
     let equilibrium = Vector3::new(g[0], g[1], g[2]).norm() <= tol * force_scale
         && Vector3::new(g[3], g[4], g[5]).norm() <= tol * force_scale * lever;
 
-    // Neutral directions and their names.
+    // Neutral directions and their names; the strings of the last call are reused.
+    let names = &mut work.names;
+    for n in out.neutral_directions.drain(..) {
+        names.extend(n.name);
+    }
+    for r in out.reasons.drain(..) {
+        if let SpatialReason::NeutralDirection { name: Some(s), .. } = r {
+            names.push(s);
+        }
+    }
     let peak = scaled.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
     let threshold = options.eigen_tolerance * peak;
-    let neutral_index: Vec<usize> = (0..scaled.len())
-        .filter(|&i| scaled[i].abs() <= threshold)
-        .collect();
-    let mut neutral: Vec<NeutralDirection> = neutral_index
-        .iter()
-        .map(|&i| NeutralDirection {
-            direction: scaled_vectors[i],
-            scaled_eigenvalue: scaled[i],
-            name: None,
-        })
-        .collect();
-    name_neutral(grasp, models, &d, &mut neutral);
+    out.neutral_directions.extend(
+        (0..scaled.len())
+            .filter(|&i| scaled[i].abs() <= threshold)
+            .map(|i| NeutralDirection {
+                direction: out.scaled_eigenvectors[i],
+                scaled_eigenvalue: scaled[i],
+                name: None,
+            }),
+    );
+    name_neutral(grasp, models, &d, work, &mut out.neutral_directions);
 
-    let mut reasons = Vec::new();
+    let names = &mut work.names;
+    let reasons = &mut out.reasons;
     if !equilibrium {
         reasons.push(SpatialReason::NotInEquilibrium { residual: g });
     }
     let mut next_neutral = 0;
     for (i, &value) in scaled.iter().enumerate() {
         if value.abs() <= threshold {
-            let n = &neutral[next_neutral];
+            let n = &out.neutral_directions[next_neutral];
             next_neutral += 1;
+            let name = n.name.as_deref().map(|text| {
+                let mut s = names.pop().unwrap_or_default();
+                s.clear();
+                s.push_str(text);
+                s
+            });
             reasons.push(SpatialReason::NeutralDirection {
                 index: i,
                 value,
                 threshold,
                 direction: n.direction,
-                name: n.name.clone(),
+                name,
             });
         } else if value < 0.0 {
             reasons.push(SpatialReason::NonPositiveEigenvalue {
                 index: i,
                 value,
-                direction: scaled_vectors[i],
+                direction: out.scaled_eigenvectors[i],
             });
         }
     }
@@ -711,6 +862,13 @@ fn evaluate_models(
         }
     }
 
+    // Room for this call's name strings in the next call's pool.
+    let named = out
+        .neutral_directions
+        .iter()
+        .filter(|n| n.name.is_some())
+        .count();
+    work.names.reserve(2 * named);
     out.wrench = g;
     out.object_wrench = g_go;
     out.equilibrium = equilibrium;
@@ -718,15 +876,107 @@ fn evaluate_models(
     out.object_stiffness = h_go;
     out.length = length;
     out.free_dimension = f;
-    out.feasible_basis = feasible;
-    out.blocked_directions = blocked;
-    out.eigenvalues = eigenvalues;
-    out.eigenvectors = eigenvectors;
-    out.scaled_eigenvalues = scaled;
-    out.scaled_eigenvectors = scaled_vectors;
-    out.neutral_directions = neutral;
-    out.reasons = reasons;
     Ok(())
+}
+
+/// The buffers of [`FormWork::eigen_on`].
+struct FormWork<'a> {
+    left: &'a mut DMatrix<f64>,
+    he: &'a mut DMatrix<f64>,
+    vectors: &'a mut DMatrix<f64>,
+    eigen: &'a mut EigenWork,
+}
+
+impl FormWork<'_> {
+    /// The eigen-decomposition of the form `bᵀ m b` (b 6×f, `b_t` its transpose): its
+    /// eigenvalues, ascending, and eigenvectors mapped back by b (6-vectors).
+    fn eigen_on(
+        &mut self,
+        b: &DMatrix<f64>,
+        b_t: &DMatrix<f64>,
+        m: &Matrix6<f64>,
+        values: &mut Vec<f64>,
+        vectors: &mut Vec<Vector6<f64>>,
+    ) {
+        use crate::linalg::{mul_small, reshape, symmetric_eigen_into};
+        let f = b.ncols();
+        reshape(self.left, f, 6);
+        mul_small(b_t, m, self.left);
+        reshape(self.he, f, f);
+        mul_small(&*self.left, b, self.he);
+        symmetric_eigen_into(self.he, self.eigen, values, self.vectors);
+        for i in 0..f {
+            let v = self.vectors.column(i);
+            vectors.push(Vector6::from_fn(|r, _| {
+                (0..f).map(|c| b[(r, c)] * v[c]).sum()
+            }));
+        }
+    }
+}
+
+fn empty_finger_analysis() -> SpatialFingerAnalysis {
+    SpatialFingerAnalysis {
+        contact: ContactModel::Rolling,
+        force: Vector3::zeros(),
+        joint_torques: DVector::zeros(0),
+        stability_condition: DMatrix::zeros(0, 0),
+        condition_eigenvalues: Vec::new(),
+        stable: true,
+        wrench: Vector6::zeros(),
+        stiffness: Matrix6::zeros(),
+        friction_ratio: 0.0,
+    }
+}
+
+/// A named motion of [`name_neutral`]'s rules.
+#[derive(Clone, Copy)]
+enum NamedMotion {
+    /// The rotation about the line through the contacts of fingers a and b.
+    ContactLine(usize, usize),
+    /// The rotation about the sphere's centre about the object axis i.
+    SphereCentre(usize),
+}
+
+impl NamedMotion {
+    /// Its unit direction, D-scaled (None when the two contacts coincide).
+    fn direction(self, models: &[FingerModel], d: &Vector6<f64>) -> Option<Vector6<f64>> {
+        let xi = match self {
+            NamedMotion::ContactLine(a, b) => {
+                let (p, q) = (models[a].patch.point, models[b].patch.point);
+                let axis = q - p;
+                if !(axis.norm() > 0.0) {
+                    return None;
+                }
+                let axis = axis.normalize();
+                let x = p.cross(&axis);
+                Vector6::new(x.x, x.y, x.z, axis.x, axis.y, axis.z)
+            }
+            NamedMotion::SphereCentre(i) => {
+                let mut xi = Vector6::zeros();
+                xi[3 + i] = 1.0;
+                xi
+            }
+        };
+        Some(xi.component_div(d).normalize())
+    }
+
+    /// Writes its name into `s` (which keeps its capacity).
+    fn write_name(self, grasp: &SpatialGrasp, s: &mut String) {
+        use std::fmt::Write;
+        s.clear();
+        let _ = match self {
+            NamedMotion::ContactLine(a, b) => write!(
+                s,
+                "rotation about the line through the contacts of {} and {}",
+                grasp.fingers[a].name, grasp.fingers[b].name
+            ),
+            NamedMotion::SphereCentre(i) => write!(
+                s,
+                "rotation about the sphere's centre (about the object's {} axis)",
+                ["x", "y", "z"][i]
+            ),
+        };
+    }
 }
 
 /// Names the neutral directions where a rule applies (the neutral subspace, D-scaled,
@@ -737,77 +987,77 @@ fn evaluate_models(
 ///   it; the spatial model, §5.5);
 /// * a rotation about the centre of a spherical object (frictionless contacts on a sphere
 ///   whose centre of mass is its centre).
+///
+/// The name strings come from `work.names` (the last call's), so that naming the same
+/// directions again allocates nothing.
 fn name_neutral(
     grasp: &SpatialGrasp,
     models: &[FingerModel],
     d: &Vector6<f64>,
+    work: &mut Work,
     neutral: &mut [NeutralDirection],
 ) {
     if neutral.is_empty() {
         return;
     }
-    let mut candidates: Vec<(Vector6<f64>, String)> = Vec::new();
-    for a in 0..models.len() {
-        for b in a + 1..models.len() {
-            let (p, q) = (models[a].patch.point, models[b].patch.point);
-            let axis = q - p;
-            if !(axis.norm() > 0.0) {
-                continue;
-            }
-            let axis = axis.normalize();
-            let x = p.cross(&axis);
-            let xi = Vector6::new(x.x, x.y, x.z, axis.x, axis.y, axis.z);
-            candidates.push((
-                xi.component_div(d).normalize(),
-                format!(
-                    "rotation about the line through the contacts of {} and {}",
-                    grasp.fingers[a].name, grasp.fingers[b].name
-                ),
-            ));
-        }
-    }
-    if let Some(SolidShape::Sphere { .. }) = grasp.object.shape {
-        for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-            let mut xi = Vector6::zeros();
-            xi[3 + i] = 1.0;
-            candidates.push((
-                xi.component_div(d).normalize(),
-                format!("rotation about the sphere's centre (about the object's {axis} axis)"),
-            ));
-        }
-    }
-    let mut used = vec![false; neutral.len()];
-    for (u, name) in candidates {
+    let count = models.len();
+    let lines =
+        (0..count).flat_map(|a| (a + 1..count).map(move |b| NamedMotion::ContactLine(a, b)));
+    let sphere = matches!(grasp.object.shape, Some(SolidShape::Sphere { .. }));
+    let centres = (0..3)
+        .filter(move |_| sphere)
+        .map(NamedMotion::SphereCentre);
+    let Work {
+        names,
+        used,
+        free,
+        done,
+        ..
+    } = work;
+    used.clear();
+    used.resize(neutral.len(), false);
+    for motion in lines.chain(centres) {
+        let Some(u) = motion.direction(models, d) else {
+            continue;
+        };
         // Component of u in the span of the unused neutral directions.
-        let free: Vec<usize> = (0..neutral.len()).filter(|&i| !used[i]).collect();
+        free.clear();
+        free.extend((0..neutral.len()).filter(|&i| !used[i]));
         if free.is_empty() {
             break;
         }
-        let coeffs: Vec<f64> = free.iter().map(|&i| neutral[i].direction.dot(&u)).collect();
-        let inside: f64 = coeffs.iter().map(|c| c * c).sum::<f64>().sqrt();
+        let coeff = |i: usize| neutral[i].direction.dot(&u);
+        let inside: f64 = free
+            .iter()
+            .map(|&i| coeff(i) * coeff(i))
+            .sum::<f64>()
+            .sqrt();
         if inside < 1.0 - NAME_TOLERANCE {
             continue;
         }
         // Replace the closest one by u and re-orthonormalise the rest against it.
-        let (slot, _) = free
+        let slot = free
             .iter()
-            .zip(&coeffs)
+            .map(|&i| (i, coeff(i)))
             .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
-            .map(|(i, c)| (*i, *c))
-            .unwrap_or((free[0], 0.0));
+            .map_or(free[0], |(i, _)| i);
         neutral[slot].direction = u;
+        let mut name = names.pop().unwrap_or_default();
+        motion.write_name(grasp, &mut name);
         neutral[slot].name = Some(name);
         used[slot] = true;
-        let mut done: Vec<Vector6<f64>> = (0..neutral.len())
-            .filter(|&i| used[i])
-            .map(|i| neutral[i].direction)
-            .collect();
-        for &i in &free {
+        done.clear();
+        done.extend(
+            (0..neutral.len())
+                .filter(|&i| used[i])
+                .map(|i| neutral[i].direction),
+        );
+        for &i in free.iter() {
             if i == slot {
                 continue;
             }
             let mut v = neutral[i].direction;
-            for w in &done {
+            for w in done.iter() {
                 v -= w * w.dot(&v);
             }
             if v.norm() > 0.0 {

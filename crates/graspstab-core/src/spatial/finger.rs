@@ -81,6 +81,43 @@ pub(crate) struct FingerModel {
     pub stiffness: DMatrix<f64>,
     /// The chain at the configuration ([`FingerModel::update_chain`]).
     pub chain: Chain,
+    /// The force of the object on the finger, world frame.
+    pub force_world: Vector3<f64>,
+    /// J(x_c) (3×n) at the configuration.
+    pub contact_jacobian: DMatrix<f64>,
+    /// `J(x_c)ᵀ f_w`.
+    pub force_torques: DVector<f64>,
+    /// τ_g = ∂U_g/∂q.
+    pub tau_g: DVector<f64>,
+}
+
+impl Default for FingerModel {
+    fn default() -> Self {
+        FingerModel {
+            base: Frame::from_isometry(&nalgebra::Isometry3::identity()),
+            joints: Vec::new(),
+            tip_center: Vector3::zeros(),
+            radius: 0.0,
+            patch: ContactPatch {
+                point: Vector3::zeros(),
+                normal: Vector3::x(),
+                tangent: nalgebra::Matrix3x2::zeros(),
+                curvature: nalgebra::Matrix2::zeros(),
+            },
+            object: Frame::from_isometry(&nalgebra::Isometry3::identity()),
+            gravity: Vector3::zeros(),
+            rolling: false,
+            mu: Vector3::zeros(),
+            lambda: Vector2::zeros(),
+            tau_s: DVector::zeros(0),
+            stiffness: DMatrix::zeros(0, 0),
+            chain: Chain::default(),
+            force_world: Vector3::zeros(),
+            contact_jacobian: DMatrix::zeros(0, 0),
+            force_torques: DVector::zeros(0),
+            tau_g: DVector::zeros(0),
+        }
+    }
 }
 
 impl FingerModel {
@@ -297,13 +334,6 @@ impl FingerModel {
                 .sum();
         }
         xc
-    }
-
-    /// [`FingerModel::statics_into`] into new matrices.
-    pub fn statics(&self) -> (Vector3<f64>, DMatrix<f64>, DVector<f64>) {
-        let (mut j, mut tau_g) = (DMatrix::zeros(0, 0), DVector::zeros(0));
-        let xc = self.statics_into(&mut j, &mut tau_g);
-        (xc, j, tau_g)
     }
 }
 
@@ -767,95 +797,244 @@ pub(crate) struct FingerReduction {
     pub response: DMatrix<f64>,
 }
 
-/// Reduces one finger's system: the bordered Schur complement (1.8) with Y's rank found
-/// by a column-equilibrated Jacobi SVD ([`SPATIAL_RANK_TOLERANCE`]).
-pub(crate) fn reduce(
+impl Default for FingerReduction {
+    fn default() -> Self {
+        FingerReduction {
+            stiffness: Matrix6::zeros(),
+            wrench: Vector6::zeros(),
+            blocked_rows: Vec::new(),
+            condition: DMatrix::zeros(0, 0),
+            condition_eigenvalues: Vec::new(),
+            response: DMatrix::zeros(0, 0),
+        }
+    }
+}
+
+/// The buffers of [`reduce_into`]: sized by the first call, reused (no allocation) by the
+/// next ones of the same sizes.
+#[derive(Clone, Debug)]
+pub(crate) struct ReduceWork {
+    scale: Vec<f64>,
+    ye: DMatrix<f64>,
+    u: DMatrix<f64>,
+    v: DMatrix<f64>,
+    sigma: Vec<f64>,
+    pinv: DMatrix<f64>,
+    null: Vec<usize>,
+    ut: DMatrix<f64>,
+    vt: DMatrix<f64>,
+    sigma_t: Vec<f64>,
+    p: DMatrix<f64>,
+    pt: DMatrix<f64>,
+    raw: DMatrix<f64>,
+    diag: Vec<f64>,
+    basis: DMatrix<f64>,
+    basis_t: DMatrix<f64>,
+    wp: DMatrix<f64>,
+    ky: DMatrix<f64>,
+    ey: DMatrix<f64>,
+    b: DMatrix<f64>,
+    b_inv: DMatrix<f64>,
+    bt: DMatrix<f64>,
+    vd: DMatrix<f64>,
+    vectors: DMatrix<f64>,
+    vectors_t: DMatrix<f64>,
+    inv: DMatrix<f64>,
+    eta: DMatrix<f64>,
+    be: DMatrix<f64>,
+    eigen: crate::linalg::EigenWork,
+}
+
+impl Default for ReduceWork {
+    fn default() -> Self {
+        let e = || DMatrix::zeros(0, 0);
+        ReduceWork {
+            scale: Vec::new(),
+            ye: e(),
+            u: e(),
+            v: e(),
+            sigma: Vec::new(),
+            pinv: e(),
+            null: Vec::new(),
+            ut: e(),
+            vt: e(),
+            sigma_t: Vec::new(),
+            p: e(),
+            pt: e(),
+            raw: e(),
+            diag: Vec::new(),
+            basis: e(),
+            basis_t: e(),
+            wp: e(),
+            ky: e(),
+            ey: e(),
+            b: e(),
+            b_inv: e(),
+            bt: e(),
+            vd: e(),
+            vectors: e(),
+            vectors_t: e(),
+            inv: e(),
+            eta: e(),
+            be: e(),
+            eigen: Default::default(),
+        }
+    }
+}
+
+/// `m` ← the transpose of `a` (resized).
+fn transpose_into(a: &DMatrix<f64>, m: &mut DMatrix<f64>) {
+    crate::linalg::reshape(m, a.ncols(), a.nrows());
+    a.transpose_to(m);
+}
+
+/// Reduces one finger's system into `out`: the bordered Schur complement (1.8) with Y's
+/// rank found by a column-equilibrated Jacobi SVD ([`SPATIAL_RANK_TOLERANCE`]), with the
+/// buffers of `work` (no allocation once sized).
+pub(crate) fn reduce_into(
     sys: &FingerSystem,
-    multipliers: &DVector<f64>,
+    multipliers: &[f64],
     name: &str,
-) -> Result<FingerReduction> {
+    work: &mut ReduceWork,
+    out: &mut FingerReduction,
+) -> Result<()> {
+    use crate::linalg::{
+        jacobi_svd_in_place, mul_small, reshape, symmetric_eigen_into, thin_q_in_place,
+    };
     let m = sys.hessian.nrows();
     let my = m - 6;
     let rows = sys.jacobian.nrows();
-    let e = sys.jacobian.columns(0, 6).into_owned();
-    let y = sys.jacobian.columns(6, my).into_owned();
+    let e = sys.jacobian.columns(0, 6);
+    let y = sys.jacobian.columns(6, my);
     // Column equilibration: Ỹ = Y D_c.
-    let scale: Vec<f64> = (0..my)
-        .map(|c| {
-            let norm = y.column(c).norm();
-            if norm > 0.0 {
-                1.0 / norm
-            } else {
-                1.0
-            }
-        })
-        .collect();
-    let ye = DMatrix::from_fn(rows, my, |r, c| y[(r, c)] * scale[c]);
-    if !ye.iter().all(|v| v.is_finite()) || !sys.hessian.iter().all(|v| v.is_finite()) {
+    let scale = &mut work.scale;
+    scale.clear();
+    scale.extend((0..my).map(|c| {
+        let norm = y.column(c).norm();
+        if norm > 0.0 {
+            1.0 / norm
+        } else {
+            1.0
+        }
+    }));
+    reshape(&mut work.ye, rows, my);
+    for c in 0..my {
+        for r in 0..rows {
+            work.ye[(r, c)] = y[(r, c)] * scale[c];
+        }
+    }
+    if !work.ye.iter().all(|v| v.is_finite()) || !sys.hessian.iter().all(|v| v.is_finite()) {
         return Err(GraspError::Overflow {
             quantity: format!("finger '{name}': the constraint Jacobian (spatial eq 1.4-1.5)"),
             largest_key: String::new(),
             largest_value: f64::NAN,
         });
     }
-    let (sigma, us, v) = crate::linalg::jacobi_svd(&ye);
+    reshape(&mut work.u, rows, my);
+    work.u.copy_from(&work.ye);
+    jacobi_svd_in_place(&mut work.u, &mut work.v, &mut work.sigma);
+    let (sigma, us, v) = (&work.sigma, &work.u, &work.v);
     let largest = sigma.iter().copied().fold(0.0, f64::max);
     let cut = SPATIAL_RANK_TOLERANCE * largest;
     // Ỹ⁺ = Σ_{σ>cut} v_k (σ_k u_k)ᵀ / σ_k²; null space columns of V.
-    let mut pinv = DMatrix::zeros(my, rows);
-    let mut null = Vec::new();
+    reshape(&mut work.pinv, my, rows);
+    work.pinv.fill(0.0);
+    work.null.clear();
     let mut rank = 0;
     for (k, &s) in sigma.iter().enumerate() {
         if s > cut && s > 0.0 {
             rank += 1;
-            pinv += v.column(k) * us.column(k).transpose() / (s * s);
+            for c in 0..rows {
+                for r in 0..my {
+                    work.pinv[(r, c)] += v[(r, k)] * us[(c, k)] / (s * s);
+                }
+            }
         } else {
-            null.push(k);
+            work.null.push(k);
         }
     }
     // Left null space of Y: the null space of Ỹᵀ.
-    let mut blocked_rows = Vec::new();
+    out.blocked_rows.clear();
     if rank < rows {
-        let (sig_t, _, v_t) = crate::linalg::jacobi_svd(&ye.transpose());
-        let mut order: Vec<usize> = (0..rows).collect();
-        order.sort_by(|&a, &b| sig_t[a].total_cmp(&sig_t[b]));
+        transpose_into(&work.ye, &mut work.ut);
+        jacobi_svd_in_place(&mut work.ut, &mut work.vt, &mut work.sigma_t);
+        let mut order = [0usize; 5];
+        let order = &mut order[..rows];
+        let keys = &work.sigma_t;
+        crate::linalg::stable_order(order, |a, b| keys[a].total_cmp(&keys[b]));
         for &k in order.iter().take(rows - rank) {
-            let u = v_t.column(k);
-            let row = e.transpose() * u;
-            blocked_rows.push(Vector6::from_fn(|i, _| row[i]));
+            let u = work.vt.column(k);
+            out.blocked_rows.push(Vector6::from_fn(|i, _| {
+                (0..rows).map(|r| e[(r, i)] * u[r]).sum()
+            }));
         }
     }
     // Particular solution ẏ_p = −D_c Ỹ⁺ E ξ and an orthonormal basis of ker Y.
-    let mut p = -(&pinv * &e);
+    let p = &mut work.p;
+    reshape(p, my, 6);
+    mul_small(&work.pinv, &e, p);
     for r in 0..my {
         for c in 0..6 {
-            p[(r, c)] *= scale[r];
+            p[(r, c)] = -p[(r, c)] * scale[r];
         }
     }
-    let k = null.len();
-    let basis = if k > 0 {
-        let raw = DMatrix::from_fn(my, k, |r, c| v[(r, null[c])] * scale[r]);
-        let mut padded = DMatrix::zeros(my, my);
-        padded.view_mut((0, 0), (my, k)).copy_from(&raw);
-        padded.qr().q().columns(0, k).into_owned()
+    let k = work.null.len();
+    if k > 0 {
+        reshape(&mut work.raw, my, k);
+        for (c, &j) in work.null.iter().enumerate() {
+            for r in 0..my {
+                work.raw[(r, c)] = v[(r, j)] * scale[r];
+            }
+        }
+        thin_q_in_place(&mut work.raw, k, &mut work.basis, &mut work.diag);
     } else {
-        DMatrix::zeros(my, 0)
-    };
+        reshape(&mut work.basis, my, 0);
+    }
+    let basis = &work.basis;
     let w = &sys.hessian;
     let w_ee = w.view((0, 0), (6, 6));
     let w_ey = w.view((0, 6), (6, my));
     let w_yy = w.view((6, 6), (my, my));
     // Z₀ᵀ W Z₀ with Z₀ = [I; P].
-    let wp = w_yy * &p;
-    let h0 = w_ee + w_ey * &p + (w_ey * &p).transpose() + p.transpose() * &wp;
-    let condition = basis.transpose() * w_yy * &basis;
-    let condition = (&condition + condition.transpose()) * 0.5;
-    let (values, vectors) = crate::linalg::symmetric_eigen(&condition);
-    let mut response = p.clone();
-    let mut h = h0;
+    reshape(&mut work.wp, my, 6);
+    mul_small(&w_yy, &*p, &mut work.wp);
+    let mut t = Matrix6::zeros();
+    mul_small(&w_ey, &*p, &mut t);
+    transpose_into(p, &mut work.pt);
+    let mut ptwp = Matrix6::zeros();
+    mul_small(&work.pt, &work.wp, &mut ptwp);
+    let mut h = Matrix6::from_fn(|r, c| w_ee[(r, c)]) + t + t.transpose() + ptwp;
+    // The condition Nᵀ W_yy N.
+    transpose_into(basis, &mut work.basis_t);
+    reshape(&mut work.ky, k, my);
+    mul_small(&work.basis_t, &w_yy, &mut work.ky);
+    let condition = &mut out.condition;
+    reshape(condition, k, k);
+    mul_small(&work.ky, basis, condition);
+    for r in 0..k {
+        for c in r + 1..k {
+            let v = (condition[(r, c)] + condition[(c, r)]) * 0.5;
+            condition[(r, c)] = v;
+            condition[(c, r)] = v;
+        }
+    }
+    symmetric_eigen_into(
+        condition,
+        &mut work.eigen,
+        &mut out.condition_eigenvalues,
+        &mut work.vectors,
+    );
+    let values = &out.condition_eigenvalues;
+    let response = &mut out.response;
+    reshape(response, my, 6);
+    response.copy_from(p);
     if k > 0 {
         // Z₀ᵀ W Z_N = (W_εy + Pᵀ W_yy) N.
-        let b = (w_ey + p.transpose() * w_yy) * &basis;
+        reshape(&mut work.ey, 6, my);
+        mul_small(&work.pt, &w_yy, &mut work.ey);
+        work.ey += w_ey;
+        reshape(&mut work.b, 6, k);
+        mul_small(&work.ey, basis, &mut work.b);
         let peak = values.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
         if values.iter().any(|v| !(v.abs() > 1e-12 * peak)) {
             return Err(GraspError::DegenerateContact {
@@ -863,24 +1042,34 @@ pub(crate) fn reduce(
                 value: values.iter().fold(f64::INFINITY, |a, v| a.min(v.abs())),
             });
         }
-        let inv = &vectors
-            * DMatrix::from_diagonal(&DVector::from_iterator(k, values.iter().map(|v| 1.0 / v)))
-            * vectors.transpose();
+        // C⁻¹ = V diag(1/λ) Vᵀ.
+        reshape(&mut work.vd, k, k);
+        for (c, value) in values.iter().enumerate() {
+            for r in 0..k {
+                work.vd[(r, c)] = work.vectors[(r, c)] * (1.0 / value);
+            }
+        }
+        transpose_into(&work.vectors, &mut work.vectors_t);
+        reshape(&mut work.inv, k, k);
+        mul_small(&work.vd, &work.vectors_t, &mut work.inv);
         // η* = −C⁻¹ Bᵀ ξ.
-        let eta = -(&inv * b.transpose());
-        response += &basis * &eta;
-        h -= &b * &inv * b.transpose();
+        transpose_into(&work.b, &mut work.bt);
+        reshape(&mut work.eta, k, 6);
+        mul_small(&work.inv, &work.bt, &mut work.eta);
+        work.eta.neg_mut();
+        reshape(&mut work.be, my, 6);
+        mul_small(basis, &work.eta, &mut work.be);
+        *response += &work.be;
+        reshape(&mut work.b_inv, 6, k);
+        mul_small(&work.b, &work.inv, &mut work.b_inv);
+        let mut bib = Matrix6::zeros();
+        mul_small(&work.b_inv, &work.bt, &mut bib);
+        h -= bib;
     }
-    let stiffness = Matrix6::from_fn(|r, c| 0.5 * (h[(r, c)] + h[(c, r)]));
-    let g = e.transpose() * multipliers;
-    Ok(FingerReduction {
-        stiffness,
-        wrench: Vector6::from_fn(|i, _| g[i]),
-        blocked_rows,
-        condition,
-        condition_eigenvalues: values,
-        response,
-    })
+    out.stiffness = Matrix6::from_fn(|r, c| 0.5 * (h[(r, c)] + h[(c, r)]));
+    out.wrench =
+        Vector6::from_fn(|i, _| (0..rows).fold(0.0, |acc, r| acc + e[(r, i)] * multipliers[r]));
+    Ok(())
 }
 
 /// The object's weight in chart (1.1): G_go = (−m g′, −m c_o × g′) and
@@ -973,6 +1162,7 @@ mod tests {
                 &[2.0, 0.2, 0.1, 0.2, 50.0, 0.0, 0.1, 0.0, 1.0],
             ),
             chain: Chain::default(),
+            ..FingerModel::default()
         };
         m.update_chain();
         m

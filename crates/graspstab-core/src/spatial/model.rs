@@ -220,7 +220,10 @@ impl SpatialFinger {
 
     /// The last link frame at the configuration (the base frame for a finger of no joints).
     pub fn last_link_frame(&self) -> Isometry3<f64> {
-        self.link_frames(&[]).last().copied().unwrap_or(self.base)
+        // The products of `link_frames`, without collecting them.
+        self.joints
+            .iter()
+            .fold(self.base, |frame, joint| frame * joint.transform(0.0))
     }
 
     /// The fingertip sphere's centre in the base frame, at the configuration.
