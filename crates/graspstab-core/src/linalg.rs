@@ -43,10 +43,12 @@ impl Default for EigenWork {
 
 /// [`symmetric_eigen`] into `values` and `vectors`, reusing `work` (no allocation once the
 /// buffers have the size). The sweeps stop when the upper triangle's off-diagonal part is
-/// below 1e-17 of the matrix (in norm): [`symmetric_eigen`] measures both triangles, whose
-/// rounding drifts apart by ~1e-16 relative, so on matrices with entries of very different
-/// sizes (a D-scaled 6×6 stiffness) it runs all its sweeps, with rotations that no longer
-/// change anything.
+/// below 1e-17 of the matrix (in norm), or when a sweep rotates nothing: an entry a_pq at
+/// or below 1e-15 √|a_pp a_qq| is left as it is (the relative-accuracy test of one-sided
+/// Jacobi; it moves an eigenvalue by at most a_pq²/|a_pp − a_qq|). [`symmetric_eigen`]
+/// measures both triangles, whose rounding drifts apart by ~1e-16 relative, and rotates
+/// every nonzero entry, so on matrices with entries of very different sizes (a D-scaled
+/// 6×6 stiffness) it runs all its sweeps, with rotations that no longer change anything.
 pub(crate) fn symmetric_eigen_into(
     a: &DMatrix<f64>,
     work: &mut EigenWork,
@@ -97,17 +99,24 @@ fn eigen_core(
         if !(off > 1e-34 * total) {
             break;
         }
+        let mut rotated = false;
         for p in 0..n {
             for q in p + 1..n {
                 let apq = m[(p, q)];
-                if apq == 0.0 {
+                if apq == 0.0
+                    || (upper && !(apq.abs() > 1e-15 * (m[(p, p)] * m[(q, q)]).abs().sqrt()))
+                {
                     continue;
                 }
+                rotated = true;
                 let (c, s) = rotation(m[(q, q)] - m[(p, p)], apq);
                 rotate_columns(m, p, q, c, s);
                 rotate_rows(m, p, q, c, s);
                 rotate_columns(v, p, q, c, s);
             }
+        }
+        if !rotated {
+            break;
         }
     }
     order.clear();
@@ -169,17 +178,37 @@ fn square_pseudo_inverse(a: &DMatrix<f64>, relative_cut: f64) -> (DMatrix<f64>, 
 /// orthogonal V (q×q). Columns of V with σ_k at or below a cut span the null space of `a`.
 pub(crate) fn jacobi_svd(a: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>, DMatrix<f64>) {
     let (mut sigma, mut u, mut v) = (Vec::new(), a.clone(), DMatrix::zeros(0, 0));
-    jacobi_svd_in_place(&mut u, &mut v, &mut sigma);
+    svd_core(&mut u, &mut v, &mut sigma, -1.0);
     (sigma, u, v)
 }
 
 /// [`jacobi_svd`] of `u` in place: `u` becomes `a V`, `v` (resized) V, `sigma` the
 /// singular values; no allocation once `v` and `sigma` have the size.
+///
+/// Unlike [`jacobi_svd`], a pair is not rotated when one of its columns has fallen to
+/// [`NEGLIGIBLE_COLUMN`] of `a` (Frobenius norm): such a column is in the null space at any
+/// rank cut above that, and rotating it against another column is driven by rounding
+/// alone. [`jacobi_svd`] keeps rotating those pairs (two null columns of a wide matrix never
+/// pass its relative orthogonality test), so it runs all its sweeps; this stops when the
+/// other columns are orthogonal. The singular values above the cut and the span of the
+/// null columns of V are the same to rounding; the basis inside that span differs.
 pub(crate) fn jacobi_svd_in_place(
     u: &mut DMatrix<f64>,
     v: &mut DMatrix<f64>,
     sigma: &mut Vec<f64>,
 ) {
+    let floor = (NEGLIGIBLE_COLUMN * u.norm()).powi(2);
+    svd_core(u, v, sigma, floor);
+}
+
+/// A column of a Jacobi SVD at or below this fraction of the matrix (Frobenius norm) is
+/// left out of further rotations ([`jacobi_svd_in_place`]); far below the spatial
+/// analysis' rank cuts (1e-10 of the largest singular value).
+const NEGLIGIBLE_COLUMN: f64 = 1e-14;
+
+/// One-sided Jacobi SVD of `u` in place; pairs with a column of squared norm at or below
+/// `floor` are not rotated.
+fn svd_core(u: &mut DMatrix<f64>, v: &mut DMatrix<f64>, sigma: &mut Vec<f64>, floor: f64) {
     let q = u.ncols();
     reshape(v, q, q);
     v.fill_with_identity();
@@ -189,6 +218,9 @@ pub(crate) fn jacobi_svd_in_place(
             for j in i + 1..q {
                 let alpha = u.column(i).norm_squared();
                 let beta = u.column(j).norm_squared();
+                if alpha.min(beta) <= floor {
+                    continue;
+                }
                 let gamma = u.column(i).dot(&u.column(j));
                 if !(gamma.abs() > 1e-15 * (alpha * beta).sqrt()) {
                     continue;
@@ -297,10 +329,17 @@ fn rotation(difference: f64, off: f64) -> (f64, f64) {
 
 /// Columns p, q of m ← (c·m_p − s·m_q, s·m_p + c·m_q).
 fn rotate_columns(m: &mut DMatrix<f64>, p: usize, q: usize, c: f64, s: f64) {
-    for r in 0..m.nrows() {
-        let (x, y) = (m[(r, p)], m[(r, q)]);
-        m[(r, p)] = c * x - s * y;
-        m[(r, q)] = s * x + c * y;
+    // On the column-major storage's two column slices (no index checks per entry); the
+    // same operations as entry by entry, so the same bits.
+    assert!(p != q && p.max(q) < m.ncols(), "rotate_columns: columns");
+    let n = m.nrows();
+    let (head, tail) = m.as_mut_slice().split_at_mut(p.max(q) * n);
+    let (low, high) = (&mut head[p.min(q) * n..][..n], &mut tail[..n]);
+    let (cp, cq) = if p < q { (low, high) } else { (high, low) };
+    for (x, y) in cp.iter_mut().zip(cq.iter_mut()) {
+        let (xv, yv) = (*x, *y);
+        *x = c * xv - s * yv;
+        *y = s * xv + c * yv;
     }
 }
 
@@ -395,6 +434,57 @@ fn symmetric_eigen3(m: &Matrix3<f64>) -> (Vector3<f64>, Matrix3<f64>) {
 #[cfg(test)]
 mod tests {
     #[test]
+    fn in_place_svd_of_a_wide_matrix_agrees_with_the_plain_one() {
+        // 3×7 of rank 3 (columns equilibrated, as the spatial reduction does): four null
+        // columns, which the plain SVD keeps rotating by rounding.
+        let a = DMatrix::from_fn(3, 7, |r, c| {
+            let x = ((r * 5 + c * 3) % 7) as f64 - 2.5 + 0.3 * (r * c) as f64;
+            x / (1.0 + c as f64)
+        });
+        let (want, _, _) = jacobi_svd(&a);
+        let (mut u, mut v, mut sigma) = (a.clone(), DMatrix::zeros(0, 0), Vec::new());
+        jacobi_svd_in_place(&mut u, &mut v, &mut sigma);
+        let sorted = |s: &[f64]| {
+            let mut s = s.to_vec();
+            s.sort_by(|x, y| y.total_cmp(x));
+            s
+        };
+        let (got, want) = (sorted(&sigma), sorted(&want));
+        let top = want[0];
+        for (g, w) in got.iter().zip(&want).take(3) {
+            assert!((g - w).abs() <= 1e-14 * top, "{got:?} vs {want:?}");
+        }
+        // The null columns stop at the negligible size, far below any rank cut.
+        assert!(got[3] <= 10.0 * NEGLIGIBLE_COLUMN * a.norm(), "{got:?}");
+        assert!((v.transpose() * &v - DMatrix::identity(7, 7)).amax() < 1e-14);
+        // a V = U: the null columns of V are in the null space of a.
+        assert!((&a * &v - &u).amax() < 1e-14 * top);
+        for k in (0..7).filter(|&k| sigma[k] <= 1e-10 * top) {
+            assert!((&a * v.column(k)).norm() < 1e-13 * top);
+        }
+        assert_eq!(got.iter().filter(|s| **s > 1e-10 * top).count(), 3);
+    }
+
+    #[test]
+    fn eigen_into_agrees_on_a_scaled_matrix() {
+        // A D-scaled stiffness: entries of very different sizes.
+        let d = [1.0, 1.0, 1.0, 50.0, 50.0, 50.0];
+        let b = DMatrix::from_fn(6, 6, |r, c| ((r * 3 + c * 5) % 7) as f64 - 3.0 + r as f64);
+        let s = &b.transpose() * &b;
+        let a = DMatrix::from_fn(6, 6, |r, c| d[r] * s[(r, c)] * d[c]);
+        let (want, _) = symmetric_eigen(&a);
+        let (mut values, mut vectors) = (Vec::new(), DMatrix::zeros(0, 0));
+        symmetric_eigen_into(&a, &mut EigenWork::default(), &mut values, &mut vectors);
+        let top = want.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        for (g, w) in values.iter().zip(&want) {
+            assert!((g - w).abs() <= 1e-13 * top, "{values:?} vs {want:?}");
+        }
+        let residual = &a * &vectors
+            - &vectors * DMatrix::from_diagonal(&nalgebra::DVector::from_vec(values.clone()));
+        assert!(residual.amax() <= 1e-13 * top, "{residual}");
+    }
+
+    #[test]
     fn thin_q_is_nalgebras_q_bit_for_bit() {
         let a = DMatrix::from_fn(6, 4, |r, c| {
             ((r * 7 + c * 3) % 5) as f64 - 1.7 * c as f64 + 0.1 * r as f64
@@ -423,7 +513,9 @@ mod tests {
             &[2.0, 0.001, 0.01, 0.001, 2.005, 0.002, 0.01, 0.002, 0.0001],
         );
         let (values, vectors) = symmetric_eigen(&a);
-        let rec = &vectors * DMatrix::from_diagonal(&values.clone().into()) * vectors.transpose();
+        let rec = &vectors
+            * DMatrix::from_diagonal(&nalgebra::DVector::from_vec(values.clone()))
+            * vectors.transpose();
         let err = (rec - &a).amax();
         assert!(err < 4e-15, "reconstruction {err:e}");
         assert!(values.windows(2).all(|w| w[0] <= w[1]));

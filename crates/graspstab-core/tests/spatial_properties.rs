@@ -456,3 +456,29 @@ fn the_parts_of_why_add_up_to_the_margin() {
     let w = spatial::why::why(&example1(0.5), &Options::default()).unwrap();
     assert!(w.fingers.iter().any(|f| f.rolling.abs() > 0.0));
 }
+
+#[test]
+fn a_reused_evaluator_gives_what_a_fresh_one_gives() {
+    // Grasps of other sizes and contact laws in turn through one evaluator: no buffer of a
+    // previous grasp shows in the next result.
+    let mut pinch = example1(0.5);
+    pinch.fingers.truncate(2);
+    let grasps = [
+        ellipsoid_grasp(ContactModel::Rolling),
+        ellipsoid_grasp(ContactModel::Sliding),
+        example1(0.5),
+        ellipsoid_grasp(ContactModel::Rolling),
+        pinch,
+        ellipsoid_grasp(ContactModel::Sliding),
+    ];
+    let mut ev = SpatialEvaluator::new(Options::default());
+    for (i, g) in grasps.iter().enumerate() {
+        let fresh = spatial::analyse(g, &Options::default());
+        let reused = ev.evaluate(g).cloned();
+        assert_eq!(
+            format!("{reused:?}"),
+            format!("{fresh:?}"),
+            "grasp {i}: the reused evaluator differs"
+        );
+    }
+}
