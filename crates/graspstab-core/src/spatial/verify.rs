@@ -72,6 +72,8 @@
 //! // The exact energy's H next to the analysis's (N/m, entry by entry in `comparison`).
 //! assert!((v.exact.stiffness[(0, 0)] - v.analysis.stiffness[(0, 0)]).abs() < 1e-3);
 //! ```
+//!
+//! [`SpatialJoint::transform`]: crate::spatial::model::SpatialJoint::transform
 
 use nalgebra::{
     DMatrix, DVector, Matrix3, Matrix3x2, Matrix6, Point3, Rotation3, Vector2, Vector3, Vector6,
