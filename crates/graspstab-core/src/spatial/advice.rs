@@ -11,6 +11,7 @@
 //! | `gravity_magnitude` | `gravity` | \|g\| ≠ 0 outside [[`GRAVITY_RANGE`]] m/s² |
 //!
 //! ```
+//! # #[cfg(feature = "toml")] {
 //! use graspstab_core::analysis::Options;
 //! use graspstab_core::spatial::{advice::advise, analyse};
 //! let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/spatial/sphere-pinch.toml");
@@ -21,6 +22,7 @@
 //! file.grasp.gravity.z = -9800.0; // mm/s² typed as m/s²
 //! let codes: Vec<_> = advise(&file.grasp, &a).iter().map(|w| w.code).collect();
 //! assert_eq!(codes, ["gravity_magnitude"]); // the pinch needs little friction
+//! # }
 //! ```
 
 use super::model::SpatialGrasp;

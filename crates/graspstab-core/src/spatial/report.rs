@@ -205,6 +205,7 @@ impl SpatialReport {
     /// `SpatialGrasp.evaluate()`.
     ///
     /// ```
+    /// # #[cfg(feature = "toml")] {
     /// use graspstab_core::{analysis::Options, spatial::report::SpatialReport};
     /// let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/spatial/sphere-pinch.toml");
     /// let file = graspstab_core::file::spatial::load(std::path::Path::new(path)).unwrap();
@@ -212,6 +213,7 @@ impl SpatialReport {
     /// let why = report.why.unwrap();
     /// assert_eq!(why.margin, analysis.margin());
     /// assert!((why.total - why.margin).abs() <= 1e-9 * why.margin.abs());
+    /// # }
     /// ```
     pub fn analyse(
         grasp: &SpatialGrasp,
