@@ -18,15 +18,17 @@ pub(super) fn string(s: &str) -> String {
 }
 
 /// The angle to write for the rotation of `p`: of the few floats next to `atan2` (or next
-/// to it ± 2π, for angles given outside (−π, π]), one whose `(cos, sin)` is exactly the
-/// stored rotation, so that reading the file back gives the same pose bit for bit (there
-/// nearly always is one; otherwise `atan2` itself).
+/// to it ± k·2π, k ≤ 4, for angles given outside (−π, π]: a `set` of −9.44 rad is
+/// atan2 − 2·2π), one whose `(cos, sin)` is exactly the stored rotation, so that reading
+/// the file back gives the same pose bit for bit (there nearly always is one; otherwise
+/// `atan2` itself).
 fn exact_angle(p: &Pose) -> f64 {
     let c = p.unit_complex();
     let (re, im) = (c.re, c.im);
     let a = p.angle();
     let tau = std::f64::consts::TAU;
-    for start in [a, a - tau, a + tau] {
+    let turns = [0.0, -1.0, 1.0, -2.0, 2.0, -3.0, 3.0, -4.0, 4.0];
+    for start in turns.map(|k| a + k * tau) {
         let (mut up, mut down) = (start, start);
         for _ in 0..8 {
             for x in [up, down] {
