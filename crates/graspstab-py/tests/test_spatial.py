@@ -31,10 +31,11 @@ def cli_json(*args: str) -> dict:
     return json.loads(out.stdout)
 
 
-def test_there_are_four_spatial_examples() -> None:
+def test_there_are_five_spatial_examples() -> None:
     assert [p.name for p in SPATIAL] == [
         "cylinder-sliding.toml",
         "ellipsoid-three-finger.toml",
+        "sphere-pinch-vertical.toml",
         "sphere-pinch.toml",
         "yamada-example-1.toml",
     ]
