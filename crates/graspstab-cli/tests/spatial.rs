@@ -62,15 +62,32 @@ fn reason_codes(r: &Value) -> Vec<String> {
         .collect()
 }
 
+/// The shipped format 2 examples (`examples/spatial/`).
+const SPATIAL_EXAMPLES: [&str; 5] = [
+    "sphere-pinch.toml",
+    "sphere-pinch-vertical.toml",
+    "ellipsoid-three-finger.toml",
+    "cylinder-sliding.toml",
+    "yamada-example-1.toml",
+];
+
+#[test]
+fn every_spatial_example_verifies_against_the_exact_energy() {
+    // Example 1 embedded included: its planar fingers block z and θ_y, and the verifier
+    // bends the rays they cannot follow straight.
+    for name in SPATIAL_EXAMPLES {
+        graspstab()
+            .args(["verify", &spatial(name)])
+            .assert()
+            .success()
+            .stdout(predicate::str::contains("within 1e-5: agree"))
+            .stderr(predicate::str::is_empty());
+    }
+}
+
 #[test]
 fn eval_prints_the_contract_keys_with_their_sizes_for_every_example() {
-    for name in [
-        "sphere-pinch.toml",
-        "sphere-pinch-vertical.toml",
-        "ellipsoid-three-finger.toml",
-        "cylinder-sliding.toml",
-        "yamada-example-1.toml",
-    ] {
+    for name in SPATIAL_EXAMPLES {
         let r = json_of(&["eval", &spatial(name)]);
         assert_eq!(r["format"], 2, "{name}");
         assert!(r["chart"]
@@ -489,13 +506,7 @@ fn embed_then_eval_gives_the_planar_eval_in_the_planar_block_within_1e_12() {
 #[test]
 fn the_readme_shows_each_spatial_examples_check_output_as_it_is() {
     let readme = std::fs::read_to_string(repo_root().join("README.md")).unwrap();
-    for name in [
-        "sphere-pinch.toml",
-        "sphere-pinch-vertical.toml",
-        "ellipsoid-three-finger.toml",
-        "cylinder-sliding.toml",
-        "yamada-example-1.toml",
-    ] {
+    for name in SPATIAL_EXAMPLES {
         let marker = format!("`graspstab check examples/spatial/{name}` ends with:");
         let after = readme
             .split_once(&marker)

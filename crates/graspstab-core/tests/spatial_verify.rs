@@ -339,14 +339,6 @@ fn the_spatial_examples_verify() {
         let file = graspstab_core::file::spatial::load(&path).unwrap();
         let name = path.file_name().unwrap().to_string_lossy().into_owned();
         let v = verify(&file.grasp, &VerifyOptions::default());
-        if name == "yamada-example-1.toml" {
-            // Planar fingers in 3-D: z, θ_y are blocked, and the fingers' in-plane free
-            // rolling combined with the spin θ_x is not traversable at second order, so
-            // rays cannot measure it: a clear refusal, not a number.
-            let e = v.unwrap_err().to_string();
-            assert!(e.contains("not traversable"), "{e}");
-            continue;
-        }
         let v = v.unwrap_or_else(|e| panic!("{name}: {e}"));
         eprintln!(
             "{name}: {:.2e} at {} (estimate {:.1e})",
@@ -422,4 +414,35 @@ fn a_near_singular_finger_is_refused_not_answered() {
         text.contains("finger 'f1'") && text.contains("did not converge"),
         "{text}"
     );
+}
+
+#[test]
+fn planar_fingers_in_space_verify_along_bent_rays() {
+    // Example 1 embedded: planar rolling fingers block z and θ_y, and their free in-plane
+    // rolling combined with the spin θ_x about the contact line leaves the rolling
+    // constraints at second order, so the verifier bends those rays within the blocked
+    // directions. With gravity tilted out of the plane, the fingers carry the weight's z
+    // part by tangential forces across the plane (G_k ≠ 0 along the bend), which the
+    // energy samples must be corrected for.
+    let path = repo_root().join("examples/spatial/yamada-example-1.toml");
+    let plane = graspstab_core::file::spatial::load(&path).unwrap().grasp;
+    let mut tilted = plane.clone();
+    tilted.gravity = Vector3::new(0.0, -9.8, -3.0);
+    balance(&mut tilted, 10.0).unwrap();
+    let fz = tilted.fingers[0].contact.force.z;
+    assert!(fz.abs() > 0.5, "{:?}", tilted.fingers[0].contact.force);
+    eprintln!("tilted gravity: f_z = {fz:.4} N per finger");
+    for (name, g) in [("in plane", &plane), ("tilted gravity", &tilted)] {
+        let v = verify(g, &VerifyOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        eprintln!(
+            "{name}: {:.2e} at {} (estimate {:.1e}), feasible {} of 6",
+            v.comparison.largest_relative_diff,
+            v.comparison.largest_relative_diff_entry,
+            v.exact.stiffness_error_estimate,
+            v.exact.feasible_basis.ncols()
+        );
+        assert_eq!(v.exact.feasible_basis.ncols(), 4, "{name}");
+        assert!(v.agrees, "{name}: {}", v.comparison);
+        assert!(v.comparison.largest_relative_diff < 1e-7, "{name}");
+    }
 }

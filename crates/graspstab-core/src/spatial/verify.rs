@@ -30,14 +30,22 @@
 //!   motion (ker Y) is a parameter η of the path; the energy's second derivative along
 //!   the ray is a quadratic in η, sampled, and its stationary value is kept (the free
 //!   motion minimises the energy: the Schur complement of (1.8)). With n < 3 some object
-//!   directions cannot be followed (blocked, §5.7): the verifier computes the feasible
-//!   subspace itself and compares only there.
+//!   directions cannot be followed (blocked, §5.7), and a planar finger in space blocks
+//!   directions whatever its n: the verifier computes the feasible subspace itself and
+//!   compares only there. A straight ray in that subspace may still leave it at second
+//!   order (Example 1 embedded: the spin about the contact line combined with a finger's
+//!   free in-plane rolling moves the contact off the line, where the spin slides it across
+//!   the plane). Such a finger's ray is bent within the directions it blocks,
+//!   ε(t) = t·d + B z(t) with z(0) = ż(0) = 0 solved together with ẏ, and the energy
+//!   samples are corrected by G_k·B z(t), G_k being the finger's wrench from its contact
+//!   force: along an admissible path ë(0) = dᵀH_k d + G_k·ε̈(0).
 //! * **Derivatives**: along each ray the second central difference of the energy
 //!   `(e(h) − 2e(0) + e(−h))/h²` over halving steps h, extrapolated by Richardson (the
 //!   planar verifier's tableau), gives dᵀH d; H follows by polarisation from rays along
 //!   the basis vectors f_i and f_i + f_j; G from the first differences. Only the path's
-//!   initial velocity enters the second derivative of the energy (§1.6, §5.2), so straight
-//!   rays in the chart measure H although rolling is nonholonomic.
+//!   initial velocity enters the second derivative of the energy (§1.6, §5.2), up to
+//!   G·ε̈(0), so straight (or corrected bent) rays in the chart measure H although rolling
+//!   is nonholonomic.
 //! * **Comparison** ([`comparison_of`], what `graspstab verify` prints for a format-2
 //!   file): the D-scaled stiffness D H D (D = diag(1, 1, 1, 1/L, 1/L, 1/L), the verdict's
 //!   matrix, N/m throughout) in the feasible basis, entry by entry relative to its largest
@@ -615,6 +623,12 @@ struct FingerCase<'a> {
     torque_scale: f64,
     /// The rank of the rolling constraint Jacobian Y at ε = 0 (5 unless blocked).
     rank: usize,
+    /// G_k from the contact force (finger statics, chart units at ε = 0): the energy's
+    /// first derivative along any admissible object motion, blocked directions included.
+    wrench: Vector6<f64>,
+    /// The object directions this rolling finger blocks (chart units, 6×r, r = 5 − rank),
+    /// along which a ray is bent so that the finger can follow it (see [`finger_ray`]).
+    blocked: Option<DMatrix<f64>>,
 }
 
 impl<'a> FingerCase<'a> {
@@ -643,6 +657,12 @@ impl<'a> FingerCase<'a> {
             .amax()
             .max(finger.contact.force.norm() * reach)
             .max(1e-300);
+        // dU_k/dt = ∇U_k·q̇ = f_w·J q̇ = f_w·(v + ω × (x_c − o)), v = R ẋ, ω = R θ̇ at ε = 0.
+        let rbo = grasp.object.pose.rotation.to_rotation_matrix().into_inner();
+        let arm = xc - grasp.object.pose.translation.vector;
+        let force = rbo.transpose() * f_w;
+        let moment = rbo.transpose() * arm.cross(&f_w);
+        let wrench = Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z);
         FingerCase {
             grasp,
             finger,
@@ -655,6 +675,8 @@ impl<'a> FingerCase<'a> {
             reach,
             torque_scale,
             rank: 5,
+            wrench,
+            blocked: None,
         }
     }
 
@@ -857,15 +879,28 @@ impl<'a> FingerCase<'a> {
         (a, b, c)
     }
 
-    /// Pseudo-inverse solve of Y with column equilibration; returns (ẏ, Y⁺Y projector's
-    /// complement applied to `free`, condition number, relative residual).
+    /// Pseudo-inverse solve of Y with column equilibration; returns (ẏ, condition number,
+    /// relative residual). `free` adds the free motion `(I − Y⁺Y) N₀ η`; `bend` (5×r: the
+    /// constraint rates of the finger's blocked object directions, columns of b) adds r
+    /// unknowns w, the object's rate along those directions, so that the system reads
+    /// `[Y  −bend] (ẏ, w) = b` and ẏ comes back followed by w.
     fn rolling_velocity(
         &self,
         y: &DVector<f64>,
         m: &ObjectMotion,
         free: Option<(&DMatrix<f64>, &DVector<f64>)>,
+        bend: Option<&DMatrix<f64>>,
     ) -> (DVector<f64>, f64, f64) {
-        let (a, b, _) = self.rolling_system(y, m);
+        let (y_mat, b, _) = self.rolling_system(y, m);
+        let (a, extra) = match bend {
+            None => (y_mat, 0),
+            Some(e) => {
+                let mut a = DMatrix::zeros(5, y_mat.ncols() + e.ncols());
+                a.columns_mut(0, y_mat.ncols()).copy_from(&y_mat);
+                a.columns_mut(y_mat.ncols(), e.ncols()).copy_from(&(-e));
+                (a, e.ncols())
+            }
+        };
         let cols = a.ncols();
         let (scaled, norms) = equilibrated(&a);
         let svd = scaled.clone().svd(true, true);
@@ -873,8 +908,11 @@ impl<'a> FingerCase<'a> {
         sv.sort_by(|x, y| y.total_cmp(x));
         let smax = sv.first().copied().unwrap_or(0.0);
         // The rank found at ε = 0 (structural: blocked directions keep it), its smallest
-        // singular value the conditioning.
-        let kept = sv.get(self.rank.max(1) - 1).copied().unwrap_or(0.0);
+        // singular value the conditioning; each bend column adds one.
+        let kept = sv
+            .get((self.rank + extra).max(1) - 1)
+            .copied()
+            .unwrap_or(0.0);
         let cond = if kept > 0.0 {
             smax / kept
         } else {
@@ -890,14 +928,54 @@ impl<'a> FingerCase<'a> {
         let residual = (&scaled * &z - &b).norm() / speed.max(1e-300);
         let mut v = z.component_div(&norms);
         if let Some((n0, eta)) = free {
-            // N(t) = (I − Y⁺Y) N₀ in the equilibrated coordinates.
-            let k = n0 * eta;
+            // N(t) = (I − A⁺A) N₀ in the equilibrated coordinates (N₀ moves the finger only).
+            let mut k = DVector::zeros(cols);
+            k.rows_mut(0, n0.nrows()).copy_from(&(n0 * eta));
             let Ok(p) = svd.solve(&(&scaled * &k), tol) else {
                 return (DVector::zeros(cols), f64::INFINITY, f64::INFINITY);
             };
             v += (k - p).component_div(&norms);
         }
         (v, cond, residual)
+    }
+
+    /// The object directions the finger blocks at the initial state y₀ (chart units, 6×r):
+    /// the rates ε̇ whose constraint rates B ε̇ leave the range of Y, r = 5 − rank(Y). None
+    /// when Y has full row rank.
+    fn blocked_directions(
+        &self,
+        y0: &DVector<f64>,
+        grasp: &SpatialGrasp,
+        sigma: &Vector6<f64>,
+    ) -> Option<DMatrix<f64>> {
+        if self.rank >= 5 {
+            return None;
+        }
+        let m0 = ObjectMotion::along(grasp, &Vector6::zeros(), &Vector6::zeros());
+        let (a, _, _) = self.rolling_system(y0, &m0);
+        let svd = equilibrated(&a).0.svd(true, false);
+        let u = svd.u?;
+        let smax = svd.singular_values.max();
+        // The left null space of Y: the columns of U beyond its rank.
+        let null: Vec<usize> = (0..svd.singular_values.len())
+            .filter(|&i| svd.singular_values[i] <= RANK_TOLERANCE * smax)
+            .chain(svd.singular_values.len()..5)
+            .collect();
+        // M = U₀ᵀ B Σ (scaled rates); its row space is what the finger blocks.
+        let b = rate_matrix(self, y0, grasp, sigma);
+        let mrows = DMatrix::from_fn(null.len(), 6, |r, c| u.column(null[r]).dot(&b.column(c)));
+        let msvd = mrows.svd(false, true);
+        let vt = msvd.v_t?;
+        let top = msvd.singular_values.max();
+        let keep: Vec<usize> = (0..msvd.singular_values.len())
+            .filter(|&i| msvd.singular_values[i] > 1e-8 * top.max(1e-300))
+            .collect();
+        if keep.is_empty() {
+            return None;
+        }
+        Some(DMatrix::from_fn(6, keep.len(), |r, c| {
+            vt[(keep[c], r)] * sigma[r]
+        }))
     }
 
     /// Newton (minimum norm) on the closure at ε = 0: the consistent initial state.
@@ -1021,12 +1099,40 @@ fn finger_ray(
     }
     let kin0 = kinematics(case.finger, &start.as_slice()[..n]);
     out.zero = case.energy(&start.as_slice()[..n], &kin0);
+    // A finger that blocks object directions (a planar finger in space) may not follow the
+    // straight ray beyond first order: its free rolling combined with the ray can leave the
+    // range of Y at O(t). The ray is then bent within the blocked directions B: ε(t) =
+    // t·dir + t²·curve + B z(t), ż = w solved with ẏ, z(0) = ż(0) = 0. Along this admissible
+    // path with the same initial velocity ë(0) = dᵀH_k d + G_k·B z̈(0) (§1.6, §5.2), so
+    // G_k·B z(t) = ½t² G_k·B z̈(0) + O(t³) is subtracted from the energy samples.
+    let bend = case.blocked.as_ref();
+    let r = bend.map_or(0, |b| b.ncols());
+    let pose = |t: f64, y: &DVector<f64>| -> Vector6<f64> {
+        let mut eps = dir * t + curve * (t * t);
+        if let Some(b) = bend {
+            eps += b * y.rows(n + 2, r);
+        }
+        eps
+    };
     let smallest = steps.last().copied().unwrap_or(opts.step);
     let delta = smallest / opts.ode_substeps as f64;
     let rhs = |t: f64, y: &DVector<f64>, health: &mut Health| -> Result<DVector<f64>> {
-        let (eps, rate) = at(t);
+        let eps = pose(t, y);
+        let rate = dir + curve * (2.0 * t);
         let m = ObjectMotion::along(grasp, &eps, &rate);
-        let (v, cond, residual) = case.rolling_velocity(y, &m, free);
+        let columns = bend.map(|b| {
+            let mut e = DMatrix::zeros(5, r);
+            for j in 0..r {
+                let mj = ObjectMotion::along(
+                    grasp,
+                    &eps,
+                    &Vector6::from_iterator(b.column(j).iter().copied()),
+                );
+                e.set_column(j, &case.rolling_system(y, &mj).1);
+            }
+            e
+        });
+        let (v, cond, residual) = case.rolling_velocity(y, &m, free, columns.as_ref());
         health.condition = nan_max(health.condition, cond);
         if !(cond <= opts.max_condition) {
             return Err(case.err(format!(
@@ -1047,8 +1153,10 @@ fn finger_ray(
         }
         Ok(v)
     };
+    let mut initial = DVector::zeros(n + 2 + r);
+    initial.rows_mut(0, n + 2).copy_from(&start.rows(0, n + 2));
     for sign in [1.0, -1.0] {
-        let mut y = start.clone();
+        let mut y = initial.clone();
         let mut t = 0.0;
         let dt = sign * delta;
         for (i, h) in steps.iter().enumerate().rev() {
@@ -1064,8 +1172,8 @@ fn finger_ray(
             }
             let q = &y.as_slice()[..n];
             let kin = kinematics(case.finger, q);
-            let (eps, rate) = at(t);
-            let m = ObjectMotion::along(grasp, &eps, &rate);
+            let eps = pose(t, &y);
+            let m = ObjectMotion::along(grasp, &eps, &(dir + curve * (2.0 * t)));
             let sp = case.surface.at(&Vector2::new(y[n], y[n + 1]));
             let c = case.closure(&kin, &sp, &m).norm();
             health.closure = nan_max(health.closure, c);
@@ -1075,7 +1183,8 @@ fn finger_ray(
                     eps.as_slice()
                 )));
             }
-            let e = case.energy(q, &kin);
+            let bent = eps - dir * t - curve * (t * t);
+            let e = case.energy(q, &kin) - bend_correction(case, &bent);
             if sign > 0.0 {
                 out.plus[i] = e;
             } else {
@@ -1084,6 +1193,15 @@ fn finger_ray(
         }
     }
     Ok(out)
+}
+
+/// G_k·(ε(t) − t·dir − t²·curve): the first-order energy of the bend (see [`finger_ray`]).
+fn bend_correction(case: &FingerCase<'_>, bent: &Vector6<f64>) -> f64 {
+    #[cfg(test)]
+    if tests::UNCORRECTED_BENDS.with(|c| c.get()) {
+        return 0.0;
+    }
+    case.wrench.dot(bent)
 }
 
 /// The second and first derivatives along a ray by Richardson: ((d²e, err), (de, err)).
@@ -1115,6 +1233,24 @@ fn object_energy(grasp: &SpatialGrasp, eps: &Vector6<f64>) -> f64 {
     -o.mass * grasp.gravity.dot(&(rbo * moved))
 }
 
+/// B Σ: the constraint rates b of a rolling finger at the state y at ε = 0 per unit scaled
+/// object rate (b is linear in the rate), 5×6.
+fn rate_matrix(
+    case: &FingerCase<'_>,
+    y: &DVector<f64>,
+    grasp: &SpatialGrasp,
+    sigma: &Vector6<f64>,
+) -> DMatrix<f64> {
+    let mut b = DMatrix::zeros(5, 6);
+    for c in 0..6 {
+        let mut rate = Vector6::zeros();
+        rate[c] = sigma[c];
+        let m = ObjectMotion::along(grasp, &Vector6::zeros(), &rate);
+        b.set_column(c, &case.rolling_system(y, &m).1);
+    }
+    b
+}
+
 /// The feasible subspace: d (scaled) with (I − Y Y⁺) B d = 0 for every rolling finger.
 fn feasible_basis(
     grasp: &SpatialGrasp,
@@ -1129,13 +1265,7 @@ fn feasible_basis(
         }
         let m0 = ObjectMotion::along(grasp, &Vector6::zeros(), &Vector6::zeros());
         let (a, _, _) = case.rolling_system(y0, &m0);
-        // B: b is linear in the rate.
-        let b = DMatrix::from_fn(5, 6, |r, c| {
-            let mut rate = Vector6::zeros();
-            rate[c] = sigma[c];
-            let m = ObjectMotion::along(grasp, &Vector6::zeros(), &rate);
-            case.rolling_system(y0, &m).1[r]
-        });
+        let b = rate_matrix(case, y0, grasp, sigma);
         let svd = equilibrated(&a).0.svd(true, false);
         let u = svd.u.unwrap_or_else(|| DMatrix::identity(5, 5));
         let smax = svd.singular_values.max();
@@ -1207,7 +1337,9 @@ pub fn energy_derivatives_along(
     let steps: Vec<f64> = (0..options.levels.clamp(2, 12))
         .map(|i| options.step / f64::from(1u32 << i))
         .collect();
-    let (cases, starts) = prepare(grasp, options)?;
+    let length = grasp.length.unwrap_or_else(|| default_length(grasp));
+    let sigma = Vector6::new(length, length, length, 1.0, 1.0, 1.0);
+    let (cases, starts) = prepare(grasp, options, &sigma)?;
     let mut health = Health::default();
     let mut total = RayEnergies {
         zero: 0.0,
@@ -1242,6 +1374,7 @@ pub fn energy_derivatives_along(
 fn prepare<'a>(
     grasp: &'a SpatialGrasp,
     opts: &VerifyOptions,
+    sigma: &Vector6<f64>,
 ) -> Result<(Vec<FingerCase<'a>>, Vec<DVector<f64>>)> {
     let mut cases: Vec<FingerCase<'_>> = grasp
         .fingers
@@ -1254,6 +1387,7 @@ fn prepare<'a>(
             let y0 = case.initial_rolling_state(grasp, opts)?;
             let m = ObjectMotion::along(grasp, &Vector6::zeros(), &Vector6::zeros());
             case.rank = rank_of(&equilibrated(&case.rolling_system(&y0, &m).0).0);
+            case.blocked = case.blocked_directions(&y0, grasp, sigma);
             y0
         } else {
             let mut u = DVector::zeros(case.n() + 3);
@@ -1330,7 +1464,7 @@ fn exact_at_step(grasp: &SpatialGrasp, opts: &VerifyOptions, length: f64) -> Res
     let steps: Vec<f64> = (0..opts.levels)
         .map(|i| opts.step / f64::from(1u32 << i))
         .collect();
-    let (cases, starts) = prepare(grasp, opts)?;
+    let (cases, starts) = prepare(grasp, opts, &sigma)?;
     let basis = feasible_basis(grasp, &cases, &starts, &sigma);
     let p = basis.ncols();
     let free: Vec<Option<DMatrix<f64>>> = cases
@@ -1542,6 +1676,65 @@ fn stationary_over_free_motion(
 mod tests {
     use super::super::model::SolidShape;
     use super::*;
+
+    thread_local! {
+        /// Leaves the bent rays' energy samples uncorrected (to show the correction is
+        /// needed).
+        pub(super) static UNCORRECTED_BENDS: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    }
+
+    /// Example 1 embedded with gravity [0, −9.8, −3] m/s², balanced with a 10 N grip.
+    fn tilted_example_1() -> SpatialGrasp {
+        let planar = crate::examples::yamada_example(1, 0.5).unwrap();
+        let mut g = super::super::embed::embed(&planar, None).unwrap();
+        g.gravity = Vector3::new(0.0, -9.8, -3.0);
+        super::super::forces::balance(&mut g, 10.0).unwrap();
+        g
+    }
+
+    #[test]
+    fn bent_rays_need_the_wrench_correction() {
+        // Example 1 embedded (planar rolling fingers: z and θ_y blocked), gravity tilted out
+        // of the plane so that the contacts carry tangential forces across it: G_k has
+        // components along the bends.
+        let g = tilted_example_1();
+        let analysis = super::super::analyse(&g, &crate::analysis::Options::default()).unwrap();
+        let opts = VerifyOptions::default();
+        let corrected = comparison_of(&g, &analysis, &exact(&g, &opts).unwrap()).unwrap();
+        UNCORRECTED_BENDS.with(|c| c.set(true));
+        let uncorrected = exact(&g, &opts);
+        UNCORRECTED_BENDS.with(|c| c.set(false));
+        let uncorrected = comparison_of(&g, &analysis, &uncorrected.unwrap()).unwrap();
+        assert!(
+            corrected.largest_relative_diff < 1e-8,
+            "{}",
+            corrected.largest_relative_diff
+        );
+        assert!(
+            uncorrected.largest_relative_diff > 1e-3,
+            "{}",
+            uncorrected.largest_relative_diff
+        );
+    }
+
+    #[test]
+    fn the_force_wrench_is_the_measured_first_derivative() {
+        // G_k from the contact force (used along bends) against the energy's measured first
+        // derivative along the feasible directions.
+        let g = tilted_example_1();
+        let e = exact(&g, &VerifyOptions::default()).unwrap();
+        let f = &e.feasible_basis;
+        let sigma = Vector6::new(e.length, e.length, e.length, 1.0, 1.0, 1.0);
+        for (finger, measured) in g.fingers.iter().zip(&e.fingers) {
+            let case = FingerCase::new(&g, finger);
+            // Compare along each feasible (scaled) direction: Gᵀ Σ f.
+            for c in 0..f.ncols() {
+                let d = Vector6::from_iterator(f.column(c).iter().copied()).component_mul(&sigma);
+                let (a, b) = (case.wrench.dot(&d), measured.wrench.dot(&d));
+                assert!((a - b).abs() < 1e-8 * case.wrench.norm(), "{a} {b}");
+            }
+        }
+    }
 
     #[test]
     fn surface_charts_have_their_derivatives() {
