@@ -381,18 +381,26 @@ fn rolling_term_case(g: &SpatialGrasp) -> (f64, f64) {
 
 #[test]
 fn without_the_rolling_term_the_analysis_fails_the_comparison() {
-    // Example 1 embedded (with an odd joint per finger, so nothing is blocked): the term
-    // moves H_xx from 434.5 to 365.5 N/m; the verifier finds 365.5.
-    let g = example1_with_odd_joints();
-    let e = exact(&g, &VerifyOptions::default()).unwrap();
-    assert!(
-        (e.stiffness[(0, 0)] - 365.52247).abs() < 1e-3,
-        "{}",
-        e.stiffness[(0, 0)]
-    );
-    let (with, without) = rolling_term_case(&g);
-    eprintln!("Example 1 embedded: with {with:.2e}, without the rolling term {without:.2e}");
-    assert!(with < 1e-8 && without > 1e-2, "{with} {without}");
+    // Example 1 embedded, as `graspstab embed` writes it (planar fingers: z and θ_y
+    // blocked) and with an odd joint per finger (nothing blocked): the term moves H_xx
+    // from 434.5 to 365.5 N/m; the verifier finds 365.5 in both.
+    let plain = embed(&yamada_example(1, 0.5).unwrap(), None, None).unwrap();
+    for (name, g) in [
+        ("", plain),
+        (" with odd joints", example1_with_odd_joints()),
+    ] {
+        let e = exact(&g, &VerifyOptions::default()).unwrap();
+        assert!(
+            (e.stiffness[(0, 0)] - 365.52247).abs() < 1e-3,
+            "{name}: {}",
+            e.stiffness[(0, 0)]
+        );
+        let (with, without) = rolling_term_case(&g);
+        eprintln!(
+            "Example 1 embedded{name}: with {with:.2e}, without the rolling term {without:.2e}"
+        );
+        assert!(with < 1e-8 && without > 1e-2, "{with} {without}");
+    }
     // A three-finger grasp of an ellipsoid by rolling fingers with skewed axes.
     let (with, without) = rolling_term_case(&ellipsoid_grasp(ContactModel::Rolling));
     eprintln!("ellipsoid, three fingers: with {with:.2e}, without {without:.2e}");
