@@ -51,7 +51,7 @@ if ! command -v cargo-fuzz > /dev/null; then
     cargo install cargo-fuzz --locked
 fi
 
-ALL=(grasp_file constant_force_file structured cli_specs)
+ALL=(grasp_file spatial_file constant_force_file structured cli_specs)
 if [ $# -gt 0 ]; then TARGETS=("$@"); else TARGETS=("${ALL[@]}"); fi
 
 # FUZZ_JOBS fuzzers per target at once, on one corpus directory (each reloads what the

@@ -6,7 +6,9 @@
 //! Oracles: no panic; an `Ok` result is finite everywhere (report JSON, SVG text);
 //! `Evaluator` (reused across inputs) equals `analyse`; a file that parses writes back
 //! (`GraspFile::to_toml`) to a file that parses to the same grasp; a `--vary` spec that
-//! parses prints back to itself and its values stay inside its interval.
+//! parses prints back to itself and its values stay inside its interval. Format 2
+//! (spatial) files the same way: written back (`SpatialGraspFile::to_toml`) to the same
+//! grasp, `spatial::analyse` equal to a reused `SpatialEvaluator`, the report finite.
 
 use std::cell::RefCell;
 use std::collections::HashSet;
@@ -17,6 +19,8 @@ use graspstab_core::constant_force::{analyse_toml, is_constant_force_text};
 use graspstab_core::draw::{grasp_svg, DrawOptions};
 use graspstab_core::file::parse_str;
 use graspstab_core::report::{non_finite, GraspReport};
+use graspstab_core::spatial::report::SpatialReport;
+use graspstab_core::spatial::{SpatialAnalysis, SpatialEvaluator, SpatialGrasp};
 use graspstab_core::{analyse, Evaluator, Grasp, GraspAnalysis, Options};
 
 /// Every finding is a message naming the oracle that failed.
@@ -58,6 +62,9 @@ thread_local! {
     /// One evaluator for the whole run, so its buffers sized for one input meet the next
     /// (what a planner calling it in a loop does).
     static EVALUATOR: RefCell<Evaluator> = RefCell::new(Evaluator::new(Options::default()));
+    /// The same for spatial grasps.
+    static SPATIAL_EVALUATOR: RefCell<SpatialEvaluator> =
+        RefCell::new(SpatialEvaluator::new(Options::default()));
     /// The grasps whose drawing passed ([`report_and_draw`]), as their `Debug` text (every
     /// number in round-trip form: equal text, equal grasp).
     static DRAWN: RefCell<HashSet<String>> = RefCell::new(HashSet::new());
@@ -257,6 +264,55 @@ pub fn constant_force_file(data: &[u8]) -> Finding {
     let Ok(report) = analyse_toml(text, "fuzz.toml") else {
         return Ok(());
     };
+    finite(&report, "report")?;
+    serde_json::to_string(&report).map_err(|e| format!("report JSON: {e}"))?;
+    Ok(())
+}
+
+/// The spatial report of `analysis` as JSON (equal text, equal bits).
+fn spatial_results(grasp: &SpatialGrasp, analysis: &SpatialAnalysis) -> String {
+    let report = SpatialReport::new(grasp, analysis);
+    serde_json::to_string(&report).unwrap_or_else(|e| format!("report JSON: {e}"))
+}
+
+/// Target `spatial_file`: bytes → format 2 grasp file → written back
+/// (`SpatialGraspFile::to_toml`) → read again → `spatial::analyse` and a reused
+/// `SpatialEvaluator` → the report with the margin's breakdown (`SpatialReport::analyse`)
+/// → JSON. Oracles: the written file reads back to the same grasp and forces mode; the
+/// two analyses both fail or agree bit for bit; every number of an `Ok` report is finite.
+pub fn spatial_file(data: &[u8]) -> Finding {
+    use graspstab_core::file::spatial::parse_str as parse_spatial;
+    let Ok(text) = std::str::from_utf8(data) else {
+        return Ok(());
+    };
+    let Ok(file) = parse_spatial(text, "fuzz.toml") else {
+        return Ok(());
+    };
+    let written = file.to_toml();
+    let again = parse_spatial(&written, "copy.toml")
+        .map_err(|e| format!("the written spatial file does not parse: {e}\n{written}"))?;
+    if again.grasp != file.grasp || again.forces != file.forces {
+        return Err(format!(
+            "the written spatial file parses to another grasp:\n{:?}\n{:?}\n{written}",
+            file.grasp, again.grasp
+        ));
+    }
+    let options = Options::default();
+    let fresh = graspstab_core::spatial::analyse(&file.grasp, &options);
+    let reused = SPATIAL_EVALUATOR.with(|e| {
+        e.borrow_mut()
+            .evaluate(&file.grasp)
+            .map(|a| spatial_results(&file.grasp, a))
+    });
+    match (fresh, reused) {
+        (Err(_), Err(_)) => return Ok(()),
+        (Ok(a), Ok(r)) if spatial_results(&file.grasp, &a) == r => {}
+        (Ok(_), Ok(_)) => return Err("the reused SpatialEvaluator differs from analyse".into()),
+        (Ok(_), Err(e)) => return Err(format!("SpatialEvaluator fails where analyse is Ok: {e}")),
+        (Err(e), Ok(_)) => return Err(format!("analyse fails where SpatialEvaluator is Ok: {e}")),
+    }
+    let (_, report) = SpatialReport::analyse(&file.grasp, &options)
+        .map_err(|e| format!("SpatialReport::analyse fails where analyse is Ok: {e}"))?;
     finite(&report, "report")?;
     serde_json::to_string(&report).map_err(|e| format!("report JSON: {e}"))?;
     Ok(())

@@ -68,6 +68,12 @@ fn grasp_file_inputs_pass_the_oracles() {
 }
 
 #[test]
+fn spatial_file_inputs_pass_the_oracles() {
+    let (_, corpus) = replay("spatial_file", oracles::spatial_file);
+    assert!(corpus >= 20, "the spatial_file corpus has {corpus} inputs");
+}
+
+#[test]
 fn constant_force_file_inputs_pass_the_oracles() {
     let (_, corpus) = replay("constant_force_file", oracles::constant_force_file);
     assert!(
