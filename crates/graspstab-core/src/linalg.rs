@@ -14,6 +14,16 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 /// Sweeps after which a Jacobi iteration gives up (it converges quadratically, in ~6-10).
 const MAX_SWEEPS: usize = 60;
 
+/// The Euclidean norm of `v` without overflow or underflow on the way: scaled by the
+/// largest magnitude first (`norm()` squares, so [1e300, 0, 0] gives inf). NaN stays NaN.
+pub(crate) fn norm_of(v: &[f64]) -> f64 {
+    let top = v.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+    if top == 0.0 || !top.is_finite() || v.iter().any(|x| x.is_nan()) {
+        return v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    }
+    top * v.iter().map(|x| (x / top) * (x / top)).sum::<f64>().sqrt()
+}
+
 /// Eigenvalues (ascending) and unit eigenvectors (columns, each signed so that its
 /// largest-magnitude component is positive) of the symmetric part of `a`, by cyclic Jacobi.
 pub(crate) fn symmetric_eigen(a: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {

@@ -4,6 +4,9 @@
 //! and reference vector whose tips are round or convex.
 
 mod file_support;
+mod support {
+    pub mod spatial;
+}
 
 use std::path::{Path, PathBuf};
 
@@ -13,17 +16,7 @@ use graspstab_core::file::{FileError, ForcesMode};
 use graspstab_core::model::Fingertip;
 use graspstab_core::spatial::SpatialGrasp;
 use nalgebra::Vector3;
-
-fn spatial_examples() -> Vec<PathBuf> {
-    let dir = repo_root().join("examples/spatial");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap()
-        .filter_map(|e| Some(e.ok()?.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    files.sort();
-    files
-}
+use support::spatial::spatial_example_files;
 
 fn text_of(name: &str) -> String {
     std::fs::read_to_string(repo_root().join("examples/spatial").join(name)).unwrap()
@@ -71,7 +64,7 @@ fn net_wrench(g: &SpatialGrasp) -> (Vector3<f64>, Vector3<f64>) {
 
 #[test]
 fn every_spatial_example_reads_balances_and_round_trips() {
-    let files = spatial_examples();
+    let files = spatial_example_files();
     assert!(files.len() >= 4, "{files:?}");
     for path in files {
         let file = graspstab_core::file::spatial::load(&path).unwrap();

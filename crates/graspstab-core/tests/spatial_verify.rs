@@ -21,7 +21,7 @@ use graspstab_core::spatial::{analyse, SpatialEvaluator, SpatialGrasp};
 use graspstab_core::{ContactModel, JointKind};
 use nalgebra::{DMatrix, Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use support::random::Rng;
-use support::spatial::{ellipsoid_grasp, embed, rotation_from, OddJoint};
+use support::spatial::{ellipsoid_grasp, embed, rotation_from, spatial_example_files, OddJoint};
 
 fn repo_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -321,19 +321,9 @@ fn random_spatial_grasps_verify() {
     assert!(drawn.prismatic > 0, "{drawn:?}");
 }
 
-fn example_files() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(repo_root().join("examples/spatial"))
-        .unwrap()
-        .filter_map(|e| Some(e.ok()?.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    files.sort();
-    files
-}
-
 #[test]
 fn the_spatial_examples_verify() {
-    let files = example_files();
+    let files = spatial_example_files();
     assert_eq!(files.len(), 5, "{files:?}");
     for path in files {
         let file = graspstab_core::file::spatial::load(&path).unwrap();

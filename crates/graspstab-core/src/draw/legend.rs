@@ -82,6 +82,7 @@ impl LegendEntry {
 
 /// Draws the rows from `origin` downwards in a column `width` pixels wide, one line per
 /// row, `1.65 font_size` apart, the texts `font_size - 2` px.
+#[cfg(feature = "plan")]
 pub(crate) fn draw_legend(
     c: &Canvas,
     origin: Px,

@@ -52,7 +52,9 @@ pub fn required_friction(force: [f64; 3]) -> Option<f64> {
 /// gravity, then finger by finger (joints, contact).
 pub fn advise(grasp: &SpatialGrasp, analysis: &SpatialAnalysis) -> Vec<Advice> {
     let mut out = Vec::new();
-    out.extend(gravity_advice(grasp.gravity.norm()));
+    out.extend(gravity_advice(crate::linalg::norm_of(
+        grasp.gravity.as_slice(),
+    )));
     for (k, finger) in grasp.fingers.iter().enumerate() {
         let who = format!("finger[{}] '{}'", k + 1, finger.name);
         let at = format!("finger[{}]", k + 1);

@@ -45,7 +45,7 @@ use super::se3::Frame;
 use super::surface::{nearest_point, ContactPatch};
 use crate::analysis::{Options, Terms};
 use crate::error::{GraspError, Result};
-use crate::linalg::EigenWork;
+use crate::linalg::{norm_of, EigenWork};
 use crate::model::ContactModel;
 
 /// The chart of the spatial stiffness, as the JSON report names it.
@@ -185,7 +185,16 @@ impl SpatialEvaluator {
             &mut self.reductions,
             &mut self.work,
             &mut self.analysis,
-        )?;
+        )
+        .map_err(|e| match e {
+            // A finger's overflow is found where the grasp is not known: name its input.
+            GraspError::Overflow {
+                quantity,
+                largest_key,
+                ..
+            } if largest_key.is_empty() => super::overflow::overflow_error(grasp, &quantity),
+            other => other,
+        })?;
         Ok(&self.analysis)
     }
 
@@ -388,8 +397,8 @@ pub fn validate(grasp: &SpatialGrasp) -> Result<()> {
             (Some(_), None) => {}
         }
         if f.contact.model == ContactModel::Sliding {
-            let t = Vector2::new(f.contact.force.y, f.contact.force.z).norm();
-            if t > 1e-9 * f.contact.force.norm().max(1e-300) {
+            let t = norm_of(&[f.contact.force.y, f.contact.force.z]);
+            if t > 1e-9 * norm_of(f.contact.force.as_slice()).max(1e-300) {
                 return Err(GraspError::SlidingTangentialForce {
                     finger: f.name.clone(),
                     tangential: t,
@@ -677,7 +686,7 @@ fn evaluate_models(
     {
         let c = &finger.contact;
         let normal = -c.force.x;
-        let tangential = Vector2::new(c.force.y, c.force.z).norm();
+        let tangential = norm_of(&[c.force.y, c.force.z]);
         let k = red.condition.nrows();
         fa.contact = c.model;
         fa.force = c.force;
@@ -760,18 +769,18 @@ fn evaluate_models(
     let force_scale = grasp
         .fingers
         .iter()
-        .fold(o.mass * grasp.gravity.norm(), |s, f| {
-            s + f.contact.force.norm()
+        .fold(o.mass * norm_of(grasp.gravity.as_slice()), |s, f| {
+            s + norm_of(f.contact.force.as_slice())
         })
         .max(1e-300);
     let lever = models
         .iter()
-        .map(|m| m.patch.point.norm())
-        .fold(o.com.norm(), f64::max)
+        .map(|m| norm_of(m.patch.point.as_slice()))
+        .fold(norm_of(o.com.as_slice()), f64::max)
         .max(1e-300);
     let tol = options.equilibrium_tolerance;
-    let equilibrium = Vector3::new(g[0], g[1], g[2]).norm() <= tol * force_scale
-        && Vector3::new(g[3], g[4], g[5]).norm() <= tol * force_scale * lever;
+    let equilibrium = norm_of(&[g[0], g[1], g[2]]) <= tol * force_scale
+        && norm_of(&[g[3], g[4], g[5]]) <= tol * force_scale * lever;
 
     // Neutral directions and their names; the strings of the last call are reused.
     let names = &mut work.names;
@@ -845,7 +854,7 @@ fn evaluate_models(
             });
         }
         if let Some(mu) = finger.contact.friction {
-            let t = Vector2::new(finger.contact.force.y, finger.contact.force.z).norm();
+            let t = norm_of(&[finger.contact.force.y, finger.contact.force.z]);
             if t > mu * (-fx) + normal_threshold {
                 reasons.push(SpatialReason::OutsideFrictionCone {
                     finger: k,

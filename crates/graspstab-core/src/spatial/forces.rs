@@ -249,6 +249,12 @@ fn remove_tangential(
         return Ok(());
     }
     let m = &t * p_i;
+    // nalgebra's SVD (in `pseudo_inverse`) does not return on a matrix holding NaN or inf.
+    if !m.iter().chain(tf.iter()).all(|v| v.is_finite()) {
+        return Err(GraspError::Invalid(
+            "the balancing forces are not finite (the grasp's coordinates overflow)".into(),
+        ));
+    }
     // T has unit rows and P_I is a projector: singular values far below 1 are round-off.
     let x = m
         .pseudo_inverse(1e-10 * p_i.norm().max(1.0))

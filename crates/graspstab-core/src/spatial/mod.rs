@@ -32,6 +32,7 @@ pub mod embed;
 pub(crate) mod finger;
 pub mod forces;
 pub mod model;
+mod overflow;
 #[cfg(feature = "serde")]
 pub mod report;
 pub mod result;

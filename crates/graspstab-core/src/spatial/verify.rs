@@ -84,7 +84,8 @@
 //! [`SpatialJoint::transform`]: crate::spatial::model::SpatialJoint::transform
 
 use nalgebra::{
-    DMatrix, DVector, Matrix3, Matrix3x2, Matrix6, Point3, Rotation3, Vector2, Vector3, Vector6,
+    DMatrix, DVector, Dyn, Matrix3, Matrix3x2, Matrix6, Point3, Rotation3, Vector2, Vector3,
+    Vector6,
 };
 
 use super::analysis::SpatialEvaluator;
@@ -903,7 +904,9 @@ impl<'a> FingerCase<'a> {
         };
         let cols = a.ncols();
         let (scaled, norms) = equilibrated(&a);
-        let svd = scaled.clone().svd(true, true);
+        let Some(svd) = svd_of(scaled.clone(), true, true) else {
+            return (DVector::zeros(cols), f64::INFINITY, f64::INFINITY);
+        };
         let mut sv: Vec<f64> = svd.singular_values.iter().copied().collect();
         sv.sort_by(|x, y| y.total_cmp(x));
         let smax = sv.first().copied().unwrap_or(0.0);
@@ -953,7 +956,7 @@ impl<'a> FingerCase<'a> {
         }
         let m0 = ObjectMotion::along(grasp, &Vector6::zeros(), &Vector6::zeros());
         let (a, _, _) = self.rolling_system(y0, &m0);
-        let svd = equilibrated(&a).0.svd(true, false);
+        let svd = svd_of(equilibrated(&a).0, true, false)?;
         let u = svd.u?;
         let smax = svd.singular_values.max();
         // The left null space of Y: the columns of U beyond its rank.
@@ -964,7 +967,7 @@ impl<'a> FingerCase<'a> {
         // M = U₀ᵀ B Σ (scaled rates); its row space is what the finger blocks.
         let b = rate_matrix(self, y0, grasp, sigma);
         let mrows = DMatrix::from_fn(null.len(), 6, |r, c| u.column(null[r]).dot(&b.column(c)));
-        let msvd = mrows.svd(false, true);
+        let msvd = svd_of(mrows, false, true)?;
         let vt = msvd.v_t?;
         let top = msvd.singular_values.max();
         let keep: Vec<usize> = (0..msvd.singular_values.len())
@@ -993,7 +996,7 @@ impl<'a> FingerCase<'a> {
                 return Ok(y);
             }
             let cy = a.rows(0, 3).into_owned();
-            let Ok(step) = cy.svd(true, true).solve(&c, 1e-14) else {
+            let Some(Ok(step)) = svd_of(cy, true, true).map(|d| d.solve(&c, 1e-14)) else {
                 break;
             };
             y -= step;
@@ -1003,21 +1006,23 @@ impl<'a> FingerCase<'a> {
 
     /// ker Y at the initial state in equilibrated coordinates (None when Y has full column
     /// rank), and Y's condition number; errors on a near-singular Y.
-    fn free_basis(&self, y0: &DVector<f64>, grasp: &SpatialGrasp) -> Option<DMatrix<f64>> {
+    fn free_basis(&self, y0: &DVector<f64>, grasp: &SpatialGrasp) -> Result<Option<DMatrix<f64>>> {
         let cols = self.n() + 2;
         if cols <= self.rank {
-            return None;
+            return Ok(None);
         }
         let m = ObjectMotion::along(grasp, &Vector6::zeros(), &Vector6::zeros());
         let (a, _, _) = self.rolling_system(y0, &m);
         let (scaled, _) = equilibrated(&a);
         // ker Y: the eigenvectors of YᵀY of its cols − rank smallest eigenvalues.
-        let eig = (scaled.transpose() * &scaled).symmetric_eigen();
+        let Some(eig) = symmetric_eigen_of(scaled.transpose() * &scaled) else {
+            return Err(self.err("the free motion at ε = 0 could not be computed (YᵀY not finite)"));
+        };
         let mut idx: Vec<usize> = (0..cols).collect();
         idx.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
-        Some(DMatrix::from_fn(cols, cols - self.rank, |r, c| {
+        Ok(Some(DMatrix::from_fn(cols, cols - self.rank, |r, c| {
             eig.eigenvectors[(r, idx[c])]
-        }))
+        })))
     }
 }
 
@@ -1034,11 +1039,34 @@ fn equilibrated(a: &DMatrix<f64>) -> (DMatrix<f64>, DVector<f64>) {
     (scaled, norms)
 }
 
-/// The number of singular values above `RANK_TOLERANCE` of the largest.
-fn rank_of(a: &DMatrix<f64>) -> usize {
-    let sv = a.singular_values();
+/// The number of singular values above `RANK_TOLERANCE` of the largest; None when the
+/// SVD fails ([`svd_of`]).
+fn rank_of(a: &DMatrix<f64>) -> Option<usize> {
+    let sv = svd_of(a.clone(), false, false)?.singular_values;
     let top = sv.max();
-    sv.iter().filter(|&&v| v > RANK_TOLERANCE * top).count()
+    Some(sv.iter().filter(|&&v| v > RANK_TOLERANCE * top).count())
+}
+
+/// Sweeps after which nalgebra's iterative decompositions give up (they converge in
+/// tens on these small matrices).
+const DECOMPOSITION_ITERATIONS: usize = 10_000;
+
+/// nalgebra's SVD, bounded: None for a matrix holding NaN or infinity, or when it does
+/// not converge (its plain `svd` iterates forever on such a matrix, e.g. a grasp at
+/// 1e300 m whose products overflow).
+fn svd_of(m: DMatrix<f64>, u: bool, v: bool) -> Option<nalgebra::SVD<f64, Dyn, Dyn>> {
+    if !m.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    m.try_svd(u, v, f64::EPSILON, DECOMPOSITION_ITERATIONS)
+}
+
+/// nalgebra's symmetric eigen-decomposition, bounded as [`svd_of`].
+fn symmetric_eigen_of(m: DMatrix<f64>) -> Option<nalgebra::SymmetricEigen<f64, Dyn>> {
+    if !m.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    m.try_symmetric_eigen(f64::EPSILON, DECOMPOSITION_ITERATIONS)
 }
 
 /// The finger's energies along one ray: e(0) and e(±h_i), i = 0 (largest) .. levels.
@@ -1257,7 +1285,7 @@ fn feasible_basis(
     cases: &[FingerCase<'_>],
     starts: &[DVector<f64>],
     sigma: &Vector6<f64>,
-) -> DMatrix<f64> {
+) -> Result<DMatrix<f64>> {
     let mut rows: Vec<DVector<f64>> = Vec::new();
     for (case, y0) in cases.iter().zip(starts) {
         if !case.rolling {
@@ -1266,7 +1294,9 @@ fn feasible_basis(
         let m0 = ObjectMotion::along(grasp, &Vector6::zeros(), &Vector6::zeros());
         let (a, _, _) = case.rolling_system(y0, &m0);
         let b = rate_matrix(case, y0, grasp, sigma);
-        let svd = equilibrated(&a).0.svd(true, false);
+        let Some(svd) = svd_of(equilibrated(&a).0, true, false) else {
+            return Err(case.err("its rolling constraints at ε = 0 are not finite"));
+        };
         let u = svd.u.unwrap_or_else(|| DMatrix::identity(5, 5));
         let smax = svd.singular_values.max();
         let mut proj = DMatrix::identity(5, 5);
@@ -1287,15 +1317,20 @@ fn feasible_basis(
         }
     }
     if rows.is_empty() {
-        return DMatrix::identity(6, 6);
+        return Ok(DMatrix::identity(6, 6));
     }
     let m = DMatrix::from_fn(rows.len(), 6, |r, c| rows[r][c]);
-    let gram = m.transpose() * &m;
-    let eig = gram.symmetric_eigen();
+    let Some(eig) = symmetric_eigen_of(m.transpose() * &m) else {
+        return Err(GraspError::Invalid(
+            "spatial verifier: the blocked directions are not finite".into(),
+        ));
+    };
     // Unit rows: a direction is blocked when some finger's residual row sees it at more
     // than 1e-6 (singular value) of a unit row.
     let keep: Vec<usize> = (0..6).filter(|&i| eig.eigenvalues[i] <= 1e-12).collect();
-    DMatrix::from_fn(6, keep.len(), |r, c| eig.eigenvectors[(r, keep[c])])
+    Ok(DMatrix::from_fn(6, keep.len(), |r, c| {
+        eig.eigenvectors[(r, keep[c])]
+    }))
 }
 
 /// The first and second derivatives at t = 0 of the grasp's energy (1.2) along the path
@@ -1386,7 +1421,10 @@ fn prepare<'a>(
         let start = if case.rolling {
             let y0 = case.initial_rolling_state(grasp, opts)?;
             let m = ObjectMotion::along(grasp, &Vector6::zeros(), &Vector6::zeros());
-            case.rank = rank_of(&equilibrated(&case.rolling_system(&y0, &m).0).0);
+            let Some(rank) = rank_of(&equilibrated(&case.rolling_system(&y0, &m).0).0) else {
+                return Err(case.err("its rolling constraints at ε = 0 are not finite"));
+            };
+            case.rank = rank;
             case.blocked = case.blocked_directions(&y0, grasp, sigma);
             y0
         } else {
@@ -1465,7 +1503,7 @@ fn exact_at_step(grasp: &SpatialGrasp, opts: &VerifyOptions, length: f64) -> Res
         .map(|i| opts.step / f64::from(1u32 << i))
         .collect();
     let (cases, starts) = prepare(grasp, opts, &sigma)?;
-    let basis = feasible_basis(grasp, &cases, &starts, &sigma);
+    let basis = feasible_basis(grasp, &cases, &starts, &sigma)?;
     let p = basis.ncols();
     let free: Vec<Option<DMatrix<f64>>> = cases
         .iter()
@@ -1474,10 +1512,10 @@ fn exact_at_step(grasp: &SpatialGrasp, opts: &VerifyOptions, length: f64) -> Res
             if c.rolling {
                 c.free_basis(y0, grasp)
             } else {
-                None
+                Ok(None)
             }
         })
-        .collect();
+        .collect::<Result<_>>()?;
     // Rays: the basis columns and their pairwise sums (scaled displacement).
     let mut rays: Vec<(usize, usize)> = (0..p).map(|i| (i, i)).collect();
     for i in 0..p {

@@ -11,6 +11,18 @@ use nalgebra::{
     DMatrix, Isometry3, Matrix6, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3,
 };
 
+/// The shipped format 2 examples, `examples/spatial/*.toml`, sorted.
+pub fn spatial_example_files() -> Vec<std::path::PathBuf> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/spatial");
+    let mut files: Vec<std::path::PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| Some(e.ok()?.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
 /// (x, y, angle) → (x, y, 0, Rot_z(angle)).
 pub fn pose3(p: &Pose) -> Isometry3<f64> {
     let t = p.translation();
