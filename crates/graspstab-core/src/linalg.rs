@@ -11,6 +11,8 @@
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
+mod small;
+
 /// Sweeps after which a Jacobi iteration gives up (it converges quadratically, in ~6-10).
 const MAX_SWEEPS: usize = 60;
 
@@ -55,7 +57,10 @@ pub(crate) fn symmetric_eigen_into(
     values: &mut Vec<f64>,
     vectors: &mut DMatrix<f64>,
 ) {
-    eigen_core(a, true, work, values, vectors);
+    // Up to 6×6 on the stack, the same bits (`small`).
+    if !small::eigen(a, values, vectors) {
+        eigen_core(a, true, work, values, vectors);
+    }
 }
 
 /// `m` resized to rows × cols (contents unspecified); reallocates only when the shape
@@ -197,8 +202,11 @@ pub(crate) fn jacobi_svd_in_place(
     v: &mut DMatrix<f64>,
     sigma: &mut Vec<f64>,
 ) {
-    let floor = (NEGLIGIBLE_COLUMN * u.norm()).powi(2);
-    svd_core(u, v, sigma, floor);
+    // Up to 7×8 on the stack, the same bits (`small`).
+    if !small::svd(u, v, sigma) {
+        let floor = (NEGLIGIBLE_COLUMN * u.norm()).powi(2);
+        svd_core(u, v, sigma, floor);
+    }
 }
 
 /// A column of a Jacobi SVD at or below this fraction of the matrix (Frobenius norm) is

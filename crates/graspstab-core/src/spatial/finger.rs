@@ -340,7 +340,8 @@ impl FingerModel {
 /// `m` resized to rows × cols and zeroed; reallocates only when the shape changes.
 pub(crate) fn resize(m: &mut DMatrix<f64>, rows: usize, cols: usize) {
     if m.shape() == (rows, cols) {
-        m.fill(0.0);
+        // On the contiguous storage (a memset): nalgebra's `fill` walks it entry by entry.
+        m.as_mut_slice().fill(0.0);
     } else {
         *m = DMatrix::zeros(rows, cols);
     }
@@ -349,7 +350,7 @@ pub(crate) fn resize(m: &mut DMatrix<f64>, rows: usize, cols: usize) {
 /// `v` resized to `n` and zeroed; reallocates only when the length changes.
 pub(crate) fn resize_vector(v: &mut DVector<f64>, n: usize) {
     if v.nrows() == n {
-        v.fill(0.0);
+        v.as_mut_slice().fill(0.0);
     } else {
         *v = DVector::zeros(n);
     }
