@@ -202,11 +202,8 @@ pub(crate) fn jacobi_svd_in_place(
     v: &mut DMatrix<f64>,
     sigma: &mut Vec<f64>,
 ) {
-    // Up to 7×8 on the stack, the same bits (`small`).
-    if !small::svd(u, v, sigma) {
-        let floor = (NEGLIGIBLE_COLUMN * u.norm()).powi(2);
-        svd_core(u, v, sigma, floor);
-    }
+    let floor = (NEGLIGIBLE_COLUMN * u.norm()).powi(2);
+    svd_core(u, v, sigma, floor);
 }
 
 /// A column of a Jacobi SVD at or below this fraction of the matrix (Frobenius norm) is

@@ -1,27 +1,20 @@
-//! Stack versions of the spatial analysis' two Jacobi routines for small matrices (issue
-//! #27 "Speed"): [`symmetric_eigen_into`](super::symmetric_eigen_into) up to 6×6 (every
-//! form on the feasible subspace F, dim F ≤ 6) and
-//! [`jacobi_svd_in_place`](super::jacobi_svd_in_place) up to 7 rows and 8 columns (a
-//! finger's constraint Jacobian Y of 3 or 5 rows, the blocked rows of a few fingers).
+//! The stack version of the spatial analysis' Jacobi eigen-decomposition
+//! [`symmetric_eigen_into`](super::symmetric_eigen_into) up to 6×6 (every form on the
+//! feasible subspace F, dim F ≤ 6; issue #27 "Speed").
 //!
-//! They are the same algorithms, operation for operation: the same rotations in the same
-//! cyclic order, the same tests, the same summation orders (nalgebra's dot product of a
-//! column shorter than 8 sums in order from 0), so they give the same bits; the tests
-//! compare them with the dynamic routines on random matrices. What they save is the
-//! heap matrices' indexing: a 6×6 eigen-decomposition of the analysis took ~3.6 µs
-//! (~50 rotations), its arithmetic alone ~1 µs. The SVD also keeps the squared column
-//! norms from one pair to the next (recomputed, the same sums, after a rotation only).
+//! The same algorithm, operation for operation: the same rotations in the same cyclic
+//! order, the same tests and stop rules, the same summation orders, so the same bits; the
+//! tests compare it with the dynamic routine on random matrices. What it saves is the heap
+//! matrix's indexing: a 6×6 of the analysis took ~3.6 µs (~50 rotations), now ~2.5 µs,
+//! the rest being the rotations' chain of divisions and square roots, each waiting for
+//! the one before (a parallel, round-robin order of the pairs overlaps them but needs
+//! ~40 % more rotations and is no faster; its results differ in the last bits).
+//! The one-sided Jacobi SVD of a finger's constraint Jacobian is bound by the same chain:
+//! on the stack it was no faster, so it stays dynamic.
 
 use nalgebra::DMatrix;
 
-use super::{reshape, rotation, stable_order, MAX_SWEEPS, NEGLIGIBLE_COLUMN};
-
-/// The largest row count of the stack SVD (columns shorter than 8: nalgebra sums their
-/// dot products in order, longer ones in 8 interleaved partial sums).
-pub(super) const SVD_MAX_ROWS: usize = 7;
-
-/// The largest column count of the stack SVD.
-pub(super) const SVD_MAX_COLS: usize = 8;
+use super::{reshape, rotation, stable_order, MAX_SWEEPS};
 
 /// [`super::symmetric_eigen_into`] of an n×n `a`, n ≤ 6, on the stack: the
 /// ascending eigenvalues into `values`, the signed unit eigenvectors into `vectors`.
@@ -56,16 +49,6 @@ fn rotate_columns<const R: usize>(
         *x = c * xv - s * yv;
         *y = s * xv + c * yv;
     }
-}
-
-/// The dot product of two columns in nalgebra's order for fewer than 8 entries: from 0,
-/// in order.
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let mut sum = 0.0;
-    for (x, y) in a.iter().zip(b) {
-        sum += x * y;
-    }
-    sum
 }
 
 fn eigen_n<const N: usize>(a: &DMatrix<f64>, values: &mut Vec<f64>, vectors: &mut DMatrix<f64>) {
@@ -136,68 +119,9 @@ fn eigen_n<const N: usize>(a: &DMatrix<f64>, values: &mut Vec<f64>, vectors: &mu
     }
 }
 
-/// [`super::jacobi_svd_in_place`] of `u` (at most [`SVD_MAX_ROWS`] × [`SVD_MAX_COLS`]) on
-/// the stack; false (and nothing written) for a larger `u`.
-pub(super) fn svd(u: &mut DMatrix<f64>, v: &mut DMatrix<f64>, sigma: &mut Vec<f64>) -> bool {
-    let (rows, q) = u.shape();
-    if rows > SVD_MAX_ROWS || q > SVD_MAX_COLS {
-        return false;
-    }
-    let mut w = [[0.0; SVD_MAX_ROWS]; SVD_MAX_COLS];
-    let mut vs = [[0.0; SVD_MAX_COLS]; SVD_MAX_COLS];
-    let mut norms = [0.0; SVD_MAX_COLS];
-    // ‖u‖_F² as nalgebra sums it: column by column.
-    let mut frobenius = 0.0;
-    for c in 0..q {
-        for r in 0..rows {
-            w[c][r] = u[(r, c)];
-        }
-        vs[c][c] = 1.0;
-        norms[c] = dot(&w[c][..rows], &w[c][..rows]);
-        frobenius += norms[c];
-    }
-    let floor = (NEGLIGIBLE_COLUMN * frobenius.sqrt()).powi(2);
-    for _ in 0..MAX_SWEEPS {
-        let mut rotated = false;
-        for i in 0..q {
-            for j in i + 1..q {
-                let (alpha, beta) = (norms[i], norms[j]);
-                if alpha.min(beta) <= floor {
-                    continue;
-                }
-                let gamma = dot(&w[i][..rows], &w[j][..rows]);
-                if !(gamma.abs() > 1e-15 * (alpha * beta).sqrt()) {
-                    continue;
-                }
-                rotated = true;
-                let (c, s) = rotation(beta - alpha, gamma);
-                rotate_columns(&mut w, i, j, rows, c, s);
-                rotate_columns(&mut vs, i, j, q, c, s);
-                norms[i] = dot(&w[i][..rows], &w[i][..rows]);
-                norms[j] = dot(&w[j][..rows], &w[j][..rows]);
-            }
-        }
-        if !rotated {
-            break;
-        }
-    }
-    sigma.clear();
-    sigma.extend(norms[..q].iter().map(|n| n.sqrt()));
-    reshape(v, q, q);
-    for c in 0..q {
-        for r in 0..rows {
-            u[(r, c)] = w[c][r];
-        }
-        for r in 0..q {
-            v[(r, c)] = vs[c][r];
-        }
-    }
-    true
-}
-
 #[cfg(test)]
 mod tests {
-    use super::super::{eigen_core, svd_core, EigenWork};
+    use super::super::{eigen_core, EigenWork};
     use super::*;
 
     /// A deterministic uniform draw in [−½, ½).
@@ -358,55 +282,5 @@ mod tests {
                 "{target}"
             );
         }
-    }
-
-    #[test]
-    fn the_stack_svd_is_the_dynamic_one_bit_for_bit() {
-        let mut next = draws(11);
-        let mut compared = 0;
-        for rows in 0..=SVD_MAX_ROWS {
-            for cols in 0..=SVD_MAX_COLS {
-                for case in 0..30 {
-                    let mut a = DMatrix::from_fn(rows, cols, |_, _| next());
-                    match case % 6 {
-                        // Repeated and zero columns (rank deficient), a tiny column.
-                        1 if cols > 2 => {
-                            let c0 = a.column(0).into_owned();
-                            a.set_column(2, &(c0 * 3.0));
-                            a.column_mut(1).fill(0.0);
-                        }
-                        2 if cols > 1 => a.column_mut(cols - 1).scale_mut(1e-15),
-                        3 if rows > 0 && cols > 0 => a[(0, 0)] = f64::NAN,
-                        4 => a.fill(0.0),
-                        5 => a = &a * 1e8,
-                        _ => {}
-                    }
-                    let floor = (NEGLIGIBLE_COLUMN * a.norm()).powi(2);
-                    let (mut want_u, mut want_v, mut want) =
-                        (a.clone(), DMatrix::zeros(0, 0), Vec::new());
-                    svd_core(&mut want_u, &mut want_v, &mut want, floor);
-                    let (mut u, mut v, mut sigma) = (a.clone(), DMatrix::zeros(2, 2), vec![1.0]);
-                    assert!(svd(&mut u, &mut v, &mut sigma));
-                    assert!(
-                        sigma.len() == want.len()
-                            && sigma.iter().zip(&want).all(|(x, y)| same(*x, *y)),
-                        "{a}: {sigma:?} vs {want:?}"
-                    );
-                    assert!(same_matrix(&u, &want_u) && same_matrix(&v, &want_v), "{a}");
-                    compared += 1;
-                }
-            }
-        }
-        assert_eq!(compared, 8 * 9 * 30);
-        assert!(!svd(
-            &mut DMatrix::zeros(8, 3),
-            &mut DMatrix::zeros(0, 0),
-            &mut Vec::new()
-        ));
-        assert!(!svd(
-            &mut DMatrix::zeros(3, 9),
-            &mut DMatrix::zeros(0, 0),
-            &mut Vec::new()
-        ));
     }
 }

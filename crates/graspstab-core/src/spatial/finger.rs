@@ -378,6 +378,8 @@ pub(crate) struct FingerSystem {
     pub hessian: DMatrix<f64>,
     /// sym(Σ λ_j ∂A_j/∂z): the rolling term of W (m × m, zero for sliding).
     pub rolling: DMatrix<f64>,
+    /// The columns of λᵀA at 0 (the buffer of [`FingerModel::system_into`]).
+    columns: Vec<Vector3<f64>>,
 }
 
 impl Default for FingerSystem {
@@ -386,6 +388,7 @@ impl Default for FingerSystem {
             jacobian: DMatrix::zeros(0, 0),
             hessian: DMatrix::zeros(0, 0),
             rolling: DMatrix::zeros(0, 0),
+            columns: Vec::new(),
         }
     }
 }
@@ -598,6 +601,10 @@ impl FingerModel {
         };
         let kl = p.curvature.transpose() * self.lambda;
         let m = self.m();
+        // Once per column instead of once per entry (the same values).
+        let columns = &mut sys.columns;
+        columns.clear();
+        columns.extend((0..sa).map(col));
         let raw = &mut sys.rolling;
         for a in 0..m {
             // ∂λ_w/∂z_a.
@@ -619,7 +626,7 @@ impl FingerModel {
                 Vector3::zeros()
             };
             for b in 0..sa {
-                let mut v = dl.dot(&col(b));
+                let mut v = dl.dot(&columns[b]);
                 let dcol = if b < 3 {
                     Vector3::zeros()
                 } else if b < 6 {
@@ -776,6 +783,7 @@ impl FingerModel {
             jacobian,
             hessian,
             rolling,
+            columns: Vec::new(),
         }
     }
 }
