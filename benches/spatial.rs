@@ -1,6 +1,8 @@
 //! Criterion benchmark of the spatial analysis (issue #27 "Speed"): a three-finger grasp of
-//! an ellipsoid by rolling fingers of three revolute joints, evaluated again and again
-//! with one reused [`SpatialEvaluator`]. Goal: ≤ 5 µs on one core.
+//! an ellipsoid by rolling (or sliding) fingers of three revolute joints, evaluated again
+//! and again with one reused [`SpatialEvaluator`]. Goal: ≤ 5 µs on one core. Reported in
+//! on-CPU time of the bench thread, "µs (CPU)" (wall time on the shared 2-core machine
+//! swung by ±25 % from run to run; docs/performance.md, "The spatial analysis").
 //!
 //! ```text
 //! cargo bench --bench spatial -- --warm-up-time 1 --measurement-time 3
@@ -15,7 +17,11 @@ use graspstab_core::ContactModel;
 #[path = "../crates/graspstab-core/tests/support/spatial.rs"]
 mod spatial_support;
 
-fn bench(c: &mut Criterion) {
+#[path = "support/thread_cpu.rs"]
+mod thread_cpu;
+use thread_cpu::ThreadCpuTime;
+
+fn bench(c: &mut Criterion<ThreadCpuTime>) {
     let mut group = c.benchmark_group("spatial");
     for model in [ContactModel::Rolling, ContactModel::Sliding] {
         let grasp = spatial_support::ellipsoid_grasp(model);
@@ -33,5 +39,9 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    config = Criterion::default().with_measurement(ThreadCpuTime);
+    targets = bench
+}
 criterion_main!(benches);

@@ -953,9 +953,14 @@ pub(crate) fn reduce_into(
     for (k, &s) in sigma.iter().enumerate() {
         if s > cut && s > 0.0 {
             rank += 1;
+            // On the column slices (no index checks, paired divisions): the same
+            // operations in the same order, so the same bits.
+            let vk = v.column(k);
             for c in 0..rows {
-                for r in 0..my {
-                    work.pinv[(r, c)] += v[(r, k)] * us[(c, k)] / (s * s);
+                let uc = us[(c, k)];
+                let mut column = work.pinv.column_mut(c);
+                for (p, vr) in column.iter_mut().zip(vk.iter()) {
+                    *p += vr * uc / (s * s);
                 }
             }
         } else {
