@@ -5,7 +5,7 @@
 //! The same algorithm, operation for operation: the same rotations in the same cyclic
 //! order, the same tests and stop rules, the same summation orders, so the same bits; the
 //! tests compare it with the dynamic routine on random matrices. What it saves is the heap
-//! matrix's indexing: a 6×6 of the analysis took ~3.6 µs (~50 rotations), now ~2.5 µs,
+//! matrix's indexing: a 6×6 of the analysis took ~3.6 µs (~50 rotations), now ~2.5-3 µs,
 //! the rest being the rotations' chain of divisions and square roots, each waiting for
 //! the one before (a parallel, round-robin order of the pairs overlaps them but needs
 //! ~40 % more rotations and is no faster; its results differ in the last bits).
@@ -34,17 +34,10 @@ pub(super) fn eigen(a: &DMatrix<f64>, values: &mut Vec<f64>, vectors: &mut DMatr
 }
 
 /// Columns p < q of the column-major `m` (`m[c]` is column c) ← (c·m_p − s·m_q,
-/// s·m_p + c·m_q), on their first `len` entries.
-fn rotate_columns<const R: usize>(
-    m: &mut [[f64; R]],
-    p: usize,
-    q: usize,
-    len: usize,
-    c: f64,
-    s: f64,
-) {
+/// s·m_p + c·m_q).
+fn rotate_columns<const R: usize>(m: &mut [[f64; R]], p: usize, q: usize, c: f64, s: f64) {
     let (head, tail) = m.split_at_mut(q);
-    for (x, y) in head[p][..len].iter_mut().zip(tail[0][..len].iter_mut()) {
+    for (x, y) in head[p].iter_mut().zip(tail[0].iter_mut()) {
         let (xv, yv) = (*x, *y);
         *x = c * xv - s * yv;
         *y = s * xv + c * yv;
@@ -89,13 +82,13 @@ fn eigen_n<const N: usize>(a: &DMatrix<f64>, values: &mut Vec<f64>, vectors: &mu
                 }
                 rotated = true;
                 let (c, s) = rotation(m[q][q] - m[p][p], apq);
-                rotate_columns(&mut m, p, q, N, c, s);
+                rotate_columns(&mut m, p, q, c, s);
                 for column in m.iter_mut() {
                     let (x, y) = (column[p], column[q]);
                     column[p] = c * x - s * y;
                     column[q] = s * x + c * y;
                 }
-                rotate_columns(&mut v, p, q, N, c, s);
+                rotate_columns(&mut v, p, q, c, s);
             }
         }
         if !rotated {
