@@ -955,11 +955,12 @@ pub(crate) fn reduce_into(
             rank += 1;
             // On the column slices (no index checks, paired divisions): the same
             // operations in the same order, so the same bits.
-            let vk = v.column(k);
+            // (Column-major storage: column c of Y⁺ and column k of V, `my` long each.)
+            let vk = &v.as_slice()[k * my..(k + 1) * my];
             for c in 0..rows {
                 let uc = us[(c, k)];
-                let mut column = work.pinv.column_mut(c);
-                for (p, vr) in column.iter_mut().zip(vk.iter()) {
+                let column = &mut work.pinv.as_mut_slice()[c * my..(c + 1) * my];
+                for (p, vr) in column.iter_mut().zip(vk) {
                     *p += vr * uc / (s * s);
                 }
             }
