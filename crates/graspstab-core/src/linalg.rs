@@ -11,6 +11,8 @@
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
+mod small;
+
 /// Sweeps after which a Jacobi iteration gives up (it converges quadratically, in ~6-10).
 const MAX_SWEEPS: usize = 60;
 
@@ -65,7 +67,10 @@ pub(crate) fn symmetric_eigen_into(
     values: &mut Vec<f64>,
     vectors: &mut DMatrix<f64>,
 ) {
-    eigen_core(a, true, work, values, vectors);
+    // Up to 6×6 on the stack, the same bits (`small`).
+    if !small::eigen(a, values, vectors) {
+        eigen_core(a, true, work, values, vectors);
+    }
 }
 
 /// `m` resized to rows × cols (contents unspecified); reallocates only when the shape

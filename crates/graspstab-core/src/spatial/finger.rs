@@ -340,7 +340,8 @@ impl FingerModel {
 /// `m` resized to rows × cols and zeroed; reallocates only when the shape changes.
 pub(crate) fn resize(m: &mut DMatrix<f64>, rows: usize, cols: usize) {
     if m.shape() == (rows, cols) {
-        m.fill(0.0);
+        // On the contiguous storage (a memset): nalgebra's `fill` walks it entry by entry.
+        m.as_mut_slice().fill(0.0);
     } else {
         *m = DMatrix::zeros(rows, cols);
     }
@@ -349,7 +350,7 @@ pub(crate) fn resize(m: &mut DMatrix<f64>, rows: usize, cols: usize) {
 /// `v` resized to `n` and zeroed; reallocates only when the length changes.
 pub(crate) fn resize_vector(v: &mut DVector<f64>, n: usize) {
     if v.nrows() == n {
-        v.fill(0.0);
+        v.as_mut_slice().fill(0.0);
     } else {
         *v = DVector::zeros(n);
     }
@@ -377,6 +378,8 @@ pub(crate) struct FingerSystem {
     pub hessian: DMatrix<f64>,
     /// sym(Σ λ_j ∂A_j/∂z): the rolling term of W (m × m, zero for sliding).
     pub rolling: DMatrix<f64>,
+    /// The columns of λᵀA at 0 (the buffer of [`FingerModel::system_into`]).
+    columns: Vec<Vector3<f64>>,
 }
 
 impl Default for FingerSystem {
@@ -385,6 +388,7 @@ impl Default for FingerSystem {
             jacobian: DMatrix::zeros(0, 0),
             hessian: DMatrix::zeros(0, 0),
             rolling: DMatrix::zeros(0, 0),
+            columns: Vec::new(),
         }
     }
 }
@@ -597,6 +601,10 @@ impl FingerModel {
         };
         let kl = p.curvature.transpose() * self.lambda;
         let m = self.m();
+        // Once per column instead of once per entry (the same values).
+        let columns = &mut sys.columns;
+        columns.clear();
+        columns.extend((0..sa).map(col));
         let raw = &mut sys.rolling;
         for a in 0..m {
             // ∂λ_w/∂z_a.
@@ -618,7 +626,7 @@ impl FingerModel {
                 Vector3::zeros()
             };
             for b in 0..sa {
-                let mut v = dl.dot(&col(b));
+                let mut v = dl.dot(&columns[b]);
                 let dcol = if b < 3 {
                     Vector3::zeros()
                 } else if b < 6 {
@@ -775,6 +783,7 @@ impl FingerModel {
             jacobian,
             hessian,
             rolling,
+            columns: Vec::new(),
         }
     }
 }
@@ -944,9 +953,15 @@ pub(crate) fn reduce_into(
     for (k, &s) in sigma.iter().enumerate() {
         if s > cut && s > 0.0 {
             rank += 1;
+            // On the column slices (no index checks, paired divisions): the same
+            // operations in the same order, so the same bits.
+            // (Column-major storage: column c of Y⁺ and column k of V, `my` long each.)
+            let vk = &v.as_slice()[k * my..(k + 1) * my];
             for c in 0..rows {
-                for r in 0..my {
-                    work.pinv[(r, c)] += v[(r, k)] * us[(c, k)] / (s * s);
+                let uc = us[(c, k)];
+                let column = &mut work.pinv.as_mut_slice()[c * my..(c + 1) * my];
+                for (p, vr) in column.iter_mut().zip(vk) {
+                    *p += vr * uc / (s * s);
                 }
             }
         } else {
