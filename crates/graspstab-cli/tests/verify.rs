@@ -1,6 +1,8 @@
 //! `graspstab verify`: closed forms against the exact-energy verifier, side by side.
 
 mod common;
+#[path = "../../graspstab-core/tests/support/spatial.rs"]
+mod spatial_support;
 
 use common::{example, graspstab, json_of, stdout_of};
 use predicates::prelude::*;
@@ -161,19 +163,25 @@ fn spatial_examples_agree_with_the_spatial_exact_energy() {
 }
 
 #[test]
-fn a_spatial_grasp_the_rays_cannot_measure_is_an_error() {
-    // The embedded Example 1 has planar fingers: z and θ_y are blocked, and the fingers'
-    // in-plane rolling combined with the spin about the contact line cannot be followed
-    // along a ray. The verifier says so (exit 1) instead of printing a number.
+fn a_spatial_grasp_the_verifier_cannot_measure_is_an_error() {
+    // The sliding variant of the property tests' ellipsoid grasp: finger 1's base lies on
+    // its contact normal, so its stationary point runs away within micrometres of object
+    // motion. The verifier says so (exit 1) instead of printing a number.
+    let mut file =
+        graspstab_core::file::spatial::load(&example("spatial/sphere-pinch.toml")).unwrap();
+    file.grasp = spatial_support::ellipsoid_grasp(graspstab_core::ContactModel::Sliding);
+    file.forces = graspstab_core::file::ForcesMode::Explicit;
+    file.surface = vec![None; file.grasp.fingers.len()];
+    let path = std::env::temp_dir().join(format!("graspstab-verify-{}.toml", std::process::id()));
+    std::fs::write(&path, file.to_toml()).unwrap();
     graspstab()
-        .args([
-            "verify",
-            example("spatial/yamada-example-1.toml").to_str().unwrap(),
-        ])
+        .args(["verify", path.to_str().unwrap()])
         .assert()
         .failure()
         .code(1)
-        .stderr(predicate::str::contains("not traversable"));
+        .stderr(predicate::str::contains("finger 'f1'"))
+        .stderr(predicate::str::contains("did not converge"));
+    let _ = std::fs::remove_file(&path);
 }
 
 #[test]
