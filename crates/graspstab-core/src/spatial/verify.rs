@@ -1083,7 +1083,9 @@ struct Health {
     condition: f64,
 }
 
-/// Integrates (rolling) or solves (sliding) finger `case` along ε(t) = t·dir + t²·curve.
+/// Integrates (rolling) or solves (sliding) finger `case` along ε(t) = t·dir + t²·curve,
+/// bent within the directions a rolling finger blocks (`FingerCase::blocked`, below) with
+/// the energy corrected for the bend: the samples are those of dᵀH_k d either way.
 #[allow(clippy::too_many_arguments)]
 fn finger_ray(
     case: &FingerCase<'_>,
