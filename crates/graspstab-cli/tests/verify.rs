@@ -172,16 +172,14 @@ fn a_spatial_grasp_the_verifier_cannot_measure_is_an_error() {
     file.grasp = spatial_support::ellipsoid_grasp(graspstab_core::ContactModel::Sliding);
     file.forces = graspstab_core::file::ForcesMode::Explicit;
     file.surface = vec![None; file.grasp.fingers.len()];
-    let path = std::env::temp_dir().join(format!("graspstab-verify-{}.toml", std::process::id()));
-    std::fs::write(&path, file.to_toml()).unwrap();
     graspstab()
-        .args(["verify", path.to_str().unwrap()])
+        .args(["verify", "-"])
+        .write_stdin(file.to_toml())
         .assert()
         .failure()
         .code(1)
         .stderr(predicate::str::contains("finger 'f1'"))
         .stderr(predicate::str::contains("did not converge"));
-    let _ = std::fs::remove_file(&path);
 }
 
 #[test]

@@ -397,7 +397,7 @@ pub fn validate(grasp: &SpatialGrasp) -> Result<()> {
             (Some(_), None) => {}
         }
         if f.contact.model == ContactModel::Sliding {
-            let t = norm_of(&[f.contact.force.y, f.contact.force.z]);
+            let t = f.contact.force.y.hypot(f.contact.force.z);
             if t > 1e-9 * norm_of(f.contact.force.as_slice()).max(1e-300) {
                 return Err(GraspError::SlidingTangentialForce {
                     finger: f.name.clone(),
@@ -686,7 +686,7 @@ fn evaluate_models(
     {
         let c = &finger.contact;
         let normal = -c.force.x;
-        let tangential = norm_of(&[c.force.y, c.force.z]);
+        let tangential = c.force.y.hypot(c.force.z);
         let k = red.condition.nrows();
         fa.contact = c.model;
         fa.force = c.force;
@@ -854,7 +854,7 @@ fn evaluate_models(
             });
         }
         if let Some(mu) = finger.contact.friction {
-            let t = norm_of(&[finger.contact.force.y, finger.contact.force.z]);
+            let t = finger.contact.force.y.hypot(finger.contact.force.z);
             if t > mu * (-fx) + normal_threshold {
                 reasons.push(SpatialReason::OutsideFrictionCone {
                     finger: k,

@@ -627,8 +627,9 @@ struct FingerCase<'a> {
     /// G_k from the contact force (finger statics, chart units at ε = 0): the energy's
     /// first derivative along any admissible object motion, blocked directions included.
     wrench: Vector6<f64>,
-    /// The object directions this rolling finger blocks (chart units, 6×r, r = 5 − rank),
-    /// along which a ray is bent so that the finger can follow it (see [`finger_ray`]).
+    /// The object directions this rolling finger blocks (chart units, 6×r, r ≤ 5 − rank;
+    /// [`FingerCase::blocked_directions`]): the feasible subspace is their complement, and
+    /// a ray is bent along them so that the finger can follow it (see [`finger_ray`]).
     blocked: Option<DMatrix<f64>>,
 }
 
@@ -942,43 +943,46 @@ impl<'a> FingerCase<'a> {
         (v, cond, residual)
     }
 
-    /// The object directions the finger blocks at the initial state y₀ (chart units, 6×r):
-    /// the rates ε̇ whose constraint rates B ε̇ leave the range of Y, r = 5 − rank(Y). None
-    /// when Y has full row rank.
+    /// The object directions the finger blocks at the initial state y₀ (chart units, 6×r,
+    /// orthonormal in the scaled rates Σ⁻¹ε̇): the row space of (I − Y Y⁺) B Σ, the rates
+    /// whose constraint rates leave the range of Y (§5.7). None when Y has full row rank
+    /// or no object motion leaves its range.
     fn blocked_directions(
         &self,
         y0: &DVector<f64>,
         grasp: &SpatialGrasp,
         sigma: &Vector6<f64>,
-    ) -> Option<DMatrix<f64>> {
+    ) -> Result<Option<DMatrix<f64>>> {
         if self.rank >= 5 {
-            return None;
+            return Ok(None);
         }
+        let not_finite = || self.err("its rolling constraints at ε = 0 are not finite");
         let m0 = ObjectMotion::along(grasp, &Vector6::zeros(), &Vector6::zeros());
         let (a, _, _) = self.rolling_system(y0, &m0);
-        let svd = svd_of(equilibrated(&a).0, true, false)?;
-        let u = svd.u?;
+        let svd = svd_of(equilibrated(&a).0, true, false).ok_or_else(not_finite)?;
+        let u = svd.u.as_ref().ok_or_else(not_finite)?;
         let smax = svd.singular_values.max();
-        // The left null space of Y: the columns of U beyond its rank.
-        let null: Vec<usize> = (0..svd.singular_values.len())
-            .filter(|&i| svd.singular_values[i] <= RANK_TOLERANCE * smax)
-            .chain(svd.singular_values.len()..5)
-            .collect();
-        // M = U₀ᵀ B Σ (scaled rates); its row space is what the finger blocks.
+        // I − Y Y⁺: the identity less the range's columns of U (U may be thin).
+        let mut proj = DMatrix::identity(5, 5);
+        for (i, sv) in svd.singular_values.iter().enumerate() {
+            if *sv > RANK_TOLERANCE * smax {
+                proj -= u.column(i) * u.column(i).transpose();
+            }
+        }
         let b = rate_matrix(self, y0, grasp, sigma);
-        let mrows = DMatrix::from_fn(null.len(), 6, |r, c| u.column(null[r]).dot(&b.column(c)));
-        let msvd = svd_of(mrows, false, true)?;
-        let vt = msvd.v_t?;
-        let top = msvd.singular_values.max();
-        let keep: Vec<usize> = (0..msvd.singular_values.len())
-            .filter(|&i| msvd.singular_values[i] > 1e-8 * top.max(1e-300))
+        let m = svd_of(&proj * &b, false, true).ok_or_else(not_finite)?;
+        let vt = m.v_t.as_ref().ok_or_else(not_finite)?;
+        // Relative to the rates themselves: below 1e-8 of B's largest entry is round-off.
+        let scale = b.amax().max(1e-300);
+        let keep: Vec<usize> = (0..m.singular_values.len())
+            .filter(|&i| m.singular_values[i] > 1e-8 * scale)
             .collect();
         if keep.is_empty() {
-            return None;
+            return Ok(None);
         }
-        Some(DMatrix::from_fn(6, keep.len(), |r, c| {
+        Ok(Some(DMatrix::from_fn(6, keep.len(), |r, c| {
             vt[(keep[c], r)] * sigma[r]
-        }))
+        })))
     }
 
     /// Newton (minimum norm) on the closure at ε = 0: the consistent initial state.
@@ -1281,54 +1285,26 @@ fn rate_matrix(
     b
 }
 
-/// The feasible subspace: d (scaled) with (I − Y Y⁺) B d = 0 for every rolling finger.
-fn feasible_basis(
-    grasp: &SpatialGrasp,
-    cases: &[FingerCase<'_>],
-    starts: &[DVector<f64>],
-    sigma: &Vector6<f64>,
-) -> Result<DMatrix<f64>> {
-    let mut rows: Vec<DVector<f64>> = Vec::new();
-    for (case, y0) in cases.iter().zip(starts) {
-        if !case.rolling {
-            continue;
-        }
-        let m0 = ObjectMotion::along(grasp, &Vector6::zeros(), &Vector6::zeros());
-        let (a, _, _) = case.rolling_system(y0, &m0);
-        let b = rate_matrix(case, y0, grasp, sigma);
-        let Some(svd) = svd_of(equilibrated(&a).0, true, false) else {
-            return Err(case.err("its rolling constraints at ε = 0 are not finite"));
-        };
-        let u = svd.u.unwrap_or_else(|| DMatrix::identity(5, 5));
-        let smax = svd.singular_values.max();
-        let mut proj = DMatrix::identity(5, 5);
-        for (i, s) in svd.singular_values.iter().enumerate() {
-            if *s > RANK_TOLERANCE * smax {
-                let ui = u.column(i);
-                proj -= ui * ui.transpose();
-            }
-        }
-        let scale = b.amax().max(1e-300);
-        let pb = proj * b;
-        for r in 0..5 {
-            let row = pb.row(r).transpose();
-            let norm = row.norm();
-            if norm > 1e-8 * scale {
-                rows.push(row / norm);
-            }
+/// The feasible subspace (scaled displacement, orthonormal columns 6×p): the complement
+/// of every rolling finger's blocked directions ([`FingerCase::blocked`]).
+fn feasible_basis(cases: &[FingerCase<'_>], sigma: &Vector6<f64>) -> Result<DMatrix<f64>> {
+    let mut gram = Matrix6::<f64>::zeros();
+    for b in cases.iter().filter_map(|c| c.blocked.as_ref()) {
+        for col in b.column_iter() {
+            let v = Vector6::from_iterator(col.iter().zip(sigma.iter()).map(|(x, s)| x / s));
+            gram += v * v.transpose();
         }
     }
-    if rows.is_empty() {
+    if gram == Matrix6::zeros() {
         return Ok(DMatrix::identity(6, 6));
     }
-    let m = DMatrix::from_fn(rows.len(), 6, |r, c| rows[r][c]);
-    let Some(eig) = symmetric_eigen_of(m.transpose() * &m) else {
+    let Some(eig) = symmetric_eigen_of(DMatrix::from_column_slice(6, 6, gram.as_slice())) else {
         return Err(GraspError::Invalid(
             "spatial verifier: the blocked directions are not finite".into(),
         ));
     };
-    // Unit rows: a direction is blocked when some finger's residual row sees it at more
-    // than 1e-6 (singular value) of a unit row.
+    // Unit blocked directions: a direction is feasible when no finger's sees it at more
+    // than 1e-6 (singular value) of a unit vector.
     let keep: Vec<usize> = (0..6).filter(|&i| eig.eigenvalues[i] <= 1e-12).collect();
     Ok(DMatrix::from_fn(6, keep.len(), |r, c| {
         eig.eigenvectors[(r, keep[c])]
@@ -1427,7 +1403,7 @@ fn prepare<'a>(
                 return Err(case.err("its rolling constraints at ε = 0 are not finite"));
             };
             case.rank = rank;
-            case.blocked = case.blocked_directions(&y0, grasp, sigma);
+            case.blocked = case.blocked_directions(&y0, grasp, sigma)?;
             y0
         } else {
             let mut u = DVector::zeros(case.n() + 3);
@@ -1505,7 +1481,7 @@ fn exact_at_step(grasp: &SpatialGrasp, opts: &VerifyOptions, length: f64) -> Res
         .map(|i| opts.step / f64::from(1u32 << i))
         .collect();
     let (cases, starts) = prepare(grasp, opts, &sigma)?;
-    let basis = feasible_basis(grasp, &cases, &starts, &sigma)?;
+    let basis = feasible_basis(&cases, &sigma)?;
     let p = basis.ncols();
     let free: Vec<Option<DMatrix<f64>>> = cases
         .iter()
